@@ -1,0 +1,25 @@
+# edt: the two commands a user needs are `make demo` and `make test`; both set up what is missing.
+SHELL := /bin/bash
+ROOT := $(CURDIR)
+ENV := source $(ROOT)/ros2_ws/env.sh
+PY := $(ROOT)/ros2_ws/.venv/bin/python
+
+.PHONY: setup demo test lint bench clean
+
+setup:
+	bash ros2_ws/setup.sh
+
+demo: setup
+	./edt transfer --scenario orbit_raising --bag out/demo/bag --json out/demo/result.json
+
+lint: setup
+	$(ENV) && ruff check src tests benchmarks
+
+test: setup lint
+	$(ENV) && $(PY) -m pytest tests -q
+
+bench: setup
+	$(ENV) && $(PY) benchmarks/bench_core.py
+
+clean:
+	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log out

@@ -1,0 +1,61 @@
+"""Evaluation of the current law of Eq. 11 on grids and for one sampled control period."""
+
+import math
+
+import numpy as np
+from edt_sim.core.constants import MU_EARTH_KM3_S2
+
+
+def law_current_grid_a(x_a: np.ndarray, nu_rad: np.ndarray, argp_rad: np.ndarray) -> np.ndarray:
+    """Eq. 11 on a grid: I[j, k] at nu_rad[k] and argp_rad[j] [A]."""
+    nu = np.asarray(nu_rad)[None, :]
+    two_u = 2.0 * (nu + np.asarray(argp_rad)[:, None])
+    return (x_a[0] + x_a[1] * np.cos(nu) + x_a[2] * np.sin(nu)
+            + x_a[3] * np.cos(two_u) + x_a[4] * np.sin(two_u))
+
+
+def enumeration_grid(argp_rad: float, delta_argp_rad: float,
+                     step_rad: float) -> tuple[np.ndarray, np.ndarray]:
+    """The I_max enumeration grid: nu over [0, 2 pi) and omega from omega to omega + Delta omega."""
+    nu = np.arange(0.0, 2.0 * math.pi - 0.5 * step_rad, step_rad)
+    n_argp = max(2, int(math.ceil(abs(delta_argp_rad) / step_rad)) + 1)
+    argp = argp_rad + np.linspace(0.0, delta_argp_rad, n_argp)
+    return nu, argp
+
+
+def max_abs_current_a(x_a: np.ndarray, argp_rad: float, delta_argp_rad: float,
+                      step_rad: float) -> float:
+    """I_max of Eq. 16 by enumeration over the grid of :func:`enumeration_grid` [A]."""
+    nu, argp = enumeration_grid(argp_rad, delta_argp_rad, step_rad)
+    return float(np.max(np.abs(law_current_grid_a(x_a, nu, argp))))
+
+
+def true_anomaly_after(e: float, nu_rad: float, dt_s: float, a_km: float) -> float:
+    """True anomaly dt_s later on the unperturbed Keplerian orbit (Kepler's equation by Newton)."""
+    n = math.sqrt(MU_EARTH_KM3_S2 / a_km**3)
+    ecc_anom = 2.0 * math.atan2(math.sqrt(1.0 - e) * math.sin(nu_rad / 2.0),
+                                math.sqrt(1.0 + e) * math.cos(nu_rad / 2.0))
+    mean_anom = ecc_anom - e * math.sin(ecc_anom) + n * dt_s
+    ecc_anom = mean_anom
+    for _ in range(30):
+        step = (ecc_anom - e * math.sin(ecc_anom) - mean_anom) / (1.0 - e * math.cos(ecc_anom))
+        ecc_anom -= step
+        if abs(step) < 1e-15:
+            break
+    return 2.0 * math.atan2(math.sqrt(1.0 + e) * math.sin(ecc_anom / 2.0),
+                            math.sqrt(1.0 - e) * math.cos(ecc_anom / 2.0))
+
+
+def sampled_current_a(x_a: np.ndarray, elements: np.ndarray, control_period_s: float,
+                      current_limit_a: float) -> tuple[float, float]:
+    """Current to hold over one control period: Eq. 11 at the predicted mid-period, clipped.
+
+    Evaluating at the middle of the period instead of its start removes the lag of n dt / 2 in
+    the phase of the 2u terms. Returns (clipped current, unclipped law value) [A].
+    """
+    a_km, e, _, _, argp, nu = (float(v) for v in elements[:6])
+    nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)
+    two_u = 2.0 * (nu_mid + argp)
+    law = (x_a[0] + x_a[1] * math.cos(nu_mid) + x_a[2] * math.sin(nu_mid)
+           + x_a[3] * math.cos(two_u) + x_a[4] * math.sin(two_u))
+    return min(max(law, -current_limit_a), current_limit_a), law

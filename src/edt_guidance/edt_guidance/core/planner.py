@@ -1,0 +1,102 @@
+"""Current-law coefficients and time of flight for a requested change (Eqs. 14-16)."""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from edt_guidance.core.averaged_matrix import MatrixVariant, averaged_matrix
+from edt_guidance.core.current_law import max_abs_current_a
+
+CHANGE_NAMES: tuple[str, ...] = ("a_km", "e", "argp_deg", "i_deg", "raan_deg")
+"""User-facing names of the entries of Delta (paper order), used in error messages."""
+
+SIN_I_MIN: float = 1e-3
+"""|sin i| below this: the orbit lies in the magnetic equator; i and Omega cannot be changed [-]."""
+COS_I_MIN: float = 1e-3
+"""|cos i| below this: the orbit is magnetically polar; a, e and omega cannot be changed [-]."""
+E_MIN: float = 1e-4
+"""Eccentricity below this: omega is undefined and cannot be steered [-]."""
+DEFAULT_GRID_STEP_RAD: float = math.radians(1.0)
+
+
+class GuidanceRequestError(ValueError):
+    """A request the guidance cannot serve; ``field`` names the element or input at fault."""
+
+    def __init__(self, field: str, reason: str) -> None:
+        super().__init__(f"{field}: {reason}")
+        self.field = field
+        self.reason = reason
+
+
+@dataclass(frozen=True)
+class LawSolution:
+    """One solution of Eqs. 15-16."""
+
+    x_a: np.ndarray
+    """X1..X5 [A]."""
+    tof_s: float
+    """Time of flight at which the enumerated I_max equals the current limit [s]."""
+    max_abs_current_a: float
+    """I_max of the returned law over the enumeration grid [A] (= the limit)."""
+
+
+@dataclass(frozen=True)
+class GuidanceOptions:
+    """Options of the paper's guidance."""
+
+    matrix: MatrixVariant = "corrected"
+    grid_step_rad: float = DEFAULT_GRID_STEP_RAD
+
+
+def uncontrollable_elements(e: float, inclination_rad: float) -> dict[int, str]:
+    """Indices of Delta the tether cannot change at these elements, with the physical reason."""
+    out: dict[int, str] = {}
+    if abs(math.sin(inclination_rad)) < SIN_I_MIN:
+        reason = ("orbit lies in the magnetic equator (i = 0 or 180 deg): the force has no "
+                  "out-of-plane component")
+        out[3] = reason
+        out[4] = reason
+    if abs(math.cos(inclination_rad)) < COS_I_MIN:
+        reason = "orbit is magnetically polar (i = 90 deg): the force has no in-plane component"
+        out[0] = reason
+        out[1] = reason
+        out[2] = reason
+    if e < E_MIN and 2 not in out:
+        out[2] = f"eccentricity {e:.3g} < {E_MIN:g}: the argument of periapsis is undefined"
+    return out
+
+
+def solve_law(elements: np.ndarray, delta: np.ndarray, current_limit_a: float, mass_kg: float,
+              tether_length_km: float, options: GuidanceOptions = GuidanceOptions(),
+              strict: bool = True) -> LawSolution:
+    """X and TOF that give ``delta`` with I_max = ``current_limit_a`` (Eqs. 15 and 16).
+
+    ``elements`` is ``[a_km, e, i, Omega, omega, ...]``; ``delta`` the paper-ordered change. An
+    element the tether cannot change is an error if a change of it is asked (``strict``) and is
+    otherwise left free, its coefficient set to zero (used when re-planning mid-transfer).
+    """
+    a_km, e, inclination, _, argp = (float(v) for v in elements[:5])
+    delta = np.asarray(delta, dtype=float)
+    for k, name in enumerate(CHANGE_NAMES):
+        if not math.isfinite(delta[k]):
+            raise GuidanceRequestError(name, f"change must be finite, got {delta[k]}")
+    if not np.any(delta != 0.0):
+        raise GuidanceRequestError("change", "empty request: every element change is zero")
+    dropped = uncontrollable_elements(e, inclination)
+    if strict:
+        for k, reason in dropped.items():
+            if delta[k] != 0.0:
+                raise GuidanceRequestError(CHANGE_NAMES[k], f"cannot be changed: {reason}")
+    keep = [k for k in range(5) if k not in dropped]
+    if not keep or not np.any(delta[keep] != 0.0):
+        raise GuidanceRequestError("change", "nothing the tether can change is requested")
+    matrix = averaged_matrix(a_km, e, inclination, argp, mass_kg, tether_length_km, options.matrix)
+    x_times_tof_as = np.zeros(5)
+    x_times_tof_as[keep] = np.linalg.solve(matrix[np.ix_(keep, keep)], delta[keep])
+    unit_max = max_abs_current_a(x_times_tof_as, argp, float(delta[2]), options.grid_step_rad)
+    tof_s = unit_max / current_limit_a
+    x_a = x_times_tof_as / tof_s
+    return LawSolution(x_a=x_a, tof_s=tof_s,
+                       max_abs_current_a=max_abs_current_a(x_a, argp, float(delta[2]),
+                                                           options.grid_step_rad))

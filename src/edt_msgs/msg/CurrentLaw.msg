@@ -1,0 +1,16 @@
+# Current-law coefficients of Eq. 11, I = X1 + X2 cos(nu) + X3 sin(nu) + X4 cos 2u + X5 sin 2u
+# (u = nu + omega), valid from segment_start until segment_start + segment_duration_s.
+std_msgs/Header header          # stamp: simulation time the law was planned at [sim time]
+bool active                     # [-] false: a zero law (no transfer, cancelled or completed)
+float64[5] x_a                  # [A] X1..X5
+uint32 segment_index            # [-] 0-based index of this segment
+uint32 segment_count            # [-] number of guidance segments N
+builtin_interfaces/Time segment_start  # simulation time the segment starts [sim time]
+float64 segment_duration_s      # [s] planned duration of this segment
+float64 tof_s                   # [s] time of flight of this solution (Eq. 16)
+float64 current_limit_a         # [A] current limit the law was scaled to
+float64 target_a_km             # [km] target semimajor axis
+float64 target_e                # [-] target eccentricity
+float64 target_inclination_rad  # [rad] target inclination
+float64 target_raan_rad         # [rad] target node
+float64 target_argp_rad         # [rad] target argument of periapsis

@@ -1,0 +1,14 @@
+# Osculating classical elements of the vehicle in the geomagnetic frame (the paper's elements:
+# inclination and node measured from the magnetic equator), and the Cartesian state they come from.
+std_msgs/Header header          # stamp: simulation time of the state [sim time]
+uint64 step                     # [-] control-step index since the plant started
+float64 control_period_s        # [s] period the plant advances per current command
+float64 a_km                    # [km] semimajor axis
+float64 e                       # [-] eccentricity
+float64 inclination_rad         # [rad] inclination to the magnetic equator, [0, pi]
+float64 raan_rad                # [rad] longitude of the ascending node, [0, 2 pi)
+float64 argp_rad                # [rad] argument of periapsis, [0, 2 pi)
+float64 true_anomaly_rad        # [rad] true anomaly, [0, 2 pi)
+float64[3] position_km          # [km] inertial position
+float64[3] velocity_km_s        # [km/s] inertial velocity
+float64 current_a               # [A] current flown over the period that ended at this state

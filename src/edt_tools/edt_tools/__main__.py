@@ -1,0 +1,7 @@
+"""``python -m edt_tools``: the ``edt`` command line."""
+
+import sys
+
+from edt_tools.cli import main
+
+sys.exit(main())

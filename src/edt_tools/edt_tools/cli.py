@@ -1,0 +1,126 @@
+"""The ``edt`` command line: plan, simulate (and, with ROS, transfer) a tether transfer."""
+
+import argparse
+import math
+import sys
+from collections.abc import Callable
+
+from edt_guidance.core.planner import GuidanceRequestError
+from edt_guidance.core.segments import plan_segment
+
+from edt_tools import results
+from edt_tools.scenario import Scenario, ScenarioError, load_scenario
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0.0:
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+    return value
+
+
+def _segments(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_mutually_exclusive_group(required=True)
+    group.add_argument("--scenario", metavar="NAME", help="a shipped scenario")
+    group.add_argument("--config", metavar="FILE", help="a scenario YAML file")
+    parser.add_argument("--json", metavar="FILE|-", help="write the JSON result (- for stdout)")
+
+
+def add_flight_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--segments", type=_segments, metavar="N",
+                        help="guidance segments (default: the scenario's)")
+    parser.add_argument("--control-period", type=_positive_float, metavar="S",
+                        help="sampled current held for S seconds (default: continuous)")
+
+
+def scenario_of(args: argparse.Namespace) -> Scenario:
+    return load_scenario(name=args.scenario, path=args.config)
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    scenario = scenario_of(args)
+    veh = scenario.vehicle
+    plan = plan_segment(0, scenario.segments, scenario.initial, scenario.target, veh.current_limit_a,
+                        veh.mass_kg, veh.tether_length_km, scenario.options)
+    x_a = plan.solution.x_a.tolist()
+    data = results.base_json(scenario, scenario.segments, None)
+    data.pop("control_period_s")
+    data["laws"] = [{"t_start_s": 0.0, "duration_s": plan.duration_s, "tof_s": plan.solution.tof_s,
+                     "X_A": x_a}]
+    data["X_A"] = x_a
+    data["tof_s"] = plan.solution.tof_s
+    if args.json:
+        results.write_json(data, args.json)
+    if args.json != "-":
+        print(f"scenario {scenario.name}: first current law (Eq. 11)")
+        print(results.law_table(x_a))
+        print(f"  TOF {results.hours_minutes(plan.solution.tof_s)} "
+              f"(first segment {results.hours_minutes(plan.duration_s)} of {scenario.segments})")
+    return 0
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from edt_tools.flight import fly
+
+    scenario = scenario_of(args)
+    result = fly(scenario, segments=args.segments, control_period_s=args.control_period)
+    data = results.base_json(scenario, result.segments, result.control_period_s)
+    data["laws"] = [{"t_start_s": law.t_start_s, "duration_s": law.duration_s, "tof_s": law.tof_s,
+                     "X_A": law.x_a} for law in result.laws]
+    data["X_A"] = result.laws[0].x_a
+    data["tof_s"] = result.flight_time_s
+    data["final"] = results.elements_json(result.final)
+    data["error"] = results.errors_json(result.errors)
+    data["max_abs_current_A"] = result.max_abs_current_a
+    data["wall_s"] = result.wall_s
+    if args.json:
+        results.write_json(data, args.json)
+    if args.json != "-":
+        print(results.result_table(data))
+    return 0
+
+
+def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = None
+                 ) -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="edt", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p_plan = sub.add_parser("plan", help="the first current law and the TOF")
+    add_scenario_arguments(p_plan)
+    p_plan.set_defaults(func=cmd_plan)
+    p_sim = sub.add_parser("simulate", help="fly the whole transfer in-process")
+    add_scenario_arguments(p_sim)
+    add_flight_arguments(p_sim)
+    p_sim.set_defaults(func=cmd_simulate)
+    if extra is not None:
+        extra(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ScenarioError, GuidanceRequestError) as err:
+        print(f"edt {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"edt {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

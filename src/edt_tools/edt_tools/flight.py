@@ -1,0 +1,100 @@
+"""In-process transfers: the plant and the segment scheme flown in one process (``edt simulate``).
+
+Continuous mode flies each segment's law evaluated at every right-hand-side evaluation for exactly
+the planned duration (the paper). Sampled mode is the node graph's algorithm step for step: the
+state is advanced one control period at a time in integer-nanosecond time, each period holding the
+current of Eq. 11 at the predicted mid-period, and segments change at the first step at or after
+their planned end.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from edt_guidance.core.current_law import sampled_current_a
+from edt_guidance.core.segments import NS_PER_S, SegmentSchedule, element_errors, plan_segment
+from edt_sim.core.plant import TetherPlant
+
+from edt_tools.scenario import Scenario
+
+
+@dataclass
+class LawRecord:
+    """One segment's law as flown."""
+
+    t_start_s: float
+    duration_s: float
+    tof_s: float
+    x_a: list[float]
+
+
+@dataclass
+class FlightResult:
+    """Outcome of a transfer; errors are final minus target ([a, e, i, Omega, omega])."""
+
+    scenario: Scenario
+    segments: int
+    control_period_s: float | None
+    laws: list[LawRecord] = field(default_factory=list)
+    final: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    errors: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    flight_time_s: float = 0.0
+    max_abs_current_a: float = 0.0
+    wall_s: float = 0.0
+    steps: int = 0
+    rhs_evaluations: int = 0
+
+
+def control_period_ns(control_period_s: float) -> int:
+    """The control period as integer nanoseconds (> 0)."""
+    dt_ns = int(round(control_period_s * NS_PER_S))
+    if dt_ns <= 0:
+        raise ValueError(f"control_period_s: must be > 0, got {control_period_s}")
+    return dt_ns
+
+
+def fly(scenario: Scenario, segments: int | None = None,
+        control_period_s: float | None = None) -> FlightResult:
+    """Fly the scenario's transfer; ``control_period_s`` None means continuous current."""
+    n_seg = scenario.segments if segments is None else segments
+    if n_seg < 1:
+        raise ValueError(f"segments: must be >= 1, got {n_seg}")
+    veh = scenario.vehicle
+    plant = TetherPlant(scenario.initial, veh)
+    result = FlightResult(scenario=scenario, segments=n_seg, control_period_s=control_period_s)
+    wall0 = time.perf_counter()
+    if control_period_s is None:
+        for k in range(n_seg):
+            plan = plan_segment(k, n_seg, plant.elements, scenario.target, veh.current_limit_a,
+                                veh.mass_kg, veh.tether_length_km, scenario.options)
+            result.laws.append(LawRecord(plant.t_s, plan.duration_s, plan.solution.tof_s,
+                                         plan.solution.x_a.tolist()))
+            stats = plant.fly_law(plan.duration_s, plan.solution.x_a)
+            result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
+        result.flight_time_s = plant.t_s
+    else:
+        dt_ns = control_period_ns(control_period_s)
+        dt_s = dt_ns / NS_PER_S
+        schedule = SegmentSchedule(scenario.target, n_seg, veh.current_limit_a, veh.mass_kg,
+                                   veh.tether_length_km, scenario.options)
+        t_ns = 0
+        while True:
+            elements = plant.elements
+            plan = schedule.update(t_ns, elements)
+            if schedule.finished:
+                break
+            if plan is not None:
+                result.laws.append(LawRecord(t_ns / NS_PER_S, plan.duration_s, plan.solution.tof_s,
+                                             plan.solution.x_a.tolist()))
+            current, _ = sampled_current_a(schedule.plan.solution.x_a, elements, dt_s,
+                                           veh.current_limit_a)
+            plant.step_sampled(dt_s, current)
+            result.max_abs_current_a = max(result.max_abs_current_a, abs(current))
+            t_ns += dt_ns
+            result.steps += 1
+        result.flight_time_s = t_ns / NS_PER_S
+    result.wall_s = time.perf_counter() - wall0
+    result.final = plant.elements
+    result.errors = element_errors(result.final, scenario.target)
+    result.rhs_evaluations = plant.rhs_evaluations
+    return result

@@ -1,0 +1,184 @@
+"""Scenario files: the documented YAML format users write, loaded and validated into a Scenario.
+
+Format (every key documented in the README; unknown keys are rejected)::
+
+    name: orbit_raising                       # optional, defaults to the file stem
+    vehicle: {mass_kg: 1000, tether_length_km: 15, current_limit_A: 5}   # all optional
+    initial: {a_km: 6878, e: 0.02, i_deg: 30, raan_deg: 0, argp_deg: 30, nu_deg: 0}
+    change: {a_km: 200, e: 0, i_deg: 0, raan_deg: 0, argp_deg: 0}  # or target: {...}, not both
+    guidance: {segments: 5, matrix: corrected, grid_step_deg: 1}     # all optional
+    description: free text                    # optional
+
+Missing keys of ``change`` are 0; missing keys of ``target`` are the initial value.
+"""
+
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
+from edt_guidance.core.planner import GuidanceOptions
+from edt_guidance.core.segments import Target
+from edt_sim.core.constants import R_EARTH_KM
+from edt_sim.core.plant import Vehicle
+
+MIN_PERIGEE_ALTITUDE_KM: float = 100.0
+ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
+TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance"}
+VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"}
+GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg"}
+
+
+class ScenarioError(ValueError):
+    """Invalid scenario input; the message starts with the dotted name of the field at fault."""
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated transfer request, in the core's units (km, rad)."""
+
+    name: str
+    vehicle: Vehicle
+    initial: np.ndarray
+    """[a_km, e, i, Omega, omega, nu] (rad)."""
+    target: Target
+    segments: int = 1
+    options: GuidanceOptions = field(default_factory=GuidanceOptions)
+
+
+def _number(value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ScenarioError(f"{where}: must be a number, got {type(value).__name__} {value!r}")
+    out = float(value)
+    if not math.isfinite(out):
+        raise ScenarioError(f"{where}: must be finite, got {value!r}")
+    return out
+
+
+def _mapping(data: dict, key: str, allowed: set[str], required: bool) -> dict:
+    if key not in data:
+        if required:
+            raise ScenarioError(f"{key}: missing (required)")
+        return {}
+    value = data[key]
+    if not isinstance(value, dict):
+        raise ScenarioError(f"{key}: must be a mapping, got {type(value).__name__}")
+    unknown = sorted(set(value) - allowed)
+    if unknown:
+        raise ScenarioError(f"{key}.{unknown[0]}: unknown key (allowed: {', '.join(sorted(allowed))})")
+    return value
+
+
+def _check_orbit(prefix: str, a_km: float, e: float, i_rad: float) -> None:
+    if not 0.0 <= e < 1.0:
+        raise ScenarioError(f"{prefix}.e: must be in [0, 1), got {e}")
+    if a_km <= 0.0:
+        raise ScenarioError(f"{prefix}.a_km: must be > 0, got {a_km}")
+    perigee_alt = a_km * (1.0 - e) - R_EARTH_KM
+    if perigee_alt < MIN_PERIGEE_ALTITUDE_KM:
+        raise ScenarioError(f"{prefix}.a_km: perigee altitude {perigee_alt:.1f} km is below "
+                            f"{MIN_PERIGEE_ALTITUDE_KM:g} km")
+    if not 0.0 <= i_rad <= math.pi:
+        raise ScenarioError(f"{prefix}.i_deg: must be in [0, 180], got {math.degrees(i_rad)}")
+
+
+def _elements(block: dict, prefix: str, keys: tuple[str, ...], defaults: dict) -> list[float]:
+    out = []
+    for key in keys:
+        if key in block:
+            out.append(_number(block[key], f"{prefix}.{key}"))
+        elif key in defaults:
+            out.append(defaults[key])
+        else:
+            raise ScenarioError(f"{prefix}.{key}: missing (required)")
+    return out
+
+
+def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
+    """Validate a parsed scenario mapping; raise :class:`ScenarioError` naming the field."""
+    if not isinstance(data, dict):
+        raise ScenarioError(f"scenario: must be a mapping, got {type(data).__name__}")
+    unknown = sorted(set(data) - TOP_KEYS)
+    if unknown:
+        raise ScenarioError(f"{unknown[0]}: unknown key (allowed: {', '.join(sorted(TOP_KEYS))})")
+    name = data.get("name", default_name)
+    if not isinstance(name, str) or not name:
+        raise ScenarioError(f"name: must be a non-empty string, got {name!r}")
+    veh = _mapping(data, "vehicle", VEHICLE_KEYS, required=False)
+    vehicle_values = {}
+    for key, default in (("mass_kg", Vehicle.mass_kg), ("tether_length_km", Vehicle.tether_length_km),
+                         ("current_limit_A", Vehicle.current_limit_a)):
+        value = _number(veh[key], f"vehicle.{key}") if key in veh else default
+        if value <= 0.0:
+            raise ScenarioError(f"vehicle.{key}: must be > 0, got {value}")
+        vehicle_values[key] = value
+    vehicle = Vehicle(vehicle_values["mass_kg"], vehicle_values["tether_length_km"],
+                      vehicle_values["current_limit_A"])
+    initial_keys = ELEMENT_KEYS + ("nu_deg",)
+    init = _mapping(data, "initial", set(initial_keys), required=True)
+    a0, e0, i0, raan0, argp0, nu0 = _elements(init, "initial", initial_keys, {"nu_deg": 0.0})
+    initial = np.array([a0, e0, math.radians(i0), math.radians(raan0) % (2 * math.pi),
+                        math.radians(argp0) % (2 * math.pi), math.radians(nu0) % (2 * math.pi)])
+    _check_orbit("initial", a0, e0, initial[2])
+    if ("change" in data) == ("target" in data):
+        raise ScenarioError("change: give exactly one of 'change' and 'target'")
+    key = "change" if "change" in data else "target"
+    block = _mapping(data, key, set(ELEMENT_KEYS), required=True)
+    if key == "change":
+        values = _elements(block, key, ELEMENT_KEYS, dict.fromkeys(ELEMENT_KEYS, 0.0))
+        tgt = [a0 + values[0], e0 + values[1], i0 + values[2], raan0 + values[3], argp0 + values[4]]
+    else:
+        initial_values = dict(zip(ELEMENT_KEYS, (a0, e0, i0, raan0, argp0), strict=True))
+        tgt = _elements(block, key, ELEMENT_KEYS, initial_values)
+    target_rad = np.array([tgt[0], tgt[1], math.radians(tgt[2]), math.radians(tgt[3]) % (2 * math.pi),
+                           math.radians(tgt[4]) % (2 * math.pi)])
+    _check_orbit(key, tgt[0], tgt[1], target_rad[2])
+    guid = _mapping(data, "guidance", GUIDANCE_KEYS, required=False)
+    segments = guid.get("segments", 1)
+    if isinstance(segments, bool) or not isinstance(segments, int):
+        raise ScenarioError(f"guidance.segments: must be an integer, got {segments!r}")
+    if segments < 1:
+        raise ScenarioError(f"guidance.segments: must be >= 1, got {segments}")
+    matrix = guid.get("matrix", "corrected")
+    if matrix not in MATRIX_VARIANTS:
+        raise ScenarioError(f"guidance.matrix: must be one of {', '.join(MATRIX_VARIANTS)}, got {matrix!r}")
+    step_deg = _number(guid.get("grid_step_deg", 1.0), "guidance.grid_step_deg")
+    if not 0.0 < step_deg <= 30.0:
+        raise ScenarioError(f"guidance.grid_step_deg: must be in (0, 30], got {step_deg}")
+    return Scenario(name=name, vehicle=vehicle, initial=initial, target=Target(target_rad),
+                    segments=segments,
+                    options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg)))
+
+
+def shipped_scenarios() -> list[str]:
+    """Names of the scenarios shipped with the project."""
+    folder = resources.files("edt_tools") / "scenarios"
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+
+
+def load_scenario(name: str | None = None, path: str | Path | None = None) -> Scenario:
+    """Load a shipped scenario by name or a user's file by path."""
+    if (name is None) == (path is None):
+        raise ScenarioError("scenario: give exactly one of a scenario name and a config file")
+    if name is not None:
+        if name not in shipped_scenarios():
+            shipped = ", ".join(shipped_scenarios())
+            raise ScenarioError(f"scenario: unknown name {name!r} (shipped: {shipped})")
+        text = (resources.files("edt_tools") / "scenarios" / f"{name}.yaml").read_text()
+        stem = name
+    else:
+        p = Path(path)
+        try:
+            text = p.read_text()
+        except OSError as err:
+            raise ScenarioError(f"config: cannot read {p}: {err.strerror}") from None
+        stem = p.stem
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise ScenarioError(f"config: not valid YAML: {err}") from None
+    return scenario_from_dict(data, default_name=stem)

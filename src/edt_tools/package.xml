@@ -1,0 +1,27 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>edt_tools</name>
+  <version>0.1.0</version>
+  <description>Scenario, recording and analysis tools of the electrodynamic-tether orbit transfer.</description>
+  <maintainer email="dev@example.com">EDT developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>edt_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- rosbags is not in the upstream rosdistro rosdep index (checked rosdep/python.yaml):
+       "python3-rosbags-pip" follows the "<name>-pip" convention and needs a custom rosdep rule
+       (debian/ubuntu: pip: packages: [rosbags]). The workspace itself installs it from
+       requirements.txt via ros2_ws/setup.sh, so rosdep is not needed to build or run. -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
