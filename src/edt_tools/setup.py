@@ -30,6 +30,8 @@ setup(
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     entry_points={
-        'console_scripts': [],
+        'console_scripts': [
+            'recorder = edt_tools.recorder_node:main',
+        ],
     },
 )

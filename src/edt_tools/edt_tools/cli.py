@@ -110,7 +110,9 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    from edt_tools.transfer import add_transfer_parser
+
+    parser = build_parser(add_transfer_parser)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

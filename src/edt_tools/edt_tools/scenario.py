@@ -24,6 +24,7 @@ from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
 from edt_guidance.core.planner import GuidanceOptions
 from edt_guidance.core.segments import Target
 from edt_sim.core.constants import R_EARTH_KM
+from edt_sim.core.elements import elements_from_degrees
 from edt_sim.core.plant import Vehicle
 
 MIN_PERIGEE_ALTITUDE_KM: float = 100.0
@@ -121,8 +122,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     initial_keys = ELEMENT_KEYS + ("nu_deg",)
     init = _mapping(data, "initial", set(initial_keys), required=True)
     a0, e0, i0, raan0, argp0, nu0 = _elements(init, "initial", initial_keys, {"nu_deg": 0.0})
-    initial = np.array([a0, e0, math.radians(i0), math.radians(raan0) % (2 * math.pi),
-                        math.radians(argp0) % (2 * math.pi), math.radians(nu0) % (2 * math.pi)])
+    initial = elements_from_degrees(a0, e0, i0, raan0, argp0, nu0)
     _check_orbit("initial", a0, e0, initial[2])
     if ("change" in data) == ("target" in data):
         raise ScenarioError("change: give exactly one of 'change' and 'target'")
@@ -134,8 +134,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     else:
         initial_values = dict(zip(ELEMENT_KEYS, (a0, e0, i0, raan0, argp0), strict=True))
         tgt = _elements(block, key, ELEMENT_KEYS, initial_values)
-    target_rad = np.array([tgt[0], tgt[1], math.radians(tgt[2]), math.radians(tgt[3]) % (2 * math.pi),
-                           math.radians(tgt[4]) % (2 * math.pi)])
+    target_rad = elements_from_degrees(*tgt, 0.0)[:5]
     _check_orbit(key, tgt[0], tgt[1], target_rad[2])
     guid = _mapping(data, "guidance", GUIDANCE_KEYS, required=False)
     segments = guid.get("segments", 1)

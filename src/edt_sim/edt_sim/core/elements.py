@@ -151,3 +151,14 @@ def geomagnetic_rotation(dipole_axis: np.ndarray) -> np.ndarray:
     x_m = ref - (ref @ z_m) * z_m
     x_m /= np.linalg.norm(x_m)
     return np.vstack([x_m, np.cross(z_m, x_m), z_m])
+
+
+def elements_from_degrees(a_km: float, e: float, inclination_deg: float, raan_deg: float,
+                          argp_deg: float, nu_deg: float) -> np.ndarray:
+    """The element vector (rad, angles wrapped to [0, 2 pi)) from user-facing degrees.
+
+    The one conversion used by scenario files and node parameters, so both give bit-identical
+    initial states.
+    """
+    return np.array([a_km, e, math.radians(inclination_deg), math.radians(raan_deg) % TWO_PI,
+                     math.radians(argp_deg) % TWO_PI, math.radians(nu_deg) % TWO_PI])

@@ -1,0 +1,237 @@
+"""The guidance node: the ``Transfer`` action server and the segment scheme of Fig. 2.
+
+On a goal it plans segment 0 from the latest elements and publishes the ``CurrentLaw``
+(latched); at the first elements at or after a segment's planned end it re-plans from those
+elements (``SegmentSchedule``, the same code ``edt simulate`` runs); after the last segment it
+publishes an inactive law and returns the result. One goal at a time: a goal that arrives while
+another runs is aborted at once with ``BUSY``; an invalid or uncontrollable goal is aborted with
+``INVALID_GOAL`` or ``UNCONTROLLABLE`` and a message naming the field. Cancel publishes a zero
+(inactive) law and ends the goal as canceled.
+"""
+
+import math
+
+import numpy as np
+from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
+from edt_sim.ros_common import ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION, run_node
+from edt_sim.ros_parameters import ParameterSpec, declare_parameters
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.action.server import ServerGoalHandle
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.task import Future
+
+from edt_guidance.controller_node import elements_vector, stamp_ns
+from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
+from edt_guidance.core.planner import GuidanceOptions, GuidanceRequestError
+from edt_guidance.core.segments import SegmentPlan, SegmentSchedule, Target, element_errors, remaining_change
+from edt_msgs.action import Transfer
+from edt_msgs.msg import CurrentLaw, OrbitalElements
+
+NS_PER_S = 1_000_000_000
+
+PARAMETERS = [
+    ParameterSpec("mass_kg", DEFAULT_MASS_KG, "Total system mass the guidance assumes [kg]", 1.0, 1e6),
+    ParameterSpec("tether_length_km", DEFAULT_TETHER_LENGTH_KM, "Tether length the guidance assumes [km]",
+                  0.01, 1000.0),
+    ParameterSpec("matrix", "corrected", "Averaged matrix A: corrected, paper or exact",
+                  choices=MATRIX_VARIANTS),
+    ParameterSpec("grid_step_deg", 1.0, "Step of the I_max enumeration grid [deg]", 0.01, 30.0),
+    ParameterSpec("feedback_period_steps", 500, "Control steps between feedback messages [-]", 1, 10**9),
+]
+
+
+class TransferRun:
+    """The state of the goal being flown."""
+
+    def __init__(self, goal_handle: ServerGoalHandle, schedule: SegmentSchedule, start_ns: int) -> None:
+        self.goal_handle = goal_handle
+        self.schedule = schedule
+        self.start_ns = start_ns
+        self.done: Future = Future()
+        self.steps = 0
+        self.max_abs_current_a = 0.0
+
+
+def goal_problem(goal: Transfer.Goal) -> str | None:
+    """The first invalid field of a goal, as 'field: reason', or None."""
+    for name in ("a_km", "e", "inclination_rad", "raan_rad", "argp_rad", "current_limit_a",
+                 "control_period_s"):
+        value = getattr(goal, name)
+        if not math.isfinite(value):
+            return f"{name}: must be finite, got {value}"
+    if goal.segments < 1:
+        return f"segments: must be >= 1, got {goal.segments}"
+    if goal.current_limit_a <= 0.0:
+        return f"current_limit_a: must be > 0, got {goal.current_limit_a}"
+    if goal.control_period_s < 0.0:
+        return f"control_period_s: must be >= 0, got {goal.control_period_s}"
+    return None
+
+
+def target_problem(target: np.ndarray) -> str | None:
+    a_km, e, inc = target[:3]
+    if not 0.0 <= e < 1.0:
+        return f"e: target eccentricity must be in [0, 1), got {e}"
+    if a_km * (1.0 - e) - R_EARTH_KM < 100.0:
+        return f"a_km: target perigee altitude {a_km * (1.0 - e) - R_EARTH_KM:.1f} km is below 100 km"
+    if not 0.0 <= inc <= math.pi:
+        return f"inclination_rad: target must be in [0, pi], got {inc}"
+    return None
+
+
+class GuidanceNode(Node):
+    """Plans the current law at segment boundaries and serves the ``Transfer`` action."""
+
+    def __init__(self) -> None:
+        super().__init__("guidance", parameter_overrides=[Parameter("use_sim_time", value=True)])
+        self.params = declare_parameters(self, PARAMETERS)
+        self.latest: OrbitalElements | None = None
+        self.run: TransferRun | None = None
+        self.law_pub = self.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
+        self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, self.on_elements, STEP_QOS)
+        self.action = ActionServer(self, Transfer, TRANSFER_ACTION, execute_callback=self.execute,
+                                   goal_callback=lambda _goal: GoalResponse.ACCEPT,
+                                   cancel_callback=lambda _goal: CancelResponse.ACCEPT)
+
+    def options(self) -> GuidanceOptions:
+        return GuidanceOptions(matrix=self.get_parameter("matrix").value,
+                               grid_step_rad=math.radians(self.get_parameter("grid_step_deg").value))
+
+    # -- laws ------------------------------------------------------------------------------------
+    def publish_law(self, plan: SegmentPlan | None, start_ns: int, run: TransferRun | None) -> None:
+        msg = CurrentLaw()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.segment_start.sec, msg.segment_start.nanosec = divmod(start_ns, NS_PER_S)
+        if plan is not None and run is not None:
+            msg.active = True
+            msg.x_a = plan.solution.x_a.tolist()
+            msg.segment_index = plan.index
+            msg.segment_count = plan.count
+            msg.segment_duration_s = plan.duration_s
+            msg.tof_s = plan.solution.tof_s
+            msg.current_limit_a = run.schedule.current_limit_a
+            (msg.target_a_km, msg.target_e, msg.target_inclination_rad, msg.target_raan_rad,
+             msg.target_argp_rad) = (float(v) for v in run.schedule.target.elements)
+        self.law_pub.publish(msg)
+
+    # -- the flight ------------------------------------------------------------------------------
+    def on_elements(self, msg: OrbitalElements) -> None:
+        el = elements_vector(msg)
+        if not all(math.isfinite(v) for v in el):
+            self.get_logger().error(f"elements of step {msg.step} with a non-finite field ignored",
+                                    throttle_duration_sec=1.0)
+            return
+        self.latest = msg
+        run = self.run
+        if run is None or run.done.done():
+            return
+        run.steps += 1
+        run.max_abs_current_a = max(run.max_abs_current_a, abs(msg.current_a))
+        t_ns = stamp_ns(msg.header.stamp)
+        if run.goal_handle.is_cancel_requested:
+            self.finish(run, Transfer.Result.CANCELED, "canceled", msg)
+            return
+        try:
+            plan = run.schedule.update(t_ns, el)
+        except GuidanceRequestError as err:
+            self.finish(run, Transfer.Result.UNCONTROLLABLE, f"re-plan failed: {err}", msg)
+            return
+        if run.schedule.finished:
+            self.finish(run, Transfer.Result.SUCCESS, "transfer complete", msg)
+            return
+        if plan is not None:
+            self.publish_law(plan, t_ns, run)
+        if plan is not None or run.steps % self.get_parameter("feedback_period_steps").value == 0:
+            self.send_feedback(run, msg, t_ns)
+
+    def send_feedback(self, run: TransferRun, msg: OrbitalElements, t_ns: int) -> None:
+        plan = run.schedule.plan
+        fb = Transfer.Feedback()
+        fb.segment_index = plan.index
+        fb.segment_count = plan.count
+        rem = remaining_change(elements_vector(msg), run.schedule.target)
+        (fb.remaining_a_km, fb.remaining_e, fb.remaining_argp_rad, fb.remaining_inclination_rad,
+         fb.remaining_raan_rad) = (float(v) for v in rem)
+        fb.elapsed_s = (t_ns - run.start_ns) / NS_PER_S
+        # planned remaining: this segment's rest, then the rest of this solution's TOF
+        seg_left = (run.schedule.end_ns - t_ns) / NS_PER_S
+        later = 0.0 if plan.index == plan.count - 1 else plan.solution.tof_s - plan.duration_s
+        fb.predicted_total_s = fb.elapsed_s + seg_left + later
+        run.goal_handle.publish_feedback(fb)
+
+    def finish(self, run: TransferRun, code: int, message: str, msg: OrbitalElements | None) -> None:
+        self.publish_law(None, 0, None)
+        result = Transfer.Result(error_code=code, message=message)
+        if msg is not None:
+            result.final_elements = msg
+            err = element_errors(elements_vector(msg), run.schedule.target)
+            (result.error_a_km, result.error_e, result.error_inclination_rad, result.error_raan_rad,
+             result.error_argp_rad) = (float(v) for v in err)
+            result.flight_time_s = (stamp_ns(msg.header.stamp) - run.start_ns) / NS_PER_S
+        result.max_abs_current_a = run.max_abs_current_a
+        run.done.set_result(result)
+
+    # -- the action ------------------------------------------------------------------------------
+    async def execute(self, goal_handle: ServerGoalHandle) -> Transfer.Result:
+        goal: Transfer.Goal = goal_handle.request
+        code, message = self.check_goal(goal)
+        if code != Transfer.Result.SUCCESS:
+            self.get_logger().warning(f"goal aborted: {message}")
+            goal_handle.abort()
+            return Transfer.Result(error_code=code, message=message)
+        latest = self.latest
+        el = elements_vector(latest)
+        if goal.is_change:
+            target = Target.from_change(el[:5], np.array([goal.a_km, goal.e, goal.inclination_rad,
+                                                          goal.raan_rad, goal.argp_rad]))
+        else:
+            target = Target(np.array([goal.a_km, goal.e, goal.inclination_rad,
+                                      goal.raan_rad % (2 * math.pi), goal.argp_rad % (2 * math.pi)]))
+        problem = target_problem(target.elements)
+        if problem is not None:
+            goal_handle.abort()
+            return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
+        schedule = SegmentSchedule(target, goal.segments, goal.current_limit_a,
+                                   self.get_parameter("mass_kg").value,
+                                   self.get_parameter("tether_length_km").value, self.options())
+        t_ns = stamp_ns(latest.header.stamp)
+        try:
+            plan = schedule.update(t_ns, el)
+        except GuidanceRequestError as err:
+            goal_handle.abort()
+            return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
+        run = TransferRun(goal_handle, schedule, t_ns)
+        self.run = run
+        self.publish_law(plan, t_ns, run)
+        self.send_feedback(run, latest, t_ns)
+        result: Transfer.Result = await run.done
+        self.run = None
+        if result.error_code == Transfer.Result.SUCCESS:
+            goal_handle.succeed()
+        elif result.error_code == Transfer.Result.CANCELED:
+            goal_handle.canceled()
+        else:
+            goal_handle.abort()
+        return result
+
+    def check_goal(self, goal: Transfer.Goal) -> tuple[int, str]:
+        if self.run is not None:
+            return Transfer.Result.BUSY, "busy: another transfer is being flown (one goal at a time)"
+        problem = goal_problem(goal)
+        if problem is not None:
+            return Transfer.Result.INVALID_GOAL, problem
+        if self.latest is None:
+            return Transfer.Result.PLANT_LOST, "no elements received from the plant yet"
+        period = self.latest.control_period_s
+        if goal.control_period_s and abs(goal.control_period_s - period) > 1e-9:
+            return (Transfer.Result.INVALID_GOAL,
+                    f"control_period_s: the plant runs at {period:g} s, the goal asks "
+                    f"{goal.control_period_s:g} s")
+        return Transfer.Result.SUCCESS, ""
+
+
+def main() -> None:
+    raise SystemExit(run_node(GuidanceNode))
+
+

@@ -1,0 +1,151 @@
+"""The plant node: owns simulation time and advances the orbit one control period per command.
+
+Lockstep: it publishes ``/clock`` and the elements of step k, then waits for the
+``TetherCurrent`` that answers step k, flies that current for one control period and publishes
+step k + 1. Nothing advances without a command, so the same inputs give the same messages.
+
+While a transfer is active (the latest ``CurrentLaw`` is active) and no command arrives within
+``command_timeout_s`` of wall time, the plant holds 0 A, logs one error and keeps waiting; when
+the elements topic gains a subscriber (a restarted node) it re-publishes the pending step.
+"""
+
+import math
+
+import numpy as np
+from builtin_interfaces.msg import Time
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock as ClockMsg
+
+from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
+from edt_sim.core import constants
+from edt_sim.core.elements import elements_from_degrees
+from edt_sim.core.plant import TetherPlant, Vehicle
+from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, STEP_QOS, run_node
+from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+
+NS_PER_S = 1_000_000_000
+
+PARAMETERS = [
+    ParameterSpec("initial_a_km", 6878.0, "Initial semimajor axis [km]", 6478.0, 50000.0, True),
+    ParameterSpec("initial_e", 0.02, "Initial eccentricity [-]", 0.0, 0.5, True),
+    ParameterSpec("initial_inclination_deg", 30.0, "Initial inclination to the magnetic equator [deg]",
+                  0.0, 180.0, True),
+    ParameterSpec("initial_raan_deg", 0.0, "Initial ascending node [deg]", -360.0, 360.0, True),
+    ParameterSpec("initial_argp_deg", 30.0, "Initial argument of periapsis [deg]", -360.0, 360.0, True),
+    ParameterSpec("initial_nu_deg", 0.0, "Initial true anomaly [deg]", -360.0, 360.0, True),
+    ParameterSpec("mass_kg", constants.DEFAULT_MASS_KG, "Total system mass [kg]", 1.0, 1e6, True),
+    ParameterSpec("tether_length_km", constants.DEFAULT_TETHER_LENGTH_KM, "Tether length [km]",
+                  0.01, 1000.0, True),
+    ParameterSpec("current_limit_a", constants.DEFAULT_CURRENT_LIMIT_A,
+                  "Largest |I| the plant accepts; larger commands are clipped [A]", 0.001, 1000.0, True),
+    ParameterSpec("control_period_s", 10.0, "Simulated time advanced per current command [s]",
+                  0.001, 3600.0, True),
+    ParameterSpec("rtol", constants.DEFAULT_RTOL, "Integrator relative tolerance [-]", 1e-14, 1e-3, True),
+    ParameterSpec("atol", constants.DEFAULT_ATOL, "Integrator absolute tolerance [km, km/s]",
+                  1e-14, 1e-3, True),
+    ParameterSpec("command_timeout_s", 5.0,
+                  "Wall time without a command before the plant holds 0 A and reports it [s]",
+                  0.01, 3600.0),
+    ParameterSpec("expected_subscribers", 0,
+                  "Elements subscribers to wait for before publishing step 0 [-]", 0, 100, True),
+]
+
+
+class PlantNode(Node):
+    """Simulated plant: the tether vehicle's orbit under the commanded current."""
+
+    def __init__(self) -> None:
+        super().__init__("plant")
+        p = declare_parameters(self, PARAMETERS)
+        initial = elements_from_degrees(p["initial_a_km"], p["initial_e"], p["initial_inclination_deg"],
+                                        p["initial_raan_deg"], p["initial_argp_deg"], p["initial_nu_deg"])
+        perigee_alt = initial[0] * (1.0 - initial[1]) - constants.R_EARTH_KM
+        if perigee_alt < 100.0:
+            raise ParameterError(f"initial_a_km: perigee altitude {perigee_alt:.1f} km is below 100 km")
+        self.vehicle = Vehicle(p["mass_kg"], p["tether_length_km"], p["current_limit_a"])
+        self.plant = TetherPlant(initial, self.vehicle, rtol=p["rtol"], atol=p["atol"])
+        self.dt_ns = int(round(p["control_period_s"] * NS_PER_S))
+        self.dt_s = self.dt_ns / NS_PER_S
+        self.expected_subscribers = p["expected_subscribers"]
+        self.step = 0
+        self.t_ns = 0
+        self.flown_current_a = 0.0
+        self.started = False
+        self.transfer_active = False
+        self.last_command_wall_ns = 0
+        self.timed_out = False
+        self.known_subscribers = 0
+        self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
+        self.clock_pub = self.create_publisher(ClockMsg, "/clock", 10)
+        self.create_subscription(TetherCurrent, CURRENT_TOPIC, self.on_current, STEP_QOS)
+        self.create_subscription(CurrentLaw, "current_law", self.on_law, LAW_QOS)
+        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.05, self.on_watchdog, clock=self.wall)
+
+    def stamp(self) -> Time:
+        return Time(sec=self.t_ns // NS_PER_S, nanosec=self.t_ns % NS_PER_S)
+
+    def publish_step(self) -> None:
+        stamp = self.stamp()
+        self.clock_pub.publish(ClockMsg(clock=stamp))
+        msg = OrbitalElements()
+        msg.header.stamp = stamp
+        msg.header.frame_id = "geomagnetic"
+        msg.step = self.step
+        msg.control_period_s = self.dt_s
+        el = self.plant.elements
+        (msg.a_km, msg.e, msg.inclination_rad, msg.raan_rad, msg.argp_rad,
+         msg.true_anomaly_rad) = (float(v) for v in el)
+        msg.position_km = self.plant.state[:3].tolist()
+        msg.velocity_km_s = self.plant.state[3:].tolist()
+        msg.current_a = self.flown_current_a
+        self.elements_pub.publish(msg)
+        self.last_command_wall_ns = self.wall.now().nanoseconds
+
+    def on_current(self, msg: TetherCurrent) -> None:
+        if not self.started or msg.step != self.step:
+            return  # a duplicate or a late answer to an earlier step
+        current = msg.current_a
+        if not math.isfinite(current):
+            self.get_logger().error(f"step {self.step}: non-finite current command ignored",
+                                    throttle_duration_sec=1.0)
+            return
+        limit = self.vehicle.current_limit_a
+        current = min(max(current, -limit), limit)
+        self.plant.step_sampled(self.dt_s, current)
+        self.flown_current_a = current
+        self.step += 1
+        self.t_ns += self.dt_ns
+        if self.timed_out:
+            self.get_logger().info(f"step {self.step}: commands resumed")
+            self.timed_out = False
+        self.publish_step()
+
+    def on_law(self, msg: CurrentLaw) -> None:
+        self.transfer_active = bool(msg.active) and bool(np.all(np.isfinite(msg.x_a)))
+
+    def on_watchdog(self) -> None:
+        subscribers = self.elements_pub.get_subscription_count()
+        if not self.started:
+            if subscribers >= self.expected_subscribers:
+                self.started = True
+                self.known_subscribers = subscribers
+                self.publish_step()
+            return
+        if subscribers > self.known_subscribers:
+            self.get_logger().info(f"new elements subscriber: re-publishing step {self.step}")
+            self.publish_step()
+        self.known_subscribers = subscribers
+        if not self.transfer_active or self.timed_out:
+            return
+        waited_s = (self.wall.now().nanoseconds - self.last_command_wall_ns) / NS_PER_S
+        if waited_s > self.get_parameter("command_timeout_s").value:
+            self.timed_out = True
+            self.flown_current_a = 0.0
+            self.get_logger().error(f"step {self.step}: no current command for {waited_s:.1f} s; "
+                                    "holding 0 A and waiting")
+
+
+def main() -> None:
+    raise SystemExit(run_node(PlantNode))

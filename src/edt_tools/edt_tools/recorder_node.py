@@ -1,0 +1,104 @@
+"""The recorder node: every message of the edt topics, raw CDR, into a rosbag2 MCAP bag.
+
+On a bare machine (no rosbag2) this does what ``ros2 bag record -s mcap`` does for the edt
+topics, with ``rosbags``. Each message is stored as received (no deserialisation); its bag
+timestamp is the simulation time of its header stamp, read from the CDR bytes, so the same
+flight gives the same bag. On SIGINT/SIGTERM the queued messages are drained and the bag closed.
+"""
+
+import signal
+import struct
+import sys
+from pathlib import Path
+
+import rclpy
+from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS
+from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rosbags.rosbag2 import StoragePlugin, Writer
+
+from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
+from edt_tools.bag_types import edt_typestore
+
+NS_PER_S = 1_000_000_000
+TOPICS = ((ELEMENTS_TOPIC, OrbitalElements, STEP_QOS), (CURRENT_TOPIC, TetherCurrent, STEP_QOS),
+          (LAW_TOPIC, CurrentLaw, LAW_QOS))
+
+PARAMETERS = [
+    ParameterSpec("bag_path", "", "Directory of the bag to create (must not exist)", read_only=True),
+]
+
+
+def header_stamp_ns(data: bytes) -> int:
+    """Header stamp of a CDR message whose first field is a std_msgs/Header [ns]."""
+    sec, nanosec = struct.unpack_from("<iI", data, 4)
+    return sec * NS_PER_S + nanosec
+
+
+class RecorderNode(Node):
+    """Subscribes raw to the edt topics and writes a bag."""
+
+    def __init__(self) -> None:
+        super().__init__("recorder", parameter_overrides=[Parameter("use_sim_time", value=True)])
+        values = declare_parameters(self, PARAMETERS)
+        path = Path(values["bag_path"])
+        if not values["bag_path"]:
+            raise ParameterError("bag_path: must be given")
+        if path.exists():
+            raise ParameterError(f"bag_path: {path} exists already (a bag is never overwritten)")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+        self.writer.open()
+        store = edt_typestore()
+        self.counts: dict[str, int] = {}
+        for topic, msg_type, qos in TOPICS:
+            name = self.resolve_topic_name(topic)
+            msgtype = f"edt_msgs/msg/{msg_type.__name__}"
+            connection = self.writer.add_connection(name, msgtype, typestore=store)
+            self.counts[name] = 0
+            self.create_subscription(msg_type, topic, self._writer_for(connection, name), qos, raw=True)
+
+    def _writer_for(self, connection, name: str):
+        def write(data: bytes) -> None:
+            self.writer.write(connection, header_stamp_ns(data), data)
+            self.counts[name] += 1
+        return write
+
+    def close(self) -> None:
+        if self.writer is not None:
+            self.writer.close()
+            self.writer = None
+
+
+def main() -> None:
+    rclpy.init(args=sys.argv, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop = {"requested": False}
+
+    def request_stop(_signum: int, _frame) -> None:
+        stop["requested"] = True
+
+    signal.signal(signal.SIGINT, request_stop)
+    signal.signal(signal.SIGTERM, request_stop)
+    try:
+        node = RecorderNode()
+    except ParameterError as err:
+        print(f"[FATAL] refusing to start: parameter {err}", file=sys.stderr)
+        rclpy.try_shutdown()
+        raise SystemExit(2) from None
+    executor = rclpy.executors.SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        while not stop["requested"]:
+            executor.spin_once(timeout_sec=0.1)
+        # drain what DDS already delivered: stop when nothing arrives for 0.3 s
+        idle = 0
+        while idle < 3:
+            before = sum(node.counts.values())
+            executor.spin_once(timeout_sec=0.1)
+            idle = idle + 1 if sum(node.counts.values()) == before else 0
+    finally:
+        node.close()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    raise SystemExit(0)
