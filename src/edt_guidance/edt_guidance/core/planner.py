@@ -76,7 +76,16 @@ def solve_law(elements: np.ndarray, delta: np.ndarray, current_limit_a: float, m
     element the tether cannot change is an error if a change of it is asked (``strict``) and is
     otherwise left free, its coefficient set to zero (used when re-planning mid-transfer).
     """
+    for name, value in (("current_limit_a", current_limit_a), ("mass_kg", mass_kg),
+                        ("tether_length_km", tether_length_km),
+                        ("grid_step_rad", options.grid_step_rad)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise GuidanceRequestError(name, f"must be finite and > 0, got {value}")
     a_km, e, inclination, _, argp = (float(v) for v in elements[:5])
+    if not all(math.isfinite(v) for v in (a_km, e, inclination, argp)):
+        raise GuidanceRequestError("elements", f"must be finite, got {list(elements[:5])}")
+    if a_km <= 0.0 or not 0.0 <= e < 1.0:
+        raise GuidanceRequestError("elements", f"need a > 0 and 0 <= e < 1, got a={a_km}, e={e}")
     delta = np.asarray(delta, dtype=float)
     for k, name in enumerate(CHANGE_NAMES):
         if not math.isfinite(delta[k]):

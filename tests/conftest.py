@@ -1,0 +1,10 @@
+"""Put the Python source trees on sys.path so the tests also run without PYTHONPATH."""
+
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+for package in ("edt_sim", "edt_guidance", "edt_tools"):
+    path = str(ROOT / "src" / package)
+    if path not in sys.path:
+        sys.path.insert(0, path)

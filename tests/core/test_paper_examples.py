@@ -1,0 +1,178 @@
+"""The paper's three examples (Eqs. 18-29) flown end to end in continuous mode.
+
+The printed laws and times of flight are compared digit by digit (to their rounding). The final
+errors are osculating final-minus-target values that carry the short-period oscillation, so they
+are compared within bands: the half-amplitude h of each element is measured here, independently of
+the flight, by continuing the last segment's law for one more orbit in 200 sub-steps and taking
+half the peak-to-peak of the linearly detrended osculating error. An error passes if it is within
+2 h + r of the paper's (two osculating samples of the same mean error differ by at most 2 h; r is
+half a unit of the paper's last printed digit) or at least as small as the paper's (|ours| <=
+|paper| + r). Run with ``-s`` to see the table.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from edt_guidance.core.segments import element_errors
+from edt_sim.core.plant import TetherPlant
+from edt_tools.flight import FlightResult, fly
+from edt_tools.scenario import Scenario, load_scenario
+from numpy.testing import assert_allclose
+
+MU = 398600.4418
+NAMES = ("a [km]", "e", "i [deg]", "Omega [deg]", "omega [deg]")
+TO_PRINTED = np.array([1.0, 1.0, 180.0 / math.pi, 180.0 / math.pi, 180.0 / math.pi])
+SUB_STEPS = 200
+
+
+@dataclass(frozen=True)
+class PaperErrors:
+    """Printed final errors, element order [a, e, i, Omega, omega], with r per element."""
+
+    equation: str
+    values: tuple[float, float, float, float, float]
+    half_digit: tuple[float, float, float, float, float]
+
+
+# Paper order is (a, e, omega, i, Omega); rearranged here to [a, e, i, Omega, omega]. A printed
+# "0" for e is read at the 4 decimals used for e elsewhere.
+PAPER: dict[tuple[str, int], PaperErrors] = {
+    ("orbit_raising", 1): PaperErrors("Eq. 20", (-3.88, 0.0001, -0.0005, -0.002, 0.13),
+                                      (0.005, 0.00005, 0.00005, 0.0005, 0.005)),
+    ("orbit_raising", 5): PaperErrors("Eq. 21", (-0.24, 0.0, 0.0005, -0.0004, 0.05),
+                                      (0.005, 0.00005, 0.00005, 0.00005, 0.005)),
+    ("inclination_change", 1): PaperErrors("Eq. 24", (-0.77, -0.0003, 0.36, 0.002, 0.11),
+                                           (0.005, 0.00005, 0.005, 0.0005, 0.005)),
+    ("inclination_change", 5): PaperErrors("Eq. 25", (0.54, 0.0, 0.02, 0.0003, -0.16),
+                                           (0.005, 0.00005, 0.005, 0.00005, 0.005)),
+    ("landsat", 5): PaperErrors("Eq. 29", (0.28, 0.0, -0.002, -0.003, 1.2),
+                                (0.005, 0.00005, 0.0005, 0.0005, 0.05)),
+}
+LANDSAT_RAAN_RANGE_DEG = (0.006, 0.010)  # ERRATA: every reading gives +0.006 to +0.010 deg
+ERRATA_HALF_AMPLITUDE = np.array([1.0, 1.4e-4, 0.0007, 0.0013, 0.6])  # orbit raising, 5 segments
+
+
+@dataclass
+class Flown:
+    scenario: Scenario
+    result: FlightResult
+    errors: np.ndarray  # printed units, [a, e, i, Omega, omega]
+    half_amplitude: np.ndarray  # printed units
+
+
+def half_amplitude(scenario: Scenario, result: FlightResult) -> np.ndarray:
+    """Short-period half-amplitude of each osculating error over one more orbit of the last law."""
+    plant = TetherPlant(result.final, scenario.vehicle)
+    period = 2.0 * math.pi * math.sqrt(result.final[0] ** 3 / MU)
+    law = np.array(result.laws[-1].x_a)
+    times = [0.0]
+    errors = [element_errors(plant.elements, scenario.target)]
+    for _ in range(SUB_STEPS):
+        plant.fly_law(period / SUB_STEPS, law)
+        times.append(plant.t_s)
+        errors.append(element_errors(plant.elements, scenario.target))
+    t = np.array(times)
+    err = np.array(errors)
+    out = np.empty(5)
+    for k in range(5):
+        detrended = err[:, k] - np.polyval(np.polyfit(t, err[:, k], 1), t)
+        out[k] = 0.5 * (detrended.max() - detrended.min())
+    return out * TO_PRINTED
+
+
+@pytest.fixture(scope="module")
+def flights() -> dict[tuple[str, int], Flown]:
+    out = {}
+    for name in ("orbit_raising", "inclination_change", "landsat"):
+        scenario = load_scenario(name=name)
+        for segments in (1, 5):
+            result = fly(scenario, segments=segments)
+            out[(name, segments)] = Flown(scenario, result, result.errors * TO_PRINTED,
+                                          half_amplitude(scenario, result))
+    return out
+
+
+# First laws (Eqs. 19, 23, 28) and TOFs: (X1..X5 [A], TOF [h], TOF tolerance [min])
+FIRST_LAW = {
+    "orbit_raising": ((1.65, -0.04, -0.02, -3.31, 0.0), 58 + 10 / 60, 2.0),
+    "inclination_change": ((0.0, -0.01, 0.02, 4.98, 0.0), 803 + 32 / 60, 35.0),  # ERRATA: 804 h 01
+    "landsat": ((-0.43, 0.0, -0.03, 0.90, 4.45), 825 + 2 / 60, 2.0),
+}
+
+
+@pytest.mark.parametrize("name", list(FIRST_LAW))
+def test_first_law_and_tof(flights: dict, name: str) -> None:
+    printed_x, printed_tof_h, tof_tol_min = FIRST_LAW[name]
+    law = flights[(name, 1)].result.laws[0]
+    assert_allclose(law.x_a, printed_x, rtol=0, atol=0.011, err_msg=name)
+    tof_h = law.tof_s / 3600.0
+    assert abs(tof_h - printed_tof_h) * 60.0 <= tof_tol_min, \
+        f"{name}: TOF {tof_h:.4f} h vs printed {printed_tof_h:.4f} h"
+    assert_allclose(flights[(name, 1)].result.flight_time_s, law.tof_s, rtol=1e-12, err_msg=name)
+    assert_allclose(flights[(name, 5)].result.laws[0].x_a, law.x_a, rtol=1e-12, err_msg=name)
+
+
+def test_inclination_tof_is_the_matrix_value(flights: dict) -> None:
+    """ERRATA: with the paper's A this TOF is 804 h 01 min (0.06 % above the printed value)."""
+    tof_min = flights[("inclination_change", 1)].result.laws[0].tof_s / 60.0
+    assert abs(tof_min - (804 * 60 + 1)) <= 1.0, f"{tof_min / 60:.4f} h"
+
+
+def test_orbit_raising_segment_durations(flights: dict) -> None:
+    durations_h = [law.duration_s / 3600.0 for law in flights[("orbit_raising", 5)].result.laws]
+    assert_allclose(durations_h, [11.6, 11.9, 11.8, 12.0, 12.6], rtol=0, atol=0.05 + 1e-9,
+                    err_msg=f"segment durations {durations_h}")
+
+
+def _verdict(key: tuple[str, int], k: int, ours: float, h: float) -> str:
+    """Which acceptance rule the error meets: 'band', '<=paper', 'errata' or 'FAIL'."""
+    paper = PAPER[key]
+    printed, r = paper.values[k], paper.half_digit[k]
+    if key == ("landsat", 5) and k == 3:
+        low, high = LANDSAT_RAAN_RANGE_DEG
+        return "errata" if low - h <= ours <= high + h else "FAIL"
+    if abs(ours - printed) <= 2.0 * h + r:
+        return "band"
+    return "<=paper" if abs(ours) <= abs(printed) + r else "FAIL"
+
+
+def _table(flights: dict) -> str:
+    lines = ["", f"{'case':<24}{'element':<13}{'ours':>12}{'paper':>12}{'h':>11}{'|d|/2h':>8}"
+                 f"  verdict"]
+    for key, paper in PAPER.items():
+        flown = flights[key]
+        for k in range(5):
+            ours, printed, h = flown.errors[k], paper.values[k], flown.half_amplitude[k]
+            lines.append(f"{key[0] + ' x' + str(key[1]):<24}{NAMES[k]:<13}{ours:>12.5g}"
+                         f"{printed:>12.5g}{h:>11.3g}{abs(ours - printed) / (2 * h):>8.2f}"
+                         f"  {_verdict(key, k, ours, h)}")
+    return "\n".join(lines)
+
+
+@pytest.mark.parametrize("key", list(PAPER), ids=lambda k: f"{k[0]}-{k[1]}seg")
+def test_final_errors_within_short_period_bands(flights: dict, key: tuple[str, int]) -> None:
+    flown = flights[key]
+    paper = PAPER[key]
+    if key == next(iter(PAPER)):
+        print(_table(flights))
+    for k in range(5):
+        ours, printed, h = flown.errors[k], paper.values[k], flown.half_amplitude[k]
+        case = f"{key} {paper.equation} {NAMES[k]}: ours {ours:.5g}, paper {printed:.5g}, h {h:.3g}"
+        assert np.isfinite(ours) and np.isfinite(h) and h > 0.0, case
+        assert _verdict(key, k, ours, h) != "FAIL", case
+
+
+def test_orbit_raising_half_amplitudes_match_errata(flights: dict) -> None:
+    h = flights[("orbit_raising", 5)].half_amplitude
+    ratio = h / ERRATA_HALF_AMPLITUDE
+    assert np.all((ratio >= 1 / 1.5) & (ratio <= 1.5)), \
+        f"h {h} vs ERRATA {ERRATA_HALF_AMPLITUDE} (ratio {ratio})"
+
+
+def test_multi_segment_improves_the_changed_element(flights: dict) -> None:
+    """Fig. 2's point: re-planning shrinks the error of the element being changed."""
+    for name, k in (("orbit_raising", 0), ("inclination_change", 2)):
+        one, five = flights[(name, 1)].errors[k], flights[(name, 5)].errors[k]
+        assert abs(five) < 0.25 * abs(one), f"{name} {NAMES[k]}: 1 seg {one}, 5 seg {five}"
