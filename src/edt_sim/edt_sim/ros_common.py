@@ -15,10 +15,10 @@ CURRENT_TOPIC = "tether_current"
 LAW_TOPIC = "current_law"
 TRANSFER_ACTION = "transfer"
 
-STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1000,
                       reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-"""Per-step topics (elements, tether current): reliable, and a deep history so that a recorder
-that falls behind for a while loses nothing."""
+"""Per-step topics (elements, tether current): reliable and keep-all, so that a subscriber that
+falls behind (the recorder) slows the lockstep loop down instead of losing messages."""
 
 LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                      reliability=ReliabilityPolicy.RELIABLE,
@@ -26,8 +26,21 @@ LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
 """The current law: latched, so that a controller that starts late still gets the latest law."""
 
 
-def run_node(factory: Callable[[], Node]) -> int:
-    """Create and spin a node; a node that refuses its parameters exits 2 with the reason."""
+def fast_executor(context: rclpy.context.Context | None = None) -> rclpy.executors.Executor:
+    """rclpy's events executor (several times the lockstep rate of the default one), if present."""
+    try:
+        from rclpy.experimental import EventsExecutor
+    except ImportError:
+        return SingleThreadedExecutor(context=context)
+    return EventsExecutor(context=context)
+
+
+def run_node(factory: Callable[[], Node], events_executor: bool = True) -> int:
+    """Create and spin a node; a node that refuses its parameters exits 2 with the reason.
+
+    ``events_executor`` False keeps the default executor (needed for action servers, whose
+    coroutine callbacks the events executor does not run).
+    """
     rclpy.init(args=sys.argv)
     node = None
     try:
@@ -36,9 +49,11 @@ def run_node(factory: Callable[[], Node]) -> int:
         except ParameterError as err:
             print(f"[FATAL] refusing to start: parameter {err}", file=sys.stderr)
             return 2
-        executor = SingleThreadedExecutor()
+        executor = fast_executor() if events_executor else SingleThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
+        # spin_once in a loop: EventsExecutor.spin() does not run steady-clock timers here
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

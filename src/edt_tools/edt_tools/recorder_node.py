@@ -12,10 +12,9 @@ import sys
 from pathlib import Path
 
 import rclpy
-from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS
+from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, fast_executor
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
@@ -40,7 +39,8 @@ class RecorderNode(Node):
     """Subscribes raw to the edt topics and writes a bag."""
 
     def __init__(self) -> None:
-        super().__init__("recorder", parameter_overrides=[Parameter("use_sim_time", value=True)])
+        # No /clock subscription: bag timestamps are the messages' own sim-time header stamps.
+        super().__init__("recorder")
         values = declare_parameters(self, PARAMETERS)
         path = Path(values["bag_path"])
         if not values["bag_path"]:
@@ -86,7 +86,7 @@ def main() -> None:
         print(f"[FATAL] refusing to start: parameter {err}", file=sys.stderr)
         rclpy.try_shutdown()
         raise SystemExit(2) from None
-    executor = rclpy.executors.SingleThreadedExecutor()
+    executor = fast_executor()
     executor.add_node(node)
     try:
         while not stop["requested"]:
