@@ -45,6 +45,11 @@ done
 log() { echo "[setup.sh] $*" >&2; }
 t0=$SECONDS
 
+# One setup at a time (several shells/sessions may call this concurrently).
+mkdir -p "$WS/log"
+exec 9>"$WS/log/.setup.lock"
+command -v flock >/dev/null 2>&1 && flock 9
+
 # --- system prerequisites (Debian 12): only installed when missing ------------------------------
 pick_python() {
   local c
