@@ -4,13 +4,15 @@ ROOT := $(CURDIR)
 ENV := source $(ROOT)/ros2_ws/env.sh
 PY := $(ROOT)/ros2_ws/.venv/bin/python
 
-.PHONY: setup demo test lint bench clean
+.PHONY: setup demo test lint bench bench-graph clean
 
 setup:
 	bash ros2_ws/setup.sh
 
 demo: setup
-	./edt transfer --scenario orbit_raising --bag out/demo/bag --json out/demo/result.json
+	rm -rf out/demo && mkdir -p out/demo
+	./edt transfer --scenario orbit_raising --bag out/demo/bag --json out/demo/result.json \
+	  --run-dir out/demo/run
 
 lint: setup
 	$(ENV) && ruff check src tests benchmarks
@@ -20,6 +22,9 @@ test: setup lint
 
 bench: setup
 	$(ENV) && $(PY) benchmarks/bench_core.py
+
+bench-graph: setup
+	$(ENV) && $(PY) benchmarks/bench_graph.py
 
 clean:
 	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log out

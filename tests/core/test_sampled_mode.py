@@ -1,8 +1,9 @@
-"""Sampled (zero-order-hold) current: Eq. 11 at the predicted mid-period, clipped to the limit.
+"""Sampled (zero-order-hold) current: the period average of Eq. 11, held, clipped to the limit.
 
 Truth for the mid-period anomaly: the two-body problem integrated with scipy's solve_ivp (DOP853,
 rtol 1e-13) for dt / 2 from the state, and the true anomaly read from the propagated state with
-the eccentricity vector; for a circular orbit the closed form nu + n dt / 2.
+the eccentricity vector; for a circular orbit the closed form nu + n dt / 2. Truth for the held
+current: the time average of Eq. 11 over the period, by quadrature along that propagated orbit.
 """
 
 import math
@@ -62,20 +63,76 @@ def test_mid_period_anomaly_and_current(case: tuple[float, ...], dt_s: float) ->
     case_id = f"{case} dt={dt_s}"
     got_nu = true_anomaly_after(e, elements[5], dt_s / 2.0, a)
     assert abs(wrap_pi(got_nu - nu_mid)) < 1e-9, f"{case_id}: {got_nu} vs {nu_mid}"
-    clipped, law = sampled_current_a(X_LAW, elements, dt_s, 100.0)
-    assert_allclose(law, _eq11(X_LAW, nu_mid, elements[4]), rtol=0, atol=1e-8, err_msg=case_id)
-    assert clipped == law, case_id
 
 
-@pytest.mark.parametrize("dt_s", [1.0, 10.0, 600.0])
-@pytest.mark.parametrize("u0_deg", [0.0, 123.0, 359.9])
-def test_circular_orbit_closed_form(dt_s: float, u0_deg: float) -> None:
-    """e = 0: nu is the argument of latitude (omega = 0) and advances at n exactly."""
+def _basis(nu: float, argp: float) -> np.ndarray:
+    u = nu + argp
+    return np.array([1.0, math.cos(nu), math.sin(nu), math.cos(2 * u), math.sin(2 * u)])
+
+
+@pytest.mark.parametrize("periods_per_orbit", [12, 100, 577])
+@pytest.mark.parametrize("argp_deg", [0.0, 30.0, 250.0])
+def test_held_current_keeps_the_secular_effect_on_a_circular_orbit(periods_per_orbit: int,
+                                                                    argp_deg: float) -> None:
+    """Over one orbit, the projection of the held currents onto each basis function of Eq. 11
+    (what drives the secular rates) equals the continuous law's, X_j T / 2 (X_1 T): closed-form
+    integrals of each basis function over each period, u advancing at n."""
     a = 6878.0
-    elements = np.array([a, 0.0, 0.5, 1.0, 0.0, u0_deg * DEG])
-    u_mid = u0_deg * DEG + math.sqrt(MU / a**3) * dt_s / 2.0
-    _, law = sampled_current_a(X_LAW, elements, dt_s, 100.0)
-    assert_allclose(law, _eq11(X_LAW, u_mid, 0.0), rtol=0, atol=1e-10, err_msg=f"dt={dt_s}")
+    n = math.sqrt(MU / a**3)
+    period = 2 * math.pi / n
+    dt = period / periods_per_orbit
+    argp = argp_deg * DEG
+    projection = np.zeros(5)
+    for k in range(periods_per_orbit):
+        nu0 = k * n * dt
+        # circular orbit: omega = 0 by convention, nu is the argument of latitude; pass omega
+        # through the 2u terms by shifting nu
+        _, held = sampled_current_a(X_LAW, np.array([a, 0.0, 0.5, 0.0, argp, nu0]), dt, 100.0)
+        nu1 = nu0 + n * dt
+        u0, u1 = nu0 + argp, nu1 + argp
+        integrals = np.array([dt, (math.sin(nu1) - math.sin(nu0)) / n, -(math.cos(nu1) - math.cos(nu0)) / n,
+                              (math.sin(2 * u1) - math.sin(2 * u0)) / (2 * n),
+                              -(math.cos(2 * u1) - math.cos(2 * u0)) / (2 * n)])
+        projection += held * integrals
+    expected = X_LAW * period * np.array([1.0, 0.5, 0.5, 0.5, 0.5])
+    assert_allclose(projection, expected, rtol=1e-9, atol=1e-9 * period,
+                    err_msg=f"{periods_per_orbit} periods per orbit, omega {argp_deg}")
+
+
+@pytest.mark.parametrize("control_period_s", [10.0, 60.0])
+def test_held_current_keeps_the_secular_effect_on_an_eccentric_orbit(control_period_s: float) -> None:
+    """e = 0.02: the same projection, by quadrature along the two-body orbit, against the continuous
+    law's projection by the same quadrature; agreement to O(e (n dt)^2) of the law's size."""
+    elements = np.array([6878.0, 0.02, 0.5, 1.0, 30.0 * DEG, 0.0])
+    n = math.sqrt(MU / elements[0] ** 3)
+    period = 2 * math.pi / n
+    steps = int(round(period / control_period_s))
+    dt = period / steps
+    r0, v0 = elements_to_cartesian(elements, MU)
+    fine = 40
+    times = np.linspace(0.0, period, steps * fine + 1)
+    sol = solve_ivp(_two_body, (0.0, period), np.concatenate([r0, v0]), method="DOP853",
+                    rtol=1e-13, atol=1e-12, t_eval=times)
+    nus = [_true_anomaly_of(r, v) for r, v in zip(sol.y[:3].T, sol.y[3:].T, strict=True)]
+    basis = np.array([_basis(nu, elements[4]) for nu in nus])
+    law = basis @ X_LAW
+    proj_held = np.zeros(5)
+    for k in range(steps):
+        start = elements.copy()
+        start[5] = nus[k * fine]
+        held = sampled_current_a(X_LAW, start, dt, 100.0)[1]
+        span = slice(k * fine, (k + 1) * fine + 1)  # each period on its own nodes: held jumps
+        proj_held += held * np.trapezoid(basis[span], times[span], axis=0)
+    proj_law = np.trapezoid(law[:, None] * basis, times, axis=0)
+    tol = 3.0 * elements[1] * (n * dt) ** 2 * np.abs(X_LAW).sum() * period + 1e-6 * period
+    assert np.all(np.abs(proj_held - proj_law) <= tol), f"{proj_held} vs {proj_law} (tol {tol})"
+
+
+def _true_anomaly_of(r: np.ndarray, v: np.ndarray) -> float:
+    h = np.cross(r, v)
+    e_vec = np.cross(v, h) / MU - r / np.linalg.norm(r)
+    e_hat = e_vec / np.linalg.norm(e_vec)
+    return math.atan2(np.dot(np.cross(e_hat, r), h / np.linalg.norm(h)), np.dot(e_hat, r))
 
 
 @pytest.mark.parametrize("limit", [0.5, 2.0, 5.0])

@@ -53,7 +53,12 @@ def run_node(factory: Callable[[], Node], events_executor: bool = True) -> int:
         executor.add_node(node)
         # spin_once in a loop: EventsExecutor.spin() does not run steady-clock timers here
         while rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
+            try:
+                executor.spin_once(timeout_sec=0.1)
+            except Exception:
+                if rclpy.ok():
+                    raise
+                # a callback that ran while SIGINT shut the context down: a normal stop
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -49,6 +49,9 @@ class Scenario:
     target: Target
     segments: int = 1
     options: GuidanceOptions = field(default_factory=GuidanceOptions)
+    initial_deg: tuple[float, float, float, float, float, float] = (0.0,) * 6
+    """The initial elements as written (a_km, e, i_deg, raan_deg, argp_deg, nu_deg): node
+    parameters carry these, so the graph's plant starts from bit-identical radians."""
 
 
 def _number(value: Any, where: str) -> float:
@@ -148,7 +151,8 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     step_deg = _number(guid.get("grid_step_deg", 1.0), "guidance.grid_step_deg")
     if not 0.0 < step_deg <= 30.0:
         raise ScenarioError(f"guidance.grid_step_deg: must be in (0, 30], got {step_deg}")
-    return Scenario(name=name, vehicle=vehicle, initial=initial, target=Target(target_rad),
+    return Scenario(name=name, vehicle=vehicle, initial=initial,
+                    initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments,
                     options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg)))
 

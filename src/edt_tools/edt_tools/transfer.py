@@ -31,12 +31,11 @@ class TransferError(RuntimeError):
 def node_parameters(scenario: Scenario, control_period_s: float, bag: Path | None,
                     expected_subscribers: int) -> dict[str, dict]:
     """The parameters of each node for this scenario (the ROS 2 YAML parameter-file layout)."""
-    a, e, i, raan, argp, nu = scenario.initial
+    a, e, i, raan, argp, nu = (float(v) for v in scenario.initial_deg)
     veh = scenario.vehicle
     out = {
-        "plant": {"initial_a_km": float(a), "initial_e": float(e),
-                  "initial_inclination_deg": math.degrees(i), "initial_raan_deg": math.degrees(raan),
-                  "initial_argp_deg": math.degrees(argp), "initial_nu_deg": math.degrees(nu),
+        "plant": {"initial_a_km": a, "initial_e": e, "initial_inclination_deg": i,
+                  "initial_raan_deg": raan, "initial_argp_deg": argp, "initial_nu_deg": nu,
                   "mass_kg": veh.mass_kg, "tether_length_km": veh.tether_length_km,
                   "current_limit_a": veh.current_limit_a, "control_period_s": control_period_s,
                   "expected_subscribers": expected_subscribers},

@@ -46,16 +46,30 @@ def true_anomaly_after(e: float, nu_rad: float, dt_s: float, a_km: float) -> flo
                             math.sqrt(1.0 - e) * math.cos(ecc_anom / 2.0))
 
 
+def _sinc(x: float) -> float:
+    return 1.0 if abs(x) < 1e-8 else math.sin(x) / x
+
+
 def sampled_current_a(x_a: np.ndarray, elements: np.ndarray, control_period_s: float,
                       current_limit_a: float) -> tuple[float, float]:
     """Current to hold over one control period: Eq. 11 at the predicted mid-period, clipped.
 
     Evaluating at the middle of the period instead of its start removes the lag of n dt / 2 in
-    the phase of the 2u terms. Returns (clipped current, unclipped law value) [A].
+    the phase of the harmonics. A value held for dt couples to a harmonic of angular rate w
+    (w = dnu/dt for nu, twice that for 2u) only through that harmonic's average over the period, which is
+    sinc(w dt / 2) of its mid-period value; the harmonics of the law are therefore divided by that
+    factor, so that the held sequence has the secular effect of the continuous law (exactly, on a
+    circular orbit). Returns (clipped current, unclipped value) [A].
     """
     a_km, e, _, _, argp, nu = (float(v) for v in elements[:6])
     nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)
+    # rate of nu at mid-period, h / r^2 = n (1 + e cos nu)^2 / (1 - e^2)^(3/2)
+    rate = (math.sqrt(MU_EARTH_KM3_S2 / a_km**3) * (1.0 + e * math.cos(nu_mid)) ** 2
+            / (1.0 - e * e) ** 1.5)
+    half_angle = 0.5 * rate * control_period_s
+    gain_1 = 1.0 / _sinc(half_angle)
+    gain_2 = 1.0 / _sinc(2.0 * half_angle)
     two_u = 2.0 * (nu_mid + argp)
-    law = (x_a[0] + x_a[1] * math.cos(nu_mid) + x_a[2] * math.sin(nu_mid)
-           + x_a[3] * math.cos(two_u) + x_a[4] * math.sin(two_u))
+    law = (x_a[0] + gain_1 * (x_a[1] * math.cos(nu_mid) + x_a[2] * math.sin(nu_mid))
+           + gain_2 * (x_a[3] * math.cos(two_u) + x_a[4] * math.sin(two_u)))
     return min(max(law, -current_limit_a), current_limit_a), law

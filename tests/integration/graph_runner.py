@@ -1,0 +1,47 @@
+"""Running ``edt transfer`` as a user does, each run in its own ROS domain and namespace."""
+
+import itertools
+import json
+import os
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+_DOMAINS = itertools.count(0)
+
+
+def unique_domain() -> int:
+    """A ROS_DOMAIN_ID for one test run: distinct within this pytest process, and spread by pid so
+    that concurrent test sessions on the machine are unlikely to meet (valid ids: 0-101)."""
+    return 20 + (os.getpid() * 7 + next(_DOMAINS)) % 80
+
+
+@dataclass
+class GraphRun:
+    returncode: int
+    stdout: str
+    stderr: str
+    result: dict | None
+    bag: Path | None
+    run_dir: Path
+
+
+def run_transfer(tmp: Path, scenario: str, segments: int, control_period_s: float,
+                 bag: bool = True, extra: list[str] | None = None, timeout_s: float = 900.0) -> GraphRun:
+    """``edt transfer`` in a subprocess (the real executables, separate processes)."""
+    domain = unique_domain()
+    tmp.mkdir(parents=True, exist_ok=True)
+    bag_dir = tmp / "bag" if bag else None
+    json_path = tmp / "result.json"
+    cmd = [sys.executable, "-m", "edt_tools", "transfer", "--scenario", scenario, "--segments",
+           str(segments), "--control-period", str(control_period_s), "--json", str(json_path),
+           "--run-dir", str(tmp / "run"), "--namespace", f"/edt_test_{os.getpid()}_{domain}", "--quiet"]
+    if bag_dir is not None:
+        cmd += ["--bag", str(bag_dir)]
+    cmd += extra or []
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout_s, cwd=ROOT)
+    result = json.loads(json_path.read_text()) if json_path.exists() else None
+    return GraphRun(proc.returncode, proc.stdout, proc.stderr, result, bag_dir, tmp / "run")
