@@ -232,6 +232,6 @@ class GuidanceNode(Node):
 
 
 def main() -> None:
-    raise SystemExit(run_node(GuidanceNode, events_executor=False))
+    raise SystemExit(run_node(GuidanceNode))
 
 

@@ -35,12 +35,8 @@ def fast_executor(context: rclpy.context.Context | None = None) -> rclpy.executo
     return EventsExecutor(context=context)
 
 
-def run_node(factory: Callable[[], Node], events_executor: bool = True) -> int:
-    """Create and spin a node; a node that refuses its parameters exits 2 with the reason.
-
-    ``events_executor`` False keeps the default executor (needed for action servers, whose
-    coroutine callbacks the events executor does not run).
-    """
+def run_node(factory: Callable[[], Node]) -> int:
+    """Create and spin a node; a node that refuses its parameters exits 2 with the reason."""
     rclpy.init(args=sys.argv)
     node = None
     try:
@@ -49,7 +45,7 @@ def run_node(factory: Callable[[], Node], events_executor: bool = True) -> int:
         except ParameterError as err:
             print(f"[FATAL] refusing to start: parameter {err}", file=sys.stderr)
             return 2
-        executor = fast_executor() if events_executor else SingleThreadedExecutor()
+        executor = fast_executor()
         executor.add_node(node)
         # spin_once in a loop: EventsExecutor.spin() does not run steady-clock timers here
         while rclpy.ok():
