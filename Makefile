@@ -4,7 +4,7 @@ ROOT := $(CURDIR)
 ENV := source $(ROOT)/ros2_ws/env.sh
 PY := $(ROOT)/ros2_ws/.venv/bin/python
 
-.PHONY: setup demo test lint bench bench-graph clean
+.PHONY: setup demo test lint bench bench-graph bench-beyond clean
 
 setup:
 	bash ros2_ws/setup.sh
@@ -12,7 +12,7 @@ setup:
 demo: setup
 	rm -rf out/demo && mkdir -p out/demo
 	./edt transfer --scenario orbit_raising --bag out/demo/bag --json out/demo/result.json \
-	  --run-dir out/demo/run
+	  --run-dir out/demo/run --report out/demo/report
 
 lint: setup
 	$(ENV) && ruff check src tests benchmarks
@@ -25,6 +25,9 @@ bench: setup
 
 bench-graph: setup
 	$(ENV) && $(PY) benchmarks/bench_graph.py
+
+bench-beyond: setup
+	$(ENV) && $(PY) benchmarks/bench_beyond_paper.py --graph
 
 clean:
 	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log out

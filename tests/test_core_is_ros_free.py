@@ -18,7 +18,7 @@ SRC_DIRS = [ROOT / "src" / "edt_sim", ROOT / "src" / "edt_guidance"]
 CORE_DIRS = {"edt_sim.core": ROOT / "src" / "edt_sim" / "edt_sim" / "core",
              "edt_guidance.core": ROOT / "src" / "edt_guidance" / "edt_guidance" / "core"}
 FORBIDDEN = ("rclpy", "edt_msgs", "rosidl", "rcl_interfaces", "builtin_interfaces", "std_msgs")
-THIRD_PARTY_ALLOWED = {"numpy", "scipy", "numba"}
+THIRD_PARTY_ALLOWED = {"numpy", "scipy", "numba", "ppigrf"}  # ppigrf: IGRF coefficients only
 CORE_PACKAGES = tuple(CORE_DIRS)
 
 

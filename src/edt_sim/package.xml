@@ -9,10 +9,19 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>edt_msgs</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
+  <!-- numba compiles the plant's integrator. The upstream key python3-numba has no rule for
+       Ubuntu noble (rosdistro rosdep/python.yaml: bionic and focal only), so this pip key is
+       defined in docker/rosdep.yaml (debian/ubuntu: pip: [numba]), which the Dockerfile
+       registers as a rosdep source. -->
+  <exec_depend>python3-numba-pip</exec_depend>
+  <!-- ppigrf: the IGRF-14 coefficients of the igrf field model (pulls pandas); no upstream key,
+       defined in docker/rosdep.yaml (pip). -->
+  <exec_depend>python3-ppigrf-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -9,14 +9,16 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>edt_msgs</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>edt_sim</exec_depend>
+  <exec_depend>edt_guidance</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>action_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- rosbags is not in the upstream rosdistro rosdep index (checked rosdep/python.yaml):
-       "python3-rosbags-pip" follows the "<name>-pip" convention and needs a custom rosdep rule
-       (debian/ubuntu: pip: packages: [rosbags]). The workspace itself installs it from
-       requirements.txt via ros2_ws/setup.sh, so rosdep is not needed to build or run. -->
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- rosbags (bag writer of the recorder, bag reader of edt report) is not in the upstream
+       rosdep index (rosdistro rosdep/python.yaml has no rosbags key); this pip key is defined in
+       docker/rosdep.yaml (debian/ubuntu: pip: [rosbags]), registered by the Dockerfile. -->
   <exec_depend>python3-rosbags-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

@@ -32,6 +32,8 @@ setup(
     entry_points={
         'console_scripts': [
             'recorder = edt_tools.recorder_node:main',
+            'send_goal = edt_tools.send_goal:main',
+            'report = edt_tools.report:main',
         ],
     },
 )

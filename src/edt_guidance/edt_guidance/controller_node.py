@@ -2,17 +2,31 @@
 
 For each elements message (step k at sim time t_k) it answers one ``TetherCurrent``:
 - with an active law and t_k before the law's segment end: Eq. 11 at the predicted middle of the
-  control period, clipped to the law's current limit (``sampled_current_a``);
+  control period, times the law's overdrive and clipped to its current limit (``sampled_current_a``);
 - at or after the segment end: it waits for the law of the next segment (the guidance plans it
   from the same elements); if none comes within ``law_timeout_s`` of wall time (guidance lost), it
-  commands 0 A (``law_active`` false) until a new law arrives;
+  commands 0 A (``law_active`` false) until a new law arrives, one step per watchdog tick (about
+  20 steps per second of wall time, so that sim time does not race ahead of a restarted guidance,
+  whose first law starts at the elements it planned from);
 - with no law or an inactive one (no transfer), it does not answer: the plant idles at 0 A.
+Every commanded current is then clipped into the interval feasible under both |I| <= I_limit and
+the peak supply power P = I (I R - V_emf) <= P_max (``tether_circuit.clip_current``; parameters
+``power_limit_w``, ``tether_resistance_ohm`` and the ``env_*`` field model), with V_emf from the
+state of the step; V_emf, P and the limit that bound are published in the ``TetherCurrent``.
 Messages with a non-finite field are ignored (logged at most once per second).
 """
 
 import math
 
 import numpy as np
+from edt_sim.core.environment import emf_and_field
+from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_NAMES, BOUND_NONE, clip_current, supply_power_w
+from edt_sim.environment_parameters import (
+    ENVIRONMENT_PARAMETERS,
+    circuit_from_parameters,
+    emf_model,
+    environment_from_parameters,
+)
 from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
 from edt_sim.ros_parameters import ParameterSpec, declare_parameters
 from rclpy.clock import Clock, ClockType
@@ -27,6 +41,9 @@ NS_PER_S = 1_000_000_000
 PARAMETERS = [
     ParameterSpec("law_timeout_s", 2.0,
                   "Wall time to wait for the next segment's law before commanding 0 A [s]", 0.01, 3600.0),
+    ParameterSpec("tether_length_km", 15.0, "Tether length, for the motional EMF [km]", 0.01, 1000.0,
+                  True),
+    *ENVIRONMENT_PARAMETERS,
 ]
 
 
@@ -45,7 +62,9 @@ class ControllerNode(Node):
     def __init__(self) -> None:
         super().__init__("current_controller",
                          parameter_overrides=[Parameter("use_sim_time", value=True)])
-        declare_parameters(self, PARAMETERS)
+        p = declare_parameters(self, PARAMETERS)
+        self.resistance_ohm, self.power_limit_w = circuit_from_parameters(p, p["tether_length_km"])
+        self.emf_params, self.emf_env = emf_model(environment_from_parameters(p), p["tether_length_km"])
         self.law: CurrentLaw | None = None
         self.law_start_ns = 0
         self.law_end_ns = 0
@@ -80,8 +99,9 @@ class ControllerNode(Node):
         self.pending_since_ns = self.wall.now().nanoseconds
         self.answer(msg)
 
-    def answer(self, msg: OrbitalElements) -> None:
-        """Command the step of ``msg`` if the law in hand covers it; otherwise keep it pending."""
+    def answer(self, msg: OrbitalElements, coast: bool = False) -> None:
+        """Command the step of ``msg`` if the law in hand covers it, or 0 A if the law is lost and
+        ``coast`` (the watchdog's paced call); otherwise keep it pending."""
         law = self.law
         if law is None or not law.active:
             return
@@ -92,25 +112,53 @@ class ControllerNode(Node):
         out.segment_index = law.segment_index
         if self.law_start_ns <= t_ns < self.law_end_ns:
             current, unclipped = sampled_current_a(np.asarray(law.x_a), elements_vector(msg),
-                                                   msg.control_period_s, law.current_limit_a)
+                                                   msg.control_period_s, law.current_limit_a,
+                                                   law.overdrive or 1.0)
+            current, bound = self.clip_to_limits(msg, current, law.current_limit_a, out)
+            if bound == BOUND_NONE and current != unclipped:
+                bound = BOUND_CURRENT
+                out.limit_bound = BOUND_NAMES[bound]
             out.current_a = current
             out.unclipped_current_a = unclipped
-            out.saturated = current != unclipped
+            out.saturated = bound != BOUND_NONE
             out.law_active = True
-        elif not self.law_lost:
-            return  # wait for the next segment's law
+        elif not (self.law_lost and coast):
+            return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
         self.pending = None
-        self.current_pub.publish(out)
+        try:
+            self.current_pub.publish(out)
+        except RuntimeError as err:  # rclpy's RCLError: a dead reader filled the keep-all history
+            # the plant asks again (re-publishes the step) after its command timeout
+            self.get_logger().error(f"step {msg.step}: command not published ({err})",
+                                    throttle_duration_sec=1.0)
+
+    def clip_to_limits(self, msg: OrbitalElements, command_a: float, limit_a: float,
+                       out: TetherCurrent) -> tuple[float, int]:
+        """Clip the (already current-limited) command into the power limit too; fill the circuit
+        fields (``limit_bound`` 'power' if the power limit set the value)."""
+        state = np.array([*msg.position_km, *msg.velocity_km_s], dtype=float)
+        t_s = stamp_ns(msg.header.stamp) / NS_PER_S
+        emf = float(emf_and_field(state, t_s, self.emf_params, self.emf_env)[0])
+        current, bound = clip_current(command_a, emf, self.resistance_ohm, limit_a, self.power_limit_w)
+        out.emf_v = emf
+        out.supply_voltage_v = current * self.resistance_ohm - emf
+        out.power_w = float(supply_power_w(current, emf, self.resistance_ohm))
+        out.power_limit_w = 0.0 if math.isinf(self.power_limit_w) else self.power_limit_w
+        out.limit_bound = BOUND_NAMES[bound]
+        return float(current), int(bound)
 
     def on_watchdog(self) -> None:
-        if self.pending is None or self.law is None or not self.law.active or self.law_lost:
+        if self.pending is None or self.law is None or not self.law.active:
+            return
+        if self.law_lost:
+            self.answer(self.pending, coast=True)  # 0 A, one step per tick
             return
         waited_s = (self.wall.now().nanoseconds - self.pending_since_ns) / NS_PER_S
         if waited_s > self.get_parameter("law_timeout_s").value:
             self.law_lost = True
             self.get_logger().error(f"no law for step {self.pending.step} after {waited_s:.1f} s "
                                     f"(segment {self.law.segment_index} ended): commanding 0 A")
-            self.answer(self.pending)
+            self.answer(self.pending, coast=True)
 
 
 def main() -> None:

@@ -23,7 +23,7 @@ from rclpy.task import Future
 
 from edt_guidance.controller_node import elements_vector, stamp_ns
 from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
-from edt_guidance.core.planner import GuidanceOptions, GuidanceRequestError
+from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
 from edt_guidance.core.segments import SegmentPlan, SegmentSchedule, Target, element_errors, remaining_change
 from edt_msgs.action import Transfer
 from edt_msgs.msg import CurrentLaw, OrbitalElements
@@ -66,6 +66,11 @@ def goal_problem(goal: Transfer.Goal) -> str | None:
         return f"current_limit_a: must be > 0, got {goal.current_limit_a}"
     if goal.control_period_s < 0.0:
         return f"control_period_s: must be >= 0, got {goal.control_period_s}"
+    if goal.guidance_mode not in ("", *GUIDANCE_MODES):
+        return (f"guidance_mode: must be one of {', '.join(GUIDANCE_MODES)} (empty: paper), "
+                f"got {goal.guidance_mode!r}")
+    if math.isnan(goal.overdrive) or (goal.overdrive != 0.0 and goal.overdrive < 1.0):
+        return f"overdrive: must be >= 1 (inf for the sign law, 0 for 1), got {goal.overdrive}"
     return None
 
 
@@ -94,9 +99,10 @@ class GuidanceNode(Node):
                                    goal_callback=lambda _goal: GoalResponse.ACCEPT,
                                    cancel_callback=lambda _goal: CancelResponse.ACCEPT)
 
-    def options(self) -> GuidanceOptions:
+    def options(self, goal: Transfer.Goal) -> GuidanceOptions:
         return GuidanceOptions(matrix=self.get_parameter("matrix").value,
-                               grid_step_rad=math.radians(self.get_parameter("grid_step_deg").value))
+                               grid_step_rad=math.radians(self.get_parameter("grid_step_deg").value),
+                               mode=goal.guidance_mode or "paper", overdrive=goal.overdrive or 1.0)
 
     # -- laws ------------------------------------------------------------------------------------
     def publish_law(self, plan: SegmentPlan | None, start_ns: int, run: TransferRun | None) -> None:
@@ -111,6 +117,8 @@ class GuidanceNode(Node):
             msg.segment_duration_s = plan.duration_s
             msg.tof_s = plan.solution.tof_s
             msg.current_limit_a = run.schedule.current_limit_a
+            msg.overdrive = plan.overdrive
+            msg.guidance_mode = run.schedule.options.mode
             (msg.target_a_km, msg.target_e, msg.target_inclination_rad, msg.target_raan_rad,
              msg.target_argp_rad) = (float(v) for v in run.schedule.target.elements)
         self.law_pub.publish(msg)
@@ -194,7 +202,8 @@ class GuidanceNode(Node):
             return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
         schedule = SegmentSchedule(target, goal.segments, goal.current_limit_a,
                                    self.get_parameter("mass_kg").value,
-                                   self.get_parameter("tether_length_km").value, self.options())
+                                   self.get_parameter("tether_length_km").value, self.options(goal),
+                                   control_period_s=latest.control_period_s)
         t_ns = stamp_ns(latest.header.stamp)
         try:
             plan = schedule.update(t_ns, el)

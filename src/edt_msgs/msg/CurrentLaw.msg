@@ -14,3 +14,5 @@ float64 target_e                # [-] target eccentricity
 float64 target_inclination_rad  # [rad] target inclination
 float64 target_raan_rad         # [rad] target node
 float64 target_argp_rad         # [rad] target argument of periapsis
+float64 overdrive               # [-] K of the flown current clip(K law, -limit, limit); inf: sign law; 0 means 1
+string guidance_mode            # [-] paper | precise

@@ -4,14 +4,17 @@ Lockstep: it publishes ``/clock`` and the elements of step k, then waits for the
 ``TetherCurrent`` that answers step k, flies that current for one control period and publishes
 step k + 1. Nothing advances without a command, so the same inputs give the same messages.
 
-While a transfer is active (the latest ``CurrentLaw`` is active) and no command arrives within
-``command_timeout_s`` of wall time, the plant holds 0 A, logs one error and keeps waiting; when
-the elements topic gains a subscriber (a restarted node) it re-publishes the pending step.
+Faults (docs/faults.md): while a transfer is active (the latest valid ``CurrentLaw`` is active)
+and no command for step k arrives within ``command_timeout_s`` of wall time (a dead controller, a
+lost message), the plant holds 0 A and does not advance: it never flies a step without the
+command that answers it. It re-publishes step k (same state and stamp, ``current_a`` 0: the
+current it now holds) every ``command_timeout_s`` until the answer comes, and at once when a new
+elements subscriber or a new current publisher appears (a restarted node). Errors are logged at
+most once per second. A law or command with a non-finite field is ignored.
 """
 
 import math
 
-import numpy as np
 from builtin_interfaces.msg import Time
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -21,6 +24,11 @@ from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 from edt_sim.core import constants
 from edt_sim.core.elements import elements_from_degrees
 from edt_sim.core.plant import TetherPlant, Vehicle
+from edt_sim.environment_parameters import (
+    ENVIRONMENT_PARAMETERS,
+    circuit_from_parameters,
+    environment_from_parameters,
+)
 from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, STEP_QOS, run_node
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 
@@ -57,14 +65,17 @@ class PlantNode(Node):
 
     def __init__(self) -> None:
         super().__init__("plant")
-        p = declare_parameters(self, PARAMETERS)
+        p = declare_parameters(self, PARAMETERS + ENVIRONMENT_PARAMETERS)
         initial = elements_from_degrees(p["initial_a_km"], p["initial_e"], p["initial_inclination_deg"],
                                         p["initial_raan_deg"], p["initial_argp_deg"], p["initial_nu_deg"])
         perigee_alt = initial[0] * (1.0 - initial[1]) - constants.R_EARTH_KM
         if perigee_alt < 100.0:
             raise ParameterError(f"initial_a_km: perigee altitude {perigee_alt:.1f} km is below 100 km")
-        self.vehicle = Vehicle(p["mass_kg"], p["tether_length_km"], p["current_limit_a"])
-        self.plant = TetherPlant(initial, self.vehicle, rtol=p["rtol"], atol=p["atol"])
+        resistance, power_limit = circuit_from_parameters(p, p["tether_length_km"])
+        self.vehicle = Vehicle(p["mass_kg"], p["tether_length_km"], p["current_limit_a"], resistance,
+                               power_limit)
+        self.plant = TetherPlant(initial, self.vehicle, rtol=p["rtol"], atol=p["atol"],
+                                 environment=environment_from_parameters(p))
         self.dt_ns = int(round(p["control_period_s"] * NS_PER_S))
         self.dt_s = self.dt_ns / NS_PER_S
         self.expected_subscribers = p["expected_subscribers"]
@@ -76,9 +87,13 @@ class PlantNode(Node):
         self.last_command_wall_ns = 0
         self.timed_out = False
         self.known_subscribers = 0
+        self.known_publishers = 0
+        self.republished = 0
+        self.publish_failed = False
         self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", 10)
-        self.create_subscription(TetherCurrent, CURRENT_TOPIC, self.on_current, STEP_QOS)
+        self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, self.on_current,
+                                                    STEP_QOS)
         self.create_subscription(CurrentLaw, "current_law", self.on_law, LAW_QOS)
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
@@ -100,8 +115,17 @@ class PlantNode(Node):
         msg.position_km = self.plant.state[:3].tolist()
         msg.velocity_km_s = self.plant.state[3:].tolist()
         msg.current_a = self.flown_current_a
-        self.elements_pub.publish(msg)
         self.last_command_wall_ns = self.wall.now().nanoseconds
+        try:
+            self.elements_pub.publish(msg)
+        except RuntimeError as err:  # rclpy's RCLError: 'cannot publish data'
+            # the writer's keep-all history is full of samples a dead reader never acknowledged
+            # (until its lease expires): the watchdog publishes the step again
+            self.publish_failed = True
+            self.get_logger().error(f"step {self.step}: elements not published ({err}); retrying",
+                                    throttle_duration_sec=1.0)
+            return
+        self.publish_failed = False
 
     def on_current(self, msg: TetherCurrent) -> None:
         if not self.started or msg.step != self.step:
@@ -118,12 +142,27 @@ class PlantNode(Node):
         self.step += 1
         self.t_ns += self.dt_ns
         if self.timed_out:
-            self.get_logger().info(f"step {self.step}: commands resumed")
+            self.get_logger().info(f"step {self.step}: commands resumed", throttle_duration_sec=1.0)
             self.timed_out = False
         self.publish_step()
 
     def on_law(self, msg: CurrentLaw) -> None:
-        self.transfer_active = bool(msg.active) and bool(np.all(np.isfinite(msg.x_a)))
+        values = (*msg.x_a, msg.segment_duration_s, msg.current_limit_a)
+        if not all(math.isfinite(v) for v in values):
+            self.get_logger().error("current law with a non-finite field ignored",
+                                    throttle_duration_sec=1.0)
+            return
+        active = bool(msg.active)
+        if active and not self.transfer_active:
+            # the command timeout counts from the start of the transfer, not from the idle wait
+            self.last_command_wall_ns = self.wall.now().nanoseconds
+        self.transfer_active = active
+
+    def republish(self, reason: str) -> None:
+        """Publish the pending step again (the answer to it is missing)."""
+        self.republished += 1
+        self.get_logger().warning(f"step {self.step}: re-published ({reason})", throttle_duration_sec=1.0)
+        self.publish_step()
 
     def on_watchdog(self) -> None:
         subscribers = self.elements_pub.get_subscription_count()
@@ -131,20 +170,34 @@ class PlantNode(Node):
             if subscribers >= self.expected_subscribers:
                 self.started = True
                 self.known_subscribers = subscribers
+                self.known_publishers = self.current_sub.get_publisher_count()
                 self.publish_step()
             return
-        if subscribers > self.known_subscribers:
-            self.get_logger().info(f"new elements subscriber: re-publishing step {self.step}")
+        if self.publish_failed:
             self.publish_step()
-        self.known_subscribers = subscribers
-        if not self.transfer_active or self.timed_out:
             return
+        publishers = self.current_sub.get_publisher_count()
         waited_s = (self.wall.now().nanoseconds - self.last_command_wall_ns) / NS_PER_S
-        if waited_s > self.get_parameter("command_timeout_s").value:
-            self.timed_out = True
-            self.flown_current_a = 0.0
-            self.get_logger().error(f"step {self.step}: no current command for {waited_s:.1f} s; "
-                                    "holding 0 A and waiting")
+        # a new current publisher matters only while a command is awaited
+        joined = subscribers > self.known_subscribers or (
+            self.transfer_active and publishers > self.known_publishers)
+        self.known_subscribers = subscribers
+        self.known_publishers = publishers
+        if joined and waited_s > 0.1:
+            # a node (re)joined while the loop waits: it may be the one to answer this step
+            self.republish("a node joined")
+            return
+        if not self.transfer_active:
+            return
+        timeout_s = self.get_parameter("command_timeout_s").value
+        if waited_s > timeout_s:
+            if not self.timed_out:
+                self.timed_out = True
+                self.flown_current_a = 0.0
+                self.get_logger().error(f"step {self.step}: no current command for {waited_s:.1f} s; "
+                                        "holding 0 A, waiting and re-requesting",
+                                        throttle_duration_sec=1.0)
+            self.republish(f"no command for {waited_s:.2f} s")
 
 
 def main() -> None:

@@ -1,12 +1,13 @@
 """The ``edt`` command line: plan, simulate (and, with ROS, transfer) a tether transfer."""
 
 import argparse
+import dataclasses
 import math
 import sys
 from collections.abc import Callable
 
-from edt_guidance.core.planner import GuidanceRequestError
-from edt_guidance.core.segments import plan_segment
+from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
+from edt_guidance.core.segments import SegmentSchedule
 
 from edt_tools import results
 from edt_tools.scenario import Scenario, ScenarioError, load_scenario
@@ -39,36 +40,66 @@ def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", metavar="FILE|-", help="write the JSON result (- for stdout)")
 
 
+def _overdrive(text: str) -> float:
+    try:
+        return parse_overdrive(text if text.strip().lower() in ("inf", "+inf", "infinity")
+                               else float(text))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number >= 1 or inf, got {text!r}") from None
+
+
+def add_guidance_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--guidance", choices=GUIDANCE_MODES,
+                        help="guidance mode: paper (Fig. 2) or precise (default: the scenario's)")
+    parser.add_argument("--overdrive", type=_overdrive, metavar="K",
+                        help="current clip(K law): K >= 1, inf for the sign law (default: the "
+                             "scenario's, 1 = the paper's law)")
+
+
 def add_flight_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--segments", type=_segments, metavar="N",
                         help="guidance segments (default: the scenario's)")
     parser.add_argument("--control-period", type=_positive_float, metavar="S",
                         help="sampled current held for S seconds (default: continuous)")
+    add_guidance_arguments(parser)
 
 
 def scenario_of(args: argparse.Namespace) -> Scenario:
-    return load_scenario(name=args.scenario, path=args.config)
+    scenario = load_scenario(name=args.scenario, path=args.config)
+    mode, overdrive = getattr(args, "guidance", None), getattr(args, "overdrive", None)
+    if mode is None and overdrive is None:
+        return scenario
+    options = dataclasses.replace(scenario.options,
+                                  mode=scenario.options.mode if mode is None else mode,
+                                  overdrive=scenario.options.overdrive if overdrive is None
+                                  else overdrive)
+    return dataclasses.replace(scenario, options=options)
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
     scenario = scenario_of(args)
     veh = scenario.vehicle
-    plan = plan_segment(0, scenario.segments, scenario.initial, scenario.target, veh.current_limit_a,
-                        veh.mass_kg, veh.tether_length_km, scenario.options)
+    schedule = SegmentSchedule(scenario.target, scenario.segments, veh.current_limit_a, veh.mass_kg,
+                               veh.tether_length_km, scenario.options)
+    plan = schedule.update(0, scenario.initial)
     x_a = plan.solution.x_a.tolist()
     data = results.base_json(scenario, scenario.segments, None)
     data.pop("control_period_s")
+    data.update(results.guidance_json(scenario.options))
     data["laws"] = [{"t_start_s": 0.0, "duration_s": plan.duration_s, "tof_s": plan.solution.tof_s,
-                     "X_A": x_a}]
+                     "X_A": x_a, "overdrive": results.overdrive_json(plan.overdrive),
+                     "kind": plan.kind}]
     data["X_A"] = x_a
     data["tof_s"] = plan.solution.tof_s
     if args.json:
         results.write_json(data, args.json)
     if args.json != "-":
-        print(f"scenario {scenario.name}: first current law (Eq. 11)")
+        print(f"scenario {scenario.name}: first current law (Eq. 11), {scenario.options.mode} "
+              f"guidance, overdrive {scenario.options.overdrive:g}")
         print(results.law_table(x_a))
         print(f"  TOF {results.hours_minutes(plan.solution.tof_s)} "
-              f"(first segment {results.hours_minutes(plan.duration_s)} of {scenario.segments})")
+              f"(first segment {results.hours_minutes(plan.duration_s)} of {plan.count}"
+              + (f", {plan.revolutions} revolutions)" if plan.revolutions else ")"))
     return 0
 
 
@@ -78,18 +109,27 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     scenario = scenario_of(args)
     result = fly(scenario, segments=args.segments, control_period_s=args.control_period)
     data = results.base_json(scenario, result.segments, result.control_period_s)
+    data.update(results.guidance_json(scenario.options))
     data["laws"] = [{"t_start_s": law.t_start_s, "duration_s": law.duration_s, "tof_s": law.tof_s,
-                     "X_A": law.x_a} for law in result.laws]
+                     "X_A": law.x_a, "overdrive": results.overdrive_json(law.overdrive),
+                     "kind": law.kind} for law in result.laws]
     data["X_A"] = result.laws[0].x_a
     data["tof_s"] = result.flight_time_s
     data["final"] = results.elements_json(result.final)
     data["error"] = results.errors_json(result.errors)
     data["max_abs_current_A"] = result.max_abs_current_a
+    data["ohmic_energy_A2s"] = result.ohmic_energy_a2s
     data["wall_s"] = result.wall_s
+    if hasattr(result, "extra_json"):  # the realistic plant: environment, mean errors, power
+        data.update(result.extra_json())
     if args.json:
         results.write_json(data, args.json)
     if args.json != "-":
         print(results.result_table(data))
+        if hasattr(result, "extra_json"):
+            from edt_tools.realistic_flight import summary_lines
+
+            print("\n".join(summary_lines(result)))
     return 0
 
 
@@ -99,6 +139,7 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
     sub = parser.add_subparsers(dest="command", required=True)
     p_plan = sub.add_parser("plan", help="the first current law and the TOF")
     add_scenario_arguments(p_plan)
+    add_guidance_arguments(p_plan)
     p_plan.set_defaults(func=cmd_plan)
     p_sim = sub.add_parser("simulate", help="fly the whole transfer in-process")
     add_scenario_arguments(p_sim)
@@ -110,9 +151,14 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
 
 
 def main(argv: list[str] | None = None) -> int:
+    from edt_tools.report import add_report_parser
     from edt_tools.transfer import add_transfer_parser
 
-    parser = build_parser(add_transfer_parser)
+    def extra(sub: argparse._SubParsersAction) -> None:
+        add_transfer_parser(sub)
+        add_report_parser(sub)
+
+    parser = build_parser(extra)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -4,7 +4,9 @@ Continuous mode flies each segment's law evaluated at every right-hand-side eval
 the planned duration (the paper). Sampled mode is the node graph's algorithm step for step: the
 state is advanced one control period at a time in integer-nanosecond time, each period holding the
 current of Eq. 11 at the predicted mid-period, and segments change at the first step at or after
-their planned end.
+their planned end. In the precise guidance mode (``edt_guidance.core.precise``) both modes run the
+same ``SegmentSchedule``: continuous mode flies each segment for exactly its planned duration,
+sampled mode for that duration in whole control periods.
 """
 
 import time
@@ -12,7 +14,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from edt_guidance.core.current_law import sampled_current_a
-from edt_guidance.core.segments import NS_PER_S, SegmentSchedule, element_errors, plan_segment
+from edt_guidance.core.segments import (
+    NS_PER_S,
+    SegmentPlan,
+    SegmentSchedule,
+    element_errors,
+    plan_segment,
+)
 from edt_sim.core.plant import TetherPlant
 
 from edt_tools.scenario import Scenario
@@ -26,6 +34,10 @@ class LawRecord:
     duration_s: float
     tof_s: float
     x_a: list[float]
+    overdrive: float = 1.0
+    kind: str = "paper"
+    planned_max_abs_current_a: float = 0.0
+    """I_max of the law on the enumeration grid (Eq. 16; before the overdrive) [A]."""
 
 
 @dataclass
@@ -40,6 +52,8 @@ class FlightResult:
     errors: np.ndarray = field(default_factory=lambda: np.zeros(5))
     flight_time_s: float = 0.0
     max_abs_current_a: float = 0.0
+    ohmic_energy_a2s: float = 0.0
+    """Integral of I^2 dt over the flight [A^2 s]."""
     wall_s: float = 0.0
     steps: int = 0
     rhs_evaluations: int = 0
@@ -59,24 +73,42 @@ def fly(scenario: Scenario, segments: int | None = None,
     n_seg = scenario.segments if segments is None else segments
     if n_seg < 1:
         raise ValueError(f"segments: must be >= 1, got {n_seg}")
+    from edt_tools import realistic_flight  # the realistic plant (environment, circuit, power)
+
+    if realistic_flight.is_realistic(scenario):
+        return realistic_flight.fly_realistic(scenario, n_seg, control_period_s)
     veh = scenario.vehicle
     plant = TetherPlant(scenario.initial, veh)
     result = FlightResult(scenario=scenario, segments=n_seg, control_period_s=control_period_s)
     wall0 = time.perf_counter()
-    if control_period_s is None:
+    if control_period_s is None and scenario.options.mode == "paper":
         for k in range(n_seg):
             plan = plan_segment(k, n_seg, plant.elements, scenario.target, veh.current_limit_a,
                                 veh.mass_kg, veh.tether_length_km, scenario.options)
-            result.laws.append(LawRecord(plant.t_s, plan.duration_s, plan.solution.tof_s,
-                                         plan.solution.x_a.tolist()))
-            stats = plant.fly_law(plan.duration_s, plan.solution.x_a)
+            result.laws.append(_record(plant.t_s, plan))
+            stats = plant.fly_law(plan.duration_s, plan.solution.x_a, plan.overdrive)
             result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
+        result.flight_time_s = plant.t_s
+    elif control_period_s is None:
+        # precise mode, continuous current: each segment flown for exactly its planned duration
+        schedule = SegmentSchedule(scenario.target, n_seg, veh.current_limit_a, veh.mass_kg,
+                                   veh.tether_length_km, scenario.options)
+        t_ns = 0
+        while True:
+            plan = schedule.update(t_ns, plant.elements)
+            if schedule.finished:
+                break
+            result.laws.append(_record(t_ns / NS_PER_S, plan))
+            stats = plant.fly_law((schedule.end_ns - t_ns) / NS_PER_S, plan.solution.x_a,
+                                  plan.overdrive)
+            result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
+            t_ns = schedule.end_ns
         result.flight_time_s = plant.t_s
     else:
         dt_ns = control_period_ns(control_period_s)
         dt_s = dt_ns / NS_PER_S
         schedule = SegmentSchedule(scenario.target, n_seg, veh.current_limit_a, veh.mass_kg,
-                                   veh.tether_length_km, scenario.options)
+                                   veh.tether_length_km, scenario.options, control_period_s=dt_s)
         t_ns = 0
         while True:
             elements = plant.elements
@@ -84,10 +116,9 @@ def fly(scenario: Scenario, segments: int | None = None,
             if schedule.finished:
                 break
             if plan is not None:
-                result.laws.append(LawRecord(t_ns / NS_PER_S, plan.duration_s, plan.solution.tof_s,
-                                             plan.solution.x_a.tolist()))
+                result.laws.append(_record(t_ns / NS_PER_S, plan))
             current, _ = sampled_current_a(schedule.plan.solution.x_a, elements, dt_s,
-                                           veh.current_limit_a)
+                                           veh.current_limit_a, schedule.plan.overdrive)
             plant.step_sampled(dt_s, current)
             result.max_abs_current_a = max(result.max_abs_current_a, abs(current))
             t_ns += dt_ns
@@ -97,4 +128,10 @@ def fly(scenario: Scenario, segments: int | None = None,
     result.final = plant.elements
     result.errors = element_errors(result.final, scenario.target)
     result.rhs_evaluations = plant.rhs_evaluations
+    result.ohmic_energy_a2s = plant.ohmic_energy_a2s
     return result
+
+
+def _record(t_start_s: float, plan: SegmentPlan) -> LawRecord:
+    return LawRecord(t_start_s, plan.duration_s, plan.solution.tof_s, plan.solution.x_a.tolist(),
+                     plan.overdrive, plan.kind, plan.solution.max_abs_current_a)

@@ -4,8 +4,15 @@ Each node runs as its own process from the executables the workspace installs
 (``lib/<package>/<executable>``), in its own session so that the orchestrator decides the order
 of shutdown (nodes first, the recorder last, so the bag gets every message). Output goes to one
 log file per node; a node that fails is reported with its name and its last error line.
+
+The nodes run with a Fast DDS profile (:data:`FAST_DDS_PROFILE`, written next to the logs) whose
+participant lease is 3 s instead of 20 s: a node killed with ``kill -9`` leaves its readers of the
+reliable keep-all per-step topics matched until its lease expires, and while they are, a
+restarted node's new reader receives nothing from those writers (measured here: 0 messages in
+7 s with the default lease; the first message 0.3 s after the start with a 2 s lease).
 """
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -21,6 +28,33 @@ NODES: dict[str, tuple[str, str]] = {
     "current_controller": ("edt_guidance", "current_controller"),
     "recorder": ("edt_tools", "recorder"),
 }
+
+
+FAST_DDS_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
+<!-- edt: a dead node's endpoints are dropped after 3 s (default 20 s); see graph_processes.py -->
+<dds xmlns="http://www.eprosima.com">
+  <profiles>
+    <participant profile_name="edt_participant" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+"""
+"""Participant lease 3 s, announced every 0.5 s (Fast DDS XML profile, default for the nodes)."""
+
+
+def write_fast_dds_profile(folder: Path) -> Path:
+    """Write :data:`FAST_DDS_PROFILE` to ``folder``; return its path."""
+    path = folder / "fastdds_profile.xml"
+    path.write_text(FAST_DDS_PROFILE)
+    return path
 
 
 def executable_path(package: str, executable: str) -> Path:
@@ -47,11 +81,23 @@ def last_error_line(log_path: Path) -> str:
     return lines[-1] if lines else "(empty log)"
 
 
+def describe_exit(code: int | None) -> str:
+    """'exited with code 2' or 'was killed by SIGKILL' for a process's return code."""
+    if code is None:
+        return "is running"
+    if code < 0:
+        with contextlib.suppress(ValueError):
+            return f"was killed by {signal.Signals(-code).name}"
+    return f"exited with code {code}"
+
+
 @dataclass
 class NodeProcess:
     name: str
     process: subprocess.Popen
     log_path: Path
+    command: list[str] = field(default_factory=list)
+    starts: int = 1
 
     def alive(self) -> bool:
         return self.process.poll() is None
@@ -66,17 +112,42 @@ class Graph:
     env: dict[str, str]
     nodes: dict[str, NodeProcess] = field(default_factory=dict)
 
-    def start(self, name: str, params_file: Path, log_level: str = "info") -> NodeProcess:
-        package, executable = NODES[name]
-        cmd = [str(executable_path(package, executable)), "--ros-args", "-r", f"__ns:={self.namespace}",
-               "--params-file", str(params_file), "--log-level", log_level]
+    def __post_init__(self) -> None:
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        if "FASTDDS_DEFAULT_PROFILES_FILE" not in self.env:  # a user's own profile wins
+            self.env = dict(self.env, FASTDDS_DEFAULT_PROFILES_FILE=str(
+                write_fast_dds_profile(self.log_dir)))
+
+    def start(self, name: str, params_file: Path, log_level: str = "info",
+              extra_args: list[str] | None = None, command: list[str] | None = None) -> NodeProcess:
+        """Start node ``name`` (its installed executable, or ``command``) in the graph's namespace.
+
+        ``extra_args`` are appended to the ROS arguments (e.g. ``-r topic:=other`` remaps). The
+        process id is written to ``<log_dir>/<name>.pid``; output is appended to ``<name>.log``.
+        """
+        if command is None:
+            package, executable = NODES[name]
+            command = [str(executable_path(package, executable))]
+        cmd = [*command, "--ros-args", "-r", f"__ns:={self.namespace}",
+               "--params-file", str(params_file), "--log-level", log_level, *(extra_args or [])]
+        return self._launch(name, cmd, starts=1)
+
+    def _launch(self, name: str, cmd: list[str], starts: int) -> NodeProcess:
         log_path = self.log_dir / f"{name}.log"
         with open(log_path, "ab") as log:
             proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                     env=self.env, start_new_session=True)
-        node = NodeProcess(name, proc, log_path)
+        (self.log_dir / f"{name}.pid").write_text(f"{proc.pid}\n")
+        node = NodeProcess(name, proc, log_path, cmd, starts)
         self.nodes[name] = node
         return node
+
+    def restart(self, name: str) -> NodeProcess:
+        """Start a node that has exited again, with the same command line."""
+        old = self.nodes[name]
+        if old.alive():
+            raise RuntimeError(f"node {name} is still running (pid {old.process.pid})")
+        return self._launch(name, old.command, starts=old.starts + 1)
 
     def dead(self) -> list[NodeProcess]:
         return [n for n in self.nodes.values() if not n.alive()]

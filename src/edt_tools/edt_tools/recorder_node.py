@@ -4,11 +4,17 @@ On a bare machine (no rosbag2) this does what ``ros2 bag record -s mcap`` does f
 topics, with ``rosbags``. Each message is stored as received (no deserialisation); its bag
 timestamp is the simulation time of its header stamp, read from the CDR bytes, so the same
 flight gives the same bag. On SIGINT/SIGTERM the queued messages are drained and the bag closed.
+
+A recorder that is killed (``kill -9``) cannot write the MCAP summary and footer, nor
+``metadata.yaml``; so that the bag stays readable up to the kill, the pending chunk is closed and
+flushed to the file every ``flush_period_s`` of wall time (``edt_tools.bag_reader.read_bag``
+reads such a truncated bag, ``reindex_bag`` rewrites it complete).
 """
 
 import signal
 import struct
 import sys
+import time
 from pathlib import Path
 
 import rclpy
@@ -26,6 +32,9 @@ TOPICS = ((ELEMENTS_TOPIC, OrbitalElements, STEP_QOS), (CURRENT_TOPIC, TetherCur
 
 PARAMETERS = [
     ParameterSpec("bag_path", "", "Directory of the bag to create (must not exist)", read_only=True),
+    ParameterSpec("flush_period_s", 0.25,
+                  "Wall time between flushes of the written messages to the file (what a kill loses) [s]",
+                  0.01, 60.0),
 ]
 
 
@@ -50,6 +59,9 @@ class RecorderNode(Node):
         path.parent.mkdir(parents=True, exist_ok=True)
         self.writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
+        self.flush_period_s = values["flush_period_s"]
+        self.last_flush = time.monotonic()
+        self.unflushed = 0
         store = edt_typestore()
         self.counts: dict[str, int] = {}
         for topic, msg_type, qos in TOPICS:
@@ -63,7 +75,22 @@ class RecorderNode(Node):
         def write(data: bytes) -> None:
             self.writer.write(connection, header_stamp_ns(data), data)
             self.counts[name] += 1
+            self.unflushed += 1
         return write
+
+    def maybe_flush(self) -> None:
+        """Close the pending MCAP chunk and flush the file, at most every ``flush_period_s``."""
+        now = time.monotonic()
+        if not self.unflushed or now - self.last_flush < self.flush_period_s:
+            return
+        self.last_flush = now
+        self.unflushed = 0
+        storage = getattr(self.writer, "storage", None)  # rosbags' McapWriter
+        if storage is None or not hasattr(storage, "close_chunk"):
+            return
+        if storage.chunk.bio.tell():
+            storage.close_chunk()
+        storage.bio.flush()
 
     def close(self) -> None:
         if self.writer is not None:
@@ -91,6 +118,7 @@ def main() -> None:
     try:
         while not stop["requested"]:
             executor.spin_once(timeout_sec=0.1)
+            node.maybe_flush()
         # drain what DDS already delivered: stop when nothing arrives for 0.3 s
         idle = 0
         while idle < 3:

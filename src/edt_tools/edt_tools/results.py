@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from edt_guidance.core.planner import GuidanceOptions
 from edt_guidance.core.segments import Target
 
 from edt_tools.scenario import Scenario
@@ -30,6 +31,16 @@ def errors_json(errors: np.ndarray) -> dict[str, float]:
     """[a, e, i, Omega, omega] errors (rad) -> JSON, in the issue's key order."""
     return {"a_km": float(errors[0]), "e": float(errors[1]), "argp_deg": math.degrees(errors[4]),
             "i_deg": math.degrees(errors[2]), "raan_deg": math.degrees(errors[3])}
+
+
+def overdrive_json(overdrive: float) -> float | str:
+    """K for JSON: the number, or the string "inf" for the sign law (JSON has no infinity)."""
+    return "inf" if math.isinf(overdrive) else float(overdrive)
+
+
+def guidance_json(options: GuidanceOptions) -> dict[str, Any]:
+    """The guidance mode and overdrive of a result."""
+    return {"guidance": options.mode, "overdrive": overdrive_json(options.overdrive)}
 
 
 def base_json(scenario: Scenario, segments: int, control_period_s: float | None) -> dict[str, Any]:
@@ -73,4 +84,8 @@ def result_table(data: dict[str, Any]) -> str:
                      + fmt.format(data["final"][key]) + fmt.format(data["error"][key]))
     lines.append(f"flight time {hours_minutes(data['tof_s'])}   max |I| {data['max_abs_current_A']:.4f} A"
                  f"   wall {data['wall_s']:.3f} s")
+    if "guidance" in data:
+        energy = data.get("ohmic_energy_A2s")
+        lines.append(f"guidance {data['guidance']}, overdrive {data['overdrive']}"
+                     + ("" if energy is None else f"   integral I^2 dt {energy:.4g} A^2 s"))
     return "\n".join(lines)

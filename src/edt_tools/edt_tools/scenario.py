@@ -6,8 +6,10 @@ Format (every key documented in the README; unknown keys are rejected)::
     vehicle: {mass_kg: 1000, tether_length_km: 15, current_limit_A: 5}   # all optional
     initial: {a_km: 6878, e: 0.02, i_deg: 30, raan_deg: 0, argp_deg: 30, nu_deg: 0}
     change: {a_km: 200, e: 0, i_deg: 0, raan_deg: 0, argp_deg: 0}  # or target: {...}, not both
-    guidance: {segments: 5, matrix: corrected, grid_step_deg: 1}     # all optional
+    guidance: {segments: 5, matrix: corrected, grid_step_deg: 1,     # all optional
+               mode: paper, overdrive: 1}   # mode paper | precise; overdrive K >= 1 or inf
     description: free text                    # optional
+    environment: {gravity: j2, field: igrf, plasma: corotating, ...}  # optional, see environment_config
 
 Missing keys of ``change`` are 0; missing keys of ``target`` are the initial value.
 """
@@ -21,17 +23,26 @@ from typing import Any
 import numpy as np
 import yaml
 from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
-from edt_guidance.core.planner import GuidanceOptions
+from edt_guidance.core.planner import (
+    GUIDANCE_MODES,
+    GuidanceOptions,
+    GuidanceRequestError,
+    parse_overdrive,
+)
 from edt_guidance.core.segments import Target
 from edt_sim.core.constants import R_EARTH_KM
 from edt_sim.core.elements import elements_from_degrees
+from edt_sim.core.environment import Environment
 from edt_sim.core.plant import Vehicle
+
+from edt_tools import environment_config
 
 MIN_PERIGEE_ALTITUDE_KM: float = 100.0
 ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
-TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance"}
-VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"}
-GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg"}
+TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance",
+            "environment"}
+VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
+GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg", "free", "mode", "overdrive"}
 
 
 class ScenarioError(ValueError):
@@ -52,6 +63,10 @@ class Scenario:
     initial_deg: tuple[float, float, float, float, float, float] = (0.0,) * 6
     """The initial elements as written (a_km, e, i_deg, raan_deg, argp_deg, nu_deg): node
     parameters carry these, so the graph's plant starts from bit-identical radians."""
+    environment: Environment = field(default_factory=Environment)
+    """The plant's environment (default: the paper's ideal model)."""
+    free: tuple[str, ...] = ()
+    """Target elements left free (``argp``, ``raan``) by the environment-aware guidance."""
 
 
 def _number(value: Any, where: str) -> float:
@@ -120,8 +135,15 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
         if value <= 0.0:
             raise ScenarioError(f"vehicle.{key}: must be > 0, got {value}")
         vehicle_values[key] = value
+    try:
+        circuit = environment_config.circuit_from_dict(veh)
+        environment = environment_config.environment_from_dict(data.get("environment"))
+        free = environment_config.free_from_value(
+            (data.get("guidance") or {}).get("free") if isinstance(data.get("guidance"), dict) else None)
+    except ValueError as err:
+        raise ScenarioError(str(err)) from None
     vehicle = Vehicle(vehicle_values["mass_kg"], vehicle_values["tether_length_km"],
-                      vehicle_values["current_limit_A"])
+                      vehicle_values["current_limit_A"], **circuit)
     initial_keys = ELEMENT_KEYS + ("nu_deg",)
     init = _mapping(data, "initial", set(initial_keys), required=True)
     a0, e0, i0, raan0, argp0, nu0 = _elements(init, "initial", initial_keys, {"nu_deg": 0.0})
@@ -151,10 +173,18 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     step_deg = _number(guid.get("grid_step_deg", 1.0), "guidance.grid_step_deg")
     if not 0.0 < step_deg <= 30.0:
         raise ScenarioError(f"guidance.grid_step_deg: must be in (0, 30], got {step_deg}")
-    return Scenario(name=name, vehicle=vehicle, initial=initial,
+    mode = guid.get("mode", "paper")
+    if mode not in GUIDANCE_MODES:
+        raise ScenarioError(f"guidance.mode: must be one of {', '.join(GUIDANCE_MODES)}, got {mode!r}")
+    try:
+        overdrive = parse_overdrive(guid.get("overdrive", 1.0))
+    except GuidanceRequestError as err:
+        raise ScenarioError(f"guidance.{err}") from None
+    return Scenario(name=name, vehicle=vehicle, initial=initial, environment=environment, free=free,
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments,
-                    options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg)))
+                    options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg),
+                                            mode=mode, overdrive=overdrive))
 
 
 def shipped_scenarios() -> list[str]:

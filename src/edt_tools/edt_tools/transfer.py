@@ -4,20 +4,27 @@ Starts the recorder (with ``--bag``), the guidance, the current controller and t
 the ``Transfer`` goal, shows progress from the action feedback, and prints and writes the same
 result as ``edt simulate`` plus the bag, the number of control steps and steps per second.
 All DDS traffic stays on this machine (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``).
+
+Faults (:class:`Supervision`, docs/faults.md): a guidance or controller process that dies is
+started again and, for the guidance, the goal is sent again for the remaining segments; a dead
+plant or recorder ends the run with an error that names it. A request the guidance cannot serve
+is refused before any process starts.
 """
 
 import argparse
-import math
 import os
+import sys
 import tempfile
 import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from edt_tools import results
-from edt_tools.graph_processes import Graph, last_error_line
+from edt_tools.graph_processes import Graph, describe_exit, last_error_line
+from edt_tools.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
 from edt_tools.progress import Progress
 from edt_tools.scenario import Scenario
 
@@ -28,33 +35,64 @@ class TransferError(RuntimeError):
     """The graph could not fly the transfer; the message names the node or the reason."""
 
 
+@dataclass(frozen=True)
+class Supervision:
+    """What :func:`fly_graph` does when a node process dies during the flight.
+
+    A dead node named in ``restart`` is started again ``restart_delay_s`` later (at most
+    ``max_restarts`` times each). After a guidance restart the goal is sent again for the
+    segments that remain: the interrupted segment is re-planned from the elements the new
+    guidance sees (meanwhile the controller flies the last law to its segment end, then 0 A).
+    A restarted controller gets the latched law and the plant re-publishes the step it waits on.
+    Any other dead node (the plant holds the orbit state, the recorder the bag) ends the flight
+    with a :class:`TransferError` that names it.
+    """
+
+    restart: tuple[str, ...] = ("guidance", "current_controller")
+    restart_delay_s: float = 0.5
+    max_restarts: int = 3
+
+
+@dataclass
+class FlightView:
+    """What the ``on_progress`` hook of :func:`fly_graph` sees (called about every 50 ms)."""
+
+    graph: Graph
+    laws: list = field(default_factory=list)
+    """Every CurrentLaw received, in order."""
+    feedback: object | None = None
+    """The latest Transfer feedback (sim time in ``elapsed_s``)."""
+    restarts: dict[str, int] = field(default_factory=dict)
+    goals_sent: int = 0
+
+
+def remaining_segments(laws: list, segments: int) -> int:
+    """Segments to ask for when the goal is sent again: the interrupted one and those after it."""
+    active = [law for law in laws if law.active]
+    if not active:
+        return segments
+    return max(1, int(active[-1].segment_count) - int(active[-1].segment_index))
+
+
 def node_parameters(scenario: Scenario, control_period_s: float, bag: Path | None,
                     expected_subscribers: int) -> dict[str, dict]:
-    """The parameters of each node for this scenario (the ROS 2 YAML parameter-file layout)."""
-    a, e, i, raan, argp, nu = (float(v) for v in scenario.initial_deg)
-    veh = scenario.vehicle
-    out = {
-        "plant": {"initial_a_km": a, "initial_e": e, "initial_inclination_deg": i,
-                  "initial_raan_deg": raan, "initial_argp_deg": argp, "initial_nu_deg": nu,
-                  "mass_kg": veh.mass_kg, "tether_length_km": veh.tether_length_km,
-                  "current_limit_a": veh.current_limit_a, "control_period_s": control_period_s,
-                  "expected_subscribers": expected_subscribers},
-        "guidance": {"mass_kg": veh.mass_kg, "tether_length_km": veh.tether_length_km,
-                     "matrix": scenario.options.matrix,
-                     "grid_step_deg": math.degrees(scenario.options.grid_step_rad)},
-        "current_controller": {},
-    }
+    """The parameters of each node for this run: the shipped parameter file of the node
+    (``share/<package>/config/<node>.yaml``) with the scenario's values on top
+    (:func:`edt_tools.parameters.scenario_overlay`)."""
+    overlays = scenario_overlay(scenario, control_period_s)
+    overlays["plant"]["expected_subscribers"] = expected_subscribers
     if bag is not None:
-        out["recorder"] = {"bag_path": str(bag)}
-    return out
+        overlays["recorder"] = {"bag_path": str(bag)}
+    return run_parameters(overlays)
 
 
 def write_parameter_files(params: dict[str, dict], folder: Path) -> dict[str, Path]:
+    """One ROS 2 parameter file per node (``<node>.params.yaml``, keyed ``/**/<node>``)."""
     paths = {}
     for node, values in params.items():
-        path = folder / f"{node}.params.yaml"
-        path.write_text(yaml.safe_dump({"/**": {"ros__parameters": values}}, sort_keys=False))
-        paths[node] = path
+        comment = (f"Run parameters of {node}: {shipped_file(node)} with the scenario's values "
+                   "on top (written by edt transfer).")
+        paths[node] = write_parameter_file(folder / f"{node}.params.yaml", node, values, comment)
     return paths
 
 
@@ -68,9 +106,19 @@ def graph_environment() -> dict[str, str]:
 
 def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: Path | None,
               run_dir: Path, namespace: str = "/edt", quiet: bool = False,
-              log_level: str = "info", timeout_s: float = 3600.0) -> dict:
-    """Fly through the graph; return the JSON result. Raises TransferError naming the failure."""
+              log_level: str = "info", timeout_s: float = 3600.0,
+              supervision: Supervision | None = None,
+              on_progress: Callable[[FlightView], None] | None = None,
+              overrides: dict[str, dict] | None = None, domain_id: int | None = None) -> dict:
+    """Fly through the graph; return the JSON result. Raises TransferError naming the failure.
+
+    ``supervision`` says which dead nodes are restarted (default :class:`Supervision`);
+    ``on_progress`` is called with a :class:`FlightView` about every 50 ms (fault injection in
+    the tests); ``overrides`` sets node parameters on top of the run's; ``domain_id`` sets the
+    ROS domain of the graph and of this process's client.
+    """
     import rclpy
+    from action_msgs.msg import GoalStatus
     from edt_sim.ros_common import LAW_QOS, LAW_TOPIC, TRANSFER_ACTION
     from rclpy.action import ActionClient
     from rclpy.node import Node
@@ -82,12 +130,19 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     run_dir.mkdir(parents=True, exist_ok=True)
     names = (["recorder"] if bag is not None else []) + ["guidance", "current_controller", "plant"]
     params = node_parameters(scenario, control_period_s, bag, expected_subscribers=len(names) - 1)
+    for name, values in (overrides or {}).items():
+        params.setdefault(name, {}).update(values)
     files = write_parameter_files(params, run_dir)
-    graph = Graph(log_dir=run_dir, namespace=namespace, env=graph_environment())
+    env = graph_environment()
+    if domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(domain_id)
+    graph = Graph(log_dir=run_dir, namespace=namespace, env=env)
+    sup = supervision or Supervision()
     context = rclpy.Context()
-    rclpy.init(context=context)
+    rclpy.init(context=context, domain_id=domain_id)
     node = Node("edt_transfer", namespace=namespace, context=context)
     laws: list[CurrentLaw] = []
+    view = FlightView(graph, laws)
     node.create_subscription(CurrentLaw, LAW_TOPIC, laws.append, LAW_QOS)
     client = ActionClient(node, Transfer, TRANSFER_ACTION)
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
@@ -98,44 +153,100 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
         for name in names:
             graph.start(name, files[name], log_level)
 
+        down_since: dict[str, float] = {}
+        pending = {"resend": False}
+
+        def supervise() -> None:
+            for n in graph.dead():
+                if n.name not in sup.restart or view.restarts.get(n.name, 0) >= sup.max_restarts:
+                    raise TransferError(f"node {n.name} {describe_exit(n.process.returncode)}: "
+                                        f"{last_error_line(n.log_path)}")
+                now = time.monotonic()
+                if n.name not in down_since:
+                    down_since[n.name] = now
+                    print(f"edt transfer: node {n.name} {describe_exit(n.process.returncode)}; "
+                          f"restarting it in {sup.restart_delay_s:g} s", file=sys.stderr)
+                elif now - down_since[n.name] >= sup.restart_delay_s:
+                    del down_since[n.name]
+                    graph.restart(n.name)
+                    view.restarts[n.name] = view.restarts.get(n.name, 0) + 1
+                    pending["resend"] = pending["resend"] or n.name == "guidance"
+
         def spin_until(predicate, what: str, limit_s: float) -> None:
             deadline = time.monotonic() + limit_s
             while not predicate():
-                dead = graph.dead()
-                if dead:
-                    n = dead[0]
-                    raise TransferError(f"node {n.name} exited with code {n.process.returncode}: "
-                                        f"{last_error_line(n.log_path)}")
+                supervise()
+                if on_progress is not None:
+                    on_progress(view)
                 if time.monotonic() > deadline:
                     raise TransferError(f"timed out after {limit_s:.0f} s waiting for {what}")
                 executor.spin_once(timeout_sec=0.05)
 
+        status_topic = node.resolve_topic_name(TRANSFER_ACTION) + "/_action/status"
+
+        def server_ids() -> set[bytes]:
+            """The action servers' status publishers: a restarted guidance adds a new one (a
+            killed one stays in discovery for its lease time, about 20 s)."""
+            return {bytes(i.endpoint_gid) for i in node.get_publishers_info_by_topic(status_topic)}
+
         spin_until(client.server_is_ready, "the guidance's Transfer action server", 60.0)
+        known_servers = server_ids()
         goal = Transfer.Goal(is_change=False, segments=segments,
                              current_limit_a=scenario.vehicle.current_limit_a,
-                             control_period_s=control_period_s)
+                             control_period_s=control_period_s,
+                             guidance_mode=scenario.options.mode,
+                             overdrive=scenario.options.overdrive)
         (goal.a_km, goal.e, goal.inclination_rad, goal.raan_rad, goal.argp_rad) = (
             float(v) for v in scenario.target.elements)
         state: dict = {}
 
         def on_feedback(msg) -> None:
             fb = msg.feedback
+            view.feedback = fb
             progress.update(fb.elapsed_s, fb.predicted_total_s, fb.segment_index, fb.segment_count)
 
         deadline = time.monotonic() + 60.0
-        while True:  # the guidance may not have the plant's first elements yet
+        flight_deadline = time.monotonic() + timeout_s
+        wall0 = None
+        result = None
+        while result is None:
+            if pending["resend"]:  # a restarted guidance: the goal again, for what remains
+                pending["resend"] = False
+                spin_until(lambda known=known_servers: bool(server_ids() - known),
+                           "the restarted guidance's Transfer action server", 60.0)
+                known_servers |= server_ids()
+                goal.segments = remaining_segments(laws, segments)
+                deadline = time.monotonic() + 60.0
+                print(f"edt transfer: goal sent again to the restarted guidance "
+                      f"({goal.segments} segment(s) left)", file=sys.stderr)
             send = client.send_goal_async(goal, feedback_callback=on_feedback)
-            spin_until(send.done, "the goal to be accepted", 60.0)
+            view.goals_sent += 1
+            spin_until(lambda send=send: send.done() or pending["resend"], "the goal to be accepted", 60.0)
+            if pending["resend"]:
+                continue
             handle = send.result()
             if not handle.accepted:
                 raise TransferError("guidance rejected the goal")
-            wall0 = time.perf_counter()
+            if wall0 is None:
+                wall0 = time.perf_counter()
             get = handle.get_result_async()
-            spin_until(get.done, "the transfer result", timeout_s)
-            result = get.result().result
-            if result.error_code != Transfer.Result.PLANT_LOST or time.monotonic() > deadline:
-                break
-            time.sleep(0.1)
+            spin_until(lambda get=get: get.done() or pending["resend"], "the transfer result",
+                       flight_deadline - time.monotonic())
+            if pending["resend"]:
+                continue
+            response = get.result()
+            reply = response.result
+            # the guidance may not have the plant's first elements yet; a status that is not
+            # terminal is no answer (a goal the server no longer knows, e.g. after a restart)
+            no_answer = response.status not in (GoalStatus.STATUS_SUCCEEDED, GoalStatus.STATUS_ABORTED,
+                                                GoalStatus.STATUS_CANCELED)
+            if (no_answer or reply.error_code == Transfer.Result.PLANT_LOST) \
+                    and time.monotonic() < deadline:
+                time.sleep(0.1)
+                continue
+            if no_answer:
+                raise TransferError(f"the guidance gave no result (goal status {response.status})")
+            result = reply
         wall_s = time.perf_counter() - wall0
         state["result"] = result
         progress.close()
@@ -157,17 +268,23 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     errors = np.array([result.error_a_km, result.error_e, result.error_inclination_rad,
                        result.error_raan_rad, result.error_argp_rad])
     data = results.base_json(scenario, segments, control_period_s)
+    data.update(results.guidance_json(scenario.options))
     active = [law for law in laws if law.active]
     data["laws"] = [{"t_start_s": law.segment_start.sec + law.segment_start.nanosec * 1e-9,
                      "duration_s": law.segment_duration_s, "tof_s": law.tof_s, "X_A": list(law.x_a)}
                     for law in active]
     data["X_A"] = list(active[0].x_a) if active else []
     data["tof_s"] = result.flight_time_s
+    if view.restarts.get("guidance") and active:  # from the first goal's start, not the resent one's
+        end = fe.header.stamp
+        start = active[0].segment_start
+        data["tof_s"] = ((end.sec - start.sec) * 1_000_000_000 + end.nanosec - start.nanosec) / 1e9
     data["final"] = results.elements_json(final)
     data["error"] = results.errors_json(errors)
     data["max_abs_current_A"] = result.max_abs_current_a
     data["wall_s"] = wall_s
-    steps = int(round(result.flight_time_s / control_period_s))
+    steps = int(round(data["tof_s"] / control_period_s))
+    data["restarts"] = dict(view.restarts)
     data["bag"] = str(bag) if bag is not None else None
     data["steps"] = steps
     data["steps_per_s"] = steps / wall_s if wall_s > 0 else None
@@ -188,17 +305,26 @@ def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.add_argument("--timeout", type=_positive_float, default=3600.0, metavar="S",
                    help="wall-clock limit of the flight [s]")
-    p.set_defaults(func=cmd_transfer)
+    p.add_argument("--report", metavar="DIR",
+                   help="then write plots and summary.md of the bag to DIR (see `edt report`); "
+                        "records to DIR/bag unless --bag is given, node logs in DIR/run")
+    from edt_tools.report import transfer_then_report
+
+    p.set_defaults(func=transfer_then_report)
 
 
 def cmd_transfer(args: argparse.Namespace) -> int:
-    import sys
+    from edt_guidance.core.segments import plan_segment
 
     from edt_tools.cli import scenario_of
 
     scenario = scenario_of(args)
     segments = args.segments or scenario.segments
     period = args.control_period or DEFAULT_CONTROL_PERIOD_S
+    veh = scenario.vehicle
+    # a request the guidance cannot serve is refused here, before any process or file exists
+    plan_segment(0, segments, scenario.initial, scenario.target, veh.current_limit_a, veh.mass_kg,
+                 veh.tether_length_km, scenario.options)
     bag = Path(args.bag).resolve() if args.bag else None
     if bag is not None and bag.exists():
         print(f"edt transfer: error: --bag: {bag} exists already (a bag is never overwritten)",

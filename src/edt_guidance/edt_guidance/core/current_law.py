@@ -50,16 +50,34 @@ def _sinc(x: float) -> float:
     return 1.0 if abs(x) < 1e-8 else math.sin(x) / x
 
 
+def overdriven_current_a(law_a: float, overdrive: float, current_limit_a: float) -> float:
+    """clip(K law, -limit, limit) [A]; for K = inf the sign law, limit * sign(law) (0 at 0).
+
+    The same rule as the plant's continuous mode (``edt_sim.core.dop853.overdriven_current_a``).
+    """
+    if math.isinf(overdrive):
+        return math.copysign(current_limit_a, law_a) if law_a != 0.0 else 0.0
+    return min(max(overdrive * law_a, -current_limit_a), current_limit_a)
+
+
 def sampled_current_a(x_a: np.ndarray, elements: np.ndarray, control_period_s: float,
-                      current_limit_a: float) -> tuple[float, float]:
-    """Current to hold over one control period: Eq. 11 at the predicted mid-period, clipped.
+                      current_limit_a: float, overdrive: float = 1.0) -> tuple[float, float]:
+    """Current to hold over one control period: Eq. 11 at the predicted mid-period, times the
+    overdrive K (1: the paper's law; inf: the sign law) and clipped to the limit.
 
     Evaluating at the middle of the period instead of its start removes the lag of n dt / 2 in
     the phase of the harmonics. A value held for dt couples to a harmonic of angular rate w
     (w = dnu/dt for nu, twice that for 2u) only through that harmonic's average over the period, which is
     sinc(w dt / 2) of its mid-period value; the harmonics of the law are therefore divided by that
     factor, so that the held sequence has the secular effect of the continuous law (exactly, on a
-    circular orbit). Returns (clipped current, unclipped value) [A].
+    circular orbit). Returns (current to hold, unclipped value K law) [A]; for the sign law the
+    unclipped value is the law itself.
+
+    The sign law (K = inf) is held as its exact average over the period instead: +-limit, and in
+    a period where the law changes sign, limit times the fraction of the period it is positive
+    minus the fraction it is negative (crossings located on the Keplerian arc by bisection). Its
+    jumps otherwise land on the control grid, which at 60 s periods biases the secular rates by
+    ~1e-3 of their size.
     """
     a_km, e, _, _, argp, nu = (float(v) for v in elements[:6])
     nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)
@@ -72,4 +90,46 @@ def sampled_current_a(x_a: np.ndarray, elements: np.ndarray, control_period_s: f
     two_u = 2.0 * (nu_mid + argp)
     law = (x_a[0] + gain_1 * (x_a[1] * math.cos(nu_mid) + x_a[2] * math.sin(nu_mid))
            + gain_2 * (x_a[3] * math.cos(two_u) + x_a[4] * math.sin(two_u)))
-    return min(max(law, -current_limit_a), current_limit_a), law
+    if overdrive == 1.0:
+        return min(max(law, -current_limit_a), current_limit_a), law
+    if math.isinf(overdrive):
+        return _sign_law_average_a(x_a, e, nu, argp, a_km, control_period_s, current_limit_a), law
+    return overdriven_current_a(law, overdrive, current_limit_a), overdrive * law
+
+
+SIGN_LAW_PROBES: int = 8
+"""Sub-intervals of a control period on which the sign law's crossings are bracketed [-]."""
+
+
+def _sign_law_average_a(x_a: np.ndarray, e: float, nu_rad: float, argp_rad: float, a_km: float,
+                        dt_s: float, limit_a: float) -> float:
+    """Time average over [0, dt] of limit * sign(law) along the Keplerian arc from nu_rad."""
+
+    def law_at(t_s: float) -> float:
+        nu_t = true_anomaly_after(e, nu_rad, t_s, a_km) if t_s > 0.0 else nu_rad
+        two_u = 2.0 * (nu_t + argp_rad)
+        return (x_a[0] + x_a[1] * math.cos(nu_t) + x_a[2] * math.sin(nu_t)
+                + x_a[3] * math.cos(two_u) + x_a[4] * math.sin(two_u))
+
+    times = [dt_s * k / SIGN_LAW_PROBES for k in range(SIGN_LAW_PROBES + 1)]
+    values = [law_at(t) for t in times]
+    if all(v > 0.0 for v in values):
+        return limit_a
+    if all(v < 0.0 for v in values):
+        return -limit_a
+    signed_time = 0.0
+    for k in range(SIGN_LAW_PROBES):
+        lo, hi, f_lo, f_hi = times[k], times[k + 1], values[k], values[k + 1]
+        if f_lo * f_hi >= 0.0:
+            signed_time += (hi - lo) * math.copysign(1.0, f_lo + f_hi) if f_lo + f_hi else 0.0
+            continue
+        left, right = lo, hi
+        for _ in range(40):
+            mid = 0.5 * (left + right)
+            if (law_at(mid) > 0.0) == (f_lo > 0.0):
+                left = mid
+            else:
+                right = mid
+        cross = 0.5 * (left + right)
+        signed_time += math.copysign(cross - lo, f_lo) + math.copysign(hi - cross, f_hi)
+    return limit_a * signed_time / dt_s

@@ -2,10 +2,12 @@
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
 from edt_guidance.core.averaged_matrix import MatrixVariant, averaged_matrix
+from edt_guidance.core.clipped_law import OverdriveSolveError, solve_clipped
 from edt_guidance.core.current_law import max_abs_current_a
 
 CHANGE_NAMES: tuple[str, ...] = ("a_km", "e", "argp_deg", "i_deg", "raan_deg")
@@ -29,6 +31,10 @@ class GuidanceRequestError(ValueError):
         self.reason = reason
 
 
+GuidanceMode = Literal["paper", "precise"]
+GUIDANCE_MODES: tuple[str, ...] = ("paper", "precise")
+
+
 @dataclass(frozen=True)
 class LawSolution:
     """One solution of Eqs. 15-16."""
@@ -39,14 +45,41 @@ class LawSolution:
     """Time of flight at which the enumerated I_max equals the current limit [s]."""
     max_abs_current_a: float
     """I_max of the returned law over the enumeration grid [A] (= the limit)."""
+    overdrive: float = 1.0
+    """K of the flown current clip(K law, -limit, limit) (1: the paper's law, inf: the sign law) [-]."""
+
+
+def parse_overdrive(value: object) -> float:
+    """K from a number or the text 'inf'; GuidanceRequestError('overdrive') unless K >= 1."""
+    if isinstance(value, str) and value.strip().lower() in ("inf", "+inf", "infinity"):
+        return math.inf
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise GuidanceRequestError("overdrive", f"must be a number >= 1 or inf, got {value!r}")
+    k = float(value)
+    if math.isnan(k) or k < 1.0:
+        raise GuidanceRequestError("overdrive", f"must be >= 1 (inf for the sign law), got {value!r}")
+    return k
 
 
 @dataclass(frozen=True)
 class GuidanceOptions:
-    """Options of the paper's guidance."""
+    """Options of the guidance.
+
+    ``mode``: ``paper`` (the paper's scheme, Fig. 2 as read in ERRATA) or ``precise`` (whole
+    revolutions, mid-segment exact averages and a final trim, see ``precise``). ``overdrive``: K of
+    the flown current clip(K law, -limit, limit), K >= 1 (1: the paper's law, inf: the sign law).
+    """
 
     matrix: MatrixVariant = "corrected"
     grid_step_rad: float = DEFAULT_GRID_STEP_RAD
+    mode: GuidanceMode = "paper"
+    overdrive: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.mode not in GUIDANCE_MODES:
+            raise GuidanceRequestError("mode", f"must be one of {', '.join(GUIDANCE_MODES)}, "
+                                       f"got {self.mode!r}")
+        object.__setattr__(self, "overdrive", parse_overdrive(self.overdrive))
 
 
 def uncontrollable_elements(e: float, inclination_rad: float) -> dict[int, str]:
@@ -67,14 +100,11 @@ def uncontrollable_elements(e: float, inclination_rad: float) -> dict[int, str]:
     return out
 
 
-def solve_law(elements: np.ndarray, delta: np.ndarray, current_limit_a: float, mass_kg: float,
-              tether_length_km: float, options: GuidanceOptions = GuidanceOptions(),
-              strict: bool = True) -> LawSolution:
-    """X and TOF that give ``delta`` with I_max = ``current_limit_a`` (Eqs. 15 and 16).
+def check_request(elements: np.ndarray, delta: np.ndarray, current_limit_a: float, mass_kg: float,
+                  tether_length_km: float, options: GuidanceOptions, strict: bool) -> list[int]:
+    """Validate a request; return the indices of Delta that are steered (the others are left free).
 
-    ``elements`` is ``[a_km, e, i, Omega, omega, ...]``; ``delta`` the paper-ordered change. An
-    element the tether cannot change is an error if a change of it is asked (``strict``) and is
-    otherwise left free, its coefficient set to zero (used when re-planning mid-transfer).
+    Raises :class:`GuidanceRequestError` naming the field at fault.
     """
     for name, value in (("current_limit_a", current_limit_a), ("mass_kg", mass_kg),
                         ("tether_length_km", tether_length_km),
@@ -100,12 +130,42 @@ def solve_law(elements: np.ndarray, delta: np.ndarray, current_limit_a: float, m
     keep = [k for k in range(5) if k not in dropped]
     if not keep or not np.any(delta[keep] != 0.0):
         raise GuidanceRequestError("change", "nothing the tether can change is requested")
+    return keep
+
+
+def solve_law(elements: np.ndarray, delta: np.ndarray, current_limit_a: float, mass_kg: float,
+              tether_length_km: float, options: GuidanceOptions = GuidanceOptions(),
+              strict: bool = True) -> LawSolution:
+    """X and TOF that give ``delta`` with I_max = ``current_limit_a`` (Eqs. 15 and 16).
+
+    ``elements`` is ``[a_km, e, i, Omega, omega, ...]``; ``delta`` the paper-ordered change. An
+    element the tether cannot change is an error if a change of it is asked (``strict``) and is
+    otherwise left free, its coefficient set to zero (used when re-planning mid-transfer).
+
+    With ``options.overdrive`` K > 1 the flown current is clip(K law): X is then solved (Newton
+    from the paper's solution) so that the exact orbit averages of that current at ``elements``
+    give ``delta``, with the law scaled as the paper scales it, and the TOF is the one those
+    averages give (``clipped_law.solve_clipped``).
+    """
+    keep = check_request(elements, delta, current_limit_a, mass_kg, tether_length_km, options,
+                         strict)
+    a_km, e, inclination, _, argp = (float(v) for v in elements[:5])
+    delta = np.asarray(delta, dtype=float)
     matrix = averaged_matrix(a_km, e, inclination, argp, mass_kg, tether_length_km, options.matrix)
     x_times_tof_as = np.zeros(5)
     x_times_tof_as[keep] = np.linalg.solve(matrix[np.ix_(keep, keep)], delta[keep])
     unit_max = max_abs_current_a(x_times_tof_as, argp, float(delta[2]), options.grid_step_rad)
     tof_s = unit_max / current_limit_a
     x_a = x_times_tof_as / tof_s
+    if options.overdrive != 1.0:
+        try:
+            x_a, tof_s = solve_clipped(delta, np.asarray(elements[:5], dtype=float), keep,
+                                       options.overdrive, current_limit_a, mass_kg,
+                                       tether_length_km, x_a, tof_s, argp, float(delta[2]),
+                                       options.grid_step_rad)
+        except OverdriveSolveError as err:
+            raise GuidanceRequestError("overdrive", str(err)) from None
     return LawSolution(x_a=x_a, tof_s=tof_s,
                        max_abs_current_a=max_abs_current_a(x_a, argp, float(delta[2]),
-                                                           options.grid_step_rad))
+                                                           options.grid_step_rad),
+                       overdrive=options.overdrive)

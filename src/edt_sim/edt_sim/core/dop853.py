@@ -6,9 +6,17 @@ right-hand-side evaluation. Two current modes share the loop:
 
 - ``MODE_SAMPLED``: a constant current over the interval (the value is supplied from outside);
 - ``MODE_CONTINUOUS``: the current law of Eq. 11 evaluated from the osculating state at every
-  right-hand-side evaluation (the paper's simulation), clipped to the current limit.
+  right-hand-side evaluation (the paper's simulation), times the overdrive gain K and clipped to
+  the current limit (K = 1: the paper's law, bit for bit; K = inf: the sign law times the limit).
+
+The ohmic energy integral of I^2 dt is accumulated alongside with the step's own quadrature (the
+weights B at the stage times), without entering the error control.
 
 Parameter vector ``params``: [mu, mu_m, tether_length_km, mass_kg, current_limit_a, e_m (3)].
+Environment vector ``env`` (``edt_sim.core.environment``): ``env[0] == 0`` is the paper's ideal
+model (this module's own force code, unchanged); otherwise J2, the tilted or IGRF field (which need
+the time of each stage, measured from the environment's epoch) and, in continuous mode, the power
+limit are evaluated by ``environment.environment_rhs``.
 ``rotation``: inertial -> geomagnetic axes; the law's angles are geomagnetic.
 """
 
@@ -19,9 +27,14 @@ from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _coef
 
 from edt_sim.core.elements import orbit_angles
+from edt_sim.core.environment import environment_rhs
 
 MODE_SAMPLED: int = 0
 MODE_CONTINUOUS: int = 1
+MODE_MEAN_PERIGEE: int = 2
+"""Continuous law with nu measured from a *mean* perigee omega_m(t) = law_x[5] + law_x[6] t:
+nu = u - omega_m with u the osculating argument of latitude. Used on the realistic plant, where J2's
+short-period terms move the osculating perigee of a near-circular orbit around the orbit."""
 
 _N_STAGES = dop853_coefficients_n = _coef.N_STAGES
 _A = np.ascontiguousarray(_coef.A[:_N_STAGES, :_N_STAGES])
@@ -45,14 +58,32 @@ def law_current_a(x_a: np.ndarray, cos_nu: float, sin_nu: float, cos_u: float,
 
 
 @njit(cache=True)
+def overdriven_current_a(law_a: float, gain: float, limit_a: float) -> float:
+    """clip(K law, -limit, limit) [A]; for K = inf the sign law, limit * sign(law)."""
+    if gain != 1.0:
+        if math.isinf(gain):
+            if law_a > 0.0:
+                return limit_a
+            if law_a < 0.0:
+                return -limit_a
+            return 0.0
+        law_a = gain * law_a
+    if law_a > limit_a:
+        return limit_a
+    if law_a < -limit_a:
+        return -limit_a
+    return law_a
+
+
+@njit(cache=True)
 def _rhs(y: np.ndarray, out: np.ndarray, params: np.ndarray, law_x: np.ndarray, mode: int,
-         current_a: float, rotation: np.ndarray) -> float:
-    """Write dy/dt into ``out``; return the current flown [A]."""
+         current_a: float, rotation: np.ndarray, gain: float, t_s: float, env: np.ndarray) -> float:
+    """Write dy/dt at time t_s into ``out``; return the current flown [A]."""
     mu = params[0]
     rx, ry, rz = y[0], y[1], y[2]
     r2 = rx * rx + ry * ry + rz * rz
     rn = math.sqrt(r2)
-    if mode == MODE_CONTINUOUS:
+    if mode != MODE_SAMPLED:
         m = rotation
         cos_nu, sin_nu, cos_u, sin_u = orbit_angles(
             m[0, 0] * rx + m[0, 1] * ry + m[0, 2] * rz,
@@ -61,14 +92,16 @@ def _rhs(y: np.ndarray, out: np.ndarray, params: np.ndarray, law_x: np.ndarray, 
             m[0, 0] * y[3] + m[0, 1] * y[4] + m[0, 2] * y[5],
             m[1, 0] * y[3] + m[1, 1] * y[4] + m[1, 2] * y[5],
             m[2, 0] * y[3] + m[2, 1] * y[4] + m[2, 2] * y[5], mu)
-        current = law_current_a(law_x, cos_nu, sin_nu, cos_u, sin_u)
-        limit = params[4]
-        if current > limit:
-            current = limit
-        elif current < -limit:
-            current = -limit
+        if mode == MODE_MEAN_PERIGEE:
+            argp_m = law_x[5] + law_x[6] * t_s
+            cw, sw = math.cos(argp_m), math.sin(argp_m)
+            cos_nu, sin_nu = cos_u * cw + sin_u * sw, sin_u * cw - cos_u * sw
+        current = overdriven_current_a(law_current_a(law_x, cos_nu, sin_nu, cos_u, sin_u), gain,
+                                       params[4])
     else:
         current = current_a
+    if env[0] != 0.0:
+        return environment_rhs(y, out, t_s, params, env, current, mode != MODE_SAMPLED)
     grav = -mu / (r2 * rn)
     tether = params[2] * current * params[1] / (params[3] * r2 * r2)
     ex, ey, ez = params[5], params[6], params[7]
@@ -89,7 +122,7 @@ def _rms(x: np.ndarray) -> float:
 @njit(cache=True)
 def _initial_step(y0: np.ndarray, f0: np.ndarray, t_span: float, rtol: float, atol: float,
                   params: np.ndarray, law_x: np.ndarray, mode: int, current_a: float,
-                  rotation: np.ndarray) -> float:
+                  rotation: np.ndarray, gain: float, t0_s: float, env: np.ndarray) -> float:
     """scipy's ``select_initial_step`` (Hairer, Norsett and Wanner, Sec. II.4) for order 8."""
     scale = atol + np.abs(y0) * rtol
     d0 = _rms(y0 / scale)
@@ -98,7 +131,7 @@ def _initial_step(y0: np.ndarray, f0: np.ndarray, t_span: float, rtol: float, at
     h0 = min(h0, t_span)
     y1 = y0 + h0 * f0
     f1 = np.empty(6)
-    _rhs(y1, f1, params, law_x, mode, current_a, rotation)
+    _rhs(y1, f1, params, law_x, mode, current_a, rotation, gain, t0_s + h0, env)
     d2 = _rms((f1 - f0) / scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
@@ -110,12 +143,13 @@ def _initial_step(y0: np.ndarray, f0: np.ndarray, t_span: float, rtol: float, at
 @njit(cache=True)
 def integrate(y0: np.ndarray, t0_s: float, t1_s: float, h_s: float, rtol: float, atol: float,
               params: np.ndarray, law_x: np.ndarray, mode: int, current_a: float,
-              rotation: np.ndarray) -> tuple:
+              rotation: np.ndarray, gain: float, env: np.ndarray) -> tuple:
     """Integrate from t0_s to t1_s exactly.
 
-    ``h_s`` is the first step to try (<= 0: select one). Returns (y1, next step to try [s],
-    right-hand-side evaluations, max |I| flown [A]). The returned step lets a caller that advances
-    one control period at a time continue with the step-size history intact.
+    ``h_s`` is the first step to try (<= 0: select one); ``gain`` the overdrive K of the
+    continuous law. Returns (y1, next step to try [s], right-hand-side evaluations, max |I| flown
+    [A], integral of I^2 dt [A^2 s]). The returned step lets a caller that advances one control
+    period at a time continue with the step-size history intact.
     """
     y = y0.copy()
     t = t0_s
@@ -123,13 +157,17 @@ def integrate(y0: np.ndarray, t0_s: float, t1_s: float, h_s: float, rtol: float,
     f = np.empty(6)
     y_stage = np.empty(6)
     y_new = np.empty(6)
-    max_current = abs(_rhs(y, f, params, law_x, mode, current_a, rotation))
+    stage_current = np.empty(_N_STAGES + 1)
+    current_now = _rhs(y, f, params, law_x, mode, current_a, rotation, gain, t, env)
+    max_current = abs(current_now)
+    energy = 0.0
     nfev = 1
     span = t1_s - t0_s
     if span <= 0.0:
-        return y, h_s, nfev, max_current
+        return y, h_s, nfev, max_current, energy
     if h_s <= 0.0:
-        h_abs = _initial_step(y, f, span, rtol, atol, params, law_x, mode, current_a, rotation)
+        h_abs = _initial_step(y, f, span, rtol, atol, params, law_x, mode, current_a, rotation,
+                              gain, t, env)
         nfev += 1
     else:
         h_abs = h_s
@@ -145,21 +183,24 @@ def integrate(y0: np.ndarray, t0_s: float, t1_s: float, h_s: float, rtol: float,
                 t_new = t1_s
             h = t_new - t
             k[0, :] = f
+            stage_current[0] = current_now
             for s in range(1, _N_STAGES):
                 for j in range(6):
                     acc = 0.0
                     for q in range(s):
                         acc += _A[s, q] * k[q, j]
                     y_stage[j] = y[j] + h * acc
-                c = abs(_rhs(y_stage, k[s], params, law_x, mode, current_a, rotation))
-                max_current = max(max_current, c)
+                stage_current[s] = _rhs(y_stage, k[s], params, law_x, mode, current_a, rotation,
+                                        gain, t + _C[s] * h, env)
+                max_current = max(max_current, abs(stage_current[s]))
             for j in range(6):
                 acc = 0.0
                 for q in range(_N_STAGES):
                     acc += _B[q] * k[q, j]
                 y_new[j] = y[j] + h * acc
-            c = abs(_rhs(y_new, k[_N_STAGES], params, law_x, mode, current_a, rotation))
-            max_current = max(max_current, c)
+            stage_current[_N_STAGES] = _rhs(y_new, k[_N_STAGES], params, law_x, mode, current_a,
+                                            rotation, gain, t_new, env)
+            max_current = max(max_current, abs(stage_current[_N_STAGES]))
             nfev += _N_STAGES
             err5 = 0.0
             err3 = 0.0
@@ -190,7 +231,12 @@ def integrate(y0: np.ndarray, t0_s: float, t1_s: float, h_s: float, rtol: float,
                 break
             h_abs *= max(_MIN_FACTOR, _SAFETY * error_norm**_ERROR_EXPONENT)
             rejected = True
+        acc = 0.0
+        for q in range(_N_STAGES):
+            acc += _B[q] * stage_current[q] * stage_current[q]
+        energy += h * acc
         t = t_new
         y[:] = y_new
         f[:] = k[_N_STAGES]
-    return y, h_carry, nfev, max_current
+        current_now = stage_current[_N_STAGES]
+    return y, h_carry, nfev, max_current, energy

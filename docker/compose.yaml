@@ -1,0 +1,83 @@
+# edt in containers: one service per node, ros2 bag record and a one-shot goal sender.
+#
+#   cd docker && docker compose up --exit-code-from goal
+#
+# builds the image (docker/Dockerfile, context: the repository root), flies the orbit_raising
+# scenario with the shipped parameter files, and records the edt topics to
+# docker/recordings/rosbag2_<date>-<time>/ on the host. When the goal service exits (with the
+# Transfer result code), --exit-code-from stops the other services with SIGINT, which closes the
+# bag. Plain `docker compose up` flies the same and keeps the nodes running until Ctrl-C (which
+# also closes the bag). Then plot it on the host (`./edt report docker/recordings/<bag>`) or here:
+#   docker compose run --rm report /bags/<bag>
+#
+# Network: host networking and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, so DDS discovery and
+# traffic stay on the host's loopback (the project's network rule); set ROS_DOMAIN_ID to keep
+# the graph apart from other ROS 2 graphs on the host. EDT_UID/EDT_GID: owner of the bag files
+# (default 1000:1000; e.g. EDT_UID=$(id -u) EDT_GID=$(id -g) docker compose up ...).
+name: edt
+
+x-edt: &edt
+  image: edt:kilted
+  build:
+    context: ..
+    dockerfile: docker/Dockerfile
+  network_mode: host
+  init: true
+  stop_signal: SIGINT
+  stop_grace_period: 30s
+  environment: &edt-env
+    ROS_DOMAIN_ID: ${ROS_DOMAIN_ID:-0}
+    ROS_AUTOMATIC_DISCOVERY_RANGE: LOCALHOST
+    FASTDDS_BUILTIN_TRANSPORTS: UDPv4
+    RMW_IMPLEMENTATION: rmw_fastrtps_cpp
+
+services:
+  plant:
+    <<: *edt
+    # expected_subscribers 3: guidance, current_controller and the recorder, so that the first
+    # step is published only when the bag records it
+    command: [ros2, run, edt_sim, plant, --ros-args, -r, "__ns:=/edt",
+              --params-file, /ws/install/edt_sim/share/edt_sim/config/plant.yaml,
+              -p, "expected_subscribers:=3"]
+
+  guidance:
+    <<: *edt
+    command: [ros2, run, edt_guidance, guidance, --ros-args, -r, "__ns:=/edt",
+              --params-file, /ws/install/edt_guidance/share/edt_guidance/config/guidance.yaml]
+
+  current_controller:
+    <<: *edt
+    command: [ros2, run, edt_guidance, current_controller, --ros-args, -r, "__ns:=/edt",
+              --params-file, /ws/install/edt_guidance/share/edt_guidance/config/current_controller.yaml]
+
+  recorder:
+    <<: *edt
+    user: "${EDT_UID:-1000}:${EDT_GID:-1000}"
+    environment:
+      <<: *edt-env
+      HOME: /tmp
+    working_dir: /bags
+    volumes:
+      - ./recordings:/bags
+    command: [ros2, bag, record, -s, mcap, --use-sim-time,
+              --qos-profile-overrides-path, /ws/install/edt_tools/share/edt_tools/config/record_qos.yaml,
+              --topics, /edt/elements, /edt/tether_current, /edt/current_law]
+
+  goal:
+    <<: *edt
+    restart: "no"
+    depends_on: [plant, guidance, current_controller, recorder]
+    command: [ros2, run, edt_tools, send_goal, --ros-args, -r, "__ns:=/edt",
+              --params-file, /ws/install/edt_tools/share/edt_tools/config/send_goal.yaml]
+
+  report:
+    <<: *edt
+    profiles: [report]
+    user: "${EDT_UID:-1000}:${EDT_GID:-1000}"
+    environment:
+      <<: *edt-env
+      HOME: /tmp
+    volumes:
+      - ./recordings:/bags
+    entrypoint: [/entrypoint.sh, ros2, run, edt_tools, report]
+    command: [--help]

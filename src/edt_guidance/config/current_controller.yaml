@@ -1,0 +1,17 @@
+# Parameters of the current-controller node (ros2 run edt_guidance current_controller).
+# The key "/**/current_controller" applies under any namespace. The current limit comes with
+# each CurrentLaw message (the goal's limit), not from here.
+/**/current_controller:
+  ros__parameters:
+    use_sim_time: true               # sim time from the plant's /clock
+    law_timeout_s: 2.0               # [s] wall time to wait for the next segment's law before 0 A
+    tether_length_km: 15.0           # [km] for the motional EMF (vehicle.tether_length_km)
+    env_gravity: point               # environment.gravity: point | j2
+    env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf
+    env_tilt_deg: 0.0                # [deg] environment.tilt_deg (tilted_dipole)
+    env_longitude_deg: 0.0           # [deg] environment.longitude_deg (tilted_dipole)
+    env_igrf_degree: 13              # [-] environment.igrf_degree (igrf)
+    env_epoch_utc: "2003-01-01T00:00:00Z"   # environment.epoch_utc: t = 0
+    env_plasma: inertial             # environment.plasma: inertial | corotating
+    tether_resistance_ohm: -1.0      # [ohm] vehicle.tether_resistance_ohm; < 0: from the length
+    power_limit_w: 0.0               # [W] vehicle.power_limit_W; 0: no power limit

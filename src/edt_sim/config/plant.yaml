@@ -1,0 +1,21 @@
+# Parameters of the plant node (ros2 run edt_sim plant). ROS 2 parameter-file layout; the key
+# "/**/plant" applies to the node named plant under any namespace (-r __ns:=/edt).
+# These values fly the orbit_raising scenario (Tragesser & San 2003, Eqs. 18-21) at a 10 s
+# control period. `edt transfer` and transfer.launch.py overlay a scenario's values on this file;
+# the mapping scenario key -> parameter is in docs/parameters.md.
+/**/plant:
+  ros__parameters:
+    initial_a_km: 6878.0             # [km] initial semimajor axis (scenario initial.a_km)
+    initial_e: 0.02                  # [-] initial eccentricity (initial.e)
+    initial_inclination_deg: 30.0    # [deg] to the magnetic equator (initial.i_deg)
+    initial_raan_deg: 0.0            # [deg] ascending node (initial.raan_deg)
+    initial_argp_deg: 30.0           # [deg] argument of periapsis (initial.argp_deg)
+    initial_nu_deg: 0.0              # [deg] true anomaly (initial.nu_deg)
+    mass_kg: 1000.0                  # [kg] total system mass (vehicle.mass_kg)
+    tether_length_km: 15.0           # [km] tether length (vehicle.tether_length_km)
+    current_limit_a: 5.0             # [A] larger |I| commands are clipped (vehicle.current_limit_A)
+    control_period_s: 10.0           # [s] sim time advanced per current command (--control-period)
+    rtol: 1.0e-10                    # [-] integrator relative tolerance
+    atol: 1.0e-10                    # [km, km/s] integrator absolute tolerance
+    command_timeout_s: 5.0           # [s] wall time without a command before holding 0 A
+    expected_subscribers: 2          # [-] elements subscribers before step 0 (guidance, controller; +1 per recorder)

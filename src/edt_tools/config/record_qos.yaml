@@ -1,0 +1,17 @@
+# QoS overrides for `ros2 bag record --qos-profile-overrides-path` of the edt topics under the
+# namespace /edt (the compose file's): the recorder subscribes with the nodes' own QoS, keep-all
+# and reliable on the per-step topics, so the bag holds every message of every step, and
+# transient-local on the latched current law. transfer.launch.py writes the same for its namespace.
+/edt/elements:
+  history: keep_all
+  reliability: reliable
+  durability: volatile
+/edt/tether_current:
+  history: keep_all
+  reliability: reliable
+  durability: volatile
+/edt/current_law:
+  history: keep_last
+  depth: 1
+  reliability: reliable
+  durability: transient_local

@@ -1,0 +1,268 @@
+"""In-process transfers on the realistic plant (J2, tilted or IGRF field, circuit, power limit).
+
+Used by ``flight.fly`` whenever a scenario leaves the paper's ideal model (an ``environment:``
+other than point gravity and the aligned dipole, a power limit, or free elements). Two guidances:
+
+- ``precise`` (the environment-aware scheme of ``j2_targeting``): mean elements, the J2-drifting
+  target, the field-aware matrix and the power-aware TOF;
+- ``paper``: the paper's scheme as it is (osculating elements, the analytic matrix, a fixed target),
+  told only the field's polarity (its X is negated when the field points the other way from the
+  paper's dipole, as the Earth's real field does): what a user of the paper gets on this plant.
+
+The controller's job is done here as in the node: each control period the commanded current is
+clipped into the interval feasible under both the current and the peak power limit
+(``tether_circuit.clip_current``) with V_emf at the period's start state; with continuous current
+the plant's right-hand side applies the same clip at every evaluation, and the power figures are
+sampled every ``CONTINUOUS_SAMPLE_S``. Results carry the final errors in mean elements
+(``mean_elements``) against the target where it is at the end, the osculating errors beside them,
+and the EMF and power figures.
+"""
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from edt_guidance.core.current_law import sampled_current_a
+from edt_guidance.core.j2_targeting import (
+    AwareOptions,
+    AwareSchedule,
+    MovingTarget,
+    PlantModel,
+    sampled_mean_perigee_current_a,
+)
+from edt_guidance.core.segments import NS_PER_S, SegmentSchedule
+from edt_sim.core.elements import orbit_angles, wrap_pi
+from edt_sim.core.environment import field_t
+from edt_sim.core.mean_elements import mean_elements
+from edt_sim.core.plant import TetherPlant
+from edt_sim.core.tether_circuit import BOUND_NAMES, BOUND_POWER, clip_current, supply_power_w
+
+from edt_tools.flight import FlightResult, LawRecord, control_period_ns
+from edt_tools.scenario import Scenario
+
+CONTINUOUS_SAMPLE_S: float = 60.0
+"""Sampling interval of the EMF and power figures in continuous-current flights [s]."""
+MAX_FLIGHT_S: float = 3.0e7
+"""A transfer still running after this much simulated time is stopped (about 350 days) [s]."""
+
+
+def is_realistic(scenario: Scenario) -> bool:
+    """True if the scenario needs the realistic plant (else the paper's path, unchanged)."""
+    return (not scenario.environment.is_ideal or scenario.vehicle.power_limit_w < math.inf
+            or bool(scenario.free))
+
+
+def field_polarity(plant: TetherPlant) -> float:
+    """+1 if the field points like the paper's dipole (south at the equator), -1 if reversed."""
+    bz = 0.0
+    r = 7000.0
+    for k in range(12):
+        lon = 2.0 * math.pi * k / 12.0
+        bz += field_t(r * math.cos(lon), r * math.sin(lon), 0.0, 0.0, plant.params, plant.circuit_env)[2]
+    return 1.0 if bz < 0.0 else -1.0
+
+
+@dataclass
+class PowerStats:
+    """EMF and supply power over the recorded steps (P > 0 delivered, < 0 harvested)."""
+
+    samples: int = 0
+    max_power_w: float = -math.inf
+    min_power_w: float = math.inf
+    sum_power_w: float = 0.0
+    max_abs_emf_v: float = 0.0
+    sum_abs_emf_v: float = 0.0
+    power_bound_steps: int = 0
+    current_bound_steps: int = 0
+
+    def add(self, power_w: float, emf_v: float, bound: int) -> None:
+        self.samples += 1
+        self.max_power_w = max(self.max_power_w, power_w)
+        self.min_power_w = min(self.min_power_w, power_w)
+        self.sum_power_w += power_w
+        self.max_abs_emf_v = max(self.max_abs_emf_v, abs(emf_v))
+        self.sum_abs_emf_v += abs(emf_v)
+        if bound == BOUND_POWER:
+            self.power_bound_steps += 1
+        elif BOUND_NAMES[bound] == "current":
+            self.current_bound_steps += 1
+
+    def json(self) -> dict[str, float | int]:
+        n = max(self.samples, 1)
+        return {"samples": self.samples, "max_power_W": self.max_power_w,
+                "min_power_W": self.min_power_w, "mean_power_W": self.sum_power_w / n,
+                "max_abs_emf_V": self.max_abs_emf_v, "mean_abs_emf_V": self.sum_abs_emf_v / n,
+                "power_bound_steps": self.power_bound_steps,
+                "current_bound_steps": self.current_bound_steps}
+
+
+@dataclass
+class RealisticResult(FlightResult):
+    """A :class:`FlightResult` with the realistic figures."""
+
+    guidance: str = "precise"
+    mean_final: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    target_final: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    mean_errors: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    """Mean final minus the target at the end, [a, e, i, Omega, omega] (free ones: not targeted)."""
+    osculating_errors: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    power: PowerStats = field(default_factory=PowerStats)
+    resistance_ohm: float = 0.0
+    power_limit_w: float = math.inf
+    stopped: str = ""
+    """Why the flight stopped early ('' if the guidance finished)."""
+
+    def extra_json(self) -> dict:
+        names = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
+
+        def errs(v: np.ndarray) -> dict[str, float]:
+            return {n: (math.degrees(x) if n.endswith("_deg") else float(x))
+                    for n, x in zip(names, v, strict=True)}
+
+        env = self.scenario.environment
+        return {
+            "environment": {"gravity": env.gravity, "field": env.field, "plasma": env.plasma,
+                            "igrf_degree": env.igrf_degree, "epoch_utc": env.epoch_utc,
+                            "tilt_deg": env.tilt_deg, "longitude_deg": env.longitude_deg},
+            "guidance_realistic": self.guidance,
+            "free": list(self.scenario.free),
+            "tether_resistance_ohm": self.resistance_ohm,
+            "power_limit_W": None if math.isinf(self.power_limit_w) else self.power_limit_w,
+            "mean_error": errs(self.mean_errors),
+            "osculating_error": errs(self.osculating_errors),
+            "target_at_end": errs(np.concatenate([self.target_final[:1], self.target_final[1:2],
+                                                  self.target_final[2:5]])),
+            "power": self.power.json(),
+            "stopped": self.stopped,
+        }
+
+
+def _errors(elements: np.ndarray, target: np.ndarray) -> np.ndarray:
+    return np.array([elements[0] - target[0], elements[1] - target[1], elements[2] - target[2],
+                     wrap_pi(elements[3] - target[3]), wrap_pi(elements[4] - target[4])])
+
+
+def _law_now_a(plant: TetherPlant, x_a: np.ndarray, overdrive: float, aware_plan=None) -> float:
+    y = plant.state
+    cos_nu, sin_nu, cos_u, sin_u = orbit_angles(*y, plant.params[0])
+    if aware_plan is not None:
+        argp_m = aware_plan.argp_ref_rad + aware_plan.argp_rate_rad_s * (plant.t_s - aware_plan.t_ref_s)
+        cw, sw = math.cos(argp_m), math.sin(argp_m)
+        cos_nu, sin_nu = cos_u * cw + sin_u * sw, sin_u * cw - cos_u * sw
+    law = (x_a[0] + x_a[1] * cos_nu + x_a[2] * sin_nu + x_a[3] * (cos_u * cos_u - sin_u * sin_u)
+           + x_a[4] * 2.0 * sin_u * cos_u)
+    return law if overdrive == 1.0 else overdrive * law
+
+
+def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | None,
+                  aware_options: AwareOptions | None = None,
+                  max_flight_s: float = MAX_FLIGHT_S) -> RealisticResult:
+    """Fly the scenario on the realistic plant with the scenario's guidance mode; a flight still
+    going after ``max_flight_s`` is stopped (``stopped`` says so)."""
+    veh = scenario.vehicle
+    plant = TetherPlant(scenario.initial, veh, environment=scenario.environment)
+    mode = getattr(scenario.options, "mode", "paper")
+    result = RealisticResult(scenario=scenario, segments=segments, control_period_s=control_period_s,
+                             guidance=mode, resistance_ohm=veh.resistance_ohm,
+                             power_limit_w=veh.power_limit_w)
+    model = PlantModel.of(plant)
+    target = MovingTarget(np.asarray(scenario.target.elements, dtype=float),
+                          drift=scenario.environment.gravity == "j2")
+    options = aware_options or AwareOptions(free=scenario.free)
+    dt_s = None if control_period_s is None else control_period_ns(control_period_s) / NS_PER_S
+    polarity = field_polarity(plant)
+    if mode == "precise":
+        schedule = AwareSchedule(target, segments, model, options, dt_s)
+    else:
+        schedule = SegmentSchedule(scenario.target, segments, veh.current_limit_a, veh.mass_kg,
+                                   veh.tether_length_km, scenario.options, control_period_s=dt_s)
+    wall0 = time.perf_counter()
+    r_ohm, i_lim, p_max = veh.resistance_ohm, veh.current_limit_a, veh.power_limit_w
+    t_ns = 0
+    while True:
+        if mode == "precise":
+            plan = schedule.update(t_ns, plant.state)
+        else:
+            plan = schedule.update(t_ns, plant.elements)
+        if schedule.finished:
+            break
+        if t_ns / NS_PER_S > max_flight_s or plant.t_s > max_flight_s:
+            result.stopped = f"flight time above {max_flight_s:g} s"
+            break
+        current_plan = schedule.plan
+        if mode == "precise":
+            x_a, overdrive, kind = current_plan.x_a, 1.0, current_plan.kind
+            tof = current_plan.tof_s
+        else:
+            x_a = polarity * current_plan.solution.x_a
+            overdrive, kind, tof = current_plan.overdrive, current_plan.kind, current_plan.solution.tof_s
+        if plan is not None:
+            result.laws.append(LawRecord(t_ns / NS_PER_S, current_plan.duration_s, tof,
+                                         list(map(float, x_a)), overdrive, kind))
+        if dt_s is None:
+            end_s = schedule.end_ns / NS_PER_S
+            while plant.t_s < end_s - 1e-9:
+                if plant.t_s > max_flight_s:
+                    break
+                chunk = min(CONTINUOUS_SAMPLE_S, end_s - plant.t_s)
+                emf = plant.emf_v()
+                aware = current_plan if mode == "precise" else None
+                law_now = _law_now_a(plant, x_a, overdrive, aware)
+                current, bound = clip_current(max(-i_lim, min(i_lim, law_now)), emf, r_ohm, i_lim, p_max)
+                result.power.add(supply_power_w(current, emf, r_ohm), emf, bound)
+                if aware is not None:
+                    stats = plant.fly_law_mean_perigee(chunk, x_a, aware.argp_ref_rad,
+                                                       aware.argp_rate_rad_s, aware.t_ref_s)
+                else:
+                    stats = plant.fly_law(chunk, x_a, overdrive)
+                result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
+            t_ns = schedule.end_ns if plant.t_s >= end_s - 1e-9 else int(round(plant.t_s * NS_PER_S))
+        else:
+            if mode == "precise":
+                command, _ = sampled_mean_perigee_current_a(current_plan, plant.elements, plant.t_s,
+                                                            dt_s, i_lim)
+            else:
+                command, _ = sampled_current_a(x_a, plant.elements, dt_s, i_lim, overdrive)
+            emf = plant.emf_v()
+            current, bound = clip_current(command, emf, r_ohm, i_lim, p_max)
+            result.power.add(supply_power_w(current, emf, r_ohm), emf, bound)
+            plant.step_sampled(dt_s, current)
+            result.max_abs_current_a = max(result.max_abs_current_a, abs(current))
+            t_ns += control_period_ns(dt_s)
+            result.steps += 1
+    result.wall_s = time.perf_counter() - wall0
+    result.flight_time_s = plant.t_s
+    result.final = plant.elements
+    result.target_final = target.at(plant.t_s, model)
+    result.mean_final = mean_elements(plant.state, plant.t_s, plant.params, plant.circuit_env)
+    result.mean_errors = _errors(result.mean_final, result.target_final)
+    result.osculating_errors = _errors(result.final, result.target_final)
+    result.errors = result.mean_errors if scenario.environment.gravity == "j2" else result.osculating_errors
+    result.rhs_evaluations = plant.rhs_evaluations
+    result.ohmic_energy_a2s = plant.ohmic_energy_a2s
+    return result
+
+
+def summary_lines(result: RealisticResult) -> list[str]:
+    """The realistic figures as text lines (after the common result table)."""
+    data = result.extra_json()
+    env = data["environment"]
+    p = data["power"]
+    lines = [f"realistic plant: gravity {env['gravity']}, field {env['field']}"
+             + (f" (degree {env['igrf_degree']})" if env["field"] == "igrf" else "")
+             + f", plasma {env['plasma']}, epoch {env['epoch_utc']}; guidance {data['guidance_realistic']}"
+             + (f", free {', '.join(data['free'])}" if data["free"] else ""),
+             f"  circuit: R {data['tether_resistance_ohm']:.1f} ohm, power limit "
+             + ("none" if data["power_limit_W"] is None else f"{data['power_limit_W']:.0f} W"),
+             f"  |V_emf| max {p['max_abs_emf_V']:.0f} V, mean {p['mean_abs_emf_V']:.0f} V; "
+             f"P max {p['max_power_W']:.0f} W, mean {p['mean_power_W']:.0f} W, min {p['min_power_W']:.0f} W; "
+             f"power-bound samples {p['power_bound_steps']} of {p['samples']}",
+             f"{'error vs target at end':<24}{'mean':>14}{'osculating':>14}"]
+    for key in ("a_km", "e", "i_deg", "raan_deg", "argp_deg"):
+        free = key[:-4] in data["free"] if key.endswith("_deg") else False
+        lines.append(f"  {key:<22}{data['mean_error'][key]:>14.3e}{data['osculating_error'][key]:>14.3e}"
+                     + ("  (free)" if free else ""))
+    if data["stopped"]:
+        lines.append(f"  stopped: {data['stopped']}")
+    return lines

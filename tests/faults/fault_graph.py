@@ -1,0 +1,297 @@
+"""Running the node graph with faults injected, and reading back what it recorded.
+
+Two ways to drive the graph, both with the real node executables in separate processes, each run
+in its own ROS domain and namespace:
+
+- :func:`fly_faulted` runs ``edt transfer``'s own orchestrator (``transfer.fly_graph``) in this
+  process, with an ``on_progress`` hook that kills nodes mid-flight (what ``edt transfer`` does
+  about it is the behaviour under test);
+- :class:`LiveGraph` starts the nodes itself (``graph_processes.Graph``) and talks to the
+  guidance with its own action client on a private rclpy Context: for faults where no
+  orchestrator must intervene (a dead plant), for relays between nodes, and for goal after goal
+  through one graph.
+
+Every wait is bounded; :meth:`LiveGraph.close` and ``fly_graph`` stop every process they started.
+"""
+
+import itertools
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from edt_tools.bag_reader import BagContents, read_bag
+from edt_tools.flight import FlightResult, fly
+from edt_tools.graph_processes import Graph
+from edt_tools.scenario import Scenario, scenario_from_dict
+from edt_tools.transfer import (
+    Supervision,
+    TransferError,
+    fly_graph,
+    graph_environment,
+    node_parameters,
+    write_parameter_files,
+)
+from paper_bands import TO_PRINTED, half_amplitude
+
+HERE = Path(__file__).resolve().parent
+_DOMAINS = itertools.count(0)
+
+PERIOD_S = 60.0
+"""Control period of the fault runs [s] (short flights: a few hundred steps)."""
+
+
+def unique_domain() -> int:
+    """A ROS_DOMAIN_ID for one run (0-101 are valid); offset from the integration tests' ids."""
+    return 20 + (os.getpid() * 7 + 40 + next(_DOMAINS)) % 80
+
+
+def short_scenario(delta_a_km: float = 40.0, segments: int = 3, name: str = "fault_raise") -> Scenario:
+    """Orbit raising from the paper's initial orbit by ``delta_a_km``: 726 steps at 60 s for 40 km."""
+    return scenario_from_dict({
+        "name": name,
+        "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5},
+        "initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
+        "change": {"a_km": delta_a_km},
+        "guidance": {"segments": segments},
+    })
+
+
+def reference(scenario: Scenario, segments: int, period_s: float = PERIOD_S) -> FlightResult:
+    """The fault-free flight: ``edt simulate``'s sampled mode in-process (the graph flies the same
+    algorithm, equal to 1e-6 km; tests/integration)."""
+    return fly(scenario, segments=segments, control_period_s=period_s)
+
+
+def errors_printed(data: dict) -> np.ndarray:
+    err = data["error"]
+    return np.array([err["a_km"], err["e"], err["i_deg"], err["raan_deg"], err["argp_deg"]])
+
+
+def band_violations(scenario: Scenario, ref: FlightResult, errors: np.ndarray) -> list[str]:
+    """Elements whose error is outside the band of the fault-free flight: |err - err_ref| > 2 h
+    (h: the short-period half-amplitude of each osculating error, tests/paper_bands.py; two
+    osculating samples of the same mean error differ by at most 2 h) and not smaller than the
+    reference's."""
+    h = half_amplitude(scenario, ref)
+    ref_err = ref.errors * TO_PRINTED
+    bad = []
+    for k, name in enumerate(("a_km", "e", "i_deg", "raan_deg", "argp_deg")):
+        if abs(errors[k] - ref_err[k]) > 2.0 * h[k] and abs(errors[k]) > abs(ref_err[k]):
+            bad.append(f"{name}: {errors[k]:.5g} vs fault-free {ref_err[k]:.5g} (h {h[k]:.3g})")
+    return bad
+
+
+@dataclass
+class FaultedRun:
+    data: dict | None
+    error: TransferError | None
+    bag: BagContents | None
+    bag_path: Path
+    run_dir: Path
+    events: dict = field(default_factory=dict)
+    wall_s: float = 0.0
+
+
+def fly_faulted(tmp: Path, scenario: Scenario, segments: int, hook, supervision: Supervision | None = None,
+                overrides: dict | None = None, timeout_s: float = 90.0) -> FaultedRun:
+    """``edt transfer``'s orchestrator with ``hook(view, events)`` called about every 50 ms."""
+    events: dict = {}
+    domain = unique_domain()
+    t0 = time.monotonic()
+    data, error = None, None
+    try:
+        data = fly_graph(scenario, segments, PERIOD_S, tmp / "bag", tmp / "run",
+                         namespace=f"/edt_fault_{os.getpid()}_{domain}", quiet=True, timeout_s=timeout_s,
+                         supervision=supervision, on_progress=lambda view: hook(view, events),
+                         overrides=overrides, domain_id=domain)
+    except TransferError as err:
+        error = err
+    wall = time.monotonic() - t0
+    bag = read_bag(tmp / "bag") if (tmp / "bag").exists() else None
+    return FaultedRun(data, error, bag, tmp / "bag", tmp / "run", events, wall)
+
+
+def law_window_s(law) -> tuple[float, float]:
+    """(start, end) of a CurrentLaw's segment [sim s]."""
+    start = law.segment_start.sec + law.segment_start.nanosec * 1e-9
+    return start, start + law.segment_duration_s
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process [s] (/proc/<pid>/stat)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def rss_kib(pid: int) -> int:
+    """Resident memory of a process [KiB] (VmRSS of /proc/<pid>/status)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1])
+    raise RuntimeError(f"no VmRSS for pid {pid}")
+
+
+def alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    try:  # a zombie is not alive
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+class LiveGraph:
+    """Node processes started by the test, and an action client on a private Context."""
+
+    def __init__(self, tmp: Path, scenario: Scenario, period_s: float = PERIOD_S,
+                 names: tuple[str, ...] = ("recorder", "guidance", "current_controller", "plant"),
+                 overrides: dict | None = None, remaps: dict[str, list[str]] | None = None,
+                 expected_subscribers: int | None = None) -> None:
+        import rclpy
+        from edt_sim.ros_common import TRANSFER_ACTION
+        from rclpy.action import ActionClient
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.node import Node
+
+        from edt_msgs.action import Transfer
+
+        self.scenario = scenario
+        self.period_s = period_s
+        self.domain = unique_domain()
+        self.namespace = f"/edt_live_{os.getpid()}_{self.domain}"
+        self.run_dir = tmp / "run"
+        self.bag_path = tmp / "bag"
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        bag = self.bag_path if "recorder" in names else None
+        subscribers = expected_subscribers if expected_subscribers is not None else (
+            sum(n in names for n in ("recorder", "guidance", "current_controller")))
+        params = node_parameters(scenario, period_s, bag, expected_subscribers=subscribers)
+        for node, values in (overrides or {}).items():
+            params.setdefault(node, {}).update(values)
+        self.files = write_parameter_files(params, self.run_dir)
+        self.remaps = remaps or {}
+        env = graph_environment()
+        env["ROS_DOMAIN_ID"] = str(self.domain)
+        self.graph = Graph(log_dir=self.run_dir, namespace=self.namespace, env=env)
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=self.domain)
+        self.node = Node("fault_test", namespace=self.namespace, context=self.context)
+        self.Transfer = Transfer
+        self.client = ActionClient(self.node, Transfer, TRANSFER_ACTION)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.closed = False
+        try:
+            for name in names:
+                self.start(name)
+        except BaseException:
+            self.close()
+            raise
+
+    def start(self, name: str):
+        """Start (or start again) one of the graph's nodes."""
+        return self.graph.start(name, self.files[name], extra_args=self.remaps.get(name))
+
+    def start_script(self, name: str, script: Path, parameters: dict, extra_args: list[str] | None = None):
+        """Start a helper node (a Python script of the tests) in the graph's namespace."""
+        import yaml
+
+        path = self.run_dir / f"{name}.params.yaml"
+        path.write_text(yaml.safe_dump({"/**": {"ros__parameters": parameters}}))
+        return self.graph.start(name, path, command=[sys.executable, str(script)], extra_args=extra_args)
+
+    def spin_until(self, predicate, timeout_s: float, what: str) -> None:
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"timed out after {timeout_s:g} s waiting for {what}")
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def spin_for(self, seconds: float) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def goal(self, scenario: Scenario | None = None, segments: int | None = None, change=None):
+        """The scenario's goal (absolute target), or a change ``[a_km, e, i, raan, argp]`` (rad)."""
+        sc = scenario or self.scenario
+        goal = self.Transfer.Goal(segments=segments or sc.segments,
+                                  current_limit_a=sc.vehicle.current_limit_a, control_period_s=self.period_s)
+        values = sc.target.elements if change is None else change
+        goal.is_change = change is not None
+        (goal.a_km, goal.e, goal.inclination_rad, goal.raan_rad, goal.argp_rad) = (float(v) for v in values)
+        return goal
+
+    def send(self, goal, timeout_s: float = 60.0, feedback=None):
+        """Send a goal (re-sent while the guidance has no elements yet); return its goal handle."""
+        self.spin_until(self.client.server_is_ready, timeout_s, "the Transfer action server")
+        future = self.client.send_goal_async(goal, feedback_callback=feedback)
+        self.spin_until(future.done, timeout_s, "the goal response")
+        return future.result()
+
+    def result(self, handle, timeout_s: float = 120.0):
+        future = handle.get_result_async()
+        self.spin_until(future.done, timeout_s, "the transfer result")
+        return future.result().result
+
+    def fly(self, goal, timeout_s: float = 120.0, feedback=None):
+        """Send a goal and wait for its result (a PLANT_LOST before the first elements: again)."""
+        deadline = time.monotonic() + 30.0
+        while True:
+            result = self.result(self.send(goal, feedback=feedback), timeout_s)
+            if result.error_code != self.Transfer.Result.PLANT_LOST or time.monotonic() > deadline:
+                return result
+            time.sleep(0.1)
+
+    def pid(self, name: str) -> int:
+        return self.graph.nodes[name].process.pid
+
+    def close(self) -> dict[str, int]:
+        """Stop every node (SIGINT, then SIGKILL) and the client; return the exit codes."""
+        if self.closed:
+            return {}
+        self.closed = True
+        import rclpy
+
+        try:
+            codes = self.graph.stop_all()
+        finally:
+            self.executor.shutdown()
+            self.node.destroy_node()
+            rclpy.try_shutdown(context=self.context)
+        return codes
+
+    def __enter__(self) -> "LiveGraph":
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        self.close()
+
+
+def duplicates(steps: np.ndarray) -> dict[int, int]:
+    """Steps that occur more than once, with their counts."""
+    values, counts = np.unique(steps, return_counts=True)
+    return {int(v): int(c) for v, c in zip(values, counts, strict=True) if c > 1}
+
+
+def stamps_ns(t_s: np.ndarray) -> np.ndarray:
+    return np.round(np.asarray(t_s) * 1e9).astype(np.int64)
+
+
+def commands_by_step(bag: BagContents) -> dict[int, set[float]]:
+    """Every distinct current commanded for each step (duplicates of a step must agree)."""
+    out: dict[int, set[float]] = {}
+    for step, current in zip(bag.current_step, bag.current_a, strict=True):
+        out.setdefault(int(step), set()).add(float(current))
+    return out
+
+
+def deg(x: float) -> float:
+    return math.degrees(x)
+

@@ -1,0 +1,310 @@
+"""Faults injected into the running graph (separate processes, kill -9 mid-transfer, lossy links).
+
+Every case is asserted on what the recorder wrote (the bag), on the result, and on process
+state; never on log text. The short transfer (orbit raising by 40 km from the paper's orbit,
+3 segments at a 60 s control period: 726 steps) keeps each case to seconds.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from edt_tools.bag_reader import read_bag
+from edt_tools.bag_recovery import bag_is_complete, mcap_file, reindex_bag
+from fault_graph import (
+    HERE,
+    PERIOD_S,
+    LiveGraph,
+    Supervision,
+    alive,
+    band_violations,
+    commands_by_step,
+    cpu_seconds,
+    duplicates,
+    errors_printed,
+    fly_faulted,
+    law_window_s,
+    reference,
+    short_scenario,
+    stamps_ns,
+    unique_domain,
+)
+from numpy.testing import assert_allclose
+from paper_bands import TO_PRINTED
+
+ROOT = HERE.parents[1]
+SEGMENTS = 3
+FINE_FEEDBACK = {"guidance": {"feedback_period_steps": 20}}
+MEASURED: dict[str, dict] = {}
+"""Figures of each case, written to out/faults/measured.json for docs/faults.md."""
+
+
+@pytest.fixture(scope="module", autouse=True)
+def write_measured():
+    yield
+    out = ROOT / "out" / "faults"
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "measured_node_faults.json"
+    old = json.loads(path.read_text()) if path.exists() else {}
+    old.update(MEASURED)
+    path.write_text(json.dumps(old, indent=2, default=float) + "\n")
+
+
+def assert_same_final(data: dict, ref) -> None:
+    final = data["final"]
+    assert_allclose(final["a_km"], ref.final[0], rtol=0, atol=1e-6)
+    assert_allclose(final["e"], ref.final[1], rtol=0, atol=1e-9)
+    assert data["steps"] == ref.steps
+
+
+def assert_flown_as_commanded(bag, agree: bool = True) -> None:
+    """Each elements message of step k >= 1 carries a command the controller gave for step k - 1,
+    or 0 for a step re-published while the plant held 0 A; with ``agree``, every command of a step
+    is the same value (a step asked again is answered the same)."""
+    commands = commands_by_step(bag)
+    for step, current in zip(bag.elements_step, bag.elements_current_a, strict=True):
+        if step == 0:
+            continue
+        given = commands.get(int(step) - 1)
+        assert given is not None, f"step {step} flown without a command for step {step - 1}"
+        assert not agree or len(given) == 1, f"step {step - 1} has disagreeing commands {given}"
+        assert current in given or current == 0.0, f"step {step} flew {current} A, the command was {given}"
+
+
+def test_controller_killed_plant_holds_zero_amps_then_restarted_transfer_completes(tmp_path: Path) -> None:
+    sc = short_scenario()
+
+    def hook(view, ev):
+        fb = view.feedback
+        if "kill_wall" not in ev and fb is not None and fb.elapsed_s >= 20000.0:
+            view.graph.nodes["current_controller"].process.kill()
+            ev["kill_wall"], ev["kill_sim"] = time.monotonic(), fb.elapsed_s
+        if "kill_wall" in ev and "restart_wall" not in ev and view.restarts.get("current_controller"):
+            ev["restart_wall"] = time.monotonic()
+
+    run = fly_faulted(tmp_path, sc, SEGMENTS, hook, Supervision(restart_delay_s=2.5),
+                      overrides={"plant": {"command_timeout_s": 1.0}, **FINE_FEEDBACK})
+    assert run.error is None, run.error
+    assert run.data["restarts"] == {"current_controller": 1}
+    ref = reference(sc, SEGMENTS)
+    # the plant flew nothing while no command came: the flight is the fault-free one, exactly
+    assert_same_final(run.data, ref)
+    bag = run.bag
+    assert_allclose(np.unique(bag.elements_step), np.arange(ref.steps + 1))
+    assert_allclose(np.unique(bag.current_step), np.arange(ref.steps))
+    held = duplicates(bag.elements_step)
+    assert len(held) == 1, f"only the step the plant waited on is re-published: {held}"
+    (step, copies), = held.items()
+    assert copies >= 2, "re-published at least once after the command timeout"
+    rows = bag.elements_step == step
+    assert np.all(bag.elements[rows] == bag.elements[rows][0]), "no sim time advanced while held"
+    assert len(set(stamps_ns(bag.elements_t_s[rows]))) == 1
+    currents = sorted(bag.elements_current_a[rows], key=abs)
+    flown_before = next(iter(commands_by_step(bag)[step - 1]))
+    assert currents[:-1] == [0.0] * (copies - 1) and currents[-1] == flown_before, (
+        f"the original carries the flown current, every re-publish 0 A (held): {currents}")
+    assert step * PERIOD_S >= run.events["kill_sim"]
+    assert_flown_as_commanded(bag)
+    assert bag.law_active.all()
+    MEASURED["controller_killed"] = {
+        "held_step": step, "republished": copies - 1,
+        "dead_wall_s": run.events["restart_wall"] - run.events["kill_wall"],
+        "final_a_error_km": run.data["error"]["a_km"], "reference_a_error_km": float(ref.errors[0]),
+        "steps": run.data["steps"], "wall_s": run.wall_s}
+
+
+def test_guidance_killed_mid_segment_controller_flies_to_segment_end_then_zero_amps_and_goal_is_resent(
+        tmp_path: Path) -> None:
+    sc = short_scenario()
+
+    def hook(view, ev):
+        fb = view.feedback
+        active = [law for law in view.laws if law.active]
+        if "kill_sim" in ev or fb is None or not active or active[-1].segment_index != 1:
+            return
+        start, end = law_window_s(active[-1])
+        if fb.elapsed_s >= start + 0.5 * (end - start):
+            view.graph.nodes["guidance"].process.kill()
+            ev["kill_sim"], ev["kill_wall"] = fb.elapsed_s, time.monotonic()
+
+    run = fly_faulted(tmp_path, sc, SEGMENTS, hook, Supervision(restart_delay_s=1.0),
+                      overrides={"current_controller": {"law_timeout_s": 0.5}, **FINE_FEEDBACK})
+    assert run.error is None, run.error
+    assert run.data["restarts"] == {"guidance": 1}
+    bag = run.bag
+    active = [law for law in bag.laws if law.active]
+    assert [(law.segment_index, law.segment_count) for law in active] == [(0, 3), (1, 3), (0, 2), (1, 2)], \
+        "the resent goal asks for the interrupted segment and the one after it"
+    assert not bag.laws[-1].active
+    _, end = law_window_s(active[1])
+    new_start, _ = law_window_s(active[2])
+    assert end <= new_start
+    t = bag.current_t_s
+    # the last law flown from the kill to its segment's planned end ...
+    flown = (t >= run.events["kill_sim"]) & (t < end)
+    assert flown.sum() >= 5
+    assert bag.law_active[flown].all()
+    assert np.all(np.abs(bag.current_a[flown]) > 0)
+    # ... then 0 A, law inactive, until the restarted guidance's law takes over
+    resumed = np.nonzero((t >= end) & bag.law_active)[0][0]
+    coast = (t >= end) & (np.arange(len(t)) < resumed)
+    assert coast.sum() >= 1, "the guidance was dead at the segment end"
+    assert np.all(bag.current_a[coast] == 0.0) and not bag.law_active[coast].any()
+    assert t[resumed] >= new_start
+    assert_flown_as_commanded(bag, agree=False)  # a re-published step may meet the new law
+    # the transfer completes within the bands of the same transfer without the fault
+    ref = reference(sc, SEGMENTS)
+    assert band_violations(sc, ref, errors_printed(run.data)) == []
+    MEASURED["guidance_killed"] = {
+        "kill_sim_s": run.events["kill_sim"], "segment_end_s": end, "new_law_start_s": new_start,
+        "coast_steps_0A": int(coast.sum()), "steps_flown_after_kill_with_last_law": int(flown.sum()),
+        "final_error": run.data["error"], "reference_error_printed": (ref.errors * TO_PRINTED).tolist(),
+        "flight_time_s": run.data["tof_s"], "reference_flight_time_s": ref.flight_time_s,
+        "wall_s": run.wall_s}
+
+
+def test_recorder_killed_bag_readable_up_to_the_kill(tmp_path: Path) -> None:
+    sc = short_scenario()
+
+    def hook(view, ev):
+        fb = view.feedback
+        if "seen_sim" not in ev and fb is not None and fb.elapsed_s >= 15000.0:
+            ev["seen_sim"], ev["seen_wall"] = fb.elapsed_s, time.monotonic()
+        if "seen_wall" in ev and "kill" not in ev and time.monotonic() - ev["seen_wall"] > 0.6:
+            view.graph.nodes["recorder"].process.kill()
+            ev["kill"] = time.monotonic()
+
+    run = fly_faulted(tmp_path, sc, SEGMENTS, hook, overrides=FINE_FEEDBACK)
+    assert run.error is not None and "node recorder was killed by SIGKILL" in str(run.error)
+    assert not bag_is_complete(run.bag_path), "a killed recorder writes no summary"
+    bag = run.bag  # read_bag scans the records up to the last flush
+    seen_step = int(run.events["seen_sim"] // PERIOD_S)
+    last = int(bag.elements_step.max())
+    assert last >= seen_step, f"the bag holds every step flushed before the kill ({last} < {seen_step})"
+    assert_allclose(bag.elements_step, np.arange(last + 1))
+    assert set(bag.current_step) >= set(range(last))
+    assert bag.laws and bag.laws[0].active
+    assert_flown_as_commanded(bag)
+    out = reindex_bag(run.bag_path)
+    assert bag_is_complete(out)
+    again = read_bag(out)
+    assert np.array_equal(again.elements, bag.elements) and np.array_equal(again.current_a, bag.current_a)
+    MEASURED["recorder_killed"] = {
+        "steps_in_bag": last + 1, "steps_seen_0.6s_before_kill": seen_step + 1,
+        "mcap_bytes": mcap_file(run.bag_path).stat().st_size, "wall_s": run.wall_s}
+
+
+def test_plant_killed_other_nodes_stay_idle(tmp_path: Path) -> None:
+    sc = short_scenario()
+    feedback: dict = {}
+    with LiveGraph(tmp_path, sc, overrides=FINE_FEEDBACK) as g:
+        handle = g.send(g.goal(segments=SEGMENTS), feedback=lambda m: feedback.update(t=m.feedback.elapsed_s))
+        assert handle.accepted
+        result = handle.get_result_async()
+        g.spin_until(lambda: feedback.get("t", 0.0) >= 10000.0 or result.done(), 60.0, "the flight")
+        assert not result.done(), "killed mid-transfer"
+        os.kill(g.pid("plant"), signal.SIGKILL)
+        g.spin_for(1.0)  # in-flight messages land, the recorder flushes
+        others = ("guidance", "current_controller", "recorder")
+        logs0 = {n: g.graph.nodes[n].log_path.stat().st_size for n in others}
+        cpu0 = {n: cpu_seconds(g.pid(n)) for n in others}
+        mcap0 = mcap_file(g.bag_path).stat().st_size
+        idle_s = 3.0
+        g.spin_for(idle_s)
+        logs1 = {n: g.graph.nodes[n].log_path.stat().st_size for n in others}
+        cpu1 = {n: cpu_seconds(g.pid(n)) for n in others}
+        mcap1 = mcap_file(g.bag_path).stat().st_size
+        assert all(alive(g.pid(n)) for n in others)
+        assert not result.done(), "the guidance waits (the goal stays open) without a plant"
+        codes = g.close()
+    assert {n: codes[n] for n in others} == dict.fromkeys(others, 0), codes
+    growth = {n: logs1[n] - logs0[n] for n in others}
+    load = {n: (cpu1[n] - cpu0[n]) / idle_s for n in others}
+    assert all(v <= 512 for v in growth.values()), f"log bytes written while idle: {growth}"
+    assert all(v <= 0.15 for v in load.values()), f"CPU share while idle: {load}"
+    assert mcap1 == mcap0, "no message recorded while the plant is dead"
+    bag = read_bag(g.bag_path)
+    last = int(bag.elements_step.max())
+    assert_allclose(bag.elements_step, np.arange(last + 1))
+    assert len(bag.current_step) <= last + 1
+    MEASURED["plant_killed_idle"] = {"idle_s": idle_s, "log_bytes": growth, "cpu_share": load,
+                                     "bag_bytes_growth": mcap1 - mcap0, "steps_before_kill": last}
+
+
+def test_plant_killed_edt_transfer_exits_nonzero_naming_it(tmp_path: Path) -> None:
+    config = tmp_path / "short.yaml"
+    config.write_text(yaml.safe_dump({
+        "initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
+        "change": {"a_km": 40}, "guidance": {"segments": 3}}))
+    domain = unique_domain()
+    run_dir, bag = tmp_path / "run", tmp_path / "bag"
+    cmd = [sys.executable, "-m", "edt_tools", "transfer", "--config", str(config), "--control-period", "60",
+           "--bag", str(bag), "--run-dir", str(run_dir), "--namespace", f"/edt_cli_{os.getpid()}_{domain}",
+           "--quiet"]
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=ROOT)
+    try:
+        deadline = time.monotonic() + 60.0
+        # under way: the recorder has flushed steps to the bag
+        while not ((bag / "bag.mcap").exists() and (bag / "bag.mcap").stat().st_size > 20_000):
+            assert proc.poll() is None and time.monotonic() < deadline, "the flight did not start"
+            time.sleep(0.05)
+        pids = {p.stem: int(p.read_text()) for p in run_dir.glob("*.pid")}
+        os.kill(pids["plant"], signal.SIGKILL)
+        t_kill = time.monotonic()
+        out, err = proc.communicate(timeout=40.0)
+        exit_s = time.monotonic() - t_kill
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 1, err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert lines[-1].startswith("edt transfer: error: node plant was killed by SIGKILL"), err
+    assert "Traceback" not in err
+    assert not any(alive(pid) for pid in pids.values()), "every node process is stopped"
+    MEASURED["plant_killed_cli"] = {"exit_code": proc.returncode, "message": lines[-1][:120],
+                                    "exit_after_kill_s": exit_s}
+
+
+def test_lossy_link_no_step_flown_with_a_stale_or_invented_current(tmp_path: Path) -> None:
+    sc = short_scenario(delta_a_km=20.0, segments=2)
+    stats_path = tmp_path / "relay_stats.json"
+    remaps = {"plant": ["-r", "tether_current:=tether_current_lossy"],
+              "current_controller": ["-r", "elements:=elements_lossy"]}
+    with LiveGraph(tmp_path, sc, names=("recorder", "guidance", "current_controller"), remaps=remaps,
+                   expected_subscribers=3,  # recorder, guidance, relay
+                   overrides={"plant": {"command_timeout_s": 0.1}}) as g:
+        g.start_script("lossy_relay", HERE / "lossy_relay.py", {
+            "inputs": ["elements", "tether_current"], "outputs": ["elements_lossy", "tether_current_lossy"],
+            "types": ["OrbitalElements", "TetherCurrent"], "drop_fraction": 0.05, "seed": 7,
+            "stats_path": str(stats_path)})
+        g.start("plant")
+        t0 = time.monotonic()
+        result = g.fly(g.goal(segments=2), timeout_s=120.0)
+        wall = time.monotonic() - t0
+        codes = g.close()
+    assert result.error_code == 0, result.message
+    assert all(c == 0 for c in codes.values()), codes
+    stats = json.loads(stats_path.read_text())
+    assert stats["elements"]["dropped"] > 0 and stats["tether_current"]["dropped"] > 0, stats
+    ref = reference(sc, 2)
+    fe = result.final_elements
+    # waiting for every answer keeps the flight exactly the fault-free one
+    assert_allclose([fe.a_km, fe.e], ref.final[:2], rtol=0, atol=1e-9)
+    bag = read_bag(g.bag_path)
+    assert_allclose(np.unique(bag.elements_step), np.arange(ref.steps + 1))
+    assert_flown_as_commanded(bag)
+    republished = sum(c - 1 for c in duplicates(bag.elements_step).values())
+    dropped = stats["elements"]["dropped"] + stats["tether_current"]["dropped"]
+    assert republished >= 1
+    MEASURED["lossy_link"] = {"relay": stats, "dropped_total": dropped, "steps": ref.steps,
+                              "republished_steps": republished, "wall_s": wall,
+                              "final_a_minus_fault_free_km": fe.a_km - float(ref.final[0])}

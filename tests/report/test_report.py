@@ -1,0 +1,153 @@
+"""``edt report`` and ``edt transfer --report``: the files, the numbers, the speed on a long bag."""
+
+import json
+import math
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from edt_guidance.core.segments import Target, element_errors
+from edt_tools.bag_reader import read_bag
+from edt_tools.report import envelope, write_report
+from graph_runner import ROOT, GraphRun, run_transfer
+from synthetic_bag import write_synthetic_bag
+
+PNG = b"\x89PNG\r\n\x1a\n"
+IMAGES = ("elements.png", "current.png", "current_closeup.png", "law.png")
+KEYS = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
+LABELS = {"a": "a_km", "e": "e", "i": "i_deg", "Ω": "raan_deg", "ω": "argp_deg"}
+DEG = math.degrees(1.0)
+
+
+@pytest.fixture(scope="module")
+def flight(tmp_path_factory: pytest.TempPathFactory) -> tuple[GraphRun, Path]:
+    """orbit_raising, 1 segment at 60 s (about 3,500 steps) through the graph, with --report."""
+    tmp = tmp_path_factory.mktemp("report_flight")
+    report = tmp / "report"
+    run = run_transfer(tmp, "orbit_raising", 1, 60.0, extra=["--report", str(report)])
+    assert run.returncode == 0, f"edt transfer --report exited {run.returncode}: {run.stderr[-3000:]}"
+    return run, report
+
+
+def summary_table(text: str) -> dict[str, dict[str, float]]:
+    """The 'Final errors' table of summary.md: element key -> initial/target/final/error."""
+    rows = {}
+    for line in text.split("## Final errors", 1)[1].split("##", 1)[0].splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 6 and cells[0] in LABELS:
+            rows[LABELS[cells[0]]] = dict(zip(("initial", "target", "final", "error"),
+                                              map(float, cells[2:]), strict=True))
+    return rows
+
+
+def test_report_files_are_written(flight) -> None:
+    run, report = flight
+    for name in IMAGES:
+        data = (report / name).read_bytes()
+        assert data.startswith(PNG) and len(data) > 20_000, name
+    assert (report / "summary.md").is_file() and (report / "summary.json").is_file()
+    assert f"report {report / 'summary.md'}" in run.stdout
+    text = (report / "summary.md").read_text()
+    for name in IMAGES:
+        assert f"]({name})" in text
+
+
+def test_summary_numbers_are_the_bags_last_elements_minus_the_target(flight) -> None:
+    run, report = flight
+    bag = read_bag(run.bag)
+    # the state after the last command of an active law: the bag's last elements message, unless
+    # the controller timed out waiting for the end-of-transfer law and the plant flew on at 0 A
+    after = bag.current_step[bag.law_active][-1] + 1
+    (k,) = np.nonzero(bag.elements_step == after)[0][-1:]
+    assert k == len(bag.elements) - 1 or not np.any(bag.law_active[after:]), "a law after the end"
+    final = bag.elements[k]
+    target = np.array([run.result["target"][k] for k in KEYS]) / np.array([1, 1, DEG, DEG, DEG])
+    expected_error = element_errors(final, Target(target))
+    expected_final = final[:5] * np.array([1, 1, DEG, DEG, DEG])
+    # full precision: summary.json
+    data = json.loads((report / "summary.json").read_text())
+    for k, key in enumerate(KEYS):
+        scale = 1.0 if k < 2 else DEG
+        assert data["final"][key] == pytest.approx(expected_final[k], abs=1e-12, rel=1e-13), key
+        assert data["error"][key] == pytest.approx(expected_error[k] * scale, abs=1e-12), key
+        # and the guidance's own Transfer result agrees
+        assert data["final"][key] == pytest.approx(run.result["final"][key], abs=1e-9), key
+        assert data["error"][key] == pytest.approx(run.result["error"][key], abs=1e-9), key
+    # as printed: summary.md, to the printed digits
+    table = summary_table((report / "summary.md").read_text())
+    assert set(table) == set(KEYS)
+    for k, key in enumerate(KEYS):
+        scale = 1.0 if k < 2 else DEG
+        digits = {"a_km": 4, "e": 6, "i_deg": 5, "raan_deg": 5, "argp_deg": 4}[key]
+        half = 0.5 * 10.0**-digits + 1e-12
+        assert abs(table[key]["final"] - expected_final[k]) <= half, key
+        assert abs(table[key]["error"] - expected_error[k] * scale) <= half, key
+        assert abs(table[key]["target"] - run.result["target"][key]) <= half, key
+    assert data["steps"] == run.result["steps"] and data["segments"] == 1
+    assert data["control_period_s"] == 60.0
+    assert data["flight_time_s"] == pytest.approx(run.result["tof_s"], abs=1e-6)
+
+
+def test_summary_lists_the_run_parameters(flight) -> None:
+    run, report = flight
+    text = (report / "summary.md").read_text()
+    assert "| control period [s] | 60 |" in text and "| guidance segments N | 1 |" in text
+    assert "### plant" in text and "| control_period_s | 60.0 |" in text  # from the run's parameter files
+    laws = json.loads((report / "summary.json").read_text())["laws"]
+    assert [law["X_A"] for law in laws] == [law["X_A"] for law in run.result["laws"]]
+
+
+def test_edt_report_cli_gives_the_same_summary(flight, tmp_path: Path) -> None:
+    run, report = flight
+    out = tmp_path / "again"
+    proc = subprocess.run([sys.executable, "-m", "edt_tools", "report", str(run.bag), "--out", str(out),
+                           "--run-dir", str(run.run_dir), "--title", "orbit_raising"],
+                          capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads((out / "summary.json").read_text()) == json.loads((report / "summary.json").read_text())
+    assert re.search(r"a_km\s+6878\.0000\s+7078\.0000", proc.stdout), proc.stdout
+
+
+def test_node_logs_honour_the_default_log_level(flight) -> None:
+    run, _ = flight
+    for log in run.run_dir.glob("*.log"):
+        assert "[DEBUG]" not in log.read_text(), log.name
+
+
+def test_report_of_a_missing_bag_is_an_error(tmp_path: Path) -> None:
+    proc = subprocess.run([sys.executable, "-m", "edt_tools", "report", str(tmp_path / "nope")],
+                          capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert proc.returncode == 1 and "not a rosbag2 bag" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_envelope_keeps_every_extreme_and_the_ends() -> None:
+    rng = np.random.default_rng(1)
+    t = np.cumsum(rng.uniform(0.5, 1.5, 300_001))
+    y = np.sin(t / 7.0) + 0.1 * rng.standard_normal(t.size)
+    tt, yy = envelope(t, y, 4000)
+    assert len(tt) <= 4002 and np.all(np.diff(tt) >= 0)
+    assert (tt[0], yy[0], tt[-1], yy[-1]) == (t[0], y[0], t[-1], y[-1])
+    assert yy.max() == y.max() and yy.min() == y.min()
+    assert set(yy) <= set(y)
+    short_t, short_y = envelope(t[:100], y[:100], 4000)
+    assert np.array_equal(short_y, y[:100])
+
+
+def test_a_300000_step_bag_reports_in_seconds(tmp_path: Path) -> None:
+    """The numbers come from every message; only the plots are decimated."""
+    info = write_synthetic_bag(tmp_path / "bag", 300_000)
+    t0 = time.perf_counter()
+    summary, files = write_report(tmp_path / "bag", tmp_path / "report")
+    wall = time.perf_counter() - t0
+    print(f"report of {info['steps']} steps: {wall:.1f} s")
+    assert wall < 30.0, f"report took {wall:.1f} s"
+    assert summary.steps == 300_000 and summary.message_counts["/edt/elements"] == 300_001
+    expected = element_errors(info["final"], Target(info["target"]))
+    for k, key in enumerate(KEYS):
+        assert summary.error[key] == pytest.approx(expected[k] * (1.0 if k < 2 else DEG), abs=1e-12), key
+    for name in IMAGES:
+        assert files[name.removesuffix(".png")].read_bytes().startswith(PNG)
