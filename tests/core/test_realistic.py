@@ -143,13 +143,14 @@ def test_scenario_errors_name_the_field(patch: dict, field: str) -> None:
 
 
 @pytest.mark.parametrize("name", ["landsat_realistic", "landsat_realistic_5kw", "orbit_raising_realistic",
-                                  "inclination_change_realistic"])
+                                  "orbit_raising_realistic_2kw", "inclination_change_realistic"])
 def test_shipped_realistic_scenarios(name: str) -> None:
     sc = load_scenario(name)
     assert sc.environment == Environment(gravity="j2", field="igrf", igrf_degree=13,
                                          epoch_utc="2003-01-01T00:00:00Z", plasma="corotating")
     assert sc.vehicle.resistance_ohm == 280.0
-    assert sc.vehicle.power_limit_w == (5000.0 if name.endswith("5kw") else math.inf)
+    limits = {"5kw": 5000.0, "2kw": 2000.0}
+    assert sc.vehicle.power_limit_w == limits.get(name[-3:], math.inf)
     assert sc.free == (() if name.startswith("landsat") else ("argp", "raan"))
     assert sc.options.mode == "precise"
 

@@ -72,15 +72,20 @@ def errors_printed(data: dict) -> np.ndarray:
 
 
 def band_violations(scenario: Scenario, ref: FlightResult, errors: np.ndarray) -> list[str]:
-    """Elements whose error is outside the band of the fault-free flight: |err - err_ref| > 2 h
-    (h: the short-period half-amplitude of each osculating error, tests/paper_bands.py; two
-    osculating samples of the same mean error differ by at most 2 h) and not smaller than the
-    reference's."""
+    """Elements whose final error is worse than the fault-free flight's beyond its band.
+
+    The errors are osculating: each carries the short-period oscillation of half-amplitude h
+    (measured as in tests/paper_bands.py), so two flights of equal mean error differ by up to 2 h
+    between samples. A faulted flight also re-plans from other states than the fault-free one
+    (its mean error differs: flying the same 3-segment case with a coast of 0-200 steps before a
+    2-segment re-plan gives omega errors of -1.0 to +0.9 deg, fault-free +0.62 deg, h 0.57 deg),
+    so the band is on the size of the error: |err| <= |err_fault_free| + 2 h.
+    """
     h = half_amplitude(scenario, ref)
     ref_err = ref.errors * TO_PRINTED
     bad = []
     for k, name in enumerate(("a_km", "e", "i_deg", "raan_deg", "argp_deg")):
-        if abs(errors[k] - ref_err[k]) > 2.0 * h[k] and abs(errors[k]) > abs(ref_err[k]):
+        if abs(errors[k]) > abs(ref_err[k]) + 2.0 * h[k]:
             bad.append(f"{name}: {errors[k]:.5g} vs fault-free {ref_err[k]:.5g} (h {h[k]:.3g})")
     return bad
 
@@ -235,6 +240,29 @@ class LiveGraph:
         self.spin_until(future.done, timeout_s, "the goal response")
         return future.result()
 
+    def start_flight(self, goal, feedback=None, timeout_s: float = 60.0):
+        """Send a goal until the guidance flies it (a PLANT_LOST before the plant's first elements:
+        again); return (goal handle, result future) once its first feedback has arrived."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            got = {"fb": False}
+
+            def on_feedback(msg, got=got):
+                got["fb"] = True
+                if feedback is not None:
+                    feedback(msg)
+
+            handle = self.send(goal, feedback=on_feedback)
+            assert handle.accepted
+            future = handle.get_result_async()
+            self.spin_until(lambda got=got, future=future: got["fb"] or future.done(),
+                            max(0.1, deadline - time.monotonic()), "the flight to start")
+            if got["fb"]:
+                return handle, future
+            if future.result().result.error_code != self.Transfer.Result.PLANT_LOST:
+                raise AssertionError(f"goal refused: {future.result().result.message}")
+            time.sleep(0.1)
+
     def result(self, handle, timeout_s: float = 120.0):
         future = handle.get_result_async()
         self.spin_until(future.done, timeout_s, "the transfer result")
@@ -290,6 +318,27 @@ def commands_by_step(bag: BagContents) -> dict[int, set[float]]:
     for step, current in zip(bag.current_step, bag.current_a, strict=True):
         out.setdefault(int(step), set()).add(float(current))
     return out
+
+
+def assert_flown_as_commanded(bag, agree: bool = True) -> None:
+    """Each elements message of step k >= 1 carries a command the controller gave for step k - 1,
+    or 0 for a step re-published while the plant held 0 A; with ``agree``, every command of a step
+    is the same value (a step asked again is answered the same)."""
+    commands = commands_by_step(bag)
+    for step, current in zip(bag.elements_step, bag.elements_current_a, strict=True):
+        if step == 0:
+            continue
+        given = commands.get(int(step) - 1)
+        assert given is not None, f"step {step} flown without a command for step {step - 1}"
+        assert not agree or len(given) == 1, f"step {step - 1} has disagreeing commands {given}"
+        assert current in given or current == 0.0, f"step {step} flew {current} A, the command was {given}"
+
+
+def assert_exact_copies(bag: BagContents) -> None:
+    """Every elements step published more than once (re-published) carries the same state."""
+    for step in duplicates(bag.elements_step):
+        rows = bag.elements_step == step
+        assert np.all(bag.elements[rows] == bag.elements[rows][0]), f"step {step} re-published changed"
 
 
 def deg(x: float) -> float:

@@ -9,3 +9,13 @@
     matrix: corrected                # averaged matrix A: corrected, paper or exact (guidance.matrix)
     grid_step_deg: 1.0               # [deg] step of the I_max enumeration grid (guidance.grid_step_deg)
     feedback_period_steps: 500       # [-] control steps between Transfer feedback messages
+    free_elements: ""                # realistic plant, precise goals: argp, raan left free (guidance.free)
+    env_gravity: point               # environment.gravity: point | j2
+    env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf
+    env_tilt_deg: 0.0                # [deg] environment.tilt_deg (tilted_dipole)
+    env_longitude_deg: 0.0           # [deg] environment.longitude_deg (tilted_dipole)
+    env_igrf_degree: 13              # [-] environment.igrf_degree (igrf)
+    env_epoch_utc: "2003-01-01T00:00:00Z"   # environment.epoch_utc: t = 0
+    env_plasma: inertial             # environment.plasma: inertial | corotating
+    tether_resistance_ohm: -1.0      # [ohm] vehicle.tether_resistance_ohm; < 0: from the length
+    power_limit_w: 0.0               # [W] vehicle.power_limit_W; 0: no power limit

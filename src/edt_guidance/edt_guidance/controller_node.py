@@ -34,6 +34,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from edt_guidance.core.current_law import sampled_current_a
+from edt_guidance.core.j2_targeting import sampled_mean_perigee_law_a
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 
 NS_PER_S = 1_000_000_000
@@ -110,10 +111,17 @@ class ControllerNode(Node):
         out.header.stamp = msg.header.stamp
         out.step = msg.step
         out.segment_index = law.segment_index
+        out.limit_bound = BOUND_NAMES[BOUND_NONE]
         if self.law_start_ns <= t_ns < self.law_end_ns:
-            current, unclipped = sampled_current_a(np.asarray(law.x_a), elements_vector(msg),
-                                                   msg.control_period_s, law.current_limit_a,
-                                                   law.overdrive or 1.0)
+            if law.mean_perigee:  # the environment-aware guidance's law (realistic plant)
+                current, unclipped = sampled_mean_perigee_law_a(
+                    np.asarray(law.x_a), elements_vector(msg), t_ns / NS_PER_S, msg.control_period_s,
+                    law.current_limit_a, law.argp_ref_rad, law.argp_rate_rad_s,
+                    self.law_start_ns / NS_PER_S)
+            else:
+                current, unclipped = sampled_current_a(np.asarray(law.x_a), elements_vector(msg),
+                                                       msg.control_period_s, law.current_limit_a,
+                                                       law.overdrive or 1.0)
             current, bound = self.clip_to_limits(msg, current, law.current_limit_a, out)
             if bound == BOUND_NONE and current != unclipped:
                 bound = BOUND_CURRENT

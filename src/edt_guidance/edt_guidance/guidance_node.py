@@ -7,14 +7,25 @@ publishes an inactive law and returns the result. One goal at a time: a goal tha
 another runs is aborted at once with ``BUSY``; an invalid or uncontrollable goal is aborted with
 ``INVALID_GOAL`` or ``UNCONTROLLABLE`` and a message naming the field. Cancel publishes a zero
 (inactive) law and ends the goal as canceled.
+
+On a realistic plant (``env_*`` parameters other than point gravity and the aligned dipole, or a
+power limit) a ``precise`` goal is flown by the environment-aware scheme (``j2_targeting``: mean
+elements from the state, the target drifting with its J2 rates from the goal's start, the
+field-aware matrix, the power-aware TOF; ``free_elements`` left free); its laws carry the
+mean-perigee model and the result's errors are mean elements against the target at the end.
 """
 
 import math
 
 import numpy as np
 from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
+from edt_sim.environment_parameters import (
+    ENVIRONMENT_PARAMETERS,
+    circuit_from_parameters,
+    environment_from_parameters,
+)
 from edt_sim.ros_common import ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION, run_node
-from edt_sim.ros_parameters import ParameterSpec, declare_parameters
+from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.node import Node
@@ -23,6 +34,13 @@ from rclpy.task import Future
 
 from edt_guidance.controller_node import elements_vector, stamp_ns
 from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
+from edt_guidance.core.j2_targeting import (
+    FREE_INDEX,
+    AwareOptions,
+    AwareSegmentSchedule,
+    MovingTarget,
+    PlantModel,
+)
 from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
 from edt_guidance.core.segments import SegmentPlan, SegmentSchedule, Target, element_errors, remaining_change
 from edt_msgs.action import Transfer
@@ -38,7 +56,19 @@ PARAMETERS = [
                   choices=MATRIX_VARIANTS),
     ParameterSpec("grid_step_deg", 1.0, "Step of the I_max enumeration grid [deg]", 0.01, 30.0),
     ParameterSpec("feedback_period_steps", 500, "Control steps between feedback messages [-]", 1, 10**9),
+    ParameterSpec("free_elements", "", "Realistic plant, precise goals: target elements left free, "
+                  "comma-separated from argp, raan ('' none)", read_only=True),
+    *ENVIRONMENT_PARAMETERS,
 ]
+
+
+def parse_free_elements(text: str) -> tuple[str, ...]:
+    """'argp,raan' -> ('argp', 'raan'); ParameterError naming free_elements if invalid."""
+    names = tuple(v.strip() for v in text.split(",") if v.strip())
+    for name in names:
+        if name not in FREE_INDEX:
+            raise ParameterError(f"free_elements: unknown element {name!r} (allowed: argp, raan)")
+    return names
 
 
 class TransferRun:
@@ -91,6 +121,11 @@ class GuidanceNode(Node):
     def __init__(self) -> None:
         super().__init__("guidance", parameter_overrides=[Parameter("use_sim_time", value=True)])
         self.params = declare_parameters(self, PARAMETERS)
+        self.environment = environment_from_parameters(self.params)
+        self.resistance_ohm, self.power_limit_w = circuit_from_parameters(
+            self.params, self.params["tether_length_km"])
+        self.free_elements = parse_free_elements(self.params["free_elements"])
+        self.realistic = not self.environment.is_ideal or math.isfinite(self.power_limit_w)
         self.latest: OrbitalElements | None = None
         self.run: TransferRun | None = None
         self.law_pub = self.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
@@ -118,7 +153,12 @@ class GuidanceNode(Node):
             msg.tof_s = plan.solution.tof_s
             msg.current_limit_a = run.schedule.current_limit_a
             msg.overdrive = plan.overdrive
-            msg.guidance_mode = run.schedule.options.mode
+            msg.guidance_mode = getattr(run.schedule.options, "mode", "precise")
+            aware = getattr(plan, "aware", None)
+            if aware is not None:
+                msg.mean_perigee = True
+                msg.argp_ref_rad = float(aware.argp_ref_rad)
+                msg.argp_rate_rad_s = float(aware.argp_rate_rad_s)
             (msg.target_a_km, msg.target_e, msg.target_inclination_rad, msg.target_raan_rad,
              msg.target_argp_rad) = (float(v) for v in run.schedule.target.elements)
         self.law_pub.publish(msg)
@@ -141,7 +181,7 @@ class GuidanceNode(Node):
             self.finish(run, Transfer.Result.CANCELED, "canceled", msg)
             return
         try:
-            plan = run.schedule.update(t_ns, el)
+            plan = self.schedule_update(run.schedule, t_ns, msg)
         except GuidanceRequestError as err:
             self.finish(run, Transfer.Result.UNCONTROLLABLE, f"re-plan failed: {err}", msg)
             return
@@ -173,7 +213,10 @@ class GuidanceNode(Node):
         result = Transfer.Result(error_code=code, message=message)
         if msg is not None:
             result.final_elements = msg
-            err = element_errors(elements_vector(msg), run.schedule.target)
+            if isinstance(run.schedule, AwareSegmentSchedule):
+                err = run.schedule.final_errors(state_vector(msg), stamp_ns(msg.header.stamp) / NS_PER_S)
+            else:
+                err = element_errors(elements_vector(msg), run.schedule.target)
             (result.error_a_km, result.error_e, result.error_inclination_rad, result.error_raan_rad,
              result.error_argp_rad) = (float(v) for v in err)
             result.flight_time_s = (stamp_ns(msg.header.stamp) - run.start_ns) / NS_PER_S
@@ -200,13 +243,25 @@ class GuidanceNode(Node):
         if problem is not None:
             goal_handle.abort()
             return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
-        schedule = SegmentSchedule(target, goal.segments, goal.current_limit_a,
-                                   self.get_parameter("mass_kg").value,
-                                   self.get_parameter("tether_length_km").value, self.options(goal),
-                                   control_period_s=latest.control_period_s)
         t_ns = stamp_ns(latest.header.stamp)
+        options = self.options(goal)
+        if self.realistic and options.mode == "precise":
+            model = PlantModel.build(self.environment, self.get_parameter("mass_kg").value,
+                                     self.get_parameter("tether_length_km").value, goal.current_limit_a,
+                                     self.resistance_ohm, self.power_limit_w)
+            schedule = AwareSegmentSchedule(
+                MovingTarget(target.elements, drift=self.environment.gravity == "j2",
+                             epoch_s=t_ns / NS_PER_S),
+                goal.segments, model, AwareOptions(free=self.free_elements,
+                                                   grid_step_rad=options.grid_step_rad),
+                latest.control_period_s)
+        else:
+            schedule = SegmentSchedule(target, goal.segments, goal.current_limit_a,
+                                       self.get_parameter("mass_kg").value,
+                                       self.get_parameter("tether_length_km").value, options,
+                                       control_period_s=latest.control_period_s)
         try:
-            plan = schedule.update(t_ns, el)
+            plan = self.schedule_update(schedule, t_ns, latest)
         except GuidanceRequestError as err:
             goal_handle.abort()
             return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
@@ -224,6 +279,13 @@ class GuidanceNode(Node):
             goal_handle.abort()
         return result
 
+    @staticmethod
+    def schedule_update(schedule, t_ns: int, msg: OrbitalElements):
+        """The schedule's update: the aware scheme plans from the state, the others from elements."""
+        if isinstance(schedule, AwareSegmentSchedule):
+            return schedule.update_state(t_ns, state_vector(msg))
+        return schedule.update(t_ns, elements_vector(msg))
+
     def check_goal(self, goal: Transfer.Goal) -> tuple[int, str]:
         if self.run is not None:
             return Transfer.Result.BUSY, "busy: another transfer is being flown (one goal at a time)"
@@ -238,6 +300,11 @@ class GuidanceNode(Node):
                     f"control_period_s: the plant runs at {period:g} s, the goal asks "
                     f"{goal.control_period_s:g} s")
         return Transfer.Result.SUCCESS, ""
+
+
+def state_vector(msg: OrbitalElements) -> np.ndarray:
+    """The inertial state [km, km/s] of an elements message."""
+    return np.array([*msg.position_km, *msg.velocity_km_s], dtype=float)
 
 
 def main() -> None:

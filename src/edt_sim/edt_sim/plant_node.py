@@ -57,6 +57,7 @@ PARAMETERS = [
                   0.01, 3600.0),
     ParameterSpec("expected_subscribers", 0,
                   "Elements subscribers to wait for before publishing step 0 [-]", 0, 100, True),
+    *ENVIRONMENT_PARAMETERS,
 ]
 
 
@@ -65,7 +66,7 @@ class PlantNode(Node):
 
     def __init__(self) -> None:
         super().__init__("plant")
-        p = declare_parameters(self, PARAMETERS + ENVIRONMENT_PARAMETERS)
+        p = declare_parameters(self, PARAMETERS)
         initial = elements_from_degrees(p["initial_a_km"], p["initial_e"], p["initial_inclination_deg"],
                                         p["initial_raan_deg"], p["initial_argp_deg"], p["initial_nu_deg"])
         perigee_alt = initial[0] * (1.0 - initial[1]) - constants.R_EARTH_KM

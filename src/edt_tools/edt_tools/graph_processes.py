@@ -6,10 +6,11 @@ of shutdown (nodes first, the recorder last, so the bag gets every message). Out
 log file per node; a node that fails is reported with its name and its last error line.
 
 The nodes run with a Fast DDS profile (:data:`FAST_DDS_PROFILE`, written next to the logs) whose
-participant lease is 3 s instead of 20 s: a node killed with ``kill -9`` leaves its readers of the
+participant lease is 5 s instead of 20 s: a node killed with ``kill -9`` leaves its readers of the
 reliable keep-all per-step topics matched until its lease expires, and while they are, a
 restarted node's new reader receives nothing from those writers (measured here: 0 messages in
-7 s with the default lease; the first message 0.3 s after the start with a 2 s lease).
+7 s with the default lease; the first message 0.3 s after the start with a 2 s lease). Shorter
+leases risk dropping a live but CPU-starved node (its readers then miss messages).
 """
 
 import contextlib
@@ -31,14 +32,14 @@ NODES: dict[str, tuple[str, str]] = {
 
 
 FAST_DDS_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
-<!-- edt: a dead node's endpoints are dropped after 3 s (default 20 s); see graph_processes.py -->
+<!-- edt: a dead node's endpoints are dropped after 5 s (default 20 s); see graph_processes.py -->
 <dds xmlns="http://www.eprosima.com">
   <profiles>
     <participant profile_name="edt_participant" is_default_profile="true">
       <rtps>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseDuration><sec>5</sec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
           </discovery_config>
         </builtin>
@@ -47,7 +48,7 @@ FAST_DDS_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
   </profiles>
 </dds>
 """
-"""Participant lease 3 s, announced every 0.5 s (Fast DDS XML profile, default for the nodes)."""
+"""Participant lease 5 s, announced every 0.5 s (Fast DDS XML profile, default for the nodes)."""
 
 
 def write_fast_dds_profile(folder: Path) -> Path:

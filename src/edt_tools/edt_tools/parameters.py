@@ -44,6 +44,7 @@ SCENARIO_MAPPING: list[tuple[str, str, str, str]] = [
     ("vehicle.current_limit_A", "plant", "current_limit_a", "A"),
     ("guidance.matrix", "guidance", "matrix", "-"),
     ("guidance.grid_step_deg", "guidance", "grid_step_deg", "deg"),
+    ("guidance.free (comma-separated)", "guidance", "free_elements", "-"),
     ("(--control-period, default 10 s)", "plant", "control_period_s", "s"),
     ("environment.gravity", "*", "env_gravity", "-"),
     ("environment.field", "*", "env_field", "-"),
@@ -179,7 +180,8 @@ def scenario_overlay(scenario: Scenario, control_period_s: float) -> dict[str, d
                   "control_period_s": float(control_period_s)},
         "guidance": {"mass_kg": float(veh.mass_kg), "tether_length_km": float(veh.tether_length_km),
                      "matrix": scenario.options.matrix,
-                     "grid_step_deg": math.degrees(scenario.options.grid_step_rad)},
+                     "grid_step_deg": math.degrees(scenario.options.grid_step_rad),
+                     "free_elements": ",".join(getattr(scenario, "free", ()))},
         "current_controller": {},
     }
     shared = shared_values(scenario)

@@ -32,6 +32,8 @@ from edt_guidance.core.j2_targeting import (
     sampled_mean_perigee_current_a,
 )
 from edt_guidance.core.segments import NS_PER_S, SegmentSchedule
+from edt_sim.core import dop853
+from edt_sim.core.constants import R_EARTH_KM
 from edt_sim.core.elements import orbit_angles, wrap_pi
 from edt_sim.core.environment import field_t
 from edt_sim.core.mean_elements import mean_elements
@@ -45,6 +47,13 @@ CONTINUOUS_SAMPLE_S: float = 60.0
 """Sampling interval of the EMF and power figures in continuous-current flights [s]."""
 MAX_FLIGHT_S: float = 3.0e7
 """A transfer still running after this much simulated time is stopped (about 350 days) [s]."""
+MIN_PERIGEE_ALTITUDE_KM: float = 100.0
+"""A flight whose osculating perigee falls below this altitude is stopped (re-entry) [km]."""
+
+
+def _reentered(plant: TetherPlant) -> bool:
+    el = plant.elements
+    return el[0] * (1.0 - el[1]) - R_EARTH_KM < MIN_PERIGEE_ALTITUDE_KM
 
 
 def is_realistic(scenario: Scenario) -> bool:
@@ -190,6 +199,9 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
         if t_ns / NS_PER_S > max_flight_s or plant.t_s > max_flight_s:
             result.stopped = f"flight time above {max_flight_s:g} s"
             break
+        if _reentered(plant):
+            result.stopped = f"perigee below {MIN_PERIGEE_ALTITUDE_KM:g} km altitude (re-entry)"
+            break
         current_plan = schedule.plan
         if mode == "precise":
             x_a, overdrive, kind = current_plan.x_a, 1.0, current_plan.kind
@@ -202,8 +214,9 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
                                          list(map(float, x_a)), overdrive, kind))
         if dt_s is None:
             end_s = schedule.end_ns / NS_PER_S
+            fresh = True
             while plant.t_s < end_s - 1e-9:
-                if plant.t_s > max_flight_s:
+                if plant.t_s > max_flight_s or _reentered(plant):
                     break
                 chunk = min(CONTINUOUS_SAMPLE_S, end_s - plant.t_s)
                 emf = plant.emf_v()
@@ -213,9 +226,13 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
                 result.power.add(supply_power_w(current, emf, r_ohm), emf, bound)
                 if aware is not None:
                     stats = plant.fly_law_mean_perigee(chunk, x_a, aware.argp_ref_rad,
-                                                       aware.argp_rate_rad_s, aware.t_ref_s)
-                else:
+                                                       aware.argp_rate_rad_s, aware.t_ref_s, fresh)
+                elif fresh:
                     stats = plant.fly_law(chunk, x_a, overdrive)
+                else:  # the same law continued: keep the integrator's step size
+                    stats = plant._advance(chunk, np.asarray(x_a, dtype=float), dop853.MODE_CONTINUOUS,
+                                           0.0, overdrive)
+                fresh = False
                 result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
             t_ns = schedule.end_ns if plant.t_s >= end_s - 1e-9 else int(round(plant.t_s * NS_PER_S))
         else:

@@ -127,6 +127,8 @@ def main() -> None:
             idle = idle + 1 if sum(node.counts.values()) == before else 0
     finally:
         node.close()
+        counts = ", ".join(f"{topic} {n}" for topic, n in node.counts.items())
+        print(f"[INFO] recorder: bag closed: {counts}", file=sys.stderr, flush=True)
         node.destroy_node()
         rclpy.try_shutdown()
     raise SystemExit(0)

@@ -213,5 +213,8 @@ def load_scenario(name: str | None = None, path: str | Path | None = None) -> Sc
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as err:
-        raise ScenarioError(f"config: not valid YAML: {err}") from None
+        mark = getattr(err, "problem_mark", None)
+        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
+        reason = getattr(err, "problem", None) or " ".join(str(err).split())
+        raise ScenarioError(f"config: not valid YAML{where}: {reason}") from None  # one line
     return scenario_from_dict(data, default_name=stem)

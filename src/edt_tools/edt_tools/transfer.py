@@ -172,15 +172,19 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
                     view.restarts[n.name] = view.restarts.get(n.name, 0) + 1
                     pending["resend"] = pending["resend"] or n.name == "guidance"
 
-        def spin_until(predicate, what: str, limit_s: float) -> None:
+        def spin_until(predicate, what: str, limit_s: float, must: bool = True) -> bool:
+            """Spin until ``predicate()``; False (or, if ``must``, TransferError) at the limit."""
             deadline = time.monotonic() + limit_s
             while not predicate():
                 supervise()
                 if on_progress is not None:
                     on_progress(view)
                 if time.monotonic() > deadline:
-                    raise TransferError(f"timed out after {limit_s:.0f} s waiting for {what}")
+                    if must:
+                        raise TransferError(f"timed out after {limit_s:.0f} s waiting for {what}")
+                    return False
                 executor.spin_once(timeout_sec=0.05)
+            return True
 
         status_topic = node.resolve_topic_name(TRANSFER_ACTION) + "/_action/status"
 
@@ -215,14 +219,24 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
                 spin_until(lambda known=known_servers: bool(server_ids() - known),
                            "the restarted guidance's Transfer action server", 60.0)
                 known_servers |= server_ids()
+                settle = time.monotonic() + 1.0  # let discovery match all its endpoints
+                spin_until(lambda settle=settle: time.monotonic() > settle, "discovery", 2.0)
                 goal.segments = remaining_segments(laws, segments)
                 deadline = time.monotonic() + 60.0
                 print(f"edt transfer: goal sent again to the restarted guidance "
                       f"({goal.segments} segment(s) left)", file=sys.stderr)
             send = client.send_goal_async(goal, feedback_callback=on_feedback)
             view.goals_sent += 1
-            spin_until(lambda send=send: send.done() or pending["resend"], "the goal to be accepted", 60.0)
+            restarted = bool(view.restarts.get("guidance"))
+            answered = spin_until(lambda send=send: send.done() or pending["resend"],
+                                  "the goal to be accepted", 10.0 if restarted else 60.0, must=not restarted)
             if pending["resend"]:
+                continue
+            if not answered:  # a restarted guidance whose reply got lost: start it afresh
+                print("edt transfer: the restarted guidance does not answer; restarting it",
+                      file=sys.stderr)
+                graph.nodes["guidance"].process.kill()
+                spin_until(lambda: pending["resend"], "the guidance to be restarted", 60.0)
                 continue
             handle = send.result()
             if not handle.accepted:
@@ -230,8 +244,13 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
             if wall0 is None:
                 wall0 = time.perf_counter()
             get = handle.get_result_async()
-            spin_until(lambda get=get: get.done() or pending["resend"], "the transfer result",
-                       flight_deadline - time.monotonic())
+            laws_before = len(laws)
+            while not spin_until(lambda get=get: get.done() or pending["resend"], "the transfer result",
+                                 min(5.0, max(0.0, flight_deadline - time.monotonic())), must=False):
+                if time.monotonic() >= flight_deadline:
+                    raise TransferError(f"timed out after {timeout_s:.0f} s waiting for the transfer result")
+                if any(not law.active for law in laws[laws_before:]):
+                    get = handle.get_result_async()  # the goal has ended: ask again (a reply lost)
             if pending["resend"]:
                 continue
             response = get.result()

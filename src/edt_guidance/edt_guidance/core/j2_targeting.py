@@ -73,7 +73,7 @@ class AwareOptions:
     """Anomaly nodes of the numerical orbit average [-]."""
     n_phase: int = 16
     """Earth rotation angles the numerical average is taken over [-]."""
-    power_phases: int = 8
+    power_phases: int = 16
     """Earth rotation angles at which the power limit is enumerated [-]."""
     power_grid_step_rad: float = math.radians(5.0)
     """Step of the (nu, omega) grid of the power enumeration [rad]."""
@@ -113,6 +113,18 @@ class PlantModel:
         return self.env.size > 1 and self.env[ENV_GRAVITY] == 1.0
 
     @staticmethod
+    def build(environment, mass_kg: float, tether_length_km: float, current_limit_a: float,
+              resistance_ohm: float, power_limit_w: float) -> "PlantModel":
+        """The model of a plant with these parameters (the guidance node's view of it)."""
+        from edt_sim.core.constants import DEFAULT_DIPOLE_AXIS, MU_MAGNETIC_T_KM3
+        from edt_sim.core.environment import environment_array
+
+        params = np.array([MU_EARTH_KM3_S2, MU_MAGNETIC_T_KM3, tether_length_km, mass_kg,
+                           current_limit_a, *DEFAULT_DIPOLE_AXIS])
+        env = environment_array(environment, resistance_ohm, power_limit_w, force_realistic=True)
+        return PlantModel(params, env, current_limit_a, resistance_ohm, power_limit_w)
+
+    @staticmethod
     def of(plant) -> "PlantModel":
         veh = plant.vehicle
         return PlantModel(plant.params, plant.circuit_env, veh.current_limit_a, veh.resistance_ohm,
@@ -137,13 +149,15 @@ class MovingTarget:
 
     elements: np.ndarray
     drift: bool = True
+    epoch_s: float = 0.0
+    """Time the elements are given at (simulation time from the environment's epoch) [s]."""
 
     def at(self, t_s: float, model: PlantModel) -> np.ndarray:
         out = np.array(self.elements[:5], dtype=float)
         if self.drift:
             raan_rate, argp_rate, _ = model.first_order_rates(out[0], out[1], out[2])
-            out[3] = wrap_2pi(out[3] + raan_rate * t_s)
-            out[4] = wrap_2pi(out[4] + argp_rate * t_s)
+            out[3] = wrap_2pi(out[3] + raan_rate * (t_s - self.epoch_s))
+            out[4] = wrap_2pi(out[4] + argp_rate * (t_s - self.epoch_s))
         return out
 
 
@@ -268,17 +282,32 @@ def _advance_mean(mean: np.ndarray, delta: np.ndarray, fraction: float, dt_s: fl
 
 
 def scaled_tof_s(y_as: np.ndarray, at: np.ndarray, argp_start: float, argp_sweep: float, t_s: float,
-                 model: PlantModel, options: AwareOptions) -> tuple[float, str]:
+                 model: PlantModel, options: AwareOptions,
+                 emf_cache: dict | None = None) -> tuple[float, str]:
     """Eq. 16 generalised: the least TOF for which X = Y / TOF stays within both limits on the
-    enumeration grid (see the module docstring); returns (TOF, which limit set it)."""
+    enumeration grid (see the module docstring); returns (TOF, which limit set it).
+
+    ``emf_cache`` (a dict kept over the iterations of one solve) holds V_emf on the whole
+    (omega, nu) torus at the first iteration's mid-segment elements, looked up at the grid's omega
+    values (nearest 5 deg node): the EMF depends on the iteration's elements only weakly."""
     nu, argp = enumeration_grid(argp_start, argp_sweep, options.grid_step_rad)
     tof_current = float(np.max(np.abs(law_current_grid_a(y_as, nu, argp)))) / model.current_limit_a
     if not model.power_limit_w < math.inf:
         return tof_current, "current"
     nu_p, argp_p = enumeration_grid(argp_start, argp_sweep, options.power_grid_step_rad)
     law = law_current_grid_a(y_as, nu_p, argp_p)[None, :, :]
-    emf = emf_grid_v(np.asarray(at[:5], dtype=float), argp_p, nu_p, t_s, model.params, model.env,
-                     options.power_phases)
+    step = options.power_grid_step_rad
+    n_full = max(1, round(2.0 * math.pi / step))
+    if emf_cache is not None and "emf" in emf_cache:
+        emf_full = emf_cache["emf"]
+    else:  # V_emf on the whole (omega, nu) torus, then looked up at the grid's omega values
+        argp_full = np.arange(n_full) * (2.0 * math.pi / n_full)
+        emf_full = emf_grid_v(np.asarray(at[:5], dtype=float), argp_full, nu_p, t_s, model.params,
+                              model.env, options.power_phases)
+        if emf_cache is not None:
+            emf_cache["emf"] = emf_full
+    index = np.round(np.mod(argp_p, 2.0 * math.pi) / (2.0 * math.pi / n_full)).astype(int) % n_full
+    emf = emf_full[:, index, :]
     power = model.power_limit_w
     r = model.resistance_ohm
     disc = np.sqrt(law * law * emf * emf + 4.0 * r * law * law * power)
@@ -351,10 +380,11 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
     keep: list[int] | None = None
     solution = None
     nodal = use_nodal(mean, target, options)
+    emf_cache: dict = {}
     if nodal:
         dropped = uncontrollable_elements(1.0, float(mean[2]))
         keep = [k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in options.free}]
-    for _ in range(options.iterations):
+    for iteration in range(options.iterations):
         goal = target.at(t_s + tof, model)
         drift = own_drift(mean, goal, tof, model)
         delta = _change(mean, goal, drift)
@@ -378,14 +408,17 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
         if nodal:
             at_u = np.array(mid, dtype=float)
             at_u[4] = 0.0
-            need, limiting = scaled_tof_s(y, at_u, 0.0, 0.0, t_s + 0.5 * seg, model, options)
+            need, limiting = scaled_tof_s(y, at_u, 0.0, 0.0, t_s + 0.5 * seg, model, options,
+                                          emf_cache)
         else:
             need, limiting = scaled_tof_s(y, mid, float(mean[4]), float(delta[2] + drift[1]),
-                                          t_s + 0.5 * seg, model, options)
+                                          t_s + 0.5 * seg, model, options, emf_cache)
         if fixed_tof_s is not None:
             return AwareSolution(y / fixed_tof_s, fixed_tof_s, need, delta, "duration", nodal)
         solution = AwareSolution(y / need, need, need, delta, limiting, nodal)
         converged = abs(need - tof) < 1e-3
+        if iteration == 0:
+            emf_cache.clear()  # the first guess of the TOF (a day) put the mid-segment elsewhere
         tof = need
         if converged:
             break
@@ -411,11 +444,22 @@ def _with_perigee(plan: AwarePlan, t_s: float, model: PlantModel) -> AwarePlan:
 
 def sampled_mean_perigee_current_a(plan: AwarePlan, elements: np.ndarray, t_s: float,
                                    control_period_s: float, current_limit_a: float) -> tuple[float, float]:
-    """The current to hold over one control period for the mean-perigee law of ``plan``:
-    evaluated at the predicted mid-period (Kepler) with the harmonics divided by the sinc of
-    their phase advance over the period (as ``current_law.sampled_current_a``). Returns
-    (clipped to the current limit, unclipped) [A]."""
+    """The current to hold over one control period for the mean-perigee law of ``plan``
+    (:func:`sampled_mean_perigee_law_a`)."""
+    return sampled_mean_perigee_law_a(plan.x_a, elements, t_s, control_period_s, current_limit_a,
+                                      plan.argp_ref_rad, plan.argp_rate_rad_s, plan.t_ref_s)
+
+
+def sampled_mean_perigee_law_a(x_a: np.ndarray, elements: np.ndarray, t_s: float,
+                               control_period_s: float, current_limit_a: float, argp_ref_rad: float,
+                               argp_rate_rad_s: float, t_ref_s: float) -> tuple[float, float]:
+    """The current to hold over one control period for the mean-perigee law X with
+    omega_m(t) = argp_ref + argp_rate (t - t_ref): evaluated at the predicted mid-period (Kepler)
+    with the harmonics divided by the sinc of their phase advance over the period (as
+    ``current_law.sampled_current_a``). Returns (clipped to the current limit, unclipped) [A]."""
     a_km, e, _, _, argp, nu = (float(v) for v in elements[:6])
+    if not (a_km > 0.0 and 0.0 <= e < 1.0):  # not a bound orbit: nothing the law can do
+        return 0.0, 0.0
     nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)
     rate = (math.sqrt(MU_EARTH_KM3_S2 / a_km**3) * (1.0 + e * math.cos(nu_mid)) ** 2
             / (1.0 - e * e) ** 1.5)
@@ -423,8 +467,8 @@ def sampled_mean_perigee_current_a(plan: AwarePlan, elements: np.ndarray, t_s: f
     gain_1 = 1.0 if abs(half) < 1e-8 else half / math.sin(half)
     gain_2 = 1.0 if abs(half) < 1e-8 else 2.0 * half / math.sin(2.0 * half)
     u_mid = argp + nu_mid
-    argp_m = plan.argp_ref_rad + plan.argp_rate_rad_s * (t_s + 0.5 * control_period_s - plan.t_ref_s)
-    x = plan.x_a
+    argp_m = argp_ref_rad + argp_rate_rad_s * (t_s + 0.5 * control_period_s - t_ref_s)
+    x = x_a
     law = (x[0] + gain_1 * (x[1] * math.cos(u_mid - argp_m) + x[2] * math.sin(u_mid - argp_m))
            + gain_2 * (x[3] * math.cos(2.0 * u_mid) + x[4] * math.sin(2.0 * u_mid)))
     return min(max(law, -current_limit_a), current_limit_a), law
@@ -545,3 +589,75 @@ class AwareSchedule:
         self.start_ns = t_ns
         self.end_ns = t_ns + int(round(self.plan.duration_s * NS_PER_S))
         return self.plan
+
+
+@dataclass(frozen=True)
+class _SolutionView:
+    x_a: np.ndarray
+    tof_s: float
+    overdrive: float = 1.0
+
+
+@dataclass(frozen=True)
+class AwarePlanView:
+    """An :class:`AwarePlan` with the attributes of ``segments.SegmentPlan`` (for the node)."""
+
+    aware: AwarePlan
+    count: int
+
+    @property
+    def index(self) -> int:
+        return self.aware.index
+
+    @property
+    def duration_s(self) -> float:
+        return self.aware.duration_s
+
+    @property
+    def kind(self) -> str:
+        return self.aware.kind
+
+    @property
+    def overdrive(self) -> float:
+        return 1.0
+
+    @property
+    def solution(self) -> _SolutionView:
+        return _SolutionView(self.aware.x_a, self.aware.tof_s)
+
+
+class AwareSegmentSchedule:
+    """:class:`AwareSchedule` with the interface the guidance node uses of ``SegmentSchedule``
+    (``plan``, ``end_ns``, ``finished``, ``target.elements``, ``current_limit_a``, ``options.mode``),
+    fed the inertial state by :meth:`update_state`."""
+
+    def __init__(self, target: MovingTarget, segments: int, model: PlantModel, options: AwareOptions,
+                 control_period_s: float | None) -> None:
+        self.inner = AwareSchedule(target, segments, model, options, control_period_s)
+        self.target = target
+        self.current_limit_a = model.current_limit_a
+        self.options = dataclasses.replace(options)
+        self.mode = "precise"
+        self.plan: AwarePlanView | None = None
+
+    @property
+    def finished(self) -> bool:
+        return self.inner.finished
+
+    @property
+    def end_ns(self) -> int:
+        return self.inner.end_ns
+
+    def update_state(self, t_ns: int, state: np.ndarray) -> AwarePlanView | None:
+        plan = self.inner.update(t_ns, state)
+        if self.inner.plan is not None:
+            self.plan = AwarePlanView(self.inner.plan, self.inner.segments + self.inner.options.trims)
+        return None if plan is None else self.plan
+
+    def final_errors(self, state: np.ndarray, t_s: float) -> np.ndarray:
+        """Current-off mean elements minus the target at ``t_s``, [a, e, i, Omega, omega]."""
+        model = self.inner.model
+        mean = mean_elements(np.asarray(state, dtype=float), t_s, model.params, model.env)
+        goal = self.target.at(t_s, model)
+        return np.array([mean[0] - goal[0], mean[1] - goal[1], mean[2] - goal[2],
+                         wrap_pi(mean[3] - goal[3]), wrap_pi(mean[4] - goal[4])])

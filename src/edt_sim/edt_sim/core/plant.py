@@ -109,13 +109,15 @@ class TetherPlant:
         return self._advance(duration_s, np.zeros(5), dop853.MODE_SAMPLED, float(current_a))
 
     def fly_law_mean_perigee(self, duration_s: float, law_x_a: np.ndarray, argp_ref_rad: float,
-                             argp_rate_rad_s: float, t_ref_s: float) -> StepStats:
+                             argp_rate_rad_s: float, t_ref_s: float, fresh: bool = True) -> StepStats:
         """Like :meth:`fly_law` (K = 1), with nu measured from the mean perigee
         omega_m(t) = argp_ref + argp_rate (t - t_ref) instead of the osculating one
-        (``dop853.MODE_MEAN_PERIGEE``; the realistic guidance's law)."""
+        (``dop853.MODE_MEAN_PERIGEE``; the realistic guidance's law). ``fresh`` False continues
+        the same law with the step size carried over (a flight split into sampling intervals)."""
         law = np.concatenate([np.asarray(law_x_a, dtype=float)[:5],
                               [argp_ref_rad - argp_rate_rad_s * t_ref_s, argp_rate_rad_s]])
-        self._h_s = 0.0
+        if fresh:
+            self._h_s = 0.0
         return self._advance(duration_s, law, dop853.MODE_MEAN_PERIGEE, 0.0)
 
     def fly_law(self, duration_s: float, law_x_a: np.ndarray, overdrive: float = 1.0) -> StepStats:

@@ -1,0 +1,454 @@
+"""Bad input: scenario files, requests the physics cannot serve, goals, parameters, rogue messages.
+
+Each is refused with one clear line naming the field and the reason, exits non-zero (the CLI) or
+answers with an error code (the guidance), and changes nothing: no bag, JSON or run directory is
+created; no law is published; a refused parameter keeps its value; a rogue message is ignored.
+The nodes run in this process on a private rclpy Context with an explicit executor.
+"""
+
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rclpy
+import yaml
+from edt_sim.core.constants import MU_EARTH_KM3_S2
+from edt_sim.core.elements import elements_to_cartesian
+from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
+from edt_tools.cli import main as edt_main
+from fault_graph import unique_domain
+from rclpy.action import ActionClient
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from edt_msgs.action import Transfer
+from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
+
+ROOT = Path(__file__).resolve().parents[2]
+BASE = {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
+        "change": {"a_km": 200}, "guidance": {"segments": 1}}
+MEASURED: dict[str, list] = {"scenario_files": [], "goals": [], "parameters": [], "rogue": []}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def write_measured():
+    yield
+    out = ROOT / "out" / "faults"
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "measured_bad_input.json").write_text(json.dumps(MEASURED, indent=2) + "\n")
+
+
+def with_(path: str, value) -> dict:
+    """BASE with ``path`` (dotted; value None deletes the key) set."""
+    data = json.loads(json.dumps(BASE))
+    *parents, key = path.split(".")
+    node = data
+    for p in parents:
+        node = node.setdefault(p, {})
+    if value is None:
+        node.pop(key, None)
+    else:
+        node[key] = value
+    return data
+
+
+NAN, INF = float("nan"), float("inf")
+# (case, scenario data or raw YAML text, what the error line must start with after "error: ")
+BAD_FILES = [
+    ("unknown key", with_("colour", "red"), "colour: unknown key"),
+    ("unknown nested key", with_("vehicle.mass_lb", 2000), "vehicle.mass_lb: unknown key"),
+    ("missing initial", with_("initial", None), "initial: missing"),
+    ("missing initial.a_km", with_("initial.a_km", None), "initial.a_km: missing"),
+    ("wrong type (string)", with_("initial.e", "small"), "initial.e: must be a number"),
+    ("wrong type (float segments)", with_("guidance.segments", 2.5), "guidance.segments: must be an integer"),
+    ("NaN", with_("initial.a_km", NAN), "initial.a_km: must be finite"),
+    ("inf", with_("vehicle.current_limit_A", INF), "vehicle.current_limit_A: must be finite"),
+    ("e < 0", with_("initial.e", -0.1), "initial.e: must be in [0, 1)"),
+    ("e >= 1 (target)", with_("change.e", 0.98), "change.e: must be in [0, 1)"),
+    ("perigee below 100 km", with_("initial.a_km", 6450), "initial.a_km: perigee altitude"),
+    ("mass 0", with_("vehicle.mass_kg", 0), "vehicle.mass_kg: must be > 0"),
+    ("tether length < 0", with_("vehicle.tether_length_km", -15), "vehicle.tether_length_km: must be > 0"),
+    ("current limit 0", with_("vehicle.current_limit_A", 0), "vehicle.current_limit_A: must be > 0"),
+    ("segments 0", with_("guidance.segments", 0), "guidance.segments: must be >= 1"),
+    ("not YAML", "initial: {a_km: 6878, e: [", "config: not valid YAML"),
+    ("not a mapping", "- 1\n- 2\n", "scenario: must be a mapping"),
+]
+PHYSICS = [
+    ("Delta i at i = 0", {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 0, "raan_deg": 0, "argp_deg": 30},
+                          "change": {"i_deg": 1}},
+     "i_deg: cannot be changed: orbit lies in the magnetic equator"),
+    ("Delta Omega at i = 0", {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 0, "raan_deg": 0, "argp_deg": 30},
+                              "change": {"raan_deg": 1}}, "raan_deg: cannot be changed"),
+    ("Delta a at i = 90", {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 90, "raan_deg": 0, "argp_deg": 30},
+                           "change": {"a_km": 50}}, "a_km: cannot be changed: orbit is magnetically polar"),
+    ("Delta e at i = 90", {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 90, "raan_deg": 0, "argp_deg": 30},
+                           "change": {"e": 0.001}}, "e: cannot be changed"),
+    ("Delta omega at e < 1e-4",
+     {"initial": {"a_km": 6878, "e": 0.00005, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
+      "change": {"argp_deg": 5}}, "argp_deg: cannot be changed: eccentricity"),
+]
+
+
+def write_config(folder: Path, data) -> Path:
+    path = folder / "scenario.yaml"
+    path.write_text(data if isinstance(data, str) else yaml.safe_dump(data))
+    return path
+
+
+def run_cli(capsys, argv: list[str]) -> tuple[int, str]:
+    code = edt_main(argv)
+    captured = capsys.readouterr()
+    return code, captured.err
+
+
+ROUND_OFF_BUG = ("the planner's strict check sees the round-off Delta a (-2.7e-12 km) of the plant's "
+                 "Cartesian round trip and names a_km, not e (core bug, reported)")
+
+
+def file_cases():
+    for case, data, start in BAD_FILES + PHYSICS:
+        for command in ("simulate", "transfer"):
+            marks = ([pytest.mark.xfail(strict=True, reason=ROUND_OFF_BUG)]
+                     if (case, command) == ("Delta e at i = 90", "simulate") else [])
+            yield pytest.param(case, data, start, command, marks=marks, id=f"{command}-{case}")
+
+
+@pytest.mark.parametrize("case,data,start,command", list(file_cases()))
+def test_bad_scenario_file_is_refused(case, data, start, command, tmp_path, capsys) -> None:
+    config = write_config(tmp_path, data)
+    outputs = [tmp_path / name for name in ("bag", "result.json", "run")]
+    extra = (["--json", str(outputs[1])] if command == "simulate" else
+             ["--bag", str(outputs[0]), "--json", str(outputs[1]), "--run-dir", str(outputs[2]), "--quiet"])
+    code, err = run_cli(capsys, [command, "--config", str(config), *extra])
+    err_lines = [line for line in err.splitlines() if line.strip()]
+    assert code == 2, f"{command} {case}: exit {code}, {err}"
+    assert len(err_lines) == 1, f"{command} {case}: one line, got {err_lines}"
+    assert "Traceback" not in err
+    assert not any(p.exists() for p in outputs), "nothing created"
+    MEASURED["scenario_files"].append({"case": case, "command": command, "exit": code,
+                                       "message": err_lines[0]})
+    assert err_lines[0].startswith(f"edt {command}: error: {start}"), err_lines[0]
+
+
+@pytest.mark.parametrize("command", ["simulate", "transfer"])
+def test_bad_file_through_a_real_process(command, tmp_path) -> None:
+    """The same through ``python -m edt_tools`` (interpreter start, argument parsing, exit status)."""
+    config = write_config(tmp_path, with_("initial.e", NAN))
+    cmd = [sys.executable, "-m", "edt_tools", command, "--config", str(config)]
+    if command == "transfer":
+        cmd += ["--bag", str(tmp_path / "bag"), "--run-dir", str(tmp_path / "run")]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=60, cwd=ROOT)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [f"edt {command}: error: initial.e: must be finite, got nan"]
+    assert not (tmp_path / "bag").exists() and not (tmp_path / "run").exists()
+
+
+# -- nodes in this process -------------------------------------------------------------------------
+
+class InProcess:
+    """A private rclpy Context with an explicit executor; node classes bound to it."""
+
+    def __init__(self) -> None:
+        self.domain = unique_domain()
+        self.namespace = f"/edt_bad_{os.getpid()}_{self.domain}"
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=self.domain)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.nodes: list[Node] = []
+
+    def bind(self, node_class, overrides: list[Parameter] | None = None):
+        """A subclass of ``node_class`` created in this context and namespace (the product nodes
+        take no context argument; this slots one into their ``Node.__init__``)."""
+        ctx, ns = self.context, self.namespace
+
+        class _Here(Node):
+            def __init__(self, node_name, **kwargs):
+                kwargs["context"], kwargs["namespace"] = ctx, ns
+                kwargs["parameter_overrides"] = [*kwargs.get("parameter_overrides", []), *(overrides or [])]
+                super().__init__(node_name, **kwargs)
+
+        bound = type(f"InProcess{node_class.__name__}", (node_class, _Here), {})
+        node = bound()
+        self.add(node)
+        return node
+
+    def add(self, node: Node) -> Node:
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def node(self, name: str) -> Node:
+        return self.add(Node(name, namespace=self.namespace, context=self.context))
+
+    def spin_until(self, predicate, timeout_s: float, what: str) -> None:
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            assert time.monotonic() < deadline, f"timed out waiting for {what}"
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def spin_for(self, seconds: float) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        for node in self.nodes:
+            node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+@pytest.fixture
+def here():
+    env = InProcess()
+    yield env
+    env.close()
+
+
+def elements_msg(a_km=6878.0, e=0.02, i_deg=30.0, raan_deg=0.0, argp_deg=30.0, nu_deg=0.0,
+                 step=0, t_s=0.0, period_s=60.0) -> OrbitalElements:
+    el = np.array([a_km, e, math.radians(i_deg), math.radians(raan_deg), math.radians(argp_deg),
+                   math.radians(nu_deg)])
+    msg = OrbitalElements()
+    msg.header.stamp.sec, msg.header.stamp.nanosec = int(t_s), int(round((t_s % 1) * 1e9))
+    msg.header.frame_id = "geomagnetic"
+    msg.step = step
+    msg.control_period_s = period_s
+    (msg.a_km, msg.e, msg.inclination_rad, msg.raan_rad, msg.argp_rad, msg.true_anomaly_rad) = el
+    if math.isfinite(a_km):
+        r, v = elements_to_cartesian(el, MU_EARTH_KM3_S2)
+        msg.position_km, msg.velocity_km_s = [float(x) for x in r], [float(x) for x in v]
+    return msg
+
+
+def goal_msg(change: bool = True, **fields) -> Transfer.Goal:
+    goal = Transfer.Goal(is_change=change, segments=1, current_limit_a=5.0, control_period_s=0.0)
+    for key, value in fields.items():
+        setattr(goal, key, value)
+    return goal
+
+
+def rosout_errors(here: InProcess, node_name: str) -> list:
+    """ERROR records of ``node_name`` published on /rosout, collected while spinning."""
+    from rcl_interfaces.msg import Log
+
+    records: list = []
+    qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.VOLATILE)
+    full = f"{here.namespace.strip('/')}.{node_name}".replace("/", ".")
+    here.node(f"rosout_listener_{node_name}").create_subscription(
+        Log, "/rosout", lambda m: records.append(m) if m.name == full and m.level >= Log.ERROR else None, qos)
+    return records
+
+
+GOAL_CASES = [
+    # (case, elements of the fake plant (i_deg, e) or None for no plant, goal, code, message start)
+    ("no elements yet", None, goal_msg(a_km=10.0), "PLANT_LOST", "no elements received"),
+    ("NaN field", (30.0, 0.02), goal_msg(a_km=float("nan")), "INVALID_GOAL", "a_km: must be finite"),
+    ("segments 0", (30.0, 0.02), goal_msg(a_km=10.0, segments=0), "INVALID_GOAL", "segments: must be >= 1"),
+    ("current limit 0", (30.0, 0.02), goal_msg(a_km=10.0, current_limit_a=0.0), "INVALID_GOAL",
+     "current_limit_a: must be > 0"),
+    ("control period mismatch", (30.0, 0.02), goal_msg(a_km=10.0, control_period_s=10.0), "INVALID_GOAL",
+     "control_period_s: the plant runs at 60 s"),
+    ("target e >= 1", (30.0, 0.02), goal_msg(e=1.0), "INVALID_GOAL", "e: target eccentricity"),
+    ("target perigee < 100 km", (30.0, 0.02), goal_msg(a_km=-450.0), "INVALID_GOAL",
+     "a_km: target perigee altitude"),
+    ("Delta i at i = 0", (0.0, 0.02), goal_msg(inclination_rad=0.01), "UNCONTROLLABLE",
+     "i_deg: cannot be changed"),
+    ("Delta Omega at i = 0", (0.0, 0.02), goal_msg(raan_rad=0.01), "UNCONTROLLABLE",
+     "raan_deg: cannot be changed"),
+    ("Delta a at i = 90", (90.0, 0.02), goal_msg(a_km=10.0), "UNCONTROLLABLE", "a_km: cannot be changed"),
+    ("Delta e at i = 90", (90.0, 0.02), goal_msg(e=0.001), "UNCONTROLLABLE", "e: cannot be changed"),
+    ("Delta omega at e < 1e-4", (30.0, 5e-5), goal_msg(argp_rad=0.05), "UNCONTROLLABLE",
+     "argp_deg: cannot be changed"),
+]
+
+
+def test_goals_the_guidance_cannot_serve_are_answered_with_the_error_code(here) -> None:
+    from edt_guidance.guidance_node import GuidanceNode
+
+    guidance = here.bind(GuidanceNode)
+    client_node = here.node("goal_client")
+    laws: list[CurrentLaw] = []
+    client_node.create_subscription(CurrentLaw, LAW_TOPIC, laws.append, LAW_QOS)
+    client = ActionClient(client_node, Transfer, TRANSFER_ACTION)
+    plant = here.node("fake_plant").create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
+    here.spin_until(client.server_is_ready, 10.0, "the action server")
+    here.spin_until(lambda: plant.get_subscription_count() >= 1, 10.0, "the guidance's subscription")
+    for step, (case, plant_state, goal, code, start) in enumerate(GOAL_CASES):
+        if plant_state is not None:
+            i_deg, e = plant_state
+            plant.publish(elements_msg(i_deg=i_deg, e=e, step=step))
+            here.spin_until(lambda step=step: guidance.latest is not None and guidance.latest.step == step,
+                            5.0, "the elements")
+        send = client.send_goal_async(goal)
+        here.spin_until(send.done, 10.0, f"the goal response ({case})")
+        get = send.result().get_result_async()
+        here.spin_until(get.done, 10.0, f"the result ({case})")
+        result = get.result().result
+        assert result.error_code == getattr(Transfer.Result, code), \
+            f"{case}: {result.error_code} {result.message}"
+        assert result.message.startswith(start), f"{case}: {result.message}"
+        MEASURED["goals"].append({"case": case, "code": code, "message": result.message})
+    here.spin_for(0.2)
+    assert not any(law.active for law in laws), "no law was published for a refused goal"
+    # one goal at a time: a second goal while one is flown is refused with BUSY
+    plant.publish(elements_msg(step=100))
+    here.spin_until(lambda: guidance.latest.step == 100, 5.0, "the elements")
+    first = client.send_goal_async(goal_msg(a_km=10.0))
+    here.spin_until(first.done, 10.0, "the first goal")
+    here.spin_until(lambda: any(law.active for law in laws), 10.0, "the first goal's law")
+    second = client.send_goal_async(goal_msg(a_km=20.0))
+    here.spin_until(second.done, 10.0, "the second goal")
+    get = second.result().get_result_async()
+    here.spin_until(get.done, 10.0, "the second result")
+    busy = get.result().result
+    assert busy.error_code == Transfer.Result.BUSY and busy.message.startswith("busy"), busy.message
+    MEASURED["goals"].append({"case": "second goal while one is flown", "code": "BUSY",
+                              "message": busy.message})
+    assert guidance.run is not None and not guidance.run.done.done(), "the first goal flies on"
+
+
+PARAMETER_CASES = [
+    # (node, parameter, bad value, what the reason must contain)
+    ("plant", "command_timeout_s", -1.0, "out of range"),
+    ("plant", "command_timeout_s", float("nan"), "out of range"),
+    ("plant", "command_timeout_s", float("inf"), "out of range"),
+    ("plant", "command_timeout_s", "soon", "type"),
+    ("plant", "control_period_s", 5.0, "read-only"),
+    ("plant", "initial_a_km", 7000.0, "read-only"),
+    ("current_controller", "law_timeout_s", 0.0, "out of range"),
+    ("current_controller", "law_timeout_s", float("nan"), "out of range"),
+    ("guidance", "grid_step_deg", 0.0, "out of range"),
+    ("guidance", "matrix", "bogus", "matrix: must be one of"),
+    ("guidance", "feedback_period_steps", 0, "out of range"),
+    ("guidance", "mass_kg", -1.0, "out of range"),
+]
+
+
+def test_invalid_parameter_set_at_runtime_is_refused_with_the_reason(here) -> None:
+    from edt_guidance.controller_node import ControllerNode
+    from edt_guidance.guidance_node import GuidanceNode
+    from edt_sim.plant_node import PlantNode
+
+    nodes = {"plant": here.bind(PlantNode), "current_controller": here.bind(ControllerNode),
+             "guidance": here.bind(GuidanceNode)}
+    for name, param, value, reason in PARAMETER_CASES:
+        node = nodes[name]
+        before = node.get_parameter(param).value
+        result = node.set_parameters([Parameter(param, value=value)])[0]
+        assert not result.successful, f"{name}.{param} = {value!r} accepted"
+        assert reason in result.reason, f"{name}.{param} = {value!r}: {result.reason}"
+        assert node.get_parameter(param).value == before, "a refused value changes nothing"
+        MEASURED["parameters"].append({"node": name, "parameter": param, "value": repr(value),
+                                       "reason": result.reason})
+    ok = nodes["plant"].set_parameters([Parameter("command_timeout_s", value=2.0)])[0]
+    assert ok.successful and nodes["plant"].get_parameter("command_timeout_s").value == 2.0
+
+
+def test_node_refuses_to_start_with_an_invalid_parameter_file(tmp_path) -> None:
+    from edt_tools.graph_processes import executable_path
+
+    params = tmp_path / "plant.yaml"
+    params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {"initial_e": 1.5}}}))
+    env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain()))
+    cmd = [str(executable_path("edt_sim", "plant")), "--ros-args", "--params-file", str(params)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=60, env=env)
+    assert proc.returncode == 2
+    assert "refusing to start: parameter initial_e" in proc.stderr and "Traceback" not in proc.stderr
+    MEASURED["parameters"].append({"node": "plant", "parameter": "initial_e (file, at start)", "value": "1.5",
+                                   "reason": proc.stderr.strip().splitlines()[-1]})
+
+
+def law_msg(x_a, active=True, start_s=0.0, duration_s=1e6, limit_a=5.0) -> CurrentLaw:
+    law = CurrentLaw(active=active, segment_index=0, segment_count=1, segment_duration_s=duration_s,
+                     tof_s=duration_s, current_limit_a=limit_a)
+    law.x_a = [float(v) for v in x_a]
+    law.segment_start.sec = int(start_s)
+    return law
+
+
+def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here) -> None:
+    from edt_guidance.controller_node import ControllerNode
+
+    controller = here.bind(ControllerNode)
+    errors = rosout_errors(here, "current_controller")
+    rogue = here.node("rogue")
+    law_pub = rogue.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
+    el_pub = rogue.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
+    currents: list[TetherCurrent] = []
+    rogue.create_subscription(TetherCurrent, CURRENT_TOPIC, currents.append, STEP_QOS)
+    here.spin_until(lambda: el_pub.get_subscription_count() >= 1 and law_pub.get_subscription_count() >= 1,
+                    10.0, "the controller's subscriptions")
+    good_law = [2.0, 0.5, -0.5, 1.0, 0.0]
+    law_pub.publish(law_msg(good_law))
+    here.spin_until(lambda: controller.law is not None, 5.0, "the law")
+    el_pub.publish(elements_msg(step=0))
+    here.spin_until(lambda: len(currents) == 1, 5.0, "the answer to a valid step")
+    reference_current = currents[0].current_a
+    here.spin_for(0.3)
+    # a burst of NaN elements and NaN laws over 2.5 s: nothing answered, the law kept
+    n_burst, t0 = 50, time.monotonic()
+    for k in range(n_burst):
+        el_pub.publish(elements_msg(a_km=float("nan"), step=1 + k))
+        law_pub.publish(law_msg([float("nan")] * 5))
+        here.spin_for(0.05)
+    burst_s = time.monotonic() - t0
+    here.spin_for(0.3)
+    assert len(currents) == 1, "no command for a non-finite elements message"
+    assert list(controller.law.x_a) == good_law, "a non-finite law is ignored; the valid one stays"
+    el_pub.publish(elements_msg(step=0))  # the same valid step again: the same answer (old law)
+    here.spin_until(lambda: len(currents) == 2, 5.0, "the answer after the burst")
+    assert currents[1].current_a == reference_current
+    per_message = len(errors) / 2  # two call sites (elements, law), each throttled to 1/s
+    limit = 2 * (math.floor(burst_s) + 1)
+    assert len(errors) <= limit, \
+        f"{len(errors)} error records for {2 * n_burst} rogue messages in {burst_s:.1f} s"
+    assert len(errors) >= 2, "each kind logged"
+    MEASURED["rogue"].append({"node": "current_controller", "rogue_messages": 2 * n_burst, "burst_s": burst_s,
+                              "error_records": len(errors), "commands_for_rogue": len(currents) - 2,
+                              "per_call_site": per_message})
+
+
+def test_rogue_nan_command_and_law_do_not_move_the_plant(here) -> None:
+    from edt_sim.plant_node import PlantNode
+
+    plant = here.bind(PlantNode, [Parameter("expected_subscribers", value=1),
+                                  Parameter("control_period_s", value=60.0),
+                                  Parameter("command_timeout_s", value=0.3)])
+    errors = rosout_errors(here, "plant")
+    rogue = here.node("rogue")
+    elements: list[OrbitalElements] = []
+    rogue.create_subscription(OrbitalElements, ELEMENTS_TOPIC, elements.append, STEP_QOS)
+    cmd_pub = rogue.create_publisher(TetherCurrent, CURRENT_TOPIC, STEP_QOS)
+    law_pub = rogue.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
+    here.spin_until(lambda: len(elements) >= 1, 10.0, "step 0")
+    here.spin_until(lambda: cmd_pub.get_subscription_count() >= 1, 10.0, "the plant's subscription")
+    law_pub.publish(law_msg([1.0, 0, 0, 0, 0]))
+    here.spin_until(lambda: plant.transfer_active, 5.0, "the active law")
+    n_burst, t0 = 40, time.monotonic()
+    for _ in range(n_burst):
+        cmd_pub.publish(TetherCurrent(step=0, current_a=float("nan"), law_active=True))
+        law_pub.publish(law_msg([float("nan")] * 5))
+        here.spin_for(0.05)
+    burst_s = time.monotonic() - t0
+    assert plant.step == 0 and plant.t_ns == 0, "a non-finite command does not advance the plant"
+    assert plant.transfer_active, "a non-finite law does not end the transfer"
+    assert {m.step for m in elements} == {0} and all(m.current_a == 0.0 for m in elements[1:]), \
+        "step 0 re-requested while the plant holds 0 A"
+    cmd_pub.publish(TetherCurrent(step=0, current_a=2.0, law_active=True))
+    here.spin_until(lambda: any(m.step == 1 for m in elements), 5.0, "step 1")
+    assert [m.current_a for m in elements if m.step == 1] == [2.0]
+    # three throttled call sites: non-finite command, non-finite law, command timeout
+    assert 2 <= len(errors) <= 3 * (math.floor(burst_s) + 1), len(errors)
+    MEASURED["rogue"].append({"node": "plant", "rogue_messages": 2 * n_burst, "burst_s": burst_s,
+                              "error_records": len(errors), "steps_advanced_by_rogue": 0,
+                              "republished_while_holding": len(elements) - 2})

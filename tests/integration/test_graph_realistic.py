@@ -1,0 +1,77 @@
+"""A realistic transfer through the graph: J2, IGRF-14, co-rotating plasma, 280 ohm and a 2 kW peak
+power limit (``orbit_raising_realistic_2kw``), flown by ``edt transfer`` with the
+environment-aware guidance, against the in-process sampled flight of the same algorithm.
+
+Truths: the in-process flight (``edt simulate --control-period``, the same guidance and the same
+controller clip, step for step); the limits written out here, checked on every ``TetherCurrent``
+of the bag (|I| <= 5 A, P <= 2000 W, and P = I (I R - V_emf) from the message's own fields); the
+issue's goals for the final mean elements.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from edt_tools.bag_reader import read_bag
+from edt_tools.bag_types import edt_typestore
+from edt_tools.flight import fly
+from edt_tools.scenario import load_scenario
+from graph_runner import run_transfer
+from numpy.testing import assert_allclose
+from rosbags.highlevel import AnyReader
+
+SCENARIO = "orbit_raising_realistic_2kw"
+PERIOD_S = 30.0
+
+
+@pytest.fixture(scope="module")
+def flown(tmp_path_factory: pytest.TempPathFactory):
+    run = run_transfer(tmp_path_factory.mktemp("realistic"), SCENARIO, 5, PERIOD_S, timeout_s=1200.0)
+    assert run.returncode == 0, f"edt transfer exited {run.returncode}: {run.stderr[-2000:]}"
+    reference = fly(load_scenario(SCENARIO), control_period_s=PERIOD_S)
+    return run, reference
+
+
+def test_graph_equals_the_in_process_flight(flown) -> None:
+    run, ref = flown
+    assert_allclose(run.result["tof_s"], ref.flight_time_s, rtol=0, atol=1e-6)
+    assert run.result["steps"] == ref.steps
+    final = run.result["final"]
+    assert_allclose(final["a_km"], ref.final[0], rtol=0, atol=1e-6)
+    assert_allclose(final["e"], ref.final[1], rtol=0, atol=1e-9)
+
+
+def test_graph_meets_the_goals_in_mean_elements(flown) -> None:
+    run, ref = flown
+    err = run.result["error"]  # the guidance node reports mean elements against the target
+    assert abs(err["a_km"]) < 0.01, err
+    assert abs(err["e"]) < 1e-5, err
+    assert abs(err["i_deg"]) < 1e-4, err
+    for key in ("a_km", "e", "i_deg"):
+        assert_allclose(err[key], ref.extra_json()["mean_error"][key], rtol=0, atol=1e-9)
+
+
+def _tether_currents(bag_path):
+    with AnyReader([bag_path], default_typestore=edt_typestore()) as reader:
+        conns = [c for c in reader.connections if c.msgtype == "edt_msgs/msg/TetherCurrent"]
+        return [reader.deserialize(data, conn.msgtype)
+                for conn, _t, data in reader.messages(connections=conns)]
+
+
+def test_every_bag_sample_is_within_both_limits(flown) -> None:
+    run, ref = flown
+    bag = read_bag(run.bag, raw=False)
+    assert len(bag.current_a) == run.result["steps"]
+    msgs = _tether_currents(run.bag)
+    assert len(msgs) == run.result["steps"]
+    current = np.array([m.current_a for m in msgs])
+    emf = np.array([m.emf_v for m in msgs])
+    power = np.array([m.power_w for m in msgs])
+    assert np.max(np.abs(current)) <= 5.0
+    assert np.max(power) <= 2000.0
+    assert_allclose(power, current * (current * 280.0 - emf), rtol=1e-12, atol=1e-9)
+    assert all(m.power_limit_w == 2000.0 for m in msgs)
+    bounds = {m.limit_bound for m in msgs}
+    assert bounds <= {"none", "current", "power"}, bounds
+    assert math.isclose(np.max(power), ref.power.max_power_w, rel_tol=1e-12)
+    assert np.max(np.abs(emf)) > 2000.0  # 15 km at 30 deg: kilovolts
