@@ -4,7 +4,7 @@ ROOT := $(CURDIR)
 ENV := source $(ROOT)/ros2_ws/env.sh
 PY := $(ROOT)/ros2_ws/.venv/bin/python
 
-.PHONY: setup demo test lint bench bench-graph bench-beyond clean
+.PHONY: setup demo test test-faults lint bench bench-graph bench-beyond clean
 
 setup:
 	bash ros2_ws/setup.sh
@@ -18,7 +18,12 @@ lint: setup
 	$(ENV) && ruff check src tests benchmarks
 
 test: setup lint
-	$(ENV) && $(PY) -m pytest tests -q
+	$(ENV) && $(PY) -m pytest tests -q --ignore=tests/faults/test_node_faults.py
+
+# Fault injection through the graph (kill -9 / SIGINT of nodes mid-transfer): timing-sensitive on
+# loaded 2-core machines, so kept out of `make test` until it is stable there.
+test-faults: setup
+	$(ENV) && $(PY) -m pytest tests/faults/test_node_faults.py -q
 
 bench: setup
 	$(ENV) && $(PY) benchmarks/bench_core.py

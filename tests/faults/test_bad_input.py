@@ -109,16 +109,10 @@ def run_cli(capsys, argv: list[str]) -> tuple[int, str]:
     return code, captured.err
 
 
-ROUND_OFF_BUG = ("the planner's strict check sees the round-off Delta a (-2.7e-12 km) of the plant's "
-                 "Cartesian round trip and names a_km, not e (core bug, reported)")
-
-
 def file_cases():
     for case, data, start in BAD_FILES + PHYSICS:
         for command in ("simulate", "transfer"):
-            marks = ([pytest.mark.xfail(strict=True, reason=ROUND_OFF_BUG)]
-                     if (case, command) == ("Delta e at i = 90", "simulate") else [])
-            yield pytest.param(case, data, start, command, marks=marks, id=f"{command}-{case}")
+            yield pytest.param(case, data, start, command, id=f"{command}-{case}")
 
 
 @pytest.mark.parametrize("case,data,start,command", list(file_cases()))

@@ -87,7 +87,13 @@ def test_controller_killed_plant_holds_zero_amps_then_restarted_transfer_complet
     assert_same_final(run.data, ref)
     bag = run.bag
     assert_allclose(np.unique(bag.elements_step), np.arange(ref.steps + 1))
-    assert_allclose(np.unique(bag.current_step), np.arange(ref.steps))
+    # A publisher killed with SIGKILL can die between delivering its last command to the plant and
+    # to the recorder; that command's value is still in the bag, as the current the next elements
+    # message says was flown. Every other step's command is recorded.
+    missing = sorted(set(range(ref.steps)) - set(bag.current_step.tolist()))
+    assert len(missing) <= (1 if sig == signal.SIGKILL else 0), missing
+    for k in missing:
+        assert k + 1 in set(bag.elements_step.tolist()), k
     held = duplicates(bag.elements_step)
     step = max(held, key=held.get)  # the step the plant waited on while the controller was down
     copies = held[step]

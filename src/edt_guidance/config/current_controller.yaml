@@ -4,7 +4,7 @@
 /**/current_controller:
   ros__parameters:
     use_sim_time: true               # sim time from the plant's /clock
-    law_timeout_s: 2.0               # [s] wall time to wait for the next segment's law before 0 A
+    law_timeout_s: 30.0              # [s] wall time to wait for the next segment's law before 0 A
     tether_length_km: 15.0           # [km] for the motional EMF (vehicle.tether_length_km)
     env_gravity: point               # environment.gravity: point | j2
     env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf

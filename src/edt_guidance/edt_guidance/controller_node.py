@@ -40,7 +40,7 @@ from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 NS_PER_S = 1_000_000_000
 
 PARAMETERS = [
-    ParameterSpec("law_timeout_s", 2.0,
+    ParameterSpec("law_timeout_s", 30.0,
                   "Wall time to wait for the next segment's law before commanding 0 A [s]", 0.01, 3600.0),
     ParameterSpec("tether_length_km", 15.0, "Tether length, for the motional EMF [km]", 0.01, 1000.0,
                   True),

@@ -124,8 +124,10 @@ def check_request(elements: np.ndarray, delta: np.ndarray, current_limit_a: floa
         raise GuidanceRequestError("change", "empty request: every element change is zero")
     dropped = uncontrollable_elements(e, inclination)
     if strict:
+        # round-off of a Cartesian round trip (about 1e-12 km in a) is not a requested change
+        round_off = np.array([1e-9 * a_km, 1e-12, 1e-12, 1e-12, 1e-12])
         for k, reason in dropped.items():
-            if delta[k] != 0.0:
+            if abs(delta[k]) > round_off[k]:
                 raise GuidanceRequestError(CHANGE_NAMES[k], f"cannot be changed: {reason}")
     keep = [k for k in range(5) if k not in dropped]
     if not keep or not np.any(delta[keep] != 0.0):
