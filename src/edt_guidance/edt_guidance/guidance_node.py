@@ -28,6 +28,7 @@ from edt_sim.ros_common import ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRA
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.task import Future
@@ -308,6 +309,6 @@ def state_vector(msg: OrbitalElements) -> np.ndarray:
 
 
 def main() -> None:
-    raise SystemExit(run_node(GuidanceNode))
+    raise SystemExit(run_node(GuidanceNode, SingleThreadedExecutor))
 
 

@@ -35,8 +35,13 @@ def fast_executor(context: rclpy.context.Context | None = None) -> rclpy.executo
     return EventsExecutor(context=context)
 
 
-def run_node(factory: Callable[[], Node]) -> int:
-    """Create and spin a node; a node that refuses its parameters exits 2 with the reason."""
+def run_node(factory: Callable[[], Node],
+             executor_factory: Callable[[], rclpy.executors.Executor] = fast_executor) -> int:
+    """Create and spin a node; a node that refuses its parameters exits 2 with the reason.
+
+    The guidance passes ``SingleThreadedExecutor``: under the events executor the action
+    server's waiting ``execute`` coroutine is re-run on every spin and burns a core.
+    """
     rclpy.init(args=sys.argv)
     node = None
     try:
@@ -45,7 +50,7 @@ def run_node(factory: Callable[[], Node]) -> int:
         except ParameterError as err:
             print(f"[FATAL] refusing to start: parameter {err}", file=sys.stderr)
             return 2
-        executor = fast_executor()
+        executor = executor_factory()
         executor.add_node(node)
         # spin_once in a loop: EventsExecutor.spin() does not run steady-clock timers here
         while rclpy.ok():
