@@ -107,23 +107,8 @@ def mean_elements(state: np.ndarray, t_s: float, params: np.ndarray, env: np.nda
     period = _draconic_period_s(state, t_s, 2.0 * math.pi / (m_rate + argp_rate), params, env,
                                 np.zeros(5), dop853.MODE_SAMPLED, rtol, atol)
     dt = period / samples
-    y = np.array(state, dtype=float)
-    t = float(t_s)
-    h = 0.0
-    law = np.zeros(5)
-    rotation = np.eye(3)
-    rows = np.empty((samples, 6))
-    for k in range(samples):
-        el = cartesian_to_elements(y[:3], y[3:], mu)
-        rows[k] = (el[0], el[1] * math.cos(el[4]), el[1] * math.sin(el[4]), el[2], el[3],
-                   el[4] + el[5])
-        y, h, _, _, _ = dop853.integrate(y, t, t + dt, h, rtol, atol, params, law,
-                                         dop853.MODE_SAMPLED, 0.0, rotation, 1.0, env)
-        t += dt
-    for col in (4, 5):  # unwrap Omega and u relative to the first sample
-        base = rows[0, col]
-        rows[:, col] = base + np.unwrap(np.array([wrap_pi(v - base) for v in rows[:, col]]))
-    avg = rows.mean(axis=0)
+    avg, _, _ = _window_average(state, t_s, period, samples, params, env, np.zeros(5),
+                                dop853.MODE_SAMPLED, rtol, atol, None)
     half = 0.5 * (samples - 1) * dt
     ex, ey = avg[1], avg[2]
     e = math.hypot(ex, ey)
