@@ -18,10 +18,10 @@ lint: setup
 	$(ENV) && ruff check src tests benchmarks
 
 test: setup lint
-	$(ENV) && $(PY) -m pytest tests -q --ignore=tests/faults/test_node_faults.py
+	$(ENV) && $(PY) -m pytest tests -q
 
-# Fault injection through the graph (kill -9 / SIGINT of nodes mid-transfer): timing-sensitive on
-# loaded 2-core machines, so kept out of `make test` until it is stable there.
+# Only the fault injection through the graph (kill -9 / SIGINT of nodes mid-transfer, a lossy
+# link; part of `make test`): about 1.5 min, up to 3 min on a loaded 2-core machine.
 test-faults: setup
 	$(ENV) && $(PY) -m pytest tests/faults/test_node_faults.py -q
 

@@ -3,8 +3,9 @@
     python benchmarks/bench_realistic.py [--scenario NAME] [--control-period S]
 
 Prints the cost of one IGRF-14 evaluation (degree 13 and 1, compiled loop, per call), of one
-right-hand-side evaluation of the realistic plant against the paper's, and the wall time of the
-transfer with the environment-aware guidance.
+right-hand-side evaluation of the realistic plant against the paper's, the wall time of the
+transfer with the environment-aware guidance and that of each of its plans (mean elements,
+solve, power overdrive, shot trims: what the guidance node spends at a segment change).
 """
 
 import argparse
@@ -18,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 for package in ("edt_sim", "edt_guidance", "edt_tools"):
     sys.path.insert(0, str(ROOT / "src" / package))
 
+from edt_guidance.core import j2_targeting  # noqa: E402
 from edt_sim.core.elements import elements_from_degrees  # noqa: E402
 from edt_sim.core.environment import Environment, environment_array, field_t  # noqa: E402
 from edt_sim.core.plant import TetherPlant, Vehicle  # noqa: E402
@@ -67,13 +69,28 @@ def main() -> int:
     print(f"right-hand side: paper {paper:.2f} us, J2 + IGRF-13 {real:.2f} us per evaluation")
     scenario = load_scenario(args.scenario)
     fly(scenario, control_period_s=args.control_period)  # warm-up (compilation, caches)
-    t0 = time.perf_counter()
-    result = fly(scenario, control_period_s=args.control_period)
-    wall = time.perf_counter() - t0
+    plan_walls: list[tuple[str, float]] = []
+    inner = j2_targeting.plan_aware
+
+    def timed_plan(*plan_args, **plan_kwargs):
+        start = time.perf_counter()
+        plan = inner(*plan_args, **plan_kwargs)
+        plan_walls.append((plan.kind, time.perf_counter() - start))
+        return plan
+
+    j2_targeting.plan_aware = timed_plan  # AwareSchedule.update looks it up in the module
+    try:
+        t0 = time.perf_counter()
+        result = fly(scenario, control_period_s=args.control_period)
+        wall = time.perf_counter() - t0
+    finally:
+        j2_targeting.plan_aware = inner
     err = result.extra_json()["mean_error"]
     print(f"{scenario.name}: flight {result.flight_time_s / 3600:.1f} h in {wall:.2f} s wall, "
           f"{result.rhs_evaluations} rhs evaluations; mean errors "
           + ", ".join(f"{k} {v:.3g}" for k, v in err.items()))
+    if plan_walls:
+        print("plans: " + ", ".join(f"{kind} {t:.2f} s" for kind, t in plan_walls))
     return 0
 
 

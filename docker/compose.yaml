@@ -12,8 +12,11 @@
 #
 # Network: host networking and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, so DDS discovery and
 # traffic stay on the host's loopback (the project's network rule); set ROS_DOMAIN_ID to keep
-# the graph apart from other ROS 2 graphs on the host. EDT_UID/EDT_GID: owner of the bag files
-# (default 1000:1000; e.g. EDT_UID=$(id -u) EDT_GID=$(id -g) docker compose up ...).
+# the graph apart from other ROS 2 graphs on the host. Every service uses edt_tools' Fast DDS
+# profile (FASTDDS_DEFAULT_PROFILES_FILE; participant lease 5 s, as under `edt transfer`), so a
+# killed and restarted service gets the per-step topics again after 5 s, not the default 20 s.
+# EDT_UID/EDT_GID: owner of the bag files (default 1000:1000; e.g. EDT_UID=$(id -u)
+# EDT_GID=$(id -g) docker compose up ...).
 name: edt
 
 x-edt: &edt
@@ -30,6 +33,7 @@ x-edt: &edt
     ROS_AUTOMATIC_DISCOVERY_RANGE: LOCALHOST
     FASTDDS_BUILTIN_TRANSPORTS: UDPv4
     RMW_IMPLEMENTATION: rmw_fastrtps_cpp
+    FASTDDS_DEFAULT_PROFILES_FILE: /ws/install/edt_tools/share/edt_tools/config/fastdds_profile.xml
 
 services:
   plant:

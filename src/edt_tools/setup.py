@@ -10,10 +10,11 @@ data_files = [
     ('share/' + package_name, ['package.xml']),
 ]
 # Paths are relative to the package directory, where colcon runs setup.py.
-for sub, pattern in (('config', '*.yaml'), ('launch', '*.py')):
+# config/fastdds_profile.xml: the Fast DDS profile of the graph's nodes (graph_processes.py).
+for sub, patterns in (('config', ('*.yaml', '*.xml')), ('launch', ('*.py',))):
     if os.path.isdir(sub):
-        data_files.append(
-            ('share/' + package_name + '/' + sub, sorted(glob(os.path.join(sub, pattern)))))
+        files = sorted(f for pattern in patterns for f in glob(os.path.join(sub, pattern)))
+        data_files.append(('share/' + package_name + '/' + sub, files))
 
 setup(
     name=package_name,

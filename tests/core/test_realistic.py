@@ -2,9 +2,11 @@
 environment-aware guidance and the power limit in flight.
 
 Truths: ERRATA's exact matrix (the numerical average at the paper's dipole must equal it); the
-plant flown with a constant law (the numerical average must predict its mean-element change); the
-target orbit's first-order J2 drift; the limits written out (|I| <= I_limit, I (I R - V) <= P_max)
-checked on every control step of a flight; the issue's goals for the final mean elements.
+plant flown with a constant law (the numerical average must predict its mean-element change) and
+with a clipped, power-limited one (so must the clipped average); the target orbit's first-order J2
+drift written out in closed form (also for a target given at its own epoch); the limits written out
+(|I| <= I_limit, I (I R - V) <= P_max) checked on every control step of a flight; the issue's goals
+for the final mean elements.
 """
 
 import dataclasses
@@ -13,14 +15,15 @@ import math
 import numpy as np
 import pytest
 from edt_guidance.core.averaged_matrix import averaged_matrix
-from edt_guidance.core.j2_targeting import MovingTarget, PlantModel
+from edt_guidance.core.j2_targeting import AwareOptions, MovingTarget, PlantModel, plan_aware
+from edt_guidance.core.power_overdrive import ClippedAverage, current_bounds, density_grid
 from edt_sim.core.elements import elements_from_degrees
 from edt_sim.core.environment import Environment, environment_array
 from edt_sim.core.gravity import j2_secular_rates
 from edt_sim.core.mean_elements import mean_elements, mean_elements_under_law
 from edt_sim.core.numerical_average import averaged_matrix_numeric
 from edt_sim.core.plant import TetherPlant, Vehicle
-from edt_sim.core.tether_circuit import supply_power_w
+from edt_sim.core.tether_circuit import power_interval_a, supply_power_w
 from edt_tools.flight import fly
 from edt_tools.realistic_flight import fly_realistic, is_realistic
 from edt_tools.scenario import ScenarioError, load_scenario, scenario_from_dict
@@ -159,20 +162,144 @@ def _errors_deg(result) -> dict[str, float]:
     return result.extra_json()["mean_error"]
 
 
-@pytest.mark.parametrize("nu0_deg", [0.0, 137.0, 251.0])
-def test_realistic_orbit_raising_goals_at_several_start_phases(nu0_deg: float) -> None:
-    """Mean a, e and i on target (omega, Omega free). Measured: a within 0.04 km (goal 0.01, missed,
-    see docs/realistic.md), e within 5e-6, i within 3e-5 deg."""
-    sc = load_scenario("orbit_raising_realistic")
+def _with_phase(sc, nu0_deg: float):
     initial = sc.initial.copy()
     initial[5] = math.radians(nu0_deg)
-    sc = dataclasses.replace(sc, initial=initial)
-    result = fly(sc)
-    err = _errors_deg(result)
-    assert abs(err["a_km"]) < 0.1, err
+    return dataclasses.replace(sc, initial=initial)
+
+
+def _assert_goals(err: dict[str, float], targeted: tuple[str, ...]) -> None:
+    """The issue's goals for the final mean elements: 0.01 km, 1e-5, 0.01 deg in omega, 1e-4 deg in
+    i and Omega (the angles only where targeted)."""
+    assert abs(err["a_km"]) < 0.01, err
     assert abs(err["e"]) < 1e-5, err
     assert abs(err["i_deg"]) < 1e-4, err
-    assert 60.0 * 3600 < result.flight_time_s < 200.0 * 3600
+    if "raan" in targeted:
+        assert abs(err["raan_deg"]) < 1e-4, err
+    if "argp" in targeted:
+        assert abs(err["argp_deg"]) < 0.01, err
+
+
+@pytest.mark.parametrize("nu0_deg", [0.0, 137.0, 251.0])
+def test_realistic_orbit_raising_goals_at_several_start_phases(nu0_deg: float) -> None:
+    """Mean a, e and i on target (omega, Omega free); measured 72-81 h (65.5 h planned at the
+    limit plus the shot trims)."""
+    result = fly(_with_phase(load_scenario("orbit_raising_realistic"), nu0_deg))
+    _assert_goals(_errors_deg(result), ())
+    assert 60.0 * 3600 < result.flight_time_s < 100.0 * 3600
+
+
+def _closed_form_j2_rates(a_km: float, e: float, i_rad: float) -> tuple[float, float]:
+    """First-order secular J2 rates of Omega and omega [rad/s] written out (Vallado, Eqs. 9-41):
+    dOmega/dt = -3/2 n J2 (R/p)^2 cos i, domega/dt = 3/4 n J2 (R/p)^2 (5 cos^2 i - 1)."""
+    j2, r_e = 1.08262668e-3, 6378.137
+    n = math.sqrt(MU / a_km**3)
+    k = n * j2 * (r_e / (a_km * (1.0 - e * e))) ** 2
+    return -1.5 * k * math.cos(i_rad), 0.75 * k * (5.0 * math.cos(i_rad) ** 2 - 1.0)
+
+
+LANDSAT_5_EPOCH = "2002-12-02T06:00:00Z"
+"""A target epoch 29.75 days before the scenario's (2003-01-01T00:00:00Z)."""
+LANDSAT_5_EPOCH_OFFSET_S = -29.75 * 86400.0
+
+
+def _landsat_with_target_at_its_own_epoch():
+    """``landsat_realistic`` with the Landsat-5 orbit given at ``LANDSAT_5_EPOCH``: its elements
+    there are the shipped target (at the scenario's epoch) moved back by the closed-form rates."""
+    sc = load_scenario("landsat_realistic")
+    tgt = np.array(sc.target.elements, dtype=float)
+    raan_rate, argp_rate = _closed_form_j2_rates(tgt[0], tgt[1], tgt[2])
+    at_epoch = tgt.copy()
+    at_epoch[3] += raan_rate * LANDSAT_5_EPOCH_OFFSET_S
+    at_epoch[4] += argp_rate * LANDSAT_5_EPOCH_OFFSET_S
+    data = {"name": "landsat_target_epoch",
+            "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5,
+                        "tether_resistance_ohm": 280},
+            "initial": dict(zip(("a_km", "e", "i_deg", "raan_deg", "argp_deg", "nu_deg"),
+                                sc.initial_deg, strict=True)),
+            "target": {"a_km": float(at_epoch[0]), "e": float(at_epoch[1]),
+                       "i_deg": math.degrees(at_epoch[2]), "raan_deg": math.degrees(at_epoch[3]),
+                       "argp_deg": math.degrees(at_epoch[4]), "epoch_utc": LANDSAT_5_EPOCH},
+            "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
+                            "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
+            "guidance": {"segments": 5, "mode": "precise"}}
+    return scenario_from_dict(data), at_epoch
+
+
+def test_target_at_its_own_epoch_moves_with_the_closed_form_j2_rates() -> None:
+    sc, at_epoch = _landsat_with_target_at_its_own_epoch()
+    assert sc.target_epoch_utc == LANDSAT_5_EPOCH
+    assert_allclose(sc.target_at_epoch, at_epoch, rtol=1e-13)
+    raan_rate, argp_rate = _closed_form_j2_rates(at_epoch[0], at_epoch[1], at_epoch[2])
+    plant = TetherPlant(sc.initial, sc.vehicle, environment=sc.environment)
+    model = PlantModel.of(plant)
+    target = MovingTarget(np.asarray(sc.target.elements, dtype=float))
+    for t_s in (0.0, 10.0 * 86400.0, 51.3 * 86400.0):
+        got = target.at(t_s, model)
+        dt = t_s - LANDSAT_5_EPOCH_OFFSET_S
+        assert_allclose(got[:3], at_epoch[:3], rtol=1e-15)
+        for k, rate in ((3, raan_rate), (4, argp_rate)):
+            assert abs(math.remainder(got[k] - (at_epoch[k] + rate * dt), 2.0 * math.pi)) < 1e-12
+    # a month of drift is visible: about 0.99 deg/day of Omega, -3.1 deg/day of omega at Landsat
+    assert 25.0 < math.degrees(raan_rate) * -LANDSAT_5_EPOCH_OFFSET_S < 35.0
+    # without J2 the orbit does not drift: the elements as given
+    no_j2 = scenario_from_dict({"initial": BASE["initial"],
+                                "target": {"a_km": 7078, "epoch_utc": "2002-01-01T00:00:00Z"}})
+    assert_allclose(no_j2.target.elements, no_j2.target_at_epoch, rtol=0, atol=0)
+
+
+@pytest.mark.parametrize(("epoch", "message"), [("2002-12-01", "target.epoch_utc: must give the time zone"),
+                                                (20021201, "target.epoch_utc: must be an ISO-8601")])
+def test_target_epoch_errors_name_the_field(epoch, message: str) -> None:
+    with pytest.raises(ScenarioError) as err:
+        scenario_from_dict({"initial": BASE["initial"], "target": {"a_km": 7078, "epoch_utc": epoch}})
+    assert str(err.value).startswith(message), str(err.value)
+    with pytest.raises(ScenarioError) as err:
+        scenario_from_dict({**BASE, "change": {"a_km": 1, "epoch_utc": "2003-01-01T00:00:00Z"}})
+    assert str(err.value).startswith("change.epoch_utc: unknown key"), str(err.value)
+
+
+@pytest.mark.parametrize("nu0_deg", [0.0, 137.0])
+def test_realistic_landsat_rendezvous_goals_at_several_start_phases(nu0_deg: float) -> None:
+    """The J2-drifting Landsat-5 orbit reached within the goals in all five mean elements, in
+    about 1,230 h (issue; measured 1210-1232 h). At 137 deg the target is given at its own epoch a
+    month earlier, and the errors are taken against the closed-form propagation of it."""
+    if nu0_deg == 0.0:
+        sc = load_scenario("landsat_realistic")
+        result = fly(sc)
+        err = _errors_deg(result)
+    else:
+        sc, at_epoch = _landsat_with_target_at_its_own_epoch()
+        result = fly(_with_phase(sc, nu0_deg))
+        raan_rate, argp_rate = _closed_form_j2_rates(at_epoch[0], at_epoch[1], at_epoch[2])
+        dt = result.flight_time_s - LANDSAT_5_EPOCH_OFFSET_S
+        goal = at_epoch + np.array([0.0, 0.0, 0.0, raan_rate * dt, argp_rate * dt])
+        m = result.mean_final
+        err = {"a_km": m[0] - goal[0], "e": m[1] - goal[1], "i_deg": math.degrees(m[2] - goal[2]),
+               "raan_deg": math.degrees(math.remainder(m[3] - goal[3], 2.0 * math.pi)),
+               "argp_deg": math.degrees(math.remainder(m[4] - goal[4], 2.0 * math.pi))}
+    _assert_goals(err, ("argp", "raan"))
+    assert 1150.0 * 3600 < result.flight_time_s < 1300.0 * 3600
+
+
+def test_realistic_inclination_change_goals() -> None:
+    result = fly(_with_phase(load_scenario("inclination_change_realistic"), 251.0))
+    _assert_goals(_errors_deg(result), ())
+    assert 900.0 * 3600 < result.flight_time_s < 1050.0 * 3600
+
+
+def test_realistic_landsat_5kw_goals_power_and_overdrive() -> None:
+    """At 5 kW peak: the goals, the limit on every sample, and the overdrive at work: measured
+    2125-2192 h (the law kept within the power everywhere: 3087 h; the issue: about 1,850 h), the
+    controller's clip (the plant's right-hand side in continuous mode) at the power bound on about
+    6 % of the samples."""
+    result = fly(load_scenario("landsat_realistic_5kw"))
+    _assert_goals(_errors_deg(result), ("argp", "raan"))
+    p = result.power
+    assert p.max_power_w <= 5000.0
+    assert result.max_abs_current_a <= 5.0
+    assert result.flight_time_s < 2300.0 * 3600
+    assert 0.01 * p.samples < p.power_bound_steps < 0.5 * p.samples
 
 
 def test_power_limit_is_never_exceeded_on_any_step() -> None:
@@ -185,10 +312,58 @@ def test_power_limit_is_never_exceeded_on_any_step() -> None:
     assert p.samples == result.steps > 0
     assert p.max_power_w <= 2000.0
     assert result.max_abs_current_a <= 5.0
-    assert abs(_errors_deg(result)["a_km"]) < 0.5
-    assert abs(_errors_deg(result)["i_deg"]) < 1e-3
-    # the unlimited vehicle would need far more: the guidance slowed down instead of clipping
-    assert p.power_bound_steps < 0.01 * p.samples
+    _assert_goals(_errors_deg(result), ())
+    assert p.power_bound_steps > 0  # the overdriven law is clipped by the controller
+
+
+def test_clipped_average_predicts_the_plant() -> None:
+    """The first law of the 5 kW Landsat rendezvous (overdrive 1.5: clipped into the power bound
+    where the EMF is high) flown 2 days on the plant, against a coast: the averages of the clipped
+    current predict the mean change of a and Omega (2 %); the unclipped matrix (Eq. 14) misses a
+    by more than 30 % (the bound is tighter against the EMF than with it: the clip drags)."""
+    sc = load_scenario("landsat_realistic_5kw")
+    plant = TetherPlant(sc.initial, sc.vehicle, environment=sc.environment)
+    model = PlantModel.of(plant)
+    plan = plan_aware(0, 5, plant.state, 0.0, MovingTarget(np.asarray(sc.target.elements)), model,
+                      AwareOptions())
+    assert plan.nodal and plan.limiting == "power"
+    duration = 2.0 * 86400.0
+    m0 = mean_elements(plant.state, 0.0, plant.params, plant.circuit_env)
+    coast = TetherPlant(sc.initial, sc.vehicle, environment=sc.environment)
+    coast.step_sampled(duration, 0.0)
+    plant.fly_law_mean_perigee(duration, plan.x_a, 0.0, 0.0, 0.0)
+    m_coast = mean_elements(coast.state, duration, plant.params, plant.circuit_env)
+    m_flown = mean_elements(plant.state, duration, plant.params, plant.circuit_env)
+    flown = np.array([m_flown[0] - m_coast[0], math.remainder(m_flown[3] - m_coast[3], 2.0 * math.pi)])
+    mid = 0.5 * (m0 + m_flown)
+    dens, basis, emf = density_grid(mid[:5], 0.5 * duration, model.params, model.env, 96, 16, True)
+    lo, hi = current_bounds(emf, 280.0, 5.0, 5000.0)
+    avg = ClippedAverage(dens, basis, lo, hi)
+    assert 1.4 < avg.overdrive(plan.x_a) < 1.6
+    rates, _ = avg.rates(plan.x_a)
+    assert_allclose(rates[[0, 4]] * duration, flown, rtol=0.02)
+    matrix = averaged_matrix_numeric(mid[:5], 0.5 * duration, model.params, model.env, 96, 16, True)
+    assert abs((matrix @ plan.x_a)[0] * duration / flown[0] - 1.0) > 0.3
+    scale = np.abs(matrix).max(axis=1, keepdims=True)  # the same sums: equal to rounding
+    assert_allclose(avg.matrix() / scale, matrix / scale, rtol=0, atol=1e-12)
+
+
+def test_current_bounds_are_the_roots_of_the_supply_power() -> None:
+    """lo and hi: |I| <= I_limit and R I^2 - V I = P_max at the power-limited end (written out)."""
+    emf = np.linspace(-3000.0, 3000.0, 121)
+    lo, hi = current_bounds(emf, 280.0, 5.0, 5000.0)
+    for v, a, b in zip(emf, lo, hi, strict=True):
+        assert -5.0 <= a < 0.0 < b <= 5.0
+        for end in (a, b):
+            if abs(end) < 5.0:
+                assert math.isclose(end * (end * 280.0 - v), 5000.0, rel_tol=1e-12)
+        p_lo, p_hi = power_interval_a(v, 280.0, 5000.0)
+        assert math.isclose(max(p_lo, -5.0), a, rel_tol=1e-11)
+        assert math.isclose(min(p_hi, 5.0), b, rel_tol=1e-11)
+    # thrust against 550 V of EMF at 5 kW: (-550 + sqrt(550^2 + 4 * 280 * 5000)) / 560 = 3.357 A
+    lo, hi = current_bounds(np.array([550.0]), 280.0, 5.0, 5000.0)
+    assert math.isclose(-lo[0], (-550.0 + math.sqrt(550.0**2 + 4.0 * 280.0 * 5000.0)) / 560.0, rel_tol=1e-12)
+    assert hi[0] == 5.0
 
 
 def test_supply_power_sign_in_flight() -> None:

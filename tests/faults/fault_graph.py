@@ -11,10 +11,12 @@ in its own ROS domain and namespace:
   orchestrator must intervene (a dead plant), for relays between nodes, and for goal after goal
   through one graph.
 
-Every wait is bounded; :meth:`LiveGraph.close` and ``fly_graph`` stop every process they started.
+Every wait is for something observable (the bag on disk, the process table, a topic's
+endpoints, an answer), bounded by a generous timeout: the machine may be loaded, so no test
+relies on how long a step takes. :meth:`LiveGraph.close` and ``fly_graph`` stop every process
+they started.
 """
 
-import itertools
 import math
 import os
 import sys
@@ -23,6 +25,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import ros_domains
+from edt_guidance.core.current_law import sampled_current_a
 from edt_tools.bag_reader import BagContents, read_bag
 from edt_tools.flight import FlightResult, fly
 from edt_tools.graph_processes import Graph
@@ -37,16 +41,17 @@ from edt_tools.transfer import (
 )
 from paper_bands import TO_PRINTED, half_amplitude
 
+from edt_tools import goals
+
 HERE = Path(__file__).resolve().parent
-_DOMAINS = itertools.count(0)
 
 PERIOD_S = 60.0
 """Control period of the fault runs [s] (short flights: a few hundred steps)."""
 
 
 def unique_domain() -> int:
-    """A ROS_DOMAIN_ID for one run (0-101 are valid); offset from the integration tests' ids."""
-    return 20 + (os.getpid() * 7 + 40 + next(_DOMAINS)) % 80
+    """A ROS_DOMAIN_ID for one run that no concurrent test session holds (tests/ros_domains.py)."""
+    return ros_domains.unique_domain()
 
 
 def short_scenario(delta_a_km: float = 40.0, segments: int = 3, name: str = "fault_raise") -> Scenario:
@@ -102,22 +107,100 @@ class FaultedRun:
 
 
 def fly_faulted(tmp: Path, scenario: Scenario, segments: int, hook, supervision: Supervision | None = None,
-                overrides: dict | None = None, timeout_s: float = 90.0) -> FaultedRun:
-    """``edt transfer``'s orchestrator with ``hook(view, events)`` called about every 50 ms."""
-    events: dict = {}
+                overrides: dict | None = None, timeout_s: float = 120.0) -> FaultedRun:
+    """``edt transfer``'s orchestrator with ``hook(view, events)`` called about every 50 ms;
+    ``events["probe"]`` is a :class:`Probe` in the graph's domain and namespace."""
     domain = unique_domain()
+    namespace = f"/edt_fault_{os.getpid()}_{domain}"
+    probe = Probe(domain, namespace)
+    events: dict = {"probe": probe}
     t0 = time.monotonic()
     data, error = None, None
     try:
         data = fly_graph(scenario, segments, PERIOD_S, tmp / "bag", tmp / "run",
-                         namespace=f"/edt_fault_{os.getpid()}_{domain}", quiet=True, timeout_s=timeout_s,
+                         namespace=namespace, quiet=True, timeout_s=timeout_s,
                          supervision=supervision, on_progress=lambda view: hook(view, events),
                          overrides=overrides, domain_id=domain)
     except TransferError as err:
         error = err
+    finally:
+        probe.close()
+        events.pop("probe")
     wall = time.monotonic() - t0
     bag = read_bag(tmp / "bag") if (tmp / "bag").exists() else None
     return FaultedRun(data, error, bag, tmp / "bag", tmp / "run", events, wall)
+
+
+class Probe:
+    """A node of the test on a private rclpy Context in a graph's domain and namespace (created
+    at the first use): sets node parameters at runtime, as ``ros2 param set`` does."""
+
+    def __init__(self, domain: int, namespace: str) -> None:
+        self.domain, self.namespace = domain, namespace
+        self.node = None
+        self.clients: dict = {}
+
+    def _start(self) -> None:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.node import Node
+
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=self.domain)
+        self.node = Node("fault_probe", namespace=self.namespace, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def spin_until(self, predicate, timeout_s: float) -> bool:
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            if time.monotonic() > deadline:
+                return False
+            self.executor.spin_once(timeout_sec=0.02)
+        return True
+
+    def set_parameter(self, node_name: str, name: str, value, timeout_s: float = 60.0) -> None:
+        """Set ``name`` of the running node ``node_name``; the request is sent again while no
+        answer comes (a reply can be dropped right after the client appears: edt_tools.goals)."""
+        from rcl_interfaces.srv import SetParameters
+        from rclpy.parameter import Parameter
+
+        if self.node is None:
+            self._start()
+        client = self.clients.get(node_name)
+        if client is None:
+            client = self.clients[node_name] = self.node.create_client(
+                SetParameters, f"{self.namespace}/{node_name}/set_parameters")
+        deadline = time.monotonic() + timeout_s
+        assert self.spin_until(client.service_is_ready, timeout_s), f"{node_name}/set_parameters"
+        request = SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])
+        while True:
+            future = client.call_async(request)
+            if self.spin_until(future.done, min(goals.ANSWER_S, max(0.0, deadline - time.monotonic()))):
+                (result,) = future.result().results
+                assert result.successful, f"{node_name}.{name} = {value!r}: {result.reason}"
+                return
+            assert time.monotonic() < deadline, f"no answer from {node_name}/set_parameters"
+
+    def close(self) -> None:
+        if self.node is None:
+            return
+        import rclpy
+
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        self.node = None
+
+
+def bag_so_far(path: Path) -> BagContents | None:
+    """What a running recorder has flushed to its bag so far (None while it has no complete
+    message record yet): ``read_bag`` reads a bag without footer up to its last flush."""
+    try:
+        bag = read_bag(path)
+    except Exception:  # noqa: BLE001 - a bag just created has no channel or message record yet
+        return None
+    return bag if len(bag.elements_step) else None
 
 
 def law_window_s(law) -> tuple[float, float]:
@@ -233,12 +316,19 @@ class LiveGraph:
         (goal.a_km, goal.e, goal.inclination_rad, goal.raan_rad, goal.argp_rad) = (float(v) for v in values)
         return goal
 
+    def wait(self, predicate, limit_s: float) -> bool:
+        """Spin until ``predicate()`` (True) or for ``limit_s`` (False)."""
+        deadline = time.monotonic() + limit_s
+        while not predicate():
+            if time.monotonic() > deadline:
+                return False
+            self.executor.spin_once(timeout_sec=0.05)
+        return True
+
     def send(self, goal, timeout_s: float = 60.0, feedback=None):
-        """Send a goal (re-sent while the guidance has no elements yet); return its goal handle."""
+        """Send a goal (again while no answer comes: ``edt_tools.goals``); return its goal handle."""
         self.spin_until(self.client.server_is_ready, timeout_s, "the Transfer action server")
-        future = self.client.send_goal_async(goal, feedback_callback=feedback)
-        self.spin_until(future.done, timeout_s, "the goal response")
-        return future.result()
+        return goals.send_goal(self.client, goal, self.wait, timeout_s, feedback=feedback)
 
     def start_flight(self, goal, feedback=None, timeout_s: float = 60.0):
         """Send a goal until the guidance flies it (a PLANT_LOST before the plant's first elements:
@@ -255,22 +345,23 @@ class LiveGraph:
             handle = self.send(goal, feedback=on_feedback)
             assert handle.accepted
             future = handle.get_result_async()
-            self.spin_until(lambda got=got, future=future: got["fb"] or future.done(),
-                            max(0.1, deadline - time.monotonic()), "the flight to start")
+            self.spin_until(lambda got=got, future=future, handle=handle: (
+                got["fb"] or future.done() or handle.status in goals.TERMINAL),
+                max(0.1, deadline - time.monotonic()), "the flight to start")
             if got["fb"]:
                 return handle, future
-            if future.result().result.error_code != self.Transfer.Result.PLANT_LOST:
-                raise AssertionError(f"goal refused: {future.result().result.message}")
+            result = self.result(handle, timeout_s=max(0.1, deadline - time.monotonic()))
+            if result.error_code != self.Transfer.Result.PLANT_LOST:
+                raise AssertionError(f"goal refused: {result.message}")
             time.sleep(0.1)
 
     def result(self, handle, timeout_s: float = 120.0):
-        future = handle.get_result_async()
-        self.spin_until(future.done, timeout_s, "the transfer result")
-        return future.result().result
+        """The result of an accepted goal (asked again if its reply is lost: ``edt_tools.goals``)."""
+        return goals.get_result(handle, self.wait, timeout_s).result
 
     def fly(self, goal, timeout_s: float = 120.0, feedback=None):
         """Send a goal and wait for its result (a PLANT_LOST before the first elements: again)."""
-        deadline = time.monotonic() + 30.0
+        deadline = time.monotonic() + 60.0
         while True:
             result = self.result(self.send(goal, feedback=feedback), timeout_s)
             if result.error_code != self.Transfer.Result.PLANT_LOST or time.monotonic() > deadline:
@@ -320,18 +411,77 @@ def commands_by_step(bag: BagContents) -> dict[int, set[float]]:
     return out
 
 
-def assert_flown_as_commanded(bag, agree: bool = True) -> None:
+def law_current(bag: BagContents, row: int) -> float | None:
+    """The current the controller computes for the elements message ``bag.elements[row]`` from the
+    law in force at its stamp (the last law in the bag whose segment holds it; Eq. 11 at mid-period
+    clipped to the law's limit, ``sampled_current_a``: the ideal plant has no power limit), or None
+    if no active law holds it (a coasting or waiting controller)."""
+    t = bag.elements_t_s[row]
+    for law in reversed(bag.laws):
+        start, end = law_window_s(law)
+        if law.active and start <= t < end:
+            current, _ = sampled_current_a(np.asarray(law.x_a), bag.elements[row], bag.control_period_s[row],
+                                           law.current_limit_a, law.overdrive or 1.0)
+            return current
+    return None
+
+
+def unrecorded_commands(bag: BagContents) -> list[int]:
+    """Steps k that were flown (elements k + 1 are in the bag) whose command is not in the bag."""
+    flown = {int(k) - 1 for k in bag.elements_step if k > 0}
+    return sorted(flown - {int(k) for k in bag.current_step})
+
+
+def runs(steps: list[int]) -> list[tuple[int, int]]:
+    """(first, last) of each run of consecutive steps."""
+    out: list[tuple[int, int]] = []
+    for k in steps:
+        if out and k == out[-1][1] + 1:
+            out[-1] = (out[-1][0], k)
+        else:
+            out.append((k, k))
+    return out
+
+
+def assert_unrecorded_only(bag: BagContents, starts: tuple[int, ...] = (0,),
+                           ends: tuple[int, ...] = ()) -> None:
+    """Commands missing from the bag form runs that begin where a controller started answering
+    (``starts``: step 0, the held step after a restart) or end where one was killed (``ends``).
+
+    A controller that starts publishing before its writer has matched the recorder's reader
+    loses those first commands for the recorder (volatile durability; the plant got them, and the
+    flown current is checked by :func:`assert_flown_as_commanded`); one killed with SIGKILL takes
+    its unacknowledged last commands with it. Nothing else may be missing.
+    """
+    for first, last in runs(unrecorded_commands(bag)):
+        assert first in starts or last in ends, (
+            f"commands of steps {first}-{last} not recorded (allowed: runs from {starts} or to {ends})")
+
+
+def assert_flown_as_commanded(bag: BagContents, agree: bool = True) -> None:
     """Each elements message of step k >= 1 carries a command the controller gave for step k - 1,
     or 0 for a step re-published while the plant held 0 A; with ``agree``, every command of a step
-    is the same value (a step asked again is answered the same)."""
+    is the same value (a step asked again is answered the same). A step whose command is not in
+    the bag (:func:`assert_unrecorded_only` says which may be missing) carries the current the law
+    in force gives for it (in one copy at least; others 0 A)."""
     commands = commands_by_step(bag)
-    for step, current in zip(bag.elements_step, bag.elements_current_a, strict=True):
+    for step in np.unique(bag.elements_step):
+        step = int(step)
         if step == 0:
             continue
-        given = commands.get(int(step) - 1)
-        assert given is not None, f"step {step} flown without a command for step {step - 1}"
+        rows = np.nonzero(bag.elements_step == step)[0]
+        currents = {float(c) for c in bag.elements_current_a[rows]}
+        given = commands.get(step - 1)
+        if given is None:  # not recorded: the law's current (the same computation, same inputs)
+            row = int(np.nonzero(bag.elements_step == step - 1)[0][0])
+            law = law_current(bag, row)
+            assert law is not None, f"step {step} flown without a law in force at step {step - 1}"
+            flown = {c for c in currents if math.isclose(c, law, rel_tol=1e-12, abs_tol=1e-12)}
+            assert flown and currents <= flown | {0.0}, (
+                f"step {step} flew {sorted(currents)} A, the law in force gives {law} A")
+            continue
         assert not agree or len(given) == 1, f"step {step - 1} has disagreeing commands {given}"
-        assert current in given or current == 0.0, f"step {step} flew {current} A, the command was {given}"
+        assert currents <= given | {0.0}, f"step {step} flew {sorted(currents)} A, the command was {given}"
 
 
 def assert_exact_copies(bag: BagContents) -> None:

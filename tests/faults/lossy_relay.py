@@ -15,6 +15,7 @@ from pathlib import Path
 
 import rclpy
 from edt_sim.ros_common import STEP_QOS
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
@@ -61,7 +62,7 @@ def main() -> None:
                 node.write_stats()
                 last = time.monotonic()
             rclpy.spin_once(node, timeout_sec=0.2)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ExternalShutdownException):  # SIGINT, whichever rclpy saw first
         pass
     finally:
         node.write_stats()

@@ -16,16 +16,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import rclpy
 import yaml
 from edt_sim.core.constants import MU_EARTH_KM3_S2
 from edt_sim.core.elements import elements_to_cartesian
 from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
 from edt_tools.cli import main as edt_main
 from fault_graph import unique_domain
+from in_process import InProcess
 from rclpy.action import ActionClient
-from rclpy.executors import SingleThreadedExecutor
-from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -147,59 +145,6 @@ def test_bad_file_through_a_real_process(command, tmp_path) -> None:
 
 # -- nodes in this process -------------------------------------------------------------------------
 
-class InProcess:
-    """A private rclpy Context with an explicit executor; node classes bound to it."""
-
-    def __init__(self) -> None:
-        self.domain = unique_domain()
-        self.namespace = f"/edt_bad_{os.getpid()}_{self.domain}"
-        self.context = rclpy.Context()
-        rclpy.init(context=self.context, domain_id=self.domain)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.nodes: list[Node] = []
-
-    def bind(self, node_class, overrides: list[Parameter] | None = None):
-        """A subclass of ``node_class`` created in this context and namespace (the product nodes
-        take no context argument; this slots one into their ``Node.__init__``)."""
-        ctx, ns = self.context, self.namespace
-
-        class _Here(Node):
-            def __init__(self, node_name, **kwargs):
-                kwargs["context"], kwargs["namespace"] = ctx, ns
-                kwargs["parameter_overrides"] = [*kwargs.get("parameter_overrides", []), *(overrides or [])]
-                super().__init__(node_name, **kwargs)
-
-        bound = type(f"InProcess{node_class.__name__}", (node_class, _Here), {})
-        node = bound()
-        self.add(node)
-        return node
-
-    def add(self, node: Node) -> Node:
-        self.nodes.append(node)
-        self.executor.add_node(node)
-        return node
-
-    def node(self, name: str) -> Node:
-        return self.add(Node(name, namespace=self.namespace, context=self.context))
-
-    def spin_until(self, predicate, timeout_s: float, what: str) -> None:
-        deadline = time.monotonic() + timeout_s
-        while not predicate():
-            assert time.monotonic() < deadline, f"timed out waiting for {what}"
-            self.executor.spin_once(timeout_sec=0.02)
-
-    def spin_for(self, seconds: float) -> None:
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=0.02)
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        for node in self.nodes:
-            node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
-
-
 @pytest.fixture
 def here():
     env = InProcess()
@@ -263,6 +208,13 @@ GOAL_CASES = [
     ("Delta e at i = 90", (90.0, 0.02), goal_msg(e=0.001), "UNCONTROLLABLE", "e: cannot be changed"),
     ("Delta omega at e < 1e-4", (30.0, 5e-5), goal_msg(argp_rad=0.05), "UNCONTROLLABLE",
      "argp_deg: cannot be changed"),
+    ("free element unknown", (30.0, 0.02), goal_msg(a_km=10.0, free_elements=["nu"]), "INVALID_GOAL",
+     "free_elements: unknown element 'nu' (allowed: argp, raan)"),
+    ("free element twice", (30.0, 0.02), goal_msg(a_km=10.0, free_elements=["argp", "argp"]),
+     "INVALID_GOAL", "free_elements: repeated element"),
+    ("free elements on the paper's plant", (30.0, 0.02),
+     goal_msg(a_km=10.0, guidance_mode="precise", free_elements=["argp", "raan"]), "INVALID_GOAL",
+     "free_elements: only a precise goal on a realistic plant"),
 ]
 
 
@@ -316,7 +268,20 @@ PARAMETER_CASES = [
     ("plant", "command_timeout_s", -1.0, "out of range"),
     ("plant", "command_timeout_s", float("nan"), "out of range"),
     ("plant", "command_timeout_s", float("inf"), "out of range"),
-    ("plant", "command_timeout_s", "soon", "type"),
+    # a value of the wrong type: the reason names the parameter, the type it must have and the
+    # type (and value) given; rclpy's own check would say only "Wrong parameter type, expected
+    # 'Type.DOUBLE' got 'Type.STRING'" (edt_sim.ros_parameters)
+    ("plant", "command_timeout_s", "soon",
+     "command_timeout_s: wrong type: must be a double, got a string ('soon')"),
+    ("plant", "command_timeout_s", 2, "command_timeout_s: wrong type: must be a double, got an integer (2); "
+     "write 2.0"),
+    ("plant", "command_timeout_s", True,
+     "command_timeout_s: wrong type: must be a double, got a bool (True)"),
+    ("guidance", "feedback_period_steps", 2.5,
+     "feedback_period_steps: wrong type: must be an integer, got a double (2.5)"),
+    ("guidance", "matrix", 3, "matrix: wrong type: must be a string, got an integer (3)"),
+    ("current_controller", "law_timeout_s", [1.0, 2.0],
+     "law_timeout_s: wrong type: must be a double, got a double array ([1.0, 2.0])"),
     ("plant", "control_period_s", 5.0, "read-only"),
     ("plant", "initial_a_km", 7000.0, "read-only"),
     ("current_controller", "law_timeout_s", 0.0, "out of range"),
@@ -342,24 +307,61 @@ def test_invalid_parameter_set_at_runtime_is_refused_with_the_reason(here) -> No
         assert not result.successful, f"{name}.{param} = {value!r} accepted"
         assert reason in result.reason, f"{name}.{param} = {value!r}: {result.reason}"
         assert node.get_parameter(param).value == before, "a refused value changes nothing"
+        assert node.describe_parameter(param).type == Parameter.Type.from_parameter_value(before).value, \
+            f"{name}.{param}: the declared type stays"
         MEASURED["parameters"].append({"node": name, "parameter": param, "value": repr(value),
                                        "reason": result.reason})
     ok = nodes["plant"].set_parameters([Parameter("command_timeout_s", value=2.0)])[0]
     assert ok.successful and nodes["plant"].get_parameter("command_timeout_s").value == 2.0
 
 
-def test_node_refuses_to_start_with_an_invalid_parameter_file(tmp_path) -> None:
+def test_wrong_type_through_the_parameter_service_gets_the_same_reason(here) -> None:
+    """What ``ros2 param set <ns>/plant command_timeout_s soon`` gets back: the running node's
+    SetParameters service answers with the reason that names the parameter and both types."""
+    from edt_sim.plant_node import PlantNode
+    from rcl_interfaces.msg import Parameter as ParameterMsg
+    from rcl_interfaces.msg import ParameterType, ParameterValue
+    from rcl_interfaces.srv import DescribeParameters, SetParameters
+
+    here.bind(PlantNode)
+    client_node = here.node("param_client")
+    set_client = client_node.create_client(SetParameters, f"{here.namespace}/plant/set_parameters")
+    describe = client_node.create_client(DescribeParameters, f"{here.namespace}/plant/describe_parameters")
+    here.spin_until(lambda: set_client.service_is_ready() and describe.service_is_ready(), 10.0,
+                    "the plant's parameter services")
+    value = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value="soon")
+    future = set_client.call_async(SetParameters.Request(
+        parameters=[ParameterMsg(name="command_timeout_s", value=value)]))
+    here.spin_until(future.done, 10.0, "the answer of set_parameters")
+    (result,) = future.result().results
+    assert not result.successful
+    assert result.reason == "command_timeout_s: wrong type: must be a double, got a string ('soon')"
+    future = describe.call_async(DescribeParameters.Request(names=["command_timeout_s"]))
+    here.spin_until(future.done, 10.0, "the answer of describe_parameters")
+    (descriptor,) = future.result().descriptors
+    assert descriptor.type == ParameterType.PARAMETER_DOUBLE, "the declared type stays"
+    MEASURED["parameters"].append({"node": "plant", "parameter": "command_timeout_s (SetParameters service)",
+                                   "value": "'soon'", "reason": result.reason})
+
+
+@pytest.mark.parametrize("param, value, reason", [
+    ("initial_e", 1.5, "refusing to start: parameter initial_e: "),
+    ("command_timeout_s", 5, "refusing to start: parameter command_timeout_s: wrong type: must be a double, "
+     "got an integer (5); write 5.0"),
+], ids=["out-of-range", "wrong-type"])
+def test_node_refuses_to_start_with_an_invalid_parameter_file(tmp_path, param: str, value,
+                                                              reason: str) -> None:
     from edt_tools.graph_processes import executable_path
 
     params = tmp_path / "plant.yaml"
-    params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {"initial_e": 1.5}}}))
+    params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {param: value}}}))
     env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain()))
     cmd = [str(executable_path("edt_sim", "plant")), "--ros-args", "--params-file", str(params)]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=60, env=env)
     assert proc.returncode == 2
-    assert "refusing to start: parameter initial_e" in proc.stderr and "Traceback" not in proc.stderr
-    MEASURED["parameters"].append({"node": "plant", "parameter": "initial_e (file, at start)", "value": "1.5",
-                                   "reason": proc.stderr.strip().splitlines()[-1]})
+    assert reason in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+    MEASURED["parameters"].append({"node": "plant", "parameter": f"{param} (file, at start)",
+                                   "value": repr(value), "reason": proc.stderr.strip().splitlines()[-1]})
 
 
 def law_msg(x_a, active=True, start_s=0.0, duration_s=1e6, limit_a=5.0) -> CurrentLaw:

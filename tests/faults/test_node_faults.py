@@ -3,6 +3,12 @@
 Every case is asserted on what the recorder wrote (the bag), on the result, and on process
 state; never on log text. The short transfer (orbit raising by 40 km from the paper's orbit,
 3 segments at a 60 s control period: 726 steps) keeps each case to seconds.
+
+The machine may be loaded (2 cores shared with benchmarks): a fault is injected when something
+observable says the flight is where the case needs it (feedback, the bag on disk, a command in
+the bag), every wait is for an observable condition with a generous limit, and what is asserted
+is the invariant (no step flown without its command, a held step carries 0 A, the flight equals
+the fault-free one), never a count that depends on how fast the processes ran.
 """
 
 import json
@@ -25,8 +31,9 @@ from fault_graph import (
     Supervision,
     alive,
     assert_flown_as_commanded,
+    assert_unrecorded_only,
+    bag_so_far,
     band_violations,
-    commands_by_step,
     cpu_seconds,
     duplicates,
     errors_printed,
@@ -36,6 +43,7 @@ from fault_graph import (
     short_scenario,
     stamps_ns,
     unique_domain,
+    unrecorded_commands,
 )
 from numpy.testing import assert_allclose
 from paper_bands import TO_PRINTED
@@ -87,33 +95,26 @@ def test_controller_killed_plant_holds_zero_amps_then_restarted_transfer_complet
     assert_same_final(run.data, ref)
     bag = run.bag
     assert_allclose(np.unique(bag.elements_step), np.arange(ref.steps + 1))
-    # A publisher killed with SIGKILL can die between delivering its last command to the plant and
-    # to the recorder; that command's value is still in the bag, as the current the next elements
-    # message says was flown. Every other step's command is recorded.
-    missing = sorted(set(range(ref.steps)) - set(bag.current_step.tolist()))
-    assert len(missing) <= (1 if sig == signal.SIGKILL else 0), missing
-    for k in missing:
-        assert k + 1 in set(bag.elements_step.tolist()), k
     held = duplicates(bag.elements_step)
     step = max(held, key=held.get)  # the step the plant waited on while the controller was down
-    copies = held[step]
-    assert copies >= 2, "re-published at least once after the command timeout"
-    for other in set(held) - {step}:  # e.g. step 0 again for a late subscriber: exact copies
-        rows = bag.elements_step == other
-        assert np.all(bag.elements[rows] == bag.elements[rows][0]), other
-        assert len(set(bag.elements_current_a[rows])) == 1, other
-    rows = bag.elements_step == step
-    assert np.all(bag.elements[rows] == bag.elements[rows][0]), "no sim time advanced while held"
-    assert len(set(stamps_ns(bag.elements_t_s[rows]))) == 1
-    currents = sorted(bag.elements_current_a[rows], key=abs)
-    flown_before = next(iter(commands_by_step(bag)[step - 1]))
-    assert currents[:-1] == [0.0] * (copies - 1) and currents[-1] == flown_before, (
-        f"the original carries the flown current, every re-publish 0 A (held): {currents}")
     assert step * PERIOD_S >= run.events["kill_sim"]
+    for k in held:  # every re-published step: the same state and stamp, the flown current or 0 A
+        rows = bag.elements_step == k
+        assert np.all(bag.elements[rows] == bag.elements[rows][0]), f"step {k}: sim time advanced"
+        assert len(set(stamps_ns(bag.elements_t_s[rows]))) == 1, k
+        assert len(set(bag.elements_current_a[rows]) - {0.0}) <= 1, (k, bag.elements_current_a[rows])
+    currents = bag.elements_current_a[bag.elements_step == step]
+    assert len(currents) >= 2 and np.any(currents == 0.0) and np.any(currents != 0.0), (
+        f"step {step}: the original carries the flown current, a re-publish after the command "
+        f"timeout 0 A (held): {currents}")
+    # the bag may lack the restarted controller's first commands (sent before its writer matched
+    # the recorder) and, after a kill, the killed one's last (never acknowledged); the currents
+    # flown for them are checked against the law
+    assert_unrecorded_only(bag, starts=(0, step), ends=(step - 1,))
     assert_flown_as_commanded(bag)
     assert bag.law_active.all()
     MEASURED[f"controller_{sig.name}"] = {
-        "held_step": step, "republished": copies - 1,
+        "held_step": step, "republished": len(currents) - 1, "unrecorded_commands": unrecorded_commands(bag),
         "dead_wall_s": run.events["restart_wall"] - run.events["kill_wall"],
         "final_a_error_km": run.data["error"]["a_km"], "reference_a_error_km": float(ref.errors[0]),
         "steps": run.data["steps"], "wall_s": run.wall_s}
@@ -123,17 +124,34 @@ def test_guidance_killed_mid_segment_controller_flies_to_segment_end_then_zero_a
         tmp_path: Path) -> None:
     sc = short_scenario()
 
-    def hook(view, ev):  # kill the guidance 20 steps into segment 1 (its law delivered to all)
+    def hook(view, ev):
         active = [law for law in view.laws if law.active]
         fb = view.feedback
-        if "kill_wall" in ev or fb is None or not active or active[-1].segment_index != 1:
+        if "kill_wall" in ev:
+            if "restored" not in ev and any(law.segment_count < SEGMENTS for law in active):
+                # the resent goal flies: segment boundaries wait for their law again
+                ev["probe"].set_parameter("current_controller", "law_timeout_s", 30.0)
+                ev["restored"] = True
             return
-        if fb.segment_index == 1 and fb.elapsed_s >= law_window_s(active[-1])[0] + 20 * PERIOD_S:
-            view.graph.nodes["guidance"].process.kill()
-            ev["kill_wall"] = time.monotonic()
+        # kill the guidance 20 steps into segment 1 (its law delivered to all)
+        if fb is None or not active or active[-1].segment_index != 1 or fb.segment_index != 1:
+            return
+        if fb.elapsed_s < law_window_s(active[-1])[0] + 20 * PERIOD_S:
+            return
+        view.graph.nodes["guidance"].process.kill()
+        ev["kill_wall"] = time.monotonic()
+        # until now the controller waited (30 s) at a boundary for the next law, however long a
+        # re-plan took; from now on the guidance is lost 0.5 s after the segment's end
+        ev["probe"].set_parameter("current_controller", "law_timeout_s", 0.5)
+        # the case is a guidance still dead at the segment end: hold the orchestrator (no restart)
+        # until the bag shows the controller coasting (a 0 A command without a law)
+        deadline = time.monotonic() + 60.0
+        while (bag := bag_so_far(tmp_path / "bag")) is None or bag.law_active.all():
+            assert time.monotonic() < deadline, "the controller did not coast after the segment end"
+            time.sleep(0.1)
+        ev["coast_seen_wall"] = time.monotonic()
 
-    run = fly_faulted(tmp_path, sc, SEGMENTS, hook, Supervision(restart_delay_s=1.0),
-                      overrides={"current_controller": {"law_timeout_s": 0.5}, **FINE_FEEDBACK})
+    run = fly_faulted(tmp_path, sc, SEGMENTS, hook, Supervision(restart_delay_s=1.0), overrides=FINE_FEEDBACK)
     assert run.error is None, run.error
     assert run.data["restarts"] == {"guidance": 1}
     bag = run.bag
@@ -160,6 +178,7 @@ def test_guidance_killed_mid_segment_controller_flies_to_segment_end_then_zero_a
     assert coast.sum() >= 1, "the guidance was dead at the segment end"
     assert np.all(bag.current_a[coast] == 0.0) and not bag.law_active[coast].any()
     assert t[resumed] >= new_start
+    assert_unrecorded_only(bag)
     assert_flown_as_commanded(bag, agree=False)  # a re-published step may meet the new law
     # the transfer completes within the bands of the same transfer without the fault
     ref = reference(sc, SEGMENTS)
@@ -173,33 +192,44 @@ def test_guidance_killed_mid_segment_controller_flies_to_segment_end_then_zero_a
 
 
 def test_recorder_killed_bag_readable_up_to_the_kill(tmp_path: Path) -> None:
-    sc = short_scenario(delta_a_km=100.0)  # about 1,700 steps: still flying 0.4 s after the mark
+    sc = short_scenario(delta_a_km=100.0)  # about 1,700 steps: still flying when step 100 is on disk
 
     def hook(view, ev):
         fb = view.feedback
-        if "seen_sim" not in ev and fb is not None and fb.elapsed_s >= 6000.0:
-            ev["seen_sim"], ev["seen_wall"] = fb.elapsed_s, time.monotonic()
-        if "seen_wall" in ev and "kill" not in ev and time.monotonic() - ev["seen_wall"] > 0.4:
-            view.graph.nodes["recorder"].process.kill()
-            ev["kill"] = time.monotonic()
+        if "kill" in ev or fb is None or fb.elapsed_s < 6000.0:
+            return
+        ev.setdefault("seen_sim", fb.elapsed_s)
+        if time.monotonic() - ev.get("polled", 0.0) < 0.1:
+            return
+        ev["polled"] = time.monotonic()
+        # kill once the bag on disk (flushed every flush_period_s) holds the step seen
+        bag = bag_so_far(tmp_path / "bag")
+        if bag is None or bag.elements_step.max() * PERIOD_S < ev["seen_sim"]:
+            return
+        ev["flushed_step"] = int(bag.elements_step.max())
+        view.graph.nodes["recorder"].process.kill()
+        ev["kill"] = time.monotonic()
 
     run = fly_faulted(tmp_path, sc, SEGMENTS, hook, overrides=FINE_FEEDBACK)
     assert run.error is not None and "node recorder was killed by SIGKILL" in str(run.error)
     assert not bag_is_complete(run.bag_path), "a killed recorder writes no summary"
     bag = run.bag  # read_bag scans the records up to the last flush
-    seen_step = int(run.events["seen_sim"] // PERIOD_S)
     last = int(bag.elements_step.max())
-    assert last >= seen_step, f"the bag holds every step flushed before the kill ({last} < {seen_step})"
+    flushed = run.events["flushed_step"]
+    assert last >= flushed, f"the kill lost steps that were on disk before it ({last} < {flushed})"
     assert_allclose(bag.elements_step, np.arange(last + 1))
-    assert set(bag.current_step) >= set(range(last))
-    assert bag.laws and bag.laws[0].active
+    # elements and commands come from two writers, in either order: the last flush may hold the
+    # elements of a step without the command before it
+    assert_unrecorded_only(bag, starts=(0,), ends=(last - 1,))
     assert_flown_as_commanded(bag)
+    assert bag.laws and bag.laws[0].active
     out = reindex_bag(run.bag_path)
     assert bag_is_complete(out)
     again = read_bag(out)
     assert np.array_equal(again.elements, bag.elements) and np.array_equal(again.current_a, bag.current_a)
     MEASURED["recorder_killed"] = {
-        "steps_in_bag": last + 1, "steps_seen_0.4s_before_kill": seen_step + 1,
+        "steps_in_bag": last + 1, "steps_on_disk_before_kill": flushed + 1,
+        "unrecorded_commands": unrecorded_commands(bag),
         "mcap_bytes": mcap_file(run.bag_path).stat().st_size, "wall_s": run.wall_s}
 
 
@@ -212,8 +242,20 @@ def test_plant_killed_other_nodes_stay_idle(tmp_path: Path) -> None:
         g.spin_until(lambda: feedback.get("t", 0.0) >= 10000.0 or result.done(), 60.0, "the flight")
         assert not result.done(), "killed mid-transfer"
         os.kill(g.pid("plant"), signal.SIGKILL)
-        g.spin_for(1.0)  # in-flight messages land, the recorder flushes
         others = ("guidance", "current_controller", "recorder")
+
+        def files() -> tuple[int, ...]:
+            return (mcap_file(g.bag_path).stat().st_size,
+                    *(g.graph.nodes[n].log_path.stat().st_size for n in others))
+
+        # the messages in flight land and the recorder flushes them: wait until the bag and the
+        # logs have not changed for 1 s (4 flush periods of the recorder), at most 30 s
+        seen, since, deadline = files(), time.monotonic(), time.monotonic() + 30.0
+        while time.monotonic() - since < 1.0:
+            g.spin_for(0.1)
+            if files() != seen:
+                seen, since = files(), time.monotonic()
+            assert time.monotonic() < deadline, "the graph did not settle after the plant was killed"
         logs0 = {n: g.graph.nodes[n].log_path.stat().st_size for n in others}
         cpu0 = {n: cpu_seconds(g.pid(n)) for n in others}
         mcap0 = mcap_file(g.bag_path).stat().st_size
@@ -229,15 +271,21 @@ def test_plant_killed_other_nodes_stay_idle(tmp_path: Path) -> None:
     growth = {n: logs1[n] - logs0[n] for n in others}
     load = {n: (cpu1[n] - cpu0[n]) / idle_s for n in others}
     assert all(v <= 512 for v in growth.values()), f"log bytes written while idle: {growth}"
-    # CPU: the controller and the recorder sleep; the guidance does not (measured 0.3-0.9 of a
-    # core): its executor resumes the execute coroutine, which awaits the flight's Future, on every
-    # spin while a goal is open (docs/faults.md, open issue), so it is reported, not asserted
-    assert all(load[n] <= 0.15 for n in ("current_controller", "recorder")), f"CPU share while idle: {load}"
+    # CPU time used (not wall time: a loaded machine does not inflate it): all three sleep,
+    # the guidance with its goal open too (its single-threaded executor does not resume the
+    # waiting execute coroutine on every spin)
+    assert all(v <= 0.15 for v in load.values()), f"CPU share while idle: {load}"
     assert mcap1 == mcap0, "no message recorded while the plant is dead"
     bag = read_bag(g.bag_path)
     last = int(bag.elements_step.max())
     assert_allclose(bag.elements_step, np.arange(last + 1))
-    assert len(bag.current_step) <= last + 1
+    assert_unrecorded_only(bag)
+    assert_flown_as_commanded(bag)
+    answered = np.unique(bag.current_step)
+    assert len(answered) == len(bag.current_step), "each step answered once"
+    # the plant publishes step k + 1 only once command k came; killed, it can take its last
+    # elements message with it (not acknowledged by the recorder), not the one before
+    assert answered.max() <= last + 1, (answered.max(), last)
     MEASURED["plant_killed_idle"] = {"idle_s": idle_s, "log_bytes": growth, "cpu_share": load,
                                      "bag_bytes_growth": mcap1 - mcap0, "steps_before_kill": last}
 
@@ -284,6 +332,7 @@ def test_ctrl_c_mid_transfer_stops_every_node_and_closes_the_bag(tmp_path: Path)
     last = int(bag.elements_step.max())
     assert last > 0
     assert_allclose(np.unique(bag.elements_step), np.arange(last + 1))
+    assert_unrecorded_only(bag)
     assert_flown_as_commanded(bag)
     MEASURED["ctrl_c_cli"] = {"exit_code": proc.returncode, "exit_after_sigint_s": exit_s,
                               "steps_in_bag": last + 1, "bag_complete": True}
@@ -327,6 +376,7 @@ def test_lossy_link_no_step_flown_with_a_stale_or_invented_current(tmp_path: Pat
     assert_allclose([fe.a_km, fe.e], ref.final[:2], rtol=0, atol=1e-9)
     bag = read_bag(g.bag_path)
     assert_allclose(np.unique(bag.elements_step), np.arange(ref.steps + 1))
+    assert_unrecorded_only(bag)
     assert_flown_as_commanded(bag)
     republished = sum(c - 1 for c in duplicates(bag.elements_step).values())
     dropped = stats["elements"]["dropped"] + stats["tether_current"]["dropped"]

@@ -18,6 +18,7 @@ from fault_graph import (
     LiveGraph,
     assert_exact_copies,
     assert_flown_as_commanded,
+    assert_unrecorded_only,
     duplicates,
     rss_kib,
     short_scenario,
@@ -53,7 +54,8 @@ def test_ten_transfers_through_one_graph_without_memory_growth_or_lost_messages(
     bag = read_bag(g.bag_path)
     last = int(bag.elements_step.max())
     assert_allclose(np.unique(bag.elements_step), np.arange(last + 1), err_msg="every step recorded")
-    assert_allclose(np.unique(bag.current_step), np.arange(last), err_msg="a command for every step")
+    assert set(bag.current_step.tolist()) <= set(range(last)), "commands only for steps flown"
+    assert_unrecorded_only(bag)  # a command for every step (but the start-up race of fault_graph)
     assert_exact_copies(bag)  # a step re-published for a late subscriber is the same message
     assert_flown_as_commanded(bag)
     republished = sum(c - 1 for c in duplicates(bag.elements_step).values())

@@ -1,6 +1,5 @@
 """Running ``edt transfer`` as a user does, each run in its own ROS domain and namespace."""
 
-import itertools
 import json
 import os
 import subprocess
@@ -8,14 +7,14 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+import ros_domains
+
 ROOT = Path(__file__).resolve().parents[2]
-_DOMAINS = itertools.count(0)
 
 
 def unique_domain() -> int:
-    """A ROS_DOMAIN_ID for one test run: distinct within this pytest process, and spread by pid so
-    that concurrent test sessions on the machine are unlikely to meet (valid ids: 0-101)."""
-    return 20 + (os.getpid() * 7 + next(_DOMAINS)) % 80
+    """A ROS_DOMAIN_ID for one test run that no concurrent test session holds (tests/ros_domains.py)."""
+    return ros_domains.unique_domain()
 
 
 @dataclass

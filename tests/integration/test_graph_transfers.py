@@ -19,9 +19,11 @@ from graph_runner import GraphRun, run_transfer
 from numpy.testing import assert_allclose
 from paper_bands import NAMES, PAPER, TO_PRINTED, half_amplitude, verdict
 
-# (scenario, segments, control period [s]); the two long transfers at 60 s to bound the run time
+# (scenario, segments, control period [s]): every case at the default 10 s but the inclination
+# change (290,000 steps at 10 s), flown at 60 s to bound the run time; Landsat at 10 s is the
+# 302,800-step transfer of the throughput goal
 CASES = [("orbit_raising", 1, 10.0), ("orbit_raising", 5, 10.0), ("inclination_change", 5, 60.0),
-         ("landsat", 5, 60.0)]
+         ("landsat", 5, 10.0)]
 
 
 @pytest.fixture(scope="module", params=CASES, ids=lambda c: f"{c[0]}-{c[1]}seg-{c[2]:g}s")
@@ -67,6 +69,8 @@ def test_bag_has_every_step_and_respects_the_limit(flown) -> None:
     assert np.all(np.diff(bag.elements_t_s) > 0), case
     limit = load_scenario(case[0]).vehicle.current_limit_a
     assert np.max(np.abs(bag.current_a)) <= limit, case
+    # the guidance polls the commands: its largest |I| is still the bag's, exactly
+    assert run.result["max_abs_current_A"] == np.max(np.abs(bag.current_a)), case
     assert np.all(bag.law_active), case
     active = [law for law in bag.laws if law.active]
     assert len(active) == case[1] and not bag.laws[-1].active, case

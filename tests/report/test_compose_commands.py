@@ -2,7 +2,8 @@
 
 Each node service's command line from docker/compose.yaml runs as it is, with three changes that a
 container makes unnecessary: ``ros2 run PKG EXE`` becomes the installed executable it starts,
-``/ws/install`` the local install base, and the namespace a per-test one. ``ros2 bag record`` is
+``/ws/install`` the local install base (in the arguments and the environment: the Fast DDS
+profile), and the namespace a per-test one. ``ros2 bag record`` is
 not installable here; the project's own recorder (what ``edt transfer`` uses) stands in for it,
 so the plant still waits for three elements subscribers. A shorter flight than ``docker compose
 up`` (one segment, 60 s control period) keeps the test fast. The goal sender must exit 0 with the
@@ -39,7 +40,8 @@ def test_compose_services_fly_a_transfer_with_the_shipped_files(tmp_path: Path) 
     domain = unique_domain()
     namespace = f"/edt_compose_{os.getpid()}_{domain}"
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    env.update({k: str(v) for k, v in services["plant"]["environment"].items() if k != "ROS_DOMAIN_ID"})
+    env.update({k: str(v).replace("/ws/install/", f"{INSTALL}/")  # the Fast DDS profile file
+                for k, v in services["plant"]["environment"].items() if k != "ROS_DOMAIN_ID"})
     bag = tmp_path / "bag"
     commands = {name: local_command(services[name]["command"], namespace) + FAST.get(name, [])
                 for name in ("plant", "guidance", "current_controller", "goal")}

@@ -197,3 +197,15 @@ def test_compose_header_documents_the_commands() -> None:
     assert "docker compose up --exit-code-from goal" in text
     for word in shlex.split("docker compose run --rm report"):
         assert word in text
+
+
+def test_every_service_uses_the_installed_fast_dds_profile(compose: dict) -> None:
+    """The same profile file as edt transfer and the launch file (participant lease 5 s), from the
+    image's install of edt_tools: no copy of the XML in the compose file."""
+    from edt_tools.graph_processes import FAST_DDS_PROFILE_ENV, fast_dds_profile
+
+    for name, service in compose["services"].items():
+        path = service["environment"].get(FAST_DDS_PROFILE_ENV)
+        assert path, f"{name}: no {FAST_DDS_PROFILE_ENV}"
+        assert from_container(path) == fast_dds_profile(), (name, path)
+    assert "<dds" not in COMPOSE.read_text()

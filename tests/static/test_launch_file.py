@@ -92,7 +92,7 @@ def _stub_modules() -> dict[str, types.ModuleType]:
     names = {
         "launch": ["LaunchDescription"],
         "launch.actions": ["DeclareLaunchArgument", "EmitEvent", "ExecuteProcess", "LogInfo",
-                           "OpaqueFunction", "RegisterEventHandler"],
+                           "OpaqueFunction", "RegisterEventHandler", "SetEnvironmentVariable"],
         "launch.event_handlers": ["OnProcessExit"],
         "launch.events": ["Shutdown"],
         "launch.substitutions": [],
@@ -203,3 +203,39 @@ def test_send_goal_false_starts_the_nodes_only(launch_module) -> None:
     actions, _ = _run(launch_module, send_goal="false")
     assert set(_nodes(actions)) == {"plant", "guidance", "current_controller"}
     assert not [a for a in actions if type(a).__name__ == "RegisterEventHandler"]
+
+
+@pytest.mark.parametrize("record", ["false", "true"])
+def test_every_process_gets_the_fast_dds_profile_of_edt_transfer(launch_module, record: str, tmp_path: Path,
+                                                                  monkeypatch) -> None:
+    """The lease profile edt transfer's nodes run with (graph_processes), set before any process
+    starts: the installed file of edt_tools, whose source is src/edt_tools/config."""
+    from edt_tools.graph_processes import FAST_DDS_PROFILE_ENV, Graph, fast_dds_profile
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv(FAST_DDS_PROFILE_ENV, raising=False)
+    actions, _ = _run(launch_module, record=record)
+    kinds = [type(a).__name__ for a in actions]
+    (set_env,) = [a for a in actions if type(a).__name__ == "SetEnvironmentVariable"]
+    assert kinds.index("SetEnvironmentVariable") < min(
+        i for i, kind in enumerate(kinds) if kind in ("Node", "ExecuteProcess")), kinds
+    name, path = set_env.args
+    assert name == FAST_DDS_PROFILE_ENV == "FASTDDS_DEFAULT_PROFILES_FILE"
+    assert Path(path) == fast_dds_profile() == share("edt_tools", "config", "fastdds_profile.xml")
+    assert Path(path).resolve() == (SRC / "edt_tools" / "config" / "fastdds_profile.xml").resolve()
+    graph = Graph(log_dir=tmp_path / "run", namespace="/edt", env={})
+    assert graph.env[FAST_DDS_PROFILE_ENV] == path, "edt transfer's nodes get the same file"
+    for proc in [a for a in actions if type(a).__name__ == "ExecuteProcess"]:
+        cmd = proc.kwargs["cmd"]
+        Path(cmd[cmd.index("--qos-profile-overrides-path") + 1]).unlink()
+
+
+def test_a_fast_dds_profile_the_user_names_wins(launch_module, tmp_path: Path, monkeypatch) -> None:
+    from edt_tools.graph_processes import FAST_DDS_PROFILE_ENV, Graph
+
+    mine = "/home/me/my_profile.xml"
+    monkeypatch.setenv(FAST_DDS_PROFILE_ENV, mine)
+    actions, _ = _run(launch_module)
+    assert not [a for a in actions if type(a).__name__ == "SetEnvironmentVariable"]
+    graph = Graph(log_dir=tmp_path, namespace="/edt", env={FAST_DDS_PROFILE_ENV: mine})
+    assert graph.env[FAST_DDS_PROFILE_ENV] == mine

@@ -9,6 +9,7 @@
     matrix: corrected                # averaged matrix A: corrected, paper or exact (guidance.matrix)
     grid_step_deg: 1.0               # [deg] step of the I_max enumeration grid (guidance.grid_step_deg)
     feedback_period_steps: 500       # [-] control steps between Transfer feedback messages
+    poll_period_s: 0.01              # [s] wall time between takes of the elements and commands
     free_elements: ""                # realistic plant, precise goals: argp, raan left free (guidance.free)
     env_gravity: point               # environment.gravity: point | j2
     env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf

@@ -13,6 +13,12 @@ power limit) a ``precise`` goal is flown by the environment-aware scheme (``j2_t
 elements from the state, the target drifting with its J2 rates from the goal's start, the
 field-aware matrix, the power-aware TOF; ``free_elements`` left free); its laws carry the
 mean-perigee model and the result's errors are mean elements against the target at the end.
+
+The guidance does not wake on every control step: its elements and ``TetherCurrent``
+subscriptions are polled every ``poll_period_s`` of wall time (``ros_common.PolledGroup``). Each
+poll takes the latest elements (a keep-last-1 reader) and every command since the last poll (for
+the result's largest |I|). The lockstep loop waits at a segment boundary for the next law, so
+the elements the guidance re-plans from are those of the boundary step whatever the poll phase.
 """
 
 import math
@@ -24,10 +30,23 @@ from edt_sim.environment_parameters import (
     circuit_from_parameters,
     environment_from_parameters,
 )
-from edt_sim.ros_common import ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION, run_node
+from edt_sim.ros_common import (
+    CURRENT_TOPIC,
+    ELEMENTS_TOPIC,
+    LATEST_QOS,
+    LAW_QOS,
+    LAW_TOPIC,
+    STEP_QOS,
+    TRANSFER_ACTION,
+    PolledGroup,
+    polled_callback,
+    run_node,
+    take_all,
+)
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -45,7 +64,7 @@ from edt_guidance.core.j2_targeting import (
 from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
 from edt_guidance.core.segments import SegmentPlan, SegmentSchedule, Target, element_errors, remaining_change
 from edt_msgs.action import Transfer
-from edt_msgs.msg import CurrentLaw, OrbitalElements
+from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 
 NS_PER_S = 1_000_000_000
 
@@ -57,6 +76,8 @@ PARAMETERS = [
                   choices=MATRIX_VARIANTS),
     ParameterSpec("grid_step_deg", 1.0, "Step of the I_max enumeration grid [deg]", 0.01, 30.0),
     ParameterSpec("feedback_period_steps", 500, "Control steps between feedback messages [-]", 1, 10**9),
+    ParameterSpec("poll_period_s", 0.01, "Wall time between takes of the elements and commands [s]",
+                  0.001, 1.0, True),
     ParameterSpec("free_elements", "", "Realistic plant, precise goals: target elements left free, "
                   "comma-separated from argp, raan ('' none)", read_only=True),
     *ENVIRONMENT_PARAMETERS,
@@ -75,13 +96,17 @@ def parse_free_elements(text: str) -> tuple[str, ...]:
 class TransferRun:
     """The state of the goal being flown."""
 
-    def __init__(self, goal_handle: ServerGoalHandle, schedule: SegmentSchedule, start_ns: int) -> None:
+    def __init__(self, goal_handle: ServerGoalHandle, schedule: SegmentSchedule, start_ns: int,
+                 start_step: int) -> None:
         self.goal_handle = goal_handle
         self.schedule = schedule
         self.start_ns = start_ns
+        self.start_step = start_step
+        self.next_feedback_step = start_step
         self.done: Future = Future()
-        self.steps = 0
         self.max_abs_current_a = 0.0
+        self.last_command_step = start_step - 1
+        self.finish_deferred_since_ns: int | None = None
 
 
 def goal_problem(goal: Transfer.Goal) -> str | None:
@@ -102,6 +127,11 @@ def goal_problem(goal: Transfer.Goal) -> str | None:
                 f"got {goal.guidance_mode!r}")
     if math.isnan(goal.overdrive) or (goal.overdrive != 0.0 and goal.overdrive < 1.0):
         return f"overdrive: must be >= 1 (inf for the sign law, 0 for 1), got {goal.overdrive}"
+    for name in goal.free_elements:
+        if name not in FREE_INDEX:
+            return f"free_elements: unknown element {name!r} (allowed: argp, raan)"
+    if len(set(goal.free_elements)) != len(goal.free_elements):
+        return f"free_elements: repeated element in {list(goal.free_elements)}"
     return None
 
 
@@ -130,7 +160,14 @@ class GuidanceNode(Node):
         self.latest: OrbitalElements | None = None
         self.run: TransferRun | None = None
         self.law_pub = self.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
-        self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, self.on_elements, STEP_QOS)
+        polled = PolledGroup()
+        self.elements_sub = self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, polled_callback,
+                                                     LATEST_QOS, callback_group=polled)
+        self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, polled_callback,
+                                                    STEP_QOS, callback_group=polled)
+        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.deferred: OrbitalElements | None = None
+        self.create_timer(self.params["poll_period_s"], self.on_poll, clock=self.wall)
         self.action = ActionServer(self, Transfer, TRANSFER_ACTION, execute_callback=self.execute,
                                    goal_callback=lambda _goal: GoalResponse.ACCEPT,
                                    cancel_callback=lambda _goal: CancelResponse.ACCEPT)
@@ -141,9 +178,14 @@ class GuidanceNode(Node):
                                mode=goal.guidance_mode or "paper", overdrive=goal.overdrive or 1.0)
 
     # -- laws ------------------------------------------------------------------------------------
-    def publish_law(self, plan: SegmentPlan | None, start_ns: int, run: TransferRun | None) -> None:
+    def publish_law(self, plan: SegmentPlan | None, start_ns: int, run: TransferRun | None,
+                    stamp_ns_: int | None = None) -> None:
+        """Publish ``plan`` from ``start_ns`` (None: the inactive law), stamped with the sim time of
+        the elements it answers (``stamp_ns_``, default ``start_ns``), not with the node clock:
+        /clock may lag the elements by ``clock_period_s`` of the plant."""
         msg = CurrentLaw()
-        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(
+            start_ns if stamp_ns_ is None else stamp_ns_, NS_PER_S)
         msg.segment_start.sec, msg.segment_start.nanosec = divmod(start_ns, NS_PER_S)
         if plan is not None and run is not None:
             msg.active = True
@@ -165,6 +207,32 @@ class GuidanceNode(Node):
         self.law_pub.publish(msg)
 
     # -- the flight ------------------------------------------------------------------------------
+    def on_poll(self) -> None:
+        for command in take_all(self.current_sub):
+            self.on_current(command)
+        latest = take_all(self.elements_sub)
+        msg = latest[-1] if latest else self.deferred
+        self.deferred = None
+        if msg is not None:
+            self.on_elements(msg)
+
+    def on_current(self, msg: TetherCurrent) -> None:
+        run = self.run
+        if run is None or msg.step < run.start_step or not math.isfinite(msg.current_a):
+            return
+        run.max_abs_current_a = max(run.max_abs_current_a, abs(msg.current_a))
+        run.last_command_step = max(run.last_command_step, msg.step)
+
+    def commands_missing(self, run: TransferRun, msg: OrbitalElements) -> bool:
+        """True while the command of the step before ``msg`` has not reached the guidance (the
+        loop waits for the final inactive law meanwhile), for at most 1 s of wall time."""
+        if run.last_command_step >= msg.step - 1:
+            return False
+        now_ns = self.wall.now().nanoseconds
+        if run.finish_deferred_since_ns is None:
+            run.finish_deferred_since_ns = now_ns
+        return now_ns - run.finish_deferred_since_ns < NS_PER_S
+
     def on_elements(self, msg: OrbitalElements) -> None:
         el = elements_vector(msg)
         if not all(math.isfinite(v) for v in el):
@@ -175,8 +243,6 @@ class GuidanceNode(Node):
         run = self.run
         if run is None or run.done.done():
             return
-        run.steps += 1
-        run.max_abs_current_a = max(run.max_abs_current_a, abs(msg.current_a))
         t_ns = stamp_ns(msg.header.stamp)
         if run.goal_handle.is_cancel_requested:
             self.finish(run, Transfer.Result.CANCELED, "canceled", msg)
@@ -187,14 +253,18 @@ class GuidanceNode(Node):
             self.finish(run, Transfer.Result.UNCONTROLLABLE, f"re-plan failed: {err}", msg)
             return
         if run.schedule.finished:
+            if self.commands_missing(run, msg):
+                self.deferred = msg  # finish at the next poll (the schedule update is idempotent)
+                return
             self.finish(run, Transfer.Result.SUCCESS, "transfer complete", msg)
             return
         if plan is not None:
             self.publish_law(plan, t_ns, run)
-        if plan is not None or run.steps % self.get_parameter("feedback_period_steps").value == 0:
+        if plan is not None or msg.step >= run.next_feedback_step:
             self.send_feedback(run, msg, t_ns)
 
     def send_feedback(self, run: TransferRun, msg: OrbitalElements, t_ns: int) -> None:
+        run.next_feedback_step = msg.step + self.get_parameter("feedback_period_steps").value
         plan = run.schedule.plan
         fb = Transfer.Feedback()
         fb.segment_index = plan.index
@@ -210,7 +280,7 @@ class GuidanceNode(Node):
         run.goal_handle.publish_feedback(fb)
 
     def finish(self, run: TransferRun, code: int, message: str, msg: OrbitalElements | None) -> None:
-        self.publish_law(None, 0, None)
+        self.publish_law(None, 0, None, stamp_ns(msg.header.stamp) if msg is not None else 0)
         result = Transfer.Result(error_code=code, message=message)
         if msg is not None:
             result.final_elements = msg
@@ -253,7 +323,7 @@ class GuidanceNode(Node):
             schedule = AwareSegmentSchedule(
                 MovingTarget(target.elements, drift=self.environment.gravity == "j2",
                              epoch_s=t_ns / NS_PER_S),
-                goal.segments, model, AwareOptions(free=self.free_elements,
+                goal.segments, model, AwareOptions(free=tuple(goal.free_elements) or self.free_elements,
                                                    grid_step_rad=options.grid_step_rad),
                 latest.control_period_s)
         else:
@@ -266,7 +336,7 @@ class GuidanceNode(Node):
         except GuidanceRequestError as err:
             goal_handle.abort()
             return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
-        run = TransferRun(goal_handle, schedule, t_ns)
+        run = TransferRun(goal_handle, schedule, t_ns, latest.step)
         self.run = run
         self.publish_law(plan, t_ns, run)
         self.send_feedback(run, latest, t_ns)
@@ -293,6 +363,9 @@ class GuidanceNode(Node):
         problem = goal_problem(goal)
         if problem is not None:
             return Transfer.Result.INVALID_GOAL, problem
+        if goal.free_elements and not (self.realistic and goal.guidance_mode == "precise"):
+            return (Transfer.Result.INVALID_GOAL, "free_elements: only a precise goal on a realistic plant "
+                    "(J2, a field other than the aligned dipole, or a power limit) leaves them free")
         if self.latest is None:
             return Transfer.Result.PLANT_LOST, "no elements received from the plant yet"
         period = self.latest.control_period_s

@@ -8,7 +8,10 @@ on top, the scenario's overlay (generated at launch time by ``edt_tools.paramete
 ``edt transfer`` uses). With ``record:=true`` it records the edt topics with
 ``ros2 bag record -s mcap --use-sim-time``; the goal sender (``edt_tools send_goal``) sends the
 scenario's Transfer goal, and when it exits (with the result code) the launch shuts down, which
-closes the bag. ``ros2 launch edt_guidance transfer.launch.py --show-args`` lists the arguments.
+closes the bag. Every process gets the Fast DDS profile of ``edt transfer`` (participant lease
+5 s: ``FASTDDS_DEFAULT_PROFILES_FILE`` set to edt_tools' installed ``config/fastdds_profile.xml``,
+unless the environment names a profile already). ``ros2 launch edt_guidance transfer.launch.py
+--show-args`` lists the arguments.
 """
 
 import os
@@ -24,6 +27,7 @@ from launch.actions import (
     LogInfo,
     OpaqueFunction,
     RegisterEventHandler,
+    SetEnvironmentVariable,
 )
 from launch.event_handlers import OnProcessExit
 from launch.events import Shutdown
@@ -68,6 +72,7 @@ def _config(package: str, name: str) -> str:
 
 
 def _setup(context, *args, **kwargs) -> list:
+    from edt_tools.graph_processes import FAST_DDS_PROFILE_ENV, fast_dds_profile
     from edt_tools.parameters import launch_overlays, record_qos_overrides, record_topics
 
     arg = {name: LaunchConfiguration(name).perform(context) for name, _default, _doc in ARGUMENTS}
@@ -77,6 +82,8 @@ def _setup(context, *args, **kwargs) -> list:
                                int(arg["segments"]), record)
     ros_args = ["--log-level", arg["log_level"]]
     actions: list = []
+    if not os.environ.get(FAST_DDS_PROFILE_ENV):  # a profile the user names wins
+        actions.append(SetEnvironmentVariable(FAST_DDS_PROFILE_ENV, str(fast_dds_profile())))
     for package, executable, name, config in NODES:
         actions.append(Node(package=package, executable=executable, name=name, namespace=namespace,
                             parameters=[_config(package, config), overlays[name]],

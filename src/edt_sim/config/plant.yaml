@@ -18,6 +18,7 @@
     rtol: 1.0e-10                    # [-] integrator relative tolerance
     atol: 1.0e-10                    # [km, km/s] integrator absolute tolerance
     command_timeout_s: 5.0           # [s] wall time without a command before holding 0 A
+    clock_period_s: 600.0            # [s] sim time between /clock messages (0: every step)
     expected_subscribers: 2          # [-] elements subscribers before step 0 (guidance, controller; +1 per recorder)
     env_gravity: point               # environment.gravity: point | j2
     env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf

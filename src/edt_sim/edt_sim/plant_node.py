@@ -1,8 +1,11 @@
 """The plant node: owns simulation time and advances the orbit one control period per command.
 
-Lockstep: it publishes ``/clock`` and the elements of step k, then waits for the
-``TetherCurrent`` that answers step k, flies that current for one control period and publishes
-step k + 1. Nothing advances without a command, so the same inputs give the same messages.
+Lockstep: it publishes the elements of step k, then waits for the ``TetherCurrent`` that
+answers step k, flies that current for one control period and publishes step k + 1. Nothing
+advances without a command, so the same inputs give the same messages. ``/clock`` follows sim
+time every ``clock_period_s`` (and at every re-published step): each /clock message wakes every
+node on sim time, which cost more than the step itself. The per-step messages carry their own
+stamps, which is what the nodes compute with.
 
 Faults (docs/faults.md): while a transfer is active (the latest valid ``CurrentLaw`` is active)
 and no command for step k arrives within ``command_timeout_s`` of wall time (a dead controller, a
@@ -55,6 +58,9 @@ PARAMETERS = [
     ParameterSpec("command_timeout_s", 5.0,
                   "Wall time without a command before the plant holds 0 A and reports it [s]",
                   0.01, 3600.0),
+    ParameterSpec("clock_period_s", 600.0,
+                  "Sim time between /clock messages; 0: every step. The elements carry every step's "
+                  "stamp; each /clock costs every sim-time node a wake-up [s]", 0.0, 86400.0, True),
     ParameterSpec("expected_subscribers", 0,
                   "Elements subscribers to wait for before publishing step 0 [-]", 0, 100, True),
     *ENVIRONMENT_PARAMETERS,
@@ -80,6 +86,8 @@ class PlantNode(Node):
         self.dt_ns = int(round(p["control_period_s"] * NS_PER_S))
         self.dt_s = self.dt_ns / NS_PER_S
         self.expected_subscribers = p["expected_subscribers"]
+        self.clock_period_ns = int(round(p["clock_period_s"] * NS_PER_S))
+        self.next_clock_ns = 0
         self.step = 0
         self.t_ns = 0
         self.flown_current_a = 0.0
@@ -104,7 +112,10 @@ class PlantNode(Node):
 
     def publish_step(self) -> None:
         stamp = self.stamp()
-        self.clock_pub.publish(ClockMsg(clock=stamp))
+        if self.t_ns >= self.next_clock_ns:
+            self.clock_pub.publish(ClockMsg(clock=stamp))
+            if self.clock_period_ns:
+                self.next_clock_ns = self.t_ns - self.t_ns % self.clock_period_ns + self.clock_period_ns
         msg = OrbitalElements()
         msg.header.stamp = stamp
         msg.header.frame_id = "geomagnetic"
@@ -162,6 +173,7 @@ class PlantNode(Node):
     def republish(self, reason: str) -> None:
         """Publish the pending step again (the answer to it is missing)."""
         self.republished += 1
+        self.next_clock_ns = self.t_ns  # a waiting plant tells the node clocks where it waits
         self.get_logger().warning(f"step {self.step}: re-published ({reason})", throttle_duration_sec=1.0)
         self.publish_step()
 

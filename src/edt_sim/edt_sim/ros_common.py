@@ -1,12 +1,20 @@
 """What every edt node shares: topic names, QoS profiles and the process entry point."""
 
+import contextlib
+import signal
 import sys
+import threading
+import time
 from collections.abc import Callable
 
 import rclpy
+from rclpy.callback_groups import CallbackGroup
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from rclpy.subscription import Subscription
 
 from edt_sim.ros_parameters import ParameterError
 
@@ -20,10 +28,48 @@ STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1000,
 """Per-step topics (elements, tether current): reliable and keep-all, so that a subscriber that
 falls behind (the recorder) slows the lockstep loop down instead of losing messages."""
 
+LATEST_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                        reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+"""A per-step topic read by polling: only the latest message is kept."""
+
 LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 """The current law: latched, so that a controller that starts late still gets the latest law."""
+
+
+class PolledGroup(CallbackGroup):
+    """Callback group whose subscriptions the executor never waits on: the node takes their
+    messages itself (:func:`take_all`), so a message does not wake the process.
+
+    Only executors that ask ``can_execute`` honour it (``SingleThreadedExecutor``,
+    ``MultiThreadedExecutor``); the events executor takes every message itself. Give polled
+    subscriptions :func:`polled_callback`, which fails loudly if that ever happens.
+    """
+
+    def can_execute(self, entity) -> bool:
+        return False
+
+    def beginning_execution(self, entity) -> bool:
+        return False
+
+    def ending_execution(self, entity) -> None:
+        pass
+
+
+def polled_callback(_msg) -> None:
+    """The callback of a polled subscription: an executor that calls it would lose the message."""
+    raise RuntimeError("a polled subscription was executed: spin its node with an executor that "
+                       "honours PolledGroup (SingleThreadedExecutor)")
+
+
+def take_all(subscription: Subscription) -> list:
+    """Every message waiting in a polled subscription's reader, oldest first."""
+    taken = []
+    with subscription.handle:  # what the executors do to take a message
+        while (item := subscription.handle.take_message(subscription.msg_type, subscription.raw)):
+            taken.append(item[0])
+    return taken
 
 
 def fast_executor(context: rclpy.context.Context | None = None) -> rclpy.executors.Executor:
@@ -39,10 +85,19 @@ def run_node(factory: Callable[[], Node],
              executor_factory: Callable[[], rclpy.executors.Executor] = fast_executor) -> int:
     """Create and spin a node; a node that refuses its parameters exits 2 with the reason.
 
+    SIGINT or SIGTERM ends the spin; before the node goes, each of its publishers waits (at most
+    ``FLUSH_TIMEOUT_S`` in all) until every matched reader acknowledged what it sent, so that a
+    reader that lost a packet (a loaded machine: a full socket buffer) still gets it resent and
+    the recorder's bag holds every message. rclpy's own handler would shut the context down at
+    once, and with it the writers.
+
     The guidance passes ``SingleThreadedExecutor``: under the events executor the action
     server's waiting ``execute`` coroutine is re-run on every spin and burns a core.
     """
-    rclpy.init(args=sys.argv)
+    rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda _signum, _frame: stop.set())
     node = None
     try:
         try:
@@ -53,13 +108,9 @@ def run_node(factory: Callable[[], Node],
         executor = executor_factory()
         executor.add_node(node)
         # spin_once in a loop: EventsExecutor.spin() does not run steady-clock timers here
-        while rclpy.ok():
-            try:
-                executor.spin_once(timeout_sec=0.1)
-            except Exception:
-                if rclpy.ok():
-                    raise
-                # a callback that ran while SIGINT shut the context down: a normal stop
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+        flush_publishers(node, FLUSH_TIMEOUT_S)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
@@ -67,3 +118,18 @@ def run_node(factory: Callable[[], Node],
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+FLUSH_TIMEOUT_S = 2.0
+"""Longest wait at shutdown for readers to acknowledge (a dead reader is waited for this long)."""
+
+
+def flush_publishers(node: Node, timeout_s: float) -> None:
+    """Wait until the readers of the node's publishers acknowledged all, within ``timeout_s``."""
+    deadline = time.monotonic() + timeout_s
+    for publisher in node.publishers:
+        left_s = deadline - time.monotonic()
+        if left_s <= 0.0:
+            return
+        with contextlib.suppress(Exception):  # a publisher of a destroyed or invalid entity
+            publisher.wait_for_all_acked(Duration(nanoseconds=int(left_s * 1e9)))

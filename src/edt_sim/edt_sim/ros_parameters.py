@@ -1,10 +1,18 @@
 """Declaring and validating node parameters once: type, description, range, read-only.
 
 A node lists its parameters as :class:`ParameterSpec` and calls :func:`declare_parameters`; every
-value (at start-up and on every later ``set_parameters``) is checked to be finite and in range,
-and an invalid value is refused with a reason that names the parameter.
+value (at start-up and on every later ``set_parameters``) is checked to be of the declared type,
+finite and in range, and an invalid value is refused with a reason that names the parameter.
+
+The type check is ours, not rclpy's: rclpy refuses a statically typed parameter of the wrong type
+before any on-set callback runs, with ``Wrong parameter type, expected 'Type.DOUBLE' got
+'Type.STRING'`` (no parameter name, and no callback can replace it). So the parameters are
+declared with ``dynamic_typing`` (rclpy then checks no type) and the on-set callback refuses a
+value whose type is not the default's: ``command_timeout_s: wrong type: must be a double, got a
+string ('soon')``. The parameter keeps its value and its type.
 """
 
+import array
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -30,8 +38,16 @@ class ParameterSpec:
     read_only: bool = False
     choices: tuple[str, ...] | None = None
 
+    @property
+    def type(self) -> Parameter.Type:
+        """The parameter type: that of the default."""
+        return Parameter.Type.from_parameter_value(self.default)
+
     def descriptor(self) -> ParameterDescriptor:
-        desc = ParameterDescriptor(description=self.description, read_only=self.read_only)
+        """The descriptor to declare with: dynamic typing (:meth:`check_type` checks the type),
+        the type of the default, the range and the read-only flag."""
+        desc = ParameterDescriptor(description=self.description, read_only=self.read_only,
+                                   dynamic_typing=True, type=self.type.value)
         if isinstance(self.default, bool) or self.minimum is None:
             pass
         elif isinstance(self.default, int):
@@ -43,6 +59,20 @@ class ParameterSpec:
         if self.choices:
             desc.additional_constraints = f"one of: {', '.join(self.choices)}"
         return desc
+
+    def check_type(self, param_type: Parameter.Type, value: Any) -> None:
+        """Raise :class:`ParameterError` (naming the parameter, the expected type and the type
+        given) if a value of ``param_type`` is not of the declared type."""
+        if param_type == self.type:
+            return
+        got = f"{_TYPE_NAMES.get(param_type, param_type.name.lower())}"
+        reason = f"{self.name}: wrong type: must be {_TYPE_NAMES[self.type]}, got {got}"
+        if param_type == Parameter.Type.NOT_SET:
+            raise ParameterError(f"{reason} (a declared parameter cannot be unset)")
+        hint = f"; write {float(value)!r}" if (self.type == Parameter.Type.DOUBLE
+                                                and param_type == Parameter.Type.INTEGER) else ""
+        shown = list(value) if isinstance(value, (list, tuple, array.array)) else value
+        raise ParameterError(f"{reason} ({shown!r}){hint}")
 
     def check(self, value: Any) -> None:
         """Raise :class:`ParameterError` if ``value`` is not acceptable."""
@@ -58,6 +88,21 @@ class ParameterSpec:
             raise ParameterError(f"{self.name}: must be one of {', '.join(self.choices)}, got {value!r}")
 
 
+_TYPE_NAMES = {
+    Parameter.Type.NOT_SET: "no value",
+    Parameter.Type.BOOL: "a bool",
+    Parameter.Type.INTEGER: "an integer",
+    Parameter.Type.DOUBLE: "a double",
+    Parameter.Type.STRING: "a string",
+    Parameter.Type.BYTE_ARRAY: "a byte array",
+    Parameter.Type.BOOL_ARRAY: "a bool array",
+    Parameter.Type.INTEGER_ARRAY: "an integer array",
+    Parameter.Type.DOUBLE_ARRAY: "a double array",
+    Parameter.Type.STRING_ARRAY: "a string array",
+}
+"""How a reason names each parameter type (``ros2 param`` calls them bool, integer, double, ...)."""
+
+
 def declare_parameters(node: Node, specs: list[ParameterSpec]) -> dict[str, Any]:
     """Declare ``specs`` on ``node``, check them, and keep checking later changes.
 
@@ -69,8 +114,9 @@ def declare_parameters(node: Node, specs: list[ParameterSpec]) -> dict[str, Any]
     for spec in specs:
         try:
             param = node.declare_parameter(spec.name, spec.default, spec.descriptor())
-        except Exception as err:  # rclpy raises several types for a wrong type or range
+        except Exception as err:  # rclpy raises several types for a value out of range
             raise ParameterError(f"{spec.name}: {err}") from None
+        spec.check_type(param.type_, param.value)  # e.g. a parameter file's `5` for a double
         spec.check(param.value)
         values[spec.name] = param.value
 
@@ -80,8 +126,12 @@ def declare_parameters(node: Node, specs: list[ParameterSpec]) -> dict[str, Any]
             if spec is None:
                 continue
             try:
+                spec.check_type(param.type_, param.value)
                 spec.check(param.value)
             except ParameterError as err:
+                # rclpy has already written the refused value's type into the stored descriptor
+                # (dynamic typing); the parameter keeps the declared one
+                node.describe_parameter(param.name).type = spec.type.value
                 return SetParametersResult(successful=False, reason=str(err))
         return SetParametersResult(successful=True)
 

@@ -1,7 +1,8 @@
 # QoS overrides for `ros2 bag record --qos-profile-overrides-path` of the edt topics under the
 # namespace /edt (the compose file's): the recorder subscribes with the nodes' own QoS, keep-all
 # and reliable on the per-step topics, so the bag holds every message of every step, and
-# transient-local on the latched current law. transfer.launch.py writes the same for its namespace.
+# transient-local (and keep-all, so that no law is replaced before it is written) on the latched
+# current law. transfer.launch.py writes the same for its namespace.
 /edt/elements:
   history: keep_all
   reliability: reliable
@@ -11,7 +12,6 @@
   reliability: reliable
   durability: volatile
 /edt/current_law:
-  history: keep_last
-  depth: 1
+  history: keep_all
   reliability: reliable
   durability: transient_local

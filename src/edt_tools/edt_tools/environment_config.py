@@ -69,19 +69,31 @@ def environment_from_dict(block: Any) -> Environment:
     if isinstance(degree, bool) or not isinstance(degree, int) or not 1 <= degree <= IGRF_MAX_DEGREE:
         raise ValueError(f"environment.igrf_degree: must be an integer in [1, {IGRF_MAX_DEGREE}], "
                          f"got {degree!r}")
-    epoch = block.get("epoch_utc", "2003-01-01T00:00:00Z")
-    if isinstance(epoch, _dt.datetime):  # YAML parses an unquoted timestamp
-        if epoch.tzinfo is None:
-            raise ValueError(f"environment.epoch_utc: must give the time zone (UTC, e.g. 'Z'), got {epoch}")
-        epoch = epoch.astimezone(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
-    try:
-        when = parse_epoch_utc(epoch)
-    except (TypeError, ValueError) as err:
-        raise ValueError(f"environment.epoch_utc: {err}") from None
+    epoch, when = parse_epoch_value(block.get("epoch_utc", "2003-01-01T00:00:00Z"), "environment.epoch_utc")
     if field == "igrf" and not _dt.datetime(1900, 1, 1) <= when <= _dt.datetime(2030, 1, 1):
         raise ValueError(f"environment.epoch_utc: {epoch} outside IGRF-14 (1900 to 2030)")
     return Environment(gravity=gravity, field=field, tilt_deg=tilt, longitude_deg=longitude,
                        igrf_degree=degree, epoch_utc=epoch, plasma=plasma)
+
+
+def parse_epoch_value(value: Any, where: str) -> tuple[str, _dt.datetime]:
+    """(the epoch as an ISO-8601 UTC string, the naive UTC datetime) of an ``epoch_utc`` value (a
+    string, or the datetime YAML makes of an unquoted timestamp); errors name ``where``."""
+    if isinstance(value, _dt.datetime):
+        if value.tzinfo is None:
+            raise ValueError(f"{where}: must give the time zone (UTC, e.g. 'Z'), got {value}")
+        value = value.astimezone(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
+    try:
+        return value, parse_epoch_utc(value)
+    except (TypeError, ValueError) as err:
+        raise ValueError(f"{where}: {err}") from None
+
+
+def epoch_offset_s(value: Any, where: str, environment: Environment) -> tuple[str, float]:
+    """(the epoch as an ISO-8601 UTC string, its time after the environment's epoch [s]) of an
+    ``epoch_utc`` value (:func:`parse_epoch_value`)."""
+    value, when = parse_epoch_value(value, where)
+    return value, (when - environment.epoch).total_seconds()
 
 
 def circuit_from_dict(vehicle_block: dict) -> dict[str, float | None]:

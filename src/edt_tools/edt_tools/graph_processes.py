@@ -2,15 +2,17 @@
 
 Each node runs as its own process from the executables the workspace installs
 (``lib/<package>/<executable>``), in its own session so that the orchestrator decides the order
-of shutdown (nodes first, the recorder last, so the bag gets every message). Output goes to one
+of shutdown (the plant first, the recorder last, so the bag gets every message). Output goes to one
 log file per node; a node that fails is reported with its name and its last error line.
 
-The nodes run with a Fast DDS profile (:data:`FAST_DDS_PROFILE`, written next to the logs) whose
-participant lease is 5 s instead of 20 s: a node killed with ``kill -9`` leaves its readers of the
-reliable keep-all per-step topics matched until its lease expires, and while they are, a
-restarted node's new reader receives nothing from those writers (measured here: 0 messages in
-7 s with the default lease; the first message 0.3 s after the start with a 2 s lease). Shorter
-leases risk dropping a live but CPU-starved node (its readers then miss messages).
+The nodes run with the Fast DDS profile that edt_tools installs
+(``share/edt_tools/config/fastdds_profile.xml``, :func:`fast_dds_profile`; the launch file and
+docker/compose.yaml select the same file) whose participant lease is 5 s instead of 20 s: a node
+killed with ``kill -9`` leaves its readers of the reliable keep-all per-step topics matched until
+its lease expires, and while they are, a restarted node's new reader receives nothing from those
+writers (measured here: 0 messages in 7 s with the default lease; the first message 0.3 s after
+the start with a 2 s lease). Shorter leases risk dropping a live but CPU-starved node (its readers
+then miss messages).
 """
 
 import contextlib
@@ -21,7 +23,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ament_index_python.packages import PackageNotFoundError, get_package_prefix
+from ament_index_python.packages import PackageNotFoundError, get_package_prefix, get_package_share_directory
 
 NODES: dict[str, tuple[str, str]] = {
     "plant": ("edt_sim", "plant"),
@@ -31,31 +33,30 @@ NODES: dict[str, tuple[str, str]] = {
 }
 
 
-FAST_DDS_PROFILE = """<?xml version="1.0" encoding="UTF-8" ?>
-<!-- edt: a dead node's endpoints are dropped after 5 s (default 20 s); see graph_processes.py -->
-<dds xmlns="http://www.eprosima.com">
-  <profiles>
-    <participant profile_name="edt_participant" is_default_profile="true">
-      <rtps>
-        <builtin>
-          <discovery_config>
-            <leaseDuration><sec>5</sec></leaseDuration>
-            <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
-          </discovery_config>
-        </builtin>
-      </rtps>
-    </participant>
-  </profiles>
-</dds>
-"""
-"""Participant lease 5 s, announced every 0.5 s (Fast DDS XML profile, default for the nodes)."""
+FAST_DDS_PROFILE_ENV = "FASTDDS_DEFAULT_PROFILES_FILE"
+"""The variable Fast DDS (3.x) reads its XML profile file from (the 2.x name FASTRTPS_... is gone)."""
+FAST_DDS_PROFILE_FILE = "fastdds_profile.xml"
+"""edt_tools' Fast DDS profile (participant lease 5 s, announced every 0.5 s), in share/edt_tools/config."""
 
 
-def write_fast_dds_profile(folder: Path) -> Path:
-    """Write :data:`FAST_DDS_PROFILE` to ``folder``; return its path."""
-    path = folder / "fastdds_profile.xml"
-    path.write_text(FAST_DDS_PROFILE)
+def fast_dds_profile() -> Path:
+    """The installed Fast DDS profile of the graph's nodes (``share/edt_tools/config``)."""
+    try:
+        share = Path(get_package_share_directory("edt_tools"))
+    except PackageNotFoundError:
+        raise RuntimeError("package edt_tools is not installed: run `bash ros2_ws/setup.sh`") from None
+    path = share / "config" / FAST_DDS_PROFILE_FILE
+    if not path.is_file():
+        raise RuntimeError(f"{path} missing: rebuild with `bash ros2_ws/setup.sh --force`")
     return path
+
+
+def with_fast_dds_profile(env: dict[str, str]) -> dict[str, str]:
+    """``env`` with :data:`FAST_DDS_PROFILE_ENV` set to :func:`fast_dds_profile` (a profile the
+    user set already wins)."""
+    if env.get(FAST_DDS_PROFILE_ENV):
+        return dict(env)
+    return dict(env, **{FAST_DDS_PROFILE_ENV: str(fast_dds_profile())})
 
 
 def executable_path(package: str, executable: str) -> Path:
@@ -115,9 +116,7 @@ class Graph:
 
     def __post_init__(self) -> None:
         self.log_dir.mkdir(parents=True, exist_ok=True)
-        if "FASTDDS_DEFAULT_PROFILES_FILE" not in self.env:  # a user's own profile wins
-            self.env = dict(self.env, FASTDDS_DEFAULT_PROFILES_FILE=str(
-                write_fast_dds_profile(self.log_dir)))
+        self.env = with_fast_dds_profile(self.env)
 
     def start(self, name: str, params_file: Path, log_level: str = "info",
               extra_args: list[str] | None = None, command: list[str] | None = None) -> NodeProcess:
@@ -173,8 +172,12 @@ class Graph:
         return codes
 
     def stop_all(self) -> dict[str, int]:
-        """Stop the nodes, the recorder last."""
-        order = [n for n in self.nodes if n != "recorder"]
-        codes = self.stop(order)
+        """Stop the plant first, then the other nodes, the recorder last.
+
+        The plant owns sim time: once it has exited no step advances, while the nodes that
+        answered its last steps are still running and can repair their messages to the recorder
+        (a reliable writer that exits takes its unacknowledged samples with it)."""
+        codes = self.stop([n for n in self.nodes if n == "plant"])
+        codes.update(self.stop([n for n in self.nodes if n not in ("plant", "recorder")]))
         codes.update(self.stop(["recorder"], timeout_s=30.0))
         return codes

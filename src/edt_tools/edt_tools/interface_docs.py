@@ -29,14 +29,16 @@ NODE_MODULES = {
 
 TOPICS = [
     # (relative name, type, publisher, subscribers, QoS)
-    ("elements", "edt_msgs/msg/OrbitalElements", "plant", "guidance, current_controller, recorder",
-     "reliable, keep-all, volatile (one message per control step, none lost)"),
-    ("tether_current", "edt_msgs/msg/TetherCurrent", "current_controller", "plant, recorder",
-     "reliable, keep-all, volatile"),
+    ("elements", "edt_msgs/msg/OrbitalElements", "plant", "current_controller, guidance, recorder",
+     "reliable, keep-all, volatile (one message per control step, none lost); the guidance reads "
+     "it keep-last 1, polled (the latest step only)"),
+    ("tether_current", "edt_msgs/msg/TetherCurrent", "current_controller", "plant, guidance, recorder",
+     "reliable, keep-all, volatile; guidance and recorder poll it"),
     ("current_law", "edt_msgs/msg/CurrentLaw", "guidance", "current_controller, plant, recorder",
      "reliable, keep-last 1, transient-local (latched: a late subscriber gets the latest law)"),
     ("/clock", "rosgraph_msgs/msg/Clock", "plant", "guidance, current_controller (use_sim_time)",
-     "reliable, keep-last 10 (absolute name: one clock per ROS domain)"),
+     "reliable, keep-last 10 (absolute name: one clock per ROS domain); every `clock_period_s` of "
+     "sim time, and at every re-published step"),
 ]
 ACTION = ("transfer", "edt_msgs/action/Transfer", "guidance (server)", "send_goal, edt transfer (clients)")
 

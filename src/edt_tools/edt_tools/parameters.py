@@ -216,12 +216,13 @@ def record_topics(namespace: str) -> list[str]:
 
 
 def record_qos_overrides(namespace: str) -> dict[str, dict[str, Any]]:
-    """``ros2 bag record --qos-profile-overrides-path`` content: the nodes' own QoS per topic."""
+    """``ros2 bag record --qos-profile-overrides-path`` content: the nodes' own QoS per topic, but
+    keep-all for the latched law too (a keep-last-1 reader can lose a law that the next one
+    replaces before the recorder took it; recorder_node.RECORD_LAW_QOS)."""
     elements, current, law = record_topics(namespace)
     step = {"history": "keep_all", "reliability": "reliable", "durability": "volatile"}
     return {elements: dict(step), current: dict(step),
-            law: {"history": "keep_last", "depth": 1, "reliability": "reliable",
-                  "durability": "transient_local"}}
+            law: {"history": "keep_all", "reliability": "reliable", "durability": "transient_local"}}
 
 
 def launch_overlays(scenario_name: str, scenario_file: str, control_period_s: float, segments: int,

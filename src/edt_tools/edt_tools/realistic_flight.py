@@ -121,6 +121,8 @@ class RealisticResult(FlightResult):
     power_limit_w: float = math.inf
     stopped: str = ""
     """Why the flight stopped early ('' if the guidance finished)."""
+    power_overdrive: list[float] = field(default_factory=list)
+    """K of each precise law (``power_overdrive``; 1: within both limits everywhere)."""
 
     def extra_json(self) -> dict:
         names = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
@@ -136,6 +138,7 @@ class RealisticResult(FlightResult):
                             "tilt_deg": env.tilt_deg, "longitude_deg": env.longitude_deg},
             "guidance_realistic": self.guidance,
             "free": list(self.scenario.free),
+            "target_epoch_utc": self.scenario.target_epoch_utc or env.epoch_utc,
             "tether_resistance_ohm": self.resistance_ohm,
             "power_limit_W": None if math.isinf(self.power_limit_w) else self.power_limit_w,
             "mean_error": errs(self.mean_errors),
@@ -143,6 +146,7 @@ class RealisticResult(FlightResult):
             "target_at_end": errs(np.concatenate([self.target_final[:1], self.target_final[1:2],
                                                   self.target_final[2:5]])),
             "power": self.power.json(),
+            "power_overdrive": self.power_overdrive,
             "stopped": self.stopped,
         }
 
@@ -212,6 +216,8 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
         if plan is not None:
             result.laws.append(LawRecord(t_ns / NS_PER_S, current_plan.duration_s, tof,
                                          list(map(float, x_a)), overdrive, kind))
+            if mode == "precise":
+                result.power_overdrive.append(float(current_plan.power_overdrive))
         if dt_s is None:
             end_s = schedule.end_ns / NS_PER_S
             fresh = True
@@ -280,6 +286,10 @@ def summary_lines(result: RealisticResult) -> list[str]:
         free = key[:-4] in data["free"] if key.endswith("_deg") else False
         lines.append(f"  {key:<22}{data['mean_error'][key]:>14.3e}{data['osculating_error'][key]:>14.3e}"
                      + ("  (free)" if free else ""))
+    if any(k > 1.0 for k in data["power_overdrive"]):
+        lines.append("  power overdrive K of the laws: "
+                     + ", ".join(f"{k:.2f}" for k in data["power_overdrive"])
+                     + " (clipped into both limits by the controller)")
     if data["stopped"]:
         lines.append(f"  stopped: {data['stopped']}")
     return lines

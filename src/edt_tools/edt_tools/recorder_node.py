@@ -9,6 +9,9 @@ A recorder that is killed (``kill -9``) cannot write the MCAP summary and footer
 ``metadata.yaml``; so that the bag stays readable up to the kill, the pending chunk is closed and
 flushed to the file every ``flush_period_s`` of wall time (``edt_tools.bag_reader.read_bag``
 reads such a truncated bag, ``reindex_bag`` rewrites it complete).
+
+The subscriptions are polled (``ros_common.PolledGroup``): every ``poll_period_s`` the recorder
+takes all that arrived, so a message does not wake it and the lockstep loop keeps the CPU.
 """
 
 import signal
@@ -18,23 +21,41 @@ import time
 from pathlib import Path
 
 import rclpy
-from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, fast_executor
+from edt_sim.ros_common import (
+    CURRENT_TOPIC,
+    ELEMENTS_TOPIC,
+    LAW_QOS,
+    LAW_TOPIC,
+    STEP_QOS,
+    PolledGroup,
+    polled_callback,
+    take_all,
+)
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 from edt_tools.bag_types import edt_typestore
 
 NS_PER_S = 1_000_000_000
+RECORD_LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability,
+                            durability=LAW_QOS.durability)
+"""The laws as the nodes publish them (reliable, latched) but keep-all on this side: with the
+nodes' keep-last-1 history, a law that arrives before the recorder took the one before it would
+replace it in the reader, and the bag would miss a segment's law."""
 TOPICS = ((ELEMENTS_TOPIC, OrbitalElements, STEP_QOS), (CURRENT_TOPIC, TetherCurrent, STEP_QOS),
-          (LAW_TOPIC, CurrentLaw, LAW_QOS))
+          (LAW_TOPIC, CurrentLaw, RECORD_LAW_QOS))
 
 PARAMETERS = [
     ParameterSpec("bag_path", "", "Directory of the bag to create (must not exist)", read_only=True),
     ParameterSpec("flush_period_s", 0.25,
                   "Wall time between flushes of the written messages to the file (what a kill loses) [s]",
                   0.01, 60.0),
+    ParameterSpec("poll_period_s", 0.01, "Wall time between takes of the received messages [s]",
+                  0.001, 1.0, True),
 ]
 
 
@@ -60,23 +81,32 @@ class RecorderNode(Node):
         self.writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
         self.flush_period_s = values["flush_period_s"]
+        self.poll_period_s = values["poll_period_s"]
         self.last_flush = time.monotonic()
         self.unflushed = 0
         store = edt_typestore()
         self.counts: dict[str, int] = {}
+        self.polled = []
+        group = PolledGroup()
         for topic, msg_type, qos in TOPICS:
             name = self.resolve_topic_name(topic)
             msgtype = f"edt_msgs/msg/{msg_type.__name__}"
             connection = self.writer.add_connection(name, msgtype, typestore=store)
             self.counts[name] = 0
-            self.create_subscription(msg_type, topic, self._writer_for(connection, name), qos, raw=True)
+            sub = self.create_subscription(msg_type, topic, polled_callback, qos, raw=True,
+                                           callback_group=group)
+            self.polled.append((sub, connection, name))
 
-    def _writer_for(self, connection, name: str):
-        def write(data: bytes) -> None:
-            self.writer.write(connection, header_stamp_ns(data), data)
-            self.counts[name] += 1
-            self.unflushed += 1
-        return write
+    def poll(self) -> int:
+        """Write every message received since the last poll; return how many."""
+        written = 0
+        for sub, connection, name in self.polled:
+            for data in take_all(sub):
+                self.writer.write(connection, header_stamp_ns(data), data)
+                self.counts[name] += 1
+                written += 1
+        self.unflushed += written
+        return written
 
     def maybe_flush(self) -> None:
         """Close the pending MCAP chunk and flush the file, at most every ``flush_period_s``."""
@@ -113,18 +143,19 @@ def main() -> None:
         print(f"[FATAL] refusing to start: parameter {err}", file=sys.stderr)
         rclpy.try_shutdown()
         raise SystemExit(2) from None
-    executor = fast_executor()
+    executor = SingleThreadedExecutor()  # it honours PolledGroup; the events executor does not
     executor.add_node(node)
     try:
         while not stop["requested"]:
-            executor.spin_once(timeout_sec=0.1)
+            executor.spin_once(timeout_sec=node.poll_period_s)  # services; otherwise a sleep
+            node.poll()
             node.maybe_flush()
         # drain what DDS already delivered: stop when nothing arrives for 0.3 s
-        idle = 0
-        while idle < 3:
-            before = sum(node.counts.values())
-            executor.spin_once(timeout_sec=0.1)
-            idle = idle + 1 if sum(node.counts.values()) == before else 0
+        idle_since = time.monotonic()
+        while time.monotonic() - idle_since < 0.3:
+            executor.spin_once(timeout_sec=node.poll_period_s)
+            if node.poll():
+                idle_since = time.monotonic()
     finally:
         node.close()
         counts = ", ".join(f"{topic} {n}" for topic, n in node.counts.items())

@@ -6,6 +6,8 @@ Format (every key documented in the README; unknown keys are rejected)::
     vehicle: {mass_kg: 1000, tether_length_km: 15, current_limit_A: 5}   # all optional
     initial: {a_km: 6878, e: 0.02, i_deg: 30, raan_deg: 0, argp_deg: 30, nu_deg: 0}
     change: {a_km: 200, e: 0, i_deg: 0, raan_deg: 0, argp_deg: 0}  # or target: {...}, not both
+    # target: {a_km: ..., ..., epoch_utc: "2002-12-01T00:00:00Z"}: another satellite's mean
+    # elements at its own epoch, moved to the scenario's epoch with the J2 secular rates
     guidance: {segments: 5, matrix: corrected, grid_step_deg: 1,     # all optional
                mode: paper, overdrive: 1}   # mode paper | precise; overdrive K >= 1 or inf
     description: free text                    # optional
@@ -30,9 +32,10 @@ from edt_guidance.core.planner import (
     parse_overdrive,
 )
 from edt_guidance.core.segments import Target
-from edt_sim.core.constants import R_EARTH_KM
+from edt_sim.core.constants import MU_EARTH_KM3_S2, R_EARTH_KM
 from edt_sim.core.elements import elements_from_degrees
 from edt_sim.core.environment import Environment
+from edt_sim.core.gravity import j2_secular_rates
 from edt_sim.core.plant import Vehicle
 
 from edt_tools import environment_config
@@ -67,6 +70,11 @@ class Scenario:
     """The plant's environment (default: the paper's ideal model)."""
     free: tuple[str, ...] = ()
     """Target elements left free (``argp``, ``raan``) by the environment-aware guidance."""
+    target_epoch_utc: str | None = None
+    """The epoch the target's elements were given at (``target.epoch_utc``); None: the scenario's.
+    ``target`` holds them moved to the scenario's epoch (:func:`target_at_scenario_epoch`)."""
+    target_at_epoch: np.ndarray | None = None
+    """The target's elements [a, e, i, Omega, omega] as given at ``target_epoch_utc``."""
 
 
 def _number(value: Any, where: str) -> float:
@@ -152,7 +160,8 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     if ("change" in data) == ("target" in data):
         raise ScenarioError("change: give exactly one of 'change' and 'target'")
     key = "change" if "change" in data else "target"
-    block = _mapping(data, key, set(ELEMENT_KEYS), required=True)
+    block = _mapping(data, key, set(ELEMENT_KEYS) | ({"epoch_utc"} if key == "target" else set()),
+                     required=True)
     if key == "change":
         values = _elements(block, key, ELEMENT_KEYS, dict.fromkeys(ELEMENT_KEYS, 0.0))
         tgt = [a0 + values[0], e0 + values[1], i0 + values[2], raan0 + values[3], argp0 + values[4]]
@@ -161,6 +170,15 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
         tgt = _elements(block, key, ELEMENT_KEYS, initial_values)
     target_rad = elements_from_degrees(*tgt, 0.0)[:5]
     _check_orbit(key, tgt[0], tgt[1], target_rad[2])
+    target_epoch, target_at_epoch = None, None
+    if "epoch_utc" in block:
+        try:
+            target_epoch, offset_s = environment_config.epoch_offset_s(block["epoch_utc"], "target.epoch_utc",
+                                                                       environment)
+        except ValueError as err:
+            raise ScenarioError(str(err)) from None
+        target_at_epoch = target_rad
+        target_rad = target_at_scenario_epoch(target_rad, offset_s, environment)
     guid = _mapping(data, "guidance", GUIDANCE_KEYS, required=False)
     segments = guid.get("segments", 1)
     if isinstance(segments, bool) or not isinstance(segments, int):
@@ -182,9 +200,26 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
         raise ScenarioError(f"guidance.{err}") from None
     return Scenario(name=name, vehicle=vehicle, initial=initial, environment=environment, free=free,
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
-                    segments=segments,
+                    segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
                     options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg),
                                             mode=mode, overdrive=overdrive))
+
+
+def target_at_scenario_epoch(elements: np.ndarray, epoch_offset_s: float,
+                             environment: Environment) -> np.ndarray:
+    """The target's mean elements [a, e, i, Omega, omega] given ``epoch_offset_s`` after the
+    scenario's epoch (negative: before), moved to the scenario's epoch (t = 0) with the
+    first-order J2 secular rates of Omega and omega (``gravity.j2_secular_rates``; a, e and i have
+    none). Without J2 the orbit does not drift: the elements as given. From t = 0 on, the guidance
+    moves them on with the same rates (``j2_targeting.MovingTarget``), so the target at any time t
+    is the given elements plus the rates times (t - epoch), the same to rounding."""
+    out = np.array(elements[:5], dtype=float)
+    if environment.gravity != "j2":
+        return out
+    raan_rate, argp_rate, _ = j2_secular_rates(out[0], out[1], out[2], MU_EARTH_KM3_S2)
+    out[3] = (out[3] - raan_rate * epoch_offset_s) % (2.0 * math.pi)
+    out[4] = (out[4] - argp_rate * epoch_offset_s) % (2.0 * math.pi)
+    return out
 
 
 def shipped_scenarios() -> list[str]:

@@ -24,10 +24,12 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
 from edt_msgs.action import Transfer
+from edt_tools import goals
 from edt_tools.scenario import Scenario, ScenarioError, load_scenario
 
 EXIT_NO_SERVER = 10
-"""The guidance's action server did not appear within ``server_timeout_s``."""
+"""The guidance's action server did not appear, or answered no goal request, within
+``server_timeout_s``."""
 EXIT_REJECTED = 11
 """The guidance rejected the goal."""
 EXIT_TIMEOUT = 12
@@ -64,6 +66,7 @@ def goal_of(scenario: Scenario, segments: int = 0, control_period_s: float = 0.0
     # the scenario's guidance options, as `edt transfer` sends them
     goal.guidance_mode = str(scenario.options.mode)
     goal.overdrive = float(scenario.options.overdrive)
+    goal.free_elements = list(getattr(scenario, "free", ()))
     return goal
 
 
@@ -102,7 +105,8 @@ class GoalSender(Node):
         self.goal_handle = None
 
     def spin_until(self, predicate, limit_s: float | None) -> bool:
-        deadline = None if not limit_s else time.monotonic() + limit_s
+        """Spin until ``predicate()`` (True) or for ``limit_s`` (False; None: no limit)."""
+        deadline = None if limit_s is None else time.monotonic() + limit_s
         while not predicate():
             if deadline is not None and time.monotonic() > deadline:
                 return False
@@ -127,21 +131,28 @@ class GoalSender(Node):
             log.error(f"no Transfer action server after {self.params['server_timeout_s']:g} s")
             return EXIT_NO_SERVER
         deadline = time.monotonic() + self.params["plant_wait_s"]
+        limit = self.params["timeout_s"] or math.inf
         while True:
-            send = self.client.send_goal_async(self.goal, feedback_callback=self.on_feedback)
-            self.spin_until(send.done, None)
-            self.goal_handle = send.result()
+            try:  # a goal whose reply is lost is sent again (edt_tools.goals)
+                self.goal_handle = goals.send_goal(
+                    self.client, self.goal, self.spin_until, self.params["server_timeout_s"],
+                    feedback=self.on_feedback,
+                    on_resend=lambda n: log.warning(f"no answer to the goal: sending it again (request {n})"))
+            except goals.NoAnswerError as err:
+                log.error(f"the action server {server} does not answer: {err}")
+                return EXIT_NO_SERVER
             if not self.goal_handle.accepted:
                 log.error("the guidance rejected the goal")
                 return EXIT_REJECTED
             log.info(f"goal accepted: {name}, {self.goal.segments} segment(s), "
                      f"limit {self.goal.current_limit_a:g} A")
-            get = self.goal_handle.get_result_async()
-            if not self.spin_until(get.done, self.params["timeout_s"]):
+            try:
+                response = goals.get_result(self.goal_handle, self.spin_until, limit)
+            except goals.NoAnswerError:
                 log.error(f"no result within {self.params['timeout_s']:g} s: canceling the goal")
                 self.cancel()
                 return EXIT_TIMEOUT
-            result: Transfer.Result = get.result().result
+            result: Transfer.Result = response.result
             if result.error_code != Transfer.Result.PLANT_LOST or time.monotonic() > deadline:
                 break
             log.info("the guidance has no elements from the plant yet: re-sending in 0.5 s")

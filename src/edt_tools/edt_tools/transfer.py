@@ -22,13 +22,20 @@ from pathlib import Path
 
 import numpy as np
 
-from edt_tools import results
+from edt_tools import goals, results
 from edt_tools.graph_processes import Graph, describe_exit, last_error_line
 from edt_tools.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
 from edt_tools.progress import Progress
 from edt_tools.scenario import Scenario
 
 DEFAULT_CONTROL_PERIOD_S = 10.0
+
+SERVER_ENDPOINTS = (("rt", "status", True), ("rt", "feedback", True), ("rq", "send_goalRequest", False),
+                    ("rr", "send_goalReply", True), ("rq", "get_resultRequest", False),
+                    ("rr", "get_resultReply", True))
+"""The DDS topics (prefix, suffix after ``<action>/_action/``, publisher?) of the Transfer action
+server's endpoints that the client uses: its status and feedback writers, and the request readers
+and reply writers of its send_goal and get_result services."""
 
 
 class TransferError(RuntimeError):
@@ -118,13 +125,14 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     ROS domain of the graph and of this process's client.
     """
     import rclpy
-    from action_msgs.msg import GoalStatus
     from edt_sim.ros_common import LAW_QOS, LAW_TOPIC, TRANSFER_ACTION
     from rclpy.action import ActionClient
     from rclpy.node import Node
+    from rclpy.qos import HistoryPolicy, QoSProfile
 
     from edt_msgs.action import Transfer
     from edt_msgs.msg import CurrentLaw
+    from edt_tools.send_goal import goal_of
 
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -143,7 +151,11 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     node = Node("edt_transfer", namespace=namespace, context=context)
     laws: list[CurrentLaw] = []
     view = FlightView(graph, laws)
-    node.create_subscription(CurrentLaw, LAW_TOPIC, laws.append, LAW_QOS)
+    # every law in order (keep-all here: with the nodes' keep-last 1, a law could replace the one
+    # before it unread, and a resent goal would ask for the wrong segments)
+    node.create_subscription(CurrentLaw, LAW_TOPIC, laws.append,
+                             QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability,
+                                        durability=LAW_QOS.durability))
     client = ActionClient(node, Transfer, TRANSFER_ACTION)
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
@@ -153,8 +165,26 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
         for name in names:
             graph.start(name, files[name], log_level)
 
+        action = node.resolve_topic_name(TRANSFER_ACTION)
+
+        def server_endpoints() -> dict[str, set[bytes]]:
+            """GIDs of the action servers' endpoints this client talks to, per DDS topic: a
+            restarted guidance adds new ones (a killed one's stay in discovery for its lease)."""
+            out = {}
+            for prefix, suffix, publisher in SERVER_ENDPOINTS:
+                topic = f"{prefix}{action}/_action/{suffix}"
+                infos = (node.get_publishers_info_by_topic if publisher
+                         else node.get_subscriptions_info_by_topic)(topic, no_mangle=True)
+                out[topic] = {bytes(i.endpoint_gid) for i in infos}
+            return out
+
+        def new_server(known: dict[str, set[bytes]]) -> bool:
+            """Every endpoint of a server that was not there before is discovered."""
+            return all(gids - known.get(topic, set()) for topic, gids in server_endpoints().items())
+
         down_since: dict[str, float] = {}
         pending = {"resend": False}
+        known: dict[str, set[bytes]] = {}
 
         def supervise() -> None:
             for n in graph.dead():
@@ -168,6 +198,9 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
                           f"restarting it in {sup.restart_delay_s:g} s", file=sys.stderr)
                 elif now - down_since[n.name] >= sup.restart_delay_s:
                     del down_since[n.name]
+                    if n.name == "guidance":  # what is in discovery before the new server exists
+                        for topic, gids in server_endpoints().items():
+                            known.setdefault(topic, set()).update(gids)
                     graph.restart(n.name)
                     view.restarts[n.name] = view.restarts.get(n.name, 0) + 1
                     pending["resend"] = pending["resend"] or n.name == "guidance"
@@ -186,28 +219,25 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
                 executor.spin_once(timeout_sec=0.05)
             return True
 
-        status_topic = node.resolve_topic_name(TRANSFER_ACTION) + "/_action/status"
+        def wait(predicate, limit_s: float) -> bool:
+            return spin_until(predicate, "", limit_s, must=False)
 
-        def server_ids() -> set[bytes]:
-            """The action servers' status publishers: a restarted guidance adds a new one (a
-            killed one stays in discovery for its lease time, about 20 s)."""
-            return {bytes(i.endpoint_gid) for i in node.get_publishers_info_by_topic(status_topic)}
+        def resent(n: int) -> None:
+            view.goals_sent += 1
+            print(f"edt transfer: no answer to the goal after {goals.ANSWER_S:g} s; sending it again "
+                  f"(request {n})", file=sys.stderr)
 
         spin_until(client.server_is_ready, "the guidance's Transfer action server", 60.0)
-        known_servers = server_ids()
-        goal = Transfer.Goal(is_change=False, segments=segments,
-                             current_limit_a=scenario.vehicle.current_limit_a,
-                             control_period_s=control_period_s,
-                             guidance_mode=scenario.options.mode,
-                             overdrive=scenario.options.overdrive)
-        (goal.a_km, goal.e, goal.inclination_rad, goal.raan_rad, goal.argp_rad) = (
-            float(v) for v in scenario.target.elements)
+        goal = goal_of(scenario, segments, control_period_s)
         state: dict = {}
 
         def on_feedback(msg) -> None:
             fb = msg.feedback
             view.feedback = fb
             progress.update(fb.elapsed_s, fb.predicted_total_s, fb.segment_index, fb.segment_count)
+
+        def restarted() -> bool:
+            return pending["resend"]
 
         deadline = time.monotonic() + 60.0
         flight_deadline = time.monotonic() + timeout_s
@@ -216,49 +246,37 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
         while result is None:
             if pending["resend"]:  # a restarted guidance: the goal again, for what remains
                 pending["resend"] = False
-                spin_until(lambda known=known_servers: bool(server_ids() - known),
-                           "the restarted guidance's Transfer action server", 60.0)
-                known_servers |= server_ids()
-                settle = time.monotonic() + 1.0  # let discovery match all its endpoints
-                spin_until(lambda settle=settle: time.monotonic() > settle, "discovery", 2.0)
+                spin_until(lambda: new_server(known), "the restarted guidance's Transfer action server", 60.0)
                 goal.segments = remaining_segments(laws, segments)
                 deadline = time.monotonic() + 60.0
                 print(f"edt transfer: goal sent again to the restarted guidance "
                       f"({goal.segments} segment(s) left)", file=sys.stderr)
-            send = client.send_goal_async(goal, feedback_callback=on_feedback)
             view.goals_sent += 1
-            restarted = bool(view.restarts.get("guidance"))
-            answered = spin_until(lambda send=send: send.done() or pending["resend"],
-                                  "the goal to be accepted", 10.0 if restarted else 60.0, must=not restarted)
-            if pending["resend"]:
+            try:
+                handle = goals.send_goal(client, goal, wait, 60.0, feedback=on_feedback, stop=restarted,
+                                         on_resend=resent)
+            except goals.NoAnswerError as err:
+                raise TransferError(f"the guidance did not answer the goal: {err}") from None
+            if handle is None:
                 continue
-            if not answered:  # a restarted guidance whose reply got lost: start it afresh
-                print("edt transfer: the restarted guidance does not answer; restarting it",
-                      file=sys.stderr)
-                graph.nodes["guidance"].process.kill()
-                spin_until(lambda: pending["resend"], "the guidance to be restarted", 60.0)
-                continue
-            handle = send.result()
             if not handle.accepted:
                 raise TransferError("guidance rejected the goal")
             if wall0 is None:
                 wall0 = time.perf_counter()
-            get = handle.get_result_async()
             laws_before = len(laws)
-            while not spin_until(lambda get=get: get.done() or pending["resend"], "the transfer result",
-                                 min(5.0, max(0.0, flight_deadline - time.monotonic())), must=False):
-                if time.monotonic() >= flight_deadline:
-                    raise TransferError(f"timed out after {timeout_s:.0f} s waiting for the transfer result")
-                if any(not law.active for law in laws[laws_before:]):
-                    get = handle.get_result_async()  # the goal has ended: ask again (a reply lost)
-            if pending["resend"]:
+            try:
+                response = goals.get_result(
+                    handle, wait, max(0.0, flight_deadline - time.monotonic()), stop=restarted,
+                    ended=lambda n=laws_before: any(not law.active for law in laws[n:]))
+            except goals.NoAnswerError:
+                raise TransferError(f"timed out after {timeout_s:.0f} s waiting for the transfer result") \
+                    from None
+            if response is None:
                 continue
-            response = get.result()
             reply = response.result
             # the guidance may not have the plant's first elements yet; a status that is not
             # terminal is no answer (a goal the server no longer knows, e.g. after a restart)
-            no_answer = response.status not in (GoalStatus.STATUS_SUCCEEDED, GoalStatus.STATUS_ABORTED,
-                                                GoalStatus.STATUS_CANCELED)
+            no_answer = response.status not in goals.TERMINAL
             if (no_answer or reply.error_code == Transfer.Result.PLANT_LOST) \
                     and time.monotonic() < deadline:
                 time.sleep(0.1)

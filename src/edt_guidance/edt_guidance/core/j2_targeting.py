@@ -6,8 +6,9 @@ What it does differently from the paper's scheme, at every segment start:
 1. **Mean elements.** It plans from the orbit-averaged elements of the state (``mean_elements``:
    the orbit kept if the current stopped, J2's short-period terms averaged out), not from the
    osculating ones, which J2 moves by several km in a.
-2. **Moving target.** The target is another satellite's (mean) orbit at the scenario epoch, which
-   drifts with its own first-order J2 secular rates of Omega and omega. The change asked of the
+2. **Moving target.** The target is another satellite's (mean) orbit at the scenario epoch (given
+   at its own epoch, it is moved there with the same rates: ``scenario.target_at_scenario_epoch``),
+   which drifts with its own first-order J2 secular rates of Omega and omega. The change asked of the
    tether is the target at the *predicted end* t_f minus where the vehicle's own J2 drift takes it
    by then (its drift rates integrated with Simpson's rule along the straight path in a, e, i from
    now to the target). t_f depends on the law's TOF and the TOF on the change: fixed-point
@@ -22,7 +23,11 @@ What it does differently from the paper's scheme, at every segment start:
    J2 drift) both |I| <= I_limit and the supply power P = I (I R - V_emf) <= P_max hold, with V_emf
    computed from the field model on that grid at the mid-segment elements and at ``power_phases``
    Earth rotation angles (the worst one counts). For each point the largest feasible 1/TOF is the
-   positive root of R Y^2 s^2 - Y V s = P_max; the TOF is the largest 1/s over the grid.
+   positive root of R Y^2 s^2 - Y V s = P_max; the TOF is the largest 1/s over the grid. Where the
+   power limit sets that TOF, the main segments fly the **power overdrive** instead
+   (``power_overdrive``): a law ``options.power_overdrive`` (K = 1.5) times the one that fits
+   everywhere, clipped into both limits by the controller, solved with the exact averages of the
+   clipped current (Eq. 14 replaced; the bound is tight only where the EMF peaks).
 5. **Mean perigee.** With e ~ 1e-3 J2's short-period terms move the *osculating* perigee all
    around the orbit, so the law's cos nu and sin nu, if taken from the osculating nu, no longer
    act on the mean eccentricity vector (measured: 2 km of unplanned a in two days on Landsat). The
@@ -30,11 +35,15 @@ What it does differently from the paper's scheme, at every segment start:
    omega_m the predicted mean perigee (its value at the segment start plus its J2 drift and the
    tether's planned rate): ``dop853.MODE_MEAN_PERIGEE`` in continuous current,
    :func:`sampled_mean_perigee_current_a` in the sampled controller.
-6. **Whole revolutions.** Segments last a whole number of draconic revolutions, so the tether's own
-   short-period response returns to its start value and the mean change equals the planned secular
-   one. After the N main segments (the paper's split: segment k flies TOF_k / (N - k)), ``trims``
-   trim segments plan the small remainder over whole revolutions at a reduced current (a fixed
-   duration at least the TOF at the limits), which removes the second-order leftovers.
+6. **Whole revolutions, shot trims.** Segments last a whole number of draconic revolutions, so the
+   tether's own short-period response (in u) returns to its start value. After the N main segments
+   (the paper's split: segment k flies TOF_k / (N - k)), ``trims`` short trim segments (two
+   revolutions or more, within 1 / ``trim_margin`` of the limits) land the remainder: their law
+   is the averaged one refined by **shooting** (:func:`shoot_trim`): the guidance's own model of
+   the plant is flown over the trim and X corrected by Newton's method until the final current-off
+   mean elements are on the target. The orbit average alone leaves the response to the field's
+   daily (longitude) structure, which a finite segment does not average out: measured 15 % of a
+   trim's e-vector change on Landsat, 0.011 deg of omega at the end.
 
 Everything is a function of the state and the time at a segment start, so the same code serves the
 in-process flight and the guidance node. Units: km, s, kg, A, rad, V, W.
@@ -52,6 +61,7 @@ from edt_sim.core.gravity import j2_secular_rates
 from edt_sim.core.mean_elements import mean_elements, mean_elements_under_law
 from edt_sim.core.numerical_average import averaged_matrix_numeric, emf_grid_v
 
+from edt_guidance.core import power_overdrive
 from edt_guidance.core.current_law import enumeration_grid, law_current_grid_a, true_anomaly_after
 from edt_guidance.core.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
 
@@ -79,15 +89,26 @@ class AwareOptions:
     """Step of the (nu, omega) grid of the power enumeration [rad]."""
     grid_step_rad: float = math.radians(1.0)
     """Step of the current-limit enumeration grid (the paper's 1 deg) [rad]."""
-    trims: int = 3
+    trims: int = 2
     """Trim segments after the main ones [-]."""
     trim_revolutions: int = 2
     """Least revolutions of a trim segment [-]."""
-    whole_days: bool = True
-    """With a rotating field, segments also last whole days (of the Earth's rotation relative to
-    the orbit plane, 2 pi / (omega_E - dOmega/dt)): the field's longitude structure makes the
+    trim_margin: float = 1.5
+    """A trim lasts at least this times the least TOF within the limits of its first-guess law, so
+    that the shooting's corrections keep it within them [-]."""
+    power_overdrive: float = 1.5
+    """Overdrive K of the main segments' law where the power limit sets the TOF
+    (``power_overdrive``): the law is K times the one within both limits everywhere and is clipped
+    into them; 1: never clipped (the power-aware TOF of Eq. 16 generalised) [-]."""
+    shooting_iterations: int = 3
+    """Chord-Newton steps of a trim's shooting (:func:`shoot_trim`); 0: the averaged law as it is."""
+    whole_days: bool = False
+    """With a rotating field, main segments also last whole days (of the Earth's rotation relative
+    to the orbit plane, 2 pi / (omega_E - dOmega/dt)): the field's longitude structure makes the
     averaged rates vary over a day (measured: +-0.3 km of a on Landsat), which cancels only over
-    whole days. Rounded to whole days, then to whole revolutions."""
+    whole days. Rounded to whole days, then to whole revolutions. Off by default: the re-planning
+    takes up what a partial day leaves and the shot trims land exactly, while the rounding costs
+    up to half a day per segment (measured on Landsat: 1236.7 h with it, 1231.8 h without)."""
     iterations: int = 30
     nodal_below_e: float = 0.005
     """Mean eccentricities (now and target) below this use the nodal e-vector form [-]."""
@@ -185,6 +206,8 @@ class AwarePlan:
     argp_rate_rad_s: float = 0.0
     nodal: bool = False
     """The law's second and third terms are cos u and sin u (the nodal e-vector form)."""
+    power_overdrive: float = 1.0
+    """K of a power-overdriven law (``power_overdrive``; 1: within both limits everywhere)."""
 
 
 def own_drift(mean: np.ndarray, target: np.ndarray, tof_s: float,
@@ -287,7 +310,7 @@ def scaled_tof_s(y_as: np.ndarray, at: np.ndarray, argp_start: float, argp_sweep
     """Eq. 16 generalised: the least TOF for which X = Y / TOF stays within both limits on the
     enumeration grid (see the module docstring); returns (TOF, which limit set it).
 
-    ``emf_cache`` (a dict kept over the iterations of one solve) holds V_emf on the whole
+    ``emf_cache`` (a dict kept over the iterations of one solve) holds V_emf on the nodes of the
     (omega, nu) torus at the first iteration's mid-segment elements, looked up at the grid's omega
     values (nearest 5 deg node): the EMF depends on the iteration's elements only weakly."""
     nu, argp = enumeration_grid(argp_start, argp_sweep, options.grid_step_rad)
@@ -298,16 +321,19 @@ def scaled_tof_s(y_as: np.ndarray, at: np.ndarray, argp_start: float, argp_sweep
     law = law_current_grid_a(y_as, nu_p, argp_p)[None, :, :]
     step = options.power_grid_step_rad
     n_full = max(1, round(2.0 * math.pi / step))
-    if emf_cache is not None and "emf" in emf_cache:
-        emf_full = emf_cache["emf"]
-    else:  # V_emf on the whole (omega, nu) torus, then looked up at the grid's omega values
-        argp_full = np.arange(n_full) * (2.0 * math.pi / n_full)
-        emf_full = emf_grid_v(np.asarray(at[:5], dtype=float), argp_full, nu_p, t_s, model.params,
-                              model.env, options.power_phases)
-        if emf_cache is not None:
-            emf_cache["emf"] = emf_full
     index = np.round(np.mod(argp_p, 2.0 * math.pi) / (2.0 * math.pi / n_full)).astype(int) % n_full
-    emf = emf_full[:, index, :]
+    # V_emf on the nodes of the whole (omega, nu) torus the grid's omega values fall on, computed
+    # when first needed at the elements and time of the cache's first use
+    cache = emf_cache if emf_cache is not None else {}
+    nodes = cache.setdefault("nodes", {})
+    where = cache.setdefault("at", (np.array(at[:5], dtype=float), float(t_s)))
+    missing = sorted({int(k) for k in index} - set(nodes))
+    if missing:
+        values = emf_grid_v(where[0], np.array(missing) * (2.0 * math.pi / n_full), nu_p, where[1],
+                            model.params, model.env, options.power_phases)
+        for j, k in enumerate(missing):
+            nodes[k] = values[:, j, :]
+    emf = np.stack([nodes[int(k)] for k in index], axis=1)
     power = model.power_limit_w
     r = model.resistance_ohm
     disc = np.sqrt(law * law * emf * emf + 4.0 * r * law * law * power)
@@ -333,6 +359,10 @@ class AwareSolution:
     delta: np.ndarray
     limiting: str
     nodal: bool = False
+    keep: tuple[int, ...] = ()
+    """Indices of Delta steered (rows and law terms kept)."""
+    overdrive: float = 1.0
+    """K of a power-overdriven law (its largest ratio to the bounds; 1: within them everywhere)."""
 
 
 def use_nodal(mean: np.ndarray, target: "MovingTarget", options: AwareOptions) -> bool:
@@ -369,18 +399,22 @@ def e_vector_propagation(mean: np.ndarray, goal: np.ndarray, tof_s: float,
 
 def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
                 options: AwareOptions, segment_fraction: float, strict: bool,
-                fixed_tof_s: float | None = None, tof_guess_s: float | None = None) -> AwareSolution:
+                fixed_tof_s: float | None = None, tof_guess_s: float | None = None,
+                overdrive: bool = True) -> AwareSolution:
     """The law for the remaining change from the mean elements at ``t_s``.
 
     ``segment_fraction``: the part of the TOF the next segment flies (the matrix is taken at its
     predicted middle). With ``fixed_tof_s`` the law is solved for that TOF (``needed_tof_s`` then
-    says whether it is within the limits).
+    says whether it is within the limits). Where the power limit sets the TOF and ``overdrive`` is
+    on, the law is the clipped one of ``power_overdrive`` with ``options.power_overdrive``.
     """
     tof = fixed_tof_s if fixed_tof_s is not None else (tof_guess_s or 86400.0)
     keep: list[int] | None = None
     solution = None
     nodal = use_nodal(mean, target, options)
     emf_cache: dict = {}
+    od_guess: tuple[np.ndarray, float] | None = None
+    od_history: list[tuple[float, float]] = []
     if nodal:
         dropped = uncontrollable_elements(1.0, float(mean[2]))
         keep = [k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in options.free}]
@@ -413,16 +447,83 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
         else:
             need, limiting = scaled_tof_s(y, mid, float(mean[4]), float(delta[2] + drift[1]),
                                           t_s + 0.5 * seg, model, options, emf_cache)
+        use_od = (overdrive and options.power_overdrive > 1.0 and model.power_limit_w < math.inf
+                  and limiting == "power")
         if fixed_tof_s is not None:
-            return AwareSolution(y / fixed_tof_s, fixed_tof_s, need, delta, "duration", nodal)
-        solution = AwareSolution(y / need, need, need, delta, limiting, nodal)
-        converged = abs(need - tof) < 1e-3
+            if use_od and need > fixed_tof_s:
+                return _fixed_overdrive(y, fixed_tof_s, need, mid, t_s + 0.5 * seg, delta, keep,
+                                        nodal, prop if nodal else None, model, options)
+            return AwareSolution(y / fixed_tof_s, fixed_tof_s, need, delta, "duration", nodal,
+                                 tuple(keep))
+        if use_od:
+            avg = _clipped_average(mid, t_s + 0.5 * seg, nodal, prop if nodal else None, tof, model,
+                                   options)
+            x_od, tof_od = power_overdrive.solve_overdrive(avg, delta, keep, options.power_overdrive,
+                                                           need, y / need, guess=od_guess)
+            od_guess = (x_od, tof_od)
+            solution = AwareSolution(x_od, tof_od, tof_od, delta, "power", nodal, tuple(keep),
+                                     avg.overdrive(x_od))
+            converged = abs(tof_od - tof) < 1e-5 * tof  # the inner solve: K to 1e-6
+            od_history.append((tof, tof_od))
+            tof = _secant_fixed_point(od_history)
+        else:
+            solution = AwareSolution(y / need, need, need, delta, limiting, nodal, tuple(keep))
+            converged = abs(need - tof) < 1e-3
+            tof = need
         if iteration == 0:
             emf_cache.clear()  # the first guess of the TOF (a day) put the mid-segment elsewhere
-        tof = need
         if converged:
             break
     return solution
+
+
+def _secant_fixed_point(history: list[tuple[float, float]]) -> float:
+    """The next TOF of the fixed point TOF = F(TOF) from its (input, output) pairs: the secant
+    step through the last two (measured on Landsat: F' about +0.3 far from the fixed point, about
+    -0.5 near it, where plain iteration oscillates), else F's."""
+    t1, f1 = history[-1]
+    if len(history) < 2:
+        return f1
+    t0, f0 = history[-2]
+    if t1 == t0:
+        return f1
+    slope = (f1 - f0) / (t1 - t0)
+    if not -5.0 < slope < 0.9:
+        return f1
+    return (f1 - slope * t1) / (1.0 - slope)
+
+
+def _clipped_average(mid: np.ndarray, t_mid_s: float, nodal: bool, prop: np.ndarray | None,
+                     tof_s: float, model: PlantModel,
+                     options: AwareOptions) -> "power_overdrive.ClippedAverage":
+    """The clipped-law average at the mid-segment elements (rows as the solve's matrix)."""
+    at = np.array(mid[:5], dtype=float)
+    dens, basis, emf = power_overdrive.density_grid(at, t_mid_s, model.params, model.env,
+                                                    options.n_nu, options.n_phase, nodal)
+    lo, hi = power_overdrive.current_bounds(emf, model.resistance_ohm, model.current_limit_a,
+                                            model.power_limit_w)
+    row_map = None
+    if nodal and prop is not None:
+        row_map = np.eye(5)
+        row_map[1:3, 1:3] = prop / tof_s
+    return power_overdrive.ClippedAverage(dens, basis, lo, hi, row_map)
+
+
+def _fixed_overdrive(y: np.ndarray, tof_s: float, need_linear_s: float, mid: np.ndarray, t_mid_s: float,
+                     delta: np.ndarray, keep: list[int], nodal: bool, prop: np.ndarray | None,
+                     model: PlantModel, options: AwareOptions) -> AwareSolution:
+    """The clipped law for a fixed TOF, reached by continuation from the linear law (its TOF
+    ``need_linear_s``); ``needed_tof_s`` > ``tof_s`` if its overdrive is above
+    ``options.power_overdrive`` or no clipped law makes the change in that time."""
+    avg = _clipped_average(mid, t_mid_s, nodal, prop, tof_s, model, options)
+    try:
+        x = power_overdrive.solve_fixed_continued(avg, delta, keep, tof_s, need_linear_s,
+                                                  y / need_linear_s)
+    except power_overdrive.OverdriveError:
+        return AwareSolution(y / tof_s, tof_s, 2.0 * tof_s, delta, "power", nodal, tuple(keep))
+    k = avg.overdrive(x)
+    need = tof_s if k <= options.power_overdrive * (1.0 + 1e-9) else tof_s * k / options.power_overdrive
+    return AwareSolution(x, tof_s, need, delta, "power", nodal, tuple(keep), k)
 
 
 def quantize_s(duration_s: float, control_period_s: float | None) -> float:
@@ -529,7 +630,8 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
             revs = whole_revolutions(fraction * sol.tof_s, mean, model, options)
             duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
             return _with_perigee(AwarePlan("main", index, sol.x_a, sol.tof_s, duration, revs,
-                                       sol.delta, sol.limiting, mean, nodal=sol.nodal), t_s, model)
+                                           sol.delta, sol.limiting, mean, nodal=sol.nodal,
+                                           power_overdrive=sol.overdrive), t_s, model)
         # the last main segment: the whole remaining change in whole revolutions (rounded up)
         revs = whole_revolutions(sol.tof_s, mean, model, options, "up")
         for _ in range(10):
@@ -539,20 +641,107 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
                 break
             revs += 1
         return _with_perigee(AwarePlan("main", index, fixed.x_a, duration, duration, revs,
-                                       fixed.delta, sol.limiting, mean, nodal=fixed.nodal), t_s,
-                             model)
-    # trim: whole revolutions at a reduced current
-    day = relative_day_s(mean, model)
-    revs = max(options.trim_revolutions,
-               whole_revolutions(day, mean, model, options) if math.isfinite(day) else 0)
-    for _ in range(10):
+                                       fixed.delta, sol.limiting, mean, nodal=fixed.nodal,
+                                       power_overdrive=fixed.overdrive), t_s, model)
+    # trim: whole revolutions at a reduced current, its law refined by shooting on the model
+    period = draconic_period_s(mean, model)
+    revs = options.trim_revolutions
+    averaged: AwarePlan | None = None
+    for _ in range(20):
         duration = quantize_s(revolution_time_s(mean, 0.0, revs, model), control_period_s)
-        fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration)
-        if fixed.needed_tof_s <= duration * (1.0 + 1e-9):
+        fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration,
+                            overdrive=False)
+        if fixed.needed_tof_s * options.trim_margin <= duration * (1.0 + 1e-9):
+            plan = _with_perigee(AwarePlan("trim", index, fixed.x_a, duration, duration, revs,
+                                           fixed.delta, "duration", mean, nodal=fixed.nodal), t_s,
+                                 model)
+            averaged = averaged or plan
+            x_a = shoot_trim(state, t_s, plan, fixed.keep, target, model, options)
+            if np.all(np.isfinite(x_a)) and within_limits(x_a, plan, t_s, model, options):
+                return dataclasses.replace(plan, x_a=x_a)
+            if revs > 4 * options.trim_revolutions + averaged.revolutions:
+                break  # the shooting keeps leaving the limits: fly the averaged law
+        revs = max(revs + 1, math.ceil(fixed.needed_tof_s * options.trim_margin / period))
+    if averaged is None:
+        raise GuidanceRequestError("trim", f"no trim within the limits in {revs} revolutions")
+    return averaged
+
+
+def targeted_difference(mean: np.ndarray, goal: np.ndarray, nodal: bool) -> np.ndarray:
+    """Mean elements minus the goal in the paper's order (a, e, omega, i, Omega), angles wrapped;
+    ``nodal``: (a, e cos omega, e sin omega, i, Omega), the near-circular form."""
+    out = np.array([mean[0] - goal[0], mean[1] - goal[1], wrap_pi(mean[4] - goal[4]),
+                    mean[2] - goal[2], wrap_pi(mean[3] - goal[3])])
+    if nodal:
+        out[1] = mean[1] * math.cos(mean[4]) - goal[1] * math.cos(goal[4])
+        out[2] = mean[1] * math.sin(mean[4]) - goal[1] * math.sin(goal[4])
+    return out
+
+
+def shoot_trim(state: np.ndarray, t_s: float, plan: AwarePlan, keep: tuple[int, ...],
+               target: MovingTarget, model: PlantModel, options: AwareOptions,
+               step_a: float | None = None) -> np.ndarray:
+    """The trim's law X (the kept terms) refined by shooting: the plant model (its gravity, field
+    and circuit: the guidance's own model) is flown from ``state`` for the trim's duration with the
+    law, and the final current-off mean elements (the measure the transfer is judged by) are
+    compared with the target there. F(X) = mean(T; X) - target(T) in the steered rows; chord
+    Newton with the finite-difference Jacobian at the averaged-law guess ``plan.x_a``.
+
+    Why: the orbit average (Eq. 14 computed numerically, ``averaged_matrix_numeric``) is the
+    secular rate only. Over a finite segment the law's periodic response, at the orbit's and at
+    the Earth's rotation frequency relative to the orbit plane (the IGRF's longitude structure),
+    does not return to its start value, and the mean e-vector of a 1e-3 eccentricity orbit is
+    moved by it (measured: 1e-6 per 0.1 A of sin 2u in a day on Landsat, 15 % of the trim's
+    e-vector change, 0.01 deg of omega). Flown, it is included to the model's accuracy."""
+    if options.shooting_iterations <= 0:
+        return np.asarray(plan.x_a, dtype=float)
+    from edt_sim.core import dop853
+    from edt_sim.core.constants import DEFAULT_ATOL, DEFAULT_RTOL
+
+    template = law_vector(plan)
+    t_end = t_s + plan.duration_s
+    goal = target.at(t_end, model)
+    y0 = np.asarray(state, dtype=float)
+
+    def residual(x: np.ndarray) -> np.ndarray:
+        law = template.copy()
+        law[:5] = x
+        y, _, _, _, _ = dop853.integrate(y0, t_s, t_end, 0.0, DEFAULT_RTOL, DEFAULT_ATOL,
+                                         model.params, law, dop853.MODE_MEAN_PERIGEE, 0.0,
+                                         np.eye(3), 1.0, model.env)
+        m = mean_elements(y, t_end, model.params, model.env)
+        return targeted_difference(m, goal, plan.nodal)[list(keep)]
+
+    x = np.array(plan.x_a, dtype=float)
+    h = 0.02 * model.current_limit_a if step_a is None else step_a
+    f = residual(x)
+    jac = np.empty((len(keep), len(keep)))
+    for col, k in enumerate(keep):
+        probe = x.copy()
+        probe[k] += h
+        jac[:, col] = (residual(probe) - f) / h
+    for iteration in range(options.shooting_iterations):
+        step = np.linalg.lstsq(jac, -f, rcond=None)[0]  # solve, also if a row has no authority
+        x[list(keep)] += step
+        if float(np.max(np.abs(step))) < 1e-9 * model.current_limit_a:
             break
-        revs = max(revs + 1, whole_revolutions(fixed.needed_tof_s, mean, model, options, "up"))
-    return _with_perigee(AwarePlan("trim", index, fixed.x_a, duration, duration, revs, fixed.delta,
-                                   "duration", mean, nodal=fixed.nodal), t_s, model)
+        if iteration < options.shooting_iterations - 1:
+            f = residual(x)
+    return x
+
+
+def within_limits(x_a: np.ndarray, plan: AwarePlan, t_s: float, model: PlantModel,
+                  options: AwareOptions) -> bool:
+    """True if the law X keeps both limits on the enumeration grid of :func:`scaled_tof_s`."""
+    y = np.asarray(x_a, dtype=float) * plan.duration_s
+    mid = _advance_mean(plan.mean_start, plan.delta, 0.5, 0.5 * plan.duration_s, model)
+    if plan.nodal:
+        mid[4] = 0.0
+        need, _ = scaled_tof_s(y, mid, 0.0, 0.0, t_s + 0.5 * plan.duration_s, model, options)
+    else:
+        need, _ = scaled_tof_s(y, mid, float(plan.mean_start[4]), float(plan.delta[2]),
+                               t_s + 0.5 * plan.duration_s, model, options)
+    return need <= plan.duration_s * (1.0 + 1e-9)
 
 
 class AwareSchedule:

@@ -1,0 +1,63 @@
+"""Product nodes in the test's own process: a private rclpy Context and an explicit executor."""
+
+import os
+import time
+
+import rclpy
+from fault_graph import unique_domain
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+
+class InProcess:
+    """A private rclpy Context with an explicit executor; node classes bound to it."""
+
+    def __init__(self) -> None:
+        self.domain = unique_domain()
+        self.namespace = f"/edt_bad_{os.getpid()}_{self.domain}"
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=self.domain)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.nodes: list[Node] = []
+
+    def bind(self, node_class, overrides: list[Parameter] | None = None):
+        """A subclass of ``node_class`` created in this context and namespace (the product nodes
+        take no context argument; this slots one into their ``Node.__init__``)."""
+        ctx, ns = self.context, self.namespace
+
+        class _Here(Node):
+            def __init__(self, node_name, **kwargs):
+                kwargs["context"], kwargs["namespace"] = ctx, ns
+                kwargs["parameter_overrides"] = [*kwargs.get("parameter_overrides", []), *(overrides or [])]
+                super().__init__(node_name, **kwargs)
+
+        bound = type(f"InProcess{node_class.__name__}", (node_class, _Here), {})
+        node = bound()
+        self.add(node)
+        return node
+
+    def add(self, node: Node) -> Node:
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def node(self, name: str) -> Node:
+        return self.add(Node(name, namespace=self.namespace, context=self.context))
+
+    def spin_until(self, predicate, timeout_s: float, what: str) -> None:
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            assert time.monotonic() < deadline, f"timed out waiting for {what}"
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def spin_for(self, seconds: float) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        for node in self.nodes:
+            node.destroy_node()
+        rclpy.try_shutdown(context=self.context)

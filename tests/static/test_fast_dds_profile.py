@@ -1,0 +1,41 @@
+"""The Fast DDS profile of the graph's nodes: one source file, installed with edt_tools.
+
+``edt transfer`` (graph_processes.Graph), ``transfer.launch.py`` and docker/compose.yaml all
+point FASTDDS_DEFAULT_PROFILES_FILE at ``share/edt_tools/config/fastdds_profile.xml``
+(test_launch_file.py, test_container.py); this checks the file itself and that no other copy of
+its XML exists in the sources.
+"""
+
+import xml.etree.ElementTree as ET
+
+from edt_tools.graph_processes import FAST_DDS_PROFILE_FILE, fast_dds_profile
+from workspace_layout import ROOT, SRC, share
+
+NS = {"dds": "http://www.eprosima.com"}
+
+
+def test_the_installed_profile_is_the_source_file() -> None:
+    installed = fast_dds_profile()
+    assert installed == share("edt_tools", "config", FAST_DDS_PROFILE_FILE)
+    assert installed.resolve() == (SRC / "edt_tools" / "config" / FAST_DDS_PROFILE_FILE).resolve()
+
+
+def test_default_participant_profile_has_a_5_s_lease_announced_every_half_second() -> None:
+    root = ET.parse(fast_dds_profile()).getroot()
+    participants = root.findall("dds:profiles/dds:participant", NS)
+    assert len(participants) == 1 and participants[0].get("is_default_profile") == "true"
+    discovery = participants[0].find("dds:rtps/dds:builtin/dds:discovery_config", NS)
+    lease = discovery.find("dds:leaseDuration", NS)
+    announce = discovery.find("dds:leaseAnnouncement", NS)
+    assert int(lease.findtext("dds:sec", namespaces=NS)) == 5 and lease.find("dds:nanosec", NS) is None
+    assert int(announce.findtext("dds:sec", namespaces=NS)) == 0
+    assert int(announce.findtext("dds:nanosec", namespaces=NS)) == 500_000_000
+
+
+def test_no_other_copy_of_the_profile_in_the_sources() -> None:
+    element = "<" + "leaseDuration>"  # spelled so that this file does not contain it
+    copies = [str(path.relative_to(ROOT)) for folder in ("src", "docker", "tests", "benchmarks", "docs")
+              for path in (ROOT / folder).rglob("*")
+              if path.is_file() and path.suffix in (".py", ".xml", ".yaml", ".yml", ".sh", ".md", "")
+              and element in path.read_text(errors="replace")]
+    assert copies == [f"src/edt_tools/config/{FAST_DDS_PROFILE_FILE}"], copies
