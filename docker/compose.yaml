@@ -39,10 +39,11 @@ services:
   plant:
     <<: *edt
     # expected_subscribers 3: guidance, current_controller and the recorder, so that the first
-    # step is published only when the bag records it
+    # step is published only when the bag records it; /clock every step for ros2 bag record's
+    # --use-sim-time receive stamps
     command: [ros2, run, edt_sim, plant, --ros-args, -r, "__ns:=/edt",
               --params-file, /ws/install/edt_sim/share/edt_sim/config/plant.yaml,
-              -p, "expected_subscribers:=3"]
+              -p, "expected_subscribers:=3", -p, "clock_period_s:=0.0"]
 
   guidance:
     <<: *edt
@@ -52,7 +53,8 @@ services:
   current_controller:
     <<: *edt
     command: [ros2, run, edt_guidance, current_controller, --ros-args, -r, "__ns:=/edt",
-              --params-file, /ws/install/edt_guidance/share/edt_guidance/config/current_controller.yaml]
+              --params-file, /ws/install/edt_guidance/share/edt_guidance/config/current_controller.yaml,
+              -p, "expected_subscribers:=3"]
 
   recorder:
     <<: *edt

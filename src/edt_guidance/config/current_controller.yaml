@@ -5,6 +5,7 @@
   ros__parameters:
     use_sim_time: true               # sim time from the plant's /clock
     law_timeout_s: 30.0              # [s] wall time to wait for the next segment's law before 0 A
+    expected_subscribers: 2          # [-] command readers before the first answer (plant, guidance; +1 per recorder)
     tether_length_km: 15.0           # [km] for the motional EMF (vehicle.tether_length_km)
     env_gravity: point               # environment.gravity: point | j2
     env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf

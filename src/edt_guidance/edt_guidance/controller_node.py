@@ -8,7 +8,10 @@ For each elements message (step k at sim time t_k) it answers one ``TetherCurren
   commands 0 A (``law_active`` false) until a new law arrives, one step per watchdog tick (about
   20 steps per second of wall time, so that sim time does not race ahead of a restarted guidance,
   whose first law starts at the elements it planned from);
-- with no law or an inactive one (no transfer), it does not answer: the plant idles at 0 A.
+- with no law or an inactive one (no transfer), it does not answer: the plant idles at 0 A;
+- until ``expected_subscribers`` readers of its commands have matched once (a controller that
+  just started, before the recorder's reader matched its writer), it holds the answer, so that
+  the bag gets every command; that wait does not count against ``law_timeout_s``.
 Every commanded current is then clipped into the interval feasible under both |I| <= I_limit and
 the peak supply power P = I (I R - V_emf) <= P_max (``tether_circuit.clip_current``; parameters
 ``power_limit_w``, ``tether_resistance_ohm`` and the ``env_*`` field model), with V_emf from the
@@ -44,6 +47,9 @@ PARAMETERS = [
                   "Wall time to wait for the next segment's law before commanding 0 A [s]", 0.01, 3600.0),
     ParameterSpec("tether_length_km", 15.0, "Tether length, for the motional EMF [km]", 0.01, 1000.0,
                   True),
+    ParameterSpec("expected_subscribers", 1,
+                  "Readers of the commands to wait for before answering (plant; + guidance, recorder) [-]",
+                  0, 100, True),
     *ENVIRONMENT_PARAMETERS,
 ]
 
@@ -72,6 +78,8 @@ class ControllerNode(Node):
         self.pending: OrbitalElements | None = None
         self.pending_since_ns = 0
         self.law_lost = False
+        self.expected_subscribers = p["expected_subscribers"]
+        self.readers_ready = False
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.current_pub = self.create_publisher(TetherCurrent, CURRENT_TOPIC, STEP_QOS)
         self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, self.on_elements, STEP_QOS)
@@ -104,7 +112,7 @@ class ControllerNode(Node):
         """Command the step of ``msg`` if the law in hand covers it, or 0 A if the law is lost and
         ``coast`` (the watchdog's paced call); otherwise keep it pending."""
         law = self.law
-        if law is None or not law.active:
+        if law is None or not law.active or not self.readers_matched():
             return
         t_ns = stamp_ns(msg.header.stamp)
         out = TetherCurrent()
@@ -155,9 +163,23 @@ class ControllerNode(Node):
         out.limit_bound = BOUND_NAMES[bound]
         return float(current), int(bound)
 
+    def readers_matched(self) -> bool:
+        """Whether the expected readers matched once since the start (later a dead reader must not
+        stop the flight: a killed guidance leaves the controller flying its last law)."""
+        if not self.readers_ready:
+            self.readers_ready = self.current_pub.get_subscription_count() >= self.expected_subscribers
+        return self.readers_ready
+
     def on_watchdog(self) -> None:
         if self.pending is None or self.law is None or not self.law.active:
             return
+        if not self.readers_matched():
+            self.pending_since_ns = self.wall.now().nanoseconds  # not the guidance's delay
+            return
+        if not self.law_lost:
+            self.answer(self.pending)  # a step held until the readers matched
+            if self.pending is None:
+                return
         if self.law_lost:
             self.answer(self.pending, coast=True)  # 0 A, one step per tick
             return

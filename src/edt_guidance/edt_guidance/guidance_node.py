@@ -67,6 +67,8 @@ from edt_msgs.action import Transfer
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 
 NS_PER_S = 1_000_000_000
+RESULT_TIMEOUT_SIM_S = 10**9
+"""How long a finished goal's result is kept [s of sim time] (about 32 years)."""
 
 PARAMETERS = [
     ParameterSpec("mass_kg", DEFAULT_MASS_KG, "Total system mass the guidance assumes [kg]", 1.0, 1e6),
@@ -168,9 +170,12 @@ class GuidanceNode(Node):
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.deferred: OrbitalElements | None = None
         self.create_timer(self.params["poll_period_s"], self.on_poll, clock=self.wall)
+        # result_timeout runs on the node's (sim) clock: rclpy's 900 s would be 15 steps at 60 s,
+        # and a result could be forgotten before the client asks for it
         self.action = ActionServer(self, Transfer, TRANSFER_ACTION, execute_callback=self.execute,
                                    goal_callback=lambda _goal: GoalResponse.ACCEPT,
-                                   cancel_callback=lambda _goal: CancelResponse.ACCEPT)
+                                   cancel_callback=lambda _goal: CancelResponse.ACCEPT,
+                                   result_timeout=RESULT_TIMEOUT_SIM_S)
 
     def options(self, goal: Transfer.Goal) -> GuidanceOptions:
         return GuidanceOptions(matrix=self.get_parameter("matrix").value,

@@ -240,6 +240,9 @@ def launch_overlays(scenario_name: str, scenario_file: str, control_period_s: fl
     out = scenario_overlay(scenario, control_period_s)
     # guidance and controller subscribe to the elements; with record, ros2 bag record does too
     out["plant"]["expected_subscribers"] = 3 if record else 2
+    out["current_controller"]["expected_subscribers"] = 3 if record else 2
+    if record:  # ros2 bag record --use-sim-time stamps what it receives with /clock
+        out["plant"]["clock_period_s"] = 0.0
     out["send_goal"] = {"scenario": "" if scenario_file else scenario_name,
                         "scenario_file": scenario_file, "segments": int(segments),
                         "control_period_s": float(control_period_s)}

@@ -88,6 +88,8 @@ def node_parameters(scenario: Scenario, control_period_s: float, bag: Path | Non
     (:func:`edt_tools.parameters.scenario_overlay`)."""
     overlays = scenario_overlay(scenario, control_period_s)
     overlays["plant"]["expected_subscribers"] = expected_subscribers
+    # the commands' readers: plant, guidance and the recorder, as many as the elements' readers
+    overlays["current_controller"]["expected_subscribers"] = expected_subscribers
     if bag is not None:
         overlays["recorder"] = {"bag_path": str(bag)}
     return run_parameters(overlays)
