@@ -170,8 +170,8 @@ class GuidanceNode(Node):
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.deferred: OrbitalElements | None = None
         self.create_timer(self.params["poll_period_s"], self.on_poll, clock=self.wall)
-        # result_timeout runs on the node's (sim) clock: rclpy's 900 s would be 15 steps at 60 s,
-        # and a result could be forgotten before the client asks for it
+        # result_timeout runs on the node's (sim) clock: rclpy's default (10 s here) is one control
+        # step, and a result could be forgotten before the client asks for it
         self.action = ActionServer(self, Transfer, TRANSFER_ACTION, execute_callback=self.execute,
                                    goal_callback=lambda _goal: GoalResponse.ACCEPT,
                                    cancel_callback=lambda _goal: CancelResponse.ACCEPT,
