@@ -131,6 +131,16 @@ def fly_faulted(tmp: Path, scenario: Scenario, segments: int, hook, supervision:
     return FaultedRun(data, error, bag, tmp / "bag", tmp / "run", events, wall)
 
 
+def spin_executor_until(executor, predicate, timeout_s: float, period_s: float = 0.05) -> bool:
+    """Spin ``executor`` until ``predicate()`` holds (True) or ``timeout_s`` has passed (False)."""
+    deadline = time.monotonic() + timeout_s
+    while not predicate():
+        if time.monotonic() > deadline:
+            return False
+        executor.spin_once(timeout_sec=period_s)
+    return True
+
+
 class Probe:
     """A node of the test on a private rclpy Context in a graph's domain and namespace (created
     at the first use): sets node parameters at runtime, as ``ros2 param set`` does."""
@@ -152,12 +162,7 @@ class Probe:
         self.executor.add_node(self.node)
 
     def spin_until(self, predicate, timeout_s: float) -> bool:
-        deadline = time.monotonic() + timeout_s
-        while not predicate():
-            if time.monotonic() > deadline:
-                return False
-            self.executor.spin_once(timeout_sec=0.02)
-        return True
+        return spin_executor_until(self.executor, predicate, timeout_s, period_s=0.02)
 
     def set_parameter(self, node_name: str, name: str, value, timeout_s: float = 60.0) -> None:
         """Set ``name`` of the running node ``node_name``; the request is sent again while no
@@ -295,11 +300,8 @@ class LiveGraph:
         return self.graph.start(name, path, command=[sys.executable, str(script)], extra_args=extra_args)
 
     def spin_until(self, predicate, timeout_s: float, what: str) -> None:
-        deadline = time.monotonic() + timeout_s
-        while not predicate():
-            if time.monotonic() > deadline:
-                raise TimeoutError(f"timed out after {timeout_s:g} s waiting for {what}")
-            self.executor.spin_once(timeout_sec=0.05)
+        if not spin_executor_until(self.executor, predicate, timeout_s):
+            raise TimeoutError(f"timed out after {timeout_s:g} s waiting for {what}")
 
     def spin_for(self, seconds: float) -> None:
         end = time.monotonic() + seconds
@@ -318,12 +320,7 @@ class LiveGraph:
 
     def wait(self, predicate, limit_s: float) -> bool:
         """Spin until ``predicate()`` (True) or for ``limit_s`` (False)."""
-        deadline = time.monotonic() + limit_s
-        while not predicate():
-            if time.monotonic() > deadline:
-                return False
-            self.executor.spin_once(timeout_sec=0.05)
-        return True
+        return spin_executor_until(self.executor, predicate, limit_s)
 
     def send(self, goal, timeout_s: float = 60.0, feedback=None):
         """Send a goal (again while no answer comes: ``edt_tools.goals``); return its goal handle."""
