@@ -27,14 +27,16 @@ class GraphRun:
     run_dir: Path
 
 
-def run_transfer(tmp: Path, scenario: str, segments: int, control_period_s: float,
+def run_transfer(tmp: Path, scenario: str | Path, segments: int, control_period_s: float,
                  bag: bool = True, extra: list[str] | None = None, timeout_s: float = 900.0) -> GraphRun:
-    """``edt transfer`` in a subprocess (the real executables, separate processes)."""
+    """``edt transfer`` in a subprocess (the real executables, separate processes); ``scenario`` is
+    a shipped scenario's name or the path of a scenario file."""
     domain = unique_domain()
     tmp.mkdir(parents=True, exist_ok=True)
     bag_dir = tmp / "bag" if bag else None
     json_path = tmp / "result.json"
-    cmd = [sys.executable, "-m", "edt_tools", "transfer", "--scenario", scenario, "--segments",
+    source = ["--config", str(scenario)] if isinstance(scenario, Path) else ["--scenario", scenario]
+    cmd = [sys.executable, "-m", "edt_tools", "transfer", *source, "--segments",
            str(segments), "--control-period", str(control_period_s), "--json", str(json_path),
            "--run-dir", str(tmp / "run"), "--namespace", f"/edt_test_{os.getpid()}_{domain}", "--quiet"]
     if bag_dir is not None:

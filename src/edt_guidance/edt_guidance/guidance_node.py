@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
+from edt_sim.core.environment import field_polarity
 from edt_sim.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
@@ -99,9 +100,12 @@ class TransferRun:
     """The state of the goal being flown."""
 
     def __init__(self, goal_handle: ServerGoalHandle, schedule: SegmentSchedule, start_ns: int,
-                 start_step: int) -> None:
+                 start_step: int, polarity: float = 1.0) -> None:
         self.goal_handle = goal_handle
         self.schedule = schedule
+        self.polarity = polarity
+        """Sign of the published X against the planned one: the paper's law on a field that points
+        the other way from its dipole (IGRF) is flown negated (``environment.field_polarity``)."""
         self.start_ns = start_ns
         self.start_step = start_step
         self.next_feedback_step = start_step
@@ -194,7 +198,7 @@ class GuidanceNode(Node):
         msg.segment_start.sec, msg.segment_start.nanosec = divmod(start_ns, NS_PER_S)
         if plan is not None and run is not None:
             msg.active = True
-            msg.x_a = plan.solution.x_a.tolist()
+            msg.x_a = (run.polarity * plan.solution.x_a).tolist()
             msg.segment_index = plan.index
             msg.segment_count = plan.count
             msg.segment_duration_s = plan.duration_s
@@ -321,10 +325,11 @@ class GuidanceNode(Node):
             return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
         t_ns = stamp_ns(latest.header.stamp)
         options = self.options(goal)
+        model = PlantModel.build(self.environment, self.get_parameter("mass_kg").value,
+                                 self.get_parameter("tether_length_km").value, goal.current_limit_a,
+                                 self.resistance_ohm, self.power_limit_w)
+        polarity = 1.0
         if self.realistic and options.mode == "precise":
-            model = PlantModel.build(self.environment, self.get_parameter("mass_kg").value,
-                                     self.get_parameter("tether_length_km").value, goal.current_limit_a,
-                                     self.resistance_ohm, self.power_limit_w)
             schedule = AwareSegmentSchedule(
                 MovingTarget(target.elements, drift=self.environment.gravity == "j2",
                              epoch_s=t_ns / NS_PER_S),
@@ -332,6 +337,7 @@ class GuidanceNode(Node):
                                                    grid_step_rad=options.grid_step_rad),
                 latest.control_period_s)
         else:
+            polarity = field_polarity(model.params, model.env)
             schedule = SegmentSchedule(target, goal.segments, goal.current_limit_a,
                                        self.get_parameter("mass_kg").value,
                                        self.get_parameter("tether_length_km").value, options,
@@ -341,7 +347,7 @@ class GuidanceNode(Node):
         except GuidanceRequestError as err:
             goal_handle.abort()
             return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
-        run = TransferRun(goal_handle, schedule, t_ns, latest.step)
+        run = TransferRun(goal_handle, schedule, t_ns, latest.step, polarity)
         self.run = run
         self.publish_law(plan, t_ns, run)
         self.send_feedback(run, latest, t_ns)

@@ -35,7 +35,7 @@ from edt_guidance.core.segments import NS_PER_S, SegmentSchedule
 from edt_sim.core import dop853
 from edt_sim.core.constants import R_EARTH_KM
 from edt_sim.core.elements import orbit_angles, wrap_pi
-from edt_sim.core.environment import field_t
+from edt_sim.core.environment import field_polarity
 from edt_sim.core.mean_elements import mean_elements
 from edt_sim.core.plant import TetherPlant
 from edt_sim.core.tether_circuit import BOUND_NAMES, BOUND_POWER, clip_current, supply_power_w
@@ -60,16 +60,6 @@ def is_realistic(scenario: Scenario) -> bool:
     """True if the scenario needs the realistic plant (else the paper's path, unchanged)."""
     return (not scenario.environment.is_ideal or scenario.vehicle.power_limit_w < math.inf
             or bool(scenario.free))
-
-
-def field_polarity(plant: TetherPlant) -> float:
-    """+1 if the field points like the paper's dipole (south at the equator), -1 if reversed."""
-    bz = 0.0
-    r = 7000.0
-    for k in range(12):
-        lon = 2.0 * math.pi * k / 12.0
-        bz += field_t(r * math.cos(lon), r * math.sin(lon), 0.0, 0.0, plant.params, plant.circuit_env)[2]
-    return 1.0 if bz < 0.0 else -1.0
 
 
 @dataclass
@@ -184,7 +174,7 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
                           drift=scenario.environment.gravity == "j2")
     options = aware_options or AwareOptions(free=scenario.free)
     dt_s = None if control_period_s is None else control_period_ns(control_period_s) / NS_PER_S
-    polarity = field_polarity(plant)
+    polarity = field_polarity(model.params, model.env)
     if mode == "precise":
         schedule = AwareSchedule(target, segments, model, options, dt_s)
     else:

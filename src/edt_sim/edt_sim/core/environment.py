@@ -149,6 +149,25 @@ def field_t(rx: float, ry: float, rz: float, t_s: float, params: np.ndarray, env
     return ((ct * bx - st * by) * gf.NT_TO_T, (st * bx + ct * by) * gf.NT_TO_T, bz * gf.NT_TO_T)
 
 
+POLARITY_SAMPLE_RADIUS_KM: float = 7000.0
+"""Radius of the equatorial ring on which :func:`field_polarity` samples B_z [km]."""
+
+
+def field_polarity(params: np.ndarray, env: np.ndarray) -> float:
+    """+1 if the field points like the paper's dipole (south at the equator, B_z < 0), -1 if the
+    other way (the Earth's real field, IGRF): the sign the paper's law X must carry on this field.
+
+    Decided by the mean B_z over 12 longitudes of an equatorial ring at t = 0; ``params`` and
+    ``env`` are a plant's or an onboard model's vectors (``env`` the full one, as
+    ``TetherPlant.circuit_env``)."""
+    bz = 0.0
+    r = POLARITY_SAMPLE_RADIUS_KM
+    for k in range(12):
+        lon = 2.0 * math.pi * k / 12.0
+        bz += field_t(r * math.cos(lon), r * math.sin(lon), 0.0, 0.0, params, env)[2]
+    return 1.0 if bz < 0.0 else -1.0
+
+
 @njit(cache=True)
 def plasma_rate_rad_s(env: np.ndarray) -> float:
     return env[ENV_OMEGA] if env[ENV_PLASMA] == 1.0 else 0.0
