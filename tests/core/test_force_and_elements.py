@@ -159,7 +159,9 @@ def test_elements_match_textbook_conversion(case: tuple[float, ...]) -> None:
     ref = _vallado_rv2coe(r, v)
     assert_allclose(got[:3], ref[:3], rtol=1e-11, err_msg=str(case))
     angle_diff = [wrap_pi(g - t) for g, t in zip(got[3:], ref[3:], strict=True)]
-    assert_allclose(angle_diff, 0.0, atol=1e-8, err_msg=str(case))
+    # the textbook's angles come from arccos, which near +-1 keeps only sqrt(2 eps) = 2.1e-8 rad
+    # (nu = 0 here): the bound is the reference's own precision, not the code's
+    assert_allclose(angle_diff, 0.0, atol=1e-7, err_msg=str(case))
 
 
 # Inputs that follow the module's conventions, so element -> state -> element is exact:

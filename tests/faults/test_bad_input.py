@@ -212,9 +212,9 @@ GOAL_CASES = [
      "free_elements: unknown element 'nu' (allowed: argp, raan)"),
     ("free element twice", (30.0, 0.02), goal_msg(a_km=10.0, free_elements=["argp", "argp"]),
      "INVALID_GOAL", "free_elements: repeated element"),
-    ("free elements on the paper's plant", (30.0, 0.02),
-     goal_msg(a_km=10.0, guidance_mode="precise", free_elements=["argp", "raan"]), "INVALID_GOAL",
-     "free_elements: only a precise goal on a realistic plant"),
+    ("free elements in a paper goal", (30.0, 0.02),
+     goal_msg(a_km=10.0, guidance_mode="paper", free_elements=["argp", "raan"]), "INVALID_GOAL",
+     "free_elements: only a precise goal"),
 ]
 
 

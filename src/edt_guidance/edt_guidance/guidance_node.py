@@ -295,8 +295,10 @@ class GuidanceNode(Node):
             result.final_elements = msg
             if isinstance(run.schedule, AwareSegmentSchedule):
                 err = run.schedule.final_errors(state_vector(msg), stamp_ns(msg.header.stamp) / NS_PER_S)
+                result.error_kind = "mean"
             else:
                 err = element_errors(elements_vector(msg), run.schedule.target)
+                result.error_kind = "osculating"
             (result.error_a_km, result.error_e, result.error_inclination_rad, result.error_raan_rad,
              result.error_argp_rad) = (float(v) for v in err)
             result.flight_time_s = (stamp_ns(msg.header.stamp) - run.start_ns) / NS_PER_S
@@ -329,12 +331,12 @@ class GuidanceNode(Node):
                                  self.get_parameter("tether_length_km").value, goal.current_limit_a,
                                  self.resistance_ohm, self.power_limit_w)
         polarity = 1.0
-        if self.realistic and options.mode == "precise":
+        free = tuple(goal.free_elements) or self.free_elements
+        if options.mode == "precise" and (self.realistic or free):
             schedule = AwareSegmentSchedule(
                 MovingTarget(target.elements, drift=self.environment.gravity == "j2",
                              epoch_s=t_ns / NS_PER_S),
-                goal.segments, model, AwareOptions(free=tuple(goal.free_elements) or self.free_elements,
-                                                   grid_step_rad=options.grid_step_rad),
+                goal.segments, model, AwareOptions(free=free, grid_step_rad=options.grid_step_rad),
                 latest.control_period_s)
         else:
             polarity = field_polarity(model.params, model.env)
@@ -374,9 +376,9 @@ class GuidanceNode(Node):
         problem = goal_problem(goal)
         if problem is not None:
             return Transfer.Result.INVALID_GOAL, problem
-        if goal.free_elements and not (self.realistic and goal.guidance_mode == "precise"):
-            return (Transfer.Result.INVALID_GOAL, "free_elements: only a precise goal on a realistic plant "
-                    "(J2, a field other than the aligned dipole, or a power limit) leaves them free")
+        if goal.free_elements and goal.guidance_mode != "precise":
+            return (Transfer.Result.INVALID_GOAL, "free_elements: only a precise goal (the "
+                    "environment-aware guidance) leaves them free")
         if self.latest is None:
             return Transfer.Result.PLANT_LOST, "no elements received from the plant yet"
         period = self.latest.control_period_s

@@ -117,6 +117,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     data["tof_s"] = result.flight_time_s
     data["final"] = results.elements_json(result.final)
     data["error"] = results.errors_json(result.errors)
+    data["error_kind"] = result.error_kind
     data["max_abs_current_A"] = result.max_abs_current_a
     data["ohmic_energy_A2s"] = result.ohmic_energy_a2s
     data["wall_s"] = result.wall_s

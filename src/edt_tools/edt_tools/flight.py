@@ -50,6 +50,9 @@ class FlightResult:
     laws: list[LawRecord] = field(default_factory=list)
     final: np.ndarray = field(default_factory=lambda: np.zeros(6))
     errors: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    error_kind: str = "osculating"
+    """What ``errors`` compare: ``osculating`` (final - fixed target) or ``mean`` (mean final - the
+    target moved with its J2 drift to the end), always on the truth."""
     flight_time_s: float = 0.0
     max_abs_current_a: float = 0.0
     ohmic_energy_a2s: float = 0.0

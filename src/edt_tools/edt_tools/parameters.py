@@ -15,6 +15,8 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from edt_sim.core.environment import Environment
+from edt_sim.core.plant import Vehicle
 
 from edt_tools.scenario import Scenario
 
@@ -138,18 +140,19 @@ def overlay(base: dict[str, Any], extra: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def shared_values(scenario: Scenario) -> dict[str, Any]:
-    """The :data:`SHARED_KEYS` values of a scenario: vehicle, environment and tether circuit."""
-    veh = scenario.vehicle
-    out: dict[str, Any] = {"mass_kg": float(veh.mass_kg), "tether_length_km": float(veh.tether_length_km)}
-    env = getattr(scenario, "environment", None)
-    if env is not None:
-        out.update({"env_gravity": env.gravity, "env_field": env.field, "env_tilt_deg": float(env.tilt_deg),
-                    "env_longitude_deg": float(env.longitude_deg), "env_igrf_degree": int(env.igrf_degree),
-                    "env_epoch_utc": str(env.epoch_utc), "env_plasma": env.plasma})
-    resistance = getattr(veh, "tether_resistance_ohm", None)
+def shared_values(vehicle: Vehicle, environment: Environment) -> dict[str, Any]:
+    """The :data:`SHARED_KEYS` values of a vehicle and an environment (the truth, for the plant, or
+    the onboard model, for the guidance and the controller)."""
+    out: dict[str, Any] = {"mass_kg": float(vehicle.mass_kg),
+                           "tether_length_km": float(vehicle.tether_length_km),
+                           "env_gravity": environment.gravity, "env_field": environment.field,
+                           "env_tilt_deg": float(environment.tilt_deg),
+                           "env_longitude_deg": float(environment.longitude_deg),
+                           "env_igrf_degree": int(environment.igrf_degree),
+                           "env_epoch_utc": str(environment.epoch_utc), "env_plasma": environment.plasma}
+    resistance = vehicle.tether_resistance_ohm
     out["tether_resistance_ohm"] = -1.0 if resistance is None else float(resistance)
-    power = getattr(veh, "power_limit_w", math.inf)
+    power = vehicle.power_limit_w
     out["power_limit_w"] = 0.0 if not math.isfinite(power) else float(power)
     return out
 
@@ -175,18 +178,21 @@ def scenario_overlay(scenario: Scenario, control_period_s: float) -> dict[str, d
     out = {
         "plant": {"initial_a_km": a, "initial_e": e, "initial_inclination_deg": i_deg,
                   "initial_raan_deg": raan_deg, "initial_argp_deg": argp_deg, "initial_nu_deg": nu_deg,
-                  "mass_kg": float(veh.mass_kg), "tether_length_km": float(veh.tether_length_km),
                   "current_limit_a": float(veh.current_limit_a),
                   "control_period_s": float(control_period_s)},
-        "guidance": {"mass_kg": float(veh.mass_kg), "tether_length_km": float(veh.tether_length_km),
-                     "matrix": scenario.options.matrix,
+        "guidance": {"matrix": scenario.options.matrix,
                      "grid_step_deg": math.degrees(scenario.options.grid_step_rad),
                      "free_elements": ",".join(getattr(scenario, "free", ()))},
         "current_controller": {},
     }
-    shared = shared_values(scenario)
+    # the plant flies the truth; the flight software gets its onboard model (scenario ``onboard:``)
+    onboard = scenario.onboard
+    models = {"plant": shared_values(veh, scenario.environment),
+              "guidance": shared_values(onboard.vehicle, onboard.environment),
+              "current_controller": shared_values(onboard.vehicle, onboard.environment)}
     for node, values in out.items():
         declared = _declares(node)
+        shared = models[node]
         values.update({key: shared[key] for key in SHARED_KEYS if key in shared and key in declared})
     return out
 

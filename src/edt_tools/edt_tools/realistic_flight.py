@@ -31,15 +31,15 @@ from edt_guidance.core.j2_targeting import (
     PlantModel,
     sampled_mean_perigee_current_a,
 )
-from edt_guidance.core.segments import NS_PER_S, SegmentSchedule
+from edt_guidance.core.segments import NS_PER_S, SegmentSchedule, Target, element_errors
 from edt_sim.core import dop853
 from edt_sim.core.constants import R_EARTH_KM
-from edt_sim.core.elements import orbit_angles, wrap_pi
-from edt_sim.core.environment import field_polarity
-from edt_sim.core.mean_elements import mean_elements
+from edt_sim.core.elements import orbit_angles
+from edt_sim.core.environment import emf_and_field, field_polarity
 from edt_sim.core.plant import TetherPlant
 from edt_sim.core.tether_circuit import BOUND_NAMES, BOUND_POWER, clip_current, supply_power_w
 
+from edt_tools import truth_errors
 from edt_tools.flight import FlightResult, LawRecord, control_period_ns
 from edt_tools.scenario import Scenario
 
@@ -59,7 +59,7 @@ def _reentered(plant: TetherPlant) -> bool:
 def is_realistic(scenario: Scenario) -> bool:
     """True if the scenario needs the realistic plant (else the paper's path, unchanged)."""
     return (not scenario.environment.is_ideal or scenario.vehicle.power_limit_w < math.inf
-            or bool(scenario.free))
+            or bool(scenario.free) or scenario.onboard_override is not None)
 
 
 @dataclass
@@ -123,12 +123,11 @@ class RealisticResult(FlightResult):
 
         env = self.scenario.environment
         return {
-            "environment": {"gravity": env.gravity, "field": env.field, "plasma": env.plasma,
-                            "igrf_degree": env.igrf_degree, "epoch_utc": env.epoch_utc,
-                            "tilt_deg": env.tilt_deg, "longitude_deg": env.longitude_deg},
+            "environment": environment_json(env),
+            "onboard": None if self.scenario.onboard_override is None
+            else onboard_json(self.scenario.onboard),
             "guidance_realistic": self.guidance,
             "free": list(self.scenario.free),
-            "target_epoch_utc": self.scenario.target_epoch_utc or env.epoch_utc,
             "tether_resistance_ohm": self.resistance_ohm,
             "power_limit_W": None if math.isinf(self.power_limit_w) else self.power_limit_w,
             "mean_error": errs(self.mean_errors),
@@ -141,9 +140,20 @@ class RealisticResult(FlightResult):
         }
 
 
-def _errors(elements: np.ndarray, target: np.ndarray) -> np.ndarray:
-    return np.array([elements[0] - target[0], elements[1] - target[1], elements[2] - target[2],
-                     wrap_pi(elements[3] - target[3]), wrap_pi(elements[4] - target[4])])
+def environment_json(env) -> dict:
+    """An :class:`Environment` as the JSON result gives it."""
+    return {"gravity": env.gravity, "field": env.field, "plasma": env.plasma,
+            "igrf_degree": env.igrf_degree, "epoch_utc": env.epoch_utc,
+            "tilt_deg": env.tilt_deg, "longitude_deg": env.longitude_deg}
+
+
+def onboard_json(onboard) -> dict:
+    """The flight software's model (``onboard:``) as the JSON result gives it."""
+    ob = onboard.vehicle
+    return {"environment": environment_json(onboard.environment), "mass_kg": ob.mass_kg,
+            "tether_length_km": ob.tether_length_km, "current_limit_A": ob.current_limit_a,
+            "tether_resistance_ohm": ob.resistance_ohm,
+            "power_limit_W": None if math.isinf(ob.power_limit_w) else ob.power_limit_w}
 
 
 def _law_now_a(plant: TetherPlant, x_a: np.ndarray, overdrive: float, aware_plan=None) -> float:
@@ -163,25 +173,30 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
                   max_flight_s: float = MAX_FLIGHT_S) -> RealisticResult:
     """Fly the scenario on the realistic plant with the scenario's guidance mode; a flight still
     going after ``max_flight_s`` is stopped (``stopped`` says so)."""
-    veh = scenario.vehicle
+    veh = scenario.vehicle  # the truth the plant flies
+    onboard = scenario.onboard  # what the guidance and the controller believe
+    ob = onboard.vehicle
     plant = TetherPlant(scenario.initial, veh, environment=scenario.environment)
     mode = getattr(scenario.options, "mode", "paper")
     result = RealisticResult(scenario=scenario, segments=segments, control_period_s=control_period_s,
                              guidance=mode, resistance_ohm=veh.resistance_ohm,
                              power_limit_w=veh.power_limit_w)
-    model = PlantModel.of(plant)
+    model = PlantModel.build(onboard.environment, ob.mass_kg, ob.tether_length_km, ob.current_limit_a,
+                             ob.resistance_ohm, ob.power_limit_w)
+    truth = PlantModel.of(plant)  # only for the errors at the end, never for the flight software
     target = MovingTarget(np.asarray(scenario.target.elements, dtype=float),
-                          drift=scenario.environment.gravity == "j2")
+                          drift=onboard.environment.gravity == "j2")
     options = aware_options or AwareOptions(free=scenario.free)
     dt_s = None if control_period_s is None else control_period_ns(control_period_s) / NS_PER_S
     polarity = field_polarity(model.params, model.env)
     if mode == "precise":
         schedule = AwareSchedule(target, segments, model, options, dt_s)
     else:
-        schedule = SegmentSchedule(scenario.target, segments, veh.current_limit_a, veh.mass_kg,
-                                   veh.tether_length_km, scenario.options, control_period_s=dt_s)
+        schedule = SegmentSchedule(scenario.target, segments, ob.current_limit_a, ob.mass_kg,
+                                   ob.tether_length_km, scenario.options, control_period_s=dt_s)
     wall0 = time.perf_counter()
-    r_ohm, i_lim, p_max = veh.resistance_ohm, veh.current_limit_a, veh.power_limit_w
+    r_ohm, i_lim, p_max = ob.resistance_ohm, ob.current_limit_a, ob.power_limit_w  # the controller's
+    matched = scenario.onboard_override is None
     t_ns = 0
     while True:
         if mode == "precise":
@@ -238,8 +253,11 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
             else:
                 command, _ = sampled_current_a(x_a, plant.elements, dt_s, i_lim, overdrive)
             emf = plant.emf_v()
-            current, bound = clip_current(command, emf, r_ohm, i_lim, p_max)
-            result.power.add(supply_power_w(current, emf, r_ohm), emf, bound)
+            # the controller clips with V_emf of its own field model, as the node does
+            believed_emf = emf if matched else float(emf_and_field(plant.state, plant.t_s, model.params,
+                                                                   model.env)[0])
+            current, bound = clip_current(command, believed_emf, r_ohm, i_lim, p_max)
+            result.power.add(supply_power_w(current, emf, veh.resistance_ohm), emf, bound)
             plant.step_sampled(dt_s, current)
             result.max_abs_current_a = max(result.max_abs_current_a, abs(current))
             t_ns += control_period_ns(dt_s)
@@ -247,11 +265,12 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
     result.wall_s = time.perf_counter() - wall0
     result.flight_time_s = plant.t_s
     result.final = plant.elements
-    result.target_final = target.at(plant.t_s, model)
-    result.mean_final = mean_elements(plant.state, plant.t_s, plant.params, plant.circuit_env)
-    result.mean_errors = _errors(result.mean_final, result.target_final)
-    result.osculating_errors = _errors(result.final, result.target_final)
-    result.errors = result.mean_errors if scenario.environment.gravity == "j2" else result.osculating_errors
+    result.target_final = truth_errors.target_at_end(scenario, plant.t_s, truth)
+    result.mean_final = truth_errors.mean_final(scenario, plant.state, plant.t_s, truth)
+    result.mean_errors = element_errors(result.mean_final, Target(result.target_final))
+    result.osculating_errors = element_errors(result.final, Target(result.target_final))
+    result.error_kind, result.errors = truth_errors.final_errors(scenario, result.final, plant.state,
+                                                                 plant.t_s)
     result.rhs_evaluations = plant.rhs_evaluations
     result.ohmic_energy_a2s = plant.ohmic_energy_a2s
     return result

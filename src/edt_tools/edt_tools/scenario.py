@@ -12,6 +12,12 @@ Format (every key documented in the README; unknown keys are rejected)::
                mode: paper, overdrive: 1}   # mode paper | precise; overdrive K >= 1 or inf
     description: free text                    # optional
     environment: {gravity: j2, field: igrf, plasma: corotating, ...}  # optional, see environment_config
+    onboard: {field: tilted_dipole, tether_resistance_ohm: 250}   # optional: what the flight
+                                              # software believes; any vehicle or environment key
+
+``vehicle`` and ``environment`` are the truth the plant flies. ``onboard`` describes the model the
+guidance and the controller use instead; a key it leaves out takes the truth's value (a new
+``field`` drops the truth's field-specific keys), and without it the onboard model is the truth.
 
 Missing keys of ``change`` are 0; missing keys of ``target`` are the initial value.
 """
@@ -43,13 +49,23 @@ from edt_tools import environment_config
 MIN_PERIGEE_ALTITUDE_KM: float = 100.0
 ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance",
-            "environment"}
+            "environment", "onboard"}
 VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
+ONBOARD_KEYS = VEHICLE_KEYS | environment_config.ENVIRONMENT_KEYS
+FIELD_SPECIFIC_KEYS = {"tilt_deg", "longitude_deg", "igrf_degree"}
 GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg", "free", "mode", "overdrive"}
 
 
 class ScenarioError(ValueError):
     """Invalid scenario input; the message starts with the dotted name of the field at fault."""
+
+
+@dataclass(frozen=True)
+class Onboard:
+    """What the flight software (guidance and controller) believes of the vehicle and the Earth."""
+
+    vehicle: Vehicle
+    environment: Environment
 
 
 @dataclass(frozen=True)
@@ -75,6 +91,15 @@ class Scenario:
     ``target`` holds them moved to the scenario's epoch (:func:`target_at_scenario_epoch`)."""
     target_at_epoch: np.ndarray | None = None
     """The target's elements [a, e, i, Omega, omega] as given at ``target_epoch_utc``."""
+    onboard_override: Onboard | None = None
+    """The ``onboard:`` block's model; None: the flight software's model is the truth."""
+
+    @property
+    def onboard(self) -> Onboard:
+        """The flight software's model: ``onboard_override``, else the truth itself."""
+        if self.onboard_override is not None:
+            return self.onboard_override
+        return Onboard(self.vehicle, self.environment)
 
 
 def _number(value: Any, where: str) -> float:
@@ -125,6 +150,45 @@ def _elements(block: dict, prefix: str, keys: tuple[str, ...], defaults: dict) -
     return out
 
 
+def _vehicle_and_environment(veh: dict, environment_block: Any) -> tuple[Vehicle, Environment]:
+    """The ``vehicle:`` mapping (keys checked) and the ``environment:`` value, validated."""
+    values = {}
+    for key, default in (("mass_kg", Vehicle.mass_kg), ("tether_length_km", Vehicle.tether_length_km),
+                         ("current_limit_A", Vehicle.current_limit_a)):
+        value = _number(veh[key], f"vehicle.{key}") if key in veh else default
+        if value <= 0.0:
+            raise ScenarioError(f"vehicle.{key}: must be > 0, got {value}")
+        values[key] = value
+    try:
+        circuit = environment_config.circuit_from_dict(veh)
+        environment = environment_config.environment_from_dict(environment_block)
+    except ValueError as err:
+        raise ScenarioError(str(err)) from None
+    return Vehicle(values["mass_kg"], values["tether_length_km"], values["current_limit_A"],
+                   **circuit), environment
+
+
+def _onboard(data: dict, truth_vehicle: dict) -> Onboard | None:
+    """The ``onboard:`` block over the truth's ``vehicle:`` and ``environment:`` keys; errors name
+    ``onboard.<key>``."""
+    block = _mapping(data, "onboard", ONBOARD_KEYS, required=False)
+    if "onboard" not in data:
+        return None
+    truth_env = data.get("environment") if isinstance(data.get("environment"), dict) else {}
+    environment = {k: v for k, v in truth_env.items()
+                   if not ("field" in block and k in FIELD_SPECIFIC_KEYS)}
+    environment.update({k: v for k, v in block.items() if k in environment_config.ENVIRONMENT_KEYS})
+    vehicle = dict(truth_vehicle, **{k: v for k, v in block.items() if k in VEHICLE_KEYS})
+    try:
+        return Onboard(*_vehicle_and_environment(vehicle, environment))
+    except ScenarioError as err:
+        text = str(err)
+        for prefix in ("vehicle.", "environment."):
+            if text.startswith(prefix):
+                text = "onboard." + text[len(prefix):]
+        raise ScenarioError(text) from None
+
+
 def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     """Validate a parsed scenario mapping; raise :class:`ScenarioError` naming the field."""
     if not isinstance(data, dict):
@@ -136,22 +200,13 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     if not isinstance(name, str) or not name:
         raise ScenarioError(f"name: must be a non-empty string, got {name!r}")
     veh = _mapping(data, "vehicle", VEHICLE_KEYS, required=False)
-    vehicle_values = {}
-    for key, default in (("mass_kg", Vehicle.mass_kg), ("tether_length_km", Vehicle.tether_length_km),
-                         ("current_limit_A", Vehicle.current_limit_a)):
-        value = _number(veh[key], f"vehicle.{key}") if key in veh else default
-        if value <= 0.0:
-            raise ScenarioError(f"vehicle.{key}: must be > 0, got {value}")
-        vehicle_values[key] = value
+    vehicle, environment = _vehicle_and_environment(veh, data.get("environment"))
+    onboard = _onboard(data, veh)
     try:
-        circuit = environment_config.circuit_from_dict(veh)
-        environment = environment_config.environment_from_dict(data.get("environment"))
         free = environment_config.free_from_value(
             (data.get("guidance") or {}).get("free") if isinstance(data.get("guidance"), dict) else None)
     except ValueError as err:
         raise ScenarioError(str(err)) from None
-    vehicle = Vehicle(vehicle_values["mass_kg"], vehicle_values["tether_length_km"],
-                      vehicle_values["current_limit_A"], **circuit)
     initial_keys = ELEMENT_KEYS + ("nu_deg",)
     init = _mapping(data, "initial", set(initial_keys), required=True)
     a0, e0, i0, raan0, argp0, nu0 = _elements(init, "initial", initial_keys, {"nu_deg": 0.0})
@@ -201,6 +256,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     return Scenario(name=name, vehicle=vehicle, initial=initial, environment=environment, free=free,
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
+                    onboard_override=onboard,
                     options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg),
                                             mode=mode, overdrive=overdrive))
 

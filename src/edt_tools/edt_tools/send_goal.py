@@ -59,7 +59,7 @@ def goal_of(scenario: Scenario, segments: int = 0, control_period_s: float = 0.0
     """The ``Transfer`` goal that flies ``scenario`` (segments 0: the scenario's): the same goal
     ``edt transfer`` sends."""
     goal = Transfer.Goal(is_change=False, segments=int(segments or scenario.segments),
-                         current_limit_a=float(scenario.vehicle.current_limit_a),
+                         current_limit_a=float(scenario.onboard.vehicle.current_limit_a),
                          control_period_s=float(control_period_s))
     (goal.a_km, goal.e, goal.inclination_rad, goal.raan_rad, goal.argp_rad) = (
         float(v) for v in scenario.target.elements)

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from edt_tools import goals, results
+from edt_tools import goals, results, truth_errors
 from edt_tools.graph_processes import Graph, describe_exit, last_error_line
 from edt_tools.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
 from edt_tools.progress import Progress
@@ -304,8 +304,9 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
                             f"{last_error_line(graph.nodes[name].log_path)}")
     fe = result.final_elements
     final = np.array([fe.a_km, fe.e, fe.inclination_rad, fe.raan_rad, fe.argp_rad, fe.true_anomaly_rad])
-    errors = np.array([result.error_a_km, result.error_e, result.error_inclination_rad,
-                       result.error_raan_rad, result.error_argp_rad])
+    # measured here on the truth (the plant's final elements), not taken from the flight software
+    kind, errors = truth_errors.final_errors(scenario, final, np.array([*fe.position_km, *fe.velocity_km_s]),
+                                             fe.header.stamp.sec + fe.header.stamp.nanosec * 1e-9)
     data = results.base_json(scenario, segments, control_period_s)
     data.update(results.guidance_json(scenario.options))
     active = [law for law in laws if law.active]
@@ -320,6 +321,7 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
         data["tof_s"] = ((end.sec - start.sec) * 1_000_000_000 + end.nanosec - start.nanosec) / 1e9
     data["final"] = results.elements_json(final)
     data["error"] = results.errors_json(errors)
+    data["error_kind"] = kind
     data["max_abs_current_A"] = result.max_abs_current_a
     data["wall_s"] = wall_s
     steps = int(round(data["tof_s"] / control_period_s))

@@ -1,0 +1,106 @@
+"""Guidance modes through the graph against the in-process flight, and checked on the truth.
+
+Cases (orbit raising by 10 km, one segment, sampled at 10 s):
+- ``paper on IGRF``: the paper's guidance on J2 and IGRF-14 degree 13. IGRF points the other way
+  from the paper's dipole (north at the equator), so the paper's law must be flown negated
+  (``environment.field_polarity``). Until the guidance node applied that sign, ``edt transfer
+  --guidance paper`` on such a plant lowered the orbit it was asked to raise while ``edt simulate``
+  raised it: a bug that a graph-against-in-process comparison alone cannot see when both sides
+  share it. So the truth is checked too: the plant's elements move towards the target, by about
+  the requested change;
+- ``onboard differs``: the precise guidance believing a tilted dipole (the ``onboard:`` block)
+  while the plant flies IGRF: the guidance and the controller get the onboard parameters;
+- ``free on the ideal plant``: a precise goal with free elements on the paper's plant (it was
+  refused by the graph while ``edt simulate`` flew it).
+"""
+
+import copy
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from edt_guidance.core.segments import SegmentSchedule
+from edt_tools.bag_reader import read_bag
+from edt_tools.flight import fly
+from edt_tools.scenario import load_scenario, scenario_from_dict
+from graph_runner import run_transfer
+from numpy.testing import assert_allclose
+
+PERIOD_S = 10.0
+RAISE_KM = 10.0
+A0_KM = 6878.0
+IGRF = {"gravity": "j2", "field": "igrf", "igrf_degree": 13, "epoch_utc": "2003-01-01T00:00:00Z",
+        "plasma": "corotating"}
+BASE = {
+    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5},
+    "initial": {"a_km": A0_KM, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
+    "change": {"a_km": RAISE_KM},
+}
+CASES = {
+    "paper on IGRF": {"environment": IGRF, "guidance": {"segments": 1, "mode": "paper"}},
+    "onboard differs": {"environment": IGRF, "guidance": {"segments": 1, "mode": "precise",
+                                                          "free": ["argp", "raan"]},
+                        "onboard": {"field": "tilted_dipole", "tilt_deg": 170.3, "longitude_deg": 107.3,
+                                    "tether_resistance_ohm": 250.0}},
+    "free on the ideal plant": {"guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]}},
+}
+SHORT_PERIOD_KM = 1.5
+"""Half-amplitude bound of the short-period oscillation of osculating a here (J2 and the
+tether; about 1 km in the paper's orbit raising) [km]."""
+
+
+def case_data(case: str) -> dict:
+    return dict(copy.deepcopy(BASE), name=case.replace(" ", "_"), **copy.deepcopy(CASES[case]))
+
+
+@pytest.fixture(scope="module", params=list(CASES))
+def flown(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory):
+    case = request.param
+    tmp = tmp_path_factory.mktemp(case_data(case)["name"])
+    config = Path(tmp) / "scenario.yaml"
+    config.write_text(yaml.safe_dump(case_data(case)))
+    run = run_transfer(tmp / "graph", config, 1, PERIOD_S, timeout_s=600.0)
+    assert run.returncode == 0, f"{case}: edt transfer exited {run.returncode}: {run.stderr[-2000:]}"
+    reference = fly(load_scenario(path=config), control_period_s=PERIOD_S)
+    return case, run, reference
+
+
+def test_graph_equals_the_in_process_flight(flown) -> None:
+    case, run, ref = flown
+    assert_allclose(run.result["tof_s"], ref.flight_time_s, rtol=0, atol=1e-6, err_msg=case)
+    assert run.result["steps"] == ref.steps, case
+    final = run.result["final"]
+    for key, index, tol in (("a_km", 0, 1e-6), ("e", 1, 1e-9)):
+        assert_allclose(final[key], ref.final[index], rtol=0, atol=tol, err_msg=f"{case}: {key}")
+    for key, index in (("i_deg", 2), ("raan_deg", 3), ("argp_deg", 4)):
+        assert_allclose(final[key], np.degrees(ref.final[index]), rtol=0, atol=1e-6, err_msg=f"{case}: {key}")
+    assert_allclose(run.result["X_A"], ref.laws[0].x_a, rtol=0, atol=1e-12, err_msg=case)
+    assert run.result["error_kind"] == ref.error_kind, case
+
+
+def test_the_truth_is_raised_towards_the_target(flown) -> None:
+    case, run, _ = flown
+    final_a = run.result["final"]["a_km"]
+    assert abs(final_a - (A0_KM + RAISE_KM)) < SHORT_PERIOD_KM + 0.2 * RAISE_KM, (case, final_a)
+    a_km = read_bag(run.bag, raw=False).elements[:, 0]
+    rev_s = 2 * np.pi * np.sqrt(A0_KM**3 / 398600.4418)
+    per_rev = int(round(rev_s / PERIOD_S))
+    first, last = a_km[:per_rev].mean(), a_km[-per_rev:].mean()
+    # revolution means, one revolution less apart than the flight: the secular change between them
+    between_km = RAISE_KM * (run.result["tof_s"] - rev_s) / run.result["tof_s"]
+    assert last - first > 0.5 * between_km, (case, first, last, between_km)
+
+
+def test_the_paper_law_is_flown_with_the_fields_sign(flown) -> None:
+    """The paper's plan (Eqs. 14-16, the paper's dipole) of the same request, negated on IGRF,
+    whose dipole term points north at the equator."""
+    case, run, _ = flown
+    if case != "paper on IGRF":
+        return
+    ideal = scenario_from_dict({k: v for k, v in case_data(case).items() if k != "environment"})
+    veh = ideal.vehicle
+    plan = SegmentSchedule(ideal.target, 1, veh.current_limit_a, veh.mass_kg, veh.tether_length_km,
+                           ideal.options).update(0, ideal.initial)
+    assert plan.solution.x_a[0] > 0.0  # raising: X1 > 0 on the paper's dipole (Eq. 19)
+    assert_allclose(run.result["X_A"], -plan.solution.x_a, rtol=1e-12, atol=1e-12)
