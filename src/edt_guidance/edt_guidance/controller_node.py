@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 from edt_sim.core.environment import emf_and_field
+from edt_sim.core.sim_time import NS_PER_S
 from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_NAMES, BOUND_NONE, clip_current, supply_power_w
 from edt_sim.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
@@ -39,8 +40,6 @@ from rclpy.parameter import Parameter
 from edt_guidance.core.current_law import sampled_current_a
 from edt_guidance.core.j2_targeting import sampled_mean_perigee_law_a
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
-
-NS_PER_S = 1_000_000_000
 
 PARAMETERS = [
     ParameterSpec("law_timeout_s", 30.0,

@@ -26,6 +26,7 @@ import math
 import numpy as np
 from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
 from edt_sim.core.environment import field_polarity
+from edt_sim.core.sim_time import NS_PER_S
 from edt_sim.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
@@ -67,7 +68,6 @@ from edt_guidance.core.segments import SegmentPlan, SegmentSchedule, Target, ele
 from edt_msgs.action import Transfer
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 
-NS_PER_S = 1_000_000_000
 RESULT_TIMEOUT_SIM_S = 10**9
 """How long a finished goal's result is kept [s of sim time] (about 32 years)."""
 

@@ -27,6 +27,7 @@ from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 from edt_sim.core import constants
 from edt_sim.core.elements import elements_from_degrees
 from edt_sim.core.plant import TetherPlant, Vehicle
+from edt_sim.core.sim_time import NS_PER_S
 from edt_sim.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
@@ -34,8 +35,6 @@ from edt_sim.environment_parameters import (
 )
 from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, STEP_QOS, run_node
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
-
-NS_PER_S = 1_000_000_000
 
 PARAMETERS = [
     ParameterSpec("initial_a_km", 6878.0, "Initial semimajor axis [km]", 6478.0, 50000.0, True),

@@ -10,64 +10,22 @@ sampled mode for that duration in whole control periods.
 """
 
 import time
-from dataclasses import dataclass, field
 
-import numpy as np
 from edt_guidance.core.current_law import sampled_current_a
 from edt_guidance.core.segments import (
-    NS_PER_S,
     SegmentPlan,
     SegmentSchedule,
     element_errors,
     plan_segment,
 )
 from edt_sim.core.plant import TetherPlant
+from edt_sim.core.sim_time import NS_PER_S, control_period_ns
 
+from edt_tools import realistic_flight  # the realistic plant (environment, circuit, power)
+from edt_tools.flight_result import FlightResult, LawRecord
 from edt_tools.scenario import Scenario
 
-
-@dataclass
-class LawRecord:
-    """One segment's law as flown."""
-
-    t_start_s: float
-    duration_s: float
-    tof_s: float
-    x_a: list[float]
-    overdrive: float = 1.0
-    kind: str = "paper"
-    planned_max_abs_current_a: float = 0.0
-    """I_max of the law on the enumeration grid (Eq. 16; before the overdrive) [A]."""
-
-
-@dataclass
-class FlightResult:
-    """Outcome of a transfer; errors are final minus target ([a, e, i, Omega, omega])."""
-
-    scenario: Scenario
-    segments: int
-    control_period_s: float | None
-    laws: list[LawRecord] = field(default_factory=list)
-    final: np.ndarray = field(default_factory=lambda: np.zeros(6))
-    errors: np.ndarray = field(default_factory=lambda: np.zeros(5))
-    error_kind: str = "osculating"
-    """What ``errors`` compare: ``osculating`` (final - fixed target) or ``mean`` (mean final - the
-    target moved with its J2 drift to the end), always on the truth."""
-    flight_time_s: float = 0.0
-    max_abs_current_a: float = 0.0
-    ohmic_energy_a2s: float = 0.0
-    """Integral of I^2 dt over the flight [A^2 s]."""
-    wall_s: float = 0.0
-    steps: int = 0
-    rhs_evaluations: int = 0
-
-
-def control_period_ns(control_period_s: float) -> int:
-    """The control period as integer nanoseconds (> 0)."""
-    dt_ns = int(round(control_period_s * NS_PER_S))
-    if dt_ns <= 0:
-        raise ValueError(f"control_period_s: must be > 0, got {control_period_s}")
-    return dt_ns
+__all__ = ["FlightResult", "LawRecord", "fly"]
 
 
 def fly(scenario: Scenario, segments: int | None = None,
@@ -76,8 +34,6 @@ def fly(scenario: Scenario, segments: int | None = None,
     n_seg = scenario.segments if segments is None else segments
     if n_seg < 1:
         raise ValueError(f"segments: must be >= 1, got {n_seg}")
-    from edt_tools import realistic_flight  # the realistic plant (environment, circuit, power)
-
     if realistic_flight.is_realistic(scenario):
         return realistic_flight.fly_realistic(scenario, n_seg, control_period_s)
     veh = scenario.vehicle

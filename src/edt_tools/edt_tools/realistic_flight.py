@@ -31,16 +31,17 @@ from edt_guidance.core.j2_targeting import (
     PlantModel,
     sampled_mean_perigee_current_a,
 )
-from edt_guidance.core.segments import NS_PER_S, SegmentSchedule, Target, element_errors
+from edt_guidance.core.segments import SegmentSchedule, Target, element_errors
 from edt_sim.core import dop853
 from edt_sim.core.constants import R_EARTH_KM
 from edt_sim.core.elements import orbit_angles
 from edt_sim.core.environment import emf_and_field, field_polarity
 from edt_sim.core.plant import TetherPlant
+from edt_sim.core.sim_time import NS_PER_S, control_period_ns
 from edt_sim.core.tether_circuit import BOUND_NAMES, BOUND_POWER, clip_current, supply_power_w
 
 from edt_tools import truth_errors
-from edt_tools.flight import FlightResult, LawRecord, control_period_ns
+from edt_tools.flight_result import FlightResult, LawRecord
 from edt_tools.scenario import Scenario
 
 CONTINUOUS_SAMPLE_S: float = 60.0
@@ -163,8 +164,7 @@ def _law_now_a(plant: TetherPlant, x_a: np.ndarray, overdrive: float, aware_plan
         argp_m = aware_plan.argp_ref_rad + aware_plan.argp_rate_rad_s * (plant.t_s - aware_plan.t_ref_s)
         cw, sw = math.cos(argp_m), math.sin(argp_m)
         cos_nu, sin_nu = cos_u * cw + sin_u * sw, sin_u * cw - cos_u * sw
-    law = (x_a[0] + x_a[1] * cos_nu + x_a[2] * sin_nu + x_a[3] * (cos_u * cos_u - sin_u * sin_u)
-           + x_a[4] * 2.0 * sin_u * cos_u)
+    law = dop853.law_current_a(np.asarray(x_a, dtype=float), cos_nu, sin_nu, cos_u, sin_u)
     return law if overdrive == 1.0 else overdrive * law
 
 

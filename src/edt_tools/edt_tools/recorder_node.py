@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 import rclpy
+from edt_sim.core.sim_time import NS_PER_S
 from edt_sim.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
@@ -40,7 +41,6 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 from edt_tools.bag_types import edt_typestore
 
-NS_PER_S = 1_000_000_000
 RECORD_LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability,
                             durability=LAW_QOS.durability)
 """The laws as the nodes publish them (reliable, latched) but keep-all on this side: with the

@@ -45,7 +45,6 @@ ELEMENT_ROWS = (
 OPTIONAL_LAW_FIELDS = ("guidance_mode", "overdrive")
 """CurrentLaw fields shown when the bag's messages have them."""
 COEFFICIENTS = ("X1 (DC)", "X2 cos ν", "X3 sin ν", "X4 cos 2u", "X5 sin 2u")
-NS_PER_S = 1_000_000_000
 
 
 class ReportError(RuntimeError):

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from edt_sim.core.sim_time import NS_PER_S
 
 from edt_tools import goals, results, truth_errors
 from edt_tools.graph_processes import Graph, describe_exit, last_error_line
@@ -318,7 +319,7 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     if view.restarts.get("guidance") and active:  # from the first goal's start, not the resent one's
         end = fe.header.stamp
         start = active[0].segment_start
-        data["tof_s"] = ((end.sec - start.sec) * 1_000_000_000 + end.nanosec - start.nanosec) / 1e9
+        data["tof_s"] = ((end.sec - start.sec) * NS_PER_S + end.nanosec - start.nanosec) / NS_PER_S
     data["final"] = results.elements_json(final)
     data["error"] = results.errors_json(errors)
     data["error_kind"] = kind

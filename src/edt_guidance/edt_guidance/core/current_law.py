@@ -50,6 +50,25 @@ def _sinc(x: float) -> float:
     return 1.0 if abs(x) < 1e-8 else math.sin(x) / x
 
 
+def eq11_a(x_a: np.ndarray, nu_rad: float, two_u_rad: float, gain_1: float = 1.0,
+           gain_2: float = 1.0) -> float:
+    """Eq. 11, X1 + g1 (X2 cos nu + X3 sin nu) + g2 (X4 cos 2u + X5 sin 2u) [A], with the gains of
+    a sampled hold (:func:`hold_gains`; 1 for the continuous law). ``nu_rad`` is the angle of the
+    first harmonic: the true anomaly, or u minus the mean perigee for the mean-perigee law."""
+    return (x_a[0] + gain_1 * (x_a[1] * math.cos(nu_rad) + x_a[2] * math.sin(nu_rad))
+            + gain_2 * (x_a[3] * math.cos(two_u_rad) + x_a[4] * math.sin(two_u_rad)))
+
+
+def hold_gains(a_km: float, e: float, nu_mid_rad: float, control_period_s: float) -> tuple[float, float]:
+    """(1 / sinc(w dt / 2), 1 / sinc(w dt)) for the first and second harmonics of u held over one
+    control period, w = dnu/dt at mid-period (see :func:`sampled_current_a`)."""
+    # rate of nu at mid-period, h / r^2 = n (1 + e cos nu)^2 / (1 - e^2)^(3/2)
+    rate = (math.sqrt(MU_EARTH_KM3_S2 / a_km**3) * (1.0 + e * math.cos(nu_mid_rad)) ** 2
+            / (1.0 - e * e) ** 1.5)
+    half_angle = 0.5 * rate * control_period_s
+    return 1.0 / _sinc(half_angle), 1.0 / _sinc(2.0 * half_angle)
+
+
 def overdriven_current_a(law_a: float, overdrive: float, current_limit_a: float) -> float:
     """clip(K law, -limit, limit) [A]; for K = inf the sign law, limit * sign(law) (0 at 0).
 
@@ -81,15 +100,8 @@ def sampled_current_a(x_a: np.ndarray, elements: np.ndarray, control_period_s: f
     """
     a_km, e, _, _, argp, nu = (float(v) for v in elements[:6])
     nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)
-    # rate of nu at mid-period, h / r^2 = n (1 + e cos nu)^2 / (1 - e^2)^(3/2)
-    rate = (math.sqrt(MU_EARTH_KM3_S2 / a_km**3) * (1.0 + e * math.cos(nu_mid)) ** 2
-            / (1.0 - e * e) ** 1.5)
-    half_angle = 0.5 * rate * control_period_s
-    gain_1 = 1.0 / _sinc(half_angle)
-    gain_2 = 1.0 / _sinc(2.0 * half_angle)
-    two_u = 2.0 * (nu_mid + argp)
-    law = (x_a[0] + gain_1 * (x_a[1] * math.cos(nu_mid) + x_a[2] * math.sin(nu_mid))
-           + gain_2 * (x_a[3] * math.cos(two_u) + x_a[4] * math.sin(two_u)))
+    gain_1, gain_2 = hold_gains(a_km, e, nu_mid, control_period_s)
+    law = eq11_a(x_a, nu_mid, 2.0 * (nu_mid + argp), gain_1, gain_2)
     if overdrive == 1.0:
         return min(max(law, -current_limit_a), current_limit_a), law
     if math.isinf(overdrive):
@@ -107,9 +119,7 @@ def _sign_law_average_a(x_a: np.ndarray, e: float, nu_rad: float, argp_rad: floa
 
     def law_at(t_s: float) -> float:
         nu_t = true_anomaly_after(e, nu_rad, t_s, a_km) if t_s > 0.0 else nu_rad
-        two_u = 2.0 * (nu_t + argp_rad)
-        return (x_a[0] + x_a[1] * math.cos(nu_t) + x_a[2] * math.sin(nu_t)
-                + x_a[3] * math.cos(two_u) + x_a[4] * math.sin(two_u))
+        return eq11_a(x_a, nu_t, 2.0 * (nu_t + argp_rad))
 
     times = [dt_s * k / SIGN_LAW_PROBES for k in range(SIGN_LAW_PROBES + 1)]
     values = [law_at(t) for t in times]

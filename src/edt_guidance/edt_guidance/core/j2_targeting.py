@@ -60,15 +60,21 @@ from edt_sim.core.environment import ENV_GRAVITY, ENV_J2, ENV_J2_RADIUS
 from edt_sim.core.gravity import j2_secular_rates
 from edt_sim.core.mean_elements import mean_elements, mean_elements_under_law
 from edt_sim.core.numerical_average import averaged_matrix_numeric, emf_grid_v
+from edt_sim.core.sim_time import NS_PER_S
 
 from edt_guidance.core import power_overdrive
-from edt_guidance.core.current_law import enumeration_grid, law_current_grid_a, true_anomaly_after
+from edt_guidance.core.current_law import (
+    enumeration_grid,
+    eq11_a,
+    hold_gains,
+    law_current_grid_a,
+    true_anomaly_after,
+)
 from edt_guidance.core.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
 
 FREE_INDEX: dict[str, int] = {"argp": 2, "raan": 4}
 """Index in the paper-ordered Delta of each element that may be left free."""
 PAPER_TO_ELEMENT: tuple[int, ...] = (0, 1, 4, 2, 3)
-NS_PER_S: int = 1_000_000_000
 
 
 @dataclass(frozen=True)
@@ -562,16 +568,10 @@ def sampled_mean_perigee_law_a(x_a: np.ndarray, elements: np.ndarray, t_s: float
     if not (a_km > 0.0 and 0.0 <= e < 1.0):  # not a bound orbit: nothing the law can do
         return 0.0, 0.0
     nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)
-    rate = (math.sqrt(MU_EARTH_KM3_S2 / a_km**3) * (1.0 + e * math.cos(nu_mid)) ** 2
-            / (1.0 - e * e) ** 1.5)
-    half = 0.5 * rate * control_period_s
-    gain_1 = 1.0 if abs(half) < 1e-8 else half / math.sin(half)
-    gain_2 = 1.0 if abs(half) < 1e-8 else 2.0 * half / math.sin(2.0 * half)
+    gain_1, gain_2 = hold_gains(a_km, e, nu_mid, control_period_s)
     u_mid = argp + nu_mid
     argp_m = argp_ref_rad + argp_rate_rad_s * (t_s + 0.5 * control_period_s - t_ref_s)
-    x = x_a
-    law = (x[0] + gain_1 * (x[1] * math.cos(u_mid - argp_m) + x[2] * math.sin(u_mid - argp_m))
-           + gain_2 * (x[3] * math.cos(2.0 * u_mid) + x[4] * math.sin(2.0 * u_mid)))
+    law = eq11_a(x_a, u_mid - argp_m, 2.0 * u_mid, gain_1, gain_2)
     return min(max(law, -current_limit_a), current_limit_a), law
 
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from edt_sim.core.elements import wrap_pi
+from edt_sim.core.sim_time import NS_PER_S
 
 from edt_guidance.core.planner import GuidanceOptions, LawSolution, solve_law
 from edt_guidance.core.precise import plan_precise
@@ -98,7 +99,6 @@ def plan_precise_segment(index: int, main_segments: int, elements: np.ndarray, t
                        duration_s=plan.duration_s, kind=plan.kind, revolutions=plan.revolutions)
 
 
-NS_PER_S: int = 1_000_000_000
 
 
 class SegmentSchedule:
