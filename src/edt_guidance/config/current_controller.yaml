@@ -1,11 +1,14 @@
 # Parameters of the current-controller node (ros2 run edt_guidance current_controller).
-# The key "/**/current_controller" applies under any namespace. The current limit comes with
-# each CurrentLaw message (the goal's limit), not from here.
+# The key "/**/current_controller" applies under any namespace. The current limit flown comes
+# with each CurrentLaw message (the goal's limit); a law whose limit exceeds current_limit_a is refused.
 /**/current_controller:
   ros__parameters:
     use_sim_time: true               # sim time from the plant's /clock
     law_timeout_s: 30.0              # [s] wall time to wait for the next segment's law before 0 A
     expected_subscribers: 2          # [-] command readers before the first answer (plant, guidance; +1 per recorder)
+    current_limit_a: 5.0             # [A] the vehicle's limit: a law above it is refused (vehicle.current_limit_A)
+    law_publisher: guidance          # current_law accepted only from this node (its writer GID)
+    elements_publisher: plant        # elements accepted only from this node (its writer GID)
     tether_length_km: 15.0           # [km] for the motional EMF (vehicle.tether_length_km)
     env_gravity: point               # environment.gravity: point | j2
     env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf

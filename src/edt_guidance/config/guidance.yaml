@@ -11,6 +11,8 @@
     feedback_period_steps: 500       # [-] control steps between Transfer feedback messages
     poll_period_s: 0.01              # [s] wall time between takes of the elements and commands
     free_elements: ""                # realistic plant, precise goals: argp, raan left free (guidance.free)
+    elements_publisher: plant        # elements accepted only from this node (its writer GID)
+    command_publisher: current_controller   # tether_current (the result's max |I|) only from this node
     env_gravity: point               # environment.gravity: point | j2
     env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf
     env_tilt_deg: 0.0                # [deg] environment.tilt_deg (tilted_dipole)

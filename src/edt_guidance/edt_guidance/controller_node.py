@@ -17,6 +17,11 @@ the peak supply power P = I (I R - V_emf) <= P_max (``tether_circuit.clip_curren
 ``power_limit_w``, ``tether_resistance_ohm`` and the ``env_*`` field model), with V_emf from the
 state of the step; V_emf, P and the limit that bound are published in the ``TetherCurrent``.
 Messages with a non-finite field are ignored (logged at most once per second).
+
+Laws are accepted only from the graph's guidance and elements only from its plant (node names
+``law_publisher`` and ``elements_publisher`` in the controller's namespace, pinned to their writer
+GIDs: ``edt_sim.trusted_publishers``). An active law is flown only if ``core.law_check`` passes
+it: finite, its limit at most the vehicle's ``current_limit_a``, physical (each refusal is logged).
 """
 
 import math
@@ -32,12 +37,14 @@ from edt_sim.environment_parameters import (
 )
 from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
 from edt_sim.ros_parameters import ParameterSpec, declare_parameters
+from edt_sim.trusted_publishers import publisher_parameter, trusted_subscription
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from edt_guidance.core.current_law import sampled_current_a
 from edt_guidance.core.j2_targeting import sampled_mean_perigee_law_a
+from edt_guidance.core.law_check import law_problem
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 
 NS_PER_S = 1_000_000_000
@@ -50,6 +57,10 @@ PARAMETERS = [
     ParameterSpec("expected_subscribers", 1,
                   "Readers of the commands to wait for before answering (plant; + guidance, recorder) [-]",
                   0, 100, True),
+    ParameterSpec("current_limit_a", 5.0, "The vehicle's current limit: a law with a larger limit is "
+                  "refused [A]", 0.001, 1000.0, True),
+    publisher_parameter("law_publisher", "guidance", LAW_TOPIC),
+    publisher_parameter("elements_publisher", "plant", ELEMENTS_TOPIC),
     *ENVIRONMENT_PARAMETERS,
 ]
 
@@ -79,17 +90,27 @@ class ControllerNode(Node):
         self.pending_since_ns = 0
         self.law_lost = False
         self.expected_subscribers = p["expected_subscribers"]
+        self.vehicle_limit_a = p["current_limit_a"]
+        self.refused_laws = 0
         self.readers_ready = False
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.current_pub = self.create_publisher(TetherCurrent, CURRENT_TOPIC, STEP_QOS)
-        self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, self.on_elements, STEP_QOS)
-        self.create_subscription(CurrentLaw, LAW_TOPIC, self.on_law, LAW_QOS)
+        _, self.elements_pin = trusted_subscription(self, OrbitalElements, ELEMENTS_TOPIC, STEP_QOS,
+                                                    p["elements_publisher"], self.on_elements)
+        _, self.law_pin = trusted_subscription(self, CurrentLaw, LAW_TOPIC, LAW_QOS, p["law_publisher"],
+                                               self.on_law)
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
 
     def on_law(self, msg: CurrentLaw) -> None:
         if not all(math.isfinite(v) for v in (*msg.x_a, msg.segment_duration_s, msg.current_limit_a)):
             self.get_logger().error("current law with a non-finite field ignored",
                                     throttle_duration_sec=1.0)
+            return
+        problem = law_problem(msg.x_a, msg.current_limit_a, msg.segment_duration_s, msg.overdrive,
+                              self.vehicle_limit_a) if msg.active else None
+        if problem is not None:
+            self.refused_laws += 1
+            self.get_logger().error(f"law of segment {msg.segment_index} refused: {problem}")
             return
         self.law = msg
         self.law_start_ns = stamp_ns(msg.segment_start)

@@ -17,7 +17,12 @@ mean-perigee model and the result's errors are mean elements against the target 
 The guidance does not wake on every control step: its elements and ``TetherCurrent``
 subscriptions are polled every ``poll_period_s`` of wall time (``ros_common.PolledGroup``). Each
 poll takes the latest elements (a keep-last-1 reader) and every command since the last poll (for
-the result's largest |I|). The lockstep loop waits at a segment boundary for the next law, so
+the result's largest |I|: what the plant flew, since the plant flies exactly the commands of the
+controller, clipped to its limit, which the controller's are within). Elements are taken only from
+the graph's plant and commands only from its controller (``elements_publisher`` and
+``command_publisher``, pinned to their writer GIDs: ``edt_sim.trusted_publishers``), so that a
+rogue ``TetherCurrent`` cannot make the result report a current that was never flown. The
+lockstep loop waits at a segment boundary for the next law, so
 the elements the guidance re-plans from are those of the boundary step whatever the poll phase.
 """
 
@@ -41,9 +46,10 @@ from edt_sim.ros_common import (
     PolledGroup,
     polled_callback,
     run_node,
-    take_all,
+    take_all_with_gid,
 )
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_sim.trusted_publishers import PublisherPin, publisher_parameter
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
@@ -82,6 +88,8 @@ PARAMETERS = [
                   0.001, 1.0, True),
     ParameterSpec("free_elements", "", "Realistic plant, precise goals: target elements left free, "
                   "comma-separated from argp, raan ('' none)", read_only=True),
+    publisher_parameter("elements_publisher", "plant", ELEMENTS_TOPIC),
+    publisher_parameter("command_publisher", "current_controller", CURRENT_TOPIC),
     *ENVIRONMENT_PARAMETERS,
 ]
 
@@ -167,6 +175,8 @@ class GuidanceNode(Node):
                                                      LATEST_QOS, callback_group=polled)
         self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, polled_callback,
                                                     STEP_QOS, callback_group=polled)
+        self.elements_pin = PublisherPin(self, ELEMENTS_TOPIC, self.params["elements_publisher"])
+        self.command_pin = PublisherPin(self, CURRENT_TOPIC, self.params["command_publisher"])
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.deferred: OrbitalElements | None = None
         self.create_timer(self.params["poll_period_s"], self.on_poll, clock=self.wall)
@@ -213,9 +223,9 @@ class GuidanceNode(Node):
 
     # -- the flight ------------------------------------------------------------------------------
     def on_poll(self) -> None:
-        for command in take_all(self.current_sub):
+        for command in self.command_pin.filter(take_all_with_gid(self.current_sub)):
             self.on_current(command)
-        latest = take_all(self.elements_sub)
+        latest = self.elements_pin.filter(take_all_with_gid(self.elements_sub))
         msg = latest[-1] if latest else self.deferred
         self.deferred = None
         if msg is not None:

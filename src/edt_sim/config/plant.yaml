@@ -20,6 +20,8 @@
     command_timeout_s: 5.0           # [s] wall time without a command before holding 0 A
     clock_period_s: 600.0            # [s] sim time between /clock messages (0: every step)
     expected_subscribers: 2          # [-] elements subscribers before step 0 (guidance, controller; +1 per recorder)
+    command_publisher: current_controller   # tether_current accepted only from this node (its writer GID)
+    law_publisher: guidance          # current_law accepted only from this node (its writer GID)
     env_gravity: point               # environment.gravity: point | j2
     env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf
     env_tilt_deg: 0.0                # [deg] environment.tilt_deg (tilted_dipole)

@@ -14,6 +14,10 @@ command that answers it. It re-publishes step k (same state and stamp, ``current
 current it now holds) every ``command_timeout_s`` until the answer comes, and at once when a new
 elements subscriber or a new current publisher appears (a restarted node). Errors are logged at
 most once per second. A law or command with a non-finite field is ignored.
+
+Commands are accepted only from the graph's controller and laws only from its guidance (node
+names ``command_publisher`` and ``law_publisher`` in the plant's namespace, pinned to their writer
+GIDs: ``edt_sim.trusted_publishers``); others are counted, logged once and ignored.
 """
 
 import math
@@ -32,8 +36,9 @@ from edt_sim.environment_parameters import (
     circuit_from_parameters,
     environment_from_parameters,
 )
-from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, STEP_QOS, run_node
+from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_sim.trusted_publishers import publisher_parameter, trusted_subscription
 
 NS_PER_S = 1_000_000_000
 
@@ -63,6 +68,8 @@ PARAMETERS = [
                   "stamp; each /clock costs every sim-time node a wake-up [s]", 0.0, 86400.0, True),
     ParameterSpec("expected_subscribers", 0,
                   "Elements subscribers to wait for before publishing step 0 [-]", 0, 100, True),
+    publisher_parameter("command_publisher", "current_controller", CURRENT_TOPIC),
+    publisher_parameter("law_publisher", "guidance", LAW_TOPIC),
     *ENVIRONMENT_PARAMETERS,
 ]
 
@@ -101,9 +108,10 @@ class PlantNode(Node):
         self.publish_failed = False
         self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", 10)
-        self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, self.on_current,
-                                                    STEP_QOS)
-        self.create_subscription(CurrentLaw, "current_law", self.on_law, LAW_QOS)
+        self.current_sub, self.command_pin = trusted_subscription(
+            self, TetherCurrent, CURRENT_TOPIC, STEP_QOS, p["command_publisher"], self.on_current)
+        _, self.law_pin = trusted_subscription(self, CurrentLaw, LAW_TOPIC, LAW_QOS, p["law_publisher"],
+                                               self.on_law)
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
 

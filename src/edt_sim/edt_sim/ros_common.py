@@ -65,10 +65,15 @@ def polled_callback(_msg) -> None:
 
 def take_all(subscription: Subscription) -> list:
     """Every message waiting in a polled subscription's reader, oldest first."""
+    return [msg for msg, _gid in take_all_with_gid(subscription)]
+
+
+def take_all_with_gid(subscription: Subscription) -> list[tuple[object, bytes]]:
+    """Every (message, writer GID) waiting in a polled subscription's reader, oldest first."""
     taken = []
     with subscription.handle:  # what the executors do to take a message
         while (item := subscription.handle.take_message(subscription.msg_type, subscription.raw)):
-            taken.append(item[0])
+            taken.append((item[0], bytes(item[1]["publisher_gid"]["data"])))
     return taken
 
 

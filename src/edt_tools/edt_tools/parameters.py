@@ -42,6 +42,7 @@ SCENARIO_MAPPING: list[tuple[str, str, str, str]] = [
     ("vehicle.tether_length_km", "plant", "tether_length_km", "km"),
     ("vehicle.tether_length_km", "guidance", "tether_length_km", "km"),
     ("vehicle.current_limit_A", "plant", "current_limit_a", "A"),
+    ("vehicle.current_limit_A", "current_controller", "current_limit_a", "A"),
     ("guidance.matrix", "guidance", "matrix", "-"),
     ("guidance.grid_step_deg", "guidance", "grid_step_deg", "deg"),
     ("guidance.free (comma-separated)", "guidance", "free_elements", "-"),
@@ -182,7 +183,7 @@ def scenario_overlay(scenario: Scenario, control_period_s: float) -> dict[str, d
                      "matrix": scenario.options.matrix,
                      "grid_step_deg": math.degrees(scenario.options.grid_step_rad),
                      "free_elements": ",".join(getattr(scenario, "free", ()))},
-        "current_controller": {},
+        "current_controller": {"current_limit_a": float(veh.current_limit_a)},
     }
     shared = shared_values(scenario)
     for node, values in out.items():
