@@ -372,10 +372,16 @@ def law_msg(x_a, active=True, start_s=0.0, duration_s=1e6, limit_a=5.0) -> Curre
     return law
 
 
+def trusting(node_name: str, *parameters: str) -> list[Parameter]:
+    """Overrides that make a node accept ``node_name``'s writers (``*_publisher`` parameters)."""
+    return [Parameter(name, value=node_name) for name in parameters]
+
+
 def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here) -> None:
     from edt_guidance.controller_node import ControllerNode
 
-    controller = here.bind(ControllerNode)
+    # the test's node stands for the graph's own (faulty) writers; foreign ones: test_rogue_publishers.py
+    controller = here.bind(ControllerNode, trusting("rogue", "law_publisher", "elements_publisher"))
     errors = rosout_errors(here, "current_controller")
     rogue = here.node("rogue")
     law_pub = rogue.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
@@ -419,7 +425,8 @@ def test_rogue_nan_command_and_law_do_not_move_the_plant(here) -> None:
 
     plant = here.bind(PlantNode, [Parameter("expected_subscribers", value=1),
                                   Parameter("control_period_s", value=60.0),
-                                  Parameter("command_timeout_s", value=0.3)])
+                                  Parameter("command_timeout_s", value=0.3),
+                                  *trusting("rogue", "command_publisher", "law_publisher")])
     errors = rosout_errors(here, "plant")
     rogue = here.node("rogue")
     elements: list[OrbitalElements] = []

@@ -356,7 +356,8 @@ def test_lossy_link_no_step_flown_with_a_stale_or_invented_current(tmp_path: Pat
               "current_controller": ["-r", "elements:=elements_lossy"]}
     with LiveGraph(tmp_path, sc, names=("recorder", "guidance", "current_controller"), remaps=remaps,
                    expected_subscribers=3,  # recorder, guidance, relay
-                   overrides={"plant": {"command_timeout_s": 0.1}}) as g:
+                   overrides={"plant": {"command_timeout_s": 0.1, "command_publisher": "lossy_relay"},
+                              "current_controller": {"elements_publisher": "lossy_relay"}}) as g:
         g.start_script("lossy_relay", HERE / "lossy_relay.py", {
             "inputs": ["elements", "tether_current"], "outputs": ["elements_lossy", "tether_current_lossy"],
             "types": ["OrbitalElements", "TetherCurrent"], "drop_fraction": 0.05, "seed": 7,
