@@ -66,6 +66,9 @@ done
 export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export FASTDDS_BUILTIN_TRANSPORTS=UDPv4
+# edt's Fast DDS profile (loopback-only UDP, 5 s lease) for every process started from here, the
+# CLI's own client and the tests' in-process nodes included; the graph's nodes get it anyway.
+export FASTDDS_DEFAULT_PROFILES_FILE="${FASTDDS_DEFAULT_PROFILES_FILE:-$_edt_ws/install/edt_tools/share/edt_tools/config/fastdds_profile.xml}"
 export ROS_HOME="${ROS_HOME:-$_edt_ws/log/ros_home}"
 export ROS_LOG_DIR="${ROS_LOG_DIR:-$_edt_ws/log/ros}"
 mkdir -p "$ROS_HOME" "$ROS_LOG_DIR"

@@ -1,9 +1,10 @@
 """The Fast DDS profile of the graph's nodes: one source file, installed with edt_tools.
 
-``edt transfer`` (graph_processes.Graph), ``transfer.launch.py`` and docker/compose.yaml all
+``edt transfer`` (graph_processes.Graph), ``transfer.launch.py``, docker/compose.yaml and env.sh all
 point FASTDDS_DEFAULT_PROFILES_FILE at ``share/edt_tools/config/fastdds_profile.xml``
 (test_launch_file.py, test_container.py); this checks the file itself and that no other copy of
-its XML exists in the sources.
+its XML exists in the sources; tests/faults/test_loopback_sockets.py checks that Fast DDS loads it
+(the nodes' sockets are on loopback).
 """
 
 import xml.etree.ElementTree as ET
@@ -39,3 +40,22 @@ def test_no_other_copy_of_the_profile_in_the_sources() -> None:
               if path.is_file() and path.suffix in (".py", ".xml", ".yaml", ".yml", ".sh", ".md", "")
               and element in path.read_text(errors="replace")]
     assert copies == [f"src/edt_tools/config/{FAST_DDS_PROFILE_FILE}"], copies
+
+
+def test_default_participant_uses_only_a_udpv4_transport_allowed_on_loopback() -> None:
+    root = ET.parse(fast_dds_profile()).getroot()
+    rtps = root.find("dds:profiles/dds:participant/dds:rtps", NS)
+    assert rtps.findtext("dds:useBuiltinTransports", namespaces=NS).strip() == "false"
+    used = [e.text.strip() for e in rtps.findall("dds:userTransports/dds:transport_id", NS)]
+    found = root.findall("dds:profiles/dds:transport_descriptors/dds:transport_descriptor", NS)
+    descriptors = {d.findtext("dds:transport_id", namespaces=NS).strip(): d for d in found}
+    assert used and set(used) <= set(descriptors), (used, list(descriptors))
+    for transport_id in used:
+        descriptor = descriptors[transport_id]
+        assert descriptor.findtext("dds:type", namespaces=NS).strip() == "UDPv4", transport_id
+        interfaces = descriptor.findall("dds:interfaces/dds:allowlist/dds:interface", NS)
+        allowed = [i.get("name") for i in interfaces]
+        assert allowed == ["127.0.0.1"], (transport_id, allowed)
+        assert descriptor.find("dds:interfaceWhiteList", NS) is None, "the Fast DDS 3.x allowlist only"
+        # more than the default 4 participants per host reachable through the initial peers
+        assert int(descriptor.findtext("dds:maxInitialPeersRange", namespaces=NS)) >= 32

@@ -6,11 +6,32 @@
   A participant's lease is 5 s (Fast DDS default 20 s), announced every 0.5 s: a node killed with
   kill -9 is dropped by the others after 5 s, so a restarted node gets the per-step topics again
   (edt_tools/graph_processes.py, docs/faults.md).
+  Transport: UDPv4 on the loopback interface only (the Fast DDS 3.x interface allowlist), so that
+  every socket DDS receives on is bound to 127.0.0.1, not to 0.0.0.0 or the machine's addresses.
+  Under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, rmw_fastrtps appends its own shared-memory and
+  UDPv4 transports after this one; this one, first, takes every receiving locator, and the rmw's
+  UDPv4 is left with send sockets only (docs/faults.md, tests/faults/test_loopback_sockets.py).
 -->
 <dds xmlns="http://www.eprosima.com">
   <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>edt_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+        <interfaces>
+          <allowlist>
+            <interface name="127.0.0.1" netmask_filtering="OFF"/>
+          </allowlist>
+        </interfaces>
+      </transport_descriptor>
+    </transport_descriptors>
     <participant profile_name="edt_participant" is_default_profile="true">
       <rtps>
+        <userTransports>
+          <transport_id>edt_udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>5</sec></leaseDuration>
