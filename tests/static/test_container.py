@@ -209,3 +209,74 @@ def test_every_service_uses_the_installed_fast_dds_profile(compose: dict) -> Non
         assert path, f"{name}: no {FAST_DDS_PROFILE_ENV}"
         assert from_container(path) == fast_dds_profile(), (name, path)
     assert "<dds" not in COMPOSE.read_text()
+
+
+# -- the secure profile (SROS2) -------------------------------------------------------------------
+SECURE_COMPOSE = DOCKER / "compose.secure.yaml"
+DDS_SERVICES = {"plant": "plant", "guidance": "guidance", "current_controller": "current_controller",
+                "goal": "send_goal", "recorder": "rosbag2_recorder"}
+"""The services that join the DDS graph -> their node's name (ros2 bag record's is rosbag2_recorder)."""
+NODE_SOURCES = {"plant": "edt_sim/edt_sim/plant_node.py",
+                "guidance": "edt_guidance/edt_guidance/guidance_node.py",
+                "current_controller": "edt_guidance/edt_guidance/controller_node.py",
+                "send_goal": "edt_tools/edt_tools/send_goal.py"}
+
+
+@pytest.fixture(scope="module")
+def secure() -> dict:
+    return yaml.safe_load(SECURE_COMPOSE.read_text())
+
+
+def _keystore_enclaves(secure: dict) -> list[str]:
+    script = secure["services"]["keystore"]["command"][-1]
+    match = re.search(r"for enclave in ([^;]+);", script)
+    assert match, "the keystore script loops over the enclaves"
+    return match.group(1).split()
+
+
+def test_secure_profile_overrides_every_dds_service_of_the_compose_file(compose: dict, secure: dict) -> None:
+    services = compose["services"]
+    dds = {name for name, service in services.items() if "report" not in service.get("profiles", [])}
+    assert dds == set(DDS_SERVICES), "every service that joins the graph has an enclave"
+    assert set(secure["services"]) == {*DDS_SERVICES, "keystore"}
+    assert secure["name"] == compose["name"]
+
+
+@pytest.mark.parametrize("service", sorted(DDS_SERVICES))
+def test_secure_service_enforces_security_in_its_node_enclave(compose: dict, secure: dict,
+                                                             service: str) -> None:
+    env = secure["services"][service]["environment"]
+    assert env["ROS_SECURITY_ENABLE"] == "true" and env["ROS_SECURITY_STRATEGY"] == "Enforce", service
+    assert env["ROS_SECURITY_KEYSTORE"] == "/keystore", service
+    namespace = "/edt"
+    if service != "recorder":
+        assert _ros_args(compose["services"][service]["command"])["-r"] == [f"__ns:={namespace}"]
+    node = DDS_SERVICES[service]
+    assert env["ROS_SECURITY_ENCLAVE_OVERRIDE"] == f"{namespace}/{node}", service
+    if node in NODE_SOURCES:  # the enclave is named after the node the service runs
+        assert f'super().__init__("{node}"' in (ROOT / "src" / NODE_SOURCES[node]).read_text(), node
+    assert secure["services"][service]["volumes"] == ["edt_keystore:/keystore:ro"], service
+    assert secure["services"][service]["depends_on"] == {
+        "keystore": {"condition": "service_completed_successfully"}}, service
+
+
+def test_keystore_is_created_in_the_container_with_ros2_security(compose: dict, secure: dict) -> None:
+    keystore = secure["services"]["keystore"]
+    assert keystore["image"] == compose["x-edt"]["image"] and keystore["build"] == compose["x-edt"]["build"]
+    assert keystore["volumes"] == ["edt_keystore:/keystore"] and "edt_keystore" in secure["volumes"]
+    assert keystore["restart"] == "no" and keystore["network_mode"] == "none"
+    script = keystore["command"][-1]
+    assert keystore["command"][:2] == ["bash", "-c"] and script.startswith("set -e")
+    assert "ros2 security create_keystore /keystore" in script
+    assert 'ros2 security create_enclave /keystore "$$enclave"' in script  # $$: a literal $ for compose
+    enclaves = _keystore_enclaves(secure)
+    overrides = [secure["services"][s]["environment"]["ROS_SECURITY_ENCLAVE_OVERRIDE"] for s in DDS_SERVICES]
+    assert sorted(enclaves) == sorted(overrides), "one enclave per service, each one used"
+    assert 'chown -R "${EDT_UID:-1000}:${EDT_GID:-1000}"' in script  # the recorder's user reads its key
+
+
+def test_secure_compose_header_documents_the_command() -> None:
+    text = SECURE_COMPOSE.read_text()
+    assert "--exit-code-from goal" in text
+    command = "docker compose -f compose.yaml -f compose.secure.yaml up"
+    assert command in text and command in (ROOT / "docs" / "container.md").read_text()
