@@ -10,6 +10,12 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 
+def trusting(node_name: str, *parameters: str) -> list[Parameter]:
+    """Overrides that make a product node accept the test node ``node_name``'s writers as the
+    graph's own (its ``*_publisher`` parameters, edt_sim.trusted_publishers)."""
+    return [Parameter(name, value=node_name) for name in parameters]
+
+
 class InProcess:
     """A private rclpy Context with an explicit executor; node classes bound to it."""
 

@@ -22,7 +22,7 @@ from edt_sim.core.elements import elements_to_cartesian
 from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
 from edt_tools.cli import main as edt_main
 from fault_graph import unique_domain
-from in_process import InProcess
+from in_process import InProcess, trusting
 from rclpy.action import ActionClient
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -221,7 +221,7 @@ GOAL_CASES = [
 def test_goals_the_guidance_cannot_serve_are_answered_with_the_error_code(here) -> None:
     from edt_guidance.guidance_node import GuidanceNode
 
-    guidance = here.bind(GuidanceNode)
+    guidance = here.bind(GuidanceNode, trusting("fake_plant", "elements_publisher"))
     client_node = here.node("goal_client")
     laws: list[CurrentLaw] = []
     client_node.create_subscription(CurrentLaw, LAW_TOPIC, laws.append, LAW_QOS)
@@ -370,11 +370,6 @@ def law_msg(x_a, active=True, start_s=0.0, duration_s=1e6, limit_a=5.0) -> Curre
     law.x_a = [float(v) for v in x_a]
     law.segment_start.sec = int(start_s)
     return law
-
-
-def trusting(node_name: str, *parameters: str) -> list[Parameter]:
-    """Overrides that make a node accept ``node_name``'s writers (``*_publisher`` parameters)."""
-    return [Parameter(name, value=node_name) for name in parameters]
 
 
 def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here) -> None:

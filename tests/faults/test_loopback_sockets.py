@@ -15,6 +15,7 @@ announced on them, so no DDS traffic is received there. No TCP socket at all.
 """
 
 import ipaddress
+import json
 import os
 import socket
 from pathlib import Path
@@ -88,6 +89,9 @@ def sockets(tmp_path_factory: pytest.TempPathFactory) -> dict[str, list[tuple[st
         found = {name: process_sockets(g.pid(name)) for name in NODES}
         codes = g.close()
     assert all(code == 0 for code in codes.values()), codes
+    out = Path(__file__).resolve().parents[2] / "out" / "faults"
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "measured_loopback_sockets.json").write_text(json.dumps(found, indent=1) + "\n")
     return found
 
 

@@ -15,7 +15,7 @@ from edt_sim.ros_common import (
     polled_callback,
     take_all,
 )
-from in_process import InProcess
+from in_process import InProcess, trusting
 from rclpy.duration import Duration
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
@@ -65,7 +65,8 @@ def test_the_plant_publishes_clock_every_clock_period_and_elements_every_step(
     case = f"clock every {clock_period_s} s, steps of {control_period_s} s"
     plant = here.bind(PlantNode, [Parameter("clock_period_s", value=clock_period_s),
                                   Parameter("control_period_s", value=control_period_s),
-                                  Parameter("expected_subscribers", value=1)])
+                                  Parameter("expected_subscribers", value=1),
+                                  *trusting("probe", "command_publisher")])
     probe = here.node("probe")
     clocks: list[float] = []
     elements: list[OrbitalElements] = []
