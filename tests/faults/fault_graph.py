@@ -365,6 +365,20 @@ class LiveGraph:
                 return result
             time.sleep(0.1)
 
+    def fly_behind_helper(self, name: str, script: Path, parameters: dict, goal,
+                          timeout_s: float = 120.0) -> tuple:
+        """Start a helper node (:meth:`start_script`), then the plant; fly ``goal`` to success and
+        stop every node (each must exit 0). Returns (result, wall time of the flight [s])."""
+        self.start_script(name, script, parameters)
+        self.start("plant")
+        t0 = time.monotonic()
+        result = self.fly(goal, timeout_s=timeout_s)
+        wall_s = time.monotonic() - t0
+        codes = self.close()
+        assert result.error_code == 0, result.message
+        assert all(c == 0 for c in codes.values()), codes
+        return result, wall_s
+
     def pid(self, name: str) -> int:
         return self.graph.nodes[name].process.pid
 

@@ -9,13 +9,10 @@ On SIGINT it writes the counts of relayed and dropped messages per pipe to ``sta
 
 import json
 import random
-import sys
-import time
 from pathlib import Path
 
-import rclpy
 from edt_sim.ros_common import STEP_QOS
-from rclpy.executors import ExternalShutdownException
+from helper_node import run_helper
 from rclpy.node import Node
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
@@ -53,21 +50,7 @@ class LossyRelay(Node):
 
 
 def main() -> None:
-    rclpy.init(args=sys.argv)
-    node = LossyRelay()
-    last = 0.0
-    try:
-        while rclpy.ok():
-            if time.monotonic() - last > 0.5:
-                node.write_stats()
-                last = time.monotonic()
-            rclpy.spin_once(node, timeout_sec=0.2)
-    except (KeyboardInterrupt, ExternalShutdownException):  # SIGINT, whichever rclpy saw first
-        pass
-    finally:
-        node.write_stats()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_helper(LossyRelay)
 
 
 if __name__ == "__main__":

@@ -8,12 +8,10 @@ On SIGINT it writes how many of each it sent to ``stats_path`` (JSON).
 """
 
 import json
-import sys
 from pathlib import Path
 
-import rclpy
 from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS
-from rclpy.executors import ExternalShutdownException
+from helper_node import run_helper
 from rclpy.node import Node
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
@@ -52,16 +50,7 @@ class RoguePublisher(Node):
 
 
 def main() -> None:
-    rclpy.init(args=sys.argv)
-    node = RoguePublisher()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):  # SIGINT, whichever rclpy saw first
-        pass
-    finally:
-        node.write_stats()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_helper(RoguePublisher)
 
 
 if __name__ == "__main__":

@@ -358,17 +358,10 @@ def test_lossy_link_no_step_flown_with_a_stale_or_invented_current(tmp_path: Pat
                    expected_subscribers=3,  # recorder, guidance, relay
                    overrides={"plant": {"command_timeout_s": 0.1, "command_publisher": "lossy_relay"},
                               "current_controller": {"elements_publisher": "lossy_relay"}}) as g:
-        g.start_script("lossy_relay", HERE / "lossy_relay.py", {
+        result, wall = g.fly_behind_helper("lossy_relay", HERE / "lossy_relay.py", {
             "inputs": ["elements", "tether_current"], "outputs": ["elements_lossy", "tether_current_lossy"],
             "types": ["OrbitalElements", "TetherCurrent"], "drop_fraction": 0.05, "seed": 7,
-            "stats_path": str(stats_path)})
-        g.start("plant")
-        t0 = time.monotonic()
-        result = g.fly(g.goal(segments=2), timeout_s=120.0)
-        wall = time.monotonic() - t0
-        codes = g.close()
-    assert result.error_code == 0, result.message
-    assert all(c == 0 for c in codes.values()), codes
+            "stats_path": str(stats_path)}, g.goal(segments=2))
     stats = json.loads(stats_path.read_text())
     assert stats["elements"]["dropped"] > 0 and stats["tether_current"]["dropped"] > 0, stats
     ref = reference(sc, 2)

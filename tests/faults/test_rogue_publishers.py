@@ -12,7 +12,6 @@ the result. The law rule the controller applies (finite, limit, physical) is tes
 import dataclasses
 import json
 import math
-import time
 from pathlib import Path
 
 import numpy as np
@@ -59,15 +58,9 @@ def test_a_rogue_command_and_law_are_never_flown(tmp_path: Path) -> None:
     # the plant starts once the rogue's elements reader matched too: it is live from step 0
     with LiveGraph(tmp_path, sc, names=("recorder", "guidance", "current_controller"),
                    overrides={"plant": {"expected_subscribers": 4}}) as g:
-        g.start_script("rogue", HERE / "rogue_publisher.py",
-                       {"current_a": ROGUE_CURRENT_A, **ROGUE_LAW, "stats_path": str(stats_path)})
-        g.start("plant")
-        t0 = time.monotonic()
-        result = g.fly(g.goal(segments=2), timeout_s=120.0)
-        wall = time.monotonic() - t0
-        codes = g.close()
-    assert result.error_code == 0, result.message
-    assert all(c == 0 for c in codes.values()), codes
+        result, wall = g.fly_behind_helper(
+            "rogue", HERE / "rogue_publisher.py",
+            {"current_a": ROGUE_CURRENT_A, **ROGUE_LAW, "stats_path": str(stats_path)}, g.goal(segments=2))
     ref = reference(sc, 2)
     stats = json.loads(stats_path.read_text())
     assert stats["commands"] >= ref.steps and stats["laws"] >= 1, stats
