@@ -195,6 +195,8 @@ GOAL_CASES = [
     ("segments 0", (30.0, 0.02), goal_msg(a_km=10.0, segments=0), "INVALID_GOAL", "segments: must be >= 1"),
     ("current limit 0", (30.0, 0.02), goal_msg(a_km=10.0, current_limit_a=0.0), "INVALID_GOAL",
      "current_limit_a: must be > 0"),
+    ("current limit above the vehicle's", (30.0, 0.02), goal_msg(a_km=10.0, current_limit_a=1e6),
+     "INVALID_GOAL", "current_limit_a: 1e+06 A exceeds the vehicle's limit 5 A"),
     ("control period mismatch", (30.0, 0.02), goal_msg(a_km=10.0, control_period_s=10.0), "INVALID_GOAL",
      "control_period_s: the plant runs at 60 s"),
     ("target e >= 1", (30.0, 0.02), goal_msg(e=1.0), "INVALID_GOAL", "e: target eccentricity"),

@@ -1,6 +1,7 @@
 # Parameters of the guidance node (ros2 run edt_guidance guidance), the Transfer action server.
 # The key "/**/guidance" applies under any namespace. Values of the orbit_raising scenario; the
-# target, segments and current limit come with each Transfer goal, not from here.
+# target, segments and current limit come with each Transfer goal, not from here (a goal whose
+# limit exceeds current_limit_a, the vehicle's, is refused).
 /**/guidance:
   ros__parameters:
     use_sim_time: true               # sim time from the plant's /clock
@@ -11,6 +12,7 @@
     feedback_period_steps: 500       # [-] control steps between Transfer feedback messages
     poll_period_s: 0.01              # [s] wall time between takes of the elements and commands
     free_elements: ""                # realistic plant, precise goals: argp, raan left free (guidance.free)
+    current_limit_a: 5.0             # [A] the vehicle's limit: a goal above it is refused (vehicle.current_limit_A)
     elements_publisher: plant        # elements accepted only from this node (its writer GID)
     command_publisher: current_controller   # tether_current (the result's max |I|) only from this node
     env_gravity: point               # environment.gravity: point | j2

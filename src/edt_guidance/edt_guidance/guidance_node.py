@@ -67,6 +67,7 @@ from edt_guidance.core.j2_targeting import (
     MovingTarget,
     PlantModel,
 )
+from edt_guidance.core.law_check import LIMIT_RTOL
 from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
 from edt_guidance.core.segments import SegmentPlan, SegmentSchedule, Target, element_errors, remaining_change
 from edt_msgs.action import Transfer
@@ -88,6 +89,8 @@ PARAMETERS = [
                   0.001, 1.0, True),
     ParameterSpec("free_elements", "", "Realistic plant, precise goals: target elements left free, "
                   "comma-separated from argp, raan ('' none)", read_only=True),
+    ParameterSpec("current_limit_a", 5.0, "The vehicle's current limit: a goal with a larger limit is "
+                  "refused (the controller would refuse its laws) [A]", 0.001, 1000.0),
     publisher_parameter("elements_publisher", "plant", ELEMENTS_TOPIC),
     publisher_parameter("command_publisher", "current_controller", CURRENT_TOPIC),
     *ENVIRONMENT_PARAMETERS,
@@ -378,6 +381,10 @@ class GuidanceNode(Node):
         problem = goal_problem(goal)
         if problem is not None:
             return Transfer.Result.INVALID_GOAL, problem
+        vehicle_limit_a = self.get_parameter("current_limit_a").value
+        if goal.current_limit_a > vehicle_limit_a * (1.0 + LIMIT_RTOL):
+            return (Transfer.Result.INVALID_GOAL, f"current_limit_a: {goal.current_limit_a:g} A exceeds the "
+                    f"vehicle's limit {vehicle_limit_a:g} A")
         if goal.free_elements and not (self.realistic and goal.guidance_mode == "precise"):
             return (Transfer.Result.INVALID_GOAL, "free_elements: only a precise goal on a realistic plant "
                     "(J2, a field other than the aligned dipole, or a power limit) leaves them free")
