@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from edt_guidance.core.law_check import RMS_LIMIT_FACTOR, law_problem
+from edt_sim.ros_common import LAW_QOS, LAW_TOPIC
 from edt_tools.bag_reader import BagContents, read_bag
 from fault_graph import (
     HERE,
@@ -26,7 +27,10 @@ from fault_graph import (
     reference,
     short_scenario,
 )
+from in_process import InProcess, trusting
 from numpy.testing import assert_allclose
+
+from edt_msgs.msg import CurrentLaw
 
 ROGUE_CURRENT_A = -1000.0
 ROGUE_LAW = {"law_x1_a": -1e6, "law_limit_a": 1e6}
@@ -126,3 +130,29 @@ def test_law_rule_finite_within_the_vehicle_limit_and_physical(case, x_a, limit_
     else:
         assert problem is not None and problem.startswith(f"{field}: "), f"{case}: {problem}"
         assert "\n" not in problem and len(problem) < 200, case
+
+
+def test_controller_refuses_a_bad_law_of_its_own_guidance_and_keeps_the_good_one() -> None:
+    """A law from the trusted writer (the test's node stands for the guidance) that breaks the rule
+    is refused; the controller keeps the law it had."""
+    from edt_guidance.controller_node import ControllerNode
+
+    here = InProcess()
+    try:
+        controller = here.bind(ControllerNode, trusting("guidance_double", "law_publisher"))
+        laws = here.node("guidance_double").create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
+        here.spin_until(lambda: laws.get_subscription_count() >= 1, 10.0, "the controller's law reader")
+
+        def law(x_a, limit_a) -> CurrentLaw:
+            msg = CurrentLaw(active=True, segment_count=1, segment_duration_s=1e5, current_limit_a=limit_a)
+            msg.x_a = [float(v) for v in x_a]
+            return msg
+
+        laws.publish(law(GOOD_X, 5.0))
+        here.spin_until(lambda: controller.law is not None, 10.0, "the good law")
+        for k, (x_a, limit_a) in enumerate([([-1e6, 0, 0, 0, 0], 1e6), ([-1e6, 0, 0, 0, 0], 5.0)], start=1):
+            laws.publish(law(x_a, limit_a))
+            here.spin_until(lambda k=k: controller.refused_laws == k, 10.0, f"refusal {k}")
+            assert list(controller.law.x_a) == GOOD_X, f"refusal {k}: the good law stays"
+    finally:
+        here.close()
