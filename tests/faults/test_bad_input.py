@@ -22,7 +22,7 @@ from edt_sim.core.elements import elements_to_cartesian
 from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
 from edt_tools.cli import main as edt_main
 from fault_graph import unique_domain
-from in_process import InProcess
+from in_process import InProcess, trusting
 from rclpy.action import ActionClient
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -195,6 +195,8 @@ GOAL_CASES = [
     ("segments 0", (30.0, 0.02), goal_msg(a_km=10.0, segments=0), "INVALID_GOAL", "segments: must be >= 1"),
     ("current limit 0", (30.0, 0.02), goal_msg(a_km=10.0, current_limit_a=0.0), "INVALID_GOAL",
      "current_limit_a: must be > 0"),
+    ("current limit above the vehicle's", (30.0, 0.02), goal_msg(a_km=10.0, current_limit_a=1e6),
+     "INVALID_GOAL", "current_limit_a: 1e+06 A exceeds the vehicle's limit 5 A"),
     ("control period mismatch", (30.0, 0.02), goal_msg(a_km=10.0, control_period_s=10.0), "INVALID_GOAL",
      "control_period_s: the plant runs at 60 s"),
     ("target e >= 1", (30.0, 0.02), goal_msg(e=1.0), "INVALID_GOAL", "e: target eccentricity"),
@@ -221,7 +223,7 @@ GOAL_CASES = [
 def test_goals_the_guidance_cannot_serve_are_answered_with_the_error_code(here) -> None:
     from edt_guidance.guidance_node import GuidanceNode
 
-    guidance = here.bind(GuidanceNode)
+    guidance = here.bind(GuidanceNode, trusting("fake_plant", "elements_publisher"))
     client_node = here.node("goal_client")
     laws: list[CurrentLaw] = []
     client_node.create_subscription(CurrentLaw, LAW_TOPIC, laws.append, LAW_QOS)
@@ -375,7 +377,8 @@ def law_msg(x_a, active=True, start_s=0.0, duration_s=1e6, limit_a=5.0) -> Curre
 def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here) -> None:
     from edt_guidance.controller_node import ControllerNode
 
-    controller = here.bind(ControllerNode)
+    # the test's node stands for the graph's own (faulty) writers; foreign ones: test_rogue_publishers.py
+    controller = here.bind(ControllerNode, trusting("rogue", "law_publisher", "elements_publisher"))
     errors = rosout_errors(here, "current_controller")
     rogue = here.node("rogue")
     law_pub = rogue.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
@@ -419,7 +422,8 @@ def test_rogue_nan_command_and_law_do_not_move_the_plant(here) -> None:
 
     plant = here.bind(PlantNode, [Parameter("expected_subscribers", value=1),
                                   Parameter("control_period_s", value=60.0),
-                                  Parameter("command_timeout_s", value=0.3)])
+                                  Parameter("command_timeout_s", value=0.3),
+                                  *trusting("rogue", "command_publisher", "law_publisher")])
     errors = rosout_errors(here, "plant")
     rogue = here.node("rogue")
     elements: list[OrbitalElements] = []

@@ -17,7 +17,12 @@ mean-perigee model and the result's errors are mean elements against the target 
 The guidance does not wake on every control step: its elements and ``TetherCurrent``
 subscriptions are polled every ``poll_period_s`` of wall time (``ros_common.PolledGroup``). Each
 poll takes the latest elements (a keep-last-1 reader) and every command since the last poll (for
-the result's largest |I|). The lockstep loop waits at a segment boundary for the next law, so
+the result's largest |I|: what the plant flew, since the plant flies exactly the commands of the
+controller, clipped to its limit, which the controller's are within). Elements are taken only from
+the graph's plant and commands only from its controller (``elements_publisher`` and
+``command_publisher``, pinned to their writer GIDs: ``edt_sim.trusted_publishers``), so that a
+rogue ``TetherCurrent`` cannot make the result report a current that was never flown. The
+lockstep loop waits at a segment boundary for the next law, so
 the elements the guidance re-plans from are those of the boundary step whatever the poll phase.
 """
 
@@ -43,9 +48,10 @@ from edt_sim.ros_common import (
     PolledGroup,
     polled_callback,
     run_node,
-    take_all,
+    take_all_with_gid,
 )
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_sim.trusted_publishers import PublisherPin, publisher_parameter
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
@@ -63,6 +69,7 @@ from edt_guidance.core.j2_targeting import (
     MovingTarget,
     PlantModel,
 )
+from edt_guidance.core.law_check import LIMIT_RTOL
 from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
 from edt_guidance.core.segments import SegmentPlan, SegmentSchedule, Target, element_errors, remaining_change
 from edt_msgs.action import Transfer
@@ -83,6 +90,10 @@ PARAMETERS = [
                   0.001, 1.0, True),
     ParameterSpec("free_elements", "", "Realistic plant, precise goals: target elements left free, "
                   "comma-separated from argp, raan ('' none)", read_only=True),
+    ParameterSpec("current_limit_a", 5.0, "The vehicle's current limit: a goal with a larger limit is "
+                  "refused (the controller would refuse its laws) [A]", 0.001, 1000.0),
+    publisher_parameter("elements_publisher", "plant", ELEMENTS_TOPIC),
+    publisher_parameter("command_publisher", "current_controller", CURRENT_TOPIC),
     *ENVIRONMENT_PARAMETERS,
 ]
 
@@ -171,6 +182,8 @@ class GuidanceNode(Node):
                                                      LATEST_QOS, callback_group=polled)
         self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, polled_callback,
                                                     STEP_QOS, callback_group=polled)
+        self.elements_pin = PublisherPin(self, ELEMENTS_TOPIC, self.params["elements_publisher"])
+        self.command_pin = PublisherPin(self, CURRENT_TOPIC, self.params["command_publisher"])
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.deferred: OrbitalElements | None = None
         self.create_timer(self.params["poll_period_s"], self.on_poll, clock=self.wall)
@@ -217,9 +230,9 @@ class GuidanceNode(Node):
 
     # -- the flight ------------------------------------------------------------------------------
     def on_poll(self) -> None:
-        for command in take_all(self.current_sub):
+        for command in self.command_pin.filter(take_all_with_gid(self.current_sub)):
             self.on_current(command)
-        latest = take_all(self.elements_sub)
+        latest = self.elements_pin.filter(take_all_with_gid(self.elements_sub))
         msg = latest[-1] if latest else self.deferred
         self.deferred = None
         if msg is not None:
@@ -376,6 +389,10 @@ class GuidanceNode(Node):
         problem = goal_problem(goal)
         if problem is not None:
             return Transfer.Result.INVALID_GOAL, problem
+        vehicle_limit_a = self.get_parameter("current_limit_a").value
+        if goal.current_limit_a > vehicle_limit_a * (1.0 + LIMIT_RTOL):
+            return (Transfer.Result.INVALID_GOAL, f"current_limit_a: {goal.current_limit_a:g} A exceeds the "
+                    f"vehicle's limit {vehicle_limit_a:g} A")
         if goal.free_elements and goal.guidance_mode != "precise":
             return (Transfer.Result.INVALID_GOAL, "free_elements: only a precise goal (the "
                     "environment-aware guidance) leaves them free")

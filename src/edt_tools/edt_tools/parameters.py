@@ -44,6 +44,8 @@ SCENARIO_MAPPING: list[tuple[str, str, str, str]] = [
     ("vehicle.tether_length_km", "plant", "tether_length_km", "km"),
     ("vehicle.tether_length_km", "guidance", "tether_length_km", "km"),
     ("vehicle.current_limit_A", "plant", "current_limit_a", "A"),
+    ("vehicle.current_limit_A", "current_controller", "current_limit_a", "A"),
+    ("vehicle.current_limit_A", "guidance", "current_limit_a", "A"),
     ("guidance.matrix", "guidance", "matrix", "-"),
     ("guidance.grid_step_deg", "guidance", "grid_step_deg", "deg"),
     ("guidance.free (comma-separated)", "guidance", "free_elements", "-"),
@@ -180,10 +182,11 @@ def scenario_overlay(scenario: Scenario, control_period_s: float) -> dict[str, d
                   "initial_raan_deg": raan_deg, "initial_argp_deg": argp_deg, "initial_nu_deg": nu_deg,
                   "current_limit_a": float(veh.current_limit_a),
                   "control_period_s": float(control_period_s)},
-        "guidance": {"matrix": scenario.options.matrix,
+        "guidance": {"current_limit_a": float(scenario.onboard.vehicle.current_limit_a),
+                     "matrix": scenario.options.matrix,
                      "grid_step_deg": math.degrees(scenario.options.grid_step_rad),
                      "free_elements": ",".join(getattr(scenario, "free", ()))},
-        "current_controller": {},
+        "current_controller": {"current_limit_a": float(scenario.onboard.vehicle.current_limit_a)},
     }
     # the plant flies the truth; the flight software gets its onboard model (scenario ``onboard:``)
     onboard = scenario.onboard
