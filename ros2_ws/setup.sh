@@ -45,6 +45,13 @@ done
 log() { echo "[setup.sh] $*" >&2; }
 t0=$SECONDS
 
+# A signal stops the set-up at once (exit 128 + its number), before the next step runs: a probe
+# interrupted by a Ctrl-C (Python exits 1 when SIGINT hits its start-up) is never read as a result.
+on_signal() { trap - INT TERM HUP; log "stopped by SIG$1"; exit "$2"; }
+trap 'on_signal INT 130' INT
+trap 'on_signal TERM 143' TERM
+trap 'on_signal HUP 129' HUP
+
 # One setup at a time (several shells/sessions may call this concurrently).
 mkdir -p "$WS/log"
 exec 9>"$WS/log/.setup.lock"
@@ -88,11 +95,33 @@ if [ "${#need_apt[@]}" -gt 0 ]; then
 fi
 
 # --- venv + pip ---------------------------------------------------------------------------------
-if ! "$VENV/bin/python" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' 2>/dev/null; then
-  log "creating venv $VENV ($("$PY" -V 2>&1))"
-  rm -rf "$VENV"
-  "$PY" -m venv "$VENV"
-fi
+# venv_state: "ok", "missing", "no-pip" (a venv whose creation was interrupted), "stale: <why>"
+# (a venv of another Python, or whose interpreter is gone: it cannot run) or "foreign: <why>" (not
+# a venv). Read from the files only: the venv's Python is not run to decide, since a run that fails
+# for another reason (a signal at its start-up, a full disk) would otherwise delete the venv.
+venv_state() {
+  local cfg="$VENV/pyvenv.cfg" version
+  if [ ! -e "$VENV" ] && [ ! -L "$VENV" ]; then echo missing; return; fi
+  [ -f "$cfg" ] || { echo "foreign: $VENV has no pyvenv.cfg"; return; }
+  version="$(sed -n 's/^version\(_info\)\{0,1\} *= *\([0-9][0-9.]*\).*/\2/p' "$cfg" | head -n 1)"
+  case "$version" in
+    3.11|3.11.*) ;;
+    *) echo "stale: Python ${version:-of unknown version} (pyvenv.cfg), not 3.11"; return ;;
+  esac
+  [ -x "$VENV/bin/python" ] || { echo "stale: $VENV/bin/python is missing or its target is gone"; return; }
+  [ -f "$VENV/lib/python3.11/site-packages/pip/__init__.py" ] || { echo no-pip; return; }
+  echo ok
+}
+state="$(venv_state)"
+case "$state" in
+  ok) ;;
+  missing) log "creating venv $VENV ($("$PY" -V 2>&1))"; "$PY" -m venv "$VENV" ;;
+  no-pip) log "venv $VENV has no pip (its creation was interrupted?): ensurepip"
+          "$VENV/bin/python" -m ensurepip --upgrade --default-pip >/dev/null ;;
+  stale:*) log "recreating venv $VENV (${state#stale: }) with $("$PY" -V 2>&1)"
+           rm -rf "$VENV"; "$PY" -m venv "$VENV" ;;
+  *) log "${state#foreign: }: not a venv; move it away, then run this again"; exit 1 ;;
+esac
 VPY="$VENV/bin/python"
 
 pip_key="$( { printf '%s\n' "${ROS_PKGS[@]}"; cat "$REQ"; "$VPY" -c 'import sys; print(sys.version)'; } \
