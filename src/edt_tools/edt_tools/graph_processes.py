@@ -5,6 +5,10 @@ Each node runs as its own process from the executables the workspace installs
 of shutdown (the plant first, the recorder last, so the bag gets every message). Output goes to one
 log file per node; a node that fails is reported with its name and its last error line.
 
+A node does not outlive the orchestrator: it is started with ``PR_SET_PDEATHSIG`` = SIGTERM
+(Linux), so the kernel sends it SIGTERM when the thread that started it ends, however that ends
+(``kill -9`` included); a node stops on SIGTERM as on SIGINT, and the recorder closes its bag.
+
 The nodes run with the Fast DDS profile that edt_tools installs
 (``share/edt_tools/config/fastdds_profile.xml``, :func:`fast_dds_profile`; the launch file and
 docker/compose.yaml select the same file) whose participant lease is 5 s instead of 20 s: a node
@@ -16,6 +20,7 @@ then miss messages).
 """
 
 import contextlib
+import ctypes
 import os
 import signal
 import subprocess
@@ -93,6 +98,24 @@ def describe_exit(code: int | None) -> str:
     return f"exited with code {code}"
 
 
+PR_SET_PDEATHSIG = 1
+"""prctl(2) option: the signal the calling process gets when its parent thread ends."""
+_libc = ctypes.CDLL(None, use_errno=True)  # loaded here: the forked child only calls it
+
+
+def die_with_parent(parent_pid: int):
+    """A ``preexec_fn`` (it runs in the child, between fork and exec): the child gets SIGTERM when
+    its parent ends, and ends at once if the parent ended before the request was made."""
+
+    def request() -> None:
+        if _libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0) != 0:
+            os._exit(127)
+        if os.getppid() != parent_pid:
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    return request
+
+
 @dataclass
 class NodeProcess:
     name: str
@@ -136,7 +159,8 @@ class Graph:
         log_path = self.log_dir / f"{name}.log"
         with open(log_path, "ab") as log:
             proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                    env=self.env, start_new_session=True)
+                                    env=self.env, start_new_session=True,
+                                    preexec_fn=die_with_parent(os.getpid()))
         (self.log_dir / f"{name}.pid").write_text(f"{proc.pid}\n")
         node = NodeProcess(name, proc, log_path, cmd, starts)
         self.nodes[name] = node
@@ -157,7 +181,8 @@ class Graph:
         for name in names:
             node = self.nodes.get(name)
             if node is not None and node.alive():
-                os.killpg(node.process.pid, signal.SIGINT)
+                with contextlib.suppress(ProcessLookupError):  # it has just exited
+                    os.killpg(node.process.pid, signal.SIGINT)
         deadline = time.monotonic() + timeout_s
         codes: dict[str, int] = {}
         for name in names:
@@ -167,7 +192,8 @@ class Graph:
             try:
                 codes[name] = node.process.wait(timeout=max(0.1, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
-                os.killpg(node.process.pid, signal.SIGKILL)
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(node.process.pid, signal.SIGKILL)
                 codes[name] = node.process.wait()
         return codes
 

@@ -9,9 +9,15 @@ Faults (:class:`Supervision`, docs/faults.md): a guidance or controller process 
 started again and, for the guidance, the goal is sent again for the remaining segments; a dead
 plant or recorder ends the run with an error that names it. A request the guidance cannot serve
 is refused before any process starts.
+
+Isolation and signals (:func:`fly_graph`, docs/faults.md): each transfer flies in a ROS domain of
+its own, taken under a lock (:mod:`edt_tools.ros_domains`); one told to fly in a domain that
+another transfer or graph uses is refused (exit 2). SIGINT, SIGTERM and SIGHUP stop the nodes in
+order (:mod:`edt_tools.stop_signals`), close the bag, and end with exit 130, 143 or 129.
 """
 
 import argparse
+import contextlib
 import os
 import sys
 import tempfile
@@ -22,11 +28,12 @@ from pathlib import Path
 
 import numpy as np
 
-from edt_tools import goals, results
+from edt_tools import goals, results, ros_domains
 from edt_tools.graph_processes import Graph, describe_exit, last_error_line
 from edt_tools.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
 from edt_tools.progress import Progress
 from edt_tools.scenario import Scenario
+from edt_tools.stop_signals import Stopped, StopSignals
 
 DEFAULT_CONTROL_PERIOD_S = 10.0
 
@@ -40,6 +47,14 @@ and reply writers of its send_goal and get_result services."""
 
 class TransferError(RuntimeError):
     """The graph could not fly the transfer; the message names the node or the reason."""
+
+    exit_code = 1
+
+
+class TransferRefusedError(TransferError):
+    """The transfer was not started: its domain is in use (or invalid); nothing ran."""
+
+    exit_code = 2
 
 
 @dataclass(frozen=True)
@@ -123,9 +138,55 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
 
     ``supervision`` says which dead nodes are restarted (default :class:`Supervision`);
     ``on_progress`` is called with a :class:`FlightView` about every 50 ms (fault injection in
-    the tests); ``overrides`` sets node parameters on top of the run's; ``domain_id`` sets the
-    ROS domain of the graph and of this process's client.
+    the tests); ``overrides`` sets node parameters on top of the run's.
+
+    ``domain_id`` (else ``ROS_DOMAIN_ID`` if set) is the ROS domain of the graph and of this
+    process's client; TransferRefusedError if another transfer holds it or a graph is seen in it
+    (:func:`edt_tools.ros_domains.graph_in_use`). Without one, the graph gets a free domain.
+    A SIGINT, SIGTERM or SIGHUP stops the nodes in order, prints one line that says so and where
+    the bag is, and raises SystemExit(128 + the signal's number).
     """
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    try:
+        requested = ros_domains.requested_domain(domain_id)
+        claim = ros_domains.claim_transfer_domain(requested)
+    except ros_domains.DomainUnavailableError as err:
+        raise TransferRefusedError(str(err)) from None
+    try:
+        with claim, StopSignals() as stops:
+            if requested is not None:
+                reason = ros_domains.graph_in_use(requested, namespace, interrupted=stops.check)
+                if reason is not None:
+                    raise TransferRefusedError(f"domain {requested}: {reason}; give another "
+                                               "--domain-id, or none to get a free one")
+            return _fly_graph(scenario, segments, control_period_s, bag, run_dir, namespace, quiet,
+                              log_level, timeout_s, supervision, on_progress, overrides, claim.domain,
+                              stops)
+    except Stopped as stop:
+        with contextlib.suppress(OSError):  # a hung-up terminal
+            print(f"edt transfer: {stop_summary(stop, bag, run_dir)}", file=sys.stderr, flush=True)
+        raise SystemExit(stop.exit_code) from None
+
+
+def stop_summary(stop: Stopped, bag: Path | None, run_dir: Path) -> str:
+    """What a stop signal did, on one line: the nodes stopped, and where the bag is and whether
+    its recorder closed it."""
+    if bag is None:
+        where = "no bag"
+    elif (bag / "metadata.yaml").is_file():
+        where = f"bag {bag} closed"
+    elif bag.exists():
+        where = f"bag {bag} not closed (edt report reads it up to the recorder's last flush)"
+    else:
+        where = "no bag was started"
+    return f"{stop}: every node stopped; {where}; logs in {run_dir}"
+
+
+def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: Path | None,
+               run_dir: Path, namespace: str, quiet: bool, log_level: str, timeout_s: float,
+               supervision: Supervision | None, on_progress: Callable[[FlightView], None] | None,
+               overrides: dict[str, dict] | None, domain_id: int, stops: StopSignals) -> dict:
+    """:func:`fly_graph` in domain ``domain_id``, stopping at the first signal ``stops`` notes."""
     import rclpy
     from edt_sim.ros_common import LAW_QOS, LAW_TOPIC, TRANSFER_ACTION
     from rclpy.action import ActionClient
@@ -136,7 +197,6 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     from edt_msgs.msg import CurrentLaw
     from edt_tools.send_goal import goal_of
 
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     run_dir.mkdir(parents=True, exist_ok=True)
     names = (["recorder"] if bag is not None else []) + ["guidance", "current_controller", "plant"]
     params = node_parameters(scenario, control_period_s, bag, expected_subscribers=len(names) - 1)
@@ -144,8 +204,7 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
         params.setdefault(name, {}).update(values)
     files = write_parameter_files(params, run_dir)
     env = graph_environment()
-    if domain_id is not None:
-        env["ROS_DOMAIN_ID"] = str(domain_id)
+    env["ROS_DOMAIN_ID"] = str(domain_id)
     graph = Graph(log_dir=run_dir, namespace=namespace, env=env)
     sup = supervision or Supervision()
     context = rclpy.Context()
@@ -211,6 +270,7 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
             """Spin until ``predicate()``; False (or, if ``must``, TransferError) at the limit."""
             deadline = time.monotonic() + limit_s
             while not predicate():
+                stops.check()
                 supervise()
                 if on_progress is not None:
                     on_progress(view)
@@ -290,6 +350,9 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
         state["result"] = result
         progress.close()
         executor.spin_once(timeout_sec=0.1)
+    except BaseException:
+        progress.close()
+        raise
     finally:
         codes = graph.stop_all()
         executor.shutdown()
@@ -330,6 +393,14 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     return data
 
 
+def _domain_id(text: str) -> int:
+    try:
+        return ros_domains.requested_domain(int(text))
+    except (ValueError, ros_domains.DomainUnavailableError) as err:
+        raise argparse.ArgumentTypeError(f"must be an integer {ros_domains.VALID_IDS.start}-"
+                                         f"{ros_domains.VALID_IDS.stop - 1}, got {text[:20]!r}") from err
+
+
 def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
     from edt_tools.cli import _positive_float, add_flight_arguments, add_scenario_arguments
 
@@ -340,6 +411,9 @@ def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--bag", metavar="DIR", help="record the edt topics to a rosbag2 MCAP bag in DIR")
     p.add_argument("--run-dir", metavar="DIR", help="node logs and parameter files (default: a temp dir)")
     p.add_argument("--namespace", default="/edt", help="ROS namespace of the graph (default /edt)")
+    p.add_argument("--domain-id", type=_domain_id, metavar="N",
+                   help="ROS domain of the graph, refused if in use (default: ROS_DOMAIN_ID if set, "
+                        "else a free one)")
     p.add_argument("--log-level", default="info", choices=("debug", "info", "warn", "error", "fatal"))
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.add_argument("--timeout", type=_positive_float, default=3600.0, metavar="S",
@@ -372,10 +446,10 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     run_dir = Path(args.run_dir) if args.run_dir else Path(tempfile.mkdtemp(prefix="edt_transfer_"))
     try:
         data = fly_graph(scenario, segments, period, bag, run_dir, args.namespace, args.quiet,
-                         args.log_level, args.timeout)
+                         args.log_level, args.timeout, domain_id=args.domain_id)
     except TransferError as err:
         print(f"edt transfer: error: {err} (logs in {run_dir})", file=sys.stderr)
-        return 1
+        return err.exit_code
     if args.json:
         results.write_json(data, args.json)
     if args.json != "-":
