@@ -54,15 +54,21 @@ def unique_domain() -> int:
     return ros_domains.unique_domain()
 
 
-def short_scenario(delta_a_km: float = 40.0, segments: int = 3, name: str = "fault_raise") -> Scenario:
-    """Orbit raising from the paper's initial orbit by ``delta_a_km``: 726 steps at 60 s for 40 km."""
-    return scenario_from_dict({
+def short_scenario_dict(delta_a_km: float = 40.0, segments: int = 3, name: str = "fault_raise") -> dict:
+    """Orbit raising from the paper's initial orbit by ``delta_a_km`` (a scenario file's content):
+    726 steps at 60 s for 40 km."""
+    return {
         "name": name,
         "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5},
         "initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
         "change": {"a_km": delta_a_km},
         "guidance": {"segments": segments},
-    })
+    }
+
+
+def short_scenario(delta_a_km: float = 40.0, segments: int = 3, name: str = "fault_raise") -> Scenario:
+    """:func:`short_scenario_dict` as a Scenario."""
+    return scenario_from_dict(short_scenario_dict(delta_a_km, segments, name))
 
 
 def reference(scenario: Scenario, segments: int, period_s: float = PERIOD_S) -> FlightResult:
