@@ -31,10 +31,11 @@ IDS = range(1, 102)
 VALID_IDS = range(0, 233)
 """Every id Fast DDS maps to valid ports (the ROS 2 limit: 0-232)."""
 LOCK_DIR = Path(tempfile.gettempdir()) / "edt_ros_domains"
-GRAPH_LOOK_S = 1.0
+GRAPH_LOOK_S = 1.5
 """How long a transfer in a domain it was given looks for another graph there before starting
-[s]: a new participant discovers those present in 0.03-0.6 s here (Fast DDS, with the graph's
-profile that announces every 0.5 s)."""
+[s]. A new participant with the graph's Fast DDS profile (announced every 0.5 s) found one
+present in 0-0.74 s (20 tries, load 11 on 2 cores); a graph on Fast DDS's defaults (announced
+every 3 s) took up to 2.4 s, and may be missed."""
 
 
 class DomainUnavailableError(RuntimeError):

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from edt_tools import goals, results, ros_domains
-from edt_tools.graph_processes import Graph, describe_exit, last_error_line
+from edt_tools.graph_processes import Graph, describe_exit, last_error_line, with_fast_dds_profile
 from edt_tools.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
 from edt_tools.progress import Progress
 from edt_tools.scenario import Scenario
@@ -147,6 +147,8 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     the bag is, and raises SystemExit(128 + the signal's number).
     """
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    # this process's participants too: the look for another graph is quicker with its announcements
+    os.environ.update(with_fast_dds_profile(dict(os.environ)))
     try:
         requested = ros_domains.requested_domain(domain_id)
         claim = ros_domains.claim_transfer_domain(requested)
