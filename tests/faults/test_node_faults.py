@@ -325,7 +325,9 @@ def cli_transfer_interrupted(tmp_path: Path, victim: str,
 def test_ctrl_c_mid_transfer_stops_every_node_and_closes_the_bag(tmp_path: Path) -> None:
     proc, err, pids, exit_s = cli_transfer_interrupted(tmp_path, "edt", signal.SIGINT)
     assert proc.returncode == 130, err
-    assert err.strip().splitlines()[-1] == "edt transfer: interrupted" and "Traceback" not in err
+    assert err.strip().splitlines()[-1].startswith(
+        f"edt transfer: stopped by SIGINT: every node stopped; bag {tmp_path / 'bag'} closed") and \
+        "Traceback" not in err
     assert not any(alive(pid) for pid in pids.values()), "every node process is stopped"
     assert bag_is_complete(tmp_path / "bag"), "the recorder closed the bag (summary, metadata.yaml)"
     bag = read_bag(tmp_path / "bag")
