@@ -18,6 +18,7 @@ from pathlib import Path
 
 import pytest
 import ros_domains
+from edt_tools.stop_signals import Stopped, StopSignals
 from fault_graph import bag_so_far, short_scenario_dict
 from transfer_runs import TransferRun, closed_bag, scenario_file, start_transfer, wait_for
 
@@ -110,3 +111,23 @@ def test_a_killed_orchestrator_takes_its_nodes_down(tmp_path: Path) -> None:
     assert code == 0, stderr[-2000:]
     bag = closed_bag(again.bag)
     assert len(bag.elements_step) == again.result()["steps"] + 1
+
+
+def test_stop_signals_are_noted_then_raised_and_an_ignored_one_stays_ignored() -> None:
+    """The orchestrator's handlers: a signal is raised as Stopped at the next check (128 + n),
+    later ones only counted; a signal ignored on entry (``nohup``) stays ignored; the previous
+    handlers come back on exit."""
+    before = signal.signal(signal.SIGHUP, signal.SIG_IGN)
+    int_before = signal.getsignal(signal.SIGINT)
+    try:
+        with pytest.raises(Stopped) as stopped, StopSignals() as stops:
+            assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
+            os.kill(os.getpid(), signal.SIGTERM)
+            wait_for(lambda: stops.signum is not None, 10.0, "the SIGTERM to be noted")
+            os.kill(os.getpid(), signal.SIGINT)
+            wait_for(lambda: stops.count == 2, 10.0, "the SIGINT to be noted")
+            stops.check()
+        assert stopped.value.exit_code == 143 and stopped.value.name == "SIGTERM"
+        assert signal.getsignal(signal.SIGINT) is int_before
+    finally:
+        signal.signal(signal.SIGHUP, before)

@@ -100,15 +100,18 @@ def describe_exit(code: int | None) -> str:
 
 PR_SET_PDEATHSIG = 1
 """prctl(2) option: the signal the calling process gets when its parent thread ends."""
-_libc = ctypes.CDLL(None, use_errno=True)  # loaded here: the forked child only calls it
+_prctl = getattr(ctypes.CDLL(None, use_errno=True), "prctl", None)  # looked up here, not in the child
 
 
 def die_with_parent(parent_pid: int):
     """A ``preexec_fn`` (it runs in the child, between fork and exec): the child gets SIGTERM when
-    its parent ends, and ends at once if the parent ended before the request was made."""
+    its parent ends, and ends at once if the parent ended before the request was made. Nothing
+    where there is no prctl (not Linux)."""
 
     def request() -> None:
-        if _libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0) != 0:
+        if _prctl is None:
+            return
+        if _prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0) != 0:
             os._exit(127)
         if os.getppid() != parent_pid:
             os.kill(os.getpid(), signal.SIGTERM)
