@@ -13,11 +13,11 @@ import os
 import shutil
 import signal
 import subprocess
-import time
 from pathlib import Path
 
 import process_tree
 import pytest
+from transfer_runs import wait_for
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -55,13 +55,6 @@ def start_setup(tmp: Path, **env: str) -> subprocess.Popen:
     return subprocess.Popen(["bash", str(tmp / "ros2_ws/setup.sh"), "--python-only"], cwd=tmp,
                             env=dict(os.environ, **env), start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-
-
-def wait_for(predicate, timeout_s: float, what: str) -> None:
-    deadline = time.monotonic() + timeout_s
-    while not predicate():
-        assert time.monotonic() < deadline, f"timed out after {timeout_s:g} s waiting for {what}"
-        time.sleep(0.01)
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP],
