@@ -75,7 +75,8 @@ def test_a_signal_during_setup_stops_it_and_keeps_the_venv(tmp_path: Path, signu
     case = signal.Signals(signum).name
     assert proc.returncode == 128 + signum, f"{case}: exit {proc.returncode}: {stderr}"
     assert intact(venv), f"{case}: the venv was touched: {sorted(p.name for p in venv.iterdir())}"
-    assert process_tree.in_session(proc.pid) == [], f"{case}: processes of the set-up survive"
+    # each got the signal too; the probe's ends a moment after the script (nobody waits for it)
+    wait_for(lambda: process_tree.in_session(proc.pid) == [], 10.0, f"{case}: the set-up's processes to end")
 
 
 def test_a_failing_probe_of_the_venv_does_not_delete_it(tmp_path: Path) -> None:
