@@ -1,0 +1,254 @@
+"""The least flight time any current within the limits could achieve: a linear-programming bound.
+
+At fixed (mid-transfer) elements the instantaneous element rates are linear in the current,
+d(el)/dt = b(u, theta) I, with b from the Gauss equations of the force per ampere
+(L / m) e_r x B(r, t) on the plant's field model (``numerical_average.force_grid``,
+``gauss_rates``) at the argument of latitude u and the Earth's rotation angle theta. Over a transfer
+of many days the vehicle visits every (u, theta) pair with the time weight dt/du / period (uniform
+in theta), so a profile I(u, theta) changes the elements by T * mean_{u,theta}(b I). With s = 1/T
+the least T is the linear programme
+
+    maximise s  subject to  mean(b I) = Delta_0 s + Delta_1,  I_lo(u, theta) <= I <= I_hi(u, theta),
+
+where Delta(T) = Delta_0 + Delta_1 T is the change the precise guidance asks for (the target's and
+the vehicle's own J2 drift over T make it linear in T: ``j2_targeting.own_drift``/``_change``), and
+[I_lo, I_hi] is the feasible band of ``tether_circuit.clip_current``: |I| <= I_max and the supply's
+peak power I (I R - V_emf) <= P_max. Free elements (``argp``, ``raan``) are not constrained. For a
+near-circular orbit the e-vector rows take the guidance's form (the apsidal rotation over T,
+``e_vector_propagation``), and the mid-transfer elements move with T: both are fixed by a secant
+iteration on T (``_secant_fixed_point``), the LP solved at each step (scipy's HiGHS).
+
+Variants: a current depending on u only (the band the intersection over theta, the rates the mean
+over theta) and no power limit (the band [-I_max, I_max]). It is a bound of the averaged problem
+at one set of elements: the elements' motion along the transfer and the short-period terms are
+not in it. Units: km, s, rad, A, V, W.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from edt_sim.core.mean_elements import mean_elements
+from edt_sim.core.numerical_average import force_grid, gauss_rates
+from edt_sim.core.tether_circuit import power_interval_a
+from scipy.optimize import linprog
+
+from edt_guidance.core.j2_targeting import (
+    FREE_INDEX,
+    AwareOptions,
+    MovingTarget,
+    PlantModel,
+    _advance_mean,
+    _change,
+    _secant_fixed_point,
+    e_vector_propagation,
+    kept_indices,
+    measured_offsets,
+    own_drift,
+    use_nodal,
+)
+from edt_guidance.core.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
+
+DAY_S: float = 86400.0
+NODAL_NAMES: tuple[str, ...] = ("a_km", "e (e-vector x)", "argp_deg (e-vector y)", "i_deg", "raan_deg")
+"""Names of the rows in the nodal (e-vector) form, for error messages."""
+VARIANTS: tuple[tuple[str, bool, bool], ...] = (
+    ("bound", True, True), ("bound_u_only", False, True),
+    ("bound_no_power_limit", True, False), ("bound_u_only_no_power_limit", False, False))
+"""(name, the current may follow theta, the power limit holds) of each bound computed."""
+
+
+@dataclass(frozen=True)
+class BoundGrid:
+    """The (u, theta) grid of the average."""
+
+    n_u: int = 96
+    """Argument-of-latitude (true-anomaly) nodes over one orbit [-]."""
+    n_theta: int = 16
+    """Earth rotation angles over a sidereal day [-]."""
+    tol: float = 1e-9
+    """Relative change of T between iterations at which the iteration stops [-]."""
+    iterations: int = 40
+
+
+@dataclass(frozen=True)
+class RateGrid:
+    """Element rates per ampere and the current band on the grid (rows as ``gauss_rates``)."""
+
+    rates: np.ndarray
+    """(n_theta, n_u, 5): b(u, theta) [element/s per A] times the node's time share."""
+    lo_a: np.ndarray
+    """(n_theta, n_u) lower end of the band [A]."""
+    hi_a: np.ndarray
+
+
+@dataclass(frozen=True)
+class PosedChange:
+    """The change the guidance asks for over a TOF, and the elements the rates are taken at."""
+
+    delta: np.ndarray
+    """Paper order (a, e, omega, i, Omega); nodal: the e-vector's change in rows 1, 2."""
+    row_map: np.ndarray
+    """5 x 5: the change over T is T * row_map @ (the averaged rates)."""
+    mid: np.ndarray
+    """Mid-transfer mean elements [a, e, i, Omega, omega]."""
+    t_mid_s: float
+
+
+@dataclass(frozen=True)
+class VariantBound:
+    """One bound: its TOF, the change it was solved for and where."""
+
+    tof_s: float
+    posed: PosedChange
+    iterations: int
+
+
+@dataclass(frozen=True)
+class TimeBound:
+    """All variants (``VARIANTS``) at the start state."""
+
+    variants: dict[str, VariantBound]
+    keep: tuple[int, ...]
+    nodal: bool
+    grid: BoundGrid
+    mean_start: np.ndarray
+
+
+def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, nodal: bool,
+              power_limited: bool) -> RateGrid:
+    """b(u, theta) weighted by time, and the band of currents within the limits, at ``mid``."""
+    geo, weight, _, force, emf = force_grid(np.asarray(mid[:5], dtype=float), t_s, model.params,
+                                            model.env, grid.n_u, grid.n_theta, nodal, True)
+    rates = gauss_rates(np.asarray(mid[:5], dtype=float), model.params[0], geo, force, nodal)
+    rates = rates * (weight[None, :, None] / grid.n_theta)
+    i_max = model.current_limit_a
+    lo = np.full(emf.shape, -i_max)
+    hi = np.full(emf.shape, i_max)
+    if power_limited and model.power_limit_w < math.inf:
+        for j, k in np.ndindex(emf.shape):
+            p_lo, p_hi = power_interval_a(float(emf[j, k]), model.resistance_ohm, model.power_limit_w)
+            lo[j, k] = max(p_lo, -i_max)
+            hi[j, k] = min(p_hi, i_max)
+    return RateGrid(rates, lo, hi)
+
+
+def pose_change(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
+                tof_s: float, keep: tuple[int, ...], nodal: bool) -> PosedChange:
+    """The change over ``tof_s`` as ``j2_targeting.solve_aware`` poses it for the whole transfer
+    (segment fraction 1): the target where it is at the end minus the vehicle's own drift."""
+    goal = target.at(t_s + tof_s, model)
+    delta = _change(mean, goal, own_drift(mean, goal, tof_s, model))
+    delta[[k for k in range(5) if k not in keep]] = 0.0
+    mid = _advance_mean(mean, delta, 0.5, 0.5 * tof_s, model)
+    row_map = np.eye(5)
+    if nodal:
+        rot, prop = e_vector_propagation(mean, goal, tof_s, model)
+        e0 = float(mean[1]) * np.array([math.cos(mean[4]), math.sin(mean[4])])
+        e_goal = float(goal[1]) * np.array([math.cos(goal[4]), math.sin(goal[4])])
+        delta[1:3] = e_goal - rot @ e0
+        row_map[1:3, 1:3] = prop / tof_s
+    return PosedChange(delta, row_map, mid, t_s + 0.5 * tof_s)
+
+
+def _lp_max_rate_scale(a_eq: np.ndarray, d0: np.ndarray, d1: np.ndarray, lo: np.ndarray,
+                       hi: np.ndarray) -> float | None:
+    """max s >= 0 [1/s] with a_eq I = d0 s + d1 and lo <= I <= hi; None if infeasible, inf if
+    unbounded. The rows are scaled to unit size and s is solved in 1/day."""
+    scale = np.max(np.abs(a_eq), axis=1) * max(float(np.max(np.abs(hi))), float(np.max(np.abs(lo))))
+    scale = np.where(scale > 0.0, scale, np.maximum(np.abs(d0) / DAY_S + np.abs(d1), 1e-300))
+    a_rows = np.hstack([a_eq, -(d0 / DAY_S)[:, None]]) / scale[:, None]
+    cost = np.zeros(a_rows.shape[1])
+    cost[-1] = -1.0
+    bounds = np.column_stack([np.append(lo, 0.0), np.append(hi, np.inf)])
+    res = linprog(cost, A_eq=a_rows, b_eq=d1 / scale, bounds=bounds, method="highs")
+    if res.status == 3:
+        return math.inf
+    if res.status != 0:
+        return None
+    return float(res.x[-1]) / DAY_S
+
+
+def _lp_rows(grid: RateGrid, posed: PosedChange, keep: tuple[int, ...],
+             follow_theta: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(a_eq, lo, hi) over the variables: I at every (theta, u), or at every u (the band the
+    intersection over theta, the rates summed over it)."""
+    rates = np.einsum("rc,jkc->rjk", posed.row_map, grid.rates)[list(keep)]
+    if follow_theta:
+        return rates.reshape(len(keep), -1), grid.lo_a.ravel(), grid.hi_a.ravel()
+    return rates.sum(axis=1), grid.lo_a.max(axis=0), grid.hi_a.min(axis=0)
+
+
+def _unreachable(a_eq: np.ndarray, d0: np.ndarray, d1: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                 keep: tuple[int, ...], nodal: bool, tof_s: float) -> GuidanceRequestError:
+    """The error naming the element that no current within the band can change as asked (each
+    alone first; else the targeted ones together)."""
+    names = NODAL_NAMES if nodal else CHANGE_NAMES
+    for row, k in enumerate(keep):
+        s = _lp_max_rate_scale(a_eq[row:row + 1], d0[row:row + 1], d1[row:row + 1], lo, hi)
+        if s is None or s <= 0.0:
+            return GuidanceRequestError(names[k], "unreachable: no current within the limits "
+                                        "changes it as asked (at the mid-transfer elements, "
+                                        f"TOF guess {tof_s / 3600.0:.4g} h)")
+    return GuidanceRequestError("change", "unreachable: no current within the limits makes the "
+                                f"targeted changes ({', '.join(names[k] for k in keep)}) together")
+
+
+def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
+              keep: tuple[int, ...], nodal: bool, grid: BoundGrid, follow_theta: bool,
+              power_limited: bool, tof_guess_s: float = 10.0 * DAY_S) -> VariantBound:
+    """The least TOF of one variant: the LP at the change and mid-transfer elements of the TOF,
+    iterated to the fixed point (the change's linear part in T is in the LP itself)."""
+    tof = tof_guess_s
+    history: list[tuple[float, float]] = []
+    for iteration in range(1, grid.iterations + 1):
+        posed = pose_change(mean, t_s, target, model, tof, keep, nodal)
+        step = 1e-6 * tof
+        d1 = (pose_change(mean, t_s, target, model, tof + step, keep, nodal).delta - posed.delta) / step
+        d0 = posed.delta - d1 * tof
+        rows = _lp_rows(rate_grid(posed.mid, posed.t_mid_s, model, grid, nodal, power_limited),
+                        posed, keep, follow_theta)
+        d0k, d1k = d0[list(keep)], d1[list(keep)]
+        if not (np.any(d0k != 0.0) or np.any(np.abs(d1k) > 0.0)):
+            raise GuidanceRequestError("change", "empty request: every targeted change is zero")
+        s = _lp_max_rate_scale(*rows[:1], d0k, d1k, *rows[1:])
+        if s is None or s <= 0.0:
+            raise _unreachable(rows[0], d0k, d1k, rows[1], rows[2], keep, nodal, tof)
+        new = 1.0 / s
+        if abs(new - tof) <= grid.tol * new:
+            return VariantBound(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration)
+        history.append((tof, new))
+        tof = _secant_fixed_point(history)
+        if not tof > 0.0:
+            tof = new
+    raise GuidanceRequestError("change", f"the bound's iteration on T did not converge in "
+                               f"{grid.iterations} steps (last {tof / 3600.0:.6g} h)")
+
+
+def targeted_indices(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
+                     free: tuple[str, ...], nodal: bool) -> tuple[int, ...]:
+    """The rows the guidance steers (``solve_aware``): not free and controllable here."""
+    if nodal:
+        dropped = uncontrollable_elements(1.0, float(mean[2]))
+        return tuple(k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in free})
+    goal = target.at(t_s + DAY_S, model)
+    delta = _change(mean, goal, own_drift(mean, goal, DAY_S, model))
+    return tuple(kept_indices(mean, free, delta, strict=True))
+
+
+def time_bound(state: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
+               free: tuple[str, ...] = (), grid: BoundGrid = BoundGrid(),
+               variants: tuple[tuple[str, bool, bool], ...] = VARIANTS) -> TimeBound:
+    """Every bound of ``variants`` for the transfer from the inertial ``state`` at ``t_s`` (mean
+    elements and measured own-drift offsets as the precise guidance's first plan takes them)."""
+    mean = mean_elements(np.asarray(state, dtype=float), t_s, model.params, model.env)
+    model = measured_offsets(state, t_s, model, mean)
+    nodal = use_nodal(mean, target, AwareOptions(free=free))
+    keep = targeted_indices(mean, t_s, target, model, free, nodal)
+    out: dict[str, VariantBound] = {}
+    guess = 10.0 * DAY_S
+    for name, follow_theta, power_limited in variants:
+        out[name] = least_tof(mean, t_s, target, model, keep, nodal, grid, follow_theta,
+                              power_limited, guess)
+        guess = out[name].tof_s
+    return TimeBound(out, keep, nodal, grid, mean)
