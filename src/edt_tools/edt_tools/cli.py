@@ -152,12 +152,14 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
 
 
 def main(argv: list[str] | None = None) -> int:
+    from edt_tools.bound_command import add_bound_parser
     from edt_tools.report import add_report_parser
     from edt_tools.transfer import add_transfer_parser
 
     def extra(sub: argparse._SubParsersAction) -> None:
         add_transfer_parser(sub)
         add_report_parser(sub)
+        add_bound_parser(sub)
 
     parser = build_parser(extra)
     args = parser.parse_args(argv)
