@@ -28,8 +28,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from edt_sim.core.environment import ENV_OMEGA, ENV_THETA0
 from edt_sim.core.mean_elements import mean_elements
-from edt_sim.core.numerical_average import force_grid, gauss_rates
+from edt_sim.core.numerical_average import emf_grid_v, force_grid, gauss_rates
 from edt_sim.core.tether_circuit import power_interval_a
 from scipy.optimize import linprog
 
@@ -56,6 +57,10 @@ VARIANTS: tuple[tuple[str, bool, bool], ...] = (
     ("bound", True, True), ("bound_u_only", False, True),
     ("bound_no_power_limit", True, False), ("bound_u_only_no_power_limit", False, False))
 """(name, the current may follow theta, the power limit holds) of each bound computed."""
+ROUND_OFF: float = 1e-12
+"""Relative size of a change that counts as zero (a: times a; e and angles: absolute) [-]."""
+BAND_THETA_FACTOR: int = 4
+"""Earth rotation angles of the u-only band's intersection, per angle of the grid [-]."""
 
 
 @dataclass(frozen=True)
@@ -80,6 +85,9 @@ class RateGrid:
     lo_a: np.ndarray
     """(n_theta, n_u) lower end of the band [A]."""
     hi_a: np.ndarray
+    band_u_lo_a: np.ndarray
+    """(n_u,) the band of a current depending on u only: the intersection over theta [A]."""
+    band_u_hi_a: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -115,22 +123,50 @@ class TimeBound:
     mean_start: np.ndarray
 
 
+def grid_time_s(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid) -> float:
+    """``t_s`` moved by less than a day / n_theta so that the grid's Earth rotation angles sit at
+    fixed angles from the orbit's node: the grid then samples the same relative longitudes whatever
+    the TOF (else the sampling noise of a coarse grid makes the bound jump with T)."""
+    omega_e = model.env[ENV_OMEGA]
+    if model.env.size <= 1 or not omega_e > 0.0:
+        return t_s
+    step = 2.0 * math.pi / grid.n_theta
+    phase = model.env[ENV_THETA0] + omega_e * t_s - float(mid[3])
+    return t_s - (phase - step * round(phase / step)) / omega_e
+
+
 def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, nodal: bool,
               power_limited: bool) -> RateGrid:
-    """b(u, theta) weighted by time, and the band of currents within the limits, at ``mid``."""
-    geo, weight, _, force, emf = force_grid(np.asarray(mid[:5], dtype=float), t_s, model.params,
-                                            model.env, grid.n_u, grid.n_theta, nodal, True)
-    rates = gauss_rates(np.asarray(mid[:5], dtype=float), model.params[0], geo, force, nodal)
+    """b(u, theta) weighted by time, and the band of currents within the limits, at ``mid``.
+
+    The band of the u-only variant (``band_u_*``) is the intersection over ``BAND_THETA_FACTOR``
+    times more Earth rotation angles: a minimum over a coarse sample overstates it."""
+    at = np.asarray(mid[:5], dtype=float)
+    t_grid = grid_time_s(at, t_s, model, grid)
+    geo, weight, _, force, emf = force_grid(at, t_grid, model.params, model.env, grid.n_u,
+                                            grid.n_theta, nodal, True)
+    rates = gauss_rates(at, model.params[0], geo, force, nodal)
     rates = rates * (weight[None, :, None] / grid.n_theta)
+    lo, hi = _band_a(emf, model, power_limited)
+    nu = 2.0 * math.pi * np.arange(grid.n_u) / grid.n_u
+    fine = emf_grid_v(at, at[4:5], nu, t_grid, model.params, model.env,
+                      BAND_THETA_FACTOR * grid.n_theta)[:, 0, :]
+    lo_u, hi_u = _band_a(fine, model, power_limited)
+    return RateGrid(rates, lo, hi, np.maximum(lo_u.max(axis=0), lo.max(axis=0)),
+                    np.minimum(hi_u.min(axis=0), hi.min(axis=0)))
+
+
+def _band_a(emf: np.ndarray, model: PlantModel, power_limited: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) [A] of the currents within |I| <= I_max and, if ``power_limited``, P <= P_max."""
     i_max = model.current_limit_a
     lo = np.full(emf.shape, -i_max)
     hi = np.full(emf.shape, i_max)
     if power_limited and model.power_limit_w < math.inf:
-        for j, k in np.ndindex(emf.shape):
-            p_lo, p_hi = power_interval_a(float(emf[j, k]), model.resistance_ohm, model.power_limit_w)
-            lo[j, k] = max(p_lo, -i_max)
-            hi[j, k] = min(p_hi, i_max)
-    return RateGrid(rates, lo, hi)
+        for index in np.ndindex(emf.shape):
+            p_lo, p_hi = power_interval_a(float(emf[index]), model.resistance_ohm, model.power_limit_w)
+            lo[index] = max(p_lo, -i_max)
+            hi[index] = min(p_hi, i_max)
+    return lo, hi
 
 
 def pose_change(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
@@ -176,7 +212,7 @@ def _lp_rows(grid: RateGrid, posed: PosedChange, keep: tuple[int, ...],
     rates = np.einsum("rc,jkc->rjk", posed.row_map, grid.rates)[list(keep)]
     if follow_theta:
         return rates.reshape(len(keep), -1), grid.lo_a.ravel(), grid.hi_a.ravel()
-    return rates.sum(axis=1), grid.lo_a.max(axis=0), grid.hi_a.min(axis=0)
+    return rates.sum(axis=1), grid.band_u_lo_a, grid.band_u_hi_a
 
 
 def _unreachable(a_eq: np.ndarray, d0: np.ndarray, d1: np.ndarray, lo: np.ndarray, hi: np.ndarray,
@@ -209,12 +245,16 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
         rows = _lp_rows(rate_grid(posed.mid, posed.t_mid_s, model, grid, nodal, power_limited),
                         posed, keep, follow_theta)
         d0k, d1k = d0[list(keep)], d1[list(keep)]
-        if not (np.any(d0k != 0.0) or np.any(np.abs(d1k) > 0.0)):
-            raise GuidanceRequestError("change", "empty request: every targeted change is zero")
+        size = np.array([ROUND_OFF * (float(mean[0]) if k == 0 else 1.0) for k in keep])
+        if np.all(np.abs(d0k) <= size) and np.all(np.abs(d1k) * tof <= size):
+            raise GuidanceRequestError("change", "empty request: every targeted change is zero "
+                                       "(to round-off)")
         s = _lp_max_rate_scale(*rows[:1], d0k, d1k, *rows[1:])
         if s is None or s <= 0.0:
             raise _unreachable(rows[0], d0k, d1k, rows[1], rows[2], keep, nodal, tof)
         new = 1.0 / s
+        if not new > 0.0:
+            raise GuidanceRequestError("change", "the targeted change needs no time: nothing to do")
         if abs(new - tof) <= grid.tol * new:
             return VariantBound(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration)
         history.append((tof, new))

@@ -1,0 +1,182 @@
+"""``edt bound``: the LP lower bound on the flight time within the current and power limits.
+
+Truths: closed forms on the paper's aligned dipole and a circular equatorial orbit, where the along-
+track force per ampere has one sign all around the orbit, so the optimum of a pure change of a is
+the band's end with that sign at every point: TOF = Delta a / (mean da/dt at that end). The rate
+is written here from Gauss's equation and the dipole (Eq. 3), the band from the roots of
+I (I R - V_emf) = P_max; both are taken at the mid-transfer elements, as the bound is. Also: the
+grid's convergence on the Landsat rendezvous at 5 kW, an unreachable change (the target's J2 drift
+outruns the tether's authority) named, and bad input refused with exit 2 and one line.
+"""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+from edt_guidance.core.j2_targeting import MovingTarget, PlantModel
+from edt_guidance.core.planner import GuidanceRequestError
+from edt_guidance.core.time_bound import BoundGrid, time_bound
+from edt_sim.core.elements import elements_to_cartesian
+from edt_sim.core.environment import Environment
+from edt_tools.bound_command import scenario_bound
+from edt_tools.cli import main as edt_main
+from edt_tools.scenario import load_scenario
+
+MU = 398600.4418
+MU_M = 8.0e6  # T km^3, the paper's dipole moment
+L_KM, MASS_KG, I_MAX, R_OHM = 15.0, 1000.0, 5.0, 280.0
+IDEAL = Environment(gravity="point", field="aligned_dipole", plasma="inertial")
+GRID = BoundGrid(n_u=48, n_theta=4)
+
+
+def _model(power_limit_w: float) -> PlantModel:
+    return PlantModel.build(IDEAL, MASS_KG, L_KM, I_MAX, R_OHM, power_limit_w)
+
+
+def _state(a_km: float) -> np.ndarray:
+    r, v = elements_to_cartesian(np.array([a_km, 0.0, 0.0, 0.0, 0.0, 0.0]), MU)
+    return np.concatenate([r, v])
+
+
+def _dipole_b_t(r: np.ndarray) -> np.ndarray:
+    """Eq. 3, the dipole along -z: B = (mu_m / r^3) (e_m - 3 (e_m . e_r) e_r) [T]."""
+    e_m = np.array([0.0, 0.0, -1.0])
+    rn = np.linalg.norm(r)
+    e_r = r / rn
+    return MU_M / rn**3 * (e_m - 3.0 * (e_m @ e_r) * e_r)
+
+
+def _circular_equatorial(a_km: float, nodes: int = 360) -> tuple[float, float]:
+    """(mean da/dt per ampere of the sign of S [km/s/A], V_emf [V]) on the circular equatorial
+    orbit of radius a: da/dt = 2 a^2 / h S (Gauss, p = r), by quadrature over u."""
+    v = math.sqrt(MU / a_km)
+    h = a_km * v
+    rates, emfs = [], []
+    for u in np.linspace(0.0, 2.0 * math.pi, nodes, endpoint=False):
+        e_r = np.array([math.cos(u), math.sin(u), 0.0])
+        e_s = np.array([-math.sin(u), math.cos(u), 0.0])
+        b = _dipole_b_t(a_km * e_r)
+        s_per_a = L_KM / MASS_KG * np.cross(e_r, b) @ e_s  # km/s^2 per A
+        rates.append(abs(2.0 * a_km**2 / h * s_per_a))
+        emfs.append(1e6 * L_KM * np.cross(v * e_s, b) @ e_r)
+    return float(np.mean(rates)), float(np.mean(emfs))
+
+
+def _bound_of(a0_km: float, delta_a_km: float, power_limit_w: float, **kwargs):
+    target = MovingTarget(np.array([a0_km + delta_a_km, 0.0, 0.0, 0.0, 0.0]), drift=False)
+    return time_bound(_state(a0_km), 0.0, target, _model(power_limit_w), grid=GRID, **kwargs)
+
+
+@pytest.mark.parametrize("a0_km,delta_a_km", [(6878.0, 200.0), (6878.0, -150.0), (7500.0, 50.0)],
+                         ids=["raise", "lower", "raise-high"])
+def test_pure_a_change_without_power_limit_is_the_current_limit_closed_form(a0_km, delta_a_km) -> None:
+    bound = _bound_of(a0_km, delta_a_km, math.inf)
+    rate, _ = _circular_equatorial(a0_km + 0.5 * delta_a_km)
+    expected_s = abs(delta_a_km) / (I_MAX * rate)
+    for name, variant in bound.variants.items():
+        np.testing.assert_allclose(variant.tof_s, expected_s, rtol=1e-9, err_msg=name)
+
+
+@pytest.mark.parametrize("delta_a_km,power_w", [(200.0, 5000.0), (200.0, 1000.0), (-150.0, 5000.0)],
+                         ids=["raise-5kW", "raise-1kW", "lower-5kW"])
+def test_pure_a_change_at_the_power_limit_is_the_band_end_closed_form(delta_a_km, power_w) -> None:
+    """V_emf < 0 all around (prograde, dipole along -z): raising (I > 0) runs against the EMF and
+    sits on the power root (V + sqrt(V^2 + 4 R P)) / 2R; lowering harvests and sits on -I_max."""
+    a0 = 6878.0
+    bound = _bound_of(a0, delta_a_km, power_w)
+    rate, emf = _circular_equatorial(a0 + 0.5 * delta_a_km)
+    assert emf < -I_MAX * R_OHM, "the lowering side's power root is beyond -I_max"
+    band_end = ((emf + math.sqrt(emf * emf + 4.0 * R_OHM * power_w)) / (2.0 * R_OHM)
+                if delta_a_km > 0.0 else I_MAX)
+    assert band_end < I_MAX or delta_a_km < 0.0
+    expected_s = abs(delta_a_km) / (min(band_end, I_MAX) * rate)
+    for name in ("bound", "bound_u_only"):
+        np.testing.assert_allclose(bound.variants[name].tof_s, expected_s, rtol=1e-9, err_msg=name)
+    for name in ("bound_no_power_limit", "bound_u_only_no_power_limit"):
+        np.testing.assert_allclose(bound.variants[name].tof_s, abs(delta_a_km) / (I_MAX * rate),
+                                   rtol=1e-9, err_msg=name)
+
+
+CONVERGENCE_RTOL = 0.005
+"""Halving the grid step (48 x 8 -> 96 x 16) moves the Landsat 5 kW bound by less than this."""
+
+
+def test_grid_convergence_on_landsat_5kw() -> None:
+    scenario = load_scenario(name="landsat_realistic_5kw")
+    coarse = scenario_bound(scenario, BoundGrid(n_u=48, n_theta=8))
+    fine = scenario_bound(scenario, BoundGrid(n_u=96, n_theta=16))
+    for name, variant in fine.variants.items():
+        change = abs(coarse.variants[name].tof_s / variant.tof_s - 1.0)
+        assert change < CONVERGENCE_RTOL, f"{name}: {change:.2e}"
+    # the power limit and a current that cannot follow the Earth's rotation only cost time
+    tof = {name: v.tof_s for name, v in fine.variants.items()}
+    assert tof["bound_no_power_limit"] <= tof["bound"] <= tof["bound_u_only"]
+    assert tof["bound_u_only_no_power_limit"] <= tof["bound_u_only"]
+    assert 900.0 * 3600.0 < tof["bound"] < 1050.0 * 3600.0  # docs/realistic.md: 968 h
+
+
+UNREACHABLE = {"name": "unreachable_raan",
+               "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 0.001,
+                           "tether_resistance_ohm": 280},
+               "initial": {"a_km": 6878, "e": 0.01, "i_deg": 50, "raan_deg": 0, "argp_deg": 30,
+                           "nu_deg": 0},
+               "change": {"a_km": 100, "e": 0, "i_deg": 0, "raan_deg": 5, "argp_deg": 0},
+               "environment": {"gravity": "j2", "field": "aligned_dipole", "plasma": "inertial"},
+               "guidance": {"mode": "precise", "free": ["argp"]}}
+
+
+def test_unreachable_change_names_the_element(tmp_path) -> None:
+    """The higher target drifts in Omega more slowly than the vehicle, away from it (Delta Omega > 0
+    and growing with T): at 1 mA no current closes it."""
+    config = tmp_path / "scenario.yaml"
+    config.write_text(yaml.safe_dump(UNREACHABLE))
+    with pytest.raises(GuidanceRequestError) as err:
+        scenario_bound(load_scenario(path=str(config)), GRID)
+    assert err.value.field == "raan_deg", str(err.value)
+    assert "unreachable" in err.value.reason
+
+
+def _bad(tmp_path, mutate) -> list[str]:
+    data = json.loads(json.dumps(UNREACHABLE))
+    mutate(data)
+    config = tmp_path / "scenario.yaml"
+    config.write_text(yaml.safe_dump(data))
+    return ["--config", str(config)]
+
+
+BAD_INPUT = [
+    ("unknown-scenario", lambda tmp: ["--scenario", "nope"], "edt bound: error: scenario"),
+    ("unreachable", lambda tmp: _bad(tmp, lambda d: None), "edt bound: error: raan_deg: unreachable"),
+    ("nan-eccentricity", lambda tmp: _bad(tmp, lambda d: d["initial"].update(e=float("nan"))),
+     "edt bound: error: initial.e"),
+    ("zero-change", lambda tmp: _bad(tmp, lambda d: d.update(
+        change={"a_km": 0}, environment={"gravity": "point"}, vehicle={"mass_kg": 1000,
+                                                                       "tether_length_km": 15,
+                                                                       "current_limit_A": 5})),
+     "edt bound: error: change"),
+]
+
+
+@pytest.mark.parametrize("case,argv,start", BAD_INPUT, ids=[c[0] for c in BAD_INPUT])
+def test_bad_input_exits_2_with_one_line_and_no_file(case, argv, start, tmp_path, capsys) -> None:
+    out = tmp_path / "bound.json"
+    code = edt_main(["bound", *argv(tmp_path), "--json", str(out)])
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert code == 2, f"{case}: exit {code}, {err}"
+    assert len(err) == 1, f"{case}: {err}"
+    assert err[0].startswith(start), f"{case}: {err[0]}"
+    assert not out.exists(), case
+
+
+def test_json_keys(tmp_path, capsys) -> None:
+    out = tmp_path / "bound.json"
+    assert edt_main(["bound", "--scenario", "orbit_raising", "--n-u", "48", "--n-theta", "2",
+                     "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    for key in ("bound_h", "bound_u_only_h", "bound_no_power_limit_h", "grid", "change",
+                "elements_mid", "targeted"):
+        assert key in data, key
+    assert data["grid"] == {"n_u": 48, "n_theta": 2}
+    assert "least flight time" in capsys.readouterr().out
