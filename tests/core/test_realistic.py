@@ -146,7 +146,8 @@ def test_scenario_errors_name_the_field(patch: dict, field: str) -> None:
 
 
 @pytest.mark.parametrize("name", ["landsat_realistic", "landsat_realistic_5kw", "orbit_raising_realistic",
-                                  "orbit_raising_realistic_2kw", "inclination_change_realistic"])
+                                  "orbit_raising_realistic_2kw", "inclination_change_realistic",
+                                  "inclination_change_realistic_2kw"])
 def test_shipped_realistic_scenarios(name: str) -> None:
     sc = load_scenario(name)
     assert sc.environment == Environment(gravity="j2", field="igrf", igrf_degree=13,
