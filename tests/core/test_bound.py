@@ -15,13 +15,14 @@ import math
 import numpy as np
 import pytest
 import yaml
-from edt_guidance.core.j2_targeting import MovingTarget, PlantModel
+from edt_guidance.core.j2_targeting import AwareOptions, MovingTarget, PlantModel, solve_aware
 from edt_guidance.core.planner import GuidanceRequestError
 from edt_guidance.core.time_bound import BoundGrid, time_bound
 from edt_sim.core.elements import elements_to_cartesian
 from edt_sim.core.environment import Environment
 from edt_tools.bound_command import scenario_bound
 from edt_tools.cli import main as edt_main
+from edt_tools.flight import fly
 from edt_tools.scenario import load_scenario
 
 MU = 398600.4418
@@ -180,3 +181,27 @@ def test_json_keys(tmp_path, capsys) -> None:
         assert key in data, key
     assert data["grid"] == {"n_u": 48, "n_theta": 2}
     assert "least flight time" in capsys.readouterr().out
+
+
+def test_the_change_is_the_one_the_precise_guidance_poses() -> None:
+    """At the bound's TOF the LP's change (with the Landsat target's J2 drift and the e-vector's
+    apsidal rotation) is the one ``solve_aware`` asks of the tether for that TOF."""
+    scenario = load_scenario(name="landsat_realistic")
+    bound = scenario_bound(scenario, GRID)
+    main = bound.variants["bound"]
+    target = MovingTarget(np.asarray(scenario.target.elements, dtype=float), drift=True)
+    solution = solve_aware(bound.mean_start, 0.0, target, bound.model, AwareOptions(free=scenario.free),
+                           1.0, False, fixed_tof_s=main.tof_s)
+    keep = list(bound.keep)
+    np.testing.assert_allclose(main.posed.delta[keep], solution.delta[keep], rtol=1e-12, atol=1e-15)
+    assert abs(main.posed.delta[4]) > math.radians(5.0), "the target's drift is in the change"
+
+
+@pytest.mark.parametrize("name", ["orbit_raising", "inclination_change", "landsat"])
+def test_a_flight_within_the_limits_takes_longer_than_the_bound(name: str) -> None:
+    """The paper's law flown on the paper's plant (|I| <= I_max) cannot beat the bound."""
+    scenario = load_scenario(name=name)
+    flown_s = fly(scenario).flight_time_s
+    bound = scenario_bound(scenario, GRID)
+    for variant, value in bound.variants.items():
+        assert value.tof_s < flown_s, f"{name} {variant}: {value.tof_s / 3600:.1f} h"

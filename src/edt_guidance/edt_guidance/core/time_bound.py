@@ -121,6 +121,8 @@ class TimeBound:
     nodal: bool
     grid: BoundGrid
     mean_start: np.ndarray
+    model: PlantModel
+    """The plant model with the measured own-drift offsets the change was posed with."""
 
 
 def grid_time_s(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid) -> float:
@@ -291,4 +293,4 @@ def time_bound(state: np.ndarray, t_s: float, target: MovingTarget, model: Plant
         out[name] = least_tof(mean, t_s, target, model, keep, nodal, grid, follow_theta,
                               power_limited, guess)
         guess = out[name].tof_s
-    return TimeBound(out, keep, nodal, grid, mean)
+    return TimeBound(out, keep, nodal, grid, mean, model)
