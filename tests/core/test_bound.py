@@ -95,6 +95,13 @@ def test_pure_a_change_at_the_power_limit_is_the_band_end_closed_form(delta_a_km
     expected_s = abs(delta_a_km) / (min(band_end, I_MAX) * rate)
     for name in ("bound", "bound_u_only"):
         np.testing.assert_allclose(bound.variants[name].tof_s, expected_s, rtol=1e-9, err_msg=name)
+    main = bound.variants["bound"]
+    if delta_a_km > 0.0:  # on the power root all the time: P = P_max
+        np.testing.assert_allclose(main.mean_power_w, power_w, rtol=1e-9)
+        np.testing.assert_allclose(main.energy_j, power_w * expected_s, rtol=1e-9)
+    else:  # with the EMF at -I_max: harvesting I (I R - V) < 0
+        np.testing.assert_allclose(main.mean_power_w, -I_MAX * (-I_MAX * R_OHM - emf), rtol=1e-9)
+        assert main.mean_power_w < 0.0
     for name in ("bound_no_power_limit", "bound_u_only_no_power_limit"):
         np.testing.assert_allclose(bound.variants[name].tof_s, abs(delta_a_km) / (I_MAX * rate),
                                    rtol=1e-9, err_msg=name)
@@ -205,3 +212,25 @@ def test_a_flight_within_the_limits_takes_longer_than_the_bound(name: str) -> No
     bound = scenario_bound(scenario, GRID)
     for variant, value in bound.variants.items():
         assert value.tof_s < flown_s, f"{name} {variant}: {value.tof_s / 3600:.1f} h"
+
+
+@pytest.mark.parametrize("name", ["landsat_realistic_5kw", "orbit_raising_realistic_2kw"])
+def test_the_optimum_is_bang_bang_on_the_costates_and_within_both_limits(name: str) -> None:
+    """The bound's optimum sits at the end of the band that the sign of lambda . b picks, except
+    on at most one grid point per targeted row (an LP vertex); P = I (I R - V_emf) <= P_max and
+    |I| <= I_max on every point."""
+    scenario = load_scenario(name=name)
+    bound = scenario_bound(scenario, GRID)
+    veh = scenario.vehicle
+    for variant, v in bound.variants.items():
+        lo, hi = v.band_a
+        picked = np.where(v.switching > 0.0, hi, lo)
+        columns = v.current_a if variant in ("bound", "bound_no_power_limit") else v.current_a[:1]
+        off = np.abs(columns - (picked if columns.shape == picked.shape else picked[:1])) > 1e-7
+        assert np.count_nonzero(off) <= len(bound.keep), f"{variant}: {np.count_nonzero(off)}"
+        assert np.all(np.abs(v.current_a) <= veh.current_limit_a * (1.0 + 1e-12)), variant
+        power = v.current_a * (v.current_a * veh.resistance_ohm - v.rates.emf_v)
+        limit = veh.power_limit_w if "no_power" not in variant else math.inf
+        assert np.all(power <= limit * (1.0 + 1e-9)), f"{variant}: {power.max()}"
+        np.testing.assert_allclose(v.peak_power_w, power.max(), err_msg=variant)
+        assert v.at_band_end_share > 0.9, variant

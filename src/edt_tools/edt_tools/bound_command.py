@@ -56,9 +56,15 @@ def bound_json(scenario: Scenario, bound: TimeBound, wall_s: float) -> dict:
     data = {"scenario": scenario.name}
     data.update({f"{name}_h": bound.variants[name].tof_s / 3600.0 for name, _, _ in VARIANTS})
     data["grid"] = {"n_u": bound.grid.n_u, "n_theta": bound.grid.n_theta}
-    data["iterations"] = {name: v.iterations for name, v in bound.variants.items()}
+    keys = NODAL_KEYS if bound.nodal else CHANGE_NAMES
+    data["variants"] = {name: {
+        "tof_h": v.tof_s / 3600.0, "iterations": v.iterations,
+        "mean_power_W": v.mean_power_w, "peak_power_W": v.peak_power_w,
+        "energy_kWh": v.energy_j / 3.6e6, "at_band_end_share": v.at_band_end_share,
+        "costates": {keys[k]: float(c) for k, c in zip(bound.keep, v.costates, strict=True)},
+    } for name, v in bound.variants.items()}
     data["form"] = "e-vector (nodal)" if bound.nodal else "elements"
-    data["targeted"] = [(NODAL_KEYS if bound.nodal else CHANGE_NAMES)[k] for k in bound.keep]
+    data["targeted"] = [keys[k] for k in bound.keep]
     data["change"] = _change_json(main.posed.delta, bound.keep, bound.nodal)
     data["elements_start"] = results.elements_json(bound.mean_start[:5], with_nu=False)
     data["elements_mid"] = results.elements_json(main.posed.mid, with_nu=False)
@@ -81,6 +87,9 @@ def cmd_bound(args: argparse.Namespace) -> int:
               f"{args.n_u} x {args.n_theta} grid in u and the Earth's rotation, at the "
               "mid-transfer elements)")
         for name, _, _ in VARIANTS:
-            print(f"  {bound.variants[name].tof_s / 3600.0:9.1f} h  {VARIANT_LABELS[name]}")
+            v = bound.variants[name]
+            print(f"  {v.tof_s / 3600.0:9.1f} h  {VARIANT_LABELS[name]} (optimum: mean power "
+                  f"{v.mean_power_w / 1e3:.2f} kW, peak {v.peak_power_w / 1e3:.2f} kW, "
+                  f"energy {v.energy_j / 3.6e6:.0f} kWh)")
         print(f"  targeted ({data['form']}): {', '.join(data['targeted'])}")
     return 0

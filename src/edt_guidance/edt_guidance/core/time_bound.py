@@ -88,6 +88,10 @@ class RateGrid:
     band_u_lo_a: np.ndarray
     """(n_u,) the band of a current depending on u only: the intersection over theta [A]."""
     band_u_hi_a: np.ndarray
+    emf_v: np.ndarray
+    """(n_theta, n_u) the motional EMF [V]."""
+    share: np.ndarray
+    """(n_theta, n_u) the point's share of the time [-] (sums to 1)."""
 
 
 @dataclass(frozen=True)
@@ -110,6 +114,28 @@ class VariantBound:
     tof_s: float
     posed: PosedChange
     iterations: int
+    costates: np.ndarray
+    """lambda of the targeted rows (``keep``; the LP's duals), scaled so that lambda . Delta = 1:
+    the optimum sits at the band's upper end where lambda . b(u, theta) > 0, at its lower end
+    where it is < 0 (``switching``)."""
+    current_a: np.ndarray
+    """(n_theta, n_u) the optimum's current on the grid [A] (u only: the same for every theta)."""
+    mean_power_w: float
+    """Time-averaged supply power I (I R - V_emf) of the optimum [W] (< 0: harvesting)."""
+    peak_power_w: float
+    at_band_end_share: float
+    """Share of the time the optimum's current is at an end of the band [-]."""
+    switching: np.ndarray
+    """(n_theta, n_u) lambda . b(u, theta) times the point's time share (u only: summed over
+    theta) [-]: its sign picks the end of the band."""
+    band_a: tuple[np.ndarray, np.ndarray]
+    """(lo, hi), each (n_theta, n_u): the band the optimum was within [A]."""
+    rates: RateGrid
+
+    @property
+    def energy_j(self) -> float:
+        """Supply energy drawn over the bound's TOF, the integral of P dt [J]."""
+        return self.mean_power_w * self.tof_s
 
 
 @dataclass(frozen=True)
@@ -155,7 +181,8 @@ def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, n
                       BAND_THETA_FACTOR * grid.n_theta)[:, 0, :]
     lo_u, hi_u = _band_a(fine, model, power_limited)
     return RateGrid(rates, lo, hi, np.maximum(lo_u.max(axis=0), lo.max(axis=0)),
-                    np.minimum(hi_u.min(axis=0), hi.min(axis=0)))
+                    np.minimum(hi_u.min(axis=0), hi.min(axis=0)), emf,
+                    np.broadcast_to(weight[None, :] / grid.n_theta, emf.shape))
 
 
 def _band_a(emf: np.ndarray, model: PlantModel, power_limited: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -189,9 +216,19 @@ def pose_change(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
     return PosedChange(delta, row_map, mid, t_s + 0.5 * tof_s)
 
 
+@dataclass(frozen=True)
+class LpSolution:
+    """The LP's optimum: s = 1/T [1/s], the current on the variables [A] and the duals of the
+    (unscaled) equality rows."""
+
+    s: float
+    current_a: np.ndarray | None
+    duals: np.ndarray | None
+
+
 def _lp_max_rate_scale(a_eq: np.ndarray, d0: np.ndarray, d1: np.ndarray, lo: np.ndarray,
-                       hi: np.ndarray) -> float | None:
-    """max s >= 0 [1/s] with a_eq I = d0 s + d1 and lo <= I <= hi; None if infeasible, inf if
+                       hi: np.ndarray) -> LpSolution | None:
+    """max s >= 0 [1/s] with a_eq I = d0 s + d1 and lo <= I <= hi; None if infeasible, s = inf if
     unbounded. The rows are scaled to unit size and s is solved in 1/day."""
     scale = np.max(np.abs(a_eq), axis=1) * max(float(np.max(np.abs(hi))), float(np.max(np.abs(lo))))
     scale = np.where(scale > 0.0, scale, np.maximum(np.abs(d0) / DAY_S + np.abs(d1), 1e-300))
@@ -201,10 +238,10 @@ def _lp_max_rate_scale(a_eq: np.ndarray, d0: np.ndarray, d1: np.ndarray, lo: np.
     bounds = np.column_stack([np.append(lo, 0.0), np.append(hi, np.inf)])
     res = linprog(cost, A_eq=a_rows, b_eq=d1 / scale, bounds=bounds, method="highs")
     if res.status == 3:
-        return math.inf
+        return LpSolution(math.inf, None, None)
     if res.status != 0:
         return None
-    return float(res.x[-1]) / DAY_S
+    return LpSolution(float(res.x[-1]) / DAY_S, res.x[:-1], np.asarray(res.eqlin.marginals) / scale)
 
 
 def _lp_rows(grid: RateGrid, posed: PosedChange, keep: tuple[int, ...],
@@ -223,8 +260,8 @@ def _unreachable(a_eq: np.ndarray, d0: np.ndarray, d1: np.ndarray, lo: np.ndarra
     alone first; else the targeted ones together)."""
     names = NODAL_NAMES if nodal else CHANGE_NAMES
     for row, k in enumerate(keep):
-        s = _lp_max_rate_scale(a_eq[row:row + 1], d0[row:row + 1], d1[row:row + 1], lo, hi)
-        if s is None or s <= 0.0:
+        sol = _lp_max_rate_scale(a_eq[row:row + 1], d0[row:row + 1], d1[row:row + 1], lo, hi)
+        if sol is None or sol.s <= 0.0:
             return GuidanceRequestError(names[k], "unreachable: no current within the limits "
                                         "changes it as asked (at the mid-transfer elements, "
                                         f"TOF guess {tof_s / 3600.0:.4g} h)")
@@ -244,27 +281,47 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
         step = 1e-6 * tof
         d1 = (pose_change(mean, t_s, target, model, tof + step, keep, nodal).delta - posed.delta) / step
         d0 = posed.delta - d1 * tof
-        rows = _lp_rows(rate_grid(posed.mid, posed.t_mid_s, model, grid, nodal, power_limited),
-                        posed, keep, follow_theta)
         d0k, d1k = d0[list(keep)], d1[list(keep)]
         size = np.array([ROUND_OFF * (float(mean[0]) if k == 0 else 1.0) for k in keep])
         if np.all(np.abs(d0k) <= size) and np.all(np.abs(d1k) * tof <= size):
             raise GuidanceRequestError("change", "empty request: every targeted change is zero "
                                        "(to round-off)")
-        s = _lp_max_rate_scale(*rows[:1], d0k, d1k, *rows[1:])
-        if s is None or s <= 0.0:
+        rates = rate_grid(posed.mid, posed.t_mid_s, model, grid, nodal, power_limited)
+        rows = _lp_rows(rates, posed, keep, follow_theta)
+        sol = _lp_max_rate_scale(*rows[:1], d0k, d1k, *rows[1:])
+        if sol is None or sol.s <= 0.0:
             raise _unreachable(rows[0], d0k, d1k, rows[1], rows[2], keep, nodal, tof)
-        new = 1.0 / s
-        if not new > 0.0:
+        new = 1.0 / sol.s
+        if not new > 0.0 or sol.current_a is None:
             raise GuidanceRequestError("change", "the targeted change needs no time: nothing to do")
         if abs(new - tof) <= grid.tol * new:
-            return VariantBound(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration)
+            return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration,
+                            sol, rows, rates, model)
         history.append((tof, new))
         tof = _secant_fixed_point(history)
         if not tof > 0.0:
             tof = new
     raise GuidanceRequestError("change", f"the bound's iteration on T did not converge in "
                                f"{grid.iterations} steps (last {tof / 3600.0:.6g} h)")
+
+
+def _variant(tof_s: float, posed: PosedChange, iterations: int, sol: LpSolution,
+             rows: tuple[np.ndarray, np.ndarray, np.ndarray], rates: RateGrid,
+             model: PlantModel) -> VariantBound:
+    """The bound with its optimum: costates, current, power."""
+    a_eq, lo, hi = rows
+    current = np.broadcast_to(sol.current_a.reshape(-1, rates.share.shape[1]), rates.share.shape)
+    power = current * (current * model.resistance_ohm - rates.emf_v)
+    costates = sol.duals / (tof_s * float(sol.duals @ (a_eq @ sol.current_a)))
+    span = np.maximum(hi - lo, 1e-300)
+    at_end = np.minimum(sol.current_a - lo, hi - sol.current_a) <= 1e-9 * span
+    def grid_shaped(values: np.ndarray) -> np.ndarray:
+        return np.broadcast_to(values.reshape(-1, current.shape[1]), current.shape)
+
+    return VariantBound(tof_s, posed, iterations, costates, current,
+                        float(np.sum(rates.share * power)), float(np.max(power)),
+                        float(np.sum(rates.share * grid_shaped(at_end))),
+                        grid_shaped(costates @ a_eq), (grid_shaped(lo), grid_shaped(hi)), rates)
 
 
 def targeted_indices(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
