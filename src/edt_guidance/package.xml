@@ -12,6 +12,7 @@
   <exec_depend>edt_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba-pip</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <!-- launch/transfer.launch.py: launch_ros nodes, `ros2 launch`, and `ros2 bag record -s mcap`
        with record:=true. It also runs edt_tools' send_goal and calls edt_tools.parameters; that
        run dependency is not declared here because edt_tools depends on edt_guidance (colcon
