@@ -117,7 +117,8 @@ class VariantBound:
     costates: np.ndarray
     """lambda of the targeted rows (``keep``; the LP's duals), scaled so that lambda . Delta = 1:
     the optimum sits at the band's upper end where lambda . b(u, theta) > 0, at its lower end
-    where it is < 0 (``switching``)."""
+    where it is < 0 (``switching``), inside it on at most len(keep) grid points (an LP vertex).
+    b as the LP's rows: nodal, the e-vector rows through ``PosedChange.row_map``."""
     current_a: np.ndarray
     """(n_theta, n_u) the optimum's current on the grid [A] (u only: the same for every theta)."""
     mean_power_w: float
@@ -310,14 +311,17 @@ def _variant(tof_s: float, posed: PosedChange, iterations: int, sol: LpSolution,
              model: PlantModel) -> VariantBound:
     """The bound with its optimum: costates, current, power."""
     a_eq, lo, hi = rows
-    current = np.broadcast_to(sol.current_a.reshape(-1, rates.share.shape[1]), rates.share.shape)
+
+    def grid_shaped(values: np.ndarray) -> np.ndarray:
+        """A vector over the LP's variables as (n_theta, n_u) (u only: repeated over theta)."""
+        return np.broadcast_to(values.reshape(-1, rates.share.shape[1]), rates.share.shape)
+
+    current = grid_shaped(sol.current_a)
     power = current * (current * model.resistance_ohm - rates.emf_v)
+    # a_eq I is Delta(T) / T: this makes lambda . Delta = 1
     costates = sol.duals / (tof_s * float(sol.duals @ (a_eq @ sol.current_a)))
     span = np.maximum(hi - lo, 1e-300)
     at_end = np.minimum(sol.current_a - lo, hi - sol.current_a) <= 1e-9 * span
-    def grid_shaped(values: np.ndarray) -> np.ndarray:
-        return np.broadcast_to(values.reshape(-1, current.shape[1]), current.shape)
-
     return VariantBound(tof_s, posed, iterations, costates, current,
                         float(np.sum(rates.share * power)), float(np.max(power)),
                         float(np.sum(rates.share * grid_shaped(at_end))),
