@@ -32,6 +32,7 @@ from edt_sim.core.environment import ENV_OMEGA, ENV_THETA0
 from edt_sim.core.mean_elements import mean_elements
 from edt_sim.core.numerical_average import emf_grid_v, force_grid, gauss_rates
 from edt_sim.core.tether_circuit import power_interval_a
+from numba import njit
 from scipy.optimize import linprog
 
 from edt_guidance.core.j2_targeting import (
@@ -188,14 +189,22 @@ def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, n
 
 def _band_a(emf: np.ndarray, model: PlantModel, power_limited: bool) -> tuple[np.ndarray, np.ndarray]:
     """(lo, hi) [A] of the currents within |I| <= I_max and, if ``power_limited``, P <= P_max."""
-    i_max = model.current_limit_a
-    lo = np.full(emf.shape, -i_max)
-    hi = np.full(emf.shape, i_max)
-    if power_limited and model.power_limit_w < math.inf:
-        for index in np.ndindex(emf.shape):
-            p_lo, p_hi = power_interval_a(float(emf[index]), model.resistance_ohm, model.power_limit_w)
-            lo[index] = max(p_lo, -i_max)
-            hi[index] = min(p_hi, i_max)
+    power = model.power_limit_w if power_limited else math.inf
+    lo, hi = _band_grid(np.ascontiguousarray(emf, dtype=float).ravel(), model.resistance_ohm,
+                        power, model.current_limit_a)
+    return lo.reshape(emf.shape), hi.reshape(emf.shape)
+
+
+@njit(cache=True)
+def _band_grid(emf_v: np.ndarray, resistance_ohm: float, power_limit_w: float,
+               current_limit_a: float) -> tuple:
+    """``tether_circuit.power_interval_a`` within +-I_max at every EMF of ``emf_v``."""
+    lo = np.empty(emf_v.size)
+    hi = np.empty(emf_v.size)
+    for k in range(emf_v.size):
+        p_lo, p_hi = power_interval_a(emf_v[k], resistance_ohm, power_limit_w)
+        lo[k] = max(p_lo, -current_limit_a)
+        hi[k] = min(p_hi, current_limit_a)
     return lo, hi
 
 
