@@ -9,17 +9,27 @@ from collections.abc import Callable
 from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
 from edt_guidance.core.segments import SegmentSchedule
 
-from edt_tools import results
+from edt_tools import limits, results
+from edt_tools.limits import bounded_repr, printable
+from edt_tools.output_paths import OutputPathError, check_file
 from edt_tools.scenario import Scenario, ScenarioError, load_scenario
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line (the usage is in ``--help``), exit 2."""
+
+    def error(self, message: str) -> None:
+        print(f"{self.prog}: error: {printable(message)} (see {self.prog} --help)", file=sys.stderr)
+        sys.exit(2)
 
 
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"must be a number, got {bounded_repr(text)}") from None
     if not math.isfinite(value) or value <= 0.0:
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {bounded_repr(text)}")
     return value
 
 
@@ -27,9 +37,9 @@ def _segments(text: str) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+        raise argparse.ArgumentTypeError(f"must be an integer, got {bounded_repr(text)}") from None
+    if not 1 <= value <= limits.MAX_SEGMENTS:
+        raise argparse.ArgumentTypeError(f"must be in [1, {limits.MAX_SEGMENTS}], got {bounded_repr(value)}")
     return value
 
 
@@ -45,7 +55,7 @@ def _overdrive(text: str) -> float:
         return parse_overdrive(text if text.strip().lower() in ("inf", "+inf", "infinity")
                                else float(text))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number >= 1 or inf, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"must be a number >= 1 or inf, got {bounded_repr(text)}") from None
 
 
 def add_guidance_arguments(parser: argparse.ArgumentParser) -> None:
@@ -76,8 +86,34 @@ def scenario_of(args: argparse.Namespace) -> Scenario:
     return dataclasses.replace(scenario, options=options)
 
 
+def check_flight(scenario: Scenario, segments: int, control_period_s: float | None) -> None:
+    """Refuse, before anything is flown, a flight outside the documented bounds (``limits``): a
+    control period against the orbit periods, a planned time of flight or a number of control
+    steps too large; a request the guidance cannot serve raises its GuidanceRequestError."""
+    from edt_guidance.core.segments import plan_segment
+
+    veh = scenario.vehicle
+    try:
+        if control_period_s is not None:
+            limits.check_control_period(control_period_s, (scenario.initial[0], scenario.target.elements[0]),
+                                        "--control-period")
+        plan = plan_segment(0, segments, scenario.initial, scenario.target, veh.current_limit_a, veh.mass_kg,
+                            veh.tether_length_km, scenario.options)
+        limits.check_flight_size(plan.solution.tof_s, control_period_s, "change")
+    except GuidanceRequestError:
+        raise
+    except ValueError as err:
+        raise ScenarioError(str(err)) from None
+
+
+def check_json(args: argparse.Namespace) -> None:
+    if args.json is not None:
+        check_file("--json", args.json)
+
+
 def cmd_plan(args: argparse.Namespace) -> int:
     scenario = scenario_of(args)
+    check_json(args)
     veh = scenario.vehicle
     schedule = SegmentSchedule(scenario.target, scenario.segments, veh.current_limit_a, veh.mass_kg,
                                veh.tether_length_km, scenario.options)
@@ -107,6 +143,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from edt_tools.flight import fly
 
     scenario = scenario_of(args)
+    check_json(args)
+    check_flight(scenario, args.segments or scenario.segments, args.control_period)
     result = fly(scenario, segments=args.segments, control_period_s=args.control_period)
     data = results.base_json(scenario, result.segments, result.control_period_s)
     data.update(results.guidance_json(scenario.options))
@@ -135,7 +173,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = None
                  ) -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="edt", description=__doc__)
+    parser = OneLineParser(prog="edt", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     p_plan = sub.add_parser("plan", help="the first current law and the TOF")
     add_scenario_arguments(p_plan)
@@ -162,9 +200,12 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (ScenarioError, GuidanceRequestError) as err:
-        print(f"edt {args.command}: error: {err}", file=sys.stderr)
+    except (ScenarioError, GuidanceRequestError, OutputPathError) as err:
+        print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
         return 2
+    except results.OutputError as err:
+        print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"edt {args.command}: interrupted", file=sys.stderr)
         return 130

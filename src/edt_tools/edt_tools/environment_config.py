@@ -25,6 +25,9 @@ from typing import Any
 from edt_sim.core.environment import GRAVITY_NAMES, PLASMA_NAMES, Environment, parse_epoch_utc
 from edt_sim.core.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
 
+from edt_tools import limits
+from edt_tools.limits import bounded_repr
+
 ENVIRONMENT_KEYS = {"gravity", "field", "tilt_deg", "longitude_deg", "igrf_degree", "epoch_utc",
                     "plasma"}
 CIRCUIT_KEYS = {"tether_resistance_ohm", "power_limit_W"}
@@ -34,14 +37,8 @@ FREE_NAMES: tuple[str, ...] = ("argp", "raan")
 def _choice(block: dict, key: str, names: tuple[str, ...], default: str) -> str:
     value = block.get(key, default)
     if value not in names:
-        raise ValueError(f"environment.{key}: must be one of {', '.join(names)}, got {value!r}")
+        raise ValueError(f"environment.{key}: must be one of {', '.join(names)}, got {bounded_repr(value)}")
     return value
-
-
-def _finite(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{where}: must be a finite number, got {value!r}")
-    return float(value)
 
 
 def environment_from_dict(block: Any) -> Environment:
@@ -50,7 +47,7 @@ def environment_from_dict(block: Any) -> Environment:
         return Environment()
     if not isinstance(block, dict):
         raise ValueError(f"environment: must be a mapping, got {type(block).__name__}")
-    unknown = sorted(set(block) - ENVIRONMENT_KEYS)
+    unknown = sorted(set(block) - ENVIRONMENT_KEYS, key=str)
     if unknown:
         raise ValueError(f"environment.{unknown[0]}: unknown key (allowed: "
                          f"{', '.join(sorted(ENVIRONMENT_KEYS))})")
@@ -61,14 +58,16 @@ def environment_from_dict(block: Any) -> Environment:
                        ("igrf_degree", "igrf")):
         if key in block and field != needs:
             raise ValueError(f"environment.{key}: only with field: {needs} (field is {field})")
-    tilt = _finite(block.get("tilt_deg", 0.0), "environment.tilt_deg")
+    tilt = limits.finite_number(block.get("tilt_deg", 0.0), "environment.tilt_deg")
     if not 0.0 <= tilt <= 180.0:
         raise ValueError(f"environment.tilt_deg: must be in [0, 180], got {tilt}")
-    longitude = _finite(block.get("longitude_deg", 0.0), "environment.longitude_deg")
+    longitude = limits.finite_number(block.get("longitude_deg", 0.0), "environment.longitude_deg")
+    limits.check_range(longitude, (-limits.MAX_ANGLE_DEG, limits.MAX_ANGLE_DEG), "environment.longitude_deg",
+                       "deg")
     degree = block.get("igrf_degree", IGRF_MAX_DEGREE)
     if isinstance(degree, bool) or not isinstance(degree, int) or not 1 <= degree <= IGRF_MAX_DEGREE:
         raise ValueError(f"environment.igrf_degree: must be an integer in [1, {IGRF_MAX_DEGREE}], "
-                         f"got {degree!r}")
+                         f"got {bounded_repr(degree)}")
     epoch, when = parse_epoch_value(block.get("epoch_utc", "2003-01-01T00:00:00Z"), "environment.epoch_utc")
     if field == "igrf" and not _dt.datetime(1900, 1, 1) <= when <= _dt.datetime(2030, 1, 1):
         raise ValueError(f"environment.epoch_utc: {epoch} outside IGRF-14 (1900 to 2030)")
@@ -100,14 +99,16 @@ def circuit_from_dict(vehicle_block: dict) -> dict[str, float | None]:
     """``tether_resistance_ohm`` (>= 0; None: from the length) and ``power_limit_W`` (> 0; inf)."""
     out: dict[str, float | None] = {"tether_resistance_ohm": None, "power_limit_w": math.inf}
     if "tether_resistance_ohm" in vehicle_block:
-        value = _finite(vehicle_block["tether_resistance_ohm"], "vehicle.tether_resistance_ohm")
+        value = limits.finite_number(vehicle_block["tether_resistance_ohm"], "vehicle.tether_resistance_ohm")
         if value < 0.0:
             raise ValueError(f"vehicle.tether_resistance_ohm: must be >= 0, got {value}")
+        limits.check_range(value, (0.0, limits.MAX_RESISTANCE_OHM), "vehicle.tether_resistance_ohm", "ohm")
         out["tether_resistance_ohm"] = value
     if "power_limit_W" in vehicle_block:
-        value = _finite(vehicle_block["power_limit_W"], "vehicle.power_limit_W")
+        value = limits.finite_number(vehicle_block["power_limit_W"], "vehicle.power_limit_W")
         if value <= 0.0:
             raise ValueError(f"vehicle.power_limit_W: must be > 0, got {value}")
+        limits.check_range(value, (0.0, limits.MAX_POWER_W), "vehicle.power_limit_W", "W")
         out["power_limit_w"] = value
     return out
 
@@ -117,10 +118,12 @@ def free_from_value(value: Any) -> tuple[str, ...]:
     if value is None:
         return ()
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-        raise ValueError(f"guidance.free: must be a list of {', '.join(FREE_NAMES)}, got {value!r}")
+        raise ValueError(f"guidance.free: must be a list of {', '.join(FREE_NAMES)}, "
+                         f"got {bounded_repr(value)}")
     for v in value:
         if v not in FREE_NAMES:
-            raise ValueError(f"guidance.free: unknown element {v!r} (allowed: {', '.join(FREE_NAMES)})")
+            raise ValueError(f"guidance.free: unknown element {bounded_repr(v)} "
+                             f"(allowed: {', '.join(FREE_NAMES)})")
     if len(set(value)) != len(value):
-        raise ValueError(f"guidance.free: repeated element in {value!r}")
+        raise ValueError(f"guidance.free: repeated element in {bounded_repr(value)}")
     return tuple(value)

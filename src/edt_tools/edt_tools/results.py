@@ -53,13 +53,20 @@ def target_with_nu(target: Target) -> np.ndarray:
     return np.append(target.elements, 0.0)
 
 
+class OutputError(RuntimeError):
+    """A result that could not be written (the path was checked before the work: a full disk)."""
+
+
 def write_json(data: dict[str, Any], destination: str) -> None:
-    """Write to a file, or to stdout for ``-``."""
+    """Write to a file, or to stdout for ``-``; OutputError naming ``--json`` if it fails."""
     text = json.dumps(data, indent=2)
     if destination == "-":
         sys.stdout.write(text + "\n")
-    else:
+        return
+    try:
         Path(destination).write_text(text + "\n")
+    except OSError as err:
+        raise OutputError(f"--json: cannot write {destination}: {err.strerror}") from None
 
 
 def hours_minutes(seconds: float) -> str:

@@ -23,7 +23,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
 from edt_guidance.core.planner import (
     GUIDANCE_MODES,
@@ -38,7 +37,8 @@ from edt_sim.core.environment import Environment
 from edt_sim.core.gravity import j2_secular_rates
 from edt_sim.core.plant import Vehicle
 
-from edt_tools import environment_config
+from edt_tools import bounded_yaml, environment_config, limits
+from edt_tools.limits import bounded_repr
 
 MIN_PERIGEE_ALTITUDE_KM: float = 100.0
 ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
@@ -46,6 +46,9 @@ TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "gu
             "environment"}
 VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
 GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg", "free", "mode", "overdrive"}
+ANGLE_KEYS = {"raan_deg", "argp_deg", "nu_deg"}
+VEHICLE_BOUNDS = {"mass_kg": (limits.MASS_KG, "kg"), "tether_length_km": (limits.TETHER_LENGTH_KM, "km"),
+                  "current_limit_A": (limits.CURRENT_LIMIT_A, "A")}
 
 
 class ScenarioError(ValueError):
@@ -78,12 +81,24 @@ class Scenario:
 
 
 def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ScenarioError(f"{where}: must be a number, got {type(value).__name__} {value!r}")
-    out = float(value)
-    if not math.isfinite(out):
-        raise ScenarioError(f"{where}: must be finite, got {value!r}")
-    return out
+    try:
+        return limits.finite_number(value, where)
+    except ValueError as err:
+        raise ScenarioError(str(err)) from None
+
+
+def _in_range(value: float, bounds: tuple[float, float], where: str, unit: str) -> float:
+    try:
+        limits.check_range(value, bounds, where, unit)
+    except ValueError as err:
+        raise ScenarioError(str(err)) from None
+    return value
+
+
+def _key_name(key: Any) -> str:
+    """A key as a field name: a string without quotes, anything else as its (bounded) repr."""
+    text = bounded_repr(key)
+    return text[1:-1] if isinstance(key, str) else text
 
 
 def _mapping(data: dict, key: str, allowed: set[str], required: bool) -> dict:
@@ -94,9 +109,10 @@ def _mapping(data: dict, key: str, allowed: set[str], required: bool) -> dict:
     value = data[key]
     if not isinstance(value, dict):
         raise ScenarioError(f"{key}: must be a mapping, got {type(value).__name__}")
-    unknown = sorted(set(value) - allowed)
+    unknown = sorted(set(value) - allowed, key=str)
     if unknown:
-        raise ScenarioError(f"{key}.{unknown[0]}: unknown key (allowed: {', '.join(sorted(allowed))})")
+        raise ScenarioError(f"{key}.{_key_name(unknown[0])}: unknown key "
+                            f"(allowed: {', '.join(sorted(allowed))})")
     return value
 
 
@@ -105,6 +121,8 @@ def _check_orbit(prefix: str, a_km: float, e: float, i_rad: float) -> None:
         raise ScenarioError(f"{prefix}.e: must be in [0, 1), got {e}")
     if a_km <= 0.0:
         raise ScenarioError(f"{prefix}.a_km: must be > 0, got {a_km}")
+    if a_km > limits.MAX_A_KM:
+        raise ScenarioError(f"{prefix}.a_km: semimajor axis {a_km:g} km is above {limits.MAX_A_KM:g} km")
     perigee_alt = a_km * (1.0 - e) - R_EARTH_KM
     if perigee_alt < MIN_PERIGEE_ALTITUDE_KM:
         raise ScenarioError(f"{prefix}.a_km: perigee altitude {perigee_alt:.1f} km is below "
@@ -117,7 +135,10 @@ def _elements(block: dict, prefix: str, keys: tuple[str, ...], defaults: dict) -
     out = []
     for key in keys:
         if key in block:
-            out.append(_number(block[key], f"{prefix}.{key}"))
+            value = _number(block[key], f"{prefix}.{key}")
+            if key in ANGLE_KEYS:
+                _in_range(value, (-limits.MAX_ANGLE_DEG, limits.MAX_ANGLE_DEG), f"{prefix}.{key}", "deg")
+            out.append(value)
         elif key in defaults:
             out.append(defaults[key])
         else:
@@ -129,12 +150,15 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     """Validate a parsed scenario mapping; raise :class:`ScenarioError` naming the field."""
     if not isinstance(data, dict):
         raise ScenarioError(f"scenario: must be a mapping, got {type(data).__name__}")
-    unknown = sorted(set(data) - TOP_KEYS)
+    unknown = sorted(set(data) - TOP_KEYS, key=str)
     if unknown:
-        raise ScenarioError(f"{unknown[0]}: unknown key (allowed: {', '.join(sorted(TOP_KEYS))})")
+        raise ScenarioError(f"{_key_name(unknown[0])}: unknown key "
+                            f"(allowed: {', '.join(sorted(TOP_KEYS))})")
     name = data.get("name", default_name)
     if not isinstance(name, str) or not name:
-        raise ScenarioError(f"name: must be a non-empty string, got {name!r}")
+        raise ScenarioError(f"name: must be a non-empty string, got {bounded_repr(name)}")
+    if not name.isprintable():
+        raise ScenarioError(f"name: must be printable (no control characters), got {bounded_repr(name)}")
     veh = _mapping(data, "vehicle", VEHICLE_KEYS, required=False)
     vehicle_values = {}
     for key, default in (("mass_kg", Vehicle.mass_kg), ("tether_length_km", Vehicle.tether_length_km),
@@ -142,7 +166,8 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
         value = _number(veh[key], f"vehicle.{key}") if key in veh else default
         if value <= 0.0:
             raise ScenarioError(f"vehicle.{key}: must be > 0, got {value}")
-        vehicle_values[key] = value
+        bounds, unit = VEHICLE_BOUNDS[key]
+        vehicle_values[key] = _in_range(value, bounds, f"vehicle.{key}", unit)
     try:
         circuit = environment_config.circuit_from_dict(veh)
         environment = environment_config.environment_from_dict(data.get("environment"))
@@ -182,18 +207,24 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     guid = _mapping(data, "guidance", GUIDANCE_KEYS, required=False)
     segments = guid.get("segments", 1)
     if isinstance(segments, bool) or not isinstance(segments, int):
-        raise ScenarioError(f"guidance.segments: must be an integer, got {segments!r}")
+        raise ScenarioError(f"guidance.segments: must be an integer, got {bounded_repr(segments)}")
     if segments < 1:
         raise ScenarioError(f"guidance.segments: must be >= 1, got {segments}")
+    if segments > limits.MAX_SEGMENTS:
+        raise ScenarioError(f"guidance.segments: must be at most {limits.MAX_SEGMENTS}, "
+                            f"got {bounded_repr(segments)}")
     matrix = guid.get("matrix", "corrected")
-    if matrix not in MATRIX_VARIANTS:
-        raise ScenarioError(f"guidance.matrix: must be one of {', '.join(MATRIX_VARIANTS)}, got {matrix!r}")
+    if not isinstance(matrix, str) or matrix not in MATRIX_VARIANTS:
+        raise ScenarioError(f"guidance.matrix: must be one of {', '.join(MATRIX_VARIANTS)}, "
+                            f"got {bounded_repr(matrix)}")
     step_deg = _number(guid.get("grid_step_deg", 1.0), "guidance.grid_step_deg")
-    if not 0.0 < step_deg <= 30.0:
-        raise ScenarioError(f"guidance.grid_step_deg: must be in (0, 30], got {step_deg}")
+    if not limits.MIN_GRID_STEP_DEG <= step_deg <= 30.0:
+        raise ScenarioError(f"guidance.grid_step_deg: must be in [{limits.MIN_GRID_STEP_DEG:g}, 30], "
+                            f"got {step_deg}")
     mode = guid.get("mode", "paper")
-    if mode not in GUIDANCE_MODES:
-        raise ScenarioError(f"guidance.mode: must be one of {', '.join(GUIDANCE_MODES)}, got {mode!r}")
+    if not isinstance(mode, str) or mode not in GUIDANCE_MODES:
+        raise ScenarioError(f"guidance.mode: must be one of {', '.join(GUIDANCE_MODES)}, "
+                            f"got {bounded_repr(mode)}")
     try:
         overdrive = parse_overdrive(guid.get("overdrive", 1.0))
     except GuidanceRequestError as err:
@@ -235,21 +266,14 @@ def load_scenario(name: str | None = None, path: str | Path | None = None) -> Sc
     if name is not None:
         if name not in shipped_scenarios():
             shipped = ", ".join(shipped_scenarios())
-            raise ScenarioError(f"scenario: unknown name {name!r} (shipped: {shipped})")
+            raise ScenarioError(f"scenario: unknown name {bounded_repr(name)} (shipped: {shipped})")
         text = (resources.files("edt_tools") / "scenarios" / f"{name}.yaml").read_text()
         stem = name
-    else:
-        p = Path(path)
-        try:
-            text = p.read_text()
-        except OSError as err:
-            raise ScenarioError(f"config: cannot read {p}: {err.strerror}") from None
-        stem = p.stem
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
-        reason = getattr(err, "problem", None) or " ".join(str(err).split())
-        raise ScenarioError(f"config: not valid YAML{where}: {reason}") from None  # one line
+        if name is None:
+            stem = Path(path).stem
+            text = bounded_yaml.read_text(path, "config")
+        data = bounded_yaml.load(text, "config")
+    except bounded_yaml.YamlInputError as err:
+        raise ScenarioError(str(err)) from None
     return scenario_from_dict(data, default_name=stem)

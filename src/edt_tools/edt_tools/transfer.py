@@ -352,32 +352,46 @@ def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=transfer_then_report)
 
 
-def cmd_transfer(args: argparse.Namespace) -> int:
-    from edt_guidance.core.segments import plan_segment
+def check_transfer_outputs(args: argparse.Namespace) -> tuple[Path | None, Path | None]:
+    """Every output of ``edt transfer`` checked writable before anything starts (``--json``,
+    ``--report``, a new ``--bag``, ``--run-dir``): (the bag, the run directory) as absolute paths."""
+    from edt_tools.output_paths import check_directory, check_file
 
-    from edt_tools.cli import scenario_of
+    if args.json is not None:
+        check_file("--json", args.json)
+    if getattr(args, "report", None) is not None:
+        check_directory("--report", args.report)
+    bag = check_directory("--bag", args.bag, new=True) if args.bag is not None else None
+    run_dir = check_directory("--run-dir", args.run_dir) if args.run_dir is not None else None
+    return bag, run_dir
+
+
+def cmd_transfer(args: argparse.Namespace) -> int:
+    from edt_tools.cli import check_flight, scenario_of
+    from edt_tools.limits import printable
 
     scenario = scenario_of(args)
     segments = args.segments or scenario.segments
     period = args.control_period or DEFAULT_CONTROL_PERIOD_S
-    veh = scenario.vehicle
-    # a request the guidance cannot serve is refused here, before any process or file exists
-    plan_segment(0, segments, scenario.initial, scenario.target, veh.current_limit_a, veh.mass_kg,
-                 veh.tether_length_km, scenario.options)
-    bag = Path(args.bag).resolve() if args.bag else None
-    if bag is not None and bag.exists():
-        print(f"edt transfer: error: --bag: {bag} exists already (a bag is never overwritten)",
-              file=sys.stderr)
-        return 2
-    run_dir = Path(args.run_dir) if args.run_dir else Path(tempfile.mkdtemp(prefix="edt_transfer_"))
+    # bad input is refused here, before any process or file exists: the outputs, the bounds and
+    # a request the guidance cannot serve
+    bag, run_dir = check_transfer_outputs(args)
+    check_flight(scenario, segments, period)
+    run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))
     try:
         data = fly_graph(scenario, segments, period, bag, run_dir, args.namespace, args.quiet,
                          args.log_level, args.timeout)
     except TransferError as err:
-        print(f"edt transfer: error: {err} (logs in {run_dir})", file=sys.stderr)
+        print(f"edt transfer: error: {printable(str(err))} (logs in {run_dir})", file=sys.stderr)
         return 1
     if args.json:
-        results.write_json(data, args.json)
+        try:
+            results.write_json(data, args.json)
+        except results.OutputError as err:  # a full disk: the result is kept in the run directory
+            kept = run_dir / "result.json"
+            results.write_json(data, str(kept))
+            print(f"edt transfer: error: {printable(str(err))}; the result is in {kept}", file=sys.stderr)
+            return 1
     if args.json != "-":
         print(results.result_table(data))
         print(f"steps {data['steps']}   {data['steps_per_s']:.0f} steps/s"
