@@ -121,7 +121,7 @@ def test_node_logs_honour_the_default_log_level(flight) -> None:
 def test_report_of_a_missing_bag_is_an_error(tmp_path: Path) -> None:
     proc = subprocess.run([sys.executable, "-m", "edt_tools", "report", str(tmp_path / "nope")],
                           capture_output=True, text=True, cwd=ROOT, timeout=60)
-    assert proc.returncode == 1 and "not a rosbag2 bag" in proc.stderr and "Traceback" not in proc.stderr
+    assert proc.returncode == 2 and "not a rosbag2 bag" in proc.stderr and "Traceback" not in proc.stderr
 
 
 def test_envelope_keeps_every_extreme_and_the_ends() -> None:

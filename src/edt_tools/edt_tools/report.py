@@ -21,6 +21,7 @@ short-period extreme); every number in the summary comes from the full-resolutio
 import argparse
 import json
 import math
+import shutil
 import sys
 import time
 from dataclasses import dataclass, field
@@ -30,7 +31,11 @@ import numpy as np
 from edt_guidance.core.segments import Target, element_errors
 from edt_sim.core.constants import MU_EARTH_KM3_S2
 
-from edt_tools.bag_reader import BagContents, read_bag
+from edt_tools import bounded_yaml
+from edt_tools.bag_reader import BagContents, BagError, read_bag
+from edt_tools.bag_recovery import bag_is_complete, scan_mcap
+from edt_tools.output_paths import OutputPathError, check_directory
+from edt_tools.limits import printable
 from edt_tools.results import hours_minutes
 
 DEFAULT_MAX_POINTS = 4000
@@ -409,32 +414,82 @@ def default_out(bag_path: Path) -> Path:
     return bag_path.parent / f"{bag_path.name}_report"
 
 
+def metadata_counts(bag_path: Path) -> dict[str, int]:
+    """Messages per topic that the bag's ``metadata.yaml`` lists (read with the bounded loader;
+    empty without the file: a killed recorder's bag)."""
+    path = bag_path / "metadata.yaml"
+    if not path.exists():
+        return {}
+    where = f"{bag_path}: metadata.yaml"
+    try:
+        info = bounded_yaml.load_file(path, where)["rosbag2_bagfile_information"]
+        return {str(t["topic_metadata"]["name"]): int(t["message_count"])
+                for t in info.get("topics_with_message_count") or []}
+    except bounded_yaml.YamlInputError as err:
+        raise ReportError(str(err)) from None
+    except (KeyError, TypeError, ValueError, AttributeError):
+        raise ReportError(f"{where}: not rosbag2 metadata (no topics_with_message_count)") from None
+
+
+def read_complete_bag(bag_path: Path, namespace: str | None) -> BagContents:
+    """The bag's edt messages; ReportError if it cannot be read or holds fewer messages than its
+    ``metadata.yaml`` lists (an MCAP file cut short after the recorder finished)."""
+    if not (bag_path / "metadata.yaml").exists() and not bag_path.is_file():
+        raise ReportError(f"{bag_path}: not a rosbag2 bag (no metadata.yaml)")
+    listed = metadata_counts(bag_path) if bag_path.is_dir() else {}
+    try:
+        if listed and not bag_is_complete(bag_path):
+            readable = len(scan_mcap(bag_path)[1])
+            raise ReportError(f"{bag_path}: truncated: metadata.yaml lists {sum(listed.values())} messages, "
+                              f"the MCAP file ends early ({readable} readable); not reported as a flight")
+        bag = read_bag(bag_path, raw=False, namespace=namespace)
+    except ReportError:
+        raise
+    except Exception as err:  # noqa: BLE001 - a damaged file: any reader error is one line
+        text = str(err)[:200] if isinstance(err, (BagError, OSError, ValueError)) else \
+            f"cannot read the bag ({type(err).__name__}: {str(err)[:200]})"
+        raise ReportError(text if text.startswith(str(bag_path)) else f"{bag_path}: {text}") from None
+    held = {bag.topics[k]: n for k, n in (("OrbitalElements", len(bag.elements)),
+                                          ("TetherCurrent", len(bag.current_a)),
+                                          ("CurrentLaw", len(bag.laws))) if k in bag.topics}
+    for topic, count in held.items():
+        if listed.get(topic, count) != count:
+            raise ReportError(f"{bag_path}: truncated or damaged: metadata.yaml lists {listed[topic]} "
+                              f"messages on {topic}, the MCAP file holds {count}")
+    return bag
+
+
 def write_report(bag_path: str | Path, out: str | Path | None = None, run_dir: str | Path | None = None,
                  title: str = "", namespace: str | None = None,
                  max_points: int = DEFAULT_MAX_POINTS) -> tuple[Summary, dict[str, Path]]:
-    """Read the bag, write the plots and the summary; return the summary and the files."""
+    """Read the bag, write the plots and the summary; return the summary and the files. Bad input
+    (ReportError, OutputPathError) is refused before the output folder is created."""
     import matplotlib
 
     matplotlib.use("Agg")
     bag_path = Path(bag_path)
-    if not (bag_path / "metadata.yaml").exists() and not bag_path.is_file():
-        raise ReportError(f"{bag_path}: not a rosbag2 bag (no metadata.yaml)")
-    out = Path(out) if out is not None else default_out(bag_path)
-    out.mkdir(parents=True, exist_ok=True)
-    bag = read_bag(bag_path, raw=False, namespace=namespace)
+    out = check_directory("--out", out if out is not None else default_out(bag_path))
+    bag = read_complete_bag(bag_path, namespace)
     if run_dir is None and (bag_path.parent / "run").is_dir():
         run_dir = bag_path.parent / "run"  # the layout of `edt transfer --report`
     s = summarize(bag, str(bag_path), title, find_run_parameters(Path(run_dir) if run_dir else None))
+    created = not out.exists()
+    out.mkdir(parents=True, exist_ok=True)
     files = {"elements": out / "elements.png", "current": out / "current.png",
-             "current_closeup": out / "current_closeup.png", "law": out / "law.png"}
-    plot_elements(bag, s, files["elements"], max_points)
-    plot_current(bag, s, files["current"], max_points)
-    plot_current_closeup(bag, s, files["current_closeup"])
-    plot_law(s, files["law"])
-    files["summary"] = out / "summary.md"
-    files["summary"].write_text(summary_markdown(s, [p.name for k, p in files.items() if k != "summary"]))
-    files["json"] = out / "summary.json"
-    files["json"].write_text(json.dumps(s.to_json(), indent=2) + "\n")
+             "current_closeup": out / "current_closeup.png", "law": out / "law.png",
+             "summary": out / "summary.md", "json": out / "summary.json"}
+    try:
+        plot_elements(bag, s, files["elements"], max_points)
+        plot_current(bag, s, files["current"], max_points)
+        plot_current_closeup(bag, s, files["current_closeup"])
+        plot_law(s, files["law"])
+        images = [p.name for p in files.values() if p.suffix == ".png"]
+        files["summary"].write_text(summary_markdown(s, images))
+        files["json"].write_text(json.dumps(s.to_json(), indent=2) + "\n")
+    except BaseException:
+        if created:  # nothing half-written left behind
+            shutil.rmtree(out, ignore_errors=True)
+        raise
     return s, files
 
 
@@ -471,8 +526,11 @@ def cmd_report(args: argparse.Namespace) -> int:
     try:
         s, files = write_report(args.bag, args.out, args.run_dir, args.title, args.namespace,
                                 max(16, args.max_points))
-    except (ReportError, OSError, ValueError) as err:
-        print(f"edt report: error: {err}", file=sys.stderr)
+    except (ReportError, OutputPathError, ValueError) as err:  # bad input: nothing written
+        print(f"edt report: error: {printable(str(err))}", file=sys.stderr)
+        return 2
+    except OSError as err:
+        print(f"edt report: error: {printable(str(err))}", file=sys.stderr)
         return 1
     if not args.quiet:
         print(errors_table(s))
@@ -500,7 +558,7 @@ def transfer_then_report(args: argparse.Namespace) -> int:
     try:
         s, files = write_report(Path(args.bag).resolve(), out, args.run_dir, title, args.namespace)
     except (ReportError, OSError, ValueError) as err:
-        print(f"edt transfer: error: --report: {err}", file=sys.stderr)
+        print(f"edt transfer: error: --report: {printable(str(err))}", file=sys.stderr)
         return 1
     print(f"report {files['summary']}", file=sys.stderr if args.json == "-" else sys.stdout)
     return 0
@@ -508,6 +566,8 @@ def transfer_then_report(args: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None) -> None:
     """``ros2 run edt_tools report BAG_DIR [--out DIR]`` (the same as ``edt report``)."""
-    parser = argparse.ArgumentParser(prog="report", description=__doc__.split("\n\n")[0])
+    from edt_tools.cli import OneLineParser
+
+    parser = OneLineParser(prog="report", description=__doc__.split("\n\n")[0])
     add_report_arguments(parser)
     raise SystemExit(cmd_report(parser.parse_args(argv)))
