@@ -34,8 +34,8 @@ from edt_sim.core.constants import MU_EARTH_KM3_S2
 from edt_tools import bounded_yaml
 from edt_tools.bag_reader import BagContents, BagError, read_bag
 from edt_tools.bag_recovery import bag_is_complete, scan_mcap
-from edt_tools.output_paths import OutputPathError, check_directory
 from edt_tools.limits import printable
+from edt_tools.output_paths import OutputPathError, check_directory
 from edt_tools.results import hours_minutes
 
 DEFAULT_MAX_POINTS = 4000
