@@ -45,15 +45,17 @@ def read_text(path: str | os.PathLike, where: str = "config", max_bytes: int = M
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC)
     except OSError as err:
         raise YamlInputError(f"{where}: cannot read {path}: {err.strerror}") from None
-    with os.fdopen(fd, "rb") as f:
+    try:
         mode = os.fstat(fd).st_mode
         if not stat.S_ISREG(mode):
             kind = next((name for test, name in FILE_KINDS if test(mode)), "not a regular file")
             raise YamlInputError(f"{where}: {path} is {kind}, not a regular file")
-        try:
+        with os.fdopen(os.dup(fd), "rb") as f:
             data = f.read(max_bytes + 1)
-        except OSError as err:
-            raise YamlInputError(f"{where}: cannot read {path}: {err.strerror}") from None
+    except OSError as err:
+        raise YamlInputError(f"{where}: cannot read {path}: {err.strerror}") from None
+    finally:
+        os.close(fd)
     if len(data) > max_bytes:
         raise YamlInputError(f"{where}: {path} is larger than {max_bytes // 1024} KiB")
     try:
@@ -73,9 +75,10 @@ def _line(mark: Any) -> str:
 class BoundedLoader(yaml.SafeLoader):
     """``yaml.SafeLoader`` with the bounds of this module; one loader per document."""
 
-    def __init__(self, stream: str, where: str) -> None:
+    def __init__(self, stream: str, where: str, prefix_fields: bool = False) -> None:
         super().__init__(stream)
         self.where = where
+        self.field_prefix = f"{where}: " if prefix_fields else ""
         self.depth = 0
         self.aliases = 0
         self.expanded = 0
@@ -84,7 +87,8 @@ class BoundedLoader(yaml.SafeLoader):
         self.path = [""]
 
     def fail(self, path: str | None, reason: str, mark: Any) -> None:
-        raise YamlInputError(f"{path or self.where}: {reason} ({_line(mark)})")
+        raise YamlInputError(f"{self.field_prefix}{path}: {reason} ({_line(mark)})" if path else
+                             f"{self.where}: {reason} ({_line(mark)})")
 
     def _child_path(self, parent: Node | None, index: Any) -> str:
         here = self.path[-1]
@@ -94,10 +98,10 @@ class BoundedLoader(yaml.SafeLoader):
             return f"{here}.{index.value}" if here else str(index.value)
         return here
 
-    def _count(self, nodes: int, mark: Any) -> None:
+    def _count(self, nodes: int, path: str, mark: Any) -> None:
         self.expanded += nodes
         if self.expanded > MAX_NODES:
-            self.fail(None, f"more than {MAX_NODES} values once its aliases are expanded", mark)
+            self.fail(path, f"more than {MAX_NODES} values once its aliases are expanded", mark)
 
     def compose_node(self, parent: Node | None, index: Any) -> Node:
         event = self.peek_event()
@@ -107,13 +111,13 @@ class BoundedLoader(yaml.SafeLoader):
             if self.aliases > MAX_ALIASES:
                 self.fail(path, f"more than {MAX_ALIASES} aliases", event.start_mark)
             node = super().compose_node(parent, index)
-            self._count(self.sizes.get(id(node), 1), event.start_mark)
+            self._count(self.sizes.get(id(node), 1), path, event.start_mark)
             return node
         self.depth += 1
         if self.depth > MAX_DEPTH:
             self.fail(None, f"nested more than {MAX_DEPTH} levels deep", event.start_mark)
         before = self.expanded
-        self._count(1, event.start_mark)
+        self._count(1, path, event.start_mark)
         self.path.append(path)
         node = super().compose_node(parent, index)
         self.path.pop()
@@ -159,9 +163,11 @@ BoundedLoader.add_implicit_resolver(  # 7e3, 1e-3, 2.5E4: floats (YAML 1.2), as 
     list("-+.0123456789"))
 
 
-def load(text: str, where: str = "config") -> Any:
-    """The document in ``text``, within the bounds; YamlInputError otherwise."""
-    loader = BoundedLoader(text, where)
+def load(text: str, where: str = "config", prefix_fields: bool = False) -> Any:
+    """The document in ``text``, within the bounds; YamlInputError otherwise. An error in a field
+    starts with the field's path (``change: duplicate key ...``), after ``where`` if
+    ``prefix_fields``; any other with ``where``."""
+    loader = BoundedLoader(text, where, prefix_fields)
     try:
         return loader.get_single_data()
     except yaml.YAMLError as err:
@@ -173,6 +179,7 @@ def load(text: str, where: str = "config") -> Any:
         loader.dispose()
 
 
-def load_file(path: str | os.PathLike, where: str = "config", max_bytes: int = MAX_FILE_BYTES) -> Any:
+def load_file(path: str | os.PathLike, where: str = "config", max_bytes: int = MAX_FILE_BYTES,
+              prefix_fields: bool = False) -> Any:
     """The document in the file at ``path`` (:func:`read_text`, :func:`load`)."""
-    return load(read_text(path, where, max_bytes), where)
+    return load(read_text(path, where, max_bytes), where, prefix_fields)

@@ -16,6 +16,7 @@ from typing import Any
 
 import yaml
 
+from edt_tools import bounded_yaml
 from edt_tools.scenario import Scenario
 
 NODE_FILES: dict[str, tuple[str, str]] = {
@@ -102,7 +103,7 @@ def package_config(package: str, name: str) -> Path:
 
 def load_parameter_file(path: str | Path, node: str | None = None) -> dict[str, Any]:
     """The ``ros__parameters`` of a parameter file (of ``node``'s section when several)."""
-    data = yaml.safe_load(Path(path).read_text())
+    data = bounded_yaml.load_file(path, str(path), prefix_fields=True)
     if not isinstance(data, dict) or not data:
         raise ParameterFileError(f"{path}: not a ROS 2 parameter file (a mapping of node names)")
     sections = {key: value for key, value in data.items()

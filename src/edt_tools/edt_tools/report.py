@@ -422,7 +422,7 @@ def metadata_counts(bag_path: Path) -> dict[str, int]:
         return {}
     where = f"{bag_path}: metadata.yaml"
     try:
-        info = bounded_yaml.load_file(path, where)["rosbag2_bagfile_information"]
+        info = bounded_yaml.load_file(path, where, prefix_fields=True)["rosbag2_bagfile_information"]
         return {str(t["topic_metadata"]["name"]): int(t["message_count"])
                 for t in info.get("topics_with_message_count") or []}
     except bounded_yaml.YamlInputError as err:
