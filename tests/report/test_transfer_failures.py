@@ -9,10 +9,10 @@ from pathlib import Path
 import yaml
 from graph_runner import ROOT, unique_domain
 
-BAD_PLANT = {  # valid as a scenario, but the plant's current_limit_a range is [0.001, 1000] A
-    "name": "bad_plant", "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5000},
-    "initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
-    "change": {"a_km": 200}, "guidance": {"segments": 1},
+BAD_PLANT = {  # valid as a scenario (0 <= e < 1), but the plant's initial_e range is [0, 0.5]
+    "name": "bad_plant", "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5},
+    "initial": {"a_km": 20000, "e": 0.6, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
+    "change": {"a_km": -20}, "guidance": {"segments": 1},
 }
 
 
@@ -27,7 +27,7 @@ def test_a_node_that_refuses_its_parameters_is_named_with_its_error(tmp_path: Pa
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=180, cwd=ROOT)
     assert proc.returncode == 1, proc.stderr
     assert "edt transfer: error: node plant exited with code 2" in proc.stderr, proc.stderr
-    assert "current_limit_a" in proc.stderr and "5000" in proc.stderr, proc.stderr
+    assert "initial_e" in proc.stderr and "0.6" in proc.stderr, proc.stderr
     assert "Traceback" not in proc.stderr, proc.stderr
     assert str(tmp_path / "run") in proc.stderr  # where the logs are
     # --log-level debug reached the nodes that started (rcl's own debug lines)
