@@ -122,7 +122,8 @@ def _check_orbit(prefix: str, a_km: float, e: float, i_rad: float) -> None:
     if a_km <= 0.0:
         raise ScenarioError(f"{prefix}.a_km: must be > 0, got {a_km}")
     if a_km > limits.MAX_A_KM:
-        raise ScenarioError(f"{prefix}.a_km: semimajor axis {a_km:g} km is above {limits.MAX_A_KM:g} km")
+        what = "semimajor axis" if prefix == "initial" else "target semimajor axis"
+        raise ScenarioError(f"{prefix}.a_km: {what} {a_km:g} km is above {limits.MAX_A_KM:g} km")
     perigee_alt = a_km * (1.0 - e) - R_EARTH_KM
     if perigee_alt < MIN_PERIGEE_ALTITUDE_KM:
         raise ScenarioError(f"{prefix}.a_km: perigee altitude {perigee_alt:.1f} km is below "
