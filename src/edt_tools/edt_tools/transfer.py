@@ -355,10 +355,10 @@ def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
 def check_transfer_outputs(args: argparse.Namespace) -> tuple[Path | None, Path | None]:
     """Every output of ``edt transfer`` checked writable before anything starts (``--json``,
     ``--report``, a new ``--bag``, ``--run-dir``): (the bag, the run directory) as absolute paths."""
-    from edt_tools.output_paths import check_directory, check_file
+    from edt_tools.cli import check_json
+    from edt_tools.output_paths import check_directory
 
-    if args.json is not None:
-        check_file("--json", args.json)
+    check_json(args)
     if getattr(args, "report", None) is not None:
         check_directory("--report", args.report)
     bag = check_directory("--bag", args.bag, new=True) if args.bag is not None else None
