@@ -137,6 +137,8 @@ CASES: list[Case] = [
          {"fifo.yaml": "FIFO"}),
     Case("--config a directory", ["simulate", "--config", "."], "config:", "a directory"),
     Case("--config missing", ["simulate", "--config", "absent.yaml"], "config:", "No such file"),
+    Case("--namespace with a space", ["transfer", *SHIPPED, "--namespace", "bad ns"], "--namespace:",
+         "must not contain characters other than alphanumerics"),
     Case("--bag empty", ["transfer", *SHIPPED, "--bag", ""], "--bag:", "empty path"),
     Case("--bag exists", ["transfer", *SHIPPED, "--bag", "."], "--bag:", "exists already"),
     Case("--run-dir read-only", ["transfer", *SHIPPED, "--run-dir", "/proc/edt_run"],

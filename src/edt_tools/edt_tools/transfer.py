@@ -366,6 +366,22 @@ def check_transfer_outputs(args: argparse.Namespace) -> tuple[Path | None, Path 
     return bag, run_dir
 
 
+def check_namespace(namespace: str) -> None:
+    """A namespace rclpy accepts (a relative one is taken under ``/``); else a ScenarioError
+    naming ``--namespace``."""
+    from rclpy.exceptions import InvalidNamespaceException
+    from rclpy.validate_namespace import validate_namespace
+
+    from edt_tools.limits import bounded_repr
+    from edt_tools.scenario import ScenarioError
+
+    try:
+        validate_namespace(namespace if namespace.startswith("/") else "/" + namespace)
+    except InvalidNamespaceException as err:
+        reason = str(err).splitlines()[0].removeprefix("Invalid namespace: namespace ").rstrip(":")
+        raise ScenarioError(f"--namespace: {reason}, got {bounded_repr(namespace)}") from None
+
+
 def cmd_transfer(args: argparse.Namespace) -> int:
     from edt_tools.cli import check_flight, scenario_of
     from edt_tools.limits import printable
@@ -375,6 +391,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     period = args.control_period or DEFAULT_CONTROL_PERIOD_S
     # bad input is refused here, before any process or file exists: the outputs, the bounds and
     # a request the guidance cannot serve
+    check_namespace(args.namespace)
     bag, run_dir = check_transfer_outputs(args)
     check_flight(scenario, segments, period)
     run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))
