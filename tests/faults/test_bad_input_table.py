@@ -114,6 +114,8 @@ CASES: list[Case] = [
                 "must be in [-360, 360] deg"),
     config_case("grid step 1e-9 deg", with_value("guidance.grid_step_deg", "1.0e-9"),
                 "guidance.grid_step_deg:", "must be in [0.01, 30]"),
+    config_case("a 100 KB epoch string", with_value("environment.epoch_utc", '"' + "x" * 100_000 + '"'),
+                "environment.epoch_utc:", "Invalid isoformat string"),
     config_case("control characters in name", with_value("name", '"red\\x1b[31m\\x07"'), "name:",
                 "no control characters"),
     Case("--segments 1e9", ["simulate", *SHIPPED, "--segments", "1000000000"],
@@ -234,6 +236,7 @@ def test_bad_input_is_one_line_exit_2_and_creates_nothing(case: Case, outcomes) 
     assert lines[0].startswith(head + case.starts), f"{case.id}: {lines[0]}"
     assert case.reason in lines[0], f"{case.id}: {lines[0]}"
     assert "Traceback" not in stderr
+    assert len(lines[0]) <= 500, f"{case.id}: a bounded line, got {len(lines[0])} characters"
     assert out["created"] == [] and out["removed"] == [], f"{case.id}: created {out['created']}"
     assert out["stdout"] == b"", f"{case.id}: nothing on stdout"
     assert not any(b < 0x20 and b not in (0x0A,) for b in out["stderr"]), \

@@ -61,8 +61,14 @@ def bounded_repr(value: Any) -> str:
     return text if len(text) <= REPR_CHARS + 10 else text[:REPR_CHARS] + "..."
 
 
+MAX_LINE_CHARS = 400
+"""Longest error line printed (a message quoting a long value is cut)."""
+
+
 def printable(text: str) -> str:
-    """``text`` as one printable line: each control or other non-printable character escaped."""
+    """``text`` as one printable line of at most about :data:`MAX_LINE_CHARS`: each control or
+    other non-printable character escaped."""
+    text = text if len(text) <= MAX_LINE_CHARS else text[:MAX_LINE_CHARS] + "..."
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 

@@ -13,7 +13,9 @@ Format (every key documented in the README; unknown keys are rejected)::
     description: free text                    # optional
     environment: {gravity: j2, field: igrf, plasma: corotating, ...}  # optional, see environment_config
 
-Missing keys of ``change`` are 0; missing keys of ``target`` are the initial value.
+Missing keys of ``change`` are 0; missing keys of ``target`` are the initial value. Files are read
+with the bounds of ``bounded_yaml`` (size, nesting, aliases, duplicate keys); values are checked
+against the documented bounds of ``limits`` (the plant node's parameter ranges).
 """
 
 import math
