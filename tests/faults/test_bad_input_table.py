@@ -21,7 +21,7 @@ from edt_tools.scenario import load_scenario, shipped_scenarios
 from fault_graph import unique_domain
 from test_bad_input import BAD_FILES, PHYSICS
 
-from edt_tools import bounded_yaml
+from edt_tools import bounded_yaml, results
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
@@ -151,6 +151,9 @@ CASES: list[Case] = [
          "is not a directory", {"f.txt": "x"}),
     Case("report truncated MCAP", ["report", "cut_bag", "--out", "rep"], "cut_bag: truncated:",
          "metadata.yaml lists 4003 messages, the MCAP file ends early"),
+    Case("report counts differ", ["report", "miscounted", "--out", "rep"],
+         "miscounted: truncated or damaged:",
+         "metadata.yaml lists 3000 messages on /edt/elements, the MCAP file holds 2001"),
     Case("report no bag", ["report", "nope", "--out", "rep"], "nope:", "not a rosbag2 bag"),
     Case("report no bag, default --out", ["report", "nope"], "nope:", "not a rosbag2 bag"),
     Case("report binary MCAP", ["report", "binary_bag", "--out", "rep"], "binary_bag:", "not an MCAP file"),
@@ -171,11 +174,16 @@ assert len(set(IDS)) == len(IDS), "unique case ids"
 
 
 def bags(folder: Path) -> None:
-    """The bags of the report cases: a truncated MCAP whose metadata.yaml remains, a binary MCAP,
-    and a bag whose metadata.yaml is a billion laughs."""
+    """The bags of the report cases: a truncated MCAP whose metadata.yaml remains, a complete one
+    whose metadata.yaml lists more messages, a binary MCAP, and a billion-laughs metadata.yaml."""
     from report.synthetic_bag import write_synthetic_bag
 
     write_synthetic_bag(folder / "good", 2000)
+    shutil.copytree(folder / "good", folder / "miscounted")
+    meta = folder / "miscounted" / "metadata.yaml"
+    meta.write_text(meta.read_text().replace("message_count: 2001", "message_count: 3000"))
+    (folder / "miscounted" / "good.mcap").rename(folder / "miscounted" / "miscounted.mcap")
+    meta.write_text(meta.read_text().replace("good.mcap", "miscounted.mcap"))
     (folder / "good" / "good.mcap").rename(folder / "good" / "cut_bag.mcap")
     (folder / "good").rename(folder / "cut_bag")
     meta = folder / "cut_bag" / "metadata.yaml"
@@ -264,3 +272,10 @@ def test_the_bounds_refuse_nothing_that_is_shipped_or_merged() -> None:
     for name in shipped_scenarios():
         load_scenario(name=name)
     assert bounded_yaml.load("base: &b {x: 1, y: 2}\nmore: {<<: *b, y: 3}\n")["more"] == {"x": 1, "y": 3}
+
+
+def test_a_result_that_cannot_be_written_is_one_error_naming_json() -> None:
+    """What a flight's end meets on a full disk (the path itself was checked before the flight)."""
+    full = r"^--json: cannot write /dev/full: No space left on device$"
+    with pytest.raises(results.OutputError, match=full):
+        results.write_json({"a_km": 1.0}, "/dev/full")
