@@ -47,7 +47,7 @@ PAPER: dict[tuple[str, int], PaperErrors] = {
     ("landsat", 5): PaperErrors("Eq. 29", (0.28, 0.0, -0.002, -0.003, 1.2),
                                 (0.005, 0.00005, 0.0005, 0.0005, 0.05)),
 }
-LANDSAT_RAAN_RANGE_DEG = (0.006, 0.010)  # ERRATA: every reading gives +0.006 to +0.010 deg
+LANDSAT_RAAN_RANGE_DEG = (0.006, 0.010)  # docs/paper_notes.md: every reading gives +0.006 to +0.010 deg
 ERRATA_HALF_AMPLITUDE = np.array([1.0, 1.4e-4, 0.0007, 0.0013, 0.6])  # orbit raising, 5 segments
 
 

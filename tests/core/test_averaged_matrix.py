@@ -150,7 +150,7 @@ def test_corrected_variant_is_second_order_in_e(inc_deg: float, argp_deg: float)
 @pytest.mark.parametrize("e", [0.0005, 0.001, 0.02, 0.05, 0.1])
 @pytest.mark.parametrize("inc_deg", [30.0, 98.2, 150.0])
 def test_a31_is_zero_and_printed_value_is_not(e: float, inc_deg: float) -> None:
-    """ERRATA item 1: a constant current does not turn the line of apsides."""
+    """docs/paper_notes.md item 1: a constant current does not turn the line of apsides."""
     case = (6878.0, e, inc_deg, 30.0)
     truth = _truth(case)
     scale = _row_scale(truth)[2, 0]

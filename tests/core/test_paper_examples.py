@@ -27,7 +27,7 @@ def flights() -> dict[tuple[str, int], Flown]:
 # First laws (Eqs. 19, 23, 28) and TOFs: (X1..X5 [A], TOF [h], TOF tolerance [min])
 FIRST_LAW = {
     "orbit_raising": ((1.65, -0.04, -0.02, -3.31, 0.0), 58 + 10 / 60, 2.0),
-    "inclination_change": ((0.0, -0.01, 0.02, 4.98, 0.0), 803 + 32 / 60, 35.0),  # ERRATA: 804 h 01
+    "inclination_change": ((0.0, -0.01, 0.02, 4.98, 0.0), 803 + 32 / 60, 35.0),  # paper notes: 804 h 01
     "landsat": ((-0.43, 0.0, -0.03, 0.90, 4.45), 825 + 2 / 60, 2.0),
 }
 
@@ -45,7 +45,7 @@ def test_first_law_and_tof(flights: dict, name: str) -> None:
 
 
 def test_inclination_tof_is_the_matrix_value(flights: dict) -> None:
-    """ERRATA: with the paper's A this TOF is 804 h 01 min (0.06 % above the printed value)."""
+    """docs/paper_notes.md: with the paper's A this TOF is 804 h 01 min (0.06 % above the printed value)."""
     tof_min = flights[("inclination_change", 1)].result.laws[0].tof_s / 60.0
     assert abs(tof_min - (804 * 60 + 1)) <= 1.0, f"{tof_min / 60:.4f} h"
 

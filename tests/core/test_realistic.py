@@ -1,7 +1,7 @@
 """The realistic mode end to end: scenario keys, the field-aware matrix, mean elements, the
 environment-aware guidance and the power limit in flight.
 
-Truths: ERRATA's exact matrix (the numerical average at the paper's dipole must equal it); the
+Truths: the exact matrix of the paper notes (the numerical average at the paper's dipole must equal it); the
 plant flown with a constant law (the numerical average must predict its mean-element change) and
 with a clipped, power-limited one (so must the clipped average); the target orbit's first-order J2
 drift written out in closed form (also for a target given at its own epoch); the limits written out

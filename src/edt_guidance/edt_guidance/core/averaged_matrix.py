@@ -3,9 +3,9 @@
 Rows: rates of (a [km/s], e [1/s], omega [rad/s], i [rad/s], Omega [rad/s]); columns: the basis
 currents (1, cos nu, sin nu, cos 2u, sin 2u) of Eq. 11, each per ampere. Three variants:
 
-- ``corrected`` (default): the Appendix matrix with A31 = 0 (ERRATA item 1);
+- ``corrected`` (default): the Appendix matrix with A31 = 0 (docs/paper_notes.md item 1);
 - ``paper``: the Appendix as printed, A31 = 4 C e cos i;
-- ``exact``: the exact orbit average at fixed elements, no expansion in e (ERRATA).
+- ``exact``: the exact orbit average at fixed elements, no expansion in e (docs/paper_notes.md).
 """
 
 import math

@@ -9,7 +9,7 @@ tether force (Eq. 6 before its expansion), weighted by dt = r^2 / h dnu, integra
 piecewise between the anomalies where the clipped current has a kink or a jump (the roots of
 ``K law = +-limit``, or of ``law = 0`` for the sign law, found on a grid and refined by bisection),
 with Gauss-Legendre quadrature on each smooth piece. For an unclipped law the result is the exact
-matrix of ERRATA times X.
+matrix of docs/paper_notes.md times X.
 
 Units as in the rest of the core: km, s, kg, A, rad; rates in the paper's order
 (a [km/s], e [1/s], omega, i, Omega [rad/s]).

@@ -65,7 +65,7 @@ def parse_overdrive(value: object) -> float:
 class GuidanceOptions:
     """Options of the guidance.
 
-    ``mode``: ``paper`` (the paper's scheme, Fig. 2 as read in ERRATA) or ``precise`` (whole
+    ``mode``: ``paper`` (the paper's scheme, Fig. 2 as read in docs/paper_notes.md) or ``precise`` (whole
     revolutions, mid-segment exact averages and a final trim, see ``precise``). ``overdrive``: K of
     the flown current clip(K law, -limit, limit), K >= 1 (1: the paper's law, inf: the sign law).
     """

@@ -10,8 +10,8 @@ remaining change measured in osculating elements at the start (target minus oscu
 what the averaged rates have to deliver. The precise mode therefore
 
 1. flies every segment for a whole number of revolutions, ending where u returns to its start;
-2. evaluates the averages exactly (ERRATA's exact matrix, no expansion in e; for an overdrive
-   K > 1 the exact averages of the clipped current, ``clipped_law``) at the predicted mid-segment
+2. evaluates the averages exactly (the exact matrix of docs/paper_notes.md, no expansion in e; for an
+   overdrive K > 1 the exact averages of the clipped current, ``clipped_law``) at the predicted mid-segment
    mean elements (osculating minus the new law's short-period part at the start phase, plus half
    the segment's change), which makes the secular prediction second order in the segment length;
 3. ends with a trim: one revolution at low current with K = 1, planned from the osculating

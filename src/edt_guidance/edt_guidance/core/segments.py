@@ -1,4 +1,4 @@
-"""The multi-segment guidance scheme of Fig. 2 (the reading of ERRATA).
+"""The multi-segment guidance scheme of Fig. 2 (the reading of docs/paper_notes.md).
 
 At the start of segment k (k = 0..N-1) X and TOF_k are re-solved from the current osculating
 elements and the remaining change to the fixed target, with the I_avail scaling of Eq. 16; the

@@ -6,7 +6,7 @@ for each basis current (1, cos nu, sin nu, cos 2u, sin 2u) of Eq. 11 on a unifor
 integrand is smooth and periodic, so the trapezoidal rule converges spectrally). For a rotating field
 (tilted dipole, IGRF) the orbit is flown at ``n_phase`` Earth rotation angles spread uniformly over a
 sidereal day and the results averaged: a segment lasts many days, and the orbit samples every
-longitude. For the paper's aligned dipole this is the exact matrix of ERRATA (a test checks it).
+longitude. For the paper's aligned dipole this is the exact matrix of docs/paper_notes.md (a test checks it).
 
 Gauss equations (radial R, along-track S, normal W; p = a (1 - e^2), h = sqrt(mu p), u = omega + nu):
   da/dt = 2 a^2 / h (e sin nu R + p / r S)
