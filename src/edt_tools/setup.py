@@ -33,6 +33,7 @@ setup(
     entry_points={
         'console_scripts': [
             'recorder = edt_tools.recorder_node:main',
+            'composed = edt_tools.composed:main',
             'send_goal = edt_tools.send_goal:main',
             'report = edt_tools.report:main',
         ],

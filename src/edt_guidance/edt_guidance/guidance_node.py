@@ -39,6 +39,7 @@ from edt_sim.ros_common import (
     STEP_QOS,
     TRANSFER_ACTION,
     PolledGroup,
+    PollingNode,
     polled_callback,
     run_node,
     take_all,
@@ -48,9 +49,7 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.task import Future
 
 from edt_guidance.controller_node import elements_vector, stamp_ns
 from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
@@ -105,7 +104,7 @@ class TransferRun:
         self.start_ns = start_ns
         self.start_step = start_step
         self.next_feedback_step = start_step
-        self.done: Future = Future()
+        self.result: Transfer.Result | None = None
         self.max_abs_current_a = 0.0
         self.last_command_step = start_step - 1
         self.finish_deferred_since_ns: int | None = None
@@ -148,7 +147,7 @@ def target_problem(target: np.ndarray) -> str | None:
     return None
 
 
-class GuidanceNode(Node):
+class GuidanceNode(PollingNode):
     """Plans the current law at segment boundaries and serves the ``Transfer`` action."""
 
     def __init__(self) -> None:
@@ -169,11 +168,13 @@ class GuidanceNode(Node):
                                                     STEP_QOS, callback_group=polled)
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.deferred: OrbitalElements | None = None
+        self.results: dict[bytes, Transfer.Result] = {}
         self.create_timer(self.params["poll_period_s"], self.on_poll, clock=self.wall)
         # result_timeout runs on the node's (sim) clock: rclpy's default (10 s here) is one control
         # step, and a result could be forgotten before the client asks for it
         self.action = ActionServer(self, Transfer, TRANSFER_ACTION, execute_callback=self.execute,
                                    goal_callback=lambda _goal: GoalResponse.ACCEPT,
+                                   handle_accepted_callback=self.on_accepted,
                                    cancel_callback=lambda _goal: CancelResponse.ACCEPT,
                                    result_timeout=RESULT_TIMEOUT_SIM_S)
 
@@ -246,7 +247,7 @@ class GuidanceNode(Node):
             return
         self.latest = msg
         run = self.run
-        if run is None or run.done.done():
+        if run is None or run.result is not None:
             return
         t_ns = stamp_ns(msg.header.stamp)
         if run.goal_handle.is_cancel_requested:
@@ -297,15 +298,42 @@ class GuidanceNode(Node):
              result.error_argp_rad) = (float(v) for v in err)
             result.flight_time_s = (stamp_ns(msg.header.stamp) - run.start_ns) / NS_PER_S
         result.max_abs_current_a = run.max_abs_current_a
-        run.done.set_result(result)
+        run.result = result
+        self.run = None
+        self.conclude(run.goal_handle, result)
 
     # -- the action ------------------------------------------------------------------------------
-    async def execute(self, goal_handle: ServerGoalHandle) -> Transfer.Result:
+    # The goal is flown between its acceptance (on_accepted) and its end (finish); only then is it
+    # executed (conclude), and ``execute`` returns the result at once. A coroutine that waited for
+    # the flight to end would be resumed on every spin of the executor: a busy loop under the
+    # events executor, one extra callback per wake-up under the others.
+    def on_accepted(self, goal_handle: ServerGoalHandle) -> None:
+        result = self.start(goal_handle)
+        if result is not None:
+            self.conclude(goal_handle, result)
+
+    def conclude(self, goal_handle: ServerGoalHandle, result: Transfer.Result) -> None:
+        """Execute a goal whose flight has ended (or never began) with ``result``."""
+        self.results[bytes(goal_handle.goal_id.uuid)] = result
+        goal_handle.execute()
+
+    def execute(self, goal_handle: ServerGoalHandle) -> Transfer.Result:
+        result = self.results.pop(bytes(goal_handle.goal_id.uuid))
+        if result.error_code == Transfer.Result.SUCCESS:
+            goal_handle.succeed()
+        elif result.error_code == Transfer.Result.CANCELED:
+            goal_handle.canceled()
+        else:
+            goal_handle.abort()
+        return result
+
+    def start(self, goal_handle: ServerGoalHandle) -> Transfer.Result | None:
+        """Plan the first segment of an accepted goal and start flying it; the result of a goal
+        that cannot be flown, or None."""
         goal: Transfer.Goal = goal_handle.request
         code, message = self.check_goal(goal)
         if code != Transfer.Result.SUCCESS:
             self.get_logger().warning(f"goal aborted: {message}")
-            goal_handle.abort()
             return Transfer.Result(error_code=code, message=message)
         latest = self.latest
         el = elements_vector(latest)
@@ -317,7 +345,6 @@ class GuidanceNode(Node):
                                       goal.raan_rad % (2 * math.pi), goal.argp_rad % (2 * math.pi)]))
         problem = target_problem(target.elements)
         if problem is not None:
-            goal_handle.abort()
             return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
         t_ns = stamp_ns(latest.header.stamp)
         options = self.options(goal)
@@ -339,21 +366,12 @@ class GuidanceNode(Node):
         try:
             plan = self.schedule_update(schedule, t_ns, latest)
         except GuidanceRequestError as err:
-            goal_handle.abort()
             return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
         run = TransferRun(goal_handle, schedule, t_ns, latest.step)
         self.run = run
         self.publish_law(plan, t_ns, run)
         self.send_feedback(run, latest, t_ns)
-        result: Transfer.Result = await run.done
-        self.run = None
-        if result.error_code == Transfer.Result.SUCCESS:
-            goal_handle.succeed()
-        elif result.error_code == Transfer.Result.CANCELED:
-            goal_handle.canceled()
-        else:
-            goal_handle.abort()
-        return result
+        return None
 
     @staticmethod
     def schedule_update(schedule, t_ns: int, msg: OrbitalElements):

@@ -43,8 +43,9 @@ class PolledGroup(CallbackGroup):
     messages itself (:func:`take_all`), so a message does not wake the process.
 
     Only executors that ask ``can_execute`` honour it (``SingleThreadedExecutor``,
-    ``MultiThreadedExecutor``); the events executor takes every message itself. Give polled
-    subscriptions :func:`polled_callback`, which fails loudly if that ever happens.
+    ``MultiThreadedExecutor``); the events executor takes every message itself, unless the node
+    is a :class:`PollingNode`. Give polled subscriptions :func:`polled_callback`, which fails
+    loudly if an executor ever runs one.
     """
 
     def can_execute(self, entity) -> bool:
@@ -57,10 +58,24 @@ class PolledGroup(CallbackGroup):
         pass
 
 
+class PollingNode(Node):
+    """A node with polled subscriptions (:class:`PolledGroup`) that every executor leaves alone.
+
+    Executors find a node's subscriptions through ``Node.subscriptions``; this one leaves out the
+    polled ones, so that an executor that ignores callback groups (the events executor) neither
+    takes their messages nor calls :func:`polled_callback`. Under ``SingleThreadedExecutor`` it
+    changes nothing (that one filters them out with ``can_execute``).
+    """
+
+    @property
+    def subscriptions(self):
+        return (sub for sub in self._subscriptions if not isinstance(sub.callback_group, PolledGroup))
+
+
 def polled_callback(_msg) -> None:
     """The callback of a polled subscription: an executor that calls it would lose the message."""
-    raise RuntimeError("a polled subscription was executed: spin its node with an executor that "
-                       "honours PolledGroup (SingleThreadedExecutor)")
+    raise RuntimeError("a polled subscription was executed: make its node a PollingNode, or spin "
+                       "it with an executor that honours PolledGroup (SingleThreadedExecutor)")
 
 
 def take_all(subscription: Subscription) -> list:

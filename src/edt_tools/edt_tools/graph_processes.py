@@ -31,6 +31,8 @@ NODES: dict[str, tuple[str, str]] = {
     "current_controller": ("edt_guidance", "current_controller"),
     "recorder": ("edt_tools", "recorder"),
 }
+COMPOSED = "composed"
+"""The process of a composed graph (``edt_tools/composed``: every node in one process)."""
 
 
 FAST_DDS_PROFILE_ENV = "FASTDDS_DEFAULT_PROFILES_FILE"
@@ -132,6 +134,17 @@ class Graph:
                "--params-file", str(params_file), "--log-level", log_level, *(extra_args or [])]
         return self._launch(name, cmd, starts=1)
 
+    def start_composed(self, names: list[str], params_files: list[Path], log_level: str = "info",
+                       executor: str = "events") -> NodeProcess:
+        """Start the nodes ``names`` in one process (``edt_tools/composed``), named
+        :data:`COMPOSED`, each reading its section of ``params_files``."""
+        package, executable = "edt_tools", COMPOSED
+        cmd = [str(executable_path(package, executable)), "--nodes", ",".join(names),
+               "--executor", executor, "--ros-args", "-r", f"__ns:={self.namespace}",
+               *(arg for path in params_files for arg in ("--params-file", str(path))),
+               "--log-level", log_level]
+        return self._launch(COMPOSED, cmd, starts=1)
+
     def _launch(self, name: str, cmd: list[str], starts: int) -> NodeProcess:
         log_path = self.log_dir / f"{name}.log"
         with open(log_path, "ab") as log:
@@ -177,7 +190,8 @@ class Graph:
         The plant owns sim time: once it has exited no step advances, while the nodes that
         answered its last steps are still running and can repair their messages to the recorder
         (a reliable writer that exits takes its unacknowledged samples with it)."""
+        last = ("recorder", COMPOSED)  # a composed process drains its recorder before it exits
         codes = self.stop([n for n in self.nodes if n == "plant"])
-        codes.update(self.stop([n for n in self.nodes if n not in ("plant", "recorder")]))
-        codes.update(self.stop(["recorder"], timeout_s=30.0))
+        codes.update(self.stop([n for n in self.nodes if n not in ("plant", *last)]))
+        codes.update(self.stop(list(last), timeout_s=30.0))
         return codes

@@ -28,12 +28,12 @@ from edt_sim.ros_common import (
     LAW_TOPIC,
     STEP_QOS,
     PolledGroup,
+    PollingNode,
     polled_callback,
     take_all,
 )
 from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rosbags.rosbag2 import StoragePlugin, Writer
 
@@ -65,7 +65,7 @@ def header_stamp_ns(data: bytes) -> int:
     return sec * NS_PER_S + nanosec
 
 
-class RecorderNode(Node):
+class RecorderNode(PollingNode):
     """Subscribes raw to the edt topics and writes a bag."""
 
     def __init__(self) -> None:
@@ -108,6 +108,12 @@ class RecorderNode(Node):
         self.unflushed += written
         return written
 
+    def poll_and_flush(self) -> None:
+        """One poll and a flush if due: what the recorder's main loop (or a container's timer,
+        every ``poll_period_s``) does."""
+        self.poll()
+        self.maybe_flush()
+
     def maybe_flush(self) -> None:
         """Close the pending MCAP chunk and flush the file, at most every ``flush_period_s``."""
         now = time.monotonic()
@@ -126,6 +132,12 @@ class RecorderNode(Node):
         if self.writer is not None:
             self.writer.close()
             self.writer = None
+
+    def close_and_report(self) -> None:
+        """Close the bag and print how many messages of each topic it holds."""
+        self.close()
+        counts = ", ".join(f"{topic} {n}" for topic, n in self.counts.items())
+        print(f"[INFO] recorder: bag closed: {counts}", file=sys.stderr, flush=True)
 
 
 def main() -> None:
@@ -148,8 +160,7 @@ def main() -> None:
     try:
         while not stop["requested"]:
             executor.spin_once(timeout_sec=node.poll_period_s)  # services; otherwise a sleep
-            node.poll()
-            node.maybe_flush()
+            node.poll_and_flush()
         # drain what DDS already delivered: stop when nothing arrives for 0.3 s
         idle_since = time.monotonic()
         while time.monotonic() - idle_since < 0.3:
@@ -157,9 +168,7 @@ def main() -> None:
             if node.poll():
                 idle_since = time.monotonic()
     finally:
-        node.close()
-        counts = ", ".join(f"{topic} {n}" for topic, n in node.counts.items())
-        print(f"[INFO] recorder: bag closed: {counts}", file=sys.stderr, flush=True)
+        node.close_and_report()
         node.destroy_node()
         rclpy.try_shutdown()
     raise SystemExit(0)

@@ -118,13 +118,15 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
               log_level: str = "info", timeout_s: float = 3600.0,
               supervision: Supervision | None = None,
               on_progress: Callable[[FlightView], None] | None = None,
-              overrides: dict[str, dict] | None = None, domain_id: int | None = None) -> dict:
+              overrides: dict[str, dict] | None = None, domain_id: int | None = None,
+              compose: bool = False) -> dict:
     """Fly through the graph; return the JSON result. Raises TransferError naming the failure.
 
     ``supervision`` says which dead nodes are restarted (default :class:`Supervision`);
     ``on_progress`` is called with a :class:`FlightView` about every 50 ms (fault injection in
     the tests); ``overrides`` sets node parameters on top of the run's; ``domain_id`` sets the
-    ROS domain of the graph and of this process's client.
+    ROS domain of the graph and of this process's client; ``compose`` runs every node in one
+    process (``edt_tools/composed``; a dead one is not restarted: it ends the flight).
     """
     import rclpy
     from edt_sim.ros_common import LAW_QOS, LAW_TOPIC, TRANSFER_ACTION
@@ -164,8 +166,11 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     progress = Progress(quiet=quiet)
     codes: dict[str, int] = {}
     try:
-        for name in names:
-            graph.start(name, files[name], log_level)
+        if compose:
+            graph.start_composed(names, [files[name] for name in names], log_level)
+        else:
+            for name in names:
+                graph.start(name, files[name], log_level)
 
         action = node.resolve_topic_name(TRANSFER_ACTION)
 
@@ -342,6 +347,8 @@ def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--namespace", default="/edt", help="ROS namespace of the graph (default /edt)")
     p.add_argument("--log-level", default="info", choices=("debug", "info", "warn", "error", "fatal"))
     p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.add_argument("--compose", action="store_true",
+                   help="every node in one process on one executor (edt_tools/composed)")
     p.add_argument("--timeout", type=_positive_float, default=3600.0, metavar="S",
                    help="wall-clock limit of the flight [s]")
     p.add_argument("--report", metavar="DIR",
@@ -372,7 +379,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     run_dir = Path(args.run_dir) if args.run_dir else Path(tempfile.mkdtemp(prefix="edt_transfer_"))
     try:
         data = fly_graph(scenario, segments, period, bag, run_dir, args.namespace, args.quiet,
-                         args.log_level, args.timeout)
+                         args.log_level, args.timeout, compose=args.compose)
     except TransferError as err:
         print(f"edt transfer: error: {err} (logs in {run_dir})", file=sys.stderr)
         return 1
