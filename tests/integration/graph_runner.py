@@ -27,16 +27,23 @@ class GraphRun:
     run_dir: Path
 
 
+def namespace_of(domain: int) -> str:
+    """The graph's namespace of a test run in ``domain``."""
+    return f"/edt_test_{os.getpid()}_{domain}"
+
+
 def run_transfer(tmp: Path, scenario: str, segments: int, control_period_s: float,
-                 bag: bool = True, extra: list[str] | None = None, timeout_s: float = 900.0) -> GraphRun:
-    """``edt transfer`` in a subprocess (the real executables, separate processes)."""
-    domain = unique_domain()
+                 bag: bool = True, extra: list[str] | None = None, timeout_s: float = 900.0,
+                 domain: int | None = None) -> GraphRun:
+    """``edt transfer`` in a subprocess (the real executables; separate processes unless ``extra``
+    has ``--compose``), in ``domain`` (default: a new one) and :func:`namespace_of` it."""
+    domain = unique_domain() if domain is None else domain
     tmp.mkdir(parents=True, exist_ok=True)
     bag_dir = tmp / "bag" if bag else None
     json_path = tmp / "result.json"
     cmd = [sys.executable, "-m", "edt_tools", "transfer", "--scenario", scenario, "--segments",
            str(segments), "--control-period", str(control_period_s), "--json", str(json_path),
-           "--run-dir", str(tmp / "run"), "--namespace", f"/edt_test_{os.getpid()}_{domain}", "--quiet"]
+           "--run-dir", str(tmp / "run"), "--namespace", namespace_of(domain), "--quiet"]
     if bag_dir is not None:
         cmd += ["--bag", str(bag_dir)]
     cmd += extra or []
