@@ -18,6 +18,10 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import ros_domains  # noqa: E402  (tests/ros_domains.py: a domain no test session holds)
 
 ROLE_CODE = r'''
 import signal, sys, time, rclpy
@@ -97,20 +101,27 @@ def run_variant(extra: list[str], steps: int, domain: int) -> float:
             proc.wait(timeout=20)
 
 
+def print_table(steps: int, repeats: int) -> dict[str, list[float]]:
+    """Run every variant ``repeats`` times, print the table; the round trips/s of each run."""
+    print(f"{steps} lockstep round trips per run, {repeats} runs; load average "
+          f"{os.getloadavg()[0]:.1f} at the start")
+    print(f"{'variant':<36}{'round trips/s (each run)':>40}")
+    table = {}
+    for name, extra in VARIANTS.items():
+        rates = [run_variant(extra, steps, ros_domains.unique_domain()) for _ in range(repeats)]
+        table[name] = rates
+        print(f"{name:<36}{', '.join(f'{r:,.0f}' for r in rates):>40}")
+        time.sleep(0.5)
+    print(f"load average {os.getloadavg()[0]:.1f} at the end")
+    return table
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=20000)
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
-    print(f"{args.steps} lockstep round trips per run, {args.repeats} runs; load average "
-          f"{os.getloadavg()[0]:.1f} at the start")
-    print(f"{'variant':<36}{'round trips/s (each run)':>40}")
-    for k, (name, extra) in enumerate(VARIANTS.items()):
-        rates = [run_variant(extra, args.steps, 70 + (os.getpid() + 3 * k + r) % 30)
-                 for r in range(args.repeats)]
-        print(f"{name:<36}{', '.join(f'{r:,.0f}' for r in rates):>40}")
-        time.sleep(0.5)
-    print(f"load average {os.getloadavg()[0]:.1f} at the end")
+    print_table(args.steps, args.repeats)
 
 
 if __name__ == "__main__":
