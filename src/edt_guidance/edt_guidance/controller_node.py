@@ -20,6 +20,7 @@ Messages with a non-finite field are ignored (logged at most once per second).
 """
 
 import math
+import time
 
 import numpy as np
 from edt_sim.core.environment import emf_and_field
@@ -81,6 +82,7 @@ class ControllerNode(Node):
         self.expected_subscribers = p["expected_subscribers"]
         self.readers_ready = False
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.command_msg = TetherCurrent()
         self.current_pub = self.create_publisher(TetherCurrent, CURRENT_TOPIC, STEP_QOS)
         self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, self.on_elements, STEP_QOS)
         self.create_subscription(CurrentLaw, LAW_TOPIC, self.on_law, LAW_QOS)
@@ -105,7 +107,7 @@ class ControllerNode(Node):
                                     throttle_duration_sec=1.0)
             return
         self.pending = msg
-        self.pending_since_ns = self.wall.now().nanoseconds
+        self.pending_since_ns = time.monotonic_ns()  # self.wall's clock (CLOCK_MONOTONIC), no Time built
         self.answer(msg)
 
     def answer(self, msg: OrbitalElements, coast: bool = False) -> None:
@@ -115,12 +117,16 @@ class ControllerNode(Node):
         if law is None or not law.active or not self.readers_matched():
             return
         t_ns = stamp_ns(msg.header.stamp)
-        out = TetherCurrent()
+        covered = self.law_start_ns <= t_ns < self.law_end_ns
+        if not (covered or (self.law_lost and coast)):
+            return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
+        # a covered step sets every field: its message is refilled; a coast is all zeros but these
+        out = self.command_msg if covered else TetherCurrent()
         out.header.stamp = msg.header.stamp
         out.step = msg.step
         out.segment_index = law.segment_index
         out.limit_bound = BOUND_NAMES[BOUND_NONE]
-        if self.law_start_ns <= t_ns < self.law_end_ns:
+        if covered:
             if law.mean_perigee:  # the environment-aware guidance's law (realistic plant)
                 current, unclipped = sampled_mean_perigee_law_a(
                     np.asarray(law.x_a), elements_vector(msg), t_ns / NS_PER_S, msg.control_period_s,
@@ -138,8 +144,6 @@ class ControllerNode(Node):
             out.unclipped_current_a = unclipped
             out.saturated = bound != BOUND_NONE
             out.law_active = True
-        elif not (self.law_lost and coast):
-            return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
         self.pending = None
         try:
             self.current_pub.publish(out)
@@ -152,7 +156,7 @@ class ControllerNode(Node):
                        out: TetherCurrent) -> tuple[float, int]:
         """Clip the (already current-limited) command into the power limit too; fill the circuit
         fields (``limit_bound`` 'power' if the power limit set the value)."""
-        state = np.array([*msg.position_km, *msg.velocity_km_s], dtype=float)
+        state = np.concatenate((msg.position_km, msg.velocity_km_s)).astype(float, copy=False)
         t_s = stamp_ns(msg.header.stamp) / NS_PER_S
         emf = float(emf_and_field(state, t_s, self.emf_params, self.emf_env)[0])
         current, bound = clip_current(command_a, emf, self.resistance_ohm, limit_a, self.power_limit_w)

@@ -24,6 +24,7 @@ the elements the guidance re-plans from are those of the boundary step whatever 
 import math
 
 import numpy as np
+from edt_sim.cdr_fields import command_step_and_current
 from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
 from edt_sim.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
@@ -164,8 +165,9 @@ class GuidanceNode(PollingNode):
         polled = PolledGroup()
         self.elements_sub = self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, polled_callback,
                                                      LATEST_QOS, callback_group=polled)
+        # raw: only step and current_a are read (cdr_fields), every command of every step
         self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, polled_callback,
-                                                    STEP_QOS, callback_group=polled)
+                                                    STEP_QOS, callback_group=polled, raw=True)
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.deferred: OrbitalElements | None = None
         self.results: dict[bytes, Transfer.Result] = {}
@@ -214,20 +216,21 @@ class GuidanceNode(PollingNode):
 
     # -- the flight ------------------------------------------------------------------------------
     def on_poll(self) -> None:
-        for command in take_all(self.current_sub):
-            self.on_current(command)
+        for data in take_all(self.current_sub):
+            self.on_current(*command_step_and_current(data))
         latest = take_all(self.elements_sub)
         msg = latest[-1] if latest else self.deferred
         self.deferred = None
         if msg is not None:
             self.on_elements(msg)
 
-    def on_current(self, msg: TetherCurrent) -> None:
+    def on_current(self, step: int, current_a: float) -> None:
+        """A command of the plant (its step and current), for the result's largest |I|."""
         run = self.run
-        if run is None or msg.step < run.start_step or not math.isfinite(msg.current_a):
+        if run is None or step < run.start_step or not math.isfinite(current_a):
             return
-        run.max_abs_current_a = max(run.max_abs_current_a, abs(msg.current_a))
-        run.last_command_step = max(run.last_command_step, msg.step)
+        run.max_abs_current_a = max(run.max_abs_current_a, abs(current_a))
+        run.last_command_step = max(run.last_command_step, step)
 
     def commands_missing(self, run: TransferRun, msg: OrbitalElements) -> bool:
         """True while the command of the step before ``msg`` has not reached the guidance (the

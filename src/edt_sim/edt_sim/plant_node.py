@@ -17,6 +17,7 @@ most once per second. A law or command with a non-finite field is ignored.
 """
 
 import math
+import time
 
 from builtin_interfaces.msg import Time
 from rclpy.clock import Clock, ClockType
@@ -24,6 +25,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
+from edt_sim.cdr_fields import command_step_and_current
 from edt_sim.core import constants
 from edt_sim.core.elements import elements_from_degrees
 from edt_sim.core.plant import TetherPlant, Vehicle
@@ -99,10 +101,13 @@ class PlantNode(Node):
         self.known_publishers = 0
         self.republished = 0
         self.publish_failed = False
+        self.elements_msg = OrbitalElements(control_period_s=self.dt_s)  # refilled every step
+        self.elements_msg.header.frame_id = "geomagnetic"
         self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", 10)
-        self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, self.on_current,
-                                                    STEP_QOS)
+        # raw: the plant reads only step and current_a (cdr_fields: no message object per step)
+        self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, self.on_current_cdr,
+                                                    STEP_QOS, raw=True)
         self.create_subscription(CurrentLaw, "current_law", self.on_law, LAW_QOS)
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
@@ -111,23 +116,20 @@ class PlantNode(Node):
         return Time(sec=self.t_ns // NS_PER_S, nanosec=self.t_ns % NS_PER_S)
 
     def publish_step(self) -> None:
-        stamp = self.stamp()
         if self.t_ns >= self.next_clock_ns:
-            self.clock_pub.publish(ClockMsg(clock=stamp))
+            self.clock_pub.publish(ClockMsg(clock=self.stamp()))
             if self.clock_period_ns:
                 self.next_clock_ns = self.t_ns - self.t_ns % self.clock_period_ns + self.clock_period_ns
-        msg = OrbitalElements()
-        msg.header.stamp = stamp
-        msg.header.frame_id = "geomagnetic"
+        msg = self.elements_msg
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(self.t_ns, NS_PER_S)
         msg.step = self.step
-        msg.control_period_s = self.dt_s
-        el = self.plant.elements
         (msg.a_km, msg.e, msg.inclination_rad, msg.raan_rad, msg.argp_rad,
-         msg.true_anomaly_rad) = (float(v) for v in el)
-        msg.position_km = self.plant.state[:3].tolist()
-        msg.velocity_km_s = self.plant.state[3:].tolist()
+         msg.true_anomaly_rad) = self.plant.elements.tolist()
+        msg.position_km = self.plant.state[:3]  # float64 arrays: stored as they are
+        msg.velocity_km_s = self.plant.state[3:]
         msg.current_a = self.flown_current_a
-        self.last_command_wall_ns = self.wall.now().nanoseconds
+        # the steady clock of self.wall (CLOCK_MONOTONIC) without building a Time
+        self.last_command_wall_ns = time.monotonic_ns()
         try:
             self.elements_pub.publish(msg)
         except RuntimeError as err:  # rclpy's RCLError: 'cannot publish data'
@@ -139,10 +141,14 @@ class PlantNode(Node):
             return
         self.publish_failed = False
 
-    def on_current(self, msg: TetherCurrent) -> None:
-        if not self.started or msg.step != self.step:
+    def on_current_cdr(self, data: bytes) -> None:
+        self.on_current(*command_step_and_current(data))
+
+    def on_current(self, step: int, current_a: float) -> None:
+        """The command of a step (its step number and current)."""
+        if not self.started or step != self.step:
             return  # a duplicate or a late answer to an earlier step
-        current = msg.current_a
+        current = current_a
         if not math.isfinite(current):
             self.get_logger().error(f"step {self.step}: non-finite current command ignored",
                                     throttle_duration_sec=1.0)
