@@ -1,8 +1,8 @@
 """Issue 6 through the node graph: the precise guidance mode and the overdrive current law.
 
-``edt transfer --guidance precise [--overdrive K]`` (separate processes, the Transfer goal's
-guidance_mode and overdrive fields) against the in-process sampled flight at the same control
-period: the same laws (the trim included), the same final elements to round-off, the precise
+``edt transfer --guidance precise [--overdrive K]`` (separate processes; composed for K = inf;
+the Transfer goal's guidance_mode and overdrive fields) against the in-process sampled flight at
+the same control period: the same laws (the trim included), the same final elements to round-off, the precise
 accuracy goal, and the law messages in the bag recording the mode and the overdrive.
 """
 
@@ -20,10 +20,12 @@ from numpy.testing import assert_allclose
 GOAL = np.array([0.01, 1e-6, 1e-4, 1e-4, 0.01])  # a km, e, i deg, Omega deg, omega deg
 
 
-@pytest.mark.parametrize("overdrive", ["1", "inf"])
-def test_precise_orbit_raising_through_the_graph(tmp_path, overdrive: str) -> None:
+@pytest.mark.parametrize("overdrive,compose", [("1", False), ("inf", True)],
+                         ids=["1-separated", "inf-composed"])
+def test_precise_orbit_raising_through_the_graph(tmp_path, overdrive: str, compose: bool) -> None:
     run = run_transfer(tmp_path, "orbit_raising", 5, 60.0,
-                       extra=["--guidance", "precise", "--overdrive", overdrive])
+                       extra=["--guidance", "precise", "--overdrive", overdrive,
+                              *(["--compose"] if compose else [])])
     assert run.returncode == 0, run.stderr[-2000:]
     sc = load_scenario("orbit_raising")
     sc = dataclasses.replace(sc, options=dataclasses.replace(sc.options, mode="precise",

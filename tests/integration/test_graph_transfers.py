@@ -1,10 +1,11 @@
 """Full transfers through the node graph, asserted on the recorded bag and the JSON result.
 
-Each case flies ``edt transfer`` (plant, guidance, controller and recorder as separate processes,
-in a domain of its own) and the same scenario with ``edt simulate``'s sampled mode in-process at
-the same control period. The graph only transports messages between the same algorithms, so the
-final elements must agree to round-off; the flight must land in the paper's bands; and the bag
-must hold every message of every step.
+Each case flies ``edt transfer`` (plant, guidance, controller and recorder in a domain of their
+own: as separate processes, or composed in one process for the long transfers, which
+test_composed.py shows record the same messages) and the same scenario with ``edt simulate``'s
+sampled mode in-process at the same control period. The graph only transports messages between
+the same algorithms, so the final elements must agree to round-off; the flight must land in the
+paper's bands; and the bag must hold every message of every step.
 """
 
 import math
@@ -19,18 +20,21 @@ from graph_runner import GraphRun, run_transfer
 from numpy.testing import assert_allclose
 from paper_bands import NAMES, PAPER, TO_PRINTED, half_amplitude, verdict
 
-# (scenario, segments, control period [s]): every case at the default 10 s but the inclination
-# change (290,000 steps at 10 s), flown at 60 s to bound the run time; Landsat at 10 s is the
-# 302,800-step transfer of the throughput goal
-CASES = [("orbit_raising", 1, 10.0), ("orbit_raising", 5, 10.0), ("inclination_change", 5, 60.0),
-         ("landsat", 5, 10.0)]
+# (scenario, segments, control period [s], composed): every case at the default 10 s but the
+# inclination change (290,000 steps at 10 s), flown at 60 s to bound the run time; Landsat at 10 s
+# is the 302,800-step transfer of the throughput goal. The shortest flies separated, the long
+# ones composed.
+CASES = [("orbit_raising", 1, 10.0, False), ("orbit_raising", 5, 10.0, True),
+         ("inclination_change", 5, 60.0, True), ("landsat", 5, 10.0, True)]
 
 
-@pytest.fixture(scope="module", params=CASES, ids=lambda c: f"{c[0]}-{c[1]}seg-{c[2]:g}s")
+@pytest.fixture(scope="module", params=CASES,
+                ids=lambda c: f"{c[0]}-{c[1]}seg-{c[2]:g}s-{'composed' if c[3] else 'separated'}")
 def flown(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory
           ) -> tuple[tuple, GraphRun, FlightResult]:
-    name, segments, period = request.param
-    run = run_transfer(tmp_path_factory.mktemp(f"{name}_{segments}"), name, segments, period)
+    name, segments, period, composed = request.param
+    run = run_transfer(tmp_path_factory.mktemp(f"{name}_{segments}"), name, segments, period,
+                       extra=["--compose"] if composed else None)
     assert run.returncode == 0, f"edt transfer exited {run.returncode}: {run.stderr[-2000:]}"
     reference = fly(load_scenario(name), segments=segments, control_period_s=period)
     return request.param, run, reference
@@ -82,7 +86,8 @@ def test_bag_has_every_step_and_respects_the_limit(flown) -> None:
 
 
 def test_same_inputs_give_the_same_bag(tmp_path: Path) -> None:
-    runs = [run_transfer(tmp_path / f"run{k}", "orbit_raising", 1, 60.0) for k in range(2)]
+    runs = [run_transfer(tmp_path / f"run{k}", "orbit_raising", 1, 60.0, extra=["--compose"])
+            for k in range(2)]
     for run in runs:
         assert run.returncode == 0, run.stderr[-2000:]
     first, second = (read_bag(run.bag) for run in runs)

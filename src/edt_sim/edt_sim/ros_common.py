@@ -106,8 +106,8 @@ def run_node(factory: Callable[[], Node],
     the recorder's bag holds every message. rclpy's own handler would shut the context down at
     once, and with it the writers.
 
-    The guidance passes ``SingleThreadedExecutor``: under the events executor the action
-    server's waiting ``execute`` coroutine is re-run on every spin and burns a core.
+    The guidance passes ``SingleThreadedExecutor`` (its goals no longer park a coroutine that the
+    events executor would re-run on every spin; the composed graph runs it on the events executor).
     """
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = threading.Event()
