@@ -260,7 +260,7 @@ def test_goals_the_guidance_cannot_serve_are_answered_with_the_error_code(here) 
     assert busy.error_code == Transfer.Result.BUSY and busy.message.startswith("busy"), busy.message
     MEASURED["goals"].append({"case": "second goal while one is flown", "code": "BUSY",
                               "message": busy.message})
-    assert guidance.run is not None and not guidance.run.done.done(), "the first goal flies on"
+    assert guidance.run is not None and guidance.run.result is None, "the first goal flies on"
 
 
 PARAMETER_CASES = [
