@@ -4,7 +4,7 @@ ROOT := $(CURDIR)
 ENV := source $(ROOT)/ros2_ws/env.sh
 PY := $(ROOT)/ros2_ws/.venv/bin/python
 
-.PHONY: setup demo test test-faults lint bench bench-graph bench-beyond clean
+.PHONY: setup demo test test-faults lint bench bench-graph bench-composed bench-beyond clean
 
 setup:
 	bash ros2_ws/setup.sh
@@ -30,6 +30,10 @@ bench: setup
 
 bench-graph: setup
 	$(ENV) && $(PY) benchmarks/bench_graph.py
+
+# The ceiling benchmark, the separated and the composed graph in one run (orbit raising, Landsat).
+bench-composed: setup
+	$(ENV) && $(PY) benchmarks/bench_composed.py
 
 bench-beyond: setup
 	$(ENV) && $(PY) benchmarks/bench_beyond_paper.py --graph
