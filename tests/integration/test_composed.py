@@ -122,3 +122,16 @@ def test_another_process_subscribes_to_the_composed_graph(flights) -> None:
         row = bag_rows[int(m.step)]
         assert (m.a_km, m.e, m.inclination_rad, m.raan_rad, m.argp_rad, m.true_anomaly_rad) == row[:6], \
             f"step {m.step}: the second process got other elements than the bag"
+
+
+def test_composed_refuses_a_bad_parameter_with_one_line_and_no_bag(tmp_path: Path) -> None:
+    exe = Path(os.environ["EDT_ROS2_WS"]) / "install" / "edt_tools" / "lib" / "edt_tools" / "composed"
+    bag = tmp_path / "bag"
+    env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    proc = subprocess.run([str(exe), "--ros-args", "-r", "__ns:=/edt_bad", "-p", f"bag_path:={bag}",
+                           "-p", "command_timeout_s:=-1.0"], env=env, capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 2, proc.stderr[-2000:]
+    lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "command_timeout_s" in lines[0] and "out of range" in lines[0], lines
+    assert not bag.exists()

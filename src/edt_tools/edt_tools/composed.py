@@ -39,9 +39,10 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
-NODE_ORDER = ("recorder", "guidance", "current_controller", "plant")
-"""The nodes of the graph, in the order they are created (the recorder's readers first, the plant,
-which waits for its readers before step 0, last)."""
+NODE_ORDER = ("plant", "guidance", "current_controller", "recorder")
+"""The nodes of the graph, in the order they are created: the recorder, which creates the bag,
+last, so that a node that refuses its parameters leaves no file behind (nothing is published
+before the executor spins, and the plant waits for its readers before step 0)."""
 
 EXECUTORS: dict[str, Callable[[], rclpy.executors.Executor]] = {
     "events": fast_executor,
@@ -77,8 +78,15 @@ def node_list(text: str) -> tuple[str, ...]:
     return tuple(n for n in NODE_ORDER if n in names)
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Bad arguments: exit 2 with one line that names the argument and the reason (no usage)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
 def parse_args(argv: list[str]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(prog="composed", description=__doc__.splitlines()[0])
+    parser = OneLineParser(prog="composed", description=__doc__.splitlines()[0])
     parser.add_argument("--nodes", type=node_list, default=NODE_ORDER,
                         help=f"comma-separated nodes to run (default: {','.join(NODE_ORDER)})")
     parser.add_argument("--executor", choices=tuple(EXECUTORS), default="events",
