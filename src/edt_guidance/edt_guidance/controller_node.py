@@ -25,6 +25,7 @@ it: finite, its limit at most the vehicle's ``current_limit_a``, physical (each 
 """
 
 import math
+import time
 
 import numpy as np
 from edt_sim.core.environment import emf_and_field
@@ -93,6 +94,7 @@ class ControllerNode(Node):
         self.refused_laws = 0
         self.readers_ready = False
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.command_msg = TetherCurrent()
         self.current_pub = self.create_publisher(TetherCurrent, CURRENT_TOPIC, STEP_QOS)
         _, self.elements_pin = trusted_subscription(self, OrbitalElements, ELEMENTS_TOPIC, STEP_QOS,
                                                     p["elements_publisher"], self.on_elements)
@@ -125,7 +127,7 @@ class ControllerNode(Node):
                                     throttle_duration_sec=1.0)
             return
         self.pending = msg
-        self.pending_since_ns = self.wall.now().nanoseconds
+        self.pending_since_ns = time.monotonic_ns()  # self.wall's clock (CLOCK_MONOTONIC), no Time built
         self.answer(msg)
 
     def answer(self, msg: OrbitalElements, coast: bool = False) -> None:
@@ -135,12 +137,16 @@ class ControllerNode(Node):
         if law is None or not law.active or not self.readers_matched():
             return
         t_ns = stamp_ns(msg.header.stamp)
-        out = TetherCurrent()
+        covered = self.law_start_ns <= t_ns < self.law_end_ns
+        if not (covered or (self.law_lost and coast)):
+            return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
+        # a covered step sets every field: its message is refilled; a coast is all zeros but these
+        out = self.command_msg if covered else TetherCurrent()
         out.header.stamp = msg.header.stamp
         out.step = msg.step
         out.segment_index = law.segment_index
         out.limit_bound = BOUND_NAMES[BOUND_NONE]
-        if self.law_start_ns <= t_ns < self.law_end_ns:
+        if covered:
             if law.mean_perigee:  # the environment-aware guidance's law (realistic plant)
                 current, unclipped = sampled_mean_perigee_law_a(
                     np.asarray(law.x_a), elements_vector(msg), t_ns / NS_PER_S, msg.control_period_s,
@@ -158,8 +164,6 @@ class ControllerNode(Node):
             out.unclipped_current_a = unclipped
             out.saturated = bound != BOUND_NONE
             out.law_active = True
-        elif not (self.law_lost and coast):
-            return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
         self.pending = None
         try:
             self.current_pub.publish(out)
@@ -172,7 +176,7 @@ class ControllerNode(Node):
                        out: TetherCurrent) -> tuple[float, int]:
         """Clip the (already current-limited) command into the power limit too; fill the circuit
         fields (``limit_bound`` 'power' if the power limit set the value)."""
-        state = np.array([*msg.position_km, *msg.velocity_km_s], dtype=float)
+        state = np.concatenate((msg.position_km, msg.velocity_km_s)).astype(float, copy=False)
         t_s = stamp_ns(msg.header.stamp) / NS_PER_S
         emf = float(emf_and_field(state, t_s, self.emf_params, self.emf_env)[0])
         current, bound = clip_current(command_a, emf, self.resistance_ohm, limit_a, self.power_limit_w)

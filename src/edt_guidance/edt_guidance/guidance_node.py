@@ -29,6 +29,7 @@ the elements the guidance re-plans from are those of the boundary step whatever 
 import math
 
 import numpy as np
+from edt_sim.cdr_fields import command_step_and_current
 from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
 from edt_sim.core.environment import field_polarity
 from edt_sim.core.sim_time import NS_PER_S
@@ -46,6 +47,7 @@ from edt_sim.ros_common import (
     STEP_QOS,
     TRANSFER_ACTION,
     PolledGroup,
+    PollingNode,
     polled_callback,
     run_node,
     take_all_with_gid,
@@ -56,9 +58,7 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.task import Future
 
 from edt_guidance.controller_node import elements_vector, stamp_ns
 from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
@@ -120,7 +120,7 @@ class TransferRun:
         self.start_ns = start_ns
         self.start_step = start_step
         self.next_feedback_step = start_step
-        self.done: Future = Future()
+        self.result: Transfer.Result | None = None
         self.max_abs_current_a = 0.0
         self.last_command_step = start_step - 1
         self.finish_deferred_since_ns: int | None = None
@@ -163,7 +163,7 @@ def target_problem(target: np.ndarray) -> str | None:
     return None
 
 
-class GuidanceNode(Node):
+class GuidanceNode(PollingNode):
     """Plans the current law at segment boundaries and serves the ``Transfer`` action."""
 
     def __init__(self) -> None:
@@ -180,17 +180,20 @@ class GuidanceNode(Node):
         polled = PolledGroup()
         self.elements_sub = self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, polled_callback,
                                                      LATEST_QOS, callback_group=polled)
+        # raw: only step and current_a are read (cdr_fields), every command of every step
         self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, polled_callback,
-                                                    STEP_QOS, callback_group=polled)
+                                                    STEP_QOS, callback_group=polled, raw=True)
         self.elements_pin = PublisherPin(self, ELEMENTS_TOPIC, self.params["elements_publisher"])
         self.command_pin = PublisherPin(self, CURRENT_TOPIC, self.params["command_publisher"])
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.deferred: OrbitalElements | None = None
+        self.results: dict[bytes, Transfer.Result] = {}
         self.create_timer(self.params["poll_period_s"], self.on_poll, clock=self.wall)
         # result_timeout runs on the node's (sim) clock: rclpy's default (10 s here) is one control
         # step, and a result could be forgotten before the client asks for it
         self.action = ActionServer(self, Transfer, TRANSFER_ACTION, execute_callback=self.execute,
                                    goal_callback=lambda _goal: GoalResponse.ACCEPT,
+                                   handle_accepted_callback=self.on_accepted,
                                    cancel_callback=lambda _goal: CancelResponse.ACCEPT,
                                    result_timeout=RESULT_TIMEOUT_SIM_S)
 
@@ -230,20 +233,21 @@ class GuidanceNode(Node):
 
     # -- the flight ------------------------------------------------------------------------------
     def on_poll(self) -> None:
-        for command in self.command_pin.filter(take_all_with_gid(self.current_sub)):
-            self.on_current(command)
+        for data in self.command_pin.filter(take_all_with_gid(self.current_sub)):
+            self.on_current(*command_step_and_current(data))
         latest = self.elements_pin.filter(take_all_with_gid(self.elements_sub))
         msg = latest[-1] if latest else self.deferred
         self.deferred = None
         if msg is not None:
             self.on_elements(msg)
 
-    def on_current(self, msg: TetherCurrent) -> None:
+    def on_current(self, step: int, current_a: float) -> None:
+        """A command of the plant (its step and current), for the result's largest |I|."""
         run = self.run
-        if run is None or msg.step < run.start_step or not math.isfinite(msg.current_a):
+        if run is None or step < run.start_step or not math.isfinite(current_a):
             return
-        run.max_abs_current_a = max(run.max_abs_current_a, abs(msg.current_a))
-        run.last_command_step = max(run.last_command_step, msg.step)
+        run.max_abs_current_a = max(run.max_abs_current_a, abs(current_a))
+        run.last_command_step = max(run.last_command_step, step)
 
     def commands_missing(self, run: TransferRun, msg: OrbitalElements) -> bool:
         """True while the command of the step before ``msg`` has not reached the guidance (the
@@ -263,7 +267,7 @@ class GuidanceNode(Node):
             return
         self.latest = msg
         run = self.run
-        if run is None or run.done.done():
+        if run is None or run.result is not None:
             return
         t_ns = stamp_ns(msg.header.stamp)
         if run.goal_handle.is_cancel_requested:
@@ -316,15 +320,42 @@ class GuidanceNode(Node):
              result.error_argp_rad) = (float(v) for v in err)
             result.flight_time_s = (stamp_ns(msg.header.stamp) - run.start_ns) / NS_PER_S
         result.max_abs_current_a = run.max_abs_current_a
-        run.done.set_result(result)
+        run.result = result
+        self.run = None
+        self.conclude(run.goal_handle, result)
 
     # -- the action ------------------------------------------------------------------------------
-    async def execute(self, goal_handle: ServerGoalHandle) -> Transfer.Result:
+    # The goal is flown between its acceptance (on_accepted) and its end (finish); only then is it
+    # executed (conclude), and ``execute`` returns the result at once. A coroutine that waited for
+    # the flight to end would be resumed on every spin of the executor: a busy loop under the
+    # events executor, one extra callback per wake-up under the others.
+    def on_accepted(self, goal_handle: ServerGoalHandle) -> None:
+        result = self.start(goal_handle)
+        if result is not None:
+            self.conclude(goal_handle, result)
+
+    def conclude(self, goal_handle: ServerGoalHandle, result: Transfer.Result) -> None:
+        """Execute a goal whose flight has ended (or never began) with ``result``."""
+        self.results[bytes(goal_handle.goal_id.uuid)] = result
+        goal_handle.execute()
+
+    def execute(self, goal_handle: ServerGoalHandle) -> Transfer.Result:
+        result = self.results.pop(bytes(goal_handle.goal_id.uuid))
+        if result.error_code == Transfer.Result.SUCCESS:
+            goal_handle.succeed()
+        elif result.error_code == Transfer.Result.CANCELED:
+            goal_handle.canceled()
+        else:
+            goal_handle.abort()
+        return result
+
+    def start(self, goal_handle: ServerGoalHandle) -> Transfer.Result | None:
+        """Plan the first segment of an accepted goal and start flying it; the result of a goal
+        that cannot be flown, or None."""
         goal: Transfer.Goal = goal_handle.request
         code, message = self.check_goal(goal)
         if code != Transfer.Result.SUCCESS:
             self.get_logger().warning(f"goal aborted: {message}")
-            goal_handle.abort()
             return Transfer.Result(error_code=code, message=message)
         latest = self.latest
         el = elements_vector(latest)
@@ -336,7 +367,6 @@ class GuidanceNode(Node):
                                       goal.raan_rad % (2 * math.pi), goal.argp_rad % (2 * math.pi)]))
         problem = target_problem(target.elements)
         if problem is not None:
-            goal_handle.abort()
             return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
         t_ns = stamp_ns(latest.header.stamp)
         options = self.options(goal)
@@ -360,21 +390,12 @@ class GuidanceNode(Node):
         try:
             plan = self.schedule_update(schedule, t_ns, latest)
         except GuidanceRequestError as err:
-            goal_handle.abort()
             return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
         run = TransferRun(goal_handle, schedule, t_ns, latest.step, polarity)
         self.run = run
         self.publish_law(plan, t_ns, run)
         self.send_feedback(run, latest, t_ns)
-        result: Transfer.Result = await run.done
-        self.run = None
-        if result.error_code == Transfer.Result.SUCCESS:
-            goal_handle.succeed()
-        elif result.error_code == Transfer.Result.CANCELED:
-            goal_handle.canceled()
-        else:
-            goal_handle.abort()
-        return result
+        return None
 
     @staticmethod
     def schedule_update(schedule, t_ns: int, msg: OrbitalElements):

@@ -133,8 +133,10 @@ class _WithInfo:
 
 
 def trusted_subscription(node: Node, msg_type, topic: str, qos: QoSProfile, publisher_name: str,
-                         callback: Callable[[object], None]) -> tuple[Subscription, PublisherPin]:
-    """A subscription whose ``callback`` gets only the messages of ``publisher_name``'s writer."""
+                         callback: Callable[[object], None],
+                         raw: bool = False) -> tuple[Subscription, PublisherPin]:
+    """A subscription whose ``callback`` gets only the messages of ``publisher_name``'s writer
+    (with ``raw``, their serialized CDR bytes)."""
     pin = PublisherPin(node, topic, publisher_name)
 
     def deliver(samples: list) -> None:
@@ -149,5 +151,5 @@ def trusted_subscription(node: Node, msg_type, topic: str, qos: QoSProfile, publ
                               clock=Clock(clock_type=ClockType.STEADY_TIME))
     timer.cancel()
     subscription = node.create_subscription(
-        msg_type, topic, _WithInfo(lambda msg, info: deliver([(msg, publisher_gid(info))])), qos)
+        msg_type, topic, _WithInfo(lambda msg, info: deliver([(msg, publisher_gid(info))])), qos, raw=raw)
     return subscription, pin

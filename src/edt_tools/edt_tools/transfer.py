@@ -134,12 +134,14 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
               log_level: str = "info", timeout_s: float = 3600.0,
               supervision: Supervision | None = None,
               on_progress: Callable[[FlightView], None] | None = None,
-              overrides: dict[str, dict] | None = None, domain_id: int | None = None) -> dict:
+              overrides: dict[str, dict] | None = None, domain_id: int | None = None,
+              compose: bool = False) -> dict:
     """Fly through the graph; return the JSON result. Raises TransferError naming the failure.
 
     ``supervision`` says which dead nodes are restarted (default :class:`Supervision`);
     ``on_progress`` is called with a :class:`FlightView` about every 50 ms (fault injection in
-    the tests); ``overrides`` sets node parameters on top of the run's.
+    the tests); ``overrides`` sets node parameters on top of the run's; ``compose`` runs every node
+    in one process (``edt_tools/composed``; a dead one is not restarted: it ends the flight).
 
     ``domain_id`` (else ``ROS_DOMAIN_ID`` if set) is the ROS domain of the graph and of this
     process's client; TransferRefusedError if another transfer holds it or a graph is seen in it
@@ -164,7 +166,7 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
                                                "--domain-id, or none to get a free one")
             return _fly_graph(scenario, segments, control_period_s, bag, run_dir, namespace, quiet,
                               log_level, timeout_s, supervision, on_progress, overrides, claim.domain,
-                              stops)
+                              stops, compose)
     except Stopped as stop:
         with contextlib.suppress(OSError):  # a hung-up terminal
             print(f"edt transfer: {stop_summary(stop, bag, run_dir)}", file=sys.stderr, flush=True)
@@ -188,7 +190,8 @@ def stop_summary(stop: Stopped, bag: Path | None, run_dir: Path) -> str:
 def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: Path | None,
                run_dir: Path, namespace: str, quiet: bool, log_level: str, timeout_s: float,
                supervision: Supervision | None, on_progress: Callable[[FlightView], None] | None,
-               overrides: dict[str, dict] | None, domain_id: int, stops: StopSignals) -> dict:
+               overrides: dict[str, dict] | None, domain_id: int, stops: StopSignals,
+               compose: bool = False) -> dict:
     """:func:`fly_graph` in domain ``domain_id``, stopping at the first signal ``stops`` notes."""
     import rclpy
     from edt_sim.ros_common import LAW_QOS, LAW_TOPIC, TRANSFER_ACTION
@@ -226,8 +229,11 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     progress = Progress(quiet=quiet)
     codes: dict[str, int] = {}
     try:
-        for name in names:
-            graph.start(name, files[name], log_level)
+        if compose:
+            graph.start_composed(names, [files[name] for name in names], log_level)
+        else:
+            for name in names:
+                graph.start(name, files[name], log_level)
 
         action = node.resolve_topic_name(TRANSFER_ACTION)
 
@@ -421,6 +427,8 @@ def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
                         "else a free one)")
     p.add_argument("--log-level", default="info", choices=("debug", "info", "warn", "error", "fatal"))
     p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.add_argument("--compose", action="store_true",
+                   help="every node in one process on one executor (edt_tools/composed)")
     p.add_argument("--timeout", type=_positive_float, default=3600.0, metavar="S",
                    help="wall-clock limit of the flight [s]")
     p.add_argument("--report", metavar="DIR",
@@ -476,7 +484,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))
     try:
         data = fly_graph(scenario, segments, period, bag, run_dir, args.namespace, args.quiet,
-                         args.log_level, args.timeout, domain_id=args.domain_id)
+                         args.log_level, args.timeout, domain_id=args.domain_id, compose=args.compose)
     except TransferError as err:
         print(f"edt transfer: error: {printable(str(err))} (logs in {run_dir})", file=sys.stderr)
         return err.exit_code
