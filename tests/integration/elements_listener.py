@@ -28,8 +28,10 @@ def main() -> int:
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda _signum, _frame: stop.set())
-    node = Node("elements_listener", namespace=namespace)
-    sub = node.create_subscription(OrbitalElements, ELEMENTS_TOPIC, polled_callback, STEP_QOS, raw=True,
+    # a tool outside the graph's namespace (edt transfer refuses a namespace that has nodes in it)
+    node = Node("elements_listener")
+    topic = f"{namespace.rstrip('/')}/{ELEMENTS_TOPIC}"
+    sub = node.create_subscription(OrbitalElements, topic, polled_callback, STEP_QOS, raw=True,
                                    callback_group=PolledGroup())
     Path(ready_path).touch()
     taken: list[bytes] = []

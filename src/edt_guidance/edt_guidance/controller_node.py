@@ -37,6 +37,7 @@ from edt_sim.environment_parameters import (
     emf_model,
     environment_from_parameters,
 )
+from edt_sim.message_conversions import elements_vector, stamp_ns
 from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
 from edt_sim.ros_parameters import ParameterSpec, declare_parameters
 from edt_sim.trusted_publishers import publisher_parameter, trusted_subscription
@@ -63,15 +64,6 @@ PARAMETERS = [
     publisher_parameter("elements_publisher", "plant", ELEMENTS_TOPIC),
     *ENVIRONMENT_PARAMETERS,
 ]
-
-
-def stamp_ns(stamp) -> int:
-    return stamp.sec * NS_PER_S + stamp.nanosec
-
-
-def elements_vector(msg: OrbitalElements) -> np.ndarray:
-    return np.array([msg.a_km, msg.e, msg.inclination_rad, msg.raan_rad, msg.argp_rad,
-                     msg.true_anomaly_rad])
 
 
 class ControllerNode(Node):

@@ -38,6 +38,7 @@ from edt_sim.environment_parameters import (
     circuit_from_parameters,
     environment_from_parameters,
 )
+from edt_sim.message_conversions import elements_vector, stamp_ns, state_vector
 from edt_sim.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
@@ -60,7 +61,6 @@ from rclpy.clock import Clock, ClockType
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
-from edt_guidance.controller_node import elements_vector, stamp_ns
 from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
 from edt_guidance.core.j2_targeting import (
     FREE_INDEX,
@@ -425,11 +425,6 @@ class GuidanceNode(PollingNode):
                     f"control_period_s: the plant runs at {period:g} s, the goal asks "
                     f"{goal.control_period_s:g} s")
         return Transfer.Result.SUCCESS, ""
-
-
-def state_vector(msg: OrbitalElements) -> np.ndarray:
-    """The inertial state [km, km/s] of an elements message."""
-    return np.array([*msg.position_km, *msg.velocity_km_s], dtype=float)
 
 
 def main() -> None:

@@ -11,7 +11,7 @@ from edt_guidance.core.time_bound import VARIANTS, BoundGrid, TimeBound, time_bo
 from edt_sim.core.plant import TetherPlant
 
 from edt_tools import results
-from edt_tools.cli import _segments, add_scenario_arguments
+from edt_tools.cli_arguments import _segments, add_scenario_arguments
 from edt_tools.scenario import Scenario, load_scenario
 
 VARIANT_LABELS: dict[str, str] = {

@@ -538,34 +538,9 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
-def transfer_then_report(args: argparse.Namespace) -> int:
-    """``edt transfer ... --report DIR``: fly, then report the bag (recorded to DIR/bag unless
-    ``--bag`` is given; node logs and parameter files in DIR/run unless ``--run-dir`` is)."""
-    from edt_tools.transfer import cmd_transfer
-
-    if not args.report:
-        return cmd_transfer(args)
-    out = Path(args.report)
-    if args.bag is None:
-        args.bag = str(out / "bag")
-    if args.run_dir is None:
-        args.run_dir = str(out / "run")
-    code = cmd_transfer(args)
-    if code != 0:
-        return code
-    title = args.scenario or Path(args.config).stem
-    try:
-        s, files = write_report(Path(args.bag).resolve(), out, args.run_dir, title, args.namespace)
-    except (ReportError, OSError, ValueError) as err:
-        print(f"edt transfer: error: --report: {printable(str(err))}", file=sys.stderr)
-        return 1
-    print(f"report {files['summary']}", file=sys.stderr if args.json == "-" else sys.stdout)
-    return 0
-
-
 def main(argv: list[str] | None = None) -> None:
     """``ros2 run edt_tools report BAG_DIR [--out DIR]`` (the same as ``edt report``)."""
-    from edt_tools.cli import OneLineParser
+    from edt_tools.cli_arguments import OneLineParser
 
     parser = OneLineParser(prog="report", description=__doc__.split("\n\n")[0])
     add_report_arguments(parser)

@@ -150,7 +150,7 @@ def graph_in_use(domain: int, namespace: str, look_s: float = GRAPH_LOOK_S,
                  interrupted: Callable[[], None] = lambda: None) -> str | None:
     """Why ``domain`` already has a graph that would meet one in ``namespace``, or None when
     ``look_s`` passed without one: a ``/clock`` publisher (plants share it, whatever their
-    namespace), or a topic or node in ``namespace``. Looks with a node of its own on a private
+    namespace), a published topic or a node in ``namespace``. Looks with a node of its own on a private
     rclpy Context; ``interrupted()`` is called between looks (it may raise to stop)."""
     import rclpy
     from rclpy.node import Node
@@ -175,9 +175,12 @@ def _look(node, namespace: str, look_s: float, interrupted: Callable[[], None]) 
         if clocks:
             who = clocks[0].node_namespace.rstrip("/") + "/" + clocks[0].node_name
             return f"its /clock has a publisher ({who}): another graph runs there"
-        topics = [name for name, _ in node.get_topic_names_and_types() if name.startswith(prefix)]
+        # a topic someone publishes in the namespace (a reader alone, e.g. a tool waiting for the
+        # graph's elements in another process, is no graph)
+        topics = [name for name, _ in node.get_topic_names_and_types()
+                  if name.startswith(prefix) and node.get_publishers_info_by_topic(name)]
         if topics:
-            return f"namespace {namespace} is in use there (topic {topics[0]})"
+            return f"namespace {namespace} is in use there (topic {topics[0]} has a publisher)"
         nodes = [f"{ns.rstrip('/')}/{name}" for name, ns in node.get_node_names_and_namespaces()]
         nodes = [n for n in nodes if n.startswith(prefix)]
         if nodes:

@@ -413,7 +413,7 @@ def _domain_id(text: str) -> int:
 
 
 def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
-    from edt_tools.cli import _positive_float, add_flight_arguments, add_scenario_arguments
+    from edt_tools.cli_arguments import _positive_float, add_flight_arguments, add_scenario_arguments
 
     p = sub.add_parser("transfer", help="fly the transfer through the ROS 2 node graph")
     add_scenario_arguments(p)
@@ -434,15 +434,13 @@ def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--report", metavar="DIR",
                    help="then write plots and summary.md of the bag to DIR (see `edt report`); "
                         "records to DIR/bag unless --bag is given, node logs in DIR/run")
-    from edt_tools.report import transfer_then_report
-
     p.set_defaults(func=transfer_then_report)
 
 
 def check_transfer_outputs(args: argparse.Namespace) -> tuple[Path | None, Path | None]:
     """Every output of ``edt transfer`` checked writable before anything starts (``--json``,
     ``--report``, a new ``--bag``, ``--run-dir``): (the bag, the run directory) as absolute paths."""
-    from edt_tools.cli import check_json
+    from edt_tools.cli_arguments import check_json
     from edt_tools.output_paths import check_directory
 
     check_json(args)
@@ -470,7 +468,7 @@ def check_namespace(namespace: str) -> None:
 
 
 def cmd_transfer(args: argparse.Namespace) -> int:
-    from edt_tools.cli import check_flight, scenario_of
+    from edt_tools.cli_arguments import check_flight, scenario_of
     from edt_tools.limits import printable
 
     scenario = scenario_of(args)
@@ -500,4 +498,30 @@ def cmd_transfer(args: argparse.Namespace) -> int:
         print(results.result_table(data))
         print(f"steps {data['steps']}   {data['steps_per_s']:.0f} steps/s"
               + (f"   bag {data['bag']}" if data["bag"] else ""))
+    return 0
+
+
+def transfer_then_report(args: argparse.Namespace) -> int:
+    """``edt transfer ... --report DIR``: fly, then report the bag (recorded to DIR/bag unless
+    ``--bag`` is given; node logs and parameter files in DIR/run unless ``--run-dir`` is)."""
+    from edt_tools.limits import printable
+    from edt_tools.report import ReportError, write_report
+
+    if not args.report:
+        return cmd_transfer(args)
+    out = Path(args.report)
+    if args.bag is None:
+        args.bag = str(out / "bag")
+    if args.run_dir is None:
+        args.run_dir = str(out / "run")
+    code = cmd_transfer(args)
+    if code != 0:
+        return code
+    title = args.scenario or Path(args.config).stem
+    try:
+        s, files = write_report(Path(args.bag).resolve(), out, args.run_dir, title, args.namespace)
+    except (ReportError, OSError, ValueError) as err:
+        print(f"edt transfer: error: --report: {printable(str(err))}", file=sys.stderr)
+        return 1
+    print(f"report {files['summary']}", file=sys.stderr if args.json == "-" else sys.stdout)
     return 0
