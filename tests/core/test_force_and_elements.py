@@ -10,6 +10,7 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
+from edt_sim.core import dop853
 from edt_sim.core.constants import MU_EARTH_KM3_S2, MU_MAGNETIC_T_KM3
 from edt_sim.core.elements import (
     cartesian_to_elements,
@@ -18,8 +19,8 @@ from edt_sim.core.elements import (
     wrap_2pi,
     wrap_pi,
 )
+from edt_sim.core.geomagnetic_field import dipole_field_components_t
 from edt_sim.core.plant import TetherPlant, Vehicle
-from edt_sim.core.tether_force import dipole_field_t, tether_acceleration_km_s2
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
@@ -27,6 +28,22 @@ from scipy.integrate import solve_ivp
 
 MU = 398600.4418
 MU_M = 8.0e6
+
+
+def dipole_field_t(r_km: np.ndarray, axis: np.ndarray, mu_m: float) -> np.ndarray:
+    """The plant's field of Eq. 3 (``geomagnetic_field``) as a vector [T]."""
+    return np.array(dipole_field_components_t(*r_km, *axis, mu_m))
+
+
+def tether_acceleration_km_s2(r_km: np.ndarray, current_a: float, mass_kg: float, length_km: float,
+                              axis: np.ndarray, mu_m: float) -> np.ndarray:
+    """The plant's own right-hand side (``dop853._rhs``, the paper's model) with gravity off and a
+    held current: the tether's acceleration F/m [km/s^2]."""
+    params = np.array([0.0, mu_m, length_km, mass_kg, 1e9, *axis])
+    out = np.zeros(6)
+    dop853._rhs(np.array([*r_km, 0.0, 0.0, 0.0]), out, params, np.zeros(5), dop853.MODE_SAMPLED,
+                current_a, np.eye(3), 1.0, 0.0, np.zeros(1))
+    return out[3:]
 DEG = math.pi / 180.0
 
 
