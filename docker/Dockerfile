@@ -2,7 +2,7 @@
 # edt in a container: ROS 2 Kilted (Ubuntu 24.04 noble), the workspace colcon-built in /ws.
 # Build from the repository root (the compose file does this):
 #   docker build -f docker/Dockerfile -t edt:kilted .
-# Then e.g.: docker run --rm --network host edt:kilted ros2 launch edt_guidance transfer.launch.py
+# Then e.g.: docker run --rm --network host edt:kilted ros2 launch edt_bringup transfer.launch.py
 # The base tag is pinned to the distribution and the Ubuntu release; pin a digest
 # (ros:kilted-ros-base-noble@sha256:...) for bit-for-bit rebuilds.
 FROM ros:kilted-ros-base-noble
@@ -22,6 +22,7 @@ COPY src/edt_msgs/package.xml src/edt_msgs/package.xml
 COPY src/edt_sim/package.xml src/edt_sim/package.xml
 COPY src/edt_guidance/package.xml src/edt_guidance/package.xml
 COPY src/edt_tools/package.xml src/edt_tools/package.xml
+COPY src/edt_bringup/package.xml src/edt_bringup/package.xml
 
 # Every dependency declared in the package.xml files, resolved by rosdep (apt, and pip for the
 # pip keys; PIP_BREAK_SYSTEM_PACKAGES lets pip install next to the apt Python packages, PEP 668).

@@ -13,17 +13,6 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba-pip</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
-  <!-- launch/transfer.launch.py: launch_ros nodes, `ros2 launch`, and `ros2 bag record -s mcap`
-       with record:=true. It also runs edt_tools' send_goal and calls edt_tools.parameters; that
-       run dependency is not declared here because edt_tools depends on edt_guidance (colcon
-       refuses the cycle). The workspace and the image always build both. -->
-  <exec_depend>ament_index_python</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>launch</exec_depend>
-  <exec_depend>launch_ros</exec_depend>
-  <exec_depend>ros2launch</exec_depend>
-  <exec_depend>ros2bag</exec_depend>
-  <exec_depend>rosbag2_storage_mcap</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -10,7 +10,7 @@ data_files = [
     ('share/' + package_name, ['package.xml']),
 ]
 # Paths are relative to the package directory, where colcon runs setup.py.
-for sub, pattern in (('config', '*.yaml'), ('launch', '*.py')):
+for sub, pattern in (('config', '*.yaml'),):
     if os.path.isdir(sub):
         data_files.append(
             ('share/' + package_name + '/' + sub, sorted(glob(os.path.join(sub, pattern)))))

@@ -19,7 +19,7 @@ import yaml
 from edt_tools.parameters import NODE_FILES, record_topics
 from workspace_layout import SRC, check_parameter_value, executable, rosbag2_qos_profile, share
 
-LAUNCH = SRC / "edt_guidance" / "launch" / "transfer.launch.py"
+LAUNCH = SRC / "edt_bringup" / "launch" / "transfer.launch.py"
 
 
 def _literal(tree: ast.Module, name: str):
@@ -36,7 +36,7 @@ def tree() -> ast.Module:
 
 
 def test_launch_file_is_installed() -> None:
-    installed = share("edt_guidance", "launch", LAUNCH.name)
+    installed = share("edt_bringup", "launch", LAUNCH.name)
     assert installed.is_file() and installed.read_text() == LAUNCH.read_text()
 
 

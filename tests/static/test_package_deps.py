@@ -33,9 +33,6 @@ IMPORT_KEYS = {
     "launch": "launch", "launch_ros": "launch_ros", "setuptools": None,
     "edt_msgs": "edt_msgs", "edt_sim": "edt_sim", "edt_guidance": "edt_guidance", "edt_tools": "edt_tools",
 }
-CYCLE_EXEMPT = {("edt_guidance", "edt_tools")}
-"""edt_guidance's launch file uses edt_tools, which depends on edt_guidance: colcon refuses the
-cycle, so this one run dependency is documented in edt_guidance/package.xml instead."""
 
 
 def _deps(package: str) -> dict[str, str]:
@@ -121,7 +118,7 @@ def test_every_imported_third_party_module_is_declared(package: str) -> None:
             assert module in IMPORT_KEYS, (f"{path.relative_to(ROOT)} imports {module}: map it to its rosdep "
                                            "key in IMPORT_KEYS and declare it in package.xml")
             key = IMPORT_KEYS[module]
-            if key is None or key == package or (package, key) in CYCLE_EXEMPT:
+            if key is None or key == package:
                 continue
             where = "test_depend" if "test" in path.parts else None
             assert key in deps and (where is None or deps[key] in (where, "depend", "exec_depend")), (

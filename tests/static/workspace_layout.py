@@ -6,7 +6,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
 INSTALL = ROOT / "ros2_ws" / "install"
-PACKAGES = ("edt_msgs", "edt_sim", "edt_guidance", "edt_tools")
+PACKAGES = ("edt_msgs", "edt_sim", "edt_guidance", "edt_tools", "edt_bringup")
 CONTAINER_INSTALL = "/ws/install/"
 """The image's install base (docker/Dockerfile builds the workspace in /ws); same colcon layout."""
 

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  edt: the Fast DDS profile of every node of the graph (edt transfer, ros2 launch edt_guidance
+  edt: the Fast DDS profile of every node of the graph (edt transfer, ros2 launch edt_bringup
   transfer.launch.py, docker/compose.yaml), selected with
   FASTDDS_DEFAULT_PROFILES_FILE=<prefix>/share/edt_tools/config/fastdds_profile.xml.
   A participant's lease is 5 s (Fast DDS default 20 s), announced every 0.5 s: a node killed with

@@ -1,6 +1,6 @@
 """Fly a scenario through the edt node graph in a ROS 2 installation.
 
-    ros2 launch edt_guidance transfer.launch.py scenario:=orbit_raising record:=true
+    ros2 launch edt_bringup transfer.launch.py scenario:=orbit_raising record:=true
 
 Starts the same executables as ``edt transfer`` (plant, guidance, current_controller) with the
 same parameter files: each node gets its shipped file ``share/<package>/config/<node>.yaml`` and,
@@ -10,7 +10,7 @@ on top, the scenario's overlay (generated at launch time by ``edt_tools.paramete
 scenario's Transfer goal, and when it exits (with the result code) the launch shuts down, which
 closes the bag. Every process gets the Fast DDS profile of ``edt transfer`` (participant lease
 5 s: ``FASTDDS_DEFAULT_PROFILES_FILE`` set to edt_tools' installed ``config/fastdds_profile.xml``,
-unless the environment names a profile already). ``ros2 launch edt_guidance transfer.launch.py
+unless the environment names a profile already). ``ros2 launch edt_bringup transfer.launch.py
 --show-args`` lists the arguments.
 """
 
