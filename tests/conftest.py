@@ -9,3 +9,10 @@ for package in ("edt_sim", "edt_guidance", "edt_tools"):
     path = str(ROOT / "src" / package)
     if path not in sys.path:
         sys.path.insert(0, path)
+
+from hypothesis import settings  # noqa: E402
+
+# The property tests draw the same examples in every run (CI, a fresh clone, a developer's shell):
+# a failure is reproducible from the commit alone, not from a local example database.
+settings.register_profile("edt", derandomize=True, database=None)
+settings.load_profile("edt")
