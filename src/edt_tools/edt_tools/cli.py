@@ -6,7 +6,7 @@ import math
 import sys
 from collections.abc import Callable
 
-from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
+from edt_guidance.core.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
 from edt_guidance.core.segments import SegmentSchedule
 
 from edt_tools import limits, results
@@ -64,6 +64,9 @@ def add_guidance_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--overdrive", type=_overdrive, metavar="K",
                         help="current clip(K law): K >= 1, inf for the sign law (default: the "
                              "scenario's, 1 = the paper's law)")
+    parser.add_argument("--law", choices=CURRENT_LAWS,
+                        help="main segments' current law: eq11 (the paper's) or costate (precise "
+                             "guidance; default: the scenario's)")
 
 
 def add_flight_arguments(parser: argparse.ArgumentParser) -> None:
@@ -76,13 +79,12 @@ def add_flight_arguments(parser: argparse.ArgumentParser) -> None:
 
 def scenario_of(args: argparse.Namespace) -> Scenario:
     scenario = load_scenario(name=args.scenario, path=args.config)
-    mode, overdrive = getattr(args, "guidance", None), getattr(args, "overdrive", None)
-    if mode is None and overdrive is None:
+    given = {"mode": getattr(args, "guidance", None), "overdrive": getattr(args, "overdrive", None),
+             "law": getattr(args, "law", None)}
+    given = {k: v for k, v in given.items() if v is not None}
+    if not given:
         return scenario
-    options = dataclasses.replace(scenario.options,
-                                  mode=scenario.options.mode if mode is None else mode,
-                                  overdrive=scenario.options.overdrive if overdrive is None
-                                  else overdrive)
+    options = dataclasses.replace(scenario.options, **given)
     return dataclasses.replace(scenario, options=options)
 
 

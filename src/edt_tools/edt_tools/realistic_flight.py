@@ -23,6 +23,8 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from edt_guidance.core.costate_guidance import CostatePlan, CostateSchedule
+from edt_guidance.core.costate_law import costate_current_a
 from edt_guidance.core.current_law import sampled_current_a
 from edt_guidance.core.j2_targeting import (
     AwareOptions,
@@ -49,6 +51,9 @@ CONTINUOUS_SAMPLE_S: float = 60.0
 MAX_FLIGHT_S: float = 3.0e7
 """A transfer still running after this much simulated time is stopped (about 350 days) [s]."""
 MIN_PERIGEE_ALTITUDE_KM: float = 100.0
+COSTATE_STEP_S: float = 10.0
+"""Step of a costate-law flight asked for continuous current: the law is evaluated and held this
+long (the plant has no continuous form of it) [s]."""
 """A flight whose osculating perigee falls below this altitude is stopped (re-entry) [km]."""
 
 
@@ -187,9 +192,14 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
     target = MovingTarget(np.asarray(scenario.target.elements, dtype=float),
                           drift=onboard.environment.gravity == "j2")
     options = aware_options or AwareOptions(free=scenario.free)
+    costate = getattr(scenario.options, "law", "eq11") == "costate"
+    if costate and control_period_s is None:
+        control_period_s = COSTATE_STEP_S
     dt_s = None if control_period_s is None else control_period_ns(control_period_s) / NS_PER_S
     polarity = field_polarity(model.params, model.env)
-    if mode == "precise":
+    if costate:
+        schedule = CostateSchedule(target, segments, model, scenario.options.overdrive, options, dt_s)
+    elif mode == "precise":
         schedule = AwareSchedule(target, segments, model, options, dt_s)
     else:
         schedule = SegmentSchedule(scenario.target, segments, ob.current_limit_a, ob.mass_kg,
@@ -247,7 +257,11 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
                 result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
             t_ns = schedule.end_ns if plant.t_s >= end_s - 1e-9 else int(round(plant.t_s * NS_PER_S))
         else:
-            if mode == "precise":
+            if isinstance(current_plan, CostatePlan):
+                command = costate_current_a(current_plan.costates, current_plan.gain, plant.state,
+                                            plant.t_s, model.params, model.env, r_ohm, i_lim, p_max,
+                                            current_plan.nodal)[0]
+            elif mode == "precise":
                 command, _ = sampled_mean_perigee_current_a(current_plan, plant.elements, plant.t_s,
                                                             dt_s, i_lim)
             else:

@@ -55,7 +55,7 @@ TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "gu
 VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
 ONBOARD_KEYS = VEHICLE_KEYS | environment_config.ENVIRONMENT_KEYS
 FIELD_SPECIFIC_KEYS = {"tilt_deg", "longitude_deg", "igrf_degree"}
-GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg", "free", "mode", "overdrive"}
+GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg", "free", "mode", "overdrive", "law"}
 ANGLE_KEYS = {"raan_deg", "argp_deg", "nu_deg"}
 VEHICLE_BOUNDS = {"mass_kg": (limits.MASS_KG, "kg"), "tether_length_km": (limits.TETHER_LENGTH_KM, "km"),
                   "current_limit_A": (limits.CURRENT_LIMIT_A, "A")}
@@ -285,14 +285,14 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
                             f"got {bounded_repr(mode)}")
     try:
         overdrive = parse_overdrive(guid.get("overdrive", 1.0))
+        options = GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg), mode=mode,
+                                  overdrive=overdrive, law=guid.get("law", "eq11"))
     except GuidanceRequestError as err:
         raise ScenarioError(f"guidance.{err}") from None
     return Scenario(name=name, vehicle=vehicle, initial=initial, environment=environment, free=free,
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
-                    onboard_override=onboard,
-                    options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg),
-                                            mode=mode, overdrive=overdrive))
+                    onboard_override=onboard, options=options)
 
 
 def target_at_scenario_epoch(elements: np.ndarray, epoch_offset_s: float,

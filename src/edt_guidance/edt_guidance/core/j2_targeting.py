@@ -772,12 +772,15 @@ class AwareSchedule:
         if index >= self.segments + self.options.trims:
             self.finished = True
             return None
-        self.plan = plan_aware(index, self.segments, np.asarray(state, dtype=float), t_ns / NS_PER_S,
-                               self.target, self.model, self.options, self.control_period_s,
-                               strict=self.plan is None, previous=self.plan)
+        self.plan = self._plan(index, np.asarray(state, dtype=float), t_ns / NS_PER_S)
         self.start_ns = t_ns
         self.end_ns = t_ns + int(round(self.plan.duration_s * NS_PER_S))
         return self.plan
+
+    def _plan(self, index: int, state: np.ndarray, t_s: float) -> AwarePlan:
+        """Segment ``index`` planned from the inertial ``state`` at ``t_s`` (:func:`plan_aware`)."""
+        return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
+                          self.control_period_s, strict=self.plan is None, previous=self.plan)
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,8 @@ class GuidanceRequestError(ValueError):
 
 GuidanceMode = Literal["paper", "precise"]
 GUIDANCE_MODES: tuple[str, ...] = ("paper", "precise")
+CURRENT_LAWS: tuple[str, ...] = ("eq11", "costate")
+"""The main segments' current law: Eq. 11 (the paper's) or the costate law (``costate_law``)."""
 
 
 @dataclass(frozen=True)
@@ -68,17 +70,23 @@ class GuidanceOptions:
     ``mode``: ``paper`` (the paper's scheme, Fig. 2 as read in ERRATA) or ``precise`` (whole
     revolutions, mid-segment exact averages and a final trim, see ``precise``). ``overdrive``: K of
     the flown current clip(K law, -limit, limit), K >= 1 (1: the paper's law, inf: the sign law).
+    ``law``: ``eq11`` or ``costate`` (precise mode only; K its gain, inf the bang-bang).
     """
 
     matrix: MatrixVariant = "corrected"
     grid_step_rad: float = DEFAULT_GRID_STEP_RAD
     mode: GuidanceMode = "paper"
     overdrive: float = 1.0
+    law: str = "eq11"
 
     def __post_init__(self) -> None:
         if self.mode not in GUIDANCE_MODES:
             raise GuidanceRequestError("mode", f"must be one of {', '.join(GUIDANCE_MODES)}, "
                                        f"got {self.mode!r}")
+        if self.law not in CURRENT_LAWS:
+            raise GuidanceRequestError("law", f"must be one of {', '.join(CURRENT_LAWS)}, got {self.law!r}")
+        if self.law == "costate" and self.mode != "precise":
+            raise GuidanceRequestError("law", "costate needs the precise guidance (mode precise)")
         object.__setattr__(self, "overdrive", parse_overdrive(self.overdrive))
 
 

@@ -1,0 +1,117 @@
+"""The guidance of the costate law (``costate_law``): costates lambda at each segment boundary.
+
+Each main segment solves, from the measured state, the time-optimal LP of ``time_bound`` for the
+whole remaining change as the precise guidance poses it (the target where it is at the end, the
+vehicle's own J2 drift over the TOF: ``time_bound.pose_change``; T by the fixed point there). The
+LP's duals are the costates: at K = inf the controller flies the band's end with the sign of
+s = lambda . b, the bound's optimum. The rows of the LP (nodal: the e-vector rows through the
+apsidal rotation, ``PosedChange.row_map``) are folded into a 5-vector on the rows of
+``costate_law.instant_rates``. For K finite lambda is scaled so that K = 1 is the linear law that
+peaks at I_max on the grid (K s in A).
+
+Main segments last whole revolutions of 1/(segments left) of the remaining bound; the last main
+one lasts the remaining bound itself; then the precise mode's trims (``plan_aware``: Eq. 11 laws
+shot on the onboard model, whole revolutions) land. Replanning each segment from the state corrects
+what the averaged LP leaves out (the elements' motion, the short-period terms, the grid).
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from edt_sim.core.mean_elements import mean_elements
+
+from edt_guidance.core.j2_targeting import (
+    AwareOptions,
+    AwarePlan,
+    AwareSchedule,
+    MovingTarget,
+    PlantModel,
+    measured_offsets,
+    plan_aware,
+    quantize_s,
+    revolution_time_s,
+    use_nodal,
+    whole_revolutions,
+)
+from edt_guidance.core.time_bound import DAY_S, BoundGrid, VariantBound, least_tof, targeted_indices
+
+COSTATE_GRID: BoundGrid = BoundGrid(n_u=96, n_theta=16)
+"""The grid of the segments' LP (``time_bound``'s default)."""
+
+
+@dataclass(frozen=True)
+class CostatePlan:
+    """One main segment flown with the costate law (the attributes the flight loop reads of an
+    ``AwarePlan``)."""
+
+    index: int
+    costates: np.ndarray
+    """lambda on the rows of ``costate_law.instant_rates`` (nodal or not: ``nodal``)."""
+    gain: float
+    """K: inf the bang-bang, finite clip(K lambda . b)."""
+    nodal: bool
+    tof_s: float
+    """The remaining bound: the least TOF of the remaining change [s]."""
+    duration_s: float
+    revolutions: int
+    mean_start: np.ndarray
+    kind: str = "main"
+    law: str = "costate"
+    power_overdrive: float = 1.0
+    x_a: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    """No Eq. 11 law (zeros; the law record's slot)."""
+
+
+def folded_costates(bound: VariantBound, keep: tuple[int, ...], current_limit_a: float,
+                    gain: float) -> np.ndarray:
+    """The LP's duals on the rows of ``instant_rates``: s = lambda . (row_map b) on the kept rows is
+    (row_map[keep]^T lambda) . b. K finite: scaled so that max |lambda . b| on the grid is I_max."""
+    lam = bound.posed.row_map[list(keep)].T @ bound.costates
+    if math.isinf(gain):
+        return lam
+    peak = float(np.max(np.abs(bound.switching) / bound.rates.share))
+    return lam * (current_limit_a / peak) if peak > 0.0 else lam
+
+
+def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
+                 target: MovingTarget, model: PlantModel, options: AwareOptions, gain: float,
+                 control_period_s: float | None = None, tof_guess_s: float = 10.0 * DAY_S,
+                 grid: BoundGrid = COSTATE_GRID) -> CostatePlan:
+    """Main segment ``index`` (of ``main_segments``) from the inertial ``state`` at ``t_s``."""
+    mean = mean_elements(state, t_s, model.params, model.env)
+    model = measured_offsets(state, t_s, model, mean)
+    nodal = use_nodal(mean, target, options)
+    keep = targeted_indices(mean, t_s, target, model, options.free, nodal)
+    bound = least_tof(mean, t_s, target, model, keep, nodal, grid, True, True, tof_guess_s)
+    remaining = main_segments - index
+    if remaining > 1:
+        revs = whole_revolutions(bound.tof_s / remaining, mean, model, options)
+        a_rate = bound.posed.delta[0] / bound.tof_s
+        duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+    else:
+        revs = 0
+        duration = quantize_s(bound.tof_s, control_period_s)
+    return CostatePlan(index, folded_costates(bound, keep, model.current_limit_a, gain), gain, nodal,
+                       bound.tof_s, duration, revs, mean)
+
+
+class CostateSchedule(AwareSchedule):
+    """:class:`AwareSchedule` whose main segments fly the costate law; the trims stay Eq. 11."""
+
+    def __init__(self, target: MovingTarget, segments: int, model: PlantModel, gain: float,
+                 options: AwareOptions, control_period_s: float | None = None) -> None:
+        super().__init__(target, segments, model, options, control_period_s)
+        self.gain = gain
+
+    def _plan(self, index: int, state: np.ndarray, t_s: float) -> CostatePlan | AwarePlan:
+        previous = self.plan
+        if index < self.segments:
+            guess = 10.0 * DAY_S if previous is None else max(previous.tof_s - previous.duration_s,
+                                                               previous.duration_s)
+            return plan_costate(index, self.segments, state, t_s, self.target, self.model,
+                                self.options, self.gain, self.control_period_s, guess)
+        # the precise landing: the current-off mean after a costate segment, as after a trim
+        last = previous if isinstance(previous, AwarePlan) else None
+        return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
+                          self.control_period_s, strict=False, previous=last)
