@@ -7,15 +7,24 @@ the linear costate law is Eq. 11, the same current to round-off. The band is che
 limits themselves (|I| <= I_max, I (I R - V_emf) <= P_max) on a realistic (IGRF, 2 kW) orbit.
 """
 
+import dataclasses
 import math
+from importlib import resources
 
 import numpy as np
 import pytest
+import yaml
 from edt_guidance.core.costate_law import band_a, command_a, costate_current_a
 from edt_guidance.core.j2_targeting import PlantModel
+from edt_guidance.core.segments import Target
+from edt_guidance.core.time_bound import BoundGrid
 from edt_sim.core import dop853
 from edt_sim.core.elements import elements_to_cartesian, orbit_angles
 from edt_sim.core.environment import Environment
+from edt_tools.bound_command import scenario_bound
+from edt_tools.cli import main as edt_main
+from edt_tools.realistic_flight import fly_realistic
+from edt_tools.scenario import ScenarioError, load_scenario, scenario_from_dict
 
 MU = 398600.4418
 MU_M = 8.0e6  # T km^3, the paper's dipole moment
@@ -90,3 +99,65 @@ def test_zero_switching_commands_no_current() -> None:
     assert command_a(0.0, math.inf, -5.0, 5.0) == 0.0
     assert command_a(-1.0, math.inf, -2.5, 5.0) == -2.5
     assert command_a(1.0, 2.0, -2.5, 5.0) == 2.0
+
+
+def _short_raise(law: str, gain: float, segments: int = 2):
+    """A 10 km raise on orbit_raising_realistic_2kw (IGRF, J2, 2 kW) in the precise mode."""
+    base = load_scenario(name="orbit_raising_realistic_2kw")
+    target = Target(base.target.elements + np.array([10.0 - 200.0, 0.0, 0.0, 0.0, 0.0]))
+    options = dataclasses.replace(base.options, mode="precise", law=law, overdrive=gain)
+    return dataclasses.replace(base, target=target, options=options, segments=segments)
+
+
+@pytest.mark.parametrize("gain", [math.inf, 4.0], ids=["bang-bang", "K=4"])
+def test_short_raise_lands_within_limits_and_never_beats_the_bound(gain: float) -> None:
+    scenario = _short_raise("costate", gain)
+    bound_s = scenario_bound(scenario, BoundGrid()).variants["bound"].tof_s
+    result = fly_realistic(scenario, scenario.segments, None)
+    assert not result.stopped, result.stopped
+    # a flight can never beat the time-optimal bound (the LP's optimum within both limits)
+    assert result.flight_time_s >= bound_s, (result.flight_time_s, bound_s)
+    # a sanity ceiling: on a 14 h transfer the precise landing's trims (whole revolutions at a
+    # reduced current) are as long as the main segments
+    assert result.flight_time_s <= 3.0 * bound_s, (result.flight_time_s, bound_s)
+    assert abs(result.mean_errors[0]) < 0.01, result.mean_errors
+    assert abs(result.mean_errors[1]) < 1e-5, result.mean_errors
+    assert abs(math.degrees(result.mean_errors[2])) < 1e-4, result.mean_errors
+    # both limits on every sample (the maxima over the flown control steps)
+    assert result.max_abs_current_a <= I_MAX * (1.0 + 1e-12)
+    assert result.power.max_power_w <= scenario.vehicle.power_limit_w * (1.0 + 1e-9)
+    assert [law.kind for law in result.laws][:2] == ["main", "main"]
+
+
+BAD_LAW = [
+    ("paper-mode", ["--scenario", "orbit_raising_realistic_2kw", "--guidance", "paper", "--law", "costate"],
+     "edt simulate: error: law"),
+    ("unknown-law", ["--scenario", "orbit_raising_realistic_2kw", "--law", "eq12"],
+     "edt simulate: error: argument --law: invalid choice"),
+]
+
+
+@pytest.mark.parametrize("case,argv,start", BAD_LAW, ids=[c[0] for c in BAD_LAW])
+def test_bad_law_exits_2_with_one_line(case: str, argv: list[str], start: str, tmp_path, capsys) -> None:
+    out = tmp_path / "flight.json"
+    try:
+        code = edt_main(["simulate", *argv, "--json", str(out)])
+    except SystemExit as stop:  # argparse's choices
+        code = stop.code
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert code == 2, f"{case}: exit {code}, {err}"
+    assert len(err) == 1 and err[0].startswith(start), f"{case}: {err}"
+    assert not out.exists(), case
+
+
+@pytest.mark.parametrize("law,message", [("bang", r"^guidance\.law: must be one of eq11, costate"),
+                                         (3, r"^guidance\.law: must be one of")], ids=["name", "number"])
+def test_scenario_law_key_is_checked(law: object, message: str) -> None:
+    text = (resources.files("edt_tools") / "scenarios" / "orbit_raising_realistic_2kw.yaml").read_text()
+    data = yaml.safe_load(text)
+    data["guidance"]["law"] = law
+    with pytest.raises(ScenarioError, match=message):
+        scenario_from_dict(data, default_name="bad")
+    data["guidance"].update(law="costate", mode="paper")
+    with pytest.raises(ScenarioError, match=r"^guidance\.law: costate needs the precise guidance"):
+        scenario_from_dict(data, default_name="bad")
