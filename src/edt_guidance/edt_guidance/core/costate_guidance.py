@@ -34,7 +34,14 @@ from edt_guidance.core.j2_targeting import (
     use_nodal,
     whole_revolutions,
 )
-from edt_guidance.core.time_bound import DAY_S, BoundGrid, VariantBound, least_tof, targeted_indices
+from edt_guidance.core.time_bound import (
+    DAY_S,
+    BoundGrid,
+    VariantBound,
+    least_tof,
+    pose_change,
+    targeted_indices,
+)
 
 COSTATE_GRID: BoundGrid = BoundGrid(n_u=96, n_theta=16)
 """The grid of the segments' LP (``time_bound``'s default)."""
@@ -74,6 +81,61 @@ def folded_costates(bound: VariantBound, keep: tuple[int, ...], current_limit_a:
     return lam * (current_limit_a / peak) if peak > 0.0 else lam
 
 
+@dataclass(frozen=True)
+class GainSolution:
+    """The finite-K law solved on the LP's grid: costates (``instant_rates`` rows, scaled so that
+    K s is the current in A) and the TOF at which its averaged rates reach the change."""
+
+    costates: np.ndarray
+    tof_s: float
+    iterations: int
+
+
+def solve_finite_gain(bound: VariantBound, keep: tuple[int, ...], mean: np.ndarray, t_s: float,
+                      target: MovingTarget, model: PlantModel, nodal: bool, gain: float,
+                      tol: float = 1e-10, iterations: int = 40) -> GainSolution:
+    """Newton on (lambda, T) so that T times the grid average of clip(K I_max s / max|s|) into the
+    band reaches the change Delta(T) as posed (``pose_change``), lambda . Delta(T) = 1 fixing its
+    scale; from the LP's duals and T (the bang-bang's optimum). The rates are the LP's grid at its
+    mid-transfer elements; the finite-difference Jacobian is exact enough for the piecewise-smooth
+    average of the clipped law. Falls back to the LP's duals if Newton does not converge."""
+    rows = list(keep)
+    grid = bound.rates
+    b_unit = grid.rates / grid.share[..., None]
+
+    def delta(tof_s: float) -> np.ndarray:
+        return pose_change(mean, t_s, target, model, tof_s, keep, nodal).delta[rows]
+
+    def lam5(lam: np.ndarray) -> np.ndarray:
+        return bound.posed.row_map[rows].T @ lam
+
+    def residual(z: np.ndarray) -> np.ndarray:
+        lam, tof = z[:-1], math.exp(z[-1])
+        s = b_unit @ lam5(lam)
+        peak = float(np.max(np.abs(s)))
+        current = np.clip(gain * model.current_limit_a * s / peak, grid.lo_a, grid.hi_a)
+        rates = bound.posed.row_map @ np.einsum("jkc,jk->c", grid.rates, current)
+        d = delta(tof)
+        return np.append(tof * rates[rows] - d, lam @ d - 1.0) / np.append(np.abs(d) + 1e-300, 1.0)
+
+    z = np.append(bound.costates, math.log(bound.tof_s * (1.0 + 1.0 / gain)))
+    f = residual(z)
+    for iteration in range(1, iterations + 1):
+        jac = np.empty((z.size, z.size))
+        for col in range(z.size):
+            step = 1e-6 * max(abs(z[col]), 1e-3 if col == z.size - 1 else float(np.max(np.abs(z[:-1]))))
+            probe = z.copy()
+            probe[col] += step
+            jac[:, col] = (residual(probe) - f) / step
+        z = z + np.linalg.lstsq(jac, -f, rcond=None)[0]
+        f = residual(z)
+        if float(np.max(np.abs(f))) <= tol:
+            lam = lam5(z[:-1])
+            peak = float(np.max(np.abs(b_unit @ lam)))
+            return GainSolution(lam * (model.current_limit_a / peak), math.exp(z[-1]), iteration)
+    return GainSolution(folded_costates(bound, keep, model.current_limit_a, gain), bound.tof_s, 0)
+
+
 def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
                  target: MovingTarget, model: PlantModel, options: AwareOptions, gain: float,
                  control_period_s: float | None = None, tof_guess_s: float = 10.0 * DAY_S,
@@ -84,16 +146,20 @@ def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
     nodal = use_nodal(mean, target, options)
     keep = targeted_indices(mean, t_s, target, model, options.free, nodal)
     bound = least_tof(mean, t_s, target, model, keep, nodal, grid, True, True, tof_guess_s)
+    if math.isinf(gain):
+        costates, tof = folded_costates(bound, keep, model.current_limit_a, gain), bound.tof_s
+    else:
+        sol = solve_finite_gain(bound, keep, mean, t_s, target, model, nodal, gain)
+        costates, tof = sol.costates, sol.tof_s
     remaining = main_segments - index
     if remaining > 1:
-        revs = whole_revolutions(bound.tof_s / remaining, mean, model, options)
+        revs = whole_revolutions(tof / remaining, mean, model, options)
         a_rate = bound.posed.delta[0] / bound.tof_s
         duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
     else:
         revs = 0
-        duration = quantize_s(bound.tof_s, control_period_s)
-    return CostatePlan(index, folded_costates(bound, keep, model.current_limit_a, gain), gain, nodal,
-                       bound.tof_s, duration, revs, mean)
+        duration = quantize_s(tof, control_period_s)
+    return CostatePlan(index, costates, gain, nodal, tof, duration, revs, mean)
 
 
 class CostateSchedule(AwareSchedule):
