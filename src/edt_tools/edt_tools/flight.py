@@ -34,7 +34,7 @@ def fly(scenario: Scenario, segments: int | None = None,
     n_seg = scenario.segments if segments is None else segments
     if n_seg < 1:
         raise ValueError(f"segments: must be >= 1, got {n_seg}")
-    if realistic_flight.is_realistic(scenario):
+    if realistic_flight.is_realistic(scenario) or scenario.options.law == "costate":
         return realistic_flight.fly_realistic(scenario, n_seg, control_period_s)
     veh = scenario.vehicle
     plant = TetherPlant(scenario.initial, veh)

@@ -466,6 +466,11 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     from edt_tools.limits import printable
 
     scenario = scenario_of(args)
+    if scenario.options.law != "eq11":
+        from edt_guidance.core.planner import GuidanceRequestError
+
+        raise GuidanceRequestError("law", f"{scenario.options.law} is not flown through the graph yet "
+                                   "(edt simulate flies it in-process)")
     segments = args.segments or scenario.segments
     period = args.control_period or DEFAULT_CONTROL_PERIOD_S
     # bad input is refused here, before any process or file exists: the outputs, the bounds and
