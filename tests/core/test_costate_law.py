@@ -14,13 +14,14 @@ from importlib import resources
 import numpy as np
 import pytest
 import yaml
-from edt_guidance.core.costate_law import band_a, command_a, costate_current_a
+from edt_guidance.core.costate_law import band_a, band_bound, command_a, costate_current_a
 from edt_guidance.core.j2_targeting import PlantModel
 from edt_guidance.core.segments import Target
 from edt_guidance.core.time_bound import BoundGrid
 from edt_sim.core import dop853
 from edt_sim.core.elements import elements_to_cartesian, orbit_angles
 from edt_sim.core.environment import Environment
+from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_POWER
 from edt_tools.bound_command import scenario_bound
 from edt_tools.cli import main as edt_main
 from edt_tools.realistic_flight import fly_realistic
@@ -83,7 +84,9 @@ def test_command_within_both_limits_and_at_the_band_end(power_limit_w: float) ->
             lo, hi = band_a(emf, R_OHM, I_MAX, power_limit_w)
             if math.isinf(gain):
                 assert current == (hi if s > 0.0 else lo), case
+                kind = band_bound(current, emf, R_OHM, I_MAX, power_limit_w)
                 is_power = abs(current) < I_MAX * (1.0 - 1e-9)
+                assert kind == (BOUND_POWER if is_power else BOUND_CURRENT), case
                 ends["power" if is_power else "current"] += 1
             elif lo < gain * s < hi:
                 assert current == gain * s, case

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from edt_guidance.core.costate_guidance import CostatePlan, CostateSchedule
-from edt_guidance.core.costate_law import costate_current_a
+from edt_guidance.core.costate_law import band_bound, costate_current_a
 from edt_guidance.core.current_law import sampled_current_a
 from edt_guidance.core.j2_targeting import (
     AwareOptions,
@@ -271,6 +271,8 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
             believed_emf = emf if matched else float(emf_and_field(plant.state, plant.t_s, model.params,
                                                                    model.env)[0])
             current, bound = clip_current(command, believed_emf, r_ohm, i_lim, p_max)
+            if isinstance(current_plan, CostatePlan):
+                bound = band_bound(current, believed_emf, r_ohm, i_lim, p_max)
             result.power.add(supply_power_w(current, emf, veh.resistance_ohm), emf, bound)
             plant.step_sampled(dt_s, current)
             result.max_abs_current_a = max(result.max_abs_current_a, abs(current))

@@ -24,7 +24,7 @@ import numpy as np
 from edt_sim.core.elements import cartesian_to_elements, orbit_angles
 from edt_sim.core.environment import emf_and_field
 from edt_sim.core.numerical_average import gauss_rates
-from edt_sim.core.tether_circuit import power_interval_a
+from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_NONE, BOUND_POWER, power_interval_a
 from numba import njit
 
 
@@ -64,6 +64,16 @@ def band_a(emf_v: float, resistance_ohm: float, current_limit_a: float, power_li
     """(lo, hi) [A]: the currents within |I| <= I_max and P(I) <= P_max at ``emf_v``."""
     p_lo, p_hi = power_interval_a(emf_v, resistance_ohm, power_limit_w)
     return max(p_lo, -current_limit_a), min(p_hi, current_limit_a)
+
+
+def band_bound(current_a: float, emf_v: float, resistance_ohm: float, current_limit_a: float,
+               power_limit_w: float) -> int:
+    """Which limit a command at an end of the band sits on (``tether_circuit``'s BOUND_*): the
+    ends are feasible, so ``clip_current`` reports them as unclipped."""
+    if abs(current_a) == current_limit_a:
+        return BOUND_CURRENT
+    lo, hi = band_a(emf_v, resistance_ohm, current_limit_a, power_limit_w)
+    return BOUND_POWER if current_a in (lo, hi) else BOUND_NONE
 
 
 @njit(cache=True)
