@@ -91,6 +91,19 @@ class GainSolution:
     iterations: int
 
 
+MAX_LOG_TOF_STEP: float = 0.3
+"""Largest change of log T in one Newton step of :func:`solve_finite_gain` [-]."""
+
+
+def _safe_residual(residual, z: np.ndarray) -> np.ndarray:
+    """``residual(z)``, or inf where the posed change cannot be evaluated (a T far off)."""
+    try:
+        f = residual(z)
+    except (ValueError, OverflowError, ZeroDivisionError):
+        return np.full(z.size, math.inf)
+    return f if np.all(np.isfinite(f)) else np.full(z.size, math.inf)
+
+
 def solve_finite_gain(bound: VariantBound, keep: tuple[int, ...], mean: np.ndarray, t_s: float,
                       target: MovingTarget, model: PlantModel, nodal: bool, gain: float,
                       tol: float = 1e-10, iterations: int = 40) -> GainSolution:
@@ -98,7 +111,8 @@ def solve_finite_gain(bound: VariantBound, keep: tuple[int, ...], mean: np.ndarr
     band reaches the change Delta(T) as posed (``pose_change``), lambda . Delta(T) = 1 fixing its
     scale; from the LP's duals and T (the bang-bang's optimum). The rates are the LP's grid at its
     mid-transfer elements; the finite-difference Jacobian is exact enough for the piecewise-smooth
-    average of the clipped law. Falls back to the LP's duals if Newton does not converge."""
+    average of the clipped law; damped (the residual falls each step, log T moves at most
+    ``MAX_LOG_TOF_STEP``). Falls back to the LP's duals if Newton does not converge."""
     rows = list(keep)
     grid = bound.rates
     b_unit = grid.rates / grid.share[..., None]
@@ -127,8 +141,16 @@ def solve_finite_gain(bound: VariantBound, keep: tuple[int, ...], mean: np.ndarr
             probe = z.copy()
             probe[col] += step
             jac[:, col] = (residual(probe) - f) / step
-        z = z + np.linalg.lstsq(jac, -f, rcond=None)[0]
-        f = residual(z)
+        step = np.linalg.lstsq(jac, -f, rcond=None)[0]
+        step *= min(1.0, MAX_LOG_TOF_STEP / max(abs(step[-1]), 1e-300))
+        for _ in range(12):  # damped: the residual must fall
+            trial = _safe_residual(residual, z + step)
+            if float(np.max(np.abs(trial))) < float(np.max(np.abs(f))):
+                break
+            step *= 0.5
+        else:
+            break
+        z, f = z + step, trial
         if float(np.max(np.abs(f))) <= tol:
             lam = lam5(z[:-1])
             peak = float(np.max(np.abs(b_unit @ lam)))
