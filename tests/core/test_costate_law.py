@@ -8,6 +8,7 @@ limits themselves (|I| <= I_max, I (I R - V_emf) <= P_max) on a realistic (IGRF,
 """
 
 import dataclasses
+import json
 import math
 from importlib import resources
 
@@ -164,3 +165,18 @@ def test_scenario_law_key_is_checked(law: object, message: str) -> None:
     data["guidance"].update(law="costate", mode="paper")
     with pytest.raises(ScenarioError, match=r"^guidance\.law: costate needs the precise guidance"):
         scenario_from_dict(data, default_name="bad")
+
+
+def test_plan_prints_the_costates_and_the_bound(tmp_path, capsys) -> None:
+    out, bound = tmp_path / "plan.json", tmp_path / "bound.json"
+    common = ["--scenario", "orbit_raising_realistic_2kw"]
+    assert edt_main(["plan", *common, "--guidance", "precise", "--law", "costate", "--overdrive", "inf",
+                     "--json", str(out)]) == 0
+    assert edt_main(["bound", *common, "--json", str(bound)]) == 0
+    capsys.readouterr()
+    plan, lp = json.loads(out.read_text()), json.loads(bound.read_text())
+    assert plan["law"] == "costate" and plan["overdrive"] == "inf"
+    assert len(plan["costates"]) == 5 and any(c != 0.0 for c in plan["costates"])
+    # K = inf flies the LP's optimum: the first plan's TOF is the bound
+    np.testing.assert_allclose(plan["tof_s"] / 3600.0, lp["bound_h"], rtol=1e-9)
+    assert 0.0 < plan["duration_s"] < plan["tof_s"]

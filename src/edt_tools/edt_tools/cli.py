@@ -116,6 +116,15 @@ def check_json(args: argparse.Namespace) -> None:
 def cmd_plan(args: argparse.Namespace) -> int:
     scenario = scenario_of(args)
     check_json(args)
+    if scenario.options.law == "costate":
+        from edt_tools.costate_plan import costate_plan_json, costate_plan_lines, first_costate_plan
+
+        plan = first_costate_plan(scenario)
+        if args.json:
+            results.write_json(costate_plan_json(scenario, plan), args.json)
+        if args.json != "-":
+            print("\n".join(costate_plan_lines(scenario, plan)))
+        return 0
     veh = scenario.vehicle
     schedule = SegmentSchedule(scenario.target, scenario.segments, veh.current_limit_a, veh.mass_kg,
                                veh.tether_length_km, scenario.options)

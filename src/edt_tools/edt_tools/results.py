@@ -40,7 +40,10 @@ def overdrive_json(overdrive: float) -> float | str:
 
 def guidance_json(options: GuidanceOptions) -> dict[str, Any]:
     """The guidance mode and overdrive of a result."""
-    return {"guidance": options.mode, "overdrive": overdrive_json(options.overdrive)}
+    out = {"guidance": options.mode, "overdrive": overdrive_json(options.overdrive)}
+    if options.law != "eq11":  # the paper's law: the output as it always was
+        out["law"] = options.law
+    return out
 
 
 def base_json(scenario: Scenario, segments: int, control_period_s: float | None) -> dict[str, Any]:
