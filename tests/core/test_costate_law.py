@@ -25,6 +25,7 @@ from edt_sim.core.environment import Environment
 from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_POWER
 from edt_tools.bound_command import scenario_bound
 from edt_tools.cli import main as edt_main
+from edt_tools.costate_plan import first_costate_plan
 from edt_tools.realistic_flight import fly_realistic
 from edt_tools.scenario import ScenarioError, load_scenario, scenario_from_dict
 
@@ -180,3 +181,20 @@ def test_plan_prints_the_costates_and_the_bound(tmp_path, capsys) -> None:
     # K = inf flies the LP's optimum: the first plan's TOF is the bound
     np.testing.assert_allclose(plan["tof_s"] / 3600.0, lp["bound_h"], rtol=1e-9)
     assert 0.0 < plan["duration_s"] < plan["tof_s"]
+
+
+def test_finite_gain_costs_time_and_less_as_k_grows() -> None:
+    """K finite solved by Newton: never faster than the bang-bang's bound, faster as K grows (a
+    fallback to the LP's duals would return the bound itself)."""
+    base = load_scenario(name="orbit_raising_realistic_2kw")
+    tofs = []
+    for gain in (math.inf, 16.0, 4.0, 1.0):
+        scenario = dataclasses.replace(base, options=dataclasses.replace(
+            base.options, mode="precise", law="costate", overdrive=gain))
+        plan = first_costate_plan(scenario)
+        tofs.append(plan.tof_s)
+        assert np.all(np.isfinite(plan.costates)) and np.any(plan.costates != 0.0), gain
+    bound_s = tofs[0]
+    assert all(t > bound_s for t in tofs[1:]), tofs
+    assert tofs[1] < tofs[2] < tofs[3], tofs
+
