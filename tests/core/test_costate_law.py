@@ -198,3 +198,24 @@ def test_finite_gain_costs_time_and_less_as_k_grows() -> None:
     assert all(t > bound_s for t in tofs[1:]), tofs
     assert tofs[1] < tofs[2] < tofs[3], tofs
 
+
+
+def test_simulate_flies_the_costate_law_on_the_paper_plant(tmp_path, capsys) -> None:
+    """``edt simulate --law costate`` on the paper's plant (aligned dipole, no power limit): the
+    LP's optimum there is the sign law at I_max; a 10 km raise lands and never beats the bound."""
+    text = (resources.files("edt_tools") / "scenarios" / "orbit_raising.yaml").read_text()
+    data = yaml.safe_load(text)
+    data["change"]["a_km"] = 10.0
+    config, out, bound = tmp_path / "raise.yaml", tmp_path / "flight.json", tmp_path / "bound.json"
+    config.write_text(yaml.safe_dump(data))
+    assert edt_main(["simulate", "--config", str(config), "--guidance", "precise", "--law", "costate",
+                     "--overdrive", "inf", "--segments", "2", "--json", str(out)]) == 0
+    assert edt_main(["bound", "--config", str(config), "--json", str(bound)]) == 0
+    capsys.readouterr()
+    flight, lp = json.loads(out.read_text()), json.loads(bound.read_text())
+    assert flight["law"] == "costate" and not flight["stopped"]
+    flight_h = flight["laws"][-1]["t_start_s"] / 3600.0 + flight["laws"][-1]["duration_s"] / 3600.0
+    assert flight_h >= lp["bound_h"], (flight_h, lp["bound_h"])
+    assert abs(flight["mean_error"]["a_km"]) < 0.01, flight["mean_error"]
+    assert abs(flight["mean_error"]["e"]) < 1e-5, flight["mean_error"]
+    assert flight["max_abs_current_A"] <= I_MAX * (1.0 + 1e-12)
