@@ -9,7 +9,8 @@ Format (every key documented in the README; unknown keys are rejected)::
     # target: {a_km: ..., ..., epoch_utc: "2002-12-01T00:00:00Z"}: another satellite's mean
     # elements at its own epoch, moved to the scenario's epoch with the J2 secular rates
     guidance: {segments: 5, matrix: corrected, grid_step_deg: 1,     # all optional
-               mode: paper, overdrive: 1}   # mode paper | precise; overdrive K >= 1 or inf
+               mode: paper, overdrive: 1,   # mode paper | precise; overdrive K >= 1 or inf
+               law: eq11}                   # eq11 | costate (precise only; K its gain)
     description: free text                    # optional
     environment: {gravity: j2, field: igrf, plasma: corotating, ...}  # optional, see environment_config
     onboard: {field: tilted_dipole, tether_resistance_ohm: 250}   # optional: what the flight
