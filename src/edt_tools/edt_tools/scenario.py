@@ -9,7 +9,8 @@ Format (every key documented in the README; unknown keys are rejected)::
     # target: {a_km: ..., ..., epoch_utc: "2002-12-01T00:00:00Z"}: another satellite's mean
     # elements at its own epoch, moved to the scenario's epoch with the J2 secular rates
     guidance: {segments: 5, matrix: corrected, grid_step_deg: 1,     # all optional
-               mode: paper, overdrive: 1}   # mode paper | precise; overdrive K >= 1 or inf
+               mode: paper, overdrive: 1,   # mode paper | precise; overdrive K >= 1 or inf
+               law: eq11}                   # eq11 | costate (precise only; K its gain)
     description: free text                    # optional
     environment: {gravity: j2, field: igrf, plasma: corotating, ...}  # optional, see environment_config
     onboard: {field: tilted_dipole, tether_resistance_ohm: 250}   # optional: what the flight
@@ -55,7 +56,7 @@ TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "gu
 VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
 ONBOARD_KEYS = VEHICLE_KEYS | environment_config.ENVIRONMENT_KEYS
 FIELD_SPECIFIC_KEYS = {"tilt_deg", "longitude_deg", "igrf_degree"}
-GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg", "free", "mode", "overdrive"}
+GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg", "free", "mode", "overdrive", "law"}
 ANGLE_KEYS = {"raan_deg", "argp_deg", "nu_deg"}
 VEHICLE_BOUNDS = {"mass_kg": (limits.MASS_KG, "kg"), "tether_length_km": (limits.TETHER_LENGTH_KM, "km"),
                   "current_limit_A": (limits.CURRENT_LIMIT_A, "A")}
@@ -285,14 +286,14 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
                             f"got {bounded_repr(mode)}")
     try:
         overdrive = parse_overdrive(guid.get("overdrive", 1.0))
+        options = GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg), mode=mode,
+                                  overdrive=overdrive, law=guid.get("law", "eq11"))
     except GuidanceRequestError as err:
         raise ScenarioError(f"guidance.{err}") from None
     return Scenario(name=name, vehicle=vehicle, initial=initial, environment=environment, free=free,
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
-                    onboard_override=onboard,
-                    options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg),
-                                            mode=mode, overdrive=overdrive))
+                    onboard_override=onboard, options=options)
 
 
 def target_at_scenario_epoch(elements: np.ndarray, epoch_offset_s: float,
