@@ -93,6 +93,8 @@ def check_flight(scenario: Scenario, segments: int, control_period_s: float | No
     from edt_guidance.core.segments import plan_segment
 
     veh = scenario.vehicle
+    if scenario.navigation is not None and control_period_s is None:
+        raise ScenarioError("navigation: needs --control-period (the sensor feeds the sampled controller)")
     try:
         if control_period_s is not None:
             limits.check_control_period(control_period_s, (scenario.initial[0], scenario.target.elements[0]),

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from edt_guidance.core.current_law import sampled_current_a
+from edt_guidance.core.estimation import estimate_state
 from edt_guidance.core.j2_targeting import (
     AwareOptions,
     AwareSchedule,
@@ -32,15 +33,18 @@ from edt_guidance.core.j2_targeting import (
     sampled_mean_perigee_current_a,
 )
 from edt_guidance.core.segments import SegmentSchedule, Target, element_errors
+from edt_guidance.core.terminal import TerminalOptions, TerminalSchedule
 from edt_sim.core import dop853
 from edt_sim.core.constants import R_EARTH_KM
-from edt_sim.core.elements import orbit_angles
+from edt_sim.core.elements import cartesian_to_elements, orbit_angles
 from edt_sim.core.environment import emf_and_field, field_polarity
+from edt_sim.core.mean_elements import mean_elements
+from edt_sim.core.navigation import NavigationSensor
 from edt_sim.core.plant import TetherPlant
 from edt_sim.core.sim_time import NS_PER_S, control_period_ns
 from edt_sim.core.tether_circuit import BOUND_NAMES, BOUND_POWER, clip_current, supply_power_w
 
-from edt_tools import truth_errors
+from edt_tools import limits, truth_errors
 from edt_tools.flight_result import FlightResult, LawRecord
 from edt_tools.scenario import Scenario
 
@@ -60,7 +64,8 @@ def _reentered(plant: TetherPlant) -> bool:
 def is_realistic(scenario: Scenario) -> bool:
     """True if the scenario needs the realistic plant (else the paper's path, unchanged)."""
     return (not scenario.environment.is_ideal or scenario.vehicle.power_limit_w < math.inf
-            or bool(scenario.free) or scenario.onboard_override is not None)
+            or bool(scenario.free) or scenario.onboard_override is not None
+            or scenario.navigation is not None)
 
 
 @dataclass
@@ -114,6 +119,11 @@ class RealisticResult(FlightResult):
     """Why the flight stopped early ('' if the guidance finished)."""
     power_overdrive: list[float] = field(default_factory=list)
     """K of each precise law (``power_overdrive``; 1: within both limits everywhere)."""
+    estimated_errors: np.ndarray | None = None
+    """With ``navigation:``: what the flight software believed at the end, its estimated mean
+    elements minus the target (on its model), [a, e, i, Omega, omega]."""
+    navigation: dict = field(default_factory=dict)
+    """With ``navigation:``: fixes and dropouts, the terminal phase's trims and convergence."""
 
     def extra_json(self) -> dict:
         names = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
@@ -138,7 +148,8 @@ class RealisticResult(FlightResult):
             "power": self.power.json(),
             "power_overdrive": self.power_overdrive,
             "stopped": self.stopped,
-        }
+        } | ({} if self.estimated_errors is None else
+             {"estimated_error": errs(self.estimated_errors), "navigation": self.navigation})
 
 
 def environment_json(env) -> dict:
@@ -168,11 +179,26 @@ def _law_now_a(plant: TetherPlant, x_a: np.ndarray, overdrive: float, aware_plan
     return law if overdrive == 1.0 else overdrive * law
 
 
+def _sensor(scenario: Scenario, terminal: TerminalOptions) -> NavigationSensor | None:
+    """The scenario's navigation sensor, keeping the fixes of the longest estimation window."""
+    if scenario.navigation is None:
+        return None
+    period_s = limits.orbit_period_s(max(scenario.initial[0], scenario.target.elements[0]))
+    revolutions = max(terminal.coast_revolutions, 1)
+    return NavigationSensor(scenario.navigation, history_s=1.2 * period_s * revolutions)
+
+
 def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | None,
                   aware_options: AwareOptions | None = None,
-                  max_flight_s: float = MAX_FLIGHT_S) -> RealisticResult:
+                  max_flight_s: float = MAX_FLIGHT_S,
+                  terminal: TerminalOptions | None = None) -> RealisticResult:
     """Fly the scenario on the realistic plant with the scenario's guidance mode; a flight still
-    going after ``max_flight_s`` is stopped (``stopped`` says so)."""
+    going after ``max_flight_s`` is stopped (``stopped`` says so).
+
+    With ``navigation:`` (sampled current only) the flight software sees only the sensor's
+    measured state: the controller its propagated fix, the precise guidance the state carrying the
+    mean elements estimated over the last revolution (``estimation``), ended by the closed-loop
+    terminal phase (``terminal``, default :class:`TerminalOptions`)."""
     veh = scenario.vehicle  # the truth the plant flies
     onboard = scenario.onboard  # what the guidance and the controller believe
     ob = onboard.vehicle
@@ -189,20 +215,34 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
     options = aware_options or AwareOptions(free=scenario.free)
     dt_s = None if control_period_s is None else control_period_ns(control_period_s) / NS_PER_S
     polarity = field_polarity(model.params, model.env)
-    if mode == "precise":
+    terminal = terminal or TerminalOptions()
+    sensor = _sensor(scenario, terminal)
+    if sensor is not None and dt_s is None:
+        raise ValueError("navigation: needs the sampled controller (give a control period)")
+    if mode == "precise" and sensor is not None:
+        schedule = TerminalSchedule(target, segments, model, options, dt_s, terminal)
+    elif mode == "precise":
         schedule = AwareSchedule(target, segments, model, options, dt_s)
     else:
         schedule = SegmentSchedule(scenario.target, segments, ob.current_limit_a, ob.mass_kg,
                                    ob.tether_length_km, scenario.options, control_period_s=dt_s)
     wall0 = time.perf_counter()
     r_ohm, i_lim, p_max = ob.resistance_ohm, ob.current_limit_a, ob.power_limit_w  # the controller's
-    matched = scenario.onboard_override is None
+    matched = scenario.onboard_override is None and sensor is None
     t_ns = 0
     while True:
-        if mode == "precise":
-            plan = schedule.update(t_ns, plant.state)
+        if sensor is None:  # the flight software sees the truth
+            seen_state, seen_elements = plant.state, plant.elements
         else:
-            plan = schedule.update(t_ns, plant.elements)
+            seen_state = sensor.measure(plant.t_s, plant.state)
+            seen_elements = cartesian_to_elements(seen_state[:3], seen_state[3:], model.params[0])
+        if mode == "precise":
+            guidance_state = seen_state
+            if sensor is not None and (schedule.plan is None or t_ns >= schedule.end_ns):
+                guidance_state = estimate_state(sensor.history, plant.t_s, seen_state, model, schedule.plan)
+            plan = schedule.update(t_ns, guidance_state)
+        else:
+            plan = schedule.update(t_ns, seen_elements)
         if schedule.finished:
             break
         if t_ns / NS_PER_S > max_flight_s or plant.t_s > max_flight_s:
@@ -248,13 +288,13 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
             t_ns = schedule.end_ns if plant.t_s >= end_s - 1e-9 else int(round(plant.t_s * NS_PER_S))
         else:
             if mode == "precise":
-                command, _ = sampled_mean_perigee_current_a(current_plan, plant.elements, plant.t_s,
+                command, _ = sampled_mean_perigee_current_a(current_plan, seen_elements, plant.t_s,
                                                             dt_s, i_lim)
             else:
-                command, _ = sampled_current_a(x_a, plant.elements, dt_s, i_lim, overdrive)
+                command, _ = sampled_current_a(x_a, seen_elements, dt_s, i_lim, overdrive)
             emf = plant.emf_v()
-            # the controller clips with V_emf of its own field model, as the node does
-            believed_emf = emf if matched else float(emf_and_field(plant.state, plant.t_s, model.params,
+            # the controller clips with V_emf of its own field model at its own state, as the node does
+            believed_emf = emf if matched else float(emf_and_field(seen_state, plant.t_s, model.params,
                                                                    model.env)[0])
             current, bound = clip_current(command, believed_emf, r_ohm, i_lim, p_max)
             result.power.add(supply_power_w(current, emf, veh.resistance_ohm), emf, bound)
@@ -271,9 +311,24 @@ def fly_realistic(scenario: Scenario, segments: int, control_period_s: float | N
     result.osculating_errors = element_errors(result.final, Target(result.target_final))
     result.error_kind, result.errors = truth_errors.final_errors(scenario, result.final, plant.state,
                                                                  plant.t_s)
+    if sensor is not None:
+        _estimated_final(result, sensor, schedule, seen_state, plant.t_s, model, target)
     result.rhs_evaluations = plant.rhs_evaluations
     result.ohmic_energy_a2s = plant.ohmic_energy_a2s
     return result
+
+
+def _estimated_final(result: RealisticResult, sensor: NavigationSensor, schedule, seen_state: np.ndarray,
+                     t_s: float, model: PlantModel, target: MovingTarget) -> None:
+    """What the flight software believed at the end (its estimate against its target) and the
+    navigation figures."""
+    previous = schedule.plan if isinstance(schedule, AwareSchedule) else None
+    believed = estimate_state(sensor.history, t_s, seen_state, model, previous)
+    mean = mean_elements(believed, t_s, model.params, model.env)
+    result.estimated_errors = element_errors(mean, Target(target.at(t_s, model)))
+    result.navigation = {"fixes": sensor.fixes, "dropouts": sensor.dropouts}
+    if isinstance(schedule, TerminalSchedule):
+        result.navigation |= {"terminal_trims": schedule.terminal_trims, "converged": schedule.converged}
 
 
 def summary_lines(result: RealisticResult) -> list[str]:

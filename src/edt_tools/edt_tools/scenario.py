@@ -14,6 +14,7 @@ Format (every key documented in the README; unknown keys are rejected)::
     environment: {gravity: j2, field: igrf, plasma: corotating, ...}  # optional, see environment_config
     onboard: {field: tilted_dipole, tether_resistance_ohm: 250}   # optional: what the flight
                                               # software believes; any vehicle or environment key
+    navigation: {position_sigma_m: 10, period_s: 10}   # optional: the sensor, see navigation_config
 
 ``vehicle`` and ``environment`` are the truth the plant flies. ``onboard`` describes the model the
 guidance and the controller use instead; a key it leaves out takes the truth's value (a new
@@ -43,15 +44,16 @@ from edt_sim.core.constants import MU_EARTH_KM3_S2, R_EARTH_KM
 from edt_sim.core.elements import elements_from_degrees
 from edt_sim.core.environment import Environment
 from edt_sim.core.gravity import j2_secular_rates
+from edt_sim.core.navigation import NavigationConfig
 from edt_sim.core.plant import Vehicle
 
-from edt_tools import bounded_yaml, environment_config, limits
+from edt_tools import bounded_yaml, environment_config, limits, navigation_config
 from edt_tools.limits import bounded_repr
 
 MIN_PERIGEE_ALTITUDE_KM: float = 100.0
 ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance",
-            "environment", "onboard"}
+            "environment", "onboard", "navigation"}
 VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
 ONBOARD_KEYS = VEHICLE_KEYS | environment_config.ENVIRONMENT_KEYS
 FIELD_SPECIFIC_KEYS = {"tilt_deg", "longitude_deg", "igrf_degree"}
@@ -98,6 +100,8 @@ class Scenario:
     """The target's elements [a, e, i, Omega, omega] as given at ``target_epoch_utc``."""
     onboard_override: Onboard | None = None
     """The ``onboard:`` block's model; None: the flight software's model is the truth."""
+    navigation: NavigationConfig | None = None
+    """The ``navigation:`` block's sensor; None: the flight software sees the truth's state."""
 
     @property
     def onboard(self) -> Onboard:
@@ -231,6 +235,11 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     vehicle, environment = _vehicle_and_environment(veh, data.get("environment"))
     onboard = _onboard(data, veh)
     try:
+        navigation = (navigation_config.navigation_from_dict(data["navigation"])
+                      if "navigation" in data else None)
+    except ValueError as err:
+        raise ScenarioError(str(err)) from None
+    try:
         free = environment_config.free_from_value(
             (data.get("guidance") or {}).get("free") if isinstance(data.get("guidance"), dict) else None)
     except ValueError as err:
@@ -290,7 +299,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     return Scenario(name=name, vehicle=vehicle, initial=initial, environment=environment, free=free,
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
-                    onboard_override=onboard,
+                    onboard_override=onboard, navigation=navigation,
                     options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg),
                                             mode=mode, overdrive=overdrive))
 

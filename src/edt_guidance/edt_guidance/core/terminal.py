@@ -1,0 +1,105 @@
+"""The closed-loop terminal phase of the environment-aware guidance.
+
+Open loop, the last trim's model error (its law shot on the onboard model) and the navigation
+error of the state it was planned from become the final error. Here, after the main segments and
+the scheme's trims, the guidance coasts (current off) for ``coast_revolutions`` while the estimator
+fits the mean elements to the fixes (``estimation``), compares the estimate with the target and,
+while the estimated error is outside the goal in any targeted element, plans one more shot trim
+from the estimated state, then coasts and judges again: the model error of one trim is corrected
+by the next. At most ``max_trims`` such trims are flown; the count and whether the estimate
+reached the goal are kept (``terminal_trims``, ``converged``).
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from edt_sim.core.elements import cartesian_to_elements, wrap_pi
+from edt_sim.core.mean_elements import mean_elements
+from edt_sim.core.sim_time import NS_PER_S
+
+from edt_guidance.core.j2_targeting import (
+    AwareOptions,
+    AwarePlan,
+    AwareSchedule,
+    MovingTarget,
+    PlantModel,
+    draconic_period_s,
+    plan_aware,
+    quantize_s,
+)
+
+GOALS: tuple[float, ...] = (0.01, 1.0e-5, math.radians(1e-4), math.radians(1e-4), math.radians(0.01))
+"""Goal per element [a km, e, i rad, Omega rad, omega rad]."""
+FREE_ROW: dict[str, int] = {"raan": 3, "argp": 4}
+
+
+@dataclass(frozen=True)
+class TerminalOptions:
+    """Settings of the closed-loop terminal phase."""
+
+    max_trims: int = 6
+    """Cap on the trims of the terminal phase [-]."""
+    coast_revolutions: int = 1
+    """Revolutions coasted (current off) to estimate before each judgement [-]."""
+    goals: tuple[float, ...] = GOALS
+
+
+def mean_errors(mean: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """Mean minus the goal, [a, e, i, Omega, omega], angles wrapped to (-pi, pi]."""
+    return np.array([mean[0] - goal[0], mean[1] - goal[1], mean[2] - goal[2],
+                     wrap_pi(mean[3] - goal[3]), wrap_pi(mean[4] - goal[4])])
+
+
+class TerminalSchedule(AwareSchedule):
+    """:class:`AwareSchedule` whose end is the closed-loop terminal phase (fed the estimated state);
+    ``estimated_errors``: the last estimate minus the target, [a, e, i, Omega, omega]."""
+
+    def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
+                 options: AwareOptions, control_period_s: float | None = None,
+                 terminal: TerminalOptions | None = None) -> None:
+        super().__init__(target, segments, model, options, control_period_s)
+        self.terminal = terminal or TerminalOptions()
+        self.terminal_trims = 0
+        self.converged = False
+        self.estimated_errors: np.ndarray | None = None
+
+    def _open_loop_done(self) -> bool:
+        return self.plan is not None and (self.plan.kind == "coast"
+                                          or self.plan.index + 1 >= self.segments + self.options.trims)
+
+    def update(self, t_ns: int, state: np.ndarray) -> AwarePlan | None:
+        if self.finished or (self.plan is not None and t_ns < self.end_ns):
+            return None
+        if not self._open_loop_done():
+            return super().update(t_ns, state)
+        t_s = t_ns / NS_PER_S
+        state = np.asarray(state, dtype=float)
+        if self.plan.kind != "coast":
+            return self._start(t_ns, self._coast(state, t_s))
+        model = self.model
+        self.estimated_errors = mean_errors(mean_elements(state, t_s, model.params, model.env),
+                                            self.target.at(t_s, model))
+        kept = [k for k in range(5) if not any(FREE_ROW[f] == k for f in self.options.free)]
+        self.converged = bool(all(abs(self.estimated_errors[k]) <= self.terminal.goals[k] for k in kept))
+        if self.converged or self.terminal_trims >= self.terminal.max_trims:
+            self.finished = True
+            return None
+        self.terminal_trims += 1
+        index = self.segments + self.options.trims + self.terminal_trims - 1
+        plan = plan_aware(index, self.segments, state, t_s, self.target, model, self.options,
+                          self.control_period_s, strict=False, previous=None)
+        return self._start(t_ns, plan)
+
+    def _coast(self, state: np.ndarray, t_s: float) -> AwarePlan:
+        osc = cartesian_to_elements(state[:3], state[3:], float(self.model.params[0]))
+        revs = self.terminal.coast_revolutions
+        duration = quantize_s(revs * draconic_period_s(osc, self.model), self.control_period_s)
+        return AwarePlan("coast", self.plan.index, np.zeros(5), duration, duration, revs, np.zeros(5),
+                         "coast", np.array(osc), t_ref_s=t_s)
+
+    def _start(self, t_ns: int, plan: AwarePlan) -> AwarePlan:
+        self.plan = plan
+        self.start_ns = t_ns
+        self.end_ns = t_ns + int(round(plan.duration_s * NS_PER_S))
+        return plan
