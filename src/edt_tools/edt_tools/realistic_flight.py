@@ -350,6 +350,13 @@ def summary_lines(result: RealisticResult) -> list[str]:
         free = key[:-4] in data["free"] if key.endswith("_deg") else False
         lines.append(f"  {key:<22}{data['mean_error'][key]:>14.3e}{data['osculating_error'][key]:>14.3e}"
                      + ("  (free)" if free else ""))
+    if "estimated_error" in data:
+        nav = data["navigation"]
+        lines.append(f"  navigation: {nav['fixes']} fixes, {nav['dropouts']} dropouts"
+                     + (f"; terminal trims {nav['terminal_trims']}, estimate within the goals: "
+                        f"{'yes' if nav['converged'] else 'no'}" if "converged" in nav else ""))
+        lines.append("  estimated error (believed by the flight software): "
+                     + ", ".join(f"{k} {v:.3e}" for k, v in data["estimated_error"].items()))
     if any(k > 1.0 for k in data["power_overdrive"]):
         lines.append("  power overdrive K of the laws: "
                      + ", ".join(f"{k:.2f}" for k in data["power_overdrive"])

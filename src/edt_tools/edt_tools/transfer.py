@@ -33,7 +33,7 @@ from edt_tools import goals, results, ros_domains, truth_errors
 from edt_tools.graph_processes import Graph, describe_exit, last_error_line, with_fast_dds_profile
 from edt_tools.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
 from edt_tools.progress import Progress
-from edt_tools.scenario import Scenario
+from edt_tools.scenario import Scenario, ScenarioError
 from edt_tools.stop_signals import Stopped, StopSignals
 
 DEFAULT_CONTROL_PERIOD_S = 10.0
@@ -472,6 +472,8 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     # a request the guidance cannot serve
     check_namespace(args.namespace)
     bag, run_dir = check_transfer_outputs(args)
+    if scenario.navigation is not None:  # not silently ignored: the graph has no sensor yet
+        raise ScenarioError("navigation: not flown by the graph yet (use: edt simulate --control-period S)")
     check_flight(scenario, segments, period)
     run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))
     try:
