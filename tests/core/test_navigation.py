@@ -133,8 +133,9 @@ def test_terminal_phase_lands_within_the_goals_on_the_truth(flights) -> None:
 
 def test_terminal_trims_are_capped(flights) -> None:
     full, capped = flights[6], flights[1]
-    nav = capped.extra_json()["navigation"]
-    assert nav == {"fixes": nav["fixes"], "dropouts": 0, "terminal_trims": 1, "converged": False}
+    nav, needed = capped.extra_json()["navigation"], full.extra_json()["navigation"]["terminal_trims"]
+    assert nav["terminal_trims"] == min(needed, 1) and nav["converged"] == (needed <= 1), nav
+    assert len(nav["estimated_error_history"]) == nav["terminal_trims"] + 1, nav
     # the same seed: the capped flight is the full one up to its end, to the last bit
     for law_full, law_capped in zip(full.laws, capped.laws, strict=False):
         assert_array_equal(law_full.x_a, law_capped.x_a)

@@ -149,7 +149,9 @@ class RealisticResult(FlightResult):
             "power_overdrive": self.power_overdrive,
             "stopped": self.stopped,
         } | ({} if self.estimated_errors is None else
-             {"estimated_error": errs(self.estimated_errors), "navigation": self.navigation})
+             {"estimated_error": errs(self.estimated_errors),
+              "navigation": self.navigation | {"estimated_error_history": [
+                  errs(e) for e in self.navigation.get("estimated_error_history", [])]}})
 
 
 def environment_json(env) -> dict:
@@ -328,7 +330,8 @@ def _estimated_final(result: RealisticResult, sensor: NavigationSensor, schedule
     result.estimated_errors = element_errors(mean, Target(target.at(t_s, model)))
     result.navigation = {"fixes": sensor.fixes, "dropouts": sensor.dropouts}
     if isinstance(schedule, TerminalSchedule):
-        result.navigation |= {"terminal_trims": schedule.terminal_trims, "converged": schedule.converged}
+        result.navigation |= {"terminal_trims": schedule.terminal_trims, "converged": schedule.converged,
+                              "estimated_error_history": list(schedule.history)}
 
 
 def summary_lines(result: RealisticResult) -> list[str]:

@@ -25,7 +25,13 @@ from edt_sim.core.elements import cartesian_to_elements, elements_to_cartesian, 
 from edt_sim.core.mean_elements import mean_elements, mean_elements_under_law
 from edt_sim.core.navigation import Fix
 
-from edt_guidance.core.j2_targeting import AwarePlan, PlantModel, draconic_period_s, law_vector
+from edt_guidance.core.j2_targeting import (
+    AwarePlan,
+    PlantModel,
+    draconic_period_s,
+    law_vector,
+    measured_offsets,
+)
 
 
 def _nonsingular(state: np.ndarray, mu: float) -> tuple[np.ndarray, float]:
@@ -119,15 +125,21 @@ def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: 
     window = [f for f in fixes if t_s - window_s - 1e-9 <= f.t_s <= t_s + 1e-9]
     if len(window) < 2 * HARMONICS + 1:
         return np.array(latest, dtype=float)
-    raan_rate, argp_rate, _ = model.j2_rates(osc[0], osc[1], osc[2])
     flown = previous is not None and previous.kind in ("main", "trim")
     rates = (law_rates_nonsingular(previous.delta, previous.tof_s, previous.mean_start, previous.nodal)
              if flown else None)
-    estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, rates)
     if flown and previous.kind == "main":  # the planner takes the mean under the law just flown
         def mean_of(state: np.ndarray) -> np.ndarray:
             return mean_elements_under_law(state, t_s, model.params, model.env, law_vector(previous))
     else:
         def mean_of(state: np.ndarray) -> np.ndarray:
             return mean_elements(state, t_s, model.params, model.env)
+    # the drift is removed with the rates at the mean elements (the osculating a is km off: 0.5 %
+    # of the rates) and, once, with the measured ones (first order misses 1e-3 deg/day of Omega,
+    # 1e-4 deg over a three-revolution window): first estimate, then refit
+    raan_rate, argp_rate, _ = model.j2_rates(osc[0], osc[1], osc[2])
+    estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, rates)
+    measured = measured_offsets(estimated_state(latest, estimate, mu, mean_of), t_s, model)
+    raan_rate, argp_rate, _ = measured.j2_rates(estimate[0], estimate[1], estimate[2])
+    estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, rates)
     return estimated_state(latest, estimate, mu, mean_of)

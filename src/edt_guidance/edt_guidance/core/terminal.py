@@ -63,6 +63,8 @@ class TerminalSchedule(AwareSchedule):
         self.terminal_trims = 0
         self.converged = False
         self.estimated_errors: np.ndarray | None = None
+        self.history: list[np.ndarray] = []
+        """The estimated errors at each judgement."""
 
     def _open_loop_done(self) -> bool:
         return self.plan is not None and (self.plan.kind == "coast"
@@ -80,6 +82,7 @@ class TerminalSchedule(AwareSchedule):
         model = self.model
         self.estimated_errors = mean_errors(mean_elements(state, t_s, model.params, model.env),
                                             self.target.at(t_s, model))
+        self.history.append(self.estimated_errors)
         kept = [k for k in range(5) if not any(FREE_ROW[f] == k for f in self.options.free)]
         self.converged = bool(all(abs(self.estimated_errors[k]) <= self.terminal.goals[k] for k in kept))
         if self.converged or self.terminal_trims >= self.terminal.max_trims:
