@@ -116,7 +116,7 @@ def test_estimate_sigma_falls_as_one_over_sqrt_n() -> None:
 @pytest.fixture(scope="module")
 def flights():
     scenario = scenario_from_dict(copy.deepcopy(SHORT))
-    return {cap: fly_realistic(scenario, 1, 10.0, terminal=TerminalOptions(max_trims=cap)) for cap in (6, 1)}
+    return {cap: fly_realistic(scenario, 1, 10.0, terminal=TerminalOptions(max_trims=cap)) for cap in (6, 0)}
 
 
 def test_terminal_phase_lands_within_the_goals_on_the_truth(flights) -> None:
@@ -132,10 +132,11 @@ def test_terminal_phase_lands_within_the_goals_on_the_truth(flights) -> None:
 
 
 def test_terminal_trims_are_capped(flights) -> None:
-    full, capped = flights[6], flights[1]
+    full, capped = flights[6], flights[0]
     nav, needed = capped.extra_json()["navigation"], full.extra_json()["navigation"]["terminal_trims"]
-    assert nav["terminal_trims"] == min(needed, 1) and nav["converged"] == (needed <= 1), nav
-    assert len(nav["estimated_error_history"]) == nav["terminal_trims"] + 1, nav
+    assert needed >= 1  # the open loop on the wrong field model misses
+    assert nav["terminal_trims"] == 0 and not nav["converged"], nav
+    assert len(nav["estimated_error_history"]) == 1, nav
     # the same seed: the capped flight is the full one up to its end, to the last bit
     for law_full, law_capped in zip(full.laws, capped.laws, strict=False):
         assert_array_equal(law_full.x_a, law_capped.x_a)

@@ -5,9 +5,10 @@ One fix gives mean elements with the full navigation noise (GPS-grade 0.05 m/s i
 The mean elements are the osculating ones averaged over a draconic revolution
 (``mean_elements``); here that average is taken over the *measured* fixes of the last revolution
 instead of over a propagated orbit: each fix's osculating (a, e cos omega, e sin omega, i, Omega)
-is moved to the estimation time with the known secular rates (J2's drift of Omega and omega, and
-the planned rates of the tether's law if one was flown), and a constant plus the revolution's
-harmonics is fitted to the moved values by least squares (the constant is the mean). The
+is moved to the estimation time with the known secular rates (J2's drift of Omega and omega), and a
+constant plus the revolution's harmonics (plus a straight line if a tether law was flown: its
+secular change, free elements included, is fitted, not assumed) is fitted to the moved values by
+least squares (the constant is the mean). The
 noise of N independent fixes averages down as 1/sqrt(N); the J2 short-period terms average out
 over the whole revolution as in ``mean_elements``.
 
@@ -51,17 +52,17 @@ HARMONICS: int = 4
 
 
 def window_mean(fixes: Sequence[Fix], t_s: float, mu: float, period_s: float, raan_rate_rad_s: float = 0.0,
-                argp_rate_rad_s: float = 0.0, law_rates: np.ndarray | None = None) -> np.ndarray:
+                argp_rate_rad_s: float = 0.0, trend: bool = False) -> np.ndarray:
     """The mean elements [a, e, i, Omega, omega] at ``t_s``: a least-squares fit of the fixes'
-    osculating non-singular elements, each moved from its time to ``t_s`` with the secular rates
-    (J2's ``raan_rate_rad_s``, ``argp_rate_rad_s``; ``law_rates`` the tether's, per second, in the
-    order (a, e cos omega, e sin omega, i, Omega)), by a constant plus :data:`HARMONICS` harmonics
-    of the draconic ``period_s``. The constant is the average over a revolution (the mean) also
-    where the fixes do not fill whole revolutions exactly or some were lost. The fixes should span
-    one revolution or more."""
-    if len(fixes) < 2 * HARMONICS + 1:
-        raise ValueError(f"fixes: need at least {2 * HARMONICS + 1}, got {len(fixes)}")
-    rates = np.zeros(5) if law_rates is None else np.asarray(law_rates, dtype=float)
+    osculating non-singular elements (a, e cos omega, e sin omega, i, Omega), each moved from its
+    time to ``t_s`` with J2's secular rates (``raan_rate_rad_s``, ``argp_rate_rad_s``), by a
+    constant plus :data:`HARMONICS` harmonics of the draconic ``period_s`` (and, with ``trend``,
+    a straight line in time: a tether's law was flown, whose secular change is fitted, not
+    assumed). The constant is the average over a revolution (the mean) at ``t_s`` also where the
+    fixes do not fill whole revolutions exactly or some were lost; the trend doubles its noise
+    sigma. The fixes should span one revolution or more."""
+    if len(fixes) < 2 * HARMONICS + 2:
+        raise ValueError(f"fixes: need at least {2 * HARMONICS + 2}, got {len(fixes)}")
     rows = np.empty((len(fixes), 5))
     times = np.empty(len(fixes))
     for k, fix in enumerate(fixes):
@@ -71,26 +72,14 @@ def window_mean(fixes: Sequence[Fix], t_s: float, mu: float, period_s: float, ra
         c, s = math.cos(turn), math.sin(turn)
         ns[1], ns[2] = c * ns[1] - s * ns[2], s * ns[1] + c * ns[2]
         ns[4] += raan_rate_rad_s * dt
-        rows[k] = ns + rates * dt
+        rows[k] = ns
         times[k] = fix.t_s
     rows[:, 4] = rows[0, 4] + np.remainder(rows[:, 4] - rows[0, 4] + math.pi, 2.0 * math.pi) - math.pi
     phase = 2.0 * math.pi * (times - t_s) / period_s
-    design = np.column_stack([np.ones_like(phase)]
+    design = np.column_stack([np.ones_like(phase)] + ([phase] if trend else [])
                              + [f(k * phase) for k in range(1, HARMONICS + 1) for f in (np.cos, np.sin)])
     coefficients = np.linalg.lstsq(design, rows, rcond=None)[0]
     return _classical(coefficients[0])
-
-
-def law_rates_nonsingular(delta: np.ndarray, tof_s: float, mean: np.ndarray, nodal: bool) -> np.ndarray:
-    """The planned tether rates (a, e cos omega, e sin omega, i, Omega) per second of a plan's
-    paper-ordered change ``delta`` over ``tof_s`` (nodal form: delta's e terms are the e-vector's)."""
-    if nodal:
-        d_ex, d_ey = delta[1], delta[2]
-    else:
-        e, w = float(mean[1]), float(mean[4])
-        d_ex = delta[1] * math.cos(w) - e * math.sin(w) * delta[2]
-        d_ey = delta[1] * math.sin(w) + e * math.cos(w) * delta[2]
-    return np.array([delta[0], d_ex, d_ey, delta[3], delta[4]]) / tof_s
 
 
 def estimated_state(latest: np.ndarray, estimate: np.ndarray, mu: float,
@@ -115,20 +104,19 @@ def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: 
                    previous: AwarePlan | None) -> np.ndarray:
     """The state the planner is given at a segment start at ``t_s``: ``latest`` (the measured state
     now) carrying the mean elements fitted (:func:`window_mean`) to the fixes of the last
-    revolution (after a coast: of the whole coast), with the J2 drift and the ``previous`` plan's
-    tether rates removed. Too few fixes (the first segment): ``latest`` as it is."""
+    revolution (after a coast: of the whole coast), with the J2 drift removed and, if the
+    ``previous`` plan flew a law, its secular change fitted. Too few fixes (the first segment):
+    ``latest`` as it is."""
     mu = float(model.params[0])
     osc = cartesian_to_elements(np.asarray(latest[:3], dtype=float), np.asarray(latest[3:], dtype=float), mu)
     period_s = draconic_period_s(osc, model)
     previous = previous if isinstance(previous, AwarePlan) else None
     window_s = previous.duration_s if previous is not None and previous.kind == "coast" else period_s
     window = [f for f in fixes if t_s - window_s - 1e-9 <= f.t_s <= t_s + 1e-9]
-    if len(window) < 2 * HARMONICS + 1:
+    if len(window) < 2 * HARMONICS + 2:
         return np.array(latest, dtype=float)
     flown = previous is not None and previous.kind in ("main", "trim")
-    rates = (law_rates_nonsingular(previous.delta, previous.tof_s, previous.mean_start, previous.nodal)
-             if flown else None)
-    if flown and previous.kind == "main":  # the planner takes the mean under the law just flown
+    if flown:  # the fit under a law is the mean under it (its short-period response included)
         def mean_of(state: np.ndarray) -> np.ndarray:
             return mean_elements_under_law(state, t_s, model.params, model.env, law_vector(previous))
     else:
@@ -138,8 +126,8 @@ def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: 
     # of the rates) and, once, with the measured ones (first order misses 1e-3 deg/day of Omega,
     # 1e-4 deg over a three-revolution window): first estimate, then refit
     raan_rate, argp_rate, _ = model.j2_rates(osc[0], osc[1], osc[2])
-    estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, rates)
+    estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, flown)
     measured = measured_offsets(estimated_state(latest, estimate, mu, mean_of), t_s, model)
     raan_rate, argp_rate, _ = measured.j2_rates(estimate[0], estimate[1], estimate[2])
-    estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, rates)
+    estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, flown)
     return estimated_state(latest, estimate, mu, mean_of)

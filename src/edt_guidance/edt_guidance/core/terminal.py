@@ -10,6 +10,7 @@ by the next. At most ``max_trims`` such trims are flown; the count and whether t
 reached the goal are kept (``terminal_trims``, ``converged``).
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -25,6 +26,7 @@ from edt_guidance.core.j2_targeting import (
     MovingTarget,
     PlantModel,
     draconic_period_s,
+    measured_offsets,
     plan_aware,
     quantize_s,
 )
@@ -40,8 +42,10 @@ class TerminalOptions:
 
     max_trims: int = 6
     """Cap on the trims of the terminal phase [-]."""
-    coast_revolutions: int = 1
-    """Revolutions coasted (current off) to estimate before each judgement [-]."""
+    coast_revolutions: int = 3
+    """Revolutions coasted (current off) to estimate before each judgement: the noise of the
+    estimate falls as 1/sqrt of the fixes (GPS-grade on Landsat, e = 1e-3: 0.03 deg of omega over
+    three revolutions) [-]."""
     goals: tuple[float, ...] = GOALS
 
 
@@ -90,9 +94,22 @@ class TerminalSchedule(AwareSchedule):
             return None
         self.terminal_trims += 1
         index = self.segments + self.options.trims + self.terminal_trims - 1
-        plan = plan_aware(index, self.segments, state, t_s, self.target, model, self.options,
-                          self.control_period_s, strict=False, previous=None)
+        plan = plan_aware(index, self.segments, state, t_s, self._ahead_of_the_coast(state, t_s), model,
+                          self.options, self.control_period_s, strict=False, previous=None)
         return self._start(t_ns, plan)
+
+    def _ahead_of_the_coast(self, state: np.ndarray, t_s: float) -> MovingTarget:
+        """The target the trim aims at: moved back by the vehicle's drift relative to the target's
+        over the coast that follows (the target drifts at its first-order J2 rates, the vehicle
+        also at the measured offsets: about 1e-3 deg/day of Omega on Landsat, 2e-4 deg over a
+        three-revolution coast), so that the two meet at the coast's end, where it is judged."""
+        measured = measured_offsets(state, t_s, self.model)
+        coast_s = self._coast(state, t_s).duration_s
+        shift = np.zeros(5)
+        shift[3] = measured.raan_rate_offset_rad_s * coast_s
+        shift[4] = measured.argp_rate_offset_rad_s * coast_s
+        elements = np.asarray(self.target.elements, dtype=float) - shift
+        return dataclasses.replace(self.target, elements=elements)
 
     def _coast(self, state: np.ndarray, t_s: float) -> AwarePlan:
         osc = cartesian_to_elements(state[:3], state[3:], float(self.model.params[0]))
