@@ -47,6 +47,10 @@ class TerminalOptions:
     estimate falls as 1/sqrt of the fixes (GPS-grade on Landsat, e = 1e-3: 0.03 deg of omega over
     three revolutions) [-]."""
     goals: tuple[float, ...] = GOALS
+    open_loop_trims: bool = True
+    """Fly the scheme's own trims (``AwareOptions.trims``, planned under the main law's estimate)
+    before the terminal phase; False: the terminal phase's trims, planned after a coast, replace them
+    (measured on Landsat, seeds 1 and 2: 4 and 5 terminal trims instead of 3 and 4, TOF alike)."""
 
 
 def mean_errors(mean: np.ndarray, goal: np.ndarray) -> np.ndarray:
@@ -62,8 +66,11 @@ class TerminalSchedule(AwareSchedule):
     def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
                  options: AwareOptions, control_period_s: float | None = None,
                  terminal: TerminalOptions | None = None) -> None:
+        terminal = terminal or TerminalOptions()
+        if not terminal.open_loop_trims:
+            options = dataclasses.replace(options, trims=0)
         super().__init__(target, segments, model, options, control_period_s)
-        self.terminal = terminal or TerminalOptions()
+        self.terminal = terminal
         self.terminal_trims = 0
         self.converged = False
         self.estimated_errors: np.ndarray | None = None
