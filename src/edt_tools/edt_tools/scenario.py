@@ -46,12 +46,13 @@ from edt_sim.core.gravity import j2_secular_rates
 from edt_sim.core.plant import Vehicle
 
 from edt_tools import bounded_yaml, environment_config, limits
+from edt_tools.dispersions import Dispersions, parse_dispersions, parse_navigation
 from edt_tools.limits import bounded_repr
 
 MIN_PERIGEE_ALTITUDE_KM: float = 100.0
 ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance",
-            "environment", "onboard"}
+            "environment", "onboard", "dispersions", "navigation"}
 VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
 ONBOARD_KEYS = VEHICLE_KEYS | environment_config.ENVIRONMENT_KEYS
 FIELD_SPECIFIC_KEYS = {"tilt_deg", "longitude_deg", "igrf_degree"}
@@ -98,6 +99,10 @@ class Scenario:
     """The target's elements [a, e, i, Omega, omega] as given at ``target_epoch_utc``."""
     onboard_override: Onboard | None = None
     """The ``onboard:`` block's model; None: the flight software's model is the truth."""
+    dispersions: Dispersions | None = None
+    """The ``dispersions:`` block (campaigns, ``simulate --run K``); a flight ignores it."""
+    navigation: dict | None = None
+    """The ``navigation:`` block's keys (the sensor model); None: the software sees the truth."""
 
     @property
     def onboard(self) -> Onboard:
@@ -231,6 +236,11 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     vehicle, environment = _vehicle_and_environment(veh, data.get("environment"))
     onboard = _onboard(data, veh)
     try:
+        disp = parse_dispersions(data.get("dispersions"))
+        navigation = parse_navigation(data.get("navigation"))
+    except ValueError as err:
+        raise ScenarioError(str(err)) from None
+    try:
         free = environment_config.free_from_value(
             (data.get("guidance") or {}).get("free") if isinstance(data.get("guidance"), dict) else None)
     except ValueError as err:
@@ -290,7 +300,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     return Scenario(name=name, vehicle=vehicle, initial=initial, environment=environment, free=free,
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
-                    onboard_override=onboard,
+                    onboard_override=onboard, dispersions=disp, navigation=navigation,
                     options=GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg),
                                             mode=mode, overdrive=overdrive))
 
@@ -320,6 +330,12 @@ def shipped_scenarios() -> list[str]:
 
 def load_scenario(name: str | None = None, path: str | Path | None = None) -> Scenario:
     """Load a shipped scenario by name or a user's file by path."""
+    data, stem = load_scenario_data(name, path)
+    return scenario_from_dict(data, default_name=stem)
+
+
+def load_scenario_data(name: str | None = None, path: str | Path | None = None) -> tuple[Any, str]:
+    """(the parsed mapping, the default name) of a shipped scenario or a user's file, unvalidated."""
     if (name is None) == (path is None):
         raise ScenarioError("scenario: give exactly one of a scenario name and a config file")
     if name is not None:
@@ -335,4 +351,4 @@ def load_scenario(name: str | None = None, path: str | Path | None = None) -> Sc
         data = bounded_yaml.load(text, "config")
     except bounded_yaml.YamlInputError as err:
         raise ScenarioError(str(err)) from None
-    return scenario_from_dict(data, default_name=stem)
+    return data, stem
