@@ -10,6 +10,7 @@ from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceRequestError, pars
 from edt_guidance.core.segments import SegmentSchedule
 
 from edt_tools import limits, results
+from edt_tools.campaign_store import StoreError
 from edt_tools.limits import bounded_repr, printable
 from edt_tools.output_paths import OutputPathError, check_file
 from edt_tools.scenario import Scenario, ScenarioError, load_scenario
@@ -75,7 +76,12 @@ def add_flight_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def scenario_of(args: argparse.Namespace) -> Scenario:
-    scenario = load_scenario(name=args.scenario, path=args.config)
+    if getattr(args, "run", None) is not None:
+        from edt_tools.campaign_cli import run_scenario_of
+
+        scenario = run_scenario_of(args)
+    else:
+        scenario = load_scenario(name=args.scenario, path=args.config)
     mode, overdrive = getattr(args, "guidance", None), getattr(args, "overdrive", None)
     if mode is None and overdrive is None:
         return scenario
@@ -145,6 +151,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     scenario = scenario_of(args)
     check_json(args)
     check_flight(scenario, args.segments or scenario.segments, args.control_period)
+    if args.seed is not None and args.run is None:
+        raise ScenarioError("--seed: needs --run K (the seed of a campaign's run)")
+    if scenario.dispersions is not None and args.run is None:
+        print("edt simulate: the scenario has a dispersions block: flying the nominal case "
+              "(--run K --seed S flies run K of a campaign)", file=sys.stderr)
     result = fly(scenario, segments=args.segments, control_period_s=args.control_period)
     data = results.base_json(scenario, result.segments, result.control_period_s)
     data.update(results.guidance_json(scenario.options))
@@ -183,6 +194,9 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
     p_sim = sub.add_parser("simulate", help="fly the whole transfer in-process")
     add_scenario_arguments(p_sim)
     add_flight_arguments(p_sim)
+    from edt_tools.campaign_cli import add_run_arguments
+
+    add_run_arguments(p_sim)
     p_sim.set_defaults(func=cmd_simulate)
     if extra is not None:
         extra(sub)
@@ -191,6 +205,7 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
 
 def main(argv: list[str] | None = None) -> int:
     from edt_tools.bound_command import add_bound_parser
+    from edt_tools.campaign import add_campaign_parser
     from edt_tools.report import add_report_parser
     from edt_tools.transfer import add_transfer_parser
 
@@ -198,12 +213,13 @@ def main(argv: list[str] | None = None) -> int:
         add_transfer_parser(sub)
         add_report_parser(sub)
         add_bound_parser(sub)
+        add_campaign_parser(sub)
 
     parser = build_parser(extra)
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (ScenarioError, GuidanceRequestError, OutputPathError) as err:
+    except (ScenarioError, GuidanceRequestError, OutputPathError, StoreError) as err:
         print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
         return 2
     except results.OutputError as err:

@@ -64,7 +64,7 @@ class Dispersions:
 def _mapping(value: Any, where: str, allowed: set[str] | tuple[str, ...]) -> dict:
     if not isinstance(value, dict):
         raise ValueError(f"{where}: must be a mapping, got {type(value).__name__}")
-    unknown = sorted((str(k) for k in value if k not in allowed))
+    unknown = sorted(str(k) for k in value if k not in allowed)
     if unknown:
         raise ValueError(f"{where}.{unknown[0]}: unknown key (allowed: {', '.join(sorted(allowed))})")
     return value
@@ -117,7 +117,8 @@ def parse_dispersions(value: Any) -> Dispersions | None:
         phases = tuple(limits.finite_number(x, f"dispersions.nu_deg[{n}]")
                        for n, x in enumerate(_list_or_one(nu, "dispersions.nu_deg")))
         for n, x in enumerate(phases):
-            limits.check_range(x, (-limits.MAX_ANGLE_DEG, limits.MAX_ANGLE_DEG), f"dispersions.nu_deg[{n}]", "deg")
+            limits.check_range(x, (-limits.MAX_ANGLE_DEG, limits.MAX_ANGLE_DEG), f"dispersions.nu_deg[{n}]",
+                               "deg")
     pct = {key: _non_negative(block[key], f"dispersions.{key}", MAX_PCT) for key in PCT_KEYS if key in block}
     degrees = ()
     if "onboard_igrf_degree" in block:
