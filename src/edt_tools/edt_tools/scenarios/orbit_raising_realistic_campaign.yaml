@@ -1,0 +1,18 @@
+# The Monte Carlo campaign of orbit_raising_realistic: the truth is orbit_raising_realistic (IGRF-14
+# degree 13); the flight software models the field to degree 3 and sees
+# GPS-grade navigation (10 m, 0.05 m/s every 10 s); per run the initial elements, the tether's
+# length and resistance (+-5 %, the onboard model keeps the nominal values) and the start phase
+# (uniform) are dispersed.
+name: orbit_raising_realistic_campaign
+vehicle: {mass_kg: 1000, tether_length_km: 15, current_limit_A: 5, tether_resistance_ohm: 280}
+initial: {a_km: 6878, e: 0.02, i_deg: 30, raan_deg: 0, argp_deg: 30, nu_deg: 0}
+change: {a_km: 200, e: 0, i_deg: 0, raan_deg: 0, argp_deg: 0}
+environment: {gravity: j2, field: igrf, igrf_degree: 13, epoch_utc: "2003-01-01T00:00:00Z",
+              plasma: corotating}
+guidance: {segments: 5, mode: precise, free: [argp, raan]}
+onboard: {field: igrf, igrf_degree: 3}
+navigation: {position_sigma_m: 10, velocity_sigma_m_s: 0.05, period_s: 10,
+             position_bias_m: 0, dropout_probability: 0, seed: 1}
+dispersions: {initial: {a_km: 0.5, e: 1.0e-4, i_deg: 0.01, raan_deg: 0.01, argp_deg: 0.5},
+              nu_deg: uniform, tether_length_pct: 5, tether_resistance_pct: 5, mass_pct: 0,
+              runs: 200, seed: 1}
