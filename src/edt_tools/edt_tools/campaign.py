@@ -21,10 +21,9 @@ from edt_tools import campaign_report, campaign_store, results
 from edt_tools.campaign_cli import int_arg
 from edt_tools.campaign_run import run_row
 from edt_tools.dispersions import check_runs, check_seed
-from edt_tools.output_paths import OutputPathError
 from edt_tools.scenario import ScenarioError, load_scenario_data, scenario_from_dict
 
-CONNECT_TIMEOUT_S = 10.0
+CONNECT_TIMEOUT_S = 5.0
 MAX_WORKERS = 256
 
 
@@ -112,9 +111,12 @@ def _fly_pending(args, data, stem, seed, runs, out: Path) -> tuple[int, int]:
     """Fly the runs not yet on disk; return (the worker count, the runs flown)."""
     from dask.distributed import as_completed
 
-    pending = sorted(set(range(runs)) - campaign_store.finished_runs(out))
+    ident = campaign_store.identity(data, seed, args.control_period)
+    campaign_store.check_store(out, ident)
     client, workers = _client(args)
     try:
+        campaign_store.open_store(out, ident)
+        pending = sorted(set(range(runs)) - campaign_store.finished_runs(out))
         progress = CampaignProgress(runs, runs - len(pending))
         futures = [client.submit(run_row, data, stem, seed, k, args.control_period, key=f"run-{seed}-{k}",
                                  pure=False) for k in pending]
@@ -159,9 +161,6 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     runs = args.runs if args.runs is not None else disp.runs
     seed = args.seed if args.seed is not None else disp.seed
     out = Path(args.out if args.out is not None else f"campaign_{scenario.name}")
-    if out.exists() and not out.is_dir():
-        raise OutputPathError(f"--out: {out} is not a directory")
-    campaign_store.open_store(out, campaign_store.identity(data, seed, args.control_period))
     wall0 = time.perf_counter()
     workers, flown = _fly_pending(args, data, stem, seed, runs, out)
     wall_s = time.perf_counter() - wall0

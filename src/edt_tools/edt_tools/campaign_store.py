@@ -41,8 +41,10 @@ def identity(data: dict, seed: int, control_period_s: float | None) -> dict:
             "control_period_s": control_period_s}
 
 
-def open_store(out: Path, ident: dict) -> None:
-    """Create ``out`` (and its parts folder) or check that it holds the same campaign."""
+def check_store(out: Path, ident: dict) -> None:
+    """Refuse (creating nothing) an ``out`` that is no folder or holds another campaign."""
+    if out.exists() and not out.is_dir():
+        raise StoreError(f"--out: {out} is not a directory")
     manifest = out / MANIFEST
     if manifest.exists():
         try:
@@ -52,8 +54,14 @@ def open_store(out: Path, ident: dict) -> None:
         if old != ident:
             raise StoreError(f"--out: {out} holds a campaign of another scenario, seed or control "
                              "period (give a new --out)")
-    else:
+
+
+def open_store(out: Path, ident: dict) -> None:
+    """Create ``out`` (and its parts folder) for the campaign ``ident`` (:func:`check_store` first)."""
+    check_store(out, ident)
+    if not (out / MANIFEST).exists():
         out.mkdir(parents=True, exist_ok=True)
+        manifest = out / MANIFEST
         _atomic_write(manifest, lambda tmp: Path(tmp).write_text(json.dumps(ident, indent=1)))
     (out / PARTS).mkdir(exist_ok=True)
 

@@ -1,0 +1,55 @@
+"""The tiny campaign the campaign tests fly: orbit_raising_realistic with a 5 km raise in one
+segment, continuous current (a run takes a fraction of a second), the shipped campaign's
+dispersions and onboard model (IGRF degree 3 against the truth's 13)."""
+
+import copy
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import yaml
+
+CASE = {
+    "name": "tiny_campaign",
+    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
+    "initial": {"a_km": 6878.0, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
+    "change": {"a_km": 5.0},
+    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
+                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
+    "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
+    "onboard": {"field": "igrf", "igrf_degree": 3},
+    "dispersions": {"initial": {"a_km": 0.5, "e": 1.0e-4, "i_deg": 0.01, "raan_deg": 0.01, "argp_deg": 0.5},
+                    "nu_deg": "uniform", "tether_length_pct": 5, "tether_resistance_pct": 5, "mass_pct": 0,
+                    "runs": 10, "seed": 1},
+}
+TIMING_COLUMNS = {"wall_s"}
+
+
+def case(**changes: dict) -> dict:
+    """CASE with some top-level blocks replaced."""
+    data = copy.deepcopy(CASE)
+    data.update(changes)
+    return data
+
+
+def write_case(folder: Path, data: dict | None = None, name: str = "tiny_campaign.yaml") -> Path:
+    path = folder / name
+    path.write_text(yaml.safe_dump(CASE if data is None else data))
+    return path
+
+
+def edt_command(*argv: str) -> list[str]:
+    return [sys.executable, "-m", "edt_tools", *argv]
+
+
+def run_edt(*argv: str, timeout_s: float = 240.0) -> subprocess.CompletedProcess:
+    return subprocess.run(edt_command(*argv), capture_output=True, text=True, timeout=timeout_s,
+                          env=dict(os.environ))
+
+
+def rows(out: Path) -> list[dict]:
+    """The merged rows of a campaign folder, without the timing columns."""
+    table = pq.read_table(out / "runs.parquet").to_pylist()
+    return [{k: v for k, v in row.items() if k not in TIMING_COLUMNS} for row in table]
