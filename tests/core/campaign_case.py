@@ -3,6 +3,7 @@ segment, continuous current (a run takes a fraction of a second), the shipped ca
 dispersions and onboard model (IGRF degree 3 against the truth's 13)."""
 
 import copy
+import math
 import os
 import subprocess
 import sys
@@ -49,7 +50,12 @@ def run_edt(*argv: str, timeout_s: float = 240.0) -> subprocess.CompletedProcess
                           env=dict(os.environ))
 
 
+def _comparable(value):
+    return "NaN" if isinstance(value, float) and math.isnan(value) else value
+
+
 def rows(out: Path) -> list[dict]:
-    """The merged rows of a campaign folder, without the timing columns."""
+    """The merged rows of a campaign folder, without the timing columns (NaN as "NaN", so that
+    equal rows compare equal)."""
     table = pq.read_table(out / "runs.parquet").to_pylist()
-    return [{k: v for k, v in row.items() if k not in TIMING_COLUMNS} for row in table]
+    return [{k: _comparable(v) for k, v in row.items() if k not in TIMING_COLUMNS} for row in table]
