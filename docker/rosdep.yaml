@@ -23,3 +23,17 @@ python3-rosbags-pip:        # no rosbags key upstream
   ubuntu:
     pip:
       packages: [rosbags]
+python3-distributed-pip:    # dask[distributed] at the requirements.txt version (edt campaign)
+  debian:
+    pip:
+      packages: ["dask[distributed]"]
+  ubuntu:
+    pip:
+      packages: ["dask[distributed]"]
+python3-pyarrow-pip:        # pyarrow at the requirements.txt version (campaign Parquet results)
+  debian:
+    pip:
+      packages: [pyarrow]
+  ubuntu:
+    pip:
+      packages: [pyarrow]

@@ -16,6 +16,11 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <!-- dask[distributed] (the campaign engine) and pyarrow (its Parquet results): pip keys defined
+       in docker/rosdep.yaml, at the versions of requirements.txt (dask and distributed must match). -->
+  <exec_depend>python3-distributed-pip</exec_depend>
+  <exec_depend>python3-pyarrow-pip</exec_depend>
   <!-- rosbags (bag writer of the recorder, bag reader of edt report) is not in the upstream
        rosdep index (rosdistro rosdep/python.yaml has no rosbags key); this pip key is defined in
        docker/rosdep.yaml (debian/ubuntu: pip: [rosbags]), registered by the Dockerfile. -->

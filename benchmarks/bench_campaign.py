@@ -1,0 +1,130 @@
+"""Campaigns (issue 12): the speed-up of ``edt campaign`` from 1 to 2 Dask workers, runs per second,
+and the success rates of the shipped campaign scenarios at a reduced run count.
+
+The speed-up is measured in one run of this script, both worker counts on the same runs of the
+same scenario, twice: end to end (the command's ``wall_s``, cluster start included) and the engine
+alone (a LocalCluster whose workers have each flown one warm-up run first, so the import and
+JIT-cache load of a worker process are not counted). The machine's load average is printed with
+each measurement: other users' jobs take cores from the workers.
+
+Run: ``python benchmarks/bench_campaign.py [--runs N] [--shipped-runs M] [--output FILE|-]``.
+"""
+
+import argparse
+import json
+import logging
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+from dask.distributed import Client, LocalCluster, wait
+from edt_tools.campaign_run import run_row
+from edt_tools.scenario import load_scenario_data
+
+ROOT = Path(__file__).resolve().parents[1]
+SPEEDUP_CASE = "orbit_raising_realistic_campaign"
+SPEEDUP_CHANGE_KM = 20.0
+SHIPPED = ("orbit_raising_realistic_campaign", "inclination_change_realistic_campaign",
+           "landsat_realistic_campaign", "landsat_realistic_5kw_campaign")
+
+
+def load_average() -> str:
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def speedup_case() -> dict:
+    """The speed-up scenario: the shipped orbit-raising campaign cut to a 20 km raise in one segment."""
+    data, _ = load_scenario_data(name=SPEEDUP_CASE)
+    data["change"] = {"a_km": SPEEDUP_CHANGE_KM}
+    data["guidance"] = dict(data["guidance"], segments=1)
+    return data
+
+
+def engine_wall_s(data: dict, runs: int, workers: int) -> float:
+    """Wall time of ``runs`` runs on a warm LocalCluster of ``workers`` processes."""
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    with cluster, Client(cluster) as client:
+        names = list(client.scheduler_info()["workers"])
+        wait([client.submit(run_row, data, "bench", 99, w, None, workers=[name], pure=False)
+              for w, name in enumerate(names)])
+        t0 = time.perf_counter()
+        futures = [client.submit(run_row, data, "bench", 1, k, None, pure=False) for k in range(runs)]
+        wait(futures)
+        return time.perf_counter() - t0
+
+
+def campaign_json(argv: list[str]) -> dict:
+    """The JSON of ``edt campaign`` (a new --out folder each time)."""
+    with tempfile.TemporaryDirectory() as folder:
+        cmd = [sys.executable, "-m", "edt_tools", "campaign", *argv, "--out", str(Path(folder) / "out"),
+               "--json", "-"]
+        proc = subprocess.run(cmd, capture_output=True, text=True, check=True)
+        return json.loads(proc.stdout)
+
+
+def measure_speedup(runs: int, lines: list[str]) -> None:
+    data = speedup_case()
+    with tempfile.TemporaryDirectory() as folder:
+        config = Path(folder) / "speedup.yaml"
+        config.write_text(yaml.safe_dump(data))
+        lines += ["## Speed-up, 1 -> 2 workers", "",
+                  f"{SPEEDUP_CASE} cut to a {SPEEDUP_CHANGE_KM:g} km raise in 1 segment, {runs} runs, "
+                  "continuous current.", "",
+                  "| measurement | workers | wall s | runs/s | load average (1, 5, 15 min) |",
+                  "|---|---|---|---|---|"]
+        walls = {}
+        for workers in (1, 2):
+            walls[("engine", workers)] = engine_wall_s(data, runs, workers)
+            lines.append(f"| engine (warm workers) | {workers} | {walls[('engine', workers)]:.1f} | "
+                         f"{runs / walls[('engine', workers)]:.3f} | {load_average()} |")
+        for workers in (1, 2):
+            out = campaign_json(["--config", str(config), "--runs", str(runs), "--workers", str(workers)])
+            walls[("campaign", workers)] = out["wall_s"]
+            lines.append(f"| edt campaign (cluster start included) | {workers} | {out['wall_s']:.1f} | "
+                         f"{out['runs_per_s']:.3f} | {load_average()} |")
+    lines += ["", f"Speed-up: engine {walls[('engine', 1)] / walls[('engine', 2)]:.2f}x, edt campaign "
+              f"{walls[('campaign', 1)] / walls[('campaign', 2)]:.2f}x (goal >= 1.8x).", ""]
+
+
+def measure_shipped(runs: int, lines: list[str]) -> None:
+    lines += ["## Shipped campaigns", "", f"{runs} runs each, 2 workers, continuous current.", "",
+              "| scenario | succeeded | success rate | CI95 | TOF p50 h | TOF max h | runs/s | load avg |",
+              "|---|---|---|---|---|---|---|---|"]
+    for name in SHIPPED:
+        out = campaign_json(["--scenario", name, "--runs", str(runs), "--workers", "2"])
+        lo, hi = out["success_ci95"]
+        lines.append(f"| {name} | {out['succeeded']}/{out['runs']} | {100 * out['success_rate']:.0f} % | "
+                     f"{100 * lo:.0f}-{100 * hi:.0f} % | {out['tof_h']['p50']:.1f} | "
+                     f"{out['tof_h']['max']:.1f} | "
+                     f"{out['runs_per_s']:.4f} | {load_average()} |")
+        for element, entry in out["error_true"].items():
+            lines.append(f"|   {element} p50 / p99 / max | {entry['p50']:.3g} / {entry['p99']:.3g} / "
+                         f"{entry['max_abs']:.3g} | | | | | | |")
+    lines.append("")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=16, help="runs of the speed-up measurement")
+    parser.add_argument("--shipped-runs", type=int, default=0, help="runs of each shipped campaign (0: skip)")
+    parser.add_argument("--output", default="-", help="markdown file, - for stdout")
+    args = parser.parse_args()
+    lines = ["# Campaign benchmark", "", f"{os.cpu_count()} cores; load average before: {load_average()}", ""]
+    measure_speedup(args.runs, lines)
+    if args.shipped_runs > 0:
+        measure_shipped(args.shipped_runs, lines)
+    text = "\n".join(lines)
+    if args.output == "-":
+        print(text)
+    else:
+        Path(args.output).write_text(text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
