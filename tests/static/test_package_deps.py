@@ -25,8 +25,8 @@ IMPORT_KEYS = {
     # top-level module -> the package.xml key that provides it
     "numpy": "python3-numpy", "scipy": "python3-scipy", "yaml": "python3-yaml",
     "matplotlib": "python3-matplotlib", "numba": "python3-numba-pip", "rosbags": "python3-rosbags-pip",
-    "ppigrf": "python3-ppigrf-pip", "dask": "python3-distributed-pip", "distributed": "python3-distributed-pip",
-    "pyarrow": "python3-pyarrow-pip",
+    "ppigrf": "python3-ppigrf-pip", "pyarrow": "python3-pyarrow-pip",
+    "dask": "python3-distributed-pip", "distributed": "python3-distributed-pip",
     "pytest": "python3-pytest",
     "rclpy": "rclpy", "rcl_interfaces": "rcl_interfaces", "builtin_interfaces": "builtin_interfaces",
     "rosgraph_msgs": "rosgraph_msgs", "ament_index_python": "ament_index_python",

@@ -113,10 +113,12 @@ def _fly_pending(args, data, stem, seed, runs, out: Path) -> tuple[int, int]:
 
     ident = campaign_store.identity(data, seed, args.control_period)
     campaign_store.check_store(out, ident)
+    pending = sorted(set(range(runs)) - campaign_store.finished_runs(out))
+    if not pending:
+        return 0, 0
     client, workers = _client(args)
     try:
         campaign_store.open_store(out, ident)
-        pending = sorted(set(range(runs)) - campaign_store.finished_runs(out))
         progress = CampaignProgress(runs, runs - len(pending))
         futures = [client.submit(run_row, data, stem, seed, k, args.control_period, key=f"run-{seed}-{k}",
                                  pure=False) for k in pending]

@@ -72,6 +72,8 @@ def part_path(out: Path, run: int) -> Path:
 
 def finished_runs(out: Path) -> set[int]:
     """The runs whose part is on disk."""
+    if not (out / PARTS).is_dir():
+        return set()
     return {int(p.stem[4:]) for p in (out / PARTS).glob("run_*.parquet")}
 
 
