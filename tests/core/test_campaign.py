@@ -5,6 +5,7 @@ Truths used here, outside the code under test: the Clopper-Pearson bounds of 0 o
 trials are closed forms ((alpha/2)^(1/n)); the other values are the published table values
 (e.g. 5 of 10: 0.1871 to 0.8129)."""
 
+import io
 import json
 import math
 from pathlib import Path
@@ -12,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from campaign_case import CASE, case, run_edt, write_case
+from edt_tools.campaign import CampaignProgress
 from edt_tools.campaign_report import clopper_pearson
 from edt_tools.campaign_run import run_row, run_scenario
 from edt_tools.dispersions import run_rng
@@ -103,3 +105,21 @@ def test_bad_blocks_name_the_field(data: dict, field: str) -> None:
     with pytest.raises(ScenarioError) as info:
         scenario_from_dict(data)
     assert str(info.value).startswith(f"{field}:"), str(info.value)
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+@pytest.mark.parametrize("tty", [True, False], ids=["terminal", "pipe"])
+def test_progress_is_a_bar_on_a_terminal_and_lines_otherwise(tty: bool) -> None:
+    stream = _Terminal() if tty else io.StringIO()
+    progress = CampaignProgress(total=4, done=1, stream=stream, line_period_s=0.0)
+    for _ in range(3):
+        progress.advance()
+    text = stream.getvalue()
+    if tty:
+        assert text.startswith("\r[") and text.endswith("4/4 runs  ETA    0.0 s\n") and text.count("\n") == 1
+    else:
+        assert text.splitlines()[-1] == "campaign: 4/4 runs  ETA    0.0 s" and "\r" not in text
