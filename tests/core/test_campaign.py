@@ -60,6 +60,7 @@ def test_the_truth_varies_and_the_onboard_model_keeps_the_nominal_vehicle() -> N
     assert scenario.onboard.environment.igrf_degree == 3 and scenario.environment.igrf_degree == 13
     assert scenario.initial_deg[0] == inputs["a_km"] != nominal.initial_deg[0]
     assert 0.0 <= inputs["nu_deg"] < 360.0
+    assert (scenario.target.elements == nominal.target.elements).all()  # an injection error, same goal
     again, _ = run_scenario(CASE, "x", 1, 3)
     assert (again.initial == scenario.initial).all() and again.vehicle == scenario.vehicle
     other, _ = run_scenario(CASE, "x", 2, 3)

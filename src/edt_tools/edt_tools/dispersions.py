@@ -10,7 +10,8 @@ Format (every key optional; unknown keys are rejected)::
                   goals: {argp_deg: 0.05},   # the success goals, over the defaults (GOALS)
                   runs: 200, seed: 1}
 
-``initial`` holds Gaussian 1-sigma values added to the initial elements; the percentages are
+``initial`` holds Gaussian 1-sigma values added to the initial elements (the target stays the
+nominal one: a ``change:`` is taken from the nominal initial elements); the percentages are
 uniform within +- that percent of the nominal value. The truth (``vehicle:``, ``environment:``,
 ``initial:``) varies; the onboard model keeps the nominal vehicle (it is written into the run's
 ``onboard:`` block). Run ``k`` of a campaign of seed ``S`` draws from
@@ -167,6 +168,10 @@ def dispersed_data(data: dict, nominal: Any, disp: Dispersions, seed: int, run: 
     loaded Scenario ``nominal``. The draws are made in a fixed order, whatever the block holds."""
     rng = run_rng(seed, run)
     out = copy.deepcopy(data)
+    if "change" in out:  # the target stays where the nominal initial elements plus the change put it
+        change = out.pop("change") or {}
+        out["target"] = {key: value + float(change.get(key, 0.0))
+                         for key, value in zip(INITIAL_KEYS, nominal.initial_deg[:5], strict=True)}
     inputs: dict[str, float] = {}
     initial = out["initial"]
     for key, nominal_value in zip(INITIAL_KEYS, nominal.initial_deg[:5], strict=True):
