@@ -27,7 +27,6 @@ from edt_tools.scenario import load_scenario_data
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEEDUP_CASE = "orbit_raising_realistic_campaign"
-SPEEDUP_CHANGE_KM = 20.0
 SHIPPED = ("orbit_raising_realistic_campaign", "inclination_change_realistic_campaign",
            "landsat_realistic_campaign", "landsat_realistic_5kw_campaign")
 
@@ -36,11 +35,13 @@ def load_average() -> str:
     return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
-def speedup_case() -> dict:
-    """The speed-up scenario: the shipped orbit-raising campaign cut to a 20 km raise in one segment."""
+def speedup_case(change_km: float | None) -> dict:
+    """The speed-up scenario: the shipped orbit-raising campaign (a run takes seconds), or, with
+    ``change_km``, cut to that raise in one segment (a fraction of a second)."""
     data, _ = load_scenario_data(name=SPEEDUP_CASE)
-    data["change"] = {"a_km": SPEEDUP_CHANGE_KM}
-    data["guidance"] = dict(data["guidance"], segments=1)
+    if change_km is not None:
+        data["change"] = {"a_km": change_km}
+        data["guidance"] = dict(data["guidance"], segments=1)
     return data
 
 
@@ -67,14 +68,14 @@ def campaign_json(argv: list[str]) -> dict:
         return json.loads(proc.stdout)
 
 
-def measure_speedup(runs: int, lines: list[str]) -> None:
-    data = speedup_case()
+def measure_speedup(runs: int, change_km: float | None, lines: list[str]) -> None:
+    data = speedup_case(change_km)
     with tempfile.TemporaryDirectory() as folder:
         config = Path(folder) / "speedup.yaml"
         config.write_text(yaml.safe_dump(data))
         lines += ["## Speed-up, 1 -> 2 workers", "",
-                  f"{SPEEDUP_CASE} cut to a {SPEEDUP_CHANGE_KM:g} km raise in 1 segment, {runs} runs, "
-                  "continuous current.", "",
+                  f"{SPEEDUP_CASE}" + ("" if change_km is None else f" cut to a {change_km:g} km raise in "
+                                        "1 segment") + f", {runs} runs, continuous current.", "",
                   "| measurement | workers | wall s | runs/s | load average (1, 5, 15 min) |",
                   "|---|---|---|---|---|"]
         walls = {}
@@ -111,11 +112,12 @@ def measure_shipped(runs: int, lines: list[str]) -> None:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=16, help="runs of the speed-up measurement")
+    parser.add_argument("--cut-km", type=float, help="cut the speed-up case to this raise in 1 segment")
     parser.add_argument("--shipped-runs", type=int, default=0, help="runs of each shipped campaign (0: skip)")
     parser.add_argument("--output", default="-", help="markdown file, - for stdout")
     args = parser.parse_args()
     lines = ["# Campaign benchmark", "", f"{os.cpu_count()} cores; load average before: {load_average()}", ""]
-    measure_speedup(args.runs, lines)
+    measure_speedup(args.runs, args.cut_km, lines)
     if args.shipped_runs > 0:
         measure_shipped(args.shipped_runs, lines)
     text = "\n".join(lines)
