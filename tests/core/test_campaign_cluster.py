@@ -147,10 +147,11 @@ def test_a_refused_rerun_keeps_the_finished_runs(two_workers, tmp_path: Path) ->
     """Another seed into a folder holding a campaign, or an unreachable scheduler: exit 2, parts kept."""
     config, out, _ = two_workers
     before = sorted((p.name, p.stat().st_mtime_ns) for p in (out / "parts").iterdir())
-    refused = ((["--seed", str(SEED + 1)], "--out"),
+    refused = ((["--seed", str(SEED + 1)], "--out"),  # runs to fly: the scheduler is needed
                (["--seed", str(SEED), "--scheduler", "tcp://127.0.0.1:9"], "--scheduler"))
     for extra, field in refused:
-        proc = run_edt("campaign", "--config", str(config), "--runs", str(RUNS), "--out", str(out), *extra)
+        proc = run_edt("campaign", "--config", str(config), "--runs", str(RUNS + 2), "--out", str(out),
+                       *extra)
         assert proc.returncode == 2, (extra, proc.stderr)
         assert proc.stderr.count("\n") == 1 and field in proc.stderr, (extra, proc.stderr)
     assert sorted((p.name, p.stat().st_mtime_ns) for p in (out / "parts").iterdir()) == before

@@ -2,6 +2,7 @@
 flew it (the same dispersed scenario, :func:`edt_tools.campaign_run.run_scenario`)."""
 
 import argparse
+import sys
 from collections.abc import Callable
 
 from edt_tools.campaign_run import run_scenario
@@ -38,3 +39,10 @@ def run_scenario_of(args: argparse.Namespace) -> Scenario:
         raise ScenarioError("--run: the scenario has no dispersions block")
     seed = args.seed if args.seed is not None else nominal.dispersions.seed
     return run_scenario(data, stem, seed, args.run)[0]
+
+
+def note_nominal(scenario: Scenario, command: str) -> None:
+    """Say (one line on stderr) that a scenario with a dispersions block flies its nominal case."""
+    if scenario.dispersions is not None:
+        print(f"edt {command}: the scenario has a dispersions block: flying the nominal case "
+              "(edt simulate --run K --seed S flies run K of a campaign)", file=sys.stderr)

@@ -10,6 +10,7 @@ from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceRequestError, pars
 from edt_guidance.core.segments import SegmentSchedule
 
 from edt_tools import limits, results
+from edt_tools.campaign_cli import add_run_arguments, note_nominal, run_scenario_of
 from edt_tools.campaign_store import StoreError
 from edt_tools.limits import bounded_repr, printable
 from edt_tools.output_paths import OutputPathError, check_file
@@ -77,8 +78,6 @@ def add_flight_arguments(parser: argparse.ArgumentParser) -> None:
 
 def scenario_of(args: argparse.Namespace) -> Scenario:
     if getattr(args, "run", None) is not None:
-        from edt_tools.campaign_cli import run_scenario_of
-
         scenario = run_scenario_of(args)
     else:
         scenario = load_scenario(name=args.scenario, path=args.config)
@@ -153,9 +152,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     check_flight(scenario, args.segments or scenario.segments, args.control_period)
     if args.seed is not None and args.run is None:
         raise ScenarioError("--seed: needs --run K (the seed of a campaign's run)")
-    if scenario.dispersions is not None and args.run is None:
-        print("edt simulate: the scenario has a dispersions block: flying the nominal case "
-              "(--run K --seed S flies run K of a campaign)", file=sys.stderr)
+    if args.run is None:
+        note_nominal(scenario, "simulate")
     result = fly(scenario, segments=args.segments, control_period_s=args.control_period)
     data = results.base_json(scenario, result.segments, result.control_period_s)
     data.update(results.guidance_json(scenario.options))
@@ -194,8 +192,6 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
     p_sim = sub.add_parser("simulate", help="fly the whole transfer in-process")
     add_scenario_arguments(p_sim)
     add_flight_arguments(p_sim)
-    from edt_tools.campaign_cli import add_run_arguments
-
     add_run_arguments(p_sim)
     p_sim.set_defaults(func=cmd_simulate)
     if extra is not None:

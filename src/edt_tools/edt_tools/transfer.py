@@ -462,6 +462,7 @@ def check_namespace(namespace: str) -> None:
 
 
 def cmd_transfer(args: argparse.Namespace) -> int:
+    from edt_tools.campaign_cli import note_nominal
     from edt_tools.cli import check_flight, scenario_of
     from edt_tools.limits import printable
 
@@ -473,6 +474,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     check_namespace(args.namespace)
     bag, run_dir = check_transfer_outputs(args)
     check_flight(scenario, segments, period)
+    note_nominal(scenario, "transfer")
     run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))
     try:
         data = fly_graph(scenario, segments, period, bag, run_dir, args.namespace, args.quiet,
