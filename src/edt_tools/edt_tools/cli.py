@@ -8,6 +8,8 @@ from edt_guidance.core.planner import GuidanceRequestError
 from edt_guidance.core.segments import SegmentSchedule
 
 from edt_tools import results
+from edt_tools.campaign_cli import add_run_arguments, note_nominal
+from edt_tools.campaign_store import StoreError
 from edt_tools.cli_arguments import (
     OneLineParser,
     add_flight_arguments,
@@ -65,6 +67,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     scenario = scenario_of(args)
     check_json(args)
     check_flight(scenario, args.segments or scenario.segments, args.control_period)
+    if args.seed is not None and args.run is None:
+        raise ScenarioError("--seed: needs --run K (the seed of a campaign's run)")
+    if args.run is None:
+        note_nominal(scenario, "simulate")
     result = fly(scenario, segments=args.segments, control_period_s=args.control_period)
     data = results.base_json(scenario, result.segments, result.control_period_s)
     data.update(results.guidance_json(scenario.options))
@@ -103,6 +109,7 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
     p_sim = sub.add_parser("simulate", help="fly the whole transfer in-process")
     add_scenario_arguments(p_sim)
     add_flight_arguments(p_sim)
+    add_run_arguments(p_sim)
     p_sim.set_defaults(func=cmd_simulate)
     if extra is not None:
         extra(sub)
@@ -111,6 +118,7 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
 
 def main(argv: list[str] | None = None) -> int:
     from edt_tools.bound_command import add_bound_parser
+    from edt_tools.campaign import add_campaign_parser
     from edt_tools.report import add_report_parser
     from edt_tools.transfer import add_transfer_parser
 
@@ -118,12 +126,13 @@ def main(argv: list[str] | None = None) -> int:
         add_transfer_parser(sub)
         add_report_parser(sub)
         add_bound_parser(sub)
+        add_campaign_parser(sub)
 
     parser = build_parser(extra)
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (ScenarioError, GuidanceRequestError, OutputPathError) as err:
+    except (ScenarioError, GuidanceRequestError, OutputPathError, StoreError) as err:
         print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
         return 2
     except results.OutputError as err:

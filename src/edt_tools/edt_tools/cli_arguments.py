@@ -77,7 +77,14 @@ def add_flight_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def scenario_of(args: argparse.Namespace) -> Scenario:
-    scenario = load_scenario(name=args.scenario, path=args.config)
+    """The scenario the arguments name (run K of its campaign with ``--run``), with the guidance
+    options given on the command line."""
+    if getattr(args, "run", None) is not None:
+        from edt_tools.campaign_cli import run_scenario_of
+
+        scenario = run_scenario_of(args)
+    else:
+        scenario = load_scenario(name=args.scenario, path=args.config)
     given = {"mode": getattr(args, "guidance", None), "overdrive": getattr(args, "overdrive", None),
              "law": getattr(args, "law", None)}
     given = {k: v for k, v in given.items() if v is not None}

@@ -49,12 +49,13 @@ from edt_sim.core.navigation import NavigationConfig
 from edt_sim.core.plant import Vehicle
 
 from edt_tools import bounded_yaml, environment_config, limits, navigation_config
+from edt_tools.dispersions import Dispersions, parse_dispersions
 from edt_tools.limits import bounded_repr
 
 MIN_PERIGEE_ALTITUDE_KM: float = 100.0
 ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance",
-            "environment", "onboard", "navigation"}
+            "environment", "onboard", "dispersions", "navigation"}
 VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
 ONBOARD_KEYS = VEHICLE_KEYS | environment_config.ENVIRONMENT_KEYS
 FIELD_SPECIFIC_KEYS = {"tilt_deg", "longitude_deg", "igrf_degree"}
@@ -101,6 +102,8 @@ class Scenario:
     """The target's elements [a, e, i, Omega, omega] as given at ``target_epoch_utc``."""
     onboard_override: Onboard | None = None
     """The ``onboard:`` block's model; None: the flight software's model is the truth."""
+    dispersions: Dispersions | None = None
+    """The ``dispersions:`` block (campaigns, ``simulate --run K``); a flight ignores it."""
     navigation: NavigationConfig | None = None
     """The ``navigation:`` block's sensor; None: the flight software sees the truth's state."""
 
@@ -236,6 +239,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     vehicle, environment = _vehicle_and_environment(veh, data.get("environment"))
     onboard = _onboard(data, veh)
     try:
+        disp = parse_dispersions(data.get("dispersions"))
         navigation = (navigation_config.navigation_from_dict(data["navigation"])
                       if "navigation" in data else None)
     except ValueError as err:
@@ -302,7 +306,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     return Scenario(name=name, vehicle=vehicle, initial=initial, environment=environment, free=free,
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
-                    onboard_override=onboard, navigation=navigation, options=options)
+                    onboard_override=onboard, dispersions=disp, navigation=navigation, options=options)
 
 
 def target_at_scenario_epoch(elements: np.ndarray, epoch_offset_s: float,
@@ -330,6 +334,12 @@ def shipped_scenarios() -> list[str]:
 
 def load_scenario(name: str | None = None, path: str | Path | None = None) -> Scenario:
     """Load a shipped scenario by name or a user's file by path."""
+    data, stem = load_scenario_data(name, path)
+    return scenario_from_dict(data, default_name=stem)
+
+
+def load_scenario_data(name: str | None = None, path: str | Path | None = None) -> tuple[Any, str]:
+    """(the parsed mapping, the default name) of a shipped scenario or a user's file, unvalidated."""
     if (name is None) == (path is None):
         raise ScenarioError("scenario: give exactly one of a scenario name and a config file")
     if name is not None:
@@ -345,4 +355,4 @@ def load_scenario(name: str | None = None, path: str | Path | None = None) -> Sc
         data = bounded_yaml.load(text, "config")
     except bounded_yaml.YamlInputError as err:
         raise ScenarioError(str(err)) from None
-    return scenario_from_dict(data, default_name=stem)
+    return data, stem

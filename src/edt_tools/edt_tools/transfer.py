@@ -468,6 +468,7 @@ def check_namespace(namespace: str) -> None:
 
 
 def cmd_transfer(args: argparse.Namespace) -> int:
+    from edt_tools.campaign_cli import note_nominal
     from edt_tools.cli_arguments import check_flight, scenario_of
     from edt_tools.limits import printable
 
@@ -486,6 +487,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     if scenario.navigation is not None:  # not silently ignored: the graph has no sensor yet
         raise ScenarioError("navigation: not flown by the graph yet (use: edt simulate --control-period S)")
     check_flight(scenario, segments, period)
+    note_nominal(scenario, "transfer")
     run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))
     try:
         data = fly_graph(scenario, segments, period, bag, run_dir, args.namespace, args.quiet,
