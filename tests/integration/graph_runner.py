@@ -8,6 +8,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import ros_domains
+from edt_tools.bag_types import edt_typestore
+from rosbags.highlevel import AnyReader
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -53,3 +55,11 @@ def run_transfer(tmp: Path, scenario: str | Path, segments: int, control_period_
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout_s, cwd=ROOT)
     result = json.loads(json_path.read_text()) if json_path.exists() else None
     return GraphRun(proc.returncode, proc.stdout, proc.stderr, result, bag_dir, tmp / "run")
+
+
+def tether_currents(bag_path: Path) -> list:
+    """Every ``TetherCurrent`` of the bag, deserialised by rosbags, in order."""
+    with AnyReader([bag_path], default_typestore=edt_typestore()) as reader:
+        conns = [c for c in reader.connections if c.msgtype == "edt_msgs/msg/TetherCurrent"]
+        return [reader.deserialize(data, conn.msgtype)
+                for conn, _t, data in reader.messages(connections=conns)]

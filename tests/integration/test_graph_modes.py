@@ -11,7 +11,11 @@ Cases (orbit raising by 10 km, one segment, sampled at 10 s):
 - ``onboard differs``: the precise guidance believing a tilted dipole (the ``onboard:`` block)
   while the plant flies IGRF: the guidance and the controller get the onboard parameters;
 - ``free on the ideal plant``: a precise goal with free elements on the paper's plant (it was
-  refused by the graph while ``edt simulate`` flew it).
+  refused by the graph while ``edt simulate`` flew it);
+- ``costate on IGRF 2 kW``: the costate law (K = inf, the bang-bang) on ``orbit_raising_realistic_2kw``'s
+  plant: the guidance publishes the costates, the controller evaluates the law on its onboard
+  field each step and clips it into both limits; the published costates are those of the
+  in-process plan, and every command of the bag is within both limits.
 """
 
 import copy
@@ -22,9 +26,10 @@ import pytest
 import yaml
 from edt_guidance.core.segments import SegmentSchedule
 from edt_tools.bag_reader import read_bag
+from edt_tools.costate_plan import first_costate_plan
 from edt_tools.flight import fly
 from edt_tools.scenario import load_scenario, scenario_from_dict
-from graph_runner import run_transfer
+from graph_runner import run_transfer, tether_currents
 from numpy.testing import assert_allclose
 
 PERIOD_S = 10.0
@@ -44,14 +49,20 @@ CASES = {
                         "onboard": {"field": "tilted_dipole", "tilt_deg": 170.3, "longitude_deg": 107.3,
                                     "tether_resistance_ohm": 250.0}},
     "free on the ideal plant": {"guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]}},
+    "costate on IGRF 2 kW": {"environment": IGRF,
+                             "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5,
+                                         "tether_resistance_ohm": 280, "power_limit_W": 2000},
+                             "guidance": {"segments": 1, "mode": "precise", "law": "costate",
+                                          "overdrive": "inf", "free": ["argp", "raan"]}},
 }
+CURRENT_LIMIT_A = 5.0
 SHORT_PERIOD_KM = 1.5
 """Half-amplitude bound of the short-period oscillation of osculating a here (J2 and the
 tether; about 1 km in the paper's orbit raising) [km]."""
 
 
 def case_data(case: str) -> dict:
-    return dict(copy.deepcopy(BASE), name=case.replace(" ", "_"), **copy.deepcopy(CASES[case]))
+    return copy.deepcopy(BASE) | {"name": case.replace(" ", "_")} | copy.deepcopy(CASES[case])
 
 
 @pytest.fixture(scope="module", params=list(CASES))
@@ -77,6 +88,49 @@ def test_graph_equals_the_in_process_flight(flown) -> None:
         assert_allclose(final[key], np.degrees(ref.final[index]), rtol=0, atol=1e-6, err_msg=f"{case}: {key}")
     assert_allclose(run.result["X_A"], ref.laws[0].x_a, rtol=0, atol=1e-12, err_msg=case)
     assert run.result["error_kind"] == ref.error_kind, case
+    laws = run.result["laws"]
+    assert [law["duration_s"] for law in laws] == [law.duration_s for law in ref.laws], case
+
+
+def test_the_costate_law_is_published_as_planned(flown) -> None:
+    """The costate case's laws: the main segment's costates are the in-process plan's, the
+    landing trims are Eq. 11 laws (as in-process); the bag's laws say so too."""
+    case, run, ref = flown
+    laws = run.result["laws"]
+    costate = case_data(case)["guidance"].get("law") == "costate"
+    kinds = ["costate" if costate and law.kind == "main" else "eq11" for law in ref.laws]
+    assert [law["law"] for law in laws] == kinds, case
+    if not costate:
+        assert all(law["costates"] == [] for law in laws), case
+        return
+    planned = first_costate_plan(scenario_from_dict(case_data(case))).costates
+    assert_allclose(laws[0]["costates"], planned, rtol=1e-12, atol=0, err_msg=case)
+    bag_laws = [law for law in read_bag(run.bag, raw=False).laws if law.active]
+    assert [law.law_kind for law in bag_laws] == kinds, case
+    assert_allclose(bag_laws[0].costates, planned, rtol=1e-12, atol=0, err_msg=case)
+    assert bag_laws[0].overdrive == np.inf, case
+
+
+def test_every_bag_sample_is_within_both_limits(flown) -> None:
+    """|I| <= the limit on every command of the bag; with a power limit, P <= P_max too, and P
+    is I (I R - V_emf) of the message's own fields."""
+    case, run, ref = flown
+    commands = tether_currents(run.bag)
+    assert len(commands) == run.result["steps"] == ref.steps, case
+    current = np.array([m.current_a for m in commands])
+    assert np.max(np.abs(current)) <= CURRENT_LIMIT_A, case
+    vehicle = case_data(case)["vehicle"]
+    if "power_limit_W" not in vehicle:
+        assert all(m.power_limit_w == 0.0 for m in commands), case  # 0: no power limit
+        return
+    power = np.array([m.power_w for m in commands])
+    emf = np.array([m.emf_v for m in commands])
+    assert np.max(power) <= vehicle["power_limit_W"], case
+    assert_allclose(power, current * (current * vehicle["tether_resistance_ohm"] - emf), rtol=1e-12,
+                    atol=1e-9, err_msg=case)
+    bounds = {m.limit_bound for m in commands}
+    assert "power" in bounds and bounds <= {"none", "current", "power"}, (case, bounds)
+    assert_allclose(np.max(power), ref.power.max_power_w, rtol=1e-12, atol=0, err_msg=case)
 
 
 def test_the_truth_is_raised_towards_the_target(flown) -> None:

@@ -13,12 +13,10 @@ import math
 import numpy as np
 import pytest
 from edt_tools.bag_reader import read_bag
-from edt_tools.bag_types import edt_typestore
 from edt_tools.flight import fly
 from edt_tools.scenario import load_scenario
-from graph_runner import run_transfer
+from graph_runner import run_transfer, tether_currents
 from numpy.testing import assert_allclose
-from rosbags.highlevel import AnyReader
 
 SCENARIO = "orbit_raising_realistic_2kw"
 PERIOD_S = 30.0
@@ -51,18 +49,11 @@ def test_graph_meets_the_goals_in_mean_elements(flown) -> None:
         assert_allclose(err[key], ref.extra_json()["mean_error"][key], rtol=0, atol=1e-9)
 
 
-def _tether_currents(bag_path):
-    with AnyReader([bag_path], default_typestore=edt_typestore()) as reader:
-        conns = [c for c in reader.connections if c.msgtype == "edt_msgs/msg/TetherCurrent"]
-        return [reader.deserialize(data, conn.msgtype)
-                for conn, _t, data in reader.messages(connections=conns)]
-
-
 def test_every_bag_sample_is_within_both_limits(flown) -> None:
     run, ref = flown
     bag = read_bag(run.bag, raw=False)
     assert len(bag.current_a) == run.result["steps"]
-    msgs = _tether_currents(run.bag)
+    msgs = tether_currents(run.bag)
     assert len(msgs) == run.result["steps"]
     current = np.array([m.current_a for m in msgs])
     emf = np.array([m.emf_v for m in msgs])

@@ -10,6 +10,7 @@
     law_publisher: guidance          # current_law accepted only from this node (its writer GID)
     elements_publisher: plant        # elements accepted only from this node (its writer GID)
     tether_length_km: 15.0           # [km] for the motional EMF (vehicle.tether_length_km)
+    mass_kg: 1000.0                  # [kg] system mass, for the costate law's rates (vehicle.mass_kg)
     env_gravity: point               # environment.gravity: point | j2
     env_field: aligned_dipole        # environment.field: aligned_dipole (the paper) | tilted_dipole | igrf
     env_tilt_deg: 0.0                # [deg] environment.tilt_deg (tilted_dipole)

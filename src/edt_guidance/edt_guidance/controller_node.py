@@ -3,6 +3,9 @@
 For each elements message (step k at sim time t_k) it answers one ``TetherCurrent``:
 - with an active law and t_k before the law's segment end: Eq. 11 at the predicted middle of the
   control period, times the law's overdrive and clipped to its current limit (``sampled_current_a``);
+  for a costate law (``law_kind`` costate) the costate law at the step's state on the onboard field
+  model (``costate_law.costate_current_a``: clip(K s) or the band's end by the sign of s, K the
+  law's overdrive), its ``limit_bound`` the band's end it sits on (``costate_law.band_bound``);
 - at or after the segment end: it waits for the law of the next segment (the guidance plans it
   from the same elements); if none comes within ``law_timeout_s`` of wall time (guidance lost), it
   commands 0 A (``law_active`` false) until a new law arrives, one step per watchdog tick (about
@@ -28,6 +31,7 @@ import math
 import time
 
 import numpy as np
+from edt_sim.core.constants import DEFAULT_MASS_KG
 from edt_sim.core.environment import emf_and_field
 from edt_sim.core.sim_time import NS_PER_S
 from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_NAMES, BOUND_NONE, clip_current, supply_power_w
@@ -45,8 +49,9 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from edt_guidance.core.costate_law import band_bound, costate_current_a
 from edt_guidance.core.current_law import sampled_current_a
-from edt_guidance.core.j2_targeting import sampled_mean_perigee_law_a
+from edt_guidance.core.j2_targeting import PlantModel, sampled_mean_perigee_law_a
 from edt_guidance.core.law_check import law_problem
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 
@@ -55,6 +60,8 @@ PARAMETERS = [
                   "Wall time to wait for the next segment's law before commanding 0 A [s]", 0.01, 3600.0),
     ParameterSpec("tether_length_km", 15.0, "Tether length, for the motional EMF [km]", 0.01, 1000.0,
                   True),
+    ParameterSpec("mass_kg", DEFAULT_MASS_KG, "System mass, for the costate law's element rates [kg]",
+                  1.0, 1e6, True),
     ParameterSpec("expected_subscribers", 1,
                   "Readers of the commands to wait for before answering (plant; + guidance, recorder) [-]",
                   0, 100, True),
@@ -74,8 +81,14 @@ class ControllerNode(Node):
                          parameter_overrides=[Parameter("use_sim_time", value=True)])
         p = declare_parameters(self, PARAMETERS)
         self.resistance_ohm, self.power_limit_w = circuit_from_parameters(p, p["tether_length_km"])
-        self.emf_params, self.emf_env = emf_model(environment_from_parameters(p), p["tether_length_km"])
+        environment = environment_from_parameters(p)
+        self.emf_params, self.emf_env = emf_model(environment, p["tether_length_km"])
+        # the onboard model of the costate law (the guidance's PlantModel of the same parameters)
+        self.model = PlantModel.build(environment, p["mass_kg"], p["tether_length_km"],
+                                      p["current_limit_a"], self.resistance_ohm, self.power_limit_w)
         self.law: CurrentLaw | None = None
+        self.costates = np.zeros(5)
+        """The costates of the law in hand, as an array (costate laws)."""
         self.law_start_ns = 0
         self.law_end_ns = 0
         self.pending: OrbitalElements | None = None
@@ -95,7 +108,8 @@ class ControllerNode(Node):
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
 
     def on_law(self, msg: CurrentLaw) -> None:
-        if not all(math.isfinite(v) for v in (*msg.x_a, msg.segment_duration_s, msg.current_limit_a)):
+        if not all(math.isfinite(v) for v in (*msg.x_a, *msg.costates, msg.segment_duration_s,
+                                                msg.current_limit_a)):
             self.get_logger().error("current law with a non-finite field ignored",
                                     throttle_duration_sec=1.0)
             return
@@ -105,7 +119,13 @@ class ControllerNode(Node):
             self.refused_laws += 1
             self.get_logger().error(f"law of segment {msg.segment_index} refused: {problem}")
             return
+        if msg.active and msg.law_kind == "costate" and len(msg.costates) != 5:
+            self.refused_laws += 1
+            self.get_logger().error(f"law of segment {msg.segment_index} refused: costates: must have "
+                                    f"5 rows, got {len(msg.costates)}")
+            return
         self.law = msg
+        self.costates = np.asarray(msg.costates, dtype=float)
         self.law_start_ns = stamp_ns(msg.segment_start)
         self.law_end_ns = self.law_start_ns + int(round(msg.segment_duration_s * NS_PER_S))
         self.law_lost = False
@@ -138,7 +158,9 @@ class ControllerNode(Node):
         out.step = msg.step
         out.segment_index = law.segment_index
         out.limit_bound = BOUND_NAMES[BOUND_NONE]
-        if covered:
+        if covered and law.law_kind == "costate":
+            self.answer_costate(msg, law, t_ns, out)
+        elif covered:
             if law.mean_perigee:  # the environment-aware guidance's law (realistic plant)
                 current, unclipped = sampled_mean_perigee_law_a(
                     np.asarray(law.x_a), elements_vector(msg), t_ns / NS_PER_S, msg.control_period_s,
@@ -164,13 +186,32 @@ class ControllerNode(Node):
             self.get_logger().error(f"step {msg.step}: command not published ({err})",
                                     throttle_duration_sec=1.0)
 
-    def clip_to_limits(self, msg: OrbitalElements, command_a: float, limit_a: float,
-                       out: TetherCurrent) -> tuple[float, int]:
-        """Clip the (already current-limited) command into the power limit too; fill the circuit
-        fields (``limit_bound`` 'power' if the power limit set the value)."""
+    def answer_costate(self, msg: OrbitalElements, law: CurrentLaw, t_ns: int, out: TetherCurrent) -> None:
+        """Fill ``out`` with the costate law's command at the step of ``msg``, clipped into both
+        limits as ``edt simulate`` does (``realistic_flight``)."""
         state = np.concatenate((msg.position_km, msg.velocity_km_s)).astype(float, copy=False)
-        t_s = stamp_ns(msg.header.stamp) / NS_PER_S
-        emf = float(emf_and_field(state, t_s, self.emf_params, self.emf_env)[0])
+        model = self.model
+        command, _s, emf = costate_current_a(self.costates, law.overdrive, state, t_ns / NS_PER_S,
+                                             model.params, model.env, self.resistance_ohm,
+                                             law.current_limit_a, self.power_limit_w, law.costate_nodal)
+        current, _ = self.clip_to_limits(msg, command, law.current_limit_a, out, emf)
+        bound = band_bound(current, out.emf_v, self.resistance_ohm, law.current_limit_a, self.power_limit_w)
+        out.limit_bound = BOUND_NAMES[bound]
+        out.current_a = current
+        out.unclipped_current_a = command
+        out.saturated = bound != BOUND_NONE
+        out.law_active = True
+
+    def clip_to_limits(self, msg: OrbitalElements, command_a: float, limit_a: float,
+                       out: TetherCurrent, emf_v: float | None = None) -> tuple[float, int]:
+        """Clip the (already current-limited) command into the power limit too, with V_emf
+        ``emf_v`` (None: of the step's state on the field model); fill the circuit fields
+        (``limit_bound`` 'power' if the power limit set the value)."""
+        emf = emf_v
+        if emf is None:
+            state = np.concatenate((msg.position_km, msg.velocity_km_s)).astype(float, copy=False)
+            t_s = stamp_ns(msg.header.stamp) / NS_PER_S
+            emf = float(emf_and_field(state, t_s, self.emf_params, self.emf_env)[0])
         current, bound = clip_current(command_a, emf, self.resistance_ohm, limit_a, self.power_limit_w)
         out.emf_v = emf
         out.supply_voltage_v = current * self.resistance_ohm - emf

@@ -13,6 +13,9 @@ power limit) a ``precise`` goal is flown by the environment-aware scheme (``j2_t
 elements from the state, the target drifting with its J2 rates from the goal's start, the
 field-aware matrix, the power-aware TOF; ``free_elements`` left free); its laws carry the
 mean-perigee model and the result's errors are mean elements against the target at the end.
+A precise goal with ``law`` costate flies its main segments with the costate law
+(``costate_guidance.CostateSchedule``, as ``edt simulate``): its laws carry the costates and K
+(``law_kind`` costate); the landing trims stay Eq. 11 laws.
 
 The guidance does not wake on every control step: its elements and ``TetherCurrent``
 subscriptions are polled every ``poll_period_s`` of wall time (``ros_common.PolledGroup``). Each
@@ -62,6 +65,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
+from edt_guidance.core.costate_guidance import CostatePlan, CostateSchedule
 from edt_guidance.core.j2_targeting import (
     FREE_INDEX,
     AwareOptions,
@@ -70,7 +74,7 @@ from edt_guidance.core.j2_targeting import (
     PlantModel,
 )
 from edt_guidance.core.law_check import LIMIT_RTOL
-from edt_guidance.core.planner import GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
+from edt_guidance.core.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
 from edt_guidance.core.segments import SegmentPlan, SegmentSchedule, Target, element_errors, remaining_change
 from edt_msgs.action import Transfer
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
@@ -144,6 +148,10 @@ def goal_problem(goal: Transfer.Goal) -> str | None:
                 f"got {goal.guidance_mode!r}")
     if math.isnan(goal.overdrive) or (goal.overdrive != 0.0 and goal.overdrive < 1.0):
         return f"overdrive: must be >= 1 (inf for the sign law, 0 for 1), got {goal.overdrive}"
+    if goal.law not in ("", *CURRENT_LAWS):
+        return f"law: must be one of {', '.join(CURRENT_LAWS)} (empty: eq11), got {goal.law!r}"
+    if goal.law == "costate" and goal.guidance_mode != "precise":
+        return "law: costate needs the precise guidance (guidance_mode precise)"
     for name in goal.free_elements:
         if name not in FREE_INDEX:
             return f"free_elements: unknown element {name!r} (allowed: argp, raan)"
@@ -223,7 +231,13 @@ class GuidanceNode(PollingNode):
             msg.overdrive = plan.overdrive
             msg.guidance_mode = getattr(run.schedule.options, "mode", "precise")
             aware = getattr(plan, "aware", None)
-            if aware is not None:
+            msg.law_kind = "eq11"
+            if isinstance(aware, CostatePlan):
+                msg.law_kind = "costate"
+                msg.costates = aware.costates.tolist()
+                msg.costate_nodal = bool(aware.nodal)
+                msg.overdrive = float(aware.gain)
+            elif aware is not None:
                 msg.mean_perigee = True
                 msg.argp_ref_rad = float(aware.argp_ref_rad)
                 msg.argp_rate_rad_s = float(aware.argp_rate_rad_s)
@@ -375,12 +389,15 @@ class GuidanceNode(PollingNode):
                                  self.resistance_ohm, self.power_limit_w)
         polarity = 1.0
         free = tuple(goal.free_elements) or self.free_elements
-        if options.mode == "precise" and (self.realistic or free):
-            schedule = AwareSegmentSchedule(
-                MovingTarget(target.elements, drift=self.environment.gravity == "j2",
-                             epoch_s=t_ns / NS_PER_S),
-                goal.segments, model, AwareOptions(free=free, grid_step_rad=options.grid_step_rad),
-                latest.control_period_s)
+        costate = goal.law == "costate"
+        if options.mode == "precise" and (self.realistic or free or costate):
+            moving = MovingTarget(target.elements, drift=self.environment.gravity == "j2",
+                                  epoch_s=t_ns / NS_PER_S)
+            aware_options = AwareOptions(free=free, grid_step_rad=options.grid_step_rad)
+            inner = CostateSchedule(moving, goal.segments, model, options.overdrive, aware_options,
+                                    latest.control_period_s) if costate else None
+            schedule = AwareSegmentSchedule(moving, goal.segments, model, aware_options,
+                                            latest.control_period_s, inner)
         else:
             polarity = field_polarity(model.params, model.env)
             schedule = SegmentSchedule(target, goal.segments, goal.current_limit_a,

@@ -66,6 +66,7 @@ def goal_of(scenario: Scenario, segments: int = 0, control_period_s: float = 0.0
     # the scenario's guidance options, as `edt transfer` sends them
     goal.guidance_mode = str(scenario.options.mode)
     goal.overdrive = float(scenario.options.overdrive)
+    goal.law = str(getattr(scenario.options, "law", "eq11"))
     goal.free_elements = list(getattr(scenario, "free", ()))
     return goal
 

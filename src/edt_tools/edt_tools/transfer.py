@@ -383,7 +383,8 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     data.update(results.guidance_json(scenario.options))
     active = [law for law in laws if law.active]
     data["laws"] = [{"t_start_s": law.segment_start.sec + law.segment_start.nanosec * 1e-9,
-                     "duration_s": law.segment_duration_s, "tof_s": law.tof_s, "X_A": list(law.x_a)}
+                     "duration_s": law.segment_duration_s, "tof_s": law.tof_s, "X_A": list(law.x_a),
+                     "law": law.law_kind or "eq11", "costates": list(law.costates)}
                     for law in active]
     data["X_A"] = list(active[0].x_a) if active else []
     data["tof_s"] = result.flight_time_s
@@ -472,11 +473,6 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     from edt_tools.limits import printable
 
     scenario = scenario_of(args)
-    if scenario.options.law != "eq11":
-        from edt_guidance.core.planner import GuidanceRequestError
-
-        raise GuidanceRequestError("law", f"{scenario.options.law} is not flown through the graph yet "
-                                   "(edt simulate flies it in-process)")
     segments = args.segments or scenario.segments
     period = args.control_period or DEFAULT_CONTROL_PERIOD_S
     # bad input is refused here, before any process or file exists: the outputs, the bounds and

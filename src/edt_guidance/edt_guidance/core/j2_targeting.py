@@ -824,8 +824,10 @@ class AwareSegmentSchedule:
     fed the inertial state by :meth:`update_state`."""
 
     def __init__(self, target: MovingTarget, segments: int, model: PlantModel, options: AwareOptions,
-                 control_period_s: float | None) -> None:
-        self.inner = AwareSchedule(target, segments, model, options, control_period_s)
+                 control_period_s: float | None, inner: "AwareSchedule | None" = None) -> None:
+        """``inner``: the schedule to fly (default the :class:`AwareSchedule` of these arguments;
+        the costate law's ``CostateSchedule``)."""
+        self.inner = inner or AwareSchedule(target, segments, model, options, control_period_s)
         self.target = target
         self.current_limit_a = model.current_limit_a
         self.options = dataclasses.replace(options)
