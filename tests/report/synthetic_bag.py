@@ -38,8 +38,10 @@ def message(store, typename: str, **values):
     return store.types[typename](**kwargs)
 
 
-def write_synthetic_bag(path: Path, steps: int, dt_s: float = 10.0, namespace: str = "/edt") -> dict:
-    store = edt_typestore()
+def write_synthetic_bag(path: Path, steps: int, dt_s: float = 10.0, namespace: str = "/edt",
+                        store=None) -> dict:
+    """Write the bag with the interfaces of ``store`` (default: today's, ``edt_typestore``)."""
+    store = store or edt_typestore()
 
     def header(stamp, frame_id):
         return message(store, "std_msgs/msg/Header", stamp=stamp, frame_id=frame_id)
