@@ -217,6 +217,10 @@ GOAL_CASES = [
     ("free elements in a paper goal", (30.0, 0.02),
      goal_msg(a_km=10.0, guidance_mode="paper", free_elements=["argp", "raan"]), "INVALID_GOAL",
      "free_elements: only a precise goal"),
+    ("unknown law", (30.0, 0.02), goal_msg(a_km=10.0, law="lqr"), "INVALID_GOAL",
+     "law: must be one of eq11, costate"),
+    ("costate law in a paper goal", (30.0, 0.02), goal_msg(a_km=10.0, guidance_mode="paper", law="costate"),
+     "INVALID_GOAL", "law: costate needs the precise guidance"),
 ]
 
 
