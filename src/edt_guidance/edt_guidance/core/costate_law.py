@@ -23,7 +23,7 @@ import math
 import numpy as np
 from edt_sim.core.elements import cartesian_to_elements, orbit_angles
 from edt_sim.core.environment import emf_and_field
-from edt_sim.core.numerical_average import gauss_rates
+from edt_sim.core.numerical_average import gauss_rates, rsw_axes
 from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_NONE, BOUND_POWER, power_interval_a
 from numba import njit
 
@@ -39,13 +39,7 @@ def instant_rates(y: np.ndarray, t_s: float, params: np.ndarray, env: np.ndarray
     elements = np.array([el[0], el[1], el[2], el[3], el[4]])
     cos_nu, sin_nu, cos_u, sin_u = orbit_angles(y[0], y[1], y[2], y[3], y[4], y[5], mu)
     rn = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
-    erx, ery, erz = y[0] / rn, y[1] / rn, y[2] / rn
-    hx = y[1] * y[5] - y[2] * y[4]
-    hy = y[2] * y[3] - y[0] * y[5]
-    hz = y[0] * y[4] - y[1] * y[3]
-    hn = math.sqrt(hx * hx + hy * hy + hz * hz)
-    ewx, ewy, ewz = hx / hn, hy / hn, hz / hn
-    esx, esy, esz = ewy * erz - ewz * ery, ewz * erx - ewx * erz, ewx * ery - ewy * erx
+    erx, ery, erz, esx, esy, esz, ewx, ewy, ewz = rsw_axes(y)
     emf, bx, by, bz = emf_and_field(y, t_s, params, env)
     k_force = params[2] / params[3]
     fx = k_force * (ery * bz - erz * by)

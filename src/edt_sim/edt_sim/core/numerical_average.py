@@ -43,6 +43,21 @@ def _state(a: float, e: float, inc: float, raan: float, argp: float, nu: float, 
 
 
 @njit(cache=True)
+def rsw_axes(y: np.ndarray) -> tuple:
+    """The radial, along-track and orbit-normal unit vectors (e_r, e_s, e_w) at the inertial state
+    ``y`` [km, km/s], as nine floats."""
+    rn = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
+    erx, ery, erz = y[0] / rn, y[1] / rn, y[2] / rn
+    hx = y[1] * y[5] - y[2] * y[4]
+    hy = y[2] * y[3] - y[0] * y[5]
+    hz = y[0] * y[4] - y[1] * y[3]
+    hn = math.sqrt(hx * hx + hy * hy + hz * hz)
+    ewx, ewy, ewz = hx / hn, hy / hn, hz / hn
+    return (erx, ery, erz, ewy * erz - ewz * ery, ewz * erx - ewx * erz, ewx * ery - ewy * erx,
+            ewx, ewy, ewz)
+
+
+@njit(cache=True)
 def phase_offsets_s(env: np.ndarray, n_phase: int) -> np.ndarray:
     """The times [s] of the ``n_phase`` Earth rotation angles spread over a sidereal day (zeros for a
     field that does not rotate or ``n_phase`` 1)."""
@@ -89,19 +104,8 @@ def orbit_samples(elements: np.ndarray, mu: float, n_nu: int, nodal: bool) -> tu
         weight[k] = r * r / h * dnu / period
         y = _state(a, e, inc, raan, argp, nu, mu)
         states[k] = y
-        rn = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
-        # RSW unit vectors
-        erx, ery, erz = y[0] / rn, y[1] / rn, y[2] / rn
-        hx = y[1] * y[5] - y[2] * y[4]
-        hy = y[2] * y[3] - y[0] * y[5]
-        hz = y[0] * y[4] - y[1] * y[3]
-        hn = math.sqrt(hx * hx + hy * hy + hz * hz)
-        ewx, ewy, ewz = hx / hn, hy / hn, hz / hn
-        rsw[k, 0, 0], rsw[k, 0, 1], rsw[k, 0, 2] = erx, ery, erz
-        rsw[k, 1, 0] = ewy * erz - ewz * ery
-        rsw[k, 1, 1] = ewz * erx - ewx * erz
-        rsw[k, 1, 2] = ewx * ery - ewy * erx
-        rsw[k, 2, 0], rsw[k, 2, 1], rsw[k, 2, 2] = ewx, ewy, ewz
+        (rsw[k, 0, 0], rsw[k, 0, 1], rsw[k, 0, 2], rsw[k, 1, 0], rsw[k, 1, 1], rsw[k, 1, 2],
+         rsw[k, 2, 0], rsw[k, 2, 1], rsw[k, 2, 2]) = rsw_axes(y)
         basis[k, 0] = 1.0
         basis[k, 1], basis[k, 2] = (cu, su) if nodal else (cn, sn)
         basis[k, 3], basis[k, 4] = math.cos(2.0 * u), math.sin(2.0 * u)
