@@ -30,7 +30,9 @@ def test_a_node_that_refuses_its_parameters_is_named_with_its_error(tmp_path: Pa
     assert "initial_e" in proc.stderr and "0.6" in proc.stderr, proc.stderr
     assert "Traceback" not in proc.stderr, proc.stderr
     assert str(tmp_path / "run") in proc.stderr  # where the logs are
-    # --log-level debug reached the nodes that started (rcl's own debug lines)
+    # --log-level debug reached the node that started (rcl's own debug lines; the others may still
+    # be importing when the plant's refusal stops the graph)
     logs = {p.stem: p.read_text() for p in (tmp_path / "run").glob("*.log")}
     assert "[FATAL]" in logs["plant"] or "refusing" in logs["plant"], logs["plant"][-500:]
-    assert any("[DEBUG]" in text for name, text in logs.items() if name != "plant"), list(logs)
+    assert "[DEBUG] " in logs["plant"] and "[rcl]: Initializing node 'plant'" in logs["plant"], \
+        logs["plant"][:500]
