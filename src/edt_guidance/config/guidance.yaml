@@ -10,7 +10,7 @@
     matrix: corrected                # averaged matrix A: corrected, paper or exact (guidance.matrix)
     grid_step_deg: 1.0               # [deg] step of the I_max enumeration grid (guidance.grid_step_deg)
     feedback_period_steps: 500       # [-] control steps between Transfer feedback messages
-    poll_period_s: 0.01              # [s] wall time between takes of the elements and commands
+    poll_period_s: 0.02              # [s] wall time between takes of the elements and commands
     free_elements: ""                # realistic plant, precise goals: argp, raan left free (guidance.free)
     current_limit_a: 5.0             # [A] the vehicle's limit: a goal above it is refused (vehicle.current_limit_A)
     elements_publisher: plant        # elements accepted only from this node (its writer GID)

@@ -90,7 +90,9 @@ PARAMETERS = [
                   choices=MATRIX_VARIANTS),
     ParameterSpec("grid_step_deg", 1.0, "Step of the I_max enumeration grid [deg]", 0.01, 30.0),
     ParameterSpec("feedback_period_steps", 500, "Control steps between feedback messages [-]", 1, 10**9),
-    ParameterSpec("poll_period_s", 0.01, "Wall time between takes of the elements and commands [s]",
+    # 50 polls/s: each wake of the executor costs about 1.5 ms of CPU here (its wait set holds the
+    # action server's entities), and a segment boundary waits at most one period for the new law
+    ParameterSpec("poll_period_s", 0.02, "Wall time between takes of the elements and commands [s]",
                   0.001, 1.0, True),
     ParameterSpec("free_elements", "", "Realistic plant, precise goals: target elements left free, "
                   "comma-separated from argp, raan ('' none)", read_only=True),
