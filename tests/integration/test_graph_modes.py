@@ -146,12 +146,11 @@ def test_the_truth_is_raised_towards_the_target(flown) -> None:
     assert last - first > 0.5 * between_km, (case, first, last, between_km)
 
 
+@pytest.mark.parametrize("flown", ["paper on IGRF"], indirect=True)
 def test_the_paper_law_is_flown_with_the_fields_sign(flown) -> None:
     """The paper's plan (Eqs. 14-16, the paper's dipole) of the same request, negated on IGRF,
-    whose dipole term points north at the equator."""
+    whose dipole term points north at the equator (only this case flies the paper's law)."""
     case, run, _ = flown
-    if case != "paper on IGRF":
-        return
     ideal = scenario_from_dict({k: v for k, v in case_data(case).items() if k != "environment"})
     veh = ideal.vehicle
     plan = SegmentSchedule(ideal.target, 1, veh.current_limit_a, veh.mass_kg, veh.tether_length_km,
