@@ -15,7 +15,7 @@ import time
 
 from edt_guidance.core.time_bound import BoundGrid
 from edt_tools.bound_command import scenario_bound
-from edt_tools.realistic_flight import fly_realistic
+from edt_tools.flight import fly
 from edt_tools.scenario import load_scenario
 
 SCENARIOS = ("landsat_realistic_5kw", "landsat_realistic", "orbit_raising_realistic_2kw",
@@ -26,7 +26,7 @@ GOALS_H = {"landsat_realistic_5kw": 1100.0, "landsat_realistic": 780.0}
 
 def _flight_line(label: str, scenario, segments: int | None, bound_h: float) -> str:
     t0 = time.perf_counter()
-    result = fly_realistic(scenario, segments or scenario.segments, None)
+    result = fly(scenario, segments or scenario.segments, None)
     hours = result.flight_time_s / 3600.0
     mean_w = result.power.sum_power_w / max(result.power.samples, 1)
     err = result.mean_errors  # [a, e, i, Omega, omega]

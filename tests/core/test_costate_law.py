@@ -26,7 +26,7 @@ from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_POWER
 from edt_tools.bound_command import scenario_bound
 from edt_tools.cli import main as edt_main
 from edt_tools.costate_plan import first_costate_plan
-from edt_tools.realistic_flight import fly_realistic
+from edt_tools.flight import fly
 from edt_tools.scenario import ScenarioError, load_scenario, scenario_from_dict
 
 MU = 398600.4418
@@ -118,7 +118,7 @@ def _short_raise(law: str, gain: float, segments: int = 2):
 def test_short_raise_lands_within_limits_and_never_beats_the_bound(gain: float) -> None:
     scenario = _short_raise("costate", gain)
     bound_s = scenario_bound(scenario, BoundGrid()).variants["bound"].tof_s
-    result = fly_realistic(scenario, scenario.segments, None)
+    result = fly(scenario, scenario.segments, None)
     assert not result.stopped, result.stopped
     # a flight can never beat the time-optimal bound (the LP's optimum within both limits)
     assert result.flight_time_s >= bound_s, (result.flight_time_s, bound_s)

@@ -21,7 +21,7 @@ from edt_sim.core.constants import MU_EARTH_KM3_S2
 from edt_sim.core.elements import elements_to_cartesian
 from edt_sim.core.navigation import Fix, NavigationConfig, NavigationSensor, kepler_propagate
 from edt_tools.cli import main as edt_main
-from edt_tools.realistic_flight import fly_realistic
+from edt_tools.flight import fly
 from edt_tools.scenario import ScenarioError, scenario_from_dict
 from numpy.testing import assert_allclose, assert_array_equal
 
@@ -116,7 +116,7 @@ def test_estimate_sigma_falls_as_one_over_sqrt_n() -> None:
 @pytest.fixture(scope="module")
 def flights():
     scenario = scenario_from_dict(copy.deepcopy(SHORT))
-    return {cap: fly_realistic(scenario, 1, 10.0, terminal=TerminalOptions(max_trims=cap)) for cap in (6, 0)}
+    return {cap: fly(scenario, 1, 10.0, terminal=TerminalOptions(max_trims=cap)) for cap in (6, 0)}
 
 
 def test_terminal_phase_lands_within_the_goals_on_the_truth(flights) -> None:

@@ -25,7 +25,6 @@ from edt_sim.core.numerical_average import averaged_matrix_numeric
 from edt_sim.core.plant import TetherPlant, Vehicle
 from edt_sim.core.tether_circuit import power_interval_a, supply_power_w
 from edt_tools.flight import fly
-from edt_tools.realistic_flight import fly_realistic, is_realistic
 from edt_tools.scenario import ScenarioError, load_scenario, scenario_from_dict
 from numpy.testing import assert_allclose
 
@@ -117,9 +116,9 @@ def test_scenario_environment_keys() -> None:
                                          epoch_utc="2010-06-01T12:00:00Z", plasma="corotating")
     assert sc.vehicle.resistance_ohm == 100.0 and sc.vehicle.power_limit_w == 2000.0
     assert sc.free == ("argp", "raan")
-    assert is_realistic(sc)
+    assert sc.is_realistic
     paper = scenario_from_dict(BASE)
-    assert paper.environment.is_ideal and not is_realistic(paper)
+    assert paper.environment.is_ideal and not paper.is_realistic
     assert paper.vehicle.power_limit_w == math.inf and paper.vehicle.resistance_ohm == pytest.approx(280.0)
 
 
@@ -308,7 +307,7 @@ def test_power_limit_is_never_exceeded_on_any_step() -> None:
     sc = load_scenario("orbit_raising_realistic")
     vehicle = dataclasses.replace(sc.vehicle, power_limit_w=2000.0)
     sc = dataclasses.replace(sc, vehicle=vehicle, segments=3)
-    result = fly_realistic(sc, 3, 30.0)
+    result = fly(sc, 3, 30.0)
     p = result.power
     assert p.samples == result.steps > 0
     assert p.max_power_w <= 2000.0

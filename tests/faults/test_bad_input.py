@@ -393,7 +393,7 @@ def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here)
                     10.0, "the controller's subscriptions")
     good_law = [2.0, 0.5, -0.5, 1.0, 0.0]
     law_pub.publish(law_msg(good_law))
-    here.spin_until(lambda: controller.law is not None, 5.0, "the law")
+    here.spin_until(lambda: controller.controller.law is not None, 5.0, "the law")
     el_pub.publish(elements_msg(step=0))
     here.spin_until(lambda: len(currents) == 1, 5.0, "the answer to a valid step")
     reference_current = currents[0].current_a
@@ -407,7 +407,7 @@ def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here)
     burst_s = time.monotonic() - t0
     here.spin_for(0.3)
     assert len(currents) == 1, "no command for a non-finite elements message"
-    assert list(controller.law.x_a) == good_law, "a non-finite law is ignored; the valid one stays"
+    assert list(controller.controller.law.x_a) == good_law, "a non-finite law is ignored; the valid one stays"
     el_pub.publish(elements_msg(step=0))  # the same valid step again: the same answer (old law)
     here.spin_until(lambda: len(currents) == 2, 5.0, "the answer after the burst")
     assert currents[1].current_a == reference_current

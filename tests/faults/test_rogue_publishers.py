@@ -149,10 +149,10 @@ def test_controller_refuses_a_bad_law_of_its_own_guidance_and_keeps_the_good_one
             return msg
 
         laws.publish(law(GOOD_X, 5.0))
-        here.spin_until(lambda: controller.law is not None, 10.0, "the good law")
+        here.spin_until(lambda: controller.controller.law is not None, 10.0, "the good law")
         for k, (x_a, limit_a) in enumerate([([-1e6, 0, 0, 0, 0], 1e6), ([-1e6, 0, 0, 0, 0], 5.0)], start=1):
             laws.publish(law(x_a, limit_a))
             here.spin_until(lambda k=k: controller.refused_laws == k, 10.0, f"refusal {k}")
-            assert list(controller.law.x_a) == GOOD_X, f"refusal {k}: the good law stays"
+            assert list(controller.controller.law.x_a) == GOOD_X, f"refusal {k}: the good law stays"
     finally:
         here.close()

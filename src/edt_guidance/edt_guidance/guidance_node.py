@@ -2,7 +2,8 @@
 
 On a goal it plans segment 0 from the latest elements and publishes the ``CurrentLaw``
 (latched); at the first elements at or after a segment's planned end it re-plans from those
-elements (``SegmentSchedule``, the same code ``edt simulate`` runs); after the last segment it
+elements (the ``core.guidance`` scheme ``select_guidance`` picks, as ``edt simulate`` does); after
+the last segment it
 publishes an inactive law and returns the result. One goal at a time: a goal that arrives while
 another runs is aborted at once with ``BUSY``; an invalid or uncontrollable goal is aborted with
 ``INVALID_GOAL`` or ``UNCONTROLLABLE`` and a message naming the field. Cancel publishes a zero
@@ -34,7 +35,6 @@ import math
 import numpy as np
 from edt_sim.cdr_fields import command_step_and_current
 from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
-from edt_sim.core.environment import field_polarity
 from edt_sim.core.sim_time import NS_PER_S
 from edt_sim.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
@@ -65,17 +65,13 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
-from edt_guidance.core.costate_guidance import CostatePlan, CostateSchedule
-from edt_guidance.core.j2_targeting import (
-    FREE_INDEX,
-    AwareOptions,
-    AwareSegmentSchedule,
-    MovingTarget,
-    PlantModel,
-)
+from edt_guidance.core.guidance import Guidance, GuidanceRequest, select_guidance
+from edt_guidance.core.j2_targeting import FREE_INDEX, PlantModel
+from edt_guidance.core.law import Law
 from edt_guidance.core.law_check import LIMIT_RTOL
 from edt_guidance.core.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
-from edt_guidance.core.segments import SegmentPlan, SegmentSchedule, Target, element_errors, remaining_change
+from edt_guidance.core.segments import Target, remaining_change
+from edt_guidance.law_message import law_message
 from edt_msgs.action import Transfer
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 
@@ -116,13 +112,11 @@ def parse_free_elements(text: str) -> tuple[str, ...]:
 class TransferRun:
     """The state of the goal being flown."""
 
-    def __init__(self, goal_handle: ServerGoalHandle, schedule: SegmentSchedule, start_ns: int,
-                 start_step: int, polarity: float = 1.0) -> None:
+    def __init__(self, goal_handle: ServerGoalHandle, guidance: Guidance, mode: str, start_ns: int,
+                 start_step: int) -> None:
         self.goal_handle = goal_handle
-        self.schedule = schedule
-        self.polarity = polarity
-        """Sign of the published X against the planned one: the paper's law on a field that points
-        the other way from its dipole (IGRF) is flown negated (``environment.field_polarity``)."""
+        self.guidance = guidance
+        self.mode = mode
         self.start_ns = start_ns
         self.start_step = start_step
         self.next_feedback_step = start_step
@@ -183,7 +177,6 @@ class GuidanceNode(PollingNode):
         self.resistance_ohm, self.power_limit_w = circuit_from_parameters(
             self.params, self.params["tether_length_km"])
         self.free_elements = parse_free_elements(self.params["free_elements"])
-        self.realistic = not self.environment.is_ideal or math.isfinite(self.power_limit_w)
         self.latest: OrbitalElements | None = None
         self.run: TransferRun | None = None
         self.law_pub = self.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
@@ -213,39 +206,14 @@ class GuidanceNode(PollingNode):
                                mode=goal.guidance_mode or "paper", overdrive=goal.overdrive or 1.0)
 
     # -- laws ------------------------------------------------------------------------------------
-    def publish_law(self, plan: SegmentPlan | None, start_ns: int, run: TransferRun | None,
-                    stamp_ns_: int | None = None) -> None:
-        """Publish ``plan`` from ``start_ns`` (None: the inactive law), stamped with the sim time of
-        the elements it answers (``stamp_ns_``, default ``start_ns``), not with the node clock:
-        /clock may lag the elements by ``clock_period_s`` of the plant."""
-        msg = CurrentLaw()
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(
-            start_ns if stamp_ns_ is None else stamp_ns_, NS_PER_S)
-        msg.segment_start.sec, msg.segment_start.nanosec = divmod(start_ns, NS_PER_S)
-        if plan is not None and run is not None:
-            msg.active = True
-            msg.x_a = (run.polarity * plan.solution.x_a).tolist()
-            msg.segment_index = plan.index
-            msg.segment_count = plan.count
-            msg.segment_duration_s = plan.duration_s
-            msg.tof_s = plan.solution.tof_s
-            msg.current_limit_a = run.schedule.current_limit_a
-            msg.overdrive = plan.overdrive
-            msg.guidance_mode = getattr(run.schedule.options, "mode", "precise")
-            aware = getattr(plan, "aware", None)
-            msg.law_kind = "eq11"
-            if isinstance(aware, CostatePlan):
-                msg.law_kind = "costate"
-                msg.costates = aware.costates.tolist()
-                msg.costate_nodal = bool(aware.nodal)
-                msg.overdrive = float(aware.gain)
-            elif aware is not None:
-                msg.mean_perigee = True
-                msg.argp_ref_rad = float(aware.argp_ref_rad)
-                msg.argp_rate_rad_s = float(aware.argp_rate_rad_s)
-            (msg.target_a_km, msg.target_e, msg.target_inclination_rad, msg.target_raan_rad,
-             msg.target_argp_rad) = (float(v) for v in run.schedule.target.elements)
-        self.law_pub.publish(msg)
+    def publish_law(self, law: Law | None, run: TransferRun | None, stamp_ns_: int) -> None:
+        """Publish ``law`` (None: the inactive law), stamped with the sim time of the elements it
+        answers (``stamp_ns_``), not with the node clock: /clock may lag the elements by
+        ``clock_period_s`` of the plant."""
+        if law is None or run is None:
+            self.law_pub.publish(law_message(None, stamp_ns=stamp_ns_))
+            return
+        self.law_pub.publish(law_message(law, run.guidance.target.elements, run.mode, stamp_ns_))
 
     # -- the flight ------------------------------------------------------------------------------
     def on_poll(self) -> None:
@@ -290,51 +258,48 @@ class GuidanceNode(PollingNode):
             self.finish(run, Transfer.Result.CANCELED, "canceled", msg)
             return
         try:
-            plan = self.schedule_update(run.schedule, t_ns, msg)
+            law = run.guidance.update(t_ns, state_vector(msg), el)
         except GuidanceRequestError as err:
             self.finish(run, Transfer.Result.UNCONTROLLABLE, f"re-plan failed: {err}", msg)
             return
-        if run.schedule.finished:
+        if run.guidance.finished:
             if self.commands_missing(run, msg):
                 self.deferred = msg  # finish at the next poll (the schedule update is idempotent)
                 return
             self.finish(run, Transfer.Result.SUCCESS, "transfer complete", msg)
             return
-        if plan is not None:
-            self.publish_law(plan, t_ns, run)
-        if plan is not None or msg.step >= run.next_feedback_step:
+        if law is not None:
+            self.publish_law(law, run, t_ns)
+        if law is not None or msg.step >= run.next_feedback_step:
             self.send_feedback(run, msg, t_ns)
 
     def send_feedback(self, run: TransferRun, msg: OrbitalElements, t_ns: int) -> None:
         run.next_feedback_step = msg.step + self.get_parameter("feedback_period_steps").value
-        plan = run.schedule.plan
+        law = run.guidance.law
         fb = Transfer.Feedback()
-        fb.segment_index = plan.index
-        fb.segment_count = plan.count
-        rem = remaining_change(elements_vector(msg), run.schedule.target)
+        fb.segment_index = law.index
+        fb.segment_count = law.count
+        rem = remaining_change(elements_vector(msg), run.guidance.target)
         (fb.remaining_a_km, fb.remaining_e, fb.remaining_argp_rad, fb.remaining_inclination_rad,
          fb.remaining_raan_rad) = (float(v) for v in rem)
         fb.elapsed_s = (t_ns - run.start_ns) / NS_PER_S
         # planned remaining: this segment's rest, then the rest of this solution's TOF
-        seg_left = (run.schedule.end_ns - t_ns) / NS_PER_S
-        later = 0.0 if plan.index == plan.count - 1 else plan.solution.tof_s - plan.duration_s
+        seg_left = (law.end_ns - t_ns) / NS_PER_S
+        later = 0.0 if law.index == law.count - 1 else law.tof_s - law.duration_s
         fb.predicted_total_s = fb.elapsed_s + seg_left + later
         run.goal_handle.publish_feedback(fb)
 
     def finish(self, run: TransferRun, code: int, message: str, msg: OrbitalElements | None) -> None:
-        self.publish_law(None, 0, None, stamp_ns(msg.header.stamp) if msg is not None else 0)
+        self.publish_law(None, None, stamp_ns(msg.header.stamp) if msg is not None else 0)
         result = Transfer.Result(error_code=code, message=message)
         if msg is not None:
             result.final_elements = msg
-            if isinstance(run.schedule, AwareSegmentSchedule):
-                err = run.schedule.final_errors(state_vector(msg), stamp_ns(msg.header.stamp) / NS_PER_S)
-                result.error_kind = "mean"
-            else:
-                err = element_errors(elements_vector(msg), run.schedule.target)
-                result.error_kind = "osculating"
+            t_ns = stamp_ns(msg.header.stamp)
+            belief = run.guidance.believed(t_ns, state_vector(msg), elements_vector(msg))
+            result.error_kind = belief.error_kind
             (result.error_a_km, result.error_e, result.error_inclination_rad, result.error_raan_rad,
-             result.error_argp_rad) = (float(v) for v in err)
-            result.flight_time_s = (stamp_ns(msg.header.stamp) - run.start_ns) / NS_PER_S
+             result.error_argp_rad) = (float(v) for v in belief.errors)
+            result.flight_time_s = (t_ns - run.start_ns) / NS_PER_S
         result.max_abs_current_a = run.max_abs_current_a
         run.result = result
         self.run = None
@@ -386,42 +351,23 @@ class GuidanceNode(PollingNode):
             return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
         t_ns = stamp_ns(latest.header.stamp)
         options = self.options(goal)
-        model = PlantModel.build(self.environment, self.get_parameter("mass_kg").value,
-                                 self.get_parameter("tether_length_km").value, goal.current_limit_a,
+        mass_kg = self.get_parameter("mass_kg").value
+        tether_length_km = self.get_parameter("tether_length_km").value
+        model = PlantModel.build(self.environment, mass_kg, tether_length_km, goal.current_limit_a,
                                  self.resistance_ohm, self.power_limit_w)
-        polarity = 1.0
         free = tuple(goal.free_elements) or self.free_elements
-        costate = goal.law == "costate"
-        if options.mode == "precise" and (self.realistic or free or costate):
-            moving = MovingTarget(target.elements, drift=self.environment.gravity == "j2",
-                                  epoch_s=t_ns / NS_PER_S)
-            aware_options = AwareOptions(free=free, grid_step_rad=options.grid_step_rad)
-            inner = CostateSchedule(moving, goal.segments, model, options.overdrive, aware_options,
-                                    latest.control_period_s) if costate else None
-            schedule = AwareSegmentSchedule(moving, goal.segments, model, aware_options,
-                                            latest.control_period_s, inner)
-        else:
-            polarity = field_polarity(model.params, model.env)
-            schedule = SegmentSchedule(target, goal.segments, goal.current_limit_a,
-                                       self.get_parameter("mass_kg").value,
-                                       self.get_parameter("tether_length_km").value, options,
-                                       control_period_s=latest.control_period_s)
+        request = GuidanceRequest(target, goal.segments, options, free, epoch_s=t_ns / NS_PER_S)
+        guidance = select_guidance(request, model, self.environment, latest.control_period_s, mass_kg,
+                                   tether_length_km, float(el[0]))
         try:
-            plan = self.schedule_update(schedule, t_ns, latest)
+            law = guidance.update(t_ns, state_vector(latest), el)
         except GuidanceRequestError as err:
             return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
-        run = TransferRun(goal_handle, schedule, t_ns, latest.step, polarity)
+        run = TransferRun(goal_handle, guidance, options.mode, t_ns, latest.step)
         self.run = run
-        self.publish_law(plan, t_ns, run)
+        self.publish_law(law, run, t_ns)
         self.send_feedback(run, latest, t_ns)
         return None
-
-    @staticmethod
-    def schedule_update(schedule, t_ns: int, msg: OrbitalElements):
-        """The schedule's update: the aware scheme plans from the state, the others from elements."""
-        if isinstance(schedule, AwareSegmentSchedule):
-            return schedule.update_state(t_ns, state_vector(msg))
-        return schedule.update(t_ns, elements_vector(msg))
 
     def check_goal(self, goal: Transfer.Goal) -> tuple[int, str]:
         if self.run is not None:

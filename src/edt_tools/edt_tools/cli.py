@@ -92,7 +92,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if args.json != "-":
         print(results.result_table(data))
         if hasattr(result, "extra_json"):
-            from edt_tools.realistic_flight import summary_lines
+            from edt_tools.realistic_result import summary_lines
 
             print("\n".join(summary_lines(result)))
     return 0

@@ -114,6 +114,15 @@ class Scenario:
             return self.onboard_override
         return Onboard(self.vehicle, self.environment)
 
+    @property
+    def is_realistic(self) -> bool:
+        """True if the flight leaves the paper's ideal setting (an environment other than point
+        gravity and the aligned dipole, a power limit, free elements, an onboard model of its own or
+        navigation): its result carries the realistic figures (EMF, power, mean errors)."""
+        return (not self.environment.is_ideal or self.vehicle.power_limit_w < math.inf
+                or bool(self.free) or self.onboard_override is not None or self.navigation is not None
+                or self.options.law == "costate")
+
 
 def _number(value: Any, where: str) -> float:
     try:

@@ -10,7 +10,6 @@ Units: km, km/s, s (the settings are in m and m/s, as users give them).
 """
 
 import math
-from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,21 +66,21 @@ class Fix:
 class NavigationSensor:
     """Measured states of the truth, one fix per ``period_s`` (the first at the first call)."""
 
-    def __init__(self, config: NavigationConfig, history_s: float = 0.0) -> None:
+    def __init__(self, config: NavigationConfig) -> None:
         self.config = config
         self.rng = np.random.default_rng(config.seed)
         self.sigma = np.array([config.position_sigma_m * 1e-3] * 3 + [config.velocity_sigma_m_s * 1e-3] * 3)
         self.bias = np.array([config.position_bias_m * 1e-3] * 3 + [0.0] * 3)
         self.last: Fix | None = None
         self.next_fix_s = -math.inf
-        self.history_s = history_s
-        """Fixes younger than this are kept in ``history`` (for the estimator) [s]."""
-        self.history: deque[Fix] = deque()
+        self.fresh: Fix | None = None
+        """The fix the last :meth:`measure` took (None if it propagated the previous one)."""
         self.fixes = 0
         self.dropouts = 0
 
     def measure(self, t_s: float, truth_state: np.ndarray) -> np.ndarray:
         """The measured state at ``t_s`` (the truth's state at that time given)."""
+        self.fresh = None
         if t_s >= self.next_fix_s - 1e-9:
             # draw noise and dropout every update so a dropout does not shift later draws
             noise = self.rng.standard_normal(6) * self.sigma
@@ -91,14 +90,9 @@ class NavigationSensor:
             else:
                 self.last = Fix(t_s, np.asarray(truth_state, dtype=float) + self.bias + noise)
                 self.fixes += 1
-                self._remember(self.last)
+                self.fresh = self.last
             start = t_s if self.next_fix_s == -math.inf else self.next_fix_s
             self.next_fix_s = start + self.config.period_s
         if self.config.propagation == "hold":
             return self.last.state.copy()
         return kepler_propagate(self.last.state, t_s - self.last.t_s)
-
-    def _remember(self, fix: Fix) -> None:
-        self.history.append(fix)
-        while self.history and self.history[0].t_s < fix.t_s - self.history_s:
-            self.history.popleft()
