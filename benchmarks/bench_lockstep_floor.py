@@ -27,7 +27,7 @@ ROLE_CODE = r'''
 import signal, sys, time, rclpy
 signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
 from edt_msgs.msg import OrbitalElements, TetherCurrent
-from edt_sim.ros_common import (CURRENT_TOPIC, ELEMENTS_TOPIC, STEP_QOS, PolledGroup, fast_executor,
+from edt_ros.ros_common import (CURRENT_TOPIC, ELEMENTS_TOPIC, STEP_QOS, PolledGroup, fast_executor,
                                 polled_callback, take_all)
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-for package in ("edt_sim", "edt_guidance", "edt_tools"):
+for package in ("edt_ros", "edt_sim", "edt_guidance", "edt_tools"):
     sys.path.insert(0, str(ROOT / "src" / package))
 
 from edt_guidance.core import j2_targeting  # noqa: E402

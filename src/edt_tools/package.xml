@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>edt_msgs</exec_depend>
+  <exec_depend>edt_ros</exec_depend>
   <exec_depend>edt_sim</exec_depend>
   <exec_depend>edt_guidance</exec_depend>
   <exec_depend>ament_index_python</exec_depend>

@@ -253,7 +253,7 @@ class LiveGraph:
                  overrides: dict | None = None, remaps: dict[str, list[str]] | None = None,
                  expected_subscribers: int | None = None) -> None:
         import rclpy
-        from edt_sim.ros_common import TRANSFER_ACTION
+        from edt_ros.ros_common import TRANSFER_ACTION
         from rclpy.action import ActionClient
         from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node

@@ -12,7 +12,7 @@ from rclpy.parameter import Parameter
 
 def trusting(node_name: str, *parameters: str) -> list[Parameter]:
     """Overrides that make a product node accept the test node ``node_name``'s writers as the
-    graph's own (its ``*_publisher`` parameters, edt_sim.trusted_publishers)."""
+    graph's own (its ``*_publisher`` parameters, edt_ros.trusted_publishers)."""
     return [Parameter(name, value=node_name) for name in parameters]
 
 

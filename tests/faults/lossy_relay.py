@@ -11,7 +11,7 @@ import json
 import random
 from pathlib import Path
 
-from edt_sim.ros_common import STEP_QOS
+from edt_ros.ros_common import STEP_QOS
 from helper_node import run_helper
 from rclpy.node import Node
 

@@ -10,7 +10,7 @@ On SIGINT it writes how many of each it sent to ``stats_path`` (JSON).
 import json
 from pathlib import Path
 
-from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS
+from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS
 from helper_node import run_helper
 from rclpy.node import Node
 

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
 from edt_sim.core.constants import MU_EARTH_KM3_S2
 from edt_sim.core.elements import elements_to_cartesian
-from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
 from edt_tools.cli import main as edt_main
 from fault_graph import unique_domain
 from in_process import InProcess, trusting
@@ -276,7 +276,7 @@ PARAMETER_CASES = [
     ("plant", "command_timeout_s", float("inf"), "out of range"),
     # a value of the wrong type: the reason names the parameter, the type it must have and the
     # type (and value) given; rclpy's own check would say only "Wrong parameter type, expected
-    # 'Type.DOUBLE' got 'Type.STRING'" (edt_sim.ros_parameters)
+    # 'Type.DOUBLE' got 'Type.STRING'" (edt_ros.ros_parameters)
     ("plant", "command_timeout_s", "soon",
      "command_timeout_s: wrong type: must be a double, got a string ('soon')"),
     ("plant", "command_timeout_s", 2, "command_timeout_s: wrong type: must be a double, got an integer (2); "

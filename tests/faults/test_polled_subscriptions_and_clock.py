@@ -5,8 +5,7 @@ keep-last-1 polled reader holds the latest step only; the plant's /clock follows
 import math
 
 import pytest
-from edt_sim.plant_node import PlantNode
-from edt_sim.ros_common import (
+from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
     LATEST_QOS,
@@ -15,6 +14,7 @@ from edt_sim.ros_common import (
     polled_callback,
     take_all,
 )
+from edt_sim.plant_node import PlantNode
 from in_process import InProcess, trusting
 from rclpy.duration import Duration
 from rclpy.parameter import Parameter

@@ -1,8 +1,8 @@
-"""The writer pinning of edt_sim.trusted_publishers, in-process: foreign writers, an impostor with
+"""The writer pinning of edt_ros.trusted_publishers, in-process: foreign writers, an impostor with
 the expected node's name, and re-pinning when the pinned writer leaves (a restarted node)."""
 
-from edt_sim.ros_common import CURRENT_TOPIC, STEP_QOS
-from edt_sim.trusted_publishers import trusted_subscription
+from edt_ros.ros_common import CURRENT_TOPIC, STEP_QOS
+from edt_ros.trusted_publishers import trusted_subscription
 from in_process import InProcess
 
 from edt_msgs.msg import TetherCurrent

@@ -14,7 +14,7 @@ import threading
 from pathlib import Path
 
 import rclpy
-from edt_sim.ros_common import ELEMENTS_TOPIC, STEP_QOS, PolledGroup, polled_callback, take_all
+from edt_ros.ros_common import ELEMENTS_TOPIC, STEP_QOS, PolledGroup, polled_callback, take_all
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 

@@ -1,7 +1,7 @@
 """The fields the nodes read from raw CDR bytes equal rclpy's deserialisation of the same bytes."""
 
 import pytest
-from edt_sim.cdr_fields import command_step_and_current
+from edt_ros.cdr_fields import command_step_and_current
 from rclpy.serialization import serialize_message
 
 from edt_msgs.msg import TetherCurrent

@@ -8,17 +8,14 @@ source) and docker/rosdep.yaml (the project's own rules, which the Dockerfile re
 
 import ast
 import sys
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
 import yaml
-from workspace_layout import PACKAGES, ROOT, SRC
+from workspace_layout import PACKAGES, ROOT, SRC, package_deps
 
 INDEX = yaml.safe_load((Path(__file__).parent / "rosdep_index.yaml").read_text())
 OWN_RULES = yaml.safe_load((ROOT / "docker" / "rosdep.yaml").read_text())
-DEP_TAGS = ("depend", "build_depend", "buildtool_depend", "build_export_depend", "exec_depend",
-            "test_depend", "buildtool_export_depend", "doc_depend")
 PLATFORM = ("ubuntu", "noble")
 
 IMPORT_KEYS = {
@@ -32,14 +29,9 @@ IMPORT_KEYS = {
     "rosgraph_msgs": "rosgraph_msgs", "ament_index_python": "ament_index_python",
     "action_msgs": "action_msgs",
     "launch": "launch", "launch_ros": "launch_ros", "setuptools": None,
-    "edt_msgs": "edt_msgs", "edt_sim": "edt_sim", "edt_guidance": "edt_guidance", "edt_tools": "edt_tools",
+    "edt_msgs": "edt_msgs", "edt_ros": "edt_ros", "edt_sim": "edt_sim", "edt_guidance": "edt_guidance",
+    "edt_tools": "edt_tools",
 }
-
-
-def _deps(package: str) -> dict[str, str]:
-    root = ET.parse(SRC / package / "package.xml").getroot()
-    assert root.get("format") == "3", package
-    return {el.text.strip(): el.tag for tag in DEP_TAGS for el in root.iter(tag)}
 
 
 def _resolves(rules, os_name: str, release: str) -> bool:
@@ -78,7 +70,7 @@ def resolve(key: str) -> str:
 
 @pytest.mark.parametrize("package", PACKAGES)
 def test_every_dependency_key_resolves_for_kilted_on_noble(package: str) -> None:
-    deps = _deps(package)
+    deps = package_deps(package)
     assert deps, package
     for key in deps:
         resolve(key)
@@ -110,7 +102,7 @@ def _imports(path: Path) -> set[str]:
 
 @pytest.mark.parametrize("package", [p for p in PACKAGES if p != "edt_msgs"])
 def test_every_imported_third_party_module_is_declared(package: str) -> None:
-    deps = _deps(package)
+    deps = package_deps(package)
     files = [p for p in (SRC / package).rglob("*.py")
              if "__pycache__" not in p.parts and p.name != "setup.py"]
     assert files

@@ -1,12 +1,15 @@
 """Where the built workspace puts things, for the static checks (ros2_ws/install, colcon layout)."""
 
 import importlib
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
 INSTALL = ROOT / "ros2_ws" / "install"
-PACKAGES = ("edt_msgs", "edt_sim", "edt_guidance", "edt_tools", "edt_bringup")
+PACKAGES = ("edt_msgs", "edt_ros", "edt_sim", "edt_guidance", "edt_tools", "edt_bringup")
+DEP_TAGS = ("depend", "build_depend", "buildtool_depend", "build_export_depend", "exec_depend",
+            "test_depend", "buildtool_export_depend", "doc_depend")
 CONTAINER_INSTALL = "/ws/install/"
 """The image's install base (docker/Dockerfile builds the workspace in /ws); same colcon layout."""
 
@@ -17,6 +20,13 @@ NODE_MODULES = {
     "recorder": "edt_tools.recorder_node",
     "send_goal": "edt_tools.send_goal",
 }
+
+
+def package_deps(package: str) -> dict[str, str]:
+    """The dependency keys of src/<package>/package.xml (format 3): key -> tag (exec_depend, ...)."""
+    root = ET.parse(SRC / package / "package.xml").getroot()
+    assert root.get("format") == "3", package
+    return {el.text.strip(): el.tag for tag in DEP_TAGS for el in root.iter(tag)}
 
 
 def executable(package: str, name: str) -> Path:

@@ -31,6 +31,9 @@ import math
 import time
 
 import numpy as np
+from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
+from edt_ros.ros_parameters import ParameterSpec, declare_parameters
+from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
 from edt_sim.core.constants import DEFAULT_MASS_KG
 from edt_sim.core.environment import emf_and_field
 from edt_sim.core.sim_time import NS_PER_S
@@ -42,9 +45,6 @@ from edt_sim.environment_parameters import (
     environment_from_parameters,
 )
 from edt_sim.message_conversions import elements_vector, stamp_ns
-from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
-from edt_sim.ros_parameters import ParameterSpec, declare_parameters
-from edt_sim.trusted_publishers import publisher_parameter, trusted_subscription
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter

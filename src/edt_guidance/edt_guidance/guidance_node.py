@@ -32,17 +32,8 @@ the elements the guidance re-plans from are those of the boundary step whatever 
 import math
 
 import numpy as np
-from edt_sim.cdr_fields import command_step_and_current
-from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
-from edt_sim.core.environment import field_polarity
-from edt_sim.core.sim_time import NS_PER_S
-from edt_sim.environment_parameters import (
-    ENVIRONMENT_PARAMETERS,
-    circuit_from_parameters,
-    environment_from_parameters,
-)
-from edt_sim.message_conversions import elements_vector, stamp_ns, state_vector
-from edt_sim.ros_common import (
+from edt_ros.cdr_fields import command_step_and_current
+from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
     LATEST_QOS,
@@ -56,8 +47,17 @@ from edt_sim.ros_common import (
     run_node,
     take_all_with_gid,
 )
-from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
-from edt_sim.trusted_publishers import PublisherPin, publisher_parameter
+from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_ros.trusted_publishers import PublisherPin, publisher_parameter
+from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
+from edt_sim.core.environment import field_polarity
+from edt_sim.core.sim_time import NS_PER_S
+from edt_sim.environment_parameters import (
+    ENVIRONMENT_PARAMETERS,
+    circuit_from_parameters,
+    environment_from_parameters,
+)
+from edt_sim.message_conversions import elements_vector, stamp_ns, state_vector
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType

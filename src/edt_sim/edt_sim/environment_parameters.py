@@ -8,6 +8,7 @@ limit. ``tether_resistance_ohm`` < 0 means "from the length" (1.5 mm^2 of alumin
 import math
 
 import numpy as np
+from edt_ros.ros_parameters import ParameterError, ParameterSpec
 
 from edt_sim.core import constants
 from edt_sim.core.environment import (
@@ -19,7 +20,6 @@ from edt_sim.core.environment import (
 )
 from edt_sim.core.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
 from edt_sim.core.tether_circuit import default_tether_resistance_ohm
-from edt_sim.ros_parameters import ParameterError, ParameterSpec
 
 ENVIRONMENT_PARAMETERS = [
     ParameterSpec("env_gravity", "point", "Gravity model: point | j2", read_only=True,

@@ -17,19 +17,22 @@ most once per second. A law or command with a non-finite field is ignored.
 
 Commands are accepted only from the graph's controller and laws only from its guidance (node
 names ``command_publisher`` and ``law_publisher`` in the plant's namespace, pinned to their writer
-GIDs: ``edt_sim.trusted_publishers``); others are counted, logged once and ignored.
+GIDs: ``edt_ros.trusted_publishers``); others are counted, logged once and ignored.
 """
 
 import math
 import time
 
 from builtin_interfaces.msg import Time
+from edt_ros.cdr_fields import command_step_and_current
+from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
+from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
-from edt_sim.cdr_fields import command_step_and_current
 from edt_sim.core import constants
 from edt_sim.core.elements import elements_from_degrees
 from edt_sim.core.plant import TetherPlant, Vehicle
@@ -39,9 +42,6 @@ from edt_sim.environment_parameters import (
     circuit_from_parameters,
     environment_from_parameters,
 )
-from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
-from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
-from edt_sim.trusted_publishers import publisher_parameter, trusted_subscription
 
 PARAMETERS = [
     ParameterSpec("initial_a_km", 6878.0, "Initial semimajor axis [km]", 6478.0, 50000.0, True),

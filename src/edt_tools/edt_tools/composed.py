@@ -30,8 +30,8 @@ import time
 from collections.abc import Callable
 
 import rclpy
-from edt_sim.ros_common import FLUSH_TIMEOUT_S, fast_executor
-from edt_sim.ros_parameters import ParameterError
+from edt_ros.ros_common import FLUSH_TIMEOUT_S, fast_executor
+from edt_ros.ros_parameters import ParameterError
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor

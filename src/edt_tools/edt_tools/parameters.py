@@ -219,7 +219,7 @@ def write_parameter_file(path: Path, node: str, values: dict[str, Any], comment:
 
 def record_topics(namespace: str) -> list[str]:
     """The fully qualified edt topics ``ros2 bag record`` records under ``namespace``."""
-    from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_TOPIC
+    from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_TOPIC
 
     ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
     return [f"{ns}/{topic}" for topic in (ELEMENTS_TOPIC, CURRENT_TOPIC, LAW_TOPIC)]

@@ -21,8 +21,7 @@ import time
 from pathlib import Path
 
 import rclpy
-from edt_sim.core.sim_time import NS_PER_S
-from edt_sim.ros_common import (
+from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
     LAW_QOS,
@@ -33,7 +32,8 @@ from edt_sim.ros_common import (
     polled_callback,
     take_all,
 )
-from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_sim.core.sim_time import NS_PER_S
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rosbags.rosbag2 import StoragePlugin, Writer

@@ -17,8 +17,8 @@ import sys
 import time
 
 import rclpy
-from edt_sim.ros_common import TRANSFER_ACTION
-from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_ros.ros_common import TRANSFER_ACTION
+from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from rclpy.action import ActionClient
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node

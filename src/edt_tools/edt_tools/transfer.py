@@ -194,7 +194,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
                compose: bool = False) -> dict:
     """:func:`fly_graph` in domain ``domain_id``, stopping at the first signal ``stops`` notes."""
     import rclpy
-    from edt_sim.ros_common import LAW_QOS, LAW_TOPIC, TRANSFER_ACTION
+    from edt_ros.ros_common import LAW_QOS, LAW_TOPIC, TRANSFER_ACTION
     from rclpy.action import ActionClient
     from rclpy.node import Node
     from rclpy.qos import HistoryPolicy, QoSProfile

@@ -16,7 +16,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.signals import SignalHandlerOptions
 from rclpy.subscription import Subscription
 
-from edt_sim.ros_parameters import ParameterError
+from edt_ros.ros_parameters import ParameterError
 
 ELEMENTS_TOPIC = "elements"
 CURRENT_TOPIC = "tether_current"

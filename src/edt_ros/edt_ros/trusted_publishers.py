@@ -29,7 +29,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.subscription import Subscription
 
-from edt_sim.ros_parameters import ParameterSpec
+from edt_ros.ros_parameters import ParameterSpec
 
 HOLD_LIMIT_S = 10.0
 """Longest wait for a writer to be attributed [s]: twice the graph's 5 s participant lease."""
