@@ -23,13 +23,16 @@ Messages with a non-finite field are ignored (logged at most once per second).
 
 Laws are accepted only from the graph's guidance and elements only from its plant (node names
 ``law_publisher`` and ``elements_publisher`` in the controller's namespace, pinned to their writer
-GIDs: ``edt_sim.trusted_publishers``). An active law is flown only if ``core.law_check`` passes
+GIDs: ``edt_ros.trusted_publishers``). An active law is flown only if ``core.law_check`` passes
 it: finite, its limit at most the vehicle's ``current_limit_a``, physical (each refusal is logged).
 """
 
 import time
 
 import numpy as np
+from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
+from edt_ros.ros_parameters import ParameterSpec, declare_parameters
+from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
 from edt_sim.core.constants import DEFAULT_MASS_KG
 from edt_sim.core.tether_circuit import BOUND_NAMES
 from edt_sim.environment_parameters import (
@@ -38,9 +41,6 @@ from edt_sim.environment_parameters import (
     environment_from_parameters,
 )
 from edt_sim.message_conversions import elements_vector, stamp_ns, state_vector
-from edt_sim.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
-from edt_sim.ros_parameters import ParameterSpec, declare_parameters
-from edt_sim.trusted_publishers import publisher_parameter, trusted_subscription
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter

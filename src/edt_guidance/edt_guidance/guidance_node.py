@@ -24,7 +24,7 @@ poll takes the latest elements (a keep-last-1 reader) and every command since th
 the result's largest |I|: what the plant flew, since the plant flies exactly the commands of the
 controller, clipped to its limit, which the controller's are within). Elements are taken only from
 the graph's plant and commands only from its controller (``elements_publisher`` and
-``command_publisher``, pinned to their writer GIDs: ``edt_sim.trusted_publishers``), so that a
+``command_publisher``, pinned to their writer GIDs: ``edt_ros.trusted_publishers``), so that a
 rogue ``TetherCurrent`` cannot make the result report a current that was never flown. The
 lockstep loop waits at a segment boundary for the next law, so
 the elements the guidance re-plans from are those of the boundary step whatever the poll phase.
@@ -33,16 +33,8 @@ the elements the guidance re-plans from are those of the boundary step whatever 
 import math
 
 import numpy as np
-from edt_sim.cdr_fields import command_step_and_current
-from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
-from edt_sim.core.sim_time import NS_PER_S
-from edt_sim.environment_parameters import (
-    ENVIRONMENT_PARAMETERS,
-    circuit_from_parameters,
-    environment_from_parameters,
-)
-from edt_sim.message_conversions import elements_vector, stamp_ns, state_vector
-from edt_sim.ros_common import (
+from edt_ros.cdr_fields import command_step_and_current
+from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
     LATEST_QOS,
@@ -56,8 +48,16 @@ from edt_sim.ros_common import (
     run_node,
     take_all_with_gid,
 )
-from edt_sim.ros_parameters import ParameterError, ParameterSpec, declare_parameters
-from edt_sim.trusted_publishers import PublisherPin, publisher_parameter
+from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_ros.trusted_publishers import PublisherPin, publisher_parameter
+from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
+from edt_sim.core.sim_time import NS_PER_S
+from edt_sim.environment_parameters import (
+    ENVIRONMENT_PARAMETERS,
+    circuit_from_parameters,
+    environment_from_parameters,
+)
+from edt_sim.message_conversions import elements_vector, stamp_ns, state_vector
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
