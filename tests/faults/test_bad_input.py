@@ -70,7 +70,7 @@ BAD_FILES = [
     ("NaN", with_("initial.a_km", NAN), "initial.a_km: must be finite"),
     ("inf", with_("vehicle.current_limit_A", INF), "vehicle.current_limit_A: must be finite"),
     ("e < 0", with_("initial.e", -0.1), "initial.e: must be in [0, 1)"),
-    ("e >= 1 (target)", with_("change.e", 0.98), "change.e: must be in [0, 1)"),
+    ("e >= 1 (target)", with_("change.e", 0.98), "change.e: target eccentricity must be in [0, 1)"),
     ("perigee below 100 km", with_("initial.a_km", 6450), "initial.a_km: perigee altitude"),
     ("mass 0", with_("vehicle.mass_kg", 0), "vehicle.mass_kg: must be > 0"),
     ("tether length < 0", with_("vehicle.tether_length_km", -15), "vehicle.tether_length_km: must be > 0"),

@@ -32,6 +32,7 @@ from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 from edt_sim.cdr_fields import command_step_and_current
 from edt_sim.core import constants
 from edt_sim.core.elements import elements_from_degrees
+from edt_sim.core.orbit_checks import OrbitFields, orbit_problem
 from edt_sim.core.plant import TetherPlant, Vehicle
 from edt_sim.core.sim_time import NS_PER_S
 from edt_sim.environment_parameters import (
@@ -83,9 +84,9 @@ class PlantNode(Node):
         p = declare_parameters(self, PARAMETERS)
         initial = elements_from_degrees(p["initial_a_km"], p["initial_e"], p["initial_inclination_deg"],
                                         p["initial_raan_deg"], p["initial_argp_deg"], p["initial_nu_deg"])
-        perigee_alt = initial[0] * (1.0 - initial[1]) - constants.R_EARTH_KM
-        if perigee_alt < 100.0:
-            raise ParameterError(f"initial_a_km: perigee altitude {perigee_alt:.1f} km is below 100 km")
+        problem = orbit_problem(*initial[:3], OrbitFields(prefix="initial_", inclination="inclination_deg"))
+        if problem is not None:
+            raise ParameterError(problem)
         resistance, power_limit = circuit_from_parameters(p, p["tether_length_km"])
         self.vehicle = Vehicle(p["mass_kg"], p["tether_length_km"], p["current_limit_a"], resistance,
                                power_limit)

@@ -13,8 +13,6 @@ from typing import Any
 
 from edt_sim.core.constants import MU_EARTH_KM3_S2
 
-MAX_A_KM = 50_000.0
-"""Largest semimajor axis (initial and target) [km]; the plant's ``initial_a_km`` maximum."""
 MASS_KG = (1.0, 1.0e6)
 TETHER_LENGTH_KM = (0.01, 1000.0)
 CURRENT_LIMIT_A = (0.001, 1000.0)

@@ -41,18 +41,18 @@ from edt_guidance.core.planner import (
     parse_overdrive,
 )
 from edt_guidance.core.segments import Target
-from edt_sim.core.constants import MU_EARTH_KM3_S2, R_EARTH_KM
+from edt_sim.core.constants import MU_EARTH_KM3_S2
 from edt_sim.core.elements import elements_from_degrees
 from edt_sim.core.environment import Environment
 from edt_sim.core.gravity import j2_secular_rates
 from edt_sim.core.navigation import NavigationConfig
+from edt_sim.core.orbit_checks import OrbitFields, orbit_problem, target_problem
 from edt_sim.core.plant import Vehicle
 
 from edt_tools import bounded_yaml, environment_config, limits, navigation_config
 from edt_tools.dispersions import Dispersions, parse_dispersions
 from edt_tools.limits import bounded_repr
 
-MIN_PERIGEE_ALTITUDE_KM: float = 100.0
 ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance",
             "environment", "onboard", "dispersions", "navigation"}
@@ -151,20 +151,10 @@ def _mapping(data: dict, key: str, allowed: set[str], required: bool) -> dict:
     return value
 
 
-def _check_orbit(prefix: str, a_km: float, e: float, i_rad: float) -> None:
-    if not 0.0 <= e < 1.0:
-        raise ScenarioError(f"{prefix}.e: must be in [0, 1), got {e}")
-    if a_km <= 0.0:
-        raise ScenarioError(f"{prefix}.a_km: must be > 0, got {a_km}")
-    if a_km > limits.MAX_A_KM:
-        what = "semimajor axis" if prefix == "initial" else "target semimajor axis"
-        raise ScenarioError(f"{prefix}.a_km: {what} {a_km:g} km is above {limits.MAX_A_KM:g} km")
-    perigee_alt = a_km * (1.0 - e) - R_EARTH_KM
-    if perigee_alt < MIN_PERIGEE_ALTITUDE_KM:
-        raise ScenarioError(f"{prefix}.a_km: perigee altitude {perigee_alt:.1f} km is below "
-                            f"{MIN_PERIGEE_ALTITUDE_KM:g} km")
-    if not 0.0 <= i_rad <= math.pi:
-        raise ScenarioError(f"{prefix}.i_deg: must be in [0, 180], got {math.degrees(i_rad)}")
+def _check_orbit(problem: str | None) -> None:
+    """Raise an :mod:`orbit_checks` problem as a ScenarioError."""
+    if problem is not None:
+        raise ScenarioError(problem)
 
 
 def _elements(block: dict, prefix: str, keys: tuple[str, ...], defaults: dict) -> list[float]:
@@ -253,7 +243,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     init = _mapping(data, "initial", set(initial_keys), required=True)
     a0, e0, i0, raan0, argp0, nu0 = _elements(init, "initial", initial_keys, {"nu_deg": 0.0})
     initial = elements_from_degrees(a0, e0, i0, raan0, argp0, nu0)
-    _check_orbit("initial", a0, e0, initial[2])
+    _check_orbit(orbit_problem(a0, e0, initial[2], OrbitFields(prefix="initial.")))
     if ("change" in data) == ("target" in data):
         raise ScenarioError("change: give exactly one of 'change' and 'target'")
     key = "change" if "change" in data else "target"
@@ -266,7 +256,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
         initial_values = dict(zip(ELEMENT_KEYS, (a0, e0, i0, raan0, argp0), strict=True))
         tgt = _elements(block, key, ELEMENT_KEYS, initial_values)
     target_rad = elements_from_degrees(*tgt, 0.0)[:5]
-    _check_orbit(key, tgt[0], tgt[1], target_rad[2])
+    _check_orbit(target_problem((tgt[0], tgt[1], target_rad[2]), prefix=f"{key}.", inclination_field="i_deg"))
     target_epoch, target_at_epoch = None, None
     if "epoch_utc" in block:
         try:

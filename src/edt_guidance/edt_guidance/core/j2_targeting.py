@@ -143,11 +143,10 @@ class PlantModel:
     def build(environment, mass_kg: float, tether_length_km: float, current_limit_a: float,
               resistance_ohm: float, power_limit_w: float) -> "PlantModel":
         """The model of a plant with these parameters (the guidance node's view of it)."""
-        from edt_sim.core.constants import DEFAULT_DIPOLE_AXIS, MU_MAGNETIC_T_KM3
         from edt_sim.core.environment import environment_array
+        from edt_sim.core.model_vectors import plant_params
 
-        params = np.array([MU_EARTH_KM3_S2, MU_MAGNETIC_T_KM3, tether_length_km, mass_kg,
-                           current_limit_a, *DEFAULT_DIPOLE_AXIS])
+        params = plant_params(mass_kg, tether_length_km, current_limit_a)
         env = environment_array(environment, resistance_ohm, power_limit_w, force_realistic=True)
         return PlantModel(params, env, current_limit_a, resistance_ohm, power_limit_w)
 

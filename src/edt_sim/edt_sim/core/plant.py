@@ -14,6 +14,7 @@ import numpy as np
 from edt_sim.core import constants, dop853
 from edt_sim.core.elements import cartesian_to_elements, elements_to_cartesian, geomagnetic_rotation
 from edt_sim.core.environment import Environment, emf_and_field, environment_array
+from edt_sim.core.model_vectors import plant_params
 from edt_sim.core.tether_circuit import default_tether_resistance_ohm
 
 
@@ -53,15 +54,12 @@ class TetherPlant:
                  dipole_axis: tuple[float, float, float] = constants.DEFAULT_DIPOLE_AXIS,
                  rtol: float = constants.DEFAULT_RTOL, atol: float = constants.DEFAULT_ATOL,
                  t0_s: float = 0.0, environment: Environment | None = None) -> None:
-        axis = np.asarray(dipole_axis, dtype=float)
-        axis = axis / np.linalg.norm(axis)
         self.vehicle = vehicle
         self.rtol = rtol
         self.atol = atol
-        self.rotation = geomagnetic_rotation(axis)
-        self.params = np.array([constants.MU_EARTH_KM3_S2, constants.MU_MAGNETIC_T_KM3,
-                                vehicle.tether_length_km, vehicle.mass_kg,
-                                vehicle.current_limit_a, *axis])
+        self.params = plant_params(vehicle.mass_kg, vehicle.tether_length_km, vehicle.current_limit_a,
+                                   dipole_axis)
+        self.rotation = geomagnetic_rotation(self.params[5:8])
         r_m, v_m = elements_to_cartesian(np.asarray(elements, dtype=float),
                                          constants.MU_EARTH_KM3_S2)
         self.state = np.concatenate([self.rotation.T @ r_m, self.rotation.T @ v_m])
