@@ -45,6 +45,14 @@ def test_perigee_altitude_is_the_perigee_radius_less_the_earth_radius(case, a_km
     assert_allclose(perigee_altitude_km(a_km, e), radius_km - R_EARTH_KM, rtol=0.0, atol=1e-9, err_msg=case)
 
 
+def _assert_problem(case: str, problem: str | None, start: str | None) -> None:
+    """``problem`` is None if ``start`` is, else a line starting with ``start``."""
+    if start is None:
+        assert problem is None, f"{case}: {problem}"
+    else:
+        assert problem is not None and problem.startswith(start), f"{case}: {problem}"
+
+
 # (case, a_km, e, inclination [rad], fields, the problem's start or None)
 CASES = [
     ("perigee exactly 100 km, e = 0", AT_100_KM, 0.0, 0.5, INITIAL, None),
@@ -79,11 +87,7 @@ CASES = [
 
 @pytest.mark.parametrize("case,a_km,e,inclination_rad,fields,start", CASES, ids=[c[0] for c in CASES])
 def test_orbit_problem(case, a_km, e, inclination_rad, fields, start) -> None:
-    problem = orbit_problem(a_km, e, inclination_rad, fields)
-    if start is None:
-        assert problem is None, f"{case}: {problem}"
-    else:
-        assert problem is not None and problem.startswith(start), f"{case}: {problem}"
+    _assert_problem(case, orbit_problem(a_km, e, inclination_rad, fields), start)
 
 
 # (case, target [a_km, e, i, Omega, omega], the goal's problem's start or None)
@@ -102,11 +106,7 @@ TARGETS = [
 
 @pytest.mark.parametrize("case,target,start", TARGETS, ids=[c[0] for c in TARGETS])
 def test_goal_target_problem(case, target, start) -> None:
-    problem = target_problem(np.array(target))
-    if start is None:
-        assert problem is None, f"{case}: {problem}"
-    else:
-        assert problem is not None and problem.startswith(start), f"{case}: {problem}"
+    _assert_problem(case, target_problem(np.array(target)), start)
 
 
 def test_scenario_target_problem_names_the_block_and_quotes_degrees() -> None:
