@@ -50,7 +50,8 @@ from edt_ros.ros_common import (
 )
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from edt_ros.trusted_publishers import PublisherPin, publisher_parameter
-from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM, R_EARTH_KM
+from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
+from edt_sim.core.orbit_checks import target_problem
 from edt_sim.core.sim_time import NS_PER_S
 from edt_sim.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
@@ -156,17 +157,6 @@ def goal_problem(goal: Transfer.Goal) -> str | None:
     return None
 
 
-def target_problem(target: np.ndarray) -> str | None:
-    a_km, e, inc = target[:3]
-    if not 0.0 <= e < 1.0:
-        return f"e: target eccentricity must be in [0, 1), got {e}"
-    if a_km * (1.0 - e) - R_EARTH_KM < 100.0:
-        return f"a_km: target perigee altitude {a_km * (1.0 - e) - R_EARTH_KM:.1f} km is below 100 km"
-    if not 0.0 <= inc <= math.pi:
-        return f"inclination_rad: target must be in [0, pi], got {inc}"
-    return None
-
-
 class GuidanceNode(PollingNode):
     """Plans the current law at segment boundaries and serves the ``Transfer`` action."""
 
@@ -203,7 +193,8 @@ class GuidanceNode(PollingNode):
     def options(self, goal: Transfer.Goal) -> GuidanceOptions:
         return GuidanceOptions(matrix=self.get_parameter("matrix").value,
                                grid_step_rad=math.radians(self.get_parameter("grid_step_deg").value),
-                               mode=goal.guidance_mode or "paper", overdrive=goal.overdrive or 1.0)
+                               mode=goal.guidance_mode or "paper", overdrive=goal.overdrive or 1.0,
+                               law=goal.law or "eq11")
 
     # -- laws ------------------------------------------------------------------------------------
     def publish_law(self, law: Law | None, run: TransferRun | None, stamp_ns_: int) -> None:

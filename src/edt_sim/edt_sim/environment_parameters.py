@@ -7,16 +7,13 @@ limit. ``tether_resistance_ohm`` < 0 means "from the length" (1.5 mm^2 of alumin
 
 import math
 
-import numpy as np
 from edt_ros.ros_parameters import ParameterError, ParameterSpec
 
-from edt_sim.core import constants
 from edt_sim.core.environment import (
     DEFAULT_EPOCH_UTC,
     GRAVITY_NAMES,
     PLASMA_NAMES,
     Environment,
-    environment_array,
 )
 from edt_sim.core.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
 from edt_sim.core.tether_circuit import default_tether_resistance_ohm
@@ -58,11 +55,3 @@ def circuit_from_parameters(p: dict, tether_length_km: float) -> tuple[float, fl
         resistance = default_tether_resistance_ohm(tether_length_km)
     power = p["power_limit_w"]
     return float(resistance), (math.inf if power <= 0.0 else float(power))
-
-
-def emf_model(environment: Environment, tether_length_km: float) -> tuple[np.ndarray, np.ndarray]:
-    """(params, env) vectors for ``environment.emf_and_field``."""
-    params = np.array([constants.MU_EARTH_KM3_S2, constants.MU_MAGNETIC_T_KM3, tether_length_km,
-                       constants.DEFAULT_MASS_KG, constants.DEFAULT_CURRENT_LIMIT_A,
-                       *constants.DEFAULT_DIPOLE_AXIS])
-    return params, environment_array(environment, force_realistic=True)

@@ -32,9 +32,9 @@ from edt_guidance.core.law import Law
 from edt_guidance.core.segments import Target, element_errors
 from edt_guidance.core.terminal import TerminalOptions
 from edt_sim.core import dop853
-from edt_sim.core.constants import R_EARTH_KM
 from edt_sim.core.elements import cartesian_to_elements, orbit_angles
 from edt_sim.core.navigation import NavigationSensor
+from edt_sim.core.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km
 from edt_sim.core.plant import TetherPlant
 from edt_sim.core.sim_time import NS_PER_S, control_period_ns
 from edt_sim.core.tether_circuit import clip_current, supply_power_w
@@ -50,8 +50,6 @@ CONTINUOUS_SAMPLE_S: float = 60.0
 """Sampling interval of the EMF and power figures in continuous-current flights [s]."""
 MAX_FLIGHT_S: float = 3.0e7
 """A transfer still running after this much simulated time is stopped (about 350 days) [s]."""
-MIN_PERIGEE_ALTITUDE_KM: float = 100.0
-"""A flight whose osculating perigee falls below this altitude is stopped (re-entry) [km]."""
 COSTATE_STEP_S: float = 10.0
 """Step of a costate-law flight asked for continuous current: the law is evaluated and held this
 long (the plant has no continuous form of it) [s]."""
@@ -164,7 +162,8 @@ def _stop_reason(t_ns: int, t_s: float, truth_elements: np.ndarray, max_flight_s
 
 
 def _reentered(elements: np.ndarray) -> bool:
-    return elements[0] * (1.0 - elements[1]) - R_EARTH_KM < MIN_PERIGEE_ALTITUDE_KM
+    """The truth's osculating perigee is below ``MIN_PERIGEE_ALTITUDE_KM`` (the flight stops)."""
+    return perigee_altitude_km(elements[0], elements[1]) < MIN_PERIGEE_ALTITUDE_KM
 
 
 def _record(result: FlightResult, law: Law, guidance: Guidance) -> None:
