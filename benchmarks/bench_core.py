@@ -13,8 +13,8 @@ import math
 import time
 
 import numpy as np
-from edt_sim.core import constants
-from edt_sim.core.elements import cartesian_to_elements, elements_to_cartesian
+from edt_core.physics import constants
+from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian
 from edt_tools.flight import fly
 from edt_tools.scenario import load_scenario
 from scipy.integrate import solve_ivp

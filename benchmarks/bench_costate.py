@@ -13,7 +13,7 @@ import dataclasses
 import math
 import time
 
-from edt_guidance.core.time_bound import BoundGrid
+from edt_core.guidance.time_bound import BoundGrid
 from edt_tools.bound_command import scenario_bound
 from edt_tools.flight import fly
 from edt_tools.scenario import load_scenario

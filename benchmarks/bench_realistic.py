@@ -16,13 +16,13 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-for package in ("edt_ros", "edt_sim", "edt_guidance", "edt_tools"):
+for package in ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools"):
     sys.path.insert(0, str(ROOT / "src" / package))
 
-from edt_guidance.core import j2_targeting  # noqa: E402
-from edt_sim.core.elements import elements_from_degrees  # noqa: E402
-from edt_sim.core.environment import Environment, environment_array, field_t  # noqa: E402
-from edt_sim.core.plant import TetherPlant, Vehicle  # noqa: E402
+from edt_core.guidance import j2_targeting  # noqa: E402
+from edt_core.physics.elements import elements_from_degrees  # noqa: E402
+from edt_core.physics.environment import Environment, environment_array, field_t  # noqa: E402
+from edt_core.physics.plant import TetherPlant, Vehicle  # noqa: E402
 from edt_tools.flight import fly  # noqa: E402
 from edt_tools.scenario import load_scenario  # noqa: E402
 from numba import njit  # noqa: E402

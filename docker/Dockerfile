@@ -19,6 +19,7 @@ RUN echo "yaml file:///etc/ros/rosdep/edt.yaml" > /etc/ros/rosdep/sources.list.d
 WORKDIR /ws
 # The package manifests first: the dependency layer is rebuilt only when a package.xml changes.
 COPY src/edt_msgs/package.xml src/edt_msgs/package.xml
+COPY src/edt_core/package.xml src/edt_core/package.xml
 COPY src/edt_ros/package.xml src/edt_ros/package.xml
 COPY src/edt_sim/package.xml src/edt_sim/package.xml
 COPY src/edt_guidance/package.xml src/edt_guidance/package.xml

@@ -1,7 +1,7 @@
 # shellcheck shell=bash
 # Source this (bash): `source ros2_ws/env.sh`, after `bash ros2_ws/setup.sh`.
 # Puts the ROS 2 venv + the colcon workspace on the environment, with the Python source trees of
-# src/edt_ros, src/edt_sim, src/edt_guidance and src/edt_tools first on PYTHONPATH (edits need no
+# src/edt_core, src/edt_ros, src/edt_sim, src/edt_guidance and src/edt_tools first on PYTHONPATH (edits need no
 # rebuild), and DDS discovery confined to this machine.
 
 _edt_ws="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -58,7 +58,7 @@ _edt_prepend LD_LIBRARY_PATH "$_edt_venv/lib"
 export _ROS_WHEELS_BOOTSTRAP_COMPLETE=1
 
 # Source trees first: edits to the Python packages take effect without a rebuild.
-for _edt_p in edt_tools edt_guidance edt_sim edt_ros; do
+for _edt_p in edt_tools edt_guidance edt_sim edt_ros edt_core; do
   _edt_prepend PYTHONPATH "$_edt_root/src/$_edt_p"
 done
 

@@ -5,7 +5,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
-for package in ("edt_ros", "edt_sim", "edt_guidance", "edt_tools"):
+for package in ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools"):
     path = str(ROOT / "src" / package)
     if path not in sys.path:
         sys.path.insert(0, path)

@@ -13,8 +13,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from edt_guidance.core.segments import element_errors
-from edt_sim.core.plant import TetherPlant
+from edt_core.guidance.segments import element_errors
+from edt_core.physics.plant import TetherPlant
 from edt_tools.flight import FlightResult
 from edt_tools.scenario import Scenario
 

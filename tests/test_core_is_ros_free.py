@@ -1,4 +1,4 @@
-"""The numerical cores (edt_sim.core, edt_guidance.core) import neither ROS, the messages nor edt_ros.
+"""The numerical cores (edt_core.physics, edt_core.guidance) import neither ROS, the messages nor edt_ros.
 
 Two checks: every core module is imported in a fresh interpreter with rclpy, edt_msgs and edt_ros
 blocked (an attempt to import them fails the import) and sys.modules inspected afterwards; and a
@@ -12,10 +12,11 @@ import pytest
 from python_imports import import_with_blocked, imported_modules, package_modules
 
 ROOT = Path(__file__).resolve().parents[1]
-SRC_DIRS = [ROOT / "src" / "edt_sim", ROOT / "src" / "edt_guidance"]
-CORE_DIRS = {"edt_sim.core": ROOT / "src" / "edt_sim" / "edt_sim" / "core",
-             "edt_guidance.core": ROOT / "src" / "edt_guidance" / "edt_guidance" / "core"}
-FORBIDDEN = ("rclpy", "edt_msgs", "edt_ros", "rosidl", "rcl_interfaces", "builtin_interfaces", "std_msgs")
+SRC_DIRS = [ROOT / "src" / "edt_core"]
+CORE_DIRS = {"edt_core.physics": ROOT / "src" / "edt_core" / "edt_core" / "physics",
+             "edt_core.guidance": ROOT / "src" / "edt_core" / "edt_core" / "guidance"}
+FORBIDDEN = ("rclpy", "edt_msgs", "edt_ros", "edt_sim", "edt_guidance", "edt_tools", "rosidl",
+             "rcl_interfaces", "builtin_interfaces", "std_msgs")
 THIRD_PARTY_ALLOWED = {"numpy", "scipy", "numba", "ppigrf"}  # ppigrf: IGRF coefficients only
 CORE_PACKAGES = tuple(CORE_DIRS)
 
@@ -26,12 +27,12 @@ def _core_files() -> list[tuple[str, Path]]:
 
 def test_core_dirs_found() -> None:
     names = [name for name, _ in _core_files()]
-    assert "edt_sim.core.plant" in names and "edt_guidance.core.planner" in names, names
+    assert "edt_core.physics.plant" in names and "edt_core.guidance.planner" in names, names
 
 
 def test_importing_core_loads_no_ros() -> None:
     modules = [name for name, _ in _core_files()]
-    env_path = ":".join(str(p) for p in SRC_DIRS)  # only the two core packages' trees
+    env_path = ":".join(str(p) for p in SRC_DIRS)  # only the core package's tree
     report = import_with_blocked(modules, FORBIDDEN, {"PYTHONPATH": env_path, "PATH": "/usr/bin:/bin",
                                                       "HOME": str(Path.home())})
     assert report["failures"] == {}, report["failures"]

@@ -9,8 +9,8 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>edt_msgs</exec_depend>
+  <exec_depend>edt_core</exec_depend>
   <exec_depend>edt_ros</exec_depend>
-  <exec_depend>edt_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba-pip</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

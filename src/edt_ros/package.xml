@@ -7,11 +7,13 @@
   <maintainer email="dev@example.com">EDT developers</maintainer>
   <license>Apache-2.0</license>
 
-  <!-- The bottom layer of the workspace's Python packages: it imports no edt_sim, edt_guidance or
+  <!-- Above edt_core and the messages only: it imports no edt_sim, edt_guidance or
        edt_tools (tests/static/test_package_layers.py), so that those can depend on it. -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>edt_msgs</exec_depend>
+  <exec_depend>edt_core</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>edt_msgs</exec_depend>
+  <exec_depend>edt_core</exec_depend>
   <exec_depend>edt_ros</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>

@@ -15,11 +15,11 @@ import math
 import numpy as np
 import pytest
 import yaml
-from edt_guidance.core.j2_targeting import AwareOptions, MovingTarget, PlantModel, solve_aware
-from edt_guidance.core.planner import GuidanceRequestError
-from edt_guidance.core.time_bound import BoundGrid, time_bound
-from edt_sim.core.elements import elements_to_cartesian
-from edt_sim.core.environment import Environment
+from edt_core.guidance.j2_targeting import AwareOptions, MovingTarget, PlantModel, solve_aware
+from edt_core.guidance.planner import GuidanceRequestError
+from edt_core.guidance.time_bound import BoundGrid, time_bound
+from edt_core.physics.elements import elements_to_cartesian
+from edt_core.physics.environment import Environment
 from edt_tools.bound_command import scenario_bound
 from edt_tools.cli import main as edt_main
 from edt_tools.flight import fly

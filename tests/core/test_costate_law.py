@@ -15,14 +15,14 @@ from importlib import resources
 import numpy as np
 import pytest
 import yaml
-from edt_guidance.core.costate_law import band_a, band_bound, command_a, costate_current_a
-from edt_guidance.core.j2_targeting import PlantModel
-from edt_guidance.core.segments import Target
-from edt_guidance.core.time_bound import BoundGrid
-from edt_sim.core import dop853
-from edt_sim.core.elements import elements_to_cartesian, orbit_angles
-from edt_sim.core.environment import Environment
-from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_POWER
+from edt_core.guidance.costate_law import band_a, band_bound, command_a, costate_current_a
+from edt_core.guidance.j2_targeting import PlantModel
+from edt_core.guidance.segments import Target
+from edt_core.guidance.time_bound import BoundGrid
+from edt_core.physics import dop853
+from edt_core.physics.elements import elements_to_cartesian, orbit_angles
+from edt_core.physics.environment import Environment
+from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_POWER
 from edt_tools.bound_command import scenario_bound
 from edt_tools.cli import main as edt_main
 from edt_tools.costate_plan import first_costate_plan

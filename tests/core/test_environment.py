@@ -14,19 +14,19 @@ import math
 import numpy as np
 import ppigrf
 import pytest
-from edt_sim.core import geomagnetic_field as gf
-from edt_sim.core.constants import MU_EARTH_KM3_S2 as MU
-from edt_sim.core.elements import elements_from_degrees, elements_to_cartesian
-from edt_sim.core.environment import (
+from edt_core.physics import geomagnetic_field as gf
+from edt_core.physics.constants import MU_EARTH_KM3_S2 as MU
+from edt_core.physics.elements import elements_from_degrees, elements_to_cartesian
+from edt_core.physics.environment import (
     ENV_COEFFS,
     Environment,
     emf_and_field,
     environment_array,
     field_t,
 )
-from edt_sim.core.gravity import J2_EARTH, R_EARTH_J2_KM, j2_secular_rates
-from edt_sim.core.plant import TetherPlant, Vehicle
-from edt_sim.core.tether_circuit import (
+from edt_core.physics.gravity import J2_EARTH, R_EARTH_J2_KM, j2_secular_rates
+from edt_core.physics.plant import TetherPlant, Vehicle
+from edt_core.physics.tether_circuit import (
     BOUND_CURRENT,
     BOUND_NONE,
     BOUND_POWER,

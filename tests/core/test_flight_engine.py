@@ -16,19 +16,19 @@ import math
 
 import numpy as np
 import pytest
-from edt_guidance.core.costate_guidance import CostateSchedule
-from edt_guidance.core.current_controller import COAST, CurrentController
-from edt_guidance.core.guidance import AwareGuidance, GuidanceRequest, SegmentGuidance, select_guidance
-from edt_guidance.core.j2_targeting import AwareSchedule, PlantModel
-from edt_guidance.core.law import COSTATE, Law
-from edt_guidance.core.planner import GuidanceOptions
-from edt_guidance.core.segments import Target
-from edt_guidance.core.terminal import TerminalSchedule
-from edt_sim.core.elements import elements_to_cartesian
-from edt_sim.core.environment import Environment
-from edt_sim.core.plant import TetherPlant
-from edt_sim.core.sim_time import NS_PER_S
-from edt_sim.core.tether_circuit import BOUND_CURRENT, BOUND_NONE, BOUND_POWER
+from edt_core.guidance.costate_guidance import CostateSchedule
+from edt_core.guidance.current_controller import COAST, CurrentController
+from edt_core.guidance.guidance import AwareGuidance, GuidanceRequest, SegmentGuidance, select_guidance
+from edt_core.guidance.j2_targeting import AwareSchedule, PlantModel
+from edt_core.guidance.law import COSTATE, Law
+from edt_core.guidance.planner import GuidanceOptions
+from edt_core.guidance.segments import Target
+from edt_core.guidance.terminal import TerminalSchedule
+from edt_core.physics.elements import elements_to_cartesian
+from edt_core.physics.environment import Environment
+from edt_core.physics.plant import TetherPlant
+from edt_core.physics.sim_time import NS_PER_S
+from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, BOUND_POWER
 from edt_tools.flight import flight_software
 from edt_tools.scenario import scenario_from_dict
 from edt_tools.truth_errors import truth_model

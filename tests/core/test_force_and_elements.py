@@ -10,17 +10,17 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from edt_sim.core import dop853
-from edt_sim.core.constants import MU_EARTH_KM3_S2, MU_MAGNETIC_T_KM3
-from edt_sim.core.elements import (
+from edt_core.physics import dop853
+from edt_core.physics.constants import MU_EARTH_KM3_S2, MU_MAGNETIC_T_KM3
+from edt_core.physics.elements import (
     cartesian_to_elements,
     elements_to_cartesian,
     geomagnetic_rotation,
     wrap_2pi,
     wrap_pi,
 )
-from edt_sim.core.geomagnetic_field import dipole_field_components_t
-from edt_sim.core.plant import TetherPlant, Vehicle
+from edt_core.physics.geomagnetic_field import dipole_field_components_t
+from edt_core.physics.plant import TetherPlant, Vehicle
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from edt_guidance.core.planner import (
+from edt_core.guidance.planner import (
     GuidanceOptions,
     GuidanceRequestError,
     LawSolution,

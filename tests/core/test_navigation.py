@@ -15,11 +15,11 @@ import math
 
 import numpy as np
 import pytest
-from edt_guidance.core.estimation import window_mean
-from edt_guidance.core.terminal import GOALS, TerminalOptions
-from edt_sim.core.constants import MU_EARTH_KM3_S2
-from edt_sim.core.elements import elements_to_cartesian
-from edt_sim.core.navigation import Fix, NavigationConfig, NavigationSensor, kepler_propagate
+from edt_core.guidance.estimation import window_mean
+from edt_core.guidance.terminal import GOALS, TerminalOptions
+from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.elements import elements_to_cartesian
+from edt_core.physics.navigation import Fix, NavigationConfig, NavigationSensor, kepler_propagate
 from edt_tools.cli import main as edt_main
 from edt_tools.flight import fly
 from edt_tools.scenario import ScenarioError, scenario_from_dict

@@ -1,5 +1,5 @@
-"""The orbit checks (``edt_sim.core.orbit_checks``) and the numba core's parameter vector
-(``edt_sim.core.model_vectors``) against values worked out by hand.
+"""The orbit checks (``edt_core.physics.orbit_checks``) and the numba core's parameter vector
+(``edt_core.physics.model_vectors``) against values worked out by hand.
 
 The perigee altitudes are r_p - R_E with r_p = a (1 - e) computed by hand; the boundaries are
 exactly 100 km, e = 0 and the largest float below 1, inclination 0 and pi, and NaN or inf in each
@@ -10,18 +10,18 @@ import math
 
 import numpy as np
 import pytest
-from edt_guidance.core.j2_targeting import PlantModel
-from edt_sim.core.constants import R_EARTH_KM
-from edt_sim.core.environment import Environment
-from edt_sim.core.model_vectors import plant_params
-from edt_sim.core.orbit_checks import (
+from edt_core.guidance.j2_targeting import PlantModel
+from edt_core.physics.constants import R_EARTH_KM
+from edt_core.physics.environment import Environment
+from edt_core.physics.model_vectors import plant_params
+from edt_core.physics.orbit_checks import (
     MIN_PERIGEE_ALTITUDE_KM,
     OrbitFields,
     orbit_problem,
     perigee_altitude_km,
     target_problem,
 )
-from edt_sim.core.plant import TetherPlant, Vehicle
+from edt_core.physics.plant import TetherPlant, Vehicle
 from numpy.testing import assert_allclose, assert_array_equal
 
 E_BELOW_1 = math.nextafter(1.0, 0.0)

@@ -15,13 +15,13 @@ import math
 
 import numpy as np
 import pytest
-from edt_guidance.core import clipped_law
-from edt_guidance.core.averaged_matrix import averaged_matrix
-from edt_guidance.core.current_law import max_abs_current_a, sampled_current_a
-from edt_guidance.core.planner import GuidanceOptions, GuidanceRequestError, solve_law
-from edt_guidance.core.segments import remaining_change
-from edt_sim.core.elements import wrap_pi
-from edt_sim.core.plant import TetherPlant, Vehicle
+from edt_core.guidance import clipped_law
+from edt_core.guidance.averaged_matrix import averaged_matrix
+from edt_core.guidance.current_law import max_abs_current_a, sampled_current_a
+from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError, solve_law
+from edt_core.guidance.segments import remaining_change
+from edt_core.physics.elements import wrap_pi
+from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_tools.scenario import load_scenario
 from numpy.testing import assert_allclose
 

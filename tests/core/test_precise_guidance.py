@@ -14,10 +14,10 @@ import math
 
 import numpy as np
 import pytest
-from edt_guidance.core.planner import GuidanceOptions
-from edt_guidance.core.segments import SegmentSchedule, Target
-from edt_sim.core.plant import Vehicle
-from edt_sim.core.sim_time import NS_PER_S
+from edt_core.guidance.planner import GuidanceOptions
+from edt_core.guidance.segments import SegmentSchedule, Target
+from edt_core.physics.plant import Vehicle
+from edt_core.physics.sim_time import NS_PER_S
 from edt_tools.flight import FlightResult, fly
 from edt_tools.scenario import Scenario, ScenarioError, load_scenario, scenario_from_dict
 from hypothesis import HealthCheck, given, settings

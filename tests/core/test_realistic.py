@@ -14,16 +14,16 @@ import math
 
 import numpy as np
 import pytest
-from edt_guidance.core.averaged_matrix import averaged_matrix
-from edt_guidance.core.j2_targeting import AwareOptions, MovingTarget, PlantModel, plan_aware
-from edt_guidance.core.power_overdrive import ClippedAverage, current_bounds, density_grid
-from edt_sim.core.elements import elements_from_degrees
-from edt_sim.core.environment import Environment, environment_array
-from edt_sim.core.gravity import j2_secular_rates
-from edt_sim.core.mean_elements import mean_elements, mean_elements_under_law
-from edt_sim.core.numerical_average import averaged_matrix_numeric
-from edt_sim.core.plant import TetherPlant, Vehicle
-from edt_sim.core.tether_circuit import power_interval_a, supply_power_w
+from edt_core.guidance.averaged_matrix import averaged_matrix
+from edt_core.guidance.j2_targeting import AwareOptions, MovingTarget, PlantModel, plan_aware
+from edt_core.guidance.power_overdrive import ClippedAverage, current_bounds, density_grid
+from edt_core.physics.elements import elements_from_degrees
+from edt_core.physics.environment import Environment, environment_array
+from edt_core.physics.gravity import j2_secular_rates
+from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
+from edt_core.physics.numerical_average import averaged_matrix_numeric
+from edt_core.physics.plant import TetherPlant, Vehicle
+from edt_core.physics.tether_circuit import power_interval_a, supply_power_w
 from edt_tools.flight import fly
 from edt_tools.scenario import ScenarioError, load_scenario, scenario_from_dict
 from numpy.testing import assert_allclose

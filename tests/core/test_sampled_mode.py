@@ -10,13 +10,13 @@ import math
 
 import numpy as np
 import pytest
-from edt_guidance.core.current_law import (
+from edt_core.guidance.current_law import (
     law_current_grid_a,
     max_abs_current_a,
     sampled_current_a,
     true_anomaly_after,
 )
-from edt_sim.core.elements import elements_to_cartesian, wrap_pi
+from edt_core.physics.elements import elements_to_cartesian, wrap_pi
 from edt_tools.flight import fly
 from edt_tools.scenario import load_scenario
 from numpy.testing import assert_allclose

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.elements import elements_to_cartesian
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
-from edt_sim.core.constants import MU_EARTH_KM3_S2
-from edt_sim.core.elements import elements_to_cartesian
 from edt_tools.cli import main as edt_main
 from fault_graph import unique_domain
 from in_process import InProcess, trusting

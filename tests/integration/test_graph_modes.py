@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from edt_guidance.core.segments import SegmentSchedule
+from edt_core.guidance.segments import SegmentSchedule
 from edt_tools.bag_reader import read_bag
 from edt_tools.costate_plan import first_costate_plan
 from edt_tools.flight import fly

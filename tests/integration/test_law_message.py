@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from edt_guidance.core.law import COSTATE, EQ11, Law
+from edt_core.guidance.law import COSTATE, EQ11, Law
 from edt_guidance.law_message import law_message, law_of_message
 
 from edt_msgs.msg import CurrentLaw

@@ -3,7 +3,7 @@
     edt_msgs <- edt_ros <- edt_sim <- edt_guidance <- edt_tools
 
 edt_ros (the ROS plumbing every node shares) imports no edt_sim, edt_guidance or edt_tools, so the
-nodes of all three can use it; the numerical cores (edt_sim.core, edt_guidance.core) import no ROS
+nodes of all three can use it; the numerical cores (edt_core.physics, edt_core.guidance) import no ROS
 at all (tests/test_core_is_ros_free.py also runs them with ROS blocked). Checked three ways: the
 import statements of every file, the edt_* dependencies of every package.xml (colcon must be able
 to order them: a cycle stops the build), and the edt_ros modules imported with the upper layers
@@ -18,19 +18,21 @@ import pytest
 from python_imports import import_with_blocked, imported_modules, package_modules
 from workspace_layout import ROOT, SRC, package_deps
 
-ORDER = ("edt_msgs", "edt_ros", "edt_sim", "edt_guidance", "edt_tools")
-"""The workspace packages, each depending only on packages before it."""
+ORDER = ("edt_core", "edt_msgs", "edt_ros", "edt_guidance", "edt_sim", "edt_tools")
+"""The workspace packages, each depending only on packages before it, in colcon's order (edt_guidance
+and edt_sim are siblings: LAYERS keeps either from importing the other)."""
 
 LAYERS = {
     # module prefix -> the workspace modules (prefixes) it may import besides its own
-    "edt_ros": ("edt_msgs",),
-    "edt_sim.core": (),
-    "edt_sim": ("edt_msgs", "edt_ros"),
-    "edt_guidance.core": ("edt_sim.core",),
-    "edt_guidance": ("edt_msgs", "edt_ros", "edt_sim"),
-    "edt_tools": ("edt_msgs", "edt_ros", "edt_sim", "edt_guidance"),
+    "edt_core": (),
+    "edt_core.physics": (),
+    "edt_core.guidance": ("edt_core.physics",),
+    "edt_ros": ("edt_msgs", "edt_core"),
+    "edt_sim": ("edt_msgs", "edt_core", "edt_ros"),
+    "edt_guidance": ("edt_msgs", "edt_core", "edt_ros"),
+    "edt_tools": ("edt_msgs", "edt_core", "edt_ros", "edt_sim", "edt_guidance"),
 }
-PYTHON_PACKAGES = ORDER[1:]
+PYTHON_PACKAGES = tuple(p for p in ORDER if p != "edt_msgs")
 
 
 def _within(name: str, prefixes: tuple[str, ...]) -> bool:
@@ -64,8 +66,8 @@ def _crossings(layer: str) -> list[str]:
 def test_every_module_has_its_layer() -> None:
     assert "edt_ros.ros_common" in dict(_modules_of("edt_ros"))
     assert "edt_sim.plant_node" in dict(_modules_of("edt_sim"))
-    assert "edt_sim.core.plant" in dict(_modules_of("edt_sim.core"))
-    assert "edt_guidance.core.planner" in dict(_modules_of("edt_guidance.core"))
+    assert "edt_core.physics.plant" in dict(_modules_of("edt_core.physics"))
+    assert "edt_core.guidance.planner" in dict(_modules_of("edt_core.guidance"))
     assert "edt_tools.recorder_node" in dict(_modules_of("edt_tools"))
 
 
@@ -79,7 +81,7 @@ def test_imports_go_down_the_layers_only(layer: str) -> None:
 def test_package_xml_depends_only_on_lower_packages(package: str) -> None:
     lower = ORDER[: ORDER.index(package)]
     workspace_deps = {key for key in package_deps(package) if key in ORDER}
-    assert workspace_deps, package  # every Python package uses the messages at least
+    assert workspace_deps or package == "edt_core", package  # all but the core use the messages
     assert workspace_deps <= set(lower), f"src/{package}/package.xml: {sorted(workspace_deps - set(lower))}"
 
 
@@ -97,8 +99,10 @@ def test_colcon_orders_the_workspace() -> None:
 def test_edt_ros_imports_without_the_upper_layers() -> None:
     modules = [module for module, _ in _modules_of("edt_ros")]
     report = import_with_blocked(modules, ("edt_sim", "edt_guidance", "edt_tools"), dict(os.environ))
+    # (edt_core and the messages are below it)
     assert report["failures"] == {}, report["failures"]
     assert report["attempts"] == [], report["attempts"]
     assert report["loaded"] == [], report["loaded"]
     assert set(modules) >= {"edt_ros.ros_common", "edt_ros.ros_parameters", "edt_ros.trusted_publishers",
-                            "edt_ros.cdr_fields"}, modules
+                            "edt_ros.cdr_fields", "edt_ros.message_conversions",
+                            "edt_ros.environment_parameters"}, modules

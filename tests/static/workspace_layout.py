@@ -7,7 +7,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
 INSTALL = ROOT / "ros2_ws" / "install"
-PACKAGES = ("edt_msgs", "edt_ros", "edt_sim", "edt_guidance", "edt_tools", "edt_bringup")
+PACKAGES = ("edt_core", "edt_msgs", "edt_ros", "edt_sim", "edt_guidance", "edt_tools", "edt_bringup")
 DEP_TAGS = ("depend", "build_depend", "buildtool_depend", "build_export_depend", "exec_depend",
             "test_depend", "buildtool_export_depend", "doc_depend")
 CONTAINER_INSTALL = "/ws/install/"

@@ -30,23 +30,23 @@ it: finite, its limit at most the vehicle's ``current_limit_a``, physical (each 
 import time
 
 import numpy as np
-from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
-from edt_ros.ros_parameters import ParameterSpec, declare_parameters
-from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
-from edt_sim.core.constants import DEFAULT_MASS_KG
-from edt_sim.core.tether_circuit import BOUND_NAMES
-from edt_sim.environment_parameters import (
+from edt_core.guidance.current_controller import Command, CurrentController
+from edt_core.guidance.j2_targeting import PlantModel
+from edt_core.physics.constants import DEFAULT_MASS_KG
+from edt_core.physics.tether_circuit import BOUND_NAMES
+from edt_ros.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
     environment_from_parameters,
 )
-from edt_sim.message_conversions import elements_vector, stamp_ns, state_vector
+from edt_ros.message_conversions import elements_vector, stamp_ns, state_vector
+from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
+from edt_ros.ros_parameters import ParameterSpec, declare_parameters
+from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from edt_guidance.core.current_controller import Command, CurrentController
-from edt_guidance.core.j2_targeting import PlantModel
 from edt_guidance.law_message import law_of_message
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 

@@ -33,7 +33,23 @@ the elements the guidance re-plans from are those of the boundary step whatever 
 import math
 
 import numpy as np
+from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
+from edt_core.guidance.guidance import Guidance, GuidanceRequest, select_guidance
+from edt_core.guidance.j2_targeting import FREE_INDEX, PlantModel
+from edt_core.guidance.law import Law
+from edt_core.guidance.law_check import LIMIT_RTOL
+from edt_core.guidance.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
+from edt_core.guidance.segments import Target, remaining_change
+from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
+from edt_core.physics.orbit_checks import target_problem
+from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import command_step_and_current
+from edt_ros.environment_parameters import (
+    ENVIRONMENT_PARAMETERS,
+    circuit_from_parameters,
+    environment_from_parameters,
+)
+from edt_ros.message_conversions import elements_vector, stamp_ns, state_vector
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
@@ -50,28 +66,12 @@ from edt_ros.ros_common import (
 )
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from edt_ros.trusted_publishers import PublisherPin, publisher_parameter
-from edt_sim.core.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
-from edt_sim.core.orbit_checks import target_problem
-from edt_sim.core.sim_time import NS_PER_S
-from edt_sim.environment_parameters import (
-    ENVIRONMENT_PARAMETERS,
-    circuit_from_parameters,
-    environment_from_parameters,
-)
-from edt_sim.message_conversions import elements_vector, stamp_ns, state_vector
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
-from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
-from edt_guidance.core.guidance import Guidance, GuidanceRequest, select_guidance
-from edt_guidance.core.j2_targeting import FREE_INDEX, PlantModel
-from edt_guidance.core.law import Law
-from edt_guidance.core.law_check import LIMIT_RTOL
-from edt_guidance.core.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
-from edt_guidance.core.segments import Target, remaining_change
 from edt_guidance.law_message import law_message
 from edt_msgs.action import Transfer
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent

@@ -2,9 +2,9 @@
 flies the one it receives, field for field (``core.law``)."""
 
 import numpy as np
-from edt_sim.core.sim_time import NS_PER_S
+from edt_core.guidance.law import EQ11, Law
+from edt_core.physics.sim_time import NS_PER_S
 
-from edt_guidance.core.law import EQ11, Law
 from edt_msgs.msg import CurrentLaw
 
 

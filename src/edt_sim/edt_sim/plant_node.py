@@ -24,7 +24,17 @@ import math
 import time
 
 from builtin_interfaces.msg import Time
+from edt_core.physics import constants
+from edt_core.physics.elements import elements_from_degrees
+from edt_core.physics.orbit_checks import OrbitFields, orbit_problem
+from edt_core.physics.plant import TetherPlant, Vehicle
+from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import command_step_and_current
+from edt_ros.environment_parameters import (
+    ENVIRONMENT_PARAMETERS,
+    circuit_from_parameters,
+    environment_from_parameters,
+)
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
@@ -33,16 +43,6 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
-from edt_sim.core import constants
-from edt_sim.core.elements import elements_from_degrees
-from edt_sim.core.orbit_checks import OrbitFields, orbit_problem
-from edt_sim.core.plant import TetherPlant, Vehicle
-from edt_sim.core.sim_time import NS_PER_S
-from edt_sim.environment_parameters import (
-    ENVIRONMENT_PARAMETERS,
-    circuit_from_parameters,
-    environment_from_parameters,
-)
 
 PARAMETERS = [
     ParameterSpec("initial_a_km", 6878.0, "Initial semimajor axis [km]", 6478.0, 50000.0, True),

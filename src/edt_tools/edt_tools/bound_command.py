@@ -5,10 +5,10 @@ import math
 import time
 
 import numpy as np
-from edt_guidance.core.j2_targeting import MovingTarget, PlantModel
-from edt_guidance.core.planner import CHANGE_NAMES
-from edt_guidance.core.time_bound import VARIANTS, BoundGrid, TimeBound, time_bound
-from edt_sim.core.plant import TetherPlant
+from edt_core.guidance.j2_targeting import MovingTarget, PlantModel
+from edt_core.guidance.planner import CHANGE_NAMES
+from edt_core.guidance.time_bound import VARIANTS, BoundGrid, TimeBound, time_bound
+from edt_core.physics.plant import TetherPlant
 
 from edt_tools import results
 from edt_tools.cli_arguments import _segments, add_scenario_arguments

@@ -4,8 +4,8 @@ import argparse
 import sys
 from collections.abc import Callable
 
-from edt_guidance.core.planner import GuidanceRequestError
-from edt_guidance.core.segments import SegmentSchedule
+from edt_core.guidance.planner import GuidanceRequestError
+from edt_core.guidance.segments import SegmentSchedule
 
 from edt_tools import results
 from edt_tools.campaign_cli import add_run_arguments, note_nominal

@@ -6,7 +6,7 @@ import dataclasses
 import math
 import sys
 
-from edt_guidance.core.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
+from edt_core.guidance.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
 
 from edt_tools import limits
 from edt_tools.limits import bounded_repr, printable
@@ -98,7 +98,7 @@ def check_flight(scenario: Scenario, segments: int, control_period_s: float | No
     """Refuse, before anything is flown, a flight outside the documented bounds (``limits``): a
     control period against the orbit periods, a planned time of flight or a number of control
     steps too large; a request the guidance cannot serve raises its GuidanceRequestError."""
-    from edt_guidance.core.segments import plan_segment
+    from edt_core.guidance.segments import plan_segment
 
     veh = scenario.vehicle
     if scenario.navigation is not None and control_period_s is None:

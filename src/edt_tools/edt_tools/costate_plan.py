@@ -1,9 +1,9 @@
 """``edt plan --law costate``: the first segment of the costate guidance (costates, bound, duration)."""
 
 import numpy as np
-from edt_guidance.core.costate_guidance import CostatePlan, plan_costate
-from edt_guidance.core.j2_targeting import AwareOptions, MovingTarget, PlantModel
-from edt_sim.core.plant import TetherPlant
+from edt_core.guidance.costate_guidance import CostatePlan, plan_costate
+from edt_core.guidance.j2_targeting import AwareOptions, MovingTarget, PlantModel
+from edt_core.physics.plant import TetherPlant
 
 from edt_tools import results
 from edt_tools.scenario import Scenario

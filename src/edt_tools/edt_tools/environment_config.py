@@ -22,8 +22,8 @@ import datetime as _dt
 import math
 from typing import Any
 
-from edt_sim.core.environment import GRAVITY_NAMES, PLASMA_NAMES, Environment, parse_epoch_utc
-from edt_sim.core.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
+from edt_core.physics.environment import GRAVITY_NAMES, PLASMA_NAMES, Environment, parse_epoch_utc
+from edt_core.physics.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
 
 from edt_tools import limits
 from edt_tools.limits import bounded_repr

@@ -6,8 +6,8 @@ ROS-free objects the nodes run:
 - the truth: ``TetherPlant`` with the scenario's ``vehicle:`` and ``environment:``, and with
   ``navigation:`` the ``NavigationSensor`` between it and the flight software;
 - the flight software, built only from the onboard description (``Scenario.onboard``): a
-  :class:`~edt_guidance.core.guidance.Guidance` (``select_guidance``) and a
-  :class:`~edt_guidance.core.current_controller.CurrentController`.
+  :class:`~edt_core.guidance.guidance.Guidance` (``select_guidance``) and a
+  :class:`~edt_core.guidance.current_controller.CurrentController`.
 
 The graph is the same loop cut at its topics: the plant node steps the plant, the guidance node
 calls ``Guidance.update`` with every elements message, the controller node calls
@@ -25,19 +25,19 @@ import math
 import time
 
 import numpy as np
-from edt_guidance.core.current_controller import CurrentController
-from edt_guidance.core.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
-from edt_guidance.core.j2_targeting import AwareOptions, PlantModel
-from edt_guidance.core.law import Law
-from edt_guidance.core.segments import Target, element_errors
-from edt_guidance.core.terminal import TerminalOptions
-from edt_sim.core import dop853
-from edt_sim.core.elements import cartesian_to_elements, orbit_angles
-from edt_sim.core.navigation import NavigationSensor
-from edt_sim.core.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km
-from edt_sim.core.plant import TetherPlant
-from edt_sim.core.sim_time import NS_PER_S, control_period_ns
-from edt_sim.core.tether_circuit import clip_current, supply_power_w
+from edt_core.guidance.current_controller import CurrentController
+from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
+from edt_core.guidance.j2_targeting import AwareOptions, PlantModel
+from edt_core.guidance.law import Law
+from edt_core.guidance.segments import Target, element_errors
+from edt_core.guidance.terminal import TerminalOptions
+from edt_core.physics import dop853
+from edt_core.physics.elements import cartesian_to_elements, orbit_angles
+from edt_core.physics.navigation import NavigationSensor
+from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km
+from edt_core.physics.plant import TetherPlant
+from edt_core.physics.sim_time import NS_PER_S, control_period_ns
+from edt_core.physics.tether_circuit import clip_current, supply_power_w
 
 from edt_tools import truth_errors
 from edt_tools.flight_result import FlightResult, LawRecord

@@ -11,7 +11,7 @@ import math
 import reprlib
 from typing import Any
 
-from edt_sim.core.constants import MU_EARTH_KM3_S2
+from edt_core.physics.constants import MU_EARTH_KM3_S2
 
 MASS_KG = (1.0, 1.0e6)
 TETHER_LENGTH_KM = (0.01, 1000.0)

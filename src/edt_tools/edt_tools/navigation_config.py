@@ -12,7 +12,7 @@ orbit (``kepler``) or holds it (``hold``). Errors are ValueError naming ``naviga
 
 from typing import Any
 
-from edt_sim.core.navigation import PROPAGATIONS, NavigationConfig
+from edt_core.physics.navigation import PROPAGATIONS, NavigationConfig
 
 from edt_tools.limits import bounded_repr, check_range, finite_number
 

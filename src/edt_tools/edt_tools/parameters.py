@@ -15,8 +15,8 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from edt_sim.core.environment import Environment
-from edt_sim.core.plant import Vehicle
+from edt_core.physics.environment import Environment
+from edt_core.physics.plant import Vehicle
 
 from edt_tools import bounded_yaml
 from edt_tools.scenario import Scenario

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from edt_sim.core.tether_circuit import BOUND_NAMES, BOUND_POWER
+from edt_core.physics.tether_circuit import BOUND_NAMES, BOUND_POWER
 
 from edt_tools.flight_result import FlightResult
 

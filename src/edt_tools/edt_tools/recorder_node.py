@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 import rclpy
+from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
@@ -33,7 +34,6 @@ from edt_ros.ros_common import (
     take_all,
 )
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
-from edt_sim.core.sim_time import NS_PER_S
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rosbags.rosbag2 import StoragePlugin, Writer

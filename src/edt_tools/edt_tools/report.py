@@ -28,8 +28,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from edt_guidance.core.segments import Target, element_errors
-from edt_sim.core.constants import MU_EARTH_KM3_S2
+from edt_core.guidance.segments import Target, element_errors
+from edt_core.physics.constants import MU_EARTH_KM3_S2
 
 from edt_tools import bounded_yaml
 from edt_tools.bag_reader import BagContents, BagError, read_bag

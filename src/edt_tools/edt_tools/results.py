@@ -11,8 +11,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from edt_guidance.core.planner import GuidanceOptions
-from edt_guidance.core.segments import Target
+from edt_core.guidance.planner import GuidanceOptions
+from edt_core.guidance.segments import Target
 
 from edt_tools.scenario import Scenario
 

@@ -33,21 +33,21 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from edt_guidance.core.averaged_matrix import MATRIX_VARIANTS
-from edt_guidance.core.planner import (
+from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
+from edt_core.guidance.planner import (
     GUIDANCE_MODES,
     GuidanceOptions,
     GuidanceRequestError,
     parse_overdrive,
 )
-from edt_guidance.core.segments import Target
-from edt_sim.core.constants import MU_EARTH_KM3_S2
-from edt_sim.core.elements import elements_from_degrees
-from edt_sim.core.environment import Environment
-from edt_sim.core.gravity import j2_secular_rates
-from edt_sim.core.navigation import NavigationConfig
-from edt_sim.core.orbit_checks import OrbitFields, orbit_problem, target_problem
-from edt_sim.core.plant import Vehicle
+from edt_core.guidance.segments import Target
+from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.elements import elements_from_degrees
+from edt_core.physics.environment import Environment
+from edt_core.physics.gravity import j2_secular_rates
+from edt_core.physics.navigation import NavigationConfig
+from edt_core.physics.orbit_checks import OrbitFields, orbit_problem, target_problem
+from edt_core.physics.plant import Vehicle
 
 from edt_tools import bounded_yaml, environment_config, limits, navigation_config
 from edt_tools.dispersions import Dispersions, parse_dispersions

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from edt_sim.core.sim_time import NS_PER_S
+from edt_core.physics.sim_time import NS_PER_S
 
 from edt_tools import goals, results, ros_domains, truth_errors
 from edt_tools.graph_processes import Graph, describe_exit, last_error_line, with_fast_dds_profile

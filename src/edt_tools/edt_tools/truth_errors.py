@@ -8,9 +8,9 @@ elements minus the fixed target (``osculating``). The truth is the scenario's ``
 """
 
 import numpy as np
-from edt_guidance.core.j2_targeting import MovingTarget, PlantModel
-from edt_guidance.core.segments import Target, element_errors
-from edt_sim.core.mean_elements import mean_elements
+from edt_core.guidance.j2_targeting import MovingTarget, PlantModel
+from edt_core.guidance.segments import Target, element_errors
+from edt_core.physics.mean_elements import mean_elements
 
 from edt_tools.scenario import Scenario
 

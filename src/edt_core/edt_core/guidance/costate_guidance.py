@@ -1,0 +1,205 @@
+"""The guidance of the costate law (``costate_law``): costates lambda at each segment boundary.
+
+Each main segment solves, from the measured state, the time-optimal LP of ``time_bound`` for the
+whole remaining change as the precise guidance poses it (the target where it is at the end, the
+vehicle's own J2 drift over the TOF: ``time_bound.pose_change``; T by the fixed point there). The
+LP's duals are the costates: at K = inf the controller flies the band's end with the sign of
+s = lambda . b, the bound's optimum. The rows of the LP (nodal: the e-vector rows through the
+apsidal rotation, ``PosedChange.row_map``) are folded into a 5-vector on the rows of
+``costate_law.instant_rates``. For K finite lambda is scaled so that K = 1 is the linear law that
+peaks at I_max on the grid (K s in A).
+
+Main segments last whole revolutions of 1/(segments left) of the remaining bound; the last main
+one lasts the remaining bound itself; then the precise mode's trims (``plan_aware``: Eq. 11 laws
+shot on the onboard model, whole revolutions) land. Replanning each segment from the state corrects
+what the averaged LP leaves out (the elements' motion, the short-period terms, the grid).
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from edt_core.guidance.j2_targeting import (
+    AwareOptions,
+    AwarePlan,
+    AwareSchedule,
+    MovingTarget,
+    PlantModel,
+    measured_offsets,
+    plan_aware,
+    quantize_s,
+    revolution_time_s,
+    use_nodal,
+    whole_revolutions,
+)
+from edt_core.guidance.time_bound import (
+    DAY_S,
+    BoundGrid,
+    VariantBound,
+    least_tof,
+    pose_change,
+    targeted_indices,
+)
+from edt_core.physics.mean_elements import mean_elements
+
+COSTATE_GRID: BoundGrid = BoundGrid(n_u=96, n_theta=16)
+"""The grid of the segments' LP (``time_bound``'s default)."""
+
+
+@dataclass(frozen=True)
+class CostatePlan:
+    """One main segment flown with the costate law (the attributes the flight loop reads of an
+    ``AwarePlan``)."""
+
+    index: int
+    costates: np.ndarray
+    """lambda on the rows of ``costate_law.instant_rates`` (nodal or not: ``nodal``)."""
+    gain: float
+    """K: inf the bang-bang, finite clip(K lambda . b)."""
+    nodal: bool
+    tof_s: float
+    """The remaining bound: the least TOF of the remaining change [s]."""
+    duration_s: float
+    revolutions: int
+    mean_start: np.ndarray
+    kind: str = "main"
+    law: str = "costate"
+    power_overdrive: float = 1.0
+    x_a: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    """No Eq. 11 law (zeros; the law record's slot)."""
+
+
+def folded_costates(bound: VariantBound, keep: tuple[int, ...], current_limit_a: float,
+                    gain: float) -> np.ndarray:
+    """The LP's duals on the rows of ``instant_rates``: s = lambda . (row_map b) on the kept rows is
+    (row_map[keep]^T lambda) . b. K finite: scaled so that max |lambda . b| on the grid is I_max."""
+    lam = bound.posed.row_map[list(keep)].T @ bound.costates
+    if math.isinf(gain):
+        return lam
+    peak = float(np.max(np.abs(bound.switching) / bound.rates.share))
+    return lam * (current_limit_a / peak) if peak > 0.0 else lam
+
+
+@dataclass(frozen=True)
+class GainSolution:
+    """The finite-K law solved on the LP's grid: costates (``instant_rates`` rows, scaled so that
+    K s is the current in A) and the TOF at which its averaged rates reach the change."""
+
+    costates: np.ndarray
+    tof_s: float
+    iterations: int
+
+
+MAX_LOG_TOF_STEP: float = 0.3
+"""Largest change of log T in one Newton step of :func:`solve_finite_gain` [-]."""
+
+
+def _safe_residual(residual, z: np.ndarray) -> np.ndarray:
+    """``residual(z)``, or inf where the posed change cannot be evaluated (a T far off)."""
+    try:
+        f = residual(z)
+    except (ValueError, OverflowError, ZeroDivisionError):
+        return np.full(z.size, math.inf)
+    return f if np.all(np.isfinite(f)) else np.full(z.size, math.inf)
+
+
+def solve_finite_gain(bound: VariantBound, keep: tuple[int, ...], mean: np.ndarray, t_s: float,
+                      target: MovingTarget, model: PlantModel, nodal: bool, gain: float,
+                      tol: float = 1e-10, iterations: int = 40) -> GainSolution:
+    """Newton on (lambda, T) so that T times the grid average of clip(K I_max s / max|s|) into the
+    band reaches the change Delta(T) as posed (``pose_change``), lambda . Delta(T) = 1 fixing its
+    scale; from the LP's duals and T (the bang-bang's optimum). The rates are the LP's grid at its
+    mid-transfer elements; the finite-difference Jacobian is exact enough for the piecewise-smooth
+    average of the clipped law; damped (the residual falls each step, log T moves at most
+    ``MAX_LOG_TOF_STEP``). Falls back to the LP's duals if Newton does not converge."""
+    rows = list(keep)
+    grid = bound.rates
+    b_unit = grid.rates / grid.share[..., None]
+
+    def delta(tof_s: float) -> np.ndarray:
+        return pose_change(mean, t_s, target, model, tof_s, keep, nodal).delta[rows]
+
+    def lam5(lam: np.ndarray) -> np.ndarray:
+        return bound.posed.row_map[rows].T @ lam
+
+    def residual(z: np.ndarray) -> np.ndarray:
+        lam, tof = z[:-1], math.exp(z[-1])
+        s = b_unit @ lam5(lam)
+        peak = float(np.max(np.abs(s)))
+        current = np.clip(gain * model.current_limit_a * s / peak, grid.lo_a, grid.hi_a)
+        rates = bound.posed.row_map @ np.einsum("jkc,jk->c", grid.rates, current)
+        d = delta(tof)
+        return np.append(tof * rates[rows] - d, lam @ d - 1.0) / np.append(np.abs(d) + 1e-300, 1.0)
+
+    z = np.append(bound.costates, math.log(bound.tof_s * (1.0 + 1.0 / gain)))
+    f = residual(z)
+    for iteration in range(1, iterations + 1):
+        jac = np.empty((z.size, z.size))
+        for col in range(z.size):
+            step = 1e-6 * max(abs(z[col]), 1e-3 if col == z.size - 1 else float(np.max(np.abs(z[:-1]))))
+            probe = z.copy()
+            probe[col] += step
+            jac[:, col] = (residual(probe) - f) / step
+        step = np.linalg.lstsq(jac, -f, rcond=None)[0]
+        step *= min(1.0, MAX_LOG_TOF_STEP / max(abs(step[-1]), 1e-300))
+        for _ in range(12):  # damped: the residual must fall
+            trial = _safe_residual(residual, z + step)
+            if float(np.max(np.abs(trial))) < float(np.max(np.abs(f))):
+                break
+            step *= 0.5
+        else:
+            break
+        z, f = z + step, trial
+        if float(np.max(np.abs(f))) <= tol:
+            lam = lam5(z[:-1])
+            peak = float(np.max(np.abs(b_unit @ lam)))
+            return GainSolution(lam * (model.current_limit_a / peak), math.exp(z[-1]), iteration)
+    return GainSolution(folded_costates(bound, keep, model.current_limit_a, gain), bound.tof_s, 0)
+
+
+def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
+                 target: MovingTarget, model: PlantModel, options: AwareOptions, gain: float,
+                 control_period_s: float | None = None, tof_guess_s: float = 10.0 * DAY_S,
+                 grid: BoundGrid = COSTATE_GRID) -> CostatePlan:
+    """Main segment ``index`` (of ``main_segments``) from the inertial ``state`` at ``t_s``."""
+    mean = mean_elements(state, t_s, model.params, model.env)
+    model = measured_offsets(state, t_s, model, mean)
+    nodal = use_nodal(mean, target, options)
+    keep = targeted_indices(mean, t_s, target, model, options.free, nodal)
+    bound = least_tof(mean, t_s, target, model, keep, nodal, grid, True, True, tof_guess_s)
+    if math.isinf(gain):
+        costates, tof = folded_costates(bound, keep, model.current_limit_a, gain), bound.tof_s
+    else:
+        sol = solve_finite_gain(bound, keep, mean, t_s, target, model, nodal, gain)
+        costates, tof = sol.costates, sol.tof_s
+    remaining = main_segments - index
+    if remaining > 1:
+        revs = whole_revolutions(tof / remaining, mean, model, options)
+        a_rate = bound.posed.delta[0] / bound.tof_s
+        duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+    else:
+        revs = 0
+        duration = quantize_s(tof, control_period_s)
+    return CostatePlan(index, costates, gain, nodal, tof, duration, revs, mean)
+
+
+class CostateSchedule(AwareSchedule):
+    """:class:`AwareSchedule` whose main segments fly the costate law; the trims stay Eq. 11."""
+
+    def __init__(self, target: MovingTarget, segments: int, model: PlantModel, gain: float,
+                 options: AwareOptions, control_period_s: float | None = None) -> None:
+        super().__init__(target, segments, model, options, control_period_s)
+        self.gain = gain
+
+    def _plan(self, index: int, state: np.ndarray, t_s: float) -> CostatePlan | AwarePlan:
+        previous = self.plan
+        if index < self.segments:
+            guess = 10.0 * DAY_S if previous is None else max(previous.tof_s - previous.duration_s,
+                                                               previous.duration_s)
+            return plan_costate(index, self.segments, state, t_s, self.target, self.model,
+                                self.options, self.gain, self.control_period_s, guess)
+        # the precise landing: the current-off mean after a costate segment, as after a trim
+        last = previous if isinstance(previous, AwarePlan) else None
+        return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
+                          self.control_period_s, strict=False, previous=last)

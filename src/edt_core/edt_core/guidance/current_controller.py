@@ -1,0 +1,148 @@
+"""The current controller: the law in hand plus the measured state and the limits in, a command out.
+
+The one algorithm the controller node and every in-process flight run each control step (the
+node converts messages to these arguments and the :class:`Command` back):
+
+- an Eq. 11 law: its value at the predicted middle of the control period held over the period
+  (``current_law.sampled_current_a``, times the law's overdrive K and clipped to its limit), or the
+  environment-aware scheme's mean-perigee form (``j2_targeting.sampled_mean_perigee_law_a``);
+- a costate law: clip(K lambda . b) within the band of both limits at the step's state on the
+  onboard field (``costate_law.costate_current_a``);
+- then the command is clipped into the interval feasible under both |I| <= I_limit and the supply's
+  peak power P = I (I R - V_emf) <= P_max (``tether_circuit.clip_current``), with V_emf of the
+  onboard field model at the measured state: the controller never sees the truth.
+
+A step the law in hand does not cover waits for the next law (:meth:`CurrentController.answer`
+gives None); once the law is declared lost (:meth:`lose_law`, the node's watchdog after
+``law_timeout_s`` of wall time) a waiting step is answered with 0 A (:meth:`coast`). A law is
+taken only if ``law_check`` passes it. Units: s, ns, A, V, W, km, km/s, rad.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from edt_core.guidance.costate_law import band_bound, costate_current_a
+from edt_core.guidance.current_law import sampled_current_a
+from edt_core.guidance.j2_targeting import PlantModel, sampled_mean_perigee_law_a
+from edt_core.guidance.law import COSTATE, LAW_KINDS, Law
+from edt_core.guidance.law_check import law_problem
+from edt_core.physics.environment import emf_and_field
+from edt_core.physics.sim_time import NS_PER_S
+from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, clip_current, supply_power_w
+
+
+@dataclass(frozen=True)
+class Command:
+    """One control period's command and the circuit figures it was clipped with."""
+
+    current_a: float
+    """Current to hold over the control period [A]."""
+    unclipped_current_a: float
+    """The law's value before the limits [A]."""
+    emf_v: float
+    """V_emf of the onboard field model at the measured state [V] (0 if not evaluated)."""
+    power_w: float
+    """Supply power at that V_emf, P = I (I R - V_emf) [W]."""
+    bound: int
+    """Which limit set the current (``tether_circuit.BOUND_*``)."""
+    law_active: bool = True
+    """False for the 0 A of a coast after the law was lost."""
+
+    @property
+    def saturated(self) -> bool:
+        return self.bound != BOUND_NONE
+
+
+COAST = Command(0.0, 0.0, 0.0, 0.0, BOUND_NONE, law_active=False)
+"""The command of a step flown without a law (law lost)."""
+
+
+class CurrentController:
+    """Evaluates the law in hand against the limits of the onboard ``model``.
+
+    ``vehicle_limit_a``: a law whose limit exceeds it is refused. ``with_emf`` False skips V_emf
+    where no power limit needs it (the paper's ideal plant: the figures are then 0)."""
+
+    def __init__(self, model: PlantModel, vehicle_limit_a: float, with_emf: bool = True) -> None:
+        self.model = model
+        self.resistance_ohm = model.resistance_ohm
+        self.power_limit_w = model.power_limit_w
+        self.vehicle_limit_a = vehicle_limit_a
+        self.with_emf = with_emf or math.isfinite(model.power_limit_w)
+        self.law: Law | None = None
+        self.law_lost = False
+        self.refused_laws = 0
+
+    def law_problem(self, law: Law) -> str | None:
+        """Why ``law`` must not be flown ('field: reason'), or None."""
+        if law.law_kind not in LAW_KINDS:
+            return f"law_kind: must be one of {', '.join(LAW_KINDS)}, got {law.law_kind!r}"
+        if law.law_kind == COSTATE:
+            costates = np.asarray(law.costates, dtype=float)
+            if costates.shape != (5,):
+                return f"costates: must have 5 rows, got {costates.size}"
+            if not np.all(np.isfinite(costates)):
+                return f"costates: must be finite, got {costates.tolist()}"
+        return law_problem(law.x_a, law.current_limit_a, law.duration_s, law.overdrive,
+                           self.vehicle_limit_a)
+
+    def take(self, law: Law | None) -> str | None:
+        """Fly ``law`` from now (None: no transfer, no answers); the refusal's reason, or None."""
+        if law is not None:
+            problem = self.law_problem(law)
+            if problem is not None:
+                self.refused_laws += 1
+                return problem
+        self.law = law
+        self.law_lost = False
+        return None
+
+    def lose_law(self) -> None:
+        """No next law came in time (guidance lost): waiting steps are answered with 0 A."""
+        self.law_lost = True
+
+    def answer(self, t_ns: int, state: np.ndarray, elements: np.ndarray, control_period_s: float,
+               coast: bool = False) -> Command | None:
+        """The command of the step at ``t_ns``, or None while it waits for a law (no transfer, or
+        past the segment's end; with ``coast`` and the law lost: :data:`COAST`)."""
+        law = self.law
+        if law is None:
+            return None
+        if law.covers(t_ns):
+            return self.command(law, t_ns, state, elements, control_period_s)
+        return COAST if self.law_lost and coast else None
+
+    def command(self, law: Law, t_ns: int, state: np.ndarray, elements: np.ndarray,
+                control_period_s: float) -> Command:
+        """The command of ``law`` for the control period starting at ``t_ns`` at the measured
+        inertial ``state`` [km, km/s] and osculating ``elements``."""
+        t_s = t_ns / NS_PER_S
+        limit = law.current_limit_a
+        r_ohm, p_max = self.resistance_ohm, self.power_limit_w
+        if law.law_kind == COSTATE:
+            model = self.model
+            unclipped, _s, emf = costate_current_a(law.costates, law.overdrive, state, t_s, model.params,
+                                                   model.env, r_ohm, limit, p_max, law.costate_nodal)
+            current, _ = clip_current(unclipped, emf, r_ohm, limit, p_max)
+            bound = band_bound(current, emf, r_ohm, limit, p_max)
+        else:
+            if law.mean_perigee:
+                command, unclipped = sampled_mean_perigee_law_a(
+                    law.x_a, elements, t_s, control_period_s, limit, law.argp_ref_rad,
+                    law.argp_rate_rad_s, law.t_start_s)
+            else:
+                command, unclipped = sampled_current_a(law.x_a, elements, control_period_s, limit,
+                                                       law.overdrive)
+            emf = self.emf_v(t_s, state) if self.with_emf else 0.0
+            current, bound = clip_current(command, emf, r_ohm, limit, p_max)
+            if bound == BOUND_NONE and current != unclipped:
+                bound = BOUND_CURRENT  # the law's own clip to its limit
+        current = float(current)
+        return Command(current, float(unclipped), float(emf), float(supply_power_w(current, emf, r_ohm)),
+                       int(bound))
+
+    def emf_v(self, t_s: float, state: np.ndarray) -> float:
+        """V_emf of the onboard field model at ``state`` [V]."""
+        return float(emf_and_field(state, t_s, self.model.params, self.model.env)[0])

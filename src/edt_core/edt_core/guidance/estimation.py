@@ -1,0 +1,133 @@
+"""Onboard estimation of the mean elements from noisy navigation fixes (a batch fit over a
+revolution).
+
+One fix gives mean elements with the full navigation noise (GPS-grade 0.05 m/s is ~0.1 km of a).
+The mean elements are the osculating ones averaged over a draconic revolution
+(``mean_elements``); here that average is taken over the *measured* fixes of the last revolution
+instead of over a propagated orbit: each fix's osculating (a, e cos omega, e sin omega, i, Omega)
+is moved to the estimation time with the known secular rates (J2's drift of Omega and omega), and a
+constant plus the revolution's harmonics (plus a straight line if a tether law was flown: its
+secular change, free elements included, is fitted, not assumed) is fitted to the moved values by
+least squares (the constant is the mean). The
+noise of N independent fixes averages down as 1/sqrt(N); the J2 short-period terms average out
+over the whole revolution as in ``mean_elements``.
+
+The planner works from an inertial state, so :func:`estimated_state` turns the estimate into one:
+the latest fix with its elements shifted by the estimate minus that fix's own mean elements (the
+mean-from-osculating map is the identity to first order), so that its mean elements are the
+estimate. Units: km, s, rad.
+"""
+
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from edt_core.guidance.j2_targeting import (
+    AwarePlan,
+    PlantModel,
+    draconic_period_s,
+    law_vector,
+    measured_offsets,
+)
+from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian, wrap_2pi
+from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
+from edt_core.physics.navigation import Fix
+
+
+def _nonsingular(state: np.ndarray, mu: float) -> tuple[np.ndarray, float]:
+    """(a, e cos omega, e sin omega, i, Omega) and u of an inertial state."""
+    el = cartesian_to_elements(state[:3], state[3:], mu)
+    return np.array([el[0], el[1] * math.cos(el[4]), el[1] * math.sin(el[4]), el[2], el[3]]), el[4] + el[5]
+
+
+def _classical(ns: np.ndarray) -> np.ndarray:
+    """[a, e, i, Omega, omega] of (a, e cos omega, e sin omega, i, Omega)."""
+    return np.array([ns[0], math.hypot(ns[1], ns[2]), ns[3], wrap_2pi(ns[4]),
+                     wrap_2pi(math.atan2(ns[2], ns[1]))])
+
+
+HARMONICS: int = 4
+"""Harmonics of the revolution fitted beside the mean (J2's short-period terms are at 1 to 3) [-]."""
+
+
+def window_mean(fixes: Sequence[Fix], t_s: float, mu: float, period_s: float, raan_rate_rad_s: float = 0.0,
+                argp_rate_rad_s: float = 0.0, trend: bool = False) -> np.ndarray:
+    """The mean elements [a, e, i, Omega, omega] at ``t_s``: a least-squares fit of the fixes'
+    osculating non-singular elements (a, e cos omega, e sin omega, i, Omega), each moved from its
+    time to ``t_s`` with J2's secular rates (``raan_rate_rad_s``, ``argp_rate_rad_s``), by a
+    constant plus :data:`HARMONICS` harmonics of the draconic ``period_s`` (and, with ``trend``,
+    a straight line in time: a tether's law was flown, whose secular change is fitted, not
+    assumed). The constant is the average over a revolution (the mean) at ``t_s`` also where the
+    fixes do not fill whole revolutions exactly or some were lost; the trend doubles its noise
+    sigma. The fixes should span one revolution or more."""
+    if len(fixes) < 2 * HARMONICS + 2:
+        raise ValueError(f"fixes: need at least {2 * HARMONICS + 2}, got {len(fixes)}")
+    rows = np.empty((len(fixes), 5))
+    times = np.empty(len(fixes))
+    for k, fix in enumerate(fixes):
+        ns, _ = _nonsingular(fix.state, mu)
+        dt = t_s - fix.t_s
+        turn = argp_rate_rad_s * dt
+        c, s = math.cos(turn), math.sin(turn)
+        ns[1], ns[2] = c * ns[1] - s * ns[2], s * ns[1] + c * ns[2]
+        ns[4] += raan_rate_rad_s * dt
+        rows[k] = ns
+        times[k] = fix.t_s
+    rows[:, 4] = rows[0, 4] + np.remainder(rows[:, 4] - rows[0, 4] + math.pi, 2.0 * math.pi) - math.pi
+    phase = 2.0 * math.pi * (times - t_s) / period_s
+    design = np.column_stack([np.ones_like(phase)] + ([phase] if trend else [])
+                             + [f(k * phase) for k in range(1, HARMONICS + 1) for f in (np.cos, np.sin)])
+    coefficients = np.linalg.lstsq(design, rows, rcond=None)[0]
+    return _classical(coefficients[0])
+
+
+def estimated_state(latest: np.ndarray, estimate: np.ndarray, mu: float,
+                    mean_of: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+    """The inertial state whose mean elements (``mean_of``, [a, e, i, Omega, omega, ...]) are
+    ``estimate`` [a, e, i, Omega, omega]: ``latest`` with its osculating non-singular elements
+    shifted by the estimate minus ``mean_of(latest)``, its argument of latitude kept."""
+    ns, u = _nonsingular(np.asarray(latest, dtype=float), mu)
+    own = np.asarray(mean_of(latest), dtype=float)
+    ns_est = np.array([estimate[0], estimate[1] * math.cos(estimate[4]), estimate[1] * math.sin(estimate[4]),
+                       estimate[2], estimate[3]])
+    ns_own = np.array([own[0], own[1] * math.cos(own[4]), own[1] * math.sin(own[4]), own[2], own[3]])
+    shift = ns_est - ns_own
+    shift[4] = math.remainder(shift[4], 2.0 * math.pi)
+    shifted = _classical(ns + shift)
+    elements = np.array([*shifted, wrap_2pi(u - shifted[4])])
+    r, v = elements_to_cartesian(elements, mu)
+    return np.concatenate([r, v])
+
+
+def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: PlantModel,
+                   previous: AwarePlan | None) -> np.ndarray:
+    """The state the planner is given at a segment start at ``t_s``: ``latest`` (the measured state
+    now) carrying the mean elements fitted (:func:`window_mean`) to the fixes of the last
+    revolution (after a coast: of the whole coast), with the J2 drift removed and, if the
+    ``previous`` plan flew a law, its secular change fitted. Too few fixes (the first segment):
+    ``latest`` as it is."""
+    mu = float(model.params[0])
+    osc = cartesian_to_elements(np.asarray(latest[:3], dtype=float), np.asarray(latest[3:], dtype=float), mu)
+    period_s = draconic_period_s(osc, model)
+    previous = previous if isinstance(previous, AwarePlan) else None
+    window_s = previous.duration_s if previous is not None and previous.kind == "coast" else period_s
+    window = [f for f in fixes if t_s - window_s - 1e-9 <= f.t_s <= t_s + 1e-9]
+    if len(window) < 2 * HARMONICS + 2:
+        return np.array(latest, dtype=float)
+    flown = previous is not None and previous.kind in ("main", "trim")
+    if flown:  # the fit under a law is the mean under it (its short-period response included)
+        def mean_of(state: np.ndarray) -> np.ndarray:
+            return mean_elements_under_law(state, t_s, model.params, model.env, law_vector(previous))
+    else:
+        def mean_of(state: np.ndarray) -> np.ndarray:
+            return mean_elements(state, t_s, model.params, model.env)
+    # the drift is removed with the rates at the mean elements (the osculating a is km off: 0.5 %
+    # of the rates) and, once, with the measured ones (first order misses 1e-3 deg/day of Omega,
+    # 1e-4 deg over a three-revolution window): first estimate, then refit
+    raan_rate, argp_rate, _ = model.j2_rates(osc[0], osc[1], osc[2])
+    estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, flown)
+    measured = measured_offsets(estimated_state(latest, estimate, mu, mean_of), t_s, model)
+    raan_rate, argp_rate, _ = measured.j2_rates(estimate[0], estimate[1], estimate[2])
+    estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, flown)
+    return estimated_state(latest, estimate, mu, mean_of)

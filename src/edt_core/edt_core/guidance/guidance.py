@@ -1,0 +1,247 @@
+"""The guidance: one interface for every scheme, and the one place that picks a scheme for a request.
+
+A :class:`Guidance` starts from a goal (a :class:`GuidanceRequest`) and the flight software's model
+(``j2_targeting.PlantModel``, built from the onboard description, never from the plant); at each
+:meth:`~Guidance.update` with the measured state it returns a new :class:`~law.Law` or None; it says
+when it is ``finished``; and it gives what it believes of the result (:meth:`~Guidance.believed`).
+Two implementations cover the four schemes:
+
+- :class:`SegmentGuidance`: the paper's scheme of Fig. 2 and the precise scheme on the paper's ideal
+  model (``segments.SegmentSchedule``, osculating elements, a fixed target). On a field that
+  points the other way from the paper's dipole (IGRF) the laws are flown negated
+  (``environment.field_polarity``).
+- :class:`AwareGuidance`: the environment-aware scheme (``j2_targeting.AwareSchedule``: mean
+  elements, the J2-drifting target, the field- and power-aware laws), its costate-law main segments
+  (``costate_guidance.CostateSchedule``) and, with navigation, its closed-loop terminal phase
+  (``terminal.TerminalSchedule``) fed the mean elements estimated from the fixes of the last
+  revolution (``estimation.estimate_state``).
+
+:func:`select_guidance` decides which one a request gets; ``edt simulate``, the guidance node and
+the campaigns all call it. Units: s, ns, km, rad, A.
+"""
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from edt_core.guidance.costate_guidance import CostatePlan, CostateSchedule
+from edt_core.guidance.estimation import estimate_state
+from edt_core.guidance.j2_targeting import (
+    AwareOptions,
+    AwarePlan,
+    AwareSchedule,
+    MovingTarget,
+    PlantModel,
+)
+from edt_core.guidance.law import COSTATE, Law
+from edt_core.guidance.planner import GuidanceOptions
+from edt_core.guidance.segments import SegmentSchedule, Target, element_errors
+from edt_core.guidance.terminal import TerminalOptions, TerminalSchedule
+from edt_core.physics.environment import Environment, field_polarity
+from edt_core.physics.mean_elements import mean_elements
+from edt_core.physics.navigation import Fix
+from edt_core.physics.sim_time import NS_PER_S
+
+MEAN, OSCULATING = "mean", "osculating"
+"""What a guidance's errors compare (``Transfer.Result.error_kind``)."""
+
+
+@dataclass(frozen=True)
+class GuidanceRequest:
+    """A transfer as the flight software is asked for it."""
+
+    target: Target
+    """Target elements [a_km, e, i, Omega, omega] at ``epoch_s`` (fixed, or drifting with J2)."""
+    segments: int
+    options: GuidanceOptions = GuidanceOptions()
+    free: tuple[str, ...] = ()
+    """Target elements left free (environment-aware scheme): a subset of ('argp', 'raan')."""
+    navigation: bool = False
+    """The measured state is noisy: estimate the mean elements, end with the terminal phase."""
+    epoch_s: float = 0.0
+    """Sim time the request starts at [s]."""
+    aware_options: AwareOptions | None = None
+    """Tuning of the environment-aware scheme (None: the defaults, with ``free``)."""
+    terminal: TerminalOptions | None = None
+    """Tuning of the terminal phase (None: the defaults)."""
+
+
+@dataclass
+class Belief:
+    """What the guidance believes at the end: its errors on its own model and its figures."""
+
+    error_kind: str
+    errors: np.ndarray
+    """Believed final minus target [a, e, i, Omega, omega] (angles in (-pi, pi])."""
+    figures: dict = field(default_factory=dict)
+    """The scheme's own figures (terminal trims, convergence, estimated-error history)."""
+
+
+class Guidance(Protocol):
+    """The interface of every guidance scheme."""
+
+    target: Target
+    law: Law | None
+    """The law in hand (None before the first update)."""
+    laws: list[Law]
+    """Every law handed out, in order."""
+
+    @property
+    def finished(self) -> bool: ...
+
+    def update(self, t_ns: int, state: np.ndarray, elements: np.ndarray,
+               fix: Fix | None = None) -> Law | None:
+        """The new law if a segment starts at ``t_ns`` (None otherwise), from the measured inertial
+        ``state`` [km, km/s] and osculating ``elements``; ``fix``: the new navigation fix taken
+        at this update, if any (the estimator keeps it)."""
+        ...
+
+    def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief: ...
+
+
+def is_paper_model(environment: Environment, power_limit_w: float) -> bool:
+    """True if the flight software's model is the paper's (point gravity, aligned dipole, no power
+    limit): the segment scheme flies it as the paper does."""
+    return environment.is_ideal and math.isinf(power_limit_w)
+
+
+def needs_aware_guidance(request: GuidanceRequest, environment: Environment, power_limit_w: float) -> bool:
+    """A precise request is flown by the environment-aware scheme unless the model is the paper's
+    and the request needs nothing of it (free elements, the costate law, estimation)."""
+    return request.options.mode == "precise" and (
+        not is_paper_model(environment, power_limit_w) or bool(request.free)
+        or request.options.law == COSTATE or request.navigation)
+
+
+def select_guidance(request: GuidanceRequest, model: PlantModel, environment: Environment,
+                    control_period_s: float | None, mass_kg: float, tether_length_km: float,
+                    initial_a_km: float) -> "SegmentGuidance | AwareGuidance":
+    """The guidance scheme a request gets on the onboard model (``environment`` and ``model`` from
+    the onboard description; ``initial_a_km`` sizes the estimator's memory)."""
+    if needs_aware_guidance(request, environment, model.power_limit_w):
+        target = MovingTarget(np.asarray(request.target.elements, dtype=float),
+                              drift=environment.gravity == "j2", epoch_s=request.epoch_s)
+        options = request.aware_options or AwareOptions(free=request.free,
+                                                        grid_step_rad=request.options.grid_step_rad)
+        if request.options.law == COSTATE:
+            schedule = CostateSchedule(target, request.segments, model, request.options.overdrive,
+                                       options, control_period_s)
+        elif request.navigation:
+            schedule = TerminalSchedule(target, request.segments, model, options, control_period_s,
+                                        request.terminal or TerminalOptions())
+        else:
+            schedule = AwareSchedule(target, request.segments, model, options, control_period_s)
+        memory_s = 0.0
+        if request.navigation:
+            revolutions = max((request.terminal or TerminalOptions()).coast_revolutions, 1)
+            a_km = max(initial_a_km, float(request.target.elements[0]))
+            memory_s = 1.2 * 2.0 * math.pi * math.sqrt(a_km**3 / float(model.params[0])) * revolutions
+        return AwareGuidance(schedule, estimate=request.navigation, memory_s=memory_s)
+    schedule = SegmentSchedule(request.target, request.segments, model.current_limit_a, mass_kg,
+                               tether_length_km, request.options, control_period_s=control_period_s)
+    return SegmentGuidance(schedule, field_polarity(model.params, model.env))
+
+
+class SegmentGuidance:
+    """The paper's scheme (and the precise one on the paper's model): ``SegmentSchedule``'s laws,
+    times the field's polarity."""
+
+    def __init__(self, schedule: SegmentSchedule, polarity: float = 1.0) -> None:
+        self.schedule = schedule
+        self.polarity = polarity
+        """Sign of the flown X against the planned one (``environment.field_polarity``)."""
+        self.target = schedule.target
+        self.law: Law | None = None
+        self.laws: list[Law] = []
+
+    @property
+    def finished(self) -> bool:
+        return self.schedule.finished
+
+    def update(self, t_ns: int, state: np.ndarray, elements: np.ndarray,
+               fix: Fix | None = None) -> Law | None:
+        plan = self.schedule.update(t_ns, elements)
+        if plan is None:
+            return None
+        sol = plan.solution
+        x_a = sol.x_a if self.polarity == 1.0 else self.polarity * sol.x_a
+        self.law = Law(plan.index, plan.count, t_ns, plan.duration_s, sol.tof_s, x_a,
+                       self.schedule.current_limit_a, plan.overdrive, plan.kind,
+                       planned_max_abs_current_a=sol.max_abs_current_a)
+        self.laws.append(self.law)
+        return self.law
+
+    def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief:
+        return Belief(OSCULATING, element_errors(np.asarray(elements, dtype=float), self.target))
+
+
+class AwareGuidance:
+    """The environment-aware scheme (and its costate and terminal variants) on ``schedule``;
+    ``estimate``: plan from the mean elements estimated from the fixes kept ``memory_s``."""
+
+    def __init__(self, schedule: AwareSchedule, estimate: bool = False, memory_s: float = 0.0) -> None:
+        self.schedule = schedule
+        self.model = schedule.model
+        self.moving_target = schedule.target
+        self.target = Target(np.asarray(schedule.target.elements, dtype=float))
+        self.estimate = estimate
+        self.memory_s = memory_s
+        self.fixes: deque[Fix] = deque()
+        self.count = schedule.segments + schedule.options.trims
+        self.law: Law | None = None
+        self.laws: list[Law] = []
+
+    @property
+    def finished(self) -> bool:
+        return self.schedule.finished
+
+    def remember(self, fix: Fix) -> None:
+        self.fixes.append(fix)
+        while self.fixes and self.fixes[0].t_s < fix.t_s - self.memory_s:
+            self.fixes.popleft()
+
+    def planning_state(self, t_ns: int, state: np.ndarray) -> np.ndarray:
+        """The state the scheme plans from: the measured one, or with estimation the one carrying
+        the estimated mean elements."""
+        if not self.estimate:
+            return state
+        return estimate_state(self.fixes, t_ns / NS_PER_S, state, self.model, self.schedule.plan)
+
+    def update(self, t_ns: int, state: np.ndarray, elements: np.ndarray,
+               fix: Fix | None = None) -> Law | None:
+        if fix is not None:
+            self.remember(fix)
+        sch = self.schedule
+        at_boundary = sch.plan is None or t_ns >= sch.end_ns
+        plan = sch.update(t_ns, self.planning_state(t_ns, state) if at_boundary else state)
+        if plan is None:
+            return None
+        self.law = self.law_of(plan, t_ns)
+        self.laws.append(self.law)
+        return self.law
+
+    def law_of(self, plan: AwarePlan | CostatePlan, t_ns: int) -> Law:
+        limit = self.model.current_limit_a
+        if isinstance(plan, CostatePlan):
+            return Law(plan.index, self.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit,
+                       float(plan.gain), plan.kind, COSTATE, costates=np.asarray(plan.costates, dtype=float),
+                       costate_nodal=bool(plan.nodal), power_overdrive=float(plan.power_overdrive))
+        return Law(plan.index, self.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit, 1.0,
+                   plan.kind, mean_perigee=True, argp_ref_rad=float(plan.argp_ref_rad),
+                   argp_rate_rad_s=float(plan.argp_rate_rad_s), power_overdrive=float(plan.power_overdrive))
+
+    def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief:
+        """Its (estimated) mean elements minus the target where it has drifted to at ``t_ns``."""
+        t_s = t_ns / NS_PER_S
+        believed_state = self.planning_state(t_ns, np.asarray(state, dtype=float))
+        mean = mean_elements(believed_state, t_s, self.model.params, self.model.env)
+        errors = element_errors(mean, Target(self.moving_target.at(t_s, self.model)))
+        figures: dict = {}
+        sch = self.schedule
+        if isinstance(sch, TerminalSchedule):
+            figures = {"terminal_trims": sch.terminal_trims, "converged": sch.converged,
+                       "estimated_error_history": list(sch.history)}
+        return Belief(MEAN, errors, figures)

@@ -1,0 +1,67 @@
+"""The law in hand: what the guidance hands the current controller for one segment.
+
+One type for every guidance (the paper's and the precise scheme's Eq. 11 laws, the
+environment-aware scheme's mean-perigee laws, the costate law), so that the controller, the
+in-process flight and the ``CurrentLaw`` message carry the same fields (``edt_ros`` converts it
+to and from the message field for field). Units: s, ns, A, rad.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from edt_core.physics.sim_time import NS_PER_S
+
+EQ11, COSTATE = "eq11", "costate"
+LAW_KINDS = (EQ11, COSTATE)
+
+
+@dataclass(frozen=True)
+class Law:
+    """One segment's current law, valid from ``start_ns`` for ``duration_s``."""
+
+    index: int
+    """Segment index (main segments first, then the trims) [-]."""
+    count: int
+    """Segments planned in all (main and trims) [-]."""
+    start_ns: int
+    """Sim time the segment starts at [ns]."""
+    duration_s: float
+    """Planned duration of the segment [s]."""
+    tof_s: float
+    """Remaining time of flight of the solution this law belongs to [s]."""
+    x_a: np.ndarray
+    """X1..X5 of Eq. 11 [A] (zeros for a costate law)."""
+    current_limit_a: float
+    """The limit the law is clipped to [A]."""
+    overdrive: float = 1.0
+    """K of clip(K law) (Eq. 11 laws), or the costate law's gain K (inf: bang-bang) [-]."""
+    kind: str = "paper"
+    """'paper', 'main', 'trim' or 'coast' (what the segment does)."""
+    law_kind: str = EQ11
+    """``eq11`` or ``costate`` (how the current is computed)."""
+    mean_perigee: bool = False
+    """Eq. 11 with nu = u - omega_m(t), omega_m = argp_ref + argp_rate (t - t_start): the
+    environment-aware scheme's law (``j2_targeting.sampled_mean_perigee_law_a``)."""
+    argp_ref_rad: float = 0.0
+    argp_rate_rad_s: float = 0.0
+    costates: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    """lambda on the rows of ``costate_law.instant_rates`` (costate laws) [-]."""
+    costate_nodal: bool = False
+    planned_max_abs_current_a: float = 0.0
+    """I_max of the law on the enumeration grid (Eq. 16; before the overdrive; 0 if not computed) [A]."""
+    power_overdrive: float = 1.0
+    """K of a power-overdriven precise law (``power_overdrive``; 1: within both limits everywhere)."""
+
+    @property
+    def end_ns(self) -> int:
+        """Sim time the segment ends at [ns] (every reader rounds the duration the same way)."""
+        return self.start_ns + int(round(self.duration_s * NS_PER_S))
+
+    def covers(self, t_ns: int) -> bool:
+        """True if a control step at ``t_ns`` belongs to this segment."""
+        return self.start_ns <= t_ns < self.end_ns
+
+    @property
+    def t_start_s(self) -> float:
+        return self.start_ns / NS_PER_S

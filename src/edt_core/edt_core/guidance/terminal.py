@@ -1,0 +1,132 @@
+"""The closed-loop terminal phase of the environment-aware guidance.
+
+Open loop, the last trim's model error (its law shot on the onboard model) and the navigation
+error of the state it was planned from become the final error. Here, after the main segments and
+the scheme's trims, the guidance coasts (current off) for ``coast_revolutions`` while the estimator
+fits the mean elements to the fixes (``estimation``), compares the estimate with the target and,
+while the estimated error is outside the goal in any targeted element, plans one more shot trim
+from the estimated state, then coasts and judges again: the model error of one trim is corrected
+by the next. At most ``max_trims`` such trims are flown; the count and whether the estimate
+reached the goal are kept (``terminal_trims``, ``converged``).
+"""
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from edt_core.guidance.j2_targeting import (
+    AwareOptions,
+    AwarePlan,
+    AwareSchedule,
+    MovingTarget,
+    PlantModel,
+    draconic_period_s,
+    measured_offsets,
+    plan_aware,
+    quantize_s,
+)
+from edt_core.physics.elements import cartesian_to_elements, wrap_pi
+from edt_core.physics.mean_elements import mean_elements
+from edt_core.physics.sim_time import NS_PER_S
+
+GOALS: tuple[float, ...] = (0.01, 1.0e-5, math.radians(1e-4), math.radians(1e-4), math.radians(0.01))
+"""Goal per element [a km, e, i rad, Omega rad, omega rad]."""
+FREE_ROW: dict[str, int] = {"raan": 3, "argp": 4}
+
+
+@dataclass(frozen=True)
+class TerminalOptions:
+    """Settings of the closed-loop terminal phase."""
+
+    max_trims: int = 6
+    """Cap on the trims of the terminal phase [-]."""
+    coast_revolutions: int = 3
+    """Revolutions coasted (current off) to estimate before each judgement: the noise of the
+    estimate falls as 1/sqrt of the fixes (GPS-grade on Landsat, e = 1e-3: 0.03 deg of omega over
+    three revolutions) [-]."""
+    goals: tuple[float, ...] = GOALS
+    open_loop_trims: bool = True
+    """Fly the scheme's own trims (``AwareOptions.trims``, planned under the main law's estimate)
+    before the terminal phase; False: the terminal phase's trims, planned after a coast, replace them
+    (measured on Landsat, seeds 1 and 2: 4 and 5 terminal trims instead of 3 and 4, TOF alike)."""
+
+
+def mean_errors(mean: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """Mean minus the goal, [a, e, i, Omega, omega], angles wrapped to (-pi, pi]."""
+    return np.array([mean[0] - goal[0], mean[1] - goal[1], mean[2] - goal[2],
+                     wrap_pi(mean[3] - goal[3]), wrap_pi(mean[4] - goal[4])])
+
+
+class TerminalSchedule(AwareSchedule):
+    """:class:`AwareSchedule` whose end is the closed-loop terminal phase (fed the estimated state);
+    ``estimated_errors``: the last estimate minus the target, [a, e, i, Omega, omega]."""
+
+    def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
+                 options: AwareOptions, control_period_s: float | None = None,
+                 terminal: TerminalOptions | None = None) -> None:
+        terminal = terminal or TerminalOptions()
+        if not terminal.open_loop_trims:
+            options = dataclasses.replace(options, trims=0)
+        super().__init__(target, segments, model, options, control_period_s)
+        self.terminal = terminal
+        self.terminal_trims = 0
+        self.converged = False
+        self.estimated_errors: np.ndarray | None = None
+        self.history: list[np.ndarray] = []
+        """The estimated errors at each judgement."""
+
+    def _open_loop_done(self) -> bool:
+        return self.plan is not None and (self.plan.kind == "coast"
+                                          or self.plan.index + 1 >= self.segments + self.options.trims)
+
+    def update(self, t_ns: int, state: np.ndarray) -> AwarePlan | None:
+        if self.finished or (self.plan is not None and t_ns < self.end_ns):
+            return None
+        if not self._open_loop_done():
+            return super().update(t_ns, state)
+        t_s = t_ns / NS_PER_S
+        state = np.asarray(state, dtype=float)
+        if self.plan.kind != "coast":
+            return self._start(t_ns, self._coast(state, t_s))
+        model = self.model
+        self.estimated_errors = mean_errors(mean_elements(state, t_s, model.params, model.env),
+                                            self.target.at(t_s, model))
+        self.history.append(self.estimated_errors)
+        kept = [k for k in range(5) if not any(FREE_ROW[f] == k for f in self.options.free)]
+        self.converged = bool(all(abs(self.estimated_errors[k]) <= self.terminal.goals[k] for k in kept))
+        if self.converged or self.terminal_trims >= self.terminal.max_trims:
+            self.finished = True
+            return None
+        self.terminal_trims += 1
+        index = self.segments + self.options.trims + self.terminal_trims - 1
+        plan = plan_aware(index, self.segments, state, t_s, self._ahead_of_the_coast(state, t_s), model,
+                          self.options, self.control_period_s, strict=False, previous=None)
+        return self._start(t_ns, plan)
+
+    def _ahead_of_the_coast(self, state: np.ndarray, t_s: float) -> MovingTarget:
+        """The target the trim aims at: moved back by the vehicle's drift relative to the target's
+        over the coast that follows (the target drifts at its first-order J2 rates, the vehicle
+        also at the measured offsets: about 1e-3 deg/day of Omega on Landsat, 2e-4 deg over a
+        three-revolution coast), so that the two meet at the coast's end, where it is judged."""
+        measured = measured_offsets(state, t_s, self.model)
+        coast_s = self._coast(state, t_s).duration_s
+        shift = np.zeros(5)
+        shift[3] = measured.raan_rate_offset_rad_s * coast_s
+        shift[4] = measured.argp_rate_offset_rad_s * coast_s
+        elements = np.asarray(self.target.elements, dtype=float) - shift
+        return dataclasses.replace(self.target, elements=elements)
+
+    def _coast(self, state: np.ndarray, t_s: float) -> AwarePlan:
+        osc = cartesian_to_elements(state[:3], state[3:], float(self.model.params[0]))
+        revs = self.terminal.coast_revolutions
+        duration = quantize_s(revs * draconic_period_s(osc, self.model), self.control_period_s)
+        return AwarePlan("coast", self.plan.index, np.zeros(5), duration, duration, revs, np.zeros(5),
+                         "coast", np.array(osc), t_ref_s=t_s)
+
+    def _start(self, t_ns: int, plan: AwarePlan) -> AwarePlan:
+        self.plan = plan
+        self.start_ns = t_ns
+        self.end_ns = t_ns + int(round(plan.duration_s * NS_PER_S))
+        return plan

@@ -1,0 +1,133 @@
+"""The simulated plant: the vehicle's state, advanced under the tether force one interval at a time.
+
+The state is held in inertial axes; elements are reported in the geomagnetic frame (Z along the
+magnetic north pole -e_m), the frame the paper's guidance works in. For the default dipole axis
+(-Z) both frames coincide. With a realistic :class:`Environment` (J2, a rotating field) the elements
+are equatorial-inertial (the default dipole axis, -Z, makes the two the same frame).
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from edt_core.physics import constants, dop853
+from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian, geomagnetic_rotation
+from edt_core.physics.environment import Environment, emf_and_field, environment_array
+from edt_core.physics.model_vectors import plant_params
+from edt_core.physics.tether_circuit import default_tether_resistance_ohm
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Vehicle parameters of the paper's examples."""
+
+    mass_kg: float = constants.DEFAULT_MASS_KG
+    tether_length_km: float = constants.DEFAULT_TETHER_LENGTH_KM
+    current_limit_a: float = constants.DEFAULT_CURRENT_LIMIT_A
+    tether_resistance_ohm: float | None = None
+    """Tether resistance [ohm]; None: from the length (1.5 mm^2 of aluminium, 280 ohm for 15 km)."""
+    power_limit_w: float = math.inf
+    """Peak supply-power limit P_max [W]; inf: none (the paper)."""
+
+    @property
+    def resistance_ohm(self) -> float:
+        if self.tether_resistance_ohm is None:
+            return default_tether_resistance_ohm(self.tether_length_km)
+        return self.tether_resistance_ohm
+
+
+@dataclass
+class StepStats:
+    """What one call of the integrator did."""
+
+    rhs_evaluations: int
+    max_abs_current_a: float
+    ohmic_energy_a2s: float = 0.0
+    """Integral of I^2 dt over the interval [A^2 s] (times the tether resistance: the ohmic loss)."""
+
+
+class TetherPlant:
+    """Cartesian two-body motion plus the tether force (Eq. 17), integrated with DOP853."""
+
+    def __init__(self, elements: np.ndarray, vehicle: Vehicle = Vehicle(),
+                 dipole_axis: tuple[float, float, float] = constants.DEFAULT_DIPOLE_AXIS,
+                 rtol: float = constants.DEFAULT_RTOL, atol: float = constants.DEFAULT_ATOL,
+                 t0_s: float = 0.0, environment: Environment | None = None) -> None:
+        self.vehicle = vehicle
+        self.rtol = rtol
+        self.atol = atol
+        self.params = plant_params(vehicle.mass_kg, vehicle.tether_length_km, vehicle.current_limit_a,
+                                   dipole_axis)
+        self.rotation = geomagnetic_rotation(self.params[5:8])
+        r_m, v_m = elements_to_cartesian(np.asarray(elements, dtype=float),
+                                         constants.MU_EARTH_KM3_S2)
+        self.state = np.concatenate([self.rotation.T @ r_m, self.rotation.T @ v_m])
+        self.environment = Environment() if environment is None else environment
+        self.env = environment_array(self.environment, vehicle.resistance_ohm, vehicle.power_limit_w)
+        """Environment vector of the integrator (``np.zeros(1)``: the paper's model)."""
+        self.circuit_env = (self.env if self.env.size > 1 else
+                            environment_array(self.environment, vehicle.resistance_ohm,
+                                              vehicle.power_limit_w, force_realistic=True))
+        self.t_s = float(t0_s)
+        self._h_s = 0.0
+        self.rhs_evaluations = 0
+        self.ohmic_energy_a2s = 0.0
+        """Integral of I^2 dt since the start [A^2 s]."""
+
+    def emf_v(self) -> float:
+        """Motional EMF V_emf = L (v_rel x B) . e_r [V] at the current state and time."""
+        return float(emf_and_field(self.state, self.t_s, self.params, self.circuit_env)[0])
+
+    @property
+    def elements(self) -> np.ndarray:
+        """Osculating geomagnetic elements ``[a_km, e, i, Omega, omega, nu]`` (angles in rad)."""
+        return cartesian_to_elements(self.rotation @ self.state[:3], self.rotation @ self.state[3:],
+                                     constants.MU_EARTH_KM3_S2)
+
+    def _advance(self, duration_s: float, law_x: np.ndarray, mode: int, current_a: float,
+                 gain: float = 1.0) -> StepStats:
+        t1 = self.t_s + duration_s
+        y, self._h_s, nfev, max_current, energy = dop853.integrate(
+            self.state, self.t_s, t1, self._h_s, self.rtol, self.atol, self.params, law_x, mode,
+            current_a, self.rotation, gain, self.env)
+        if mode == dop853.MODE_SAMPLED:
+            energy = current_a * current_a * duration_s
+        self.state = y
+        self.t_s = t1
+        self.rhs_evaluations += nfev
+        self.ohmic_energy_a2s += energy
+        return StepStats(nfev, max_current, energy)
+
+    def step_sampled(self, duration_s: float, current_a: float) -> StepStats:
+        """Advance ``duration_s`` holding ``current_a`` [A] constant (sampled mode, one control period).
+
+        The current is used as given; limiting it is the controller's job.
+        """
+        return self._advance(duration_s, np.zeros(5), dop853.MODE_SAMPLED, float(current_a))
+
+    def fly_law_mean_perigee(self, duration_s: float, law_x_a: np.ndarray, argp_ref_rad: float,
+                             argp_rate_rad_s: float, t_ref_s: float, fresh: bool = True) -> StepStats:
+        """Like :meth:`fly_law` (K = 1), with nu measured from the mean perigee
+        omega_m(t) = argp_ref + argp_rate (t - t_ref) instead of the osculating one
+        (``dop853.MODE_MEAN_PERIGEE``; the realistic guidance's law). ``fresh`` False continues
+        the same law with the step size carried over (a flight split into sampling intervals)."""
+        law = np.concatenate([np.asarray(law_x_a, dtype=float)[:5],
+                              [argp_ref_rad - argp_rate_rad_s * t_ref_s, argp_rate_rad_s]])
+        if fresh:
+            self._h_s = 0.0
+        return self._advance(duration_s, law, dop853.MODE_MEAN_PERIGEE, 0.0)
+
+    def fly_law(self, duration_s: float, law_x_a: np.ndarray, overdrive: float = 1.0) -> StepStats:
+        """Advance ``duration_s`` with the law of Eq. 11 evaluated continuously, times the
+        overdrive K and clipped to the limit (K = 1: the paper's law; K = inf: the sign law).
+
+        A new law is a discontinuity of the right-hand side, so the first step is selected afresh
+        (as ``solve_ivp`` does for each call).
+        """
+        gain = float(overdrive)
+        if not gain >= 1.0:
+            raise ValueError(f"overdrive: must be >= 1 (inf for the sign law), got {overdrive}")
+        self._h_s = 0.0
+        return self._advance(duration_s, np.asarray(law_x_a, dtype=float),
+                             dop853.MODE_CONTINUOUS, 0.0, gain)
