@@ -35,10 +35,11 @@ import math
 import numpy as np
 from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.guidance import Guidance, GuidanceRequest, select_guidance
-from edt_core.guidance.j2_targeting import FREE_INDEX, PlantModel
+from edt_core.guidance.j2_targeting import PlantModel
 from edt_core.guidance.law import Law
 from edt_core.guidance.law_check import LIMIT_RTOL
-from edt_core.guidance.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
+from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
+from edt_core.guidance.request_checks import free_problem, options_problem, segments_problem
 from edt_core.guidance.segments import Target, remaining_change
 from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
 from edt_core.physics.orbit_checks import target_problem
@@ -104,9 +105,9 @@ PARAMETERS = [
 def parse_free_elements(text: str) -> tuple[str, ...]:
     """'argp,raan' -> ('argp', 'raan'); ParameterError naming free_elements if invalid."""
     names = tuple(v.strip() for v in text.split(",") if v.strip())
-    for name in names:
-        if name not in FREE_INDEX:
-            raise ParameterError(f"free_elements: unknown element {name!r} (allowed: argp, raan)")
+    problem = free_problem(names)
+    if problem is not None:
+        raise ParameterError(problem)
     return names
 
 
@@ -127,34 +128,27 @@ class TransferRun:
         self.finish_deferred_since_ns: int | None = None
 
 
+GOAL_FIELDS = {"mode": "guidance_mode"}
+"""The goal's names of the ``GuidanceOptions`` fields."""
+
+
 def goal_problem(goal: Transfer.Goal) -> str | None:
-    """The first invalid field of a goal, as 'field: reason', or None."""
+    """The first invalid field of a goal, as 'field: reason', or None (the request checks a
+    scenario's guidance block gets too: ``request_checks``)."""
     for name in ("a_km", "e", "inclination_rad", "raan_rad", "argp_rad", "current_limit_a",
                  "control_period_s"):
         value = getattr(goal, name)
         if not math.isfinite(value):
             return f"{name}: must be finite, got {value}"
-    if goal.segments < 1:
-        return f"segments: must be >= 1, got {goal.segments}"
     if goal.current_limit_a <= 0.0:
         return f"current_limit_a: must be > 0, got {goal.current_limit_a}"
     if goal.control_period_s < 0.0:
         return f"control_period_s: must be >= 0, got {goal.control_period_s}"
-    if goal.guidance_mode not in ("", *GUIDANCE_MODES):
-        return (f"guidance_mode: must be one of {', '.join(GUIDANCE_MODES)} (empty: paper), "
-                f"got {goal.guidance_mode!r}")
-    if math.isnan(goal.overdrive) or (goal.overdrive != 0.0 and goal.overdrive < 1.0):
-        return f"overdrive: must be >= 1 (inf for the sign law, 0 for 1), got {goal.overdrive}"
-    if goal.law not in ("", *CURRENT_LAWS):
-        return f"law: must be one of {', '.join(CURRENT_LAWS)} (empty: eq11), got {goal.law!r}"
-    if goal.law == "costate" and goal.guidance_mode != "precise":
-        return "law: costate needs the precise guidance (guidance_mode precise)"
-    for name in goal.free_elements:
-        if name not in FREE_INDEX:
-            return f"free_elements: unknown element {name!r} (allowed: argp, raan)"
-    if len(set(goal.free_elements)) != len(goal.free_elements):
-        return f"free_elements: repeated element in {list(goal.free_elements)}"
-    return None
+    # the goal's empty values mean the defaults: mode paper, overdrive 1, law eq11
+    options = {"mode": goal.guidance_mode or "paper", "overdrive": goal.overdrive or 1.0,
+               "law": goal.law or "eq11"}
+    return (segments_problem(goal.segments) or options_problem(options, GOAL_FIELDS)
+            or free_problem(list(goal.free_elements)))
 
 
 class GuidanceNode(PollingNode):

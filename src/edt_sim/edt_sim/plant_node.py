@@ -26,6 +26,15 @@ import time
 from builtin_interfaces.msg import Time
 from edt_core.physics import constants
 from edt_core.physics.elements import elements_from_degrees
+from edt_core.physics.lockstep import (
+    FLOWN,
+    JOINED,
+    NON_FINITE,
+    NONE,
+    TIMEOUT,
+    CommandWatchdog,
+    LockstepPlant,
+)
 from edt_core.physics.orbit_checks import OrbitFields, orbit_problem
 from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_core.physics.sim_time import NS_PER_S
@@ -92,20 +101,16 @@ class PlantNode(Node):
                                power_limit)
         self.plant = TetherPlant(initial, self.vehicle, rtol=p["rtol"], atol=p["atol"],
                                  environment=environment_from_parameters(p))
-        self.dt_ns = int(round(p["control_period_s"] * NS_PER_S))
-        self.dt_s = self.dt_ns / NS_PER_S
+        self.lockstep = LockstepPlant(self.plant, int(round(p["control_period_s"] * NS_PER_S)),
+                                      self.vehicle.current_limit_a)
+        self.watchdog = CommandWatchdog()
+        self.dt_s = self.lockstep.dt_s
         self.expected_subscribers = p["expected_subscribers"]
         self.clock_period_ns = int(round(p["clock_period_s"] * NS_PER_S))
         self.next_clock_ns = 0
-        self.step = 0
-        self.t_ns = 0
-        self.flown_current_a = 0.0
         self.started = False
         self.transfer_active = False
         self.last_command_wall_ns = 0
-        self.timed_out = False
-        self.known_subscribers = 0
-        self.known_publishers = 0
         self.republished = 0
         self.publish_failed = False
         self.elements_msg = OrbitalElements(control_period_s=self.dt_s)  # refilled every step
@@ -120,6 +125,14 @@ class PlantNode(Node):
                                                self.on_law)
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
+
+    @property
+    def step(self) -> int:
+        return self.lockstep.step
+
+    @property
+    def t_ns(self) -> int:
+        return self.lockstep.t_ns
 
     def stamp(self) -> Time:
         return Time(sec=self.t_ns // NS_PER_S, nanosec=self.t_ns % NS_PER_S)
@@ -136,7 +149,7 @@ class PlantNode(Node):
          msg.true_anomaly_rad) = self.plant.elements.tolist()
         msg.position_km = self.plant.state[:3]  # float64 arrays: stored as they are
         msg.velocity_km_s = self.plant.state[3:]
-        msg.current_a = self.flown_current_a
+        msg.current_a = self.lockstep.flown_current_a
         # the steady clock of self.wall (CLOCK_MONOTONIC) without building a Time
         self.last_command_wall_ns = time.monotonic_ns()
         try:
@@ -155,22 +168,16 @@ class PlantNode(Node):
 
     def on_current(self, step: int, current_a: float) -> None:
         """The command of a step (its step number and current)."""
-        if not self.started or step != self.step:
-            return  # a duplicate or a late answer to an earlier step
-        current = current_a
-        if not math.isfinite(current):
+        if not self.started:
+            return
+        outcome = self.lockstep.command(step, current_a)
+        if outcome == NON_FINITE:
             self.get_logger().error(f"step {self.step}: non-finite current command ignored",
                                     throttle_duration_sec=1.0)
-            return
-        limit = self.vehicle.current_limit_a
-        current = min(max(current, -limit), limit)
-        self.plant.step_sampled(self.dt_s, current)
-        self.flown_current_a = current
-        self.step += 1
-        self.t_ns += self.dt_ns
-        if self.timed_out:
+        if outcome != FLOWN:
+            return  # a duplicate or a late answer to an earlier step, or not a number
+        if self.watchdog.resumed():
             self.get_logger().info(f"step {self.step}: commands resumed", throttle_duration_sec=1.0)
-            self.timed_out = False
         self.publish_step()
 
     def on_law(self, msg: CurrentLaw) -> None:
@@ -197,35 +204,27 @@ class PlantNode(Node):
         if not self.started:
             if subscribers >= self.expected_subscribers:
                 self.started = True
-                self.known_subscribers = subscribers
-                self.known_publishers = self.current_sub.get_publisher_count()
+                self.watchdog.known_subscribers = subscribers
+                self.watchdog.known_publishers = self.current_sub.get_publisher_count()
                 self.publish_step()
             return
         if self.publish_failed:
             self.publish_step()
             return
-        publishers = self.current_sub.get_publisher_count()
         waited_s = (self.wall.now().nanoseconds - self.last_command_wall_ns) / NS_PER_S
-        # a new current publisher matters only while a command is awaited
-        joined = subscribers > self.known_subscribers or (
-            self.transfer_active and publishers > self.known_publishers)
-        self.known_subscribers = subscribers
-        self.known_publishers = publishers
-        if joined and waited_s > 0.1:
+        action = self.watchdog.tick(waited_s, self.get_parameter("command_timeout_s").value, subscribers,
+                                    self.current_sub.get_publisher_count(), self.transfer_active)
+        if action == NONE:
+            return
+        if action == JOINED:
             # a node (re)joined while the loop waits: it may be the one to answer this step
             self.republish("a node joined")
             return
-        if not self.transfer_active:
-            return
-        timeout_s = self.get_parameter("command_timeout_s").value
-        if waited_s > timeout_s:
-            if not self.timed_out:
-                self.timed_out = True
-                self.flown_current_a = 0.0
-                self.get_logger().error(f"step {self.step}: no current command for {waited_s:.1f} s; "
-                                        "holding 0 A, waiting and re-requesting",
-                                        throttle_duration_sec=1.0)
-            self.republish(f"no command for {waited_s:.2f} s")
+        if action == TIMEOUT:
+            self.lockstep.hold()
+            self.get_logger().error(f"step {self.step}: no current command for {waited_s:.1f} s; "
+                                    "holding 0 A, waiting and re-requesting", throttle_duration_sec=1.0)
+        self.republish(f"no command for {waited_s:.2f} s")
 
 
 def main() -> None:

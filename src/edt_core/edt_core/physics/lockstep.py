@@ -1,0 +1,93 @@
+"""The plant's side of the lockstep: step k is flown only with the command that answers step k.
+
+The plant node publishes the elements of step k and waits; :meth:`LockstepPlant.command` flies the
+command that answers step k (clipped to the plant's own current limit) for one control period and
+moves to step k + 1; any other command (a duplicate, a late answer to an earlier step, a
+non-finite value) is refused, so nothing advances without its command and the same inputs give
+the same steps. :class:`CommandWatchdog` decides, on each wall-time tick, whether the pending step
+must be published again (a node joined, or no command within the timeout: then the plant holds
+0 A). Both are plain Python on the core's types, so that the node only converts messages and
+reads clocks. Units: ns and s of sim time, A; wall time in s.
+"""
+
+import math
+from dataclasses import dataclass
+
+from edt_core.physics.plant import TetherPlant
+from edt_core.physics.sim_time import NS_PER_S
+
+FLOWN, STALE, NON_FINITE = "flown", "stale", "non-finite"
+"""What :meth:`LockstepPlant.command` did with a command."""
+
+
+class LockstepPlant:
+    """The truth's plant advanced one control period per answering command."""
+
+    def __init__(self, plant: TetherPlant, control_period_ns: int, current_limit_a: float) -> None:
+        self.plant = plant
+        self.dt_ns = control_period_ns
+        self.dt_s = control_period_ns / NS_PER_S
+        self.current_limit_a = current_limit_a
+        self.step = 0
+        """The pending step: the one whose elements were published last [-]."""
+        self.t_ns = 0
+        """Sim time of the pending step [ns]."""
+        self.flown_current_a = 0.0
+        """The current flown into the pending step (0 A while holding) [A]."""
+
+    def command(self, step: int, current_a: float) -> str:
+        """Fly ``current_a`` for one period if it answers the pending step (``FLOWN``); otherwise
+        ``STALE`` (another step) or ``NON_FINITE``, and nothing moves."""
+        if step != self.step:
+            return STALE
+        if not math.isfinite(current_a):
+            return NON_FINITE
+        current = min(max(current_a, -self.current_limit_a), self.current_limit_a)
+        self.plant.step_sampled(self.dt_s, current)
+        self.flown_current_a = current
+        self.step += 1
+        self.t_ns += self.dt_ns
+        return FLOWN
+
+    def hold(self) -> None:
+        """No command came: the plant holds 0 A (and reports it with the re-published step)."""
+        self.flown_current_a = 0.0
+
+
+NONE, JOINED, TIMEOUT, STILL_WAITING = "none", "joined", "timeout", "still waiting"
+"""What :meth:`CommandWatchdog.tick` asks of the node: nothing; re-publish the pending step (a node
+joined); hold 0 A and re-publish (the timeout); re-publish again (still no command)."""
+JOIN_SETTLE_S = 0.1
+"""A node that joined is sent the pending step once the loop has waited this long for it [s]."""
+
+
+@dataclass
+class CommandWatchdog:
+    """Whether the pending step must be published again (wall time)."""
+
+    known_subscribers: int = 0
+    known_publishers: int = 0
+    timed_out: bool = False
+
+    def tick(self, waited_s: float, timeout_s: float, subscribers: int, publishers: int,
+             transfer_active: bool) -> str:
+        """``JOINED`` when a node (re)joined while a command is awaited; ``TIMEOUT`` the first tick
+        after ``timeout_s`` without a command during a transfer, then ``STILL_WAITING`` on every
+        later one; else ``NONE``. ``waited_s``: wall time since the step was published."""
+        # a new command publisher matters only while a command is awaited
+        joined = subscribers > self.known_subscribers or (
+            transfer_active and publishers > self.known_publishers)
+        self.known_subscribers, self.known_publishers = subscribers, publishers
+        if joined and waited_s > JOIN_SETTLE_S:
+            return JOINED
+        if not transfer_active or waited_s <= timeout_s:
+            return NONE
+        if self.timed_out:
+            return STILL_WAITING
+        self.timed_out = True
+        return TIMEOUT
+
+    def resumed(self) -> bool:
+        """A command was flown: True if it ended a timeout."""
+        was, self.timed_out = self.timed_out, False
+        return was
