@@ -12,6 +12,7 @@
     feedback_period_steps: 500       # [-] control steps between Transfer feedback messages
     poll_period_s: 0.02              # [s] wall time between takes of the elements and commands
     free_elements: ""                # realistic plant, precise goals: argp, raan left free (guidance.free)
+    navigation: false                # the elements are measured (scenario navigation:): estimate, terminal phase
     current_limit_a: 5.0             # [A] the vehicle's limit: a goal above it is refused (vehicle.current_limit_A)
     elements_publisher: plant        # elements accepted only from this node (its writer GID)
     command_publisher: current_controller   # tether_current (the result's max |I|) only from this node

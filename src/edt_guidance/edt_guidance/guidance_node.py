@@ -42,6 +42,7 @@ from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
 from edt_core.guidance.request_checks import free_problem, options_problem, segments_problem
 from edt_core.guidance.segments import Target, remaining_change
 from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
+from edt_core.physics.navigation import Fix
 from edt_core.physics.orbit_checks import target_problem
 from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import command_step_and_current
@@ -92,6 +93,9 @@ PARAMETERS = [
     # action server's entities), and a segment boundary waits at most one period for the new law
     ParameterSpec("poll_period_s", 0.02, "Wall time between takes of the elements and commands [s]",
                   0.001, 1.0, True),
+    ParameterSpec("navigation", False, "The elements are measured by a navigation sensor: every one is "
+                  "read, precise goals plan from the estimated mean elements and end with the "
+                  "closed-loop terminal phase [-]", read_only=True),
     ParameterSpec("free_elements", "", "Realistic plant, precise goals: target elements left free, "
                   "comma-separated from argp, raan ('' none)", read_only=True),
     ParameterSpec("current_limit_a", 5.0, "The vehicle's current limit: a goal with a larger limit is "
@@ -165,8 +169,11 @@ class GuidanceNode(PollingNode):
         self.run: TransferRun | None = None
         self.law_pub = self.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
         polled = PolledGroup()
+        self.navigation = bool(self.params["navigation"])
+        # measured elements: every fix counts (the estimator's window), so every message is read
         self.elements_sub = self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, polled_callback,
-                                                     LATEST_QOS, callback_group=polled)
+                                                     STEP_QOS if self.navigation else LATEST_QOS,
+                                                     callback_group=polled)
         # raw: only step and current_a are read (cdr_fields), every command of every step
         self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, polled_callback,
                                                     STEP_QOS, callback_group=polled, raw=True)
@@ -205,9 +212,10 @@ class GuidanceNode(PollingNode):
         for data in self.command_pin.filter(take_all_with_gid(self.current_sub)):
             self.on_current(*command_step_and_current(data))
         latest = self.elements_pin.filter(take_all_with_gid(self.elements_sub))
-        msg = latest[-1] if latest else self.deferred
+        messages = (latest if self.navigation else latest[-1:]) or (
+            [self.deferred] if self.deferred is not None else [])
         self.deferred = None
-        if msg is not None:
+        for msg in messages:
             self.on_elements(msg)
 
     def on_current(self, step: int, current_a: float) -> None:
@@ -242,8 +250,10 @@ class GuidanceNode(PollingNode):
         if run.goal_handle.is_cancel_requested:
             self.finish(run, Transfer.Result.CANCELED, "canceled", msg)
             return
+        state = state_vector(msg)
+        fix = Fix(t_ns / NS_PER_S, state) if msg.fix else None
         try:
-            law = run.guidance.update(t_ns, state_vector(msg), el)
+            law = run.guidance.update(t_ns, state, el, fix)
         except GuidanceRequestError as err:
             self.finish(run, Transfer.Result.UNCONTROLLABLE, f"re-plan failed: {err}", msg)
             return
@@ -341,7 +351,8 @@ class GuidanceNode(PollingNode):
         model = PlantModel.build(self.environment, mass_kg, tether_length_km, goal.current_limit_a,
                                  self.resistance_ohm, self.power_limit_w)
         free = tuple(goal.free_elements) or self.free_elements
-        request = GuidanceRequest(target, goal.segments, options, free, epoch_s=t_ns / NS_PER_S)
+        request = GuidanceRequest(target, goal.segments, options, free, navigation=self.navigation,
+                                  epoch_s=t_ns / NS_PER_S)
         guidance = select_guidance(request, model, self.environment, latest.control_period_s, mass_kg,
                                    tether_length_km, float(el[0]))
         try:

@@ -12,3 +12,7 @@ float64 true_anomaly_rad        # [rad] true anomaly, [0, 2 pi)
 float64[3] position_km          # [km] inertial position
 float64[3] velocity_km_s        # [km/s] inertial velocity
 float64 current_a               # [A] current flown over the period that ended at this state
+# Navigation (appended, so that bags recorded before stay readable): on ``elements`` with a
+# navigation sensor the state and elements above are the measured ones, and the truth is on
+# ``elements_truth``; without one, ``elements`` is the truth.
+bool fix                        # [-] true: a new navigation fix was taken at this step

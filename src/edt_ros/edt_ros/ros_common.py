@@ -19,6 +19,8 @@ from rclpy.subscription import Subscription
 from edt_ros.ros_parameters import ParameterError
 
 ELEMENTS_TOPIC = "elements"
+ELEMENTS_TRUTH_TOPIC = "elements_truth"
+"""The truth's elements, published beside the measured ones when the plant has a navigation sensor."""
 CURRENT_TOPIC = "tether_current"
 LAW_TOPIC = "current_law"
 TRANSFER_ACTION = "transfer"

@@ -31,3 +31,11 @@
     env_plasma: inertial             # environment.plasma: inertial | corotating
     tether_resistance_ohm: -1.0      # [ohm] vehicle.tether_resistance_ohm; < 0: from the length
     power_limit_w: 0.0               # [W] vehicle.power_limit_W; 0: no power limit (the controller clips)
+    nav_enabled: false               # navigation: the flight software sees measured elements (elements_truth: the truth)
+    nav_position_sigma_m: 10.0       # [m] navigation.position_sigma_m, per axis
+    nav_velocity_sigma_m_s: 0.05     # [m/s] navigation.velocity_sigma_m_s, per axis
+    nav_period_s: 10.0               # [s] navigation.period_s between fixes
+    nav_position_bias_m: 0.0         # [m] navigation.position_bias_m on every axis
+    nav_dropout_probability: 0.0     # [-] navigation.dropout_probability of a lost fix
+    nav_seed: 1                      # [-] navigation.seed of the sensor's draws
+    nav_propagation: kepler          # navigation.propagation between fixes: kepler | hold

@@ -15,6 +15,11 @@ current it now holds) every ``command_timeout_s`` until the answer comes, and at
 elements subscriber or a new current publisher appears (a restarted node). Errors are logged at
 most once per second. A law or command with a non-finite field is ignored.
 
+Navigation (``nav_enabled``, a scenario's ``navigation:``): the plant measures its state once per
+step with ``NavigationSensor`` (seeded: the same inputs give the same measurements) and publishes
+the measured state and elements on ``elements`` (``fix`` true at a new fix) and the truth on
+``elements_truth``, which only the recorder reads: the flight software never sees the truth.
+
 Commands are accepted only from the graph's controller and laws only from its guidance (node
 names ``command_publisher`` and ``law_publisher`` in the plant's namespace, pinned to their writer
 GIDs: ``edt_ros.trusted_publishers``); others are counted, logged once and ignored.
@@ -23,6 +28,7 @@ GIDs: ``edt_ros.trusted_publishers``); others are counted, logged once and ignor
 import math
 import time
 
+import numpy as np
 from builtin_interfaces.msg import Time
 from edt_core.physics import constants
 from edt_core.physics.elements import elements_from_degrees
@@ -35,6 +41,7 @@ from edt_core.physics.lockstep import (
     CommandWatchdog,
     LockstepPlant,
 )
+from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import OrbitFields, orbit_problem
 from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_core.physics.sim_time import NS_PER_S
@@ -44,7 +51,16 @@ from edt_ros.environment_parameters import (
     circuit_from_parameters,
     environment_from_parameters,
 )
-from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
+from edt_ros.navigation_parameters import NAVIGATION_PARAMETERS, navigation_from_parameters
+from edt_ros.ros_common import (
+    CURRENT_TOPIC,
+    ELEMENTS_TOPIC,
+    ELEMENTS_TRUTH_TOPIC,
+    LAW_QOS,
+    LAW_TOPIC,
+    STEP_QOS,
+    run_node,
+)
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
 from rclpy.clock import Clock, ClockType
@@ -82,6 +98,7 @@ PARAMETERS = [
     publisher_parameter("command_publisher", "current_controller", CURRENT_TOPIC),
     publisher_parameter("law_publisher", "guidance", LAW_TOPIC),
     *ENVIRONMENT_PARAMETERS,
+    *NAVIGATION_PARAMETERS,
 ]
 
 
@@ -116,6 +133,14 @@ class PlantNode(Node):
         self.elements_msg = OrbitalElements(control_period_s=self.dt_s)  # refilled every step
         self.elements_msg.header.frame_id = "geomagnetic"
         self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
+        config = navigation_from_parameters(p)
+        self.sensor = None if config is None else NavigationSensor(config)
+        """With ``nav_enabled``: the flight software sees only this sensor's measurements."""
+        self.truth_msg = OrbitalElements(control_period_s=self.dt_s)
+        self.truth_msg.header.frame_id = "geomagnetic"
+        self.truth_pub = (None if self.sensor is None else
+                          self.create_publisher(OrbitalElements, ELEMENTS_TRUTH_TOPIC, STEP_QOS))
+        self.measured = self.measure()
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", 10)
         # raw: the plant reads only step and current_a (cdr_fields: no message object per step)
         self.current_sub, self.command_pin = trusted_subscription(
@@ -142,17 +167,13 @@ class PlantNode(Node):
             self.clock_pub.publish(ClockMsg(clock=self.stamp()))
             if self.clock_period_ns:
                 self.next_clock_ns = self.t_ns - self.t_ns % self.clock_period_ns + self.clock_period_ns
-        msg = self.elements_msg
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(self.t_ns, NS_PER_S)
-        msg.step = self.step
-        (msg.a_km, msg.e, msg.inclination_rad, msg.raan_rad, msg.argp_rad,
-         msg.true_anomaly_rad) = self.plant.elements.tolist()
-        msg.position_km = self.plant.state[:3]  # float64 arrays: stored as they are
-        msg.velocity_km_s = self.plant.state[3:]
-        msg.current_a = self.lockstep.flown_current_a
+        state, fix = self.measured
+        msg = self.fill(self.elements_msg, state, fix)
         # the steady clock of self.wall (CLOCK_MONOTONIC) without building a Time
         self.last_command_wall_ns = time.monotonic_ns()
         try:
+            if self.truth_pub is not None:  # the truth first: it is recorded, nobody answers it
+                self.truth_pub.publish(self.fill(self.truth_msg, self.plant.state, False))
             self.elements_pub.publish(msg)
         except RuntimeError as err:  # rclpy's RCLError: 'cannot publish data'
             # the writer's keep-all history is full of samples a dead reader never acknowledged
@@ -162,6 +183,26 @@ class PlantNode(Node):
                                     throttle_duration_sec=1.0)
             return
         self.publish_failed = False
+
+    def measure(self) -> tuple[np.ndarray, bool]:
+        """The state the flight software is given for the pending step and whether it is a new
+        fix: the truth's without a sensor; measured once per step (a re-published step repeats it)."""
+        if self.sensor is None:
+            return self.plant.state, False
+        state = self.sensor.measure(self.plant.t_s, self.plant.state)
+        return state, self.sensor.fresh is not None
+
+    def fill(self, msg: OrbitalElements, state: np.ndarray, fix: bool) -> OrbitalElements:
+        """``msg`` refilled with the pending step's stamp, ``state`` and its elements."""
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(self.t_ns, NS_PER_S)
+        msg.step = self.step
+        (msg.a_km, msg.e, msg.inclination_rad, msg.raan_rad, msg.argp_rad,
+         msg.true_anomaly_rad) = self.plant.elements_of(state).tolist()
+        msg.position_km = state[:3]  # float64 arrays: stored as they are
+        msg.velocity_km_s = state[3:]
+        msg.current_a = self.lockstep.flown_current_a
+        msg.fix = fix
+        return msg
 
     def on_current_cdr(self, data: bytes) -> None:
         self.on_current(*command_step_and_current(data))
@@ -178,6 +219,7 @@ class PlantNode(Node):
             return  # a duplicate or a late answer to an earlier step, or not a number
         if self.watchdog.resumed():
             self.get_logger().info(f"step {self.step}: commands resumed", throttle_duration_sec=1.0)
+        self.measured = self.measure()
         self.publish_step()
 
     def on_law(self, msg: CurrentLaw) -> None:

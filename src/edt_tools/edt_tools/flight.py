@@ -32,7 +32,7 @@ from edt_core.guidance.law import Law
 from edt_core.guidance.segments import Target, element_errors
 from edt_core.guidance.terminal import TerminalOptions
 from edt_core.physics import dop853
-from edt_core.physics.elements import cartesian_to_elements, orbit_angles
+from edt_core.physics.elements import orbit_angles
 from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km
 from edt_core.physics.plant import TetherPlant
@@ -101,7 +101,6 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
     veh = scenario.vehicle
     plant = TetherPlant(scenario.initial, veh, environment=scenario.environment)
     guidance, controller = flight_software(scenario, n_seg, dt_s, aware_options, terminal)
-    mu = float(controller.model.params[0])
     if realistic:
         result: FlightResult = RealisticResult(
             scenario=scenario, segments=n_seg, control_period_s=control_period_s,
@@ -117,7 +116,7 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
             state, elements, fix = plant.state, truth_elements, None
         else:
             state = sensor.measure(plant.t_s, plant.state)
-            elements, fix = cartesian_to_elements(state[:3], state[3:], mu), sensor.fresh
+            elements, fix = plant.elements_of(state), sensor.fresh
         law = guidance.update(t_ns, state, elements, fix)
         if guidance.finished:
             break

@@ -199,6 +199,9 @@ class AwareGuidance:
         return self.schedule.finished
 
     def remember(self, fix: Fix) -> None:
+        """Keep ``fix`` for the estimator (once: a step given again adds nothing)."""
+        if self.fixes and fix.t_s <= self.fixes[-1].t_s:
+            return
         self.fixes.append(fix)
         while self.fixes and self.fixes[0].t_s < fix.t_s - self.memory_s:
             self.fixes.popleft()

@@ -93,6 +93,6 @@ class NavigationSensor:
                 self.fresh = self.last
             start = t_s if self.next_fix_s == -math.inf else self.next_fix_s
             self.next_fix_s = start + self.config.period_s
-        if self.config.propagation == "hold":
+        if self.config.propagation == "hold" or self.fresh is not None:  # a fix is given as taken
             return self.last.state.copy()
         return kepler_propagate(self.last.state, t_s - self.last.t_s)

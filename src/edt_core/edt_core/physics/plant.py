@@ -82,7 +82,11 @@ class TetherPlant:
     @property
     def elements(self) -> np.ndarray:
         """Osculating geomagnetic elements ``[a_km, e, i, Omega, omega, nu]`` (angles in rad)."""
-        return cartesian_to_elements(self.rotation @ self.state[:3], self.rotation @ self.state[3:],
+        return self.elements_of(self.state)
+
+    def elements_of(self, state: np.ndarray) -> np.ndarray:
+        """The osculating geomagnetic elements of an inertial ``state`` [km, km/s] (a measured one)."""
+        return cartesian_to_elements(self.rotation @ state[:3], self.rotation @ state[3:],
                                      constants.MU_EARTH_KM3_S2)
 
     def _advance(self, duration_s: float, law_x: np.ndarray, mode: int, current_a: float,
