@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 for package in ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools"):
     sys.path.insert(0, str(ROOT / "src" / package))
 
-from edt_core.guidance import j2_targeting  # noqa: E402
+from edt_core.guidance import aware_schedule  # noqa: E402
 from edt_core.physics.elements import elements_from_degrees  # noqa: E402
 from edt_core.physics.environment import Environment, environment_array, field_t  # noqa: E402
 from edt_core.physics.plant import TetherPlant, Vehicle  # noqa: E402
@@ -70,7 +70,7 @@ def main() -> int:
     scenario = load_scenario(args.scenario)
     fly(scenario, control_period_s=args.control_period)  # warm-up (compilation, caches)
     plan_walls: list[tuple[str, float]] = []
-    inner = j2_targeting.plan_aware
+    inner = aware_schedule.plan_aware
 
     def timed_plan(*plan_args, **plan_kwargs):
         start = time.perf_counter()
@@ -78,13 +78,13 @@ def main() -> int:
         plan_walls.append((plan.kind, time.perf_counter() - start))
         return plan
 
-    j2_targeting.plan_aware = timed_plan  # AwareSchedule.update looks it up in the module
+    aware_schedule.plan_aware = timed_plan  # AwareSchedule.update looks it up in the module
     try:
         t0 = time.perf_counter()
         result = fly(scenario, control_period_s=args.control_period)
         wall = time.perf_counter() - t0
     finally:
-        j2_targeting.plan_aware = inner
+        aware_schedule.plan_aware = inner
     err = result.extra_json()["mean_error"]
     print(f"{scenario.name}: flight {result.flight_time_s / 3600:.1f} h in {wall:.2f} s wall, "
           f"{result.rhs_evaluations} rhs evaluations; mean errors "

@@ -15,7 +15,8 @@ import math
 import numpy as np
 import pytest
 import yaml
-from edt_core.guidance.j2_targeting import AwareOptions, MovingTarget, PlantModel, solve_aware
+from edt_core.guidance.aware_law import solve_aware
+from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.planner import GuidanceRequestError
 from edt_core.guidance.time_bound import BoundGrid, time_bound
 from edt_core.physics.elements import elements_to_cartesian

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import yaml
 from edt_core.guidance.costate_law import band_a, band_bound, command_a, costate_current_a
-from edt_core.guidance.j2_targeting import PlantModel
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.segments import Target
 from edt_core.guidance.time_bound import BoundGrid
 from edt_core.physics import dop853

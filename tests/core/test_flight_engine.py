@@ -16,11 +16,12 @@ import math
 
 import numpy as np
 import pytest
+from edt_core.guidance.aware_schedule import AwareSchedule
 from edt_core.guidance.costate_guidance import CostateSchedule
 from edt_core.guidance.current_controller import COAST, CurrentController
 from edt_core.guidance.guidance import AwareGuidance, GuidanceRequest, SegmentGuidance, select_guidance
-from edt_core.guidance.j2_targeting import AwareSchedule, PlantModel
 from edt_core.guidance.law import COSTATE, Law
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.planner import GuidanceOptions
 from edt_core.guidance.segments import Target
 from edt_core.guidance.terminal import TerminalSchedule

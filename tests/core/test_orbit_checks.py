@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.j2_targeting import PlantModel
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.constants import R_EARTH_KM
 from edt_core.physics.environment import Environment
 from edt_core.physics.model_vectors import plant_params

@@ -15,7 +15,8 @@ import math
 import numpy as np
 import pytest
 from edt_core.guidance.averaged_matrix import averaged_matrix
-from edt_core.guidance.j2_targeting import AwareOptions, MovingTarget, PlantModel, plan_aware
+from edt_core.guidance.aware_schedule import plan_aware
+from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.power_overdrive import ClippedAverage, current_bounds, density_grid
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.environment import Environment, environment_array

@@ -31,7 +31,7 @@ import time
 
 import numpy as np
 from edt_core.guidance.current_controller import Command, CurrentController
-from edt_core.guidance.j2_targeting import PlantModel
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.constants import DEFAULT_MASS_KG
 from edt_core.physics.tether_circuit import BOUND_NAMES
 from edt_ros.environment_parameters import (

@@ -10,7 +10,7 @@ another runs is aborted at once with ``BUSY``; an invalid or uncontrollable goal
 (inactive) law and ends the goal as canceled.
 
 On a realistic plant (``env_*`` parameters other than point gravity and the aligned dipole, or a
-power limit) a ``precise`` goal is flown by the environment-aware scheme (``j2_targeting``: mean
+power limit) a ``precise`` goal is flown by the environment-aware scheme (``aware_schedule``: mean
 elements from the state, the target drifting with its J2 rates from the goal's start, the
 field-aware matrix, the power-aware TOF; ``free_elements`` left free); its laws carry the
 mean-perigee model and the result's errors are mean elements against the target at the end.
@@ -35,9 +35,9 @@ import math
 import numpy as np
 from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.guidance import Guidance, GuidanceRequest, select_guidance
-from edt_core.guidance.j2_targeting import FREE_INDEX, PlantModel
 from edt_core.guidance.law import Law
 from edt_core.guidance.law_check import LIMIT_RTOL
+from edt_core.guidance.onboard_model import FREE_INDEX, PlantModel
 from edt_core.guidance.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceOptions, GuidanceRequestError
 from edt_core.guidance.segments import Target, remaining_change
 from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM

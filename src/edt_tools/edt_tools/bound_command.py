@@ -5,7 +5,7 @@ import math
 import time
 
 import numpy as np
-from edt_core.guidance.j2_targeting import MovingTarget, PlantModel
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.planner import CHANGE_NAMES
 from edt_core.guidance.time_bound import VARIANTS, BoundGrid, TimeBound, time_bound
 from edt_core.physics.plant import TetherPlant

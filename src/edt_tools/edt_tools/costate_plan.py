@@ -2,7 +2,7 @@
 
 import numpy as np
 from edt_core.guidance.costate_guidance import CostatePlan, plan_costate
-from edt_core.guidance.j2_targeting import AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.physics.plant import TetherPlant
 
 from edt_tools import results

@@ -27,8 +27,8 @@ import time
 import numpy as np
 from edt_core.guidance.current_controller import CurrentController
 from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
-from edt_core.guidance.j2_targeting import AwareOptions, PlantModel
 from edt_core.guidance.law import Law
+from edt_core.guidance.onboard_model import AwareOptions, PlantModel
 from edt_core.guidance.segments import Target, element_errors
 from edt_core.guidance.terminal import TerminalOptions
 from edt_core.physics import dop853

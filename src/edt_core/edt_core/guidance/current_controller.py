@@ -5,7 +5,7 @@ node converts messages to these arguments and the :class:`Command` back):
 
 - an Eq. 11 law: its value at the predicted middle of the control period held over the period
   (``current_law.sampled_current_a``, times the law's overdrive K and clipped to its limit), or the
-  environment-aware scheme's mean-perigee form (``j2_targeting.sampled_mean_perigee_law_a``);
+  environment-aware scheme's mean-perigee form (``mean_perigee_law.sampled_mean_perigee_law_a``);
 - a costate law: clip(K lambda . b) within the band of both limits at the step's state on the
   onboard field (``costate_law.costate_current_a``);
 - then the command is clipped into the interval feasible under both |I| <= I_limit and the supply's
@@ -25,9 +25,10 @@ import numpy as np
 
 from edt_core.guidance.costate_law import band_bound, costate_current_a
 from edt_core.guidance.current_law import sampled_current_a
-from edt_core.guidance.j2_targeting import PlantModel, sampled_mean_perigee_law_a
 from edt_core.guidance.law import COSTATE, LAW_KINDS, Law
 from edt_core.guidance.law_check import law_problem
+from edt_core.guidance.mean_perigee_law import sampled_mean_perigee_law_a
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.environment import emf_and_field
 from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, clip_current, supply_power_w

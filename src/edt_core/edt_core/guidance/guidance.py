@@ -1,7 +1,7 @@
 """The guidance: one interface for every scheme, and the one place that picks a scheme for a request.
 
 A :class:`Guidance` starts from a goal (a :class:`GuidanceRequest`) and the flight software's model
-(``j2_targeting.PlantModel``, built from the onboard description, never from the plant); at each
+(``onboard_model.PlantModel``, built from the onboard description, never from the plant); at each
 :meth:`~Guidance.update` with the measured state it returns a new :class:`~law.Law` or None; it says
 when it is ``finished``; and it gives what it believes of the result (:meth:`~Guidance.believed`).
 Two implementations cover the four schemes:
@@ -10,7 +10,7 @@ Two implementations cover the four schemes:
   model (``segments.SegmentSchedule``, osculating elements, a fixed target). On a field that
   points the other way from the paper's dipole (IGRF) the laws are flown negated
   (``environment.field_polarity``).
-- :class:`AwareGuidance`: the environment-aware scheme (``j2_targeting.AwareSchedule``: mean
+- :class:`AwareGuidance`: the environment-aware scheme (``aware_schedule.AwareSchedule``: mean
   elements, the J2-drifting target, the field- and power-aware laws), its costate-law main segments
   (``costate_guidance.CostateSchedule``) and, with navigation, its closed-loop terminal phase
   (``terminal.TerminalSchedule``) fed the mean elements estimated from the fixes of the last
@@ -27,16 +27,12 @@ from typing import Protocol
 
 import numpy as np
 
+from edt_core.guidance.aware_schedule import AwareSchedule
 from edt_core.guidance.costate_guidance import CostatePlan, CostateSchedule
 from edt_core.guidance.estimation import estimate_state
-from edt_core.guidance.j2_targeting import (
-    AwareOptions,
-    AwarePlan,
-    AwareSchedule,
-    MovingTarget,
-    PlantModel,
-)
 from edt_core.guidance.law import COSTATE, Law
+from edt_core.guidance.mean_perigee_law import AwarePlan
+from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.planner import GuidanceOptions
 from edt_core.guidance.segments import SegmentSchedule, Target, element_errors
 from edt_core.guidance.terminal import TerminalOptions, TerminalSchedule

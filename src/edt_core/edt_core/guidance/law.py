@@ -42,7 +42,7 @@ class Law:
     """``eq11`` or ``costate`` (how the current is computed)."""
     mean_perigee: bool = False
     """Eq. 11 with nu = u - omega_m(t), omega_m = argp_ref + argp_rate (t - t_start): the
-    environment-aware scheme's law (``j2_targeting.sampled_mean_perigee_law_a``)."""
+    environment-aware scheme's law (``mean_perigee_law.sampled_mean_perigee_law_a``)."""
     argp_ref_rad: float = 0.0
     argp_rate_rad_s: float = 0.0
     costates: np.ndarray = field(default_factory=lambda: np.zeros(5))

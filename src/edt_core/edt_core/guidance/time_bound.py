@@ -11,12 +11,12 @@ the least T is the linear programme
     maximise s  subject to  mean(b I) = Delta_0 s + Delta_1,  I_lo(u, theta) <= I <= I_hi(u, theta),
 
 where Delta(T) = Delta_0 + Delta_1 T is the change the precise guidance asks for (the target's and
-the vehicle's own J2 drift over T make it linear in T: ``j2_targeting.own_drift``/``_change``), and
+the vehicle's own J2 drift over T make it linear in T: ``aware_drift.own_drift``/``change_asked``), and
 [I_lo, I_hi] is the feasible band of ``tether_circuit.clip_current``: |I| <= I_max and the supply's
 peak power I (I R - V_emf) <= P_max. Free elements (``argp``, ``raan``) are not constrained. For a
 near-circular orbit the e-vector rows take the guidance's form (the apsidal rotation over T,
 ``e_vector_propagation``), and the mid-transfer elements move with T: both are fixed by a secant
-iteration on T (``_secant_fixed_point``), the LP solved at each step (scipy's HiGHS).
+iteration on T (``aware_law.secant_fixed_point``), the LP solved at each step (scipy's HiGHS).
 
 Variants: a current depending on u only (the band the intersection over theta, the rates the mean
 over theta) and no power limit (the band [-I_max, I_max]). It is a bound of the averaged problem
@@ -31,20 +31,9 @@ import numpy as np
 from numba import njit
 from scipy.optimize import linprog
 
-from edt_core.guidance.j2_targeting import (
-    FREE_INDEX,
-    AwareOptions,
-    MovingTarget,
-    PlantModel,
-    _advance_mean,
-    _change,
-    _secant_fixed_point,
-    e_vector_propagation,
-    kept_indices,
-    measured_offsets,
-    own_drift,
-    use_nodal,
-)
+from edt_core.guidance.aware_drift import advance_mean, change_asked, measured_offsets, own_drift
+from edt_core.guidance.aware_law import e_vector_propagation, kept_indices, secant_fixed_point, use_nodal
+from edt_core.guidance.onboard_model import FREE_INDEX, AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
 from edt_core.physics.environment import ENV_OMEGA, ENV_THETA0
 from edt_core.physics.mean_elements import mean_elements
@@ -210,12 +199,12 @@ def _band_grid(emf_v: np.ndarray, resistance_ohm: float, power_limit_w: float,
 
 def pose_change(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
                 tof_s: float, keep: tuple[int, ...], nodal: bool) -> PosedChange:
-    """The change over ``tof_s`` as ``j2_targeting.solve_aware`` poses it for the whole transfer
+    """The change over ``tof_s`` as ``aware_law.solve_aware`` poses it for the whole transfer
     (segment fraction 1): the target where it is at the end minus the vehicle's own drift."""
     goal = target.at(t_s + tof_s, model)
-    delta = _change(mean, goal, own_drift(mean, goal, tof_s, model))
+    delta = change_asked(mean, goal, own_drift(mean, goal, tof_s, model))
     delta[[k for k in range(5) if k not in keep]] = 0.0
-    mid = _advance_mean(mean, delta, 0.5, 0.5 * tof_s, model)
+    mid = advance_mean(mean, delta, 0.5, 0.5 * tof_s, model)
     row_map = np.eye(5)
     if nodal:
         rot, prop = e_vector_propagation(mean, goal, tof_s, model)
@@ -308,7 +297,7 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
             return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration,
                             sol, rows, rates, model)
         history.append((tof, new))
-        tof = _secant_fixed_point(history)
+        tof = secant_fixed_point(history)
         if not tof > 0.0:
             tof = new
     raise GuidanceRequestError("change", f"the bound's iteration on T did not converge in "
@@ -344,7 +333,7 @@ def targeted_indices(mean: np.ndarray, t_s: float, target: MovingTarget, model: 
         dropped = uncontrollable_elements(1.0, float(mean[2]))
         return tuple(k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in free})
     goal = target.at(t_s + DAY_S, model)
-    delta = _change(mean, goal, own_drift(mean, goal, DAY_S, model))
+    delta = change_asked(mean, goal, own_drift(mean, goal, DAY_S, model))
     return tuple(kept_indices(mean, free, delta, strict=True))
 
 

@@ -1,0 +1,145 @@
+"""Environment-aware guidance (the precise mode on a realistic plant): J2, the plant's field model
+and the power limit; the segment schedule.
+
+What it does differently from the paper's scheme, at every segment start (:func:`plan_aware`):
+
+1. **Mean elements.** It plans from the orbit-averaged elements of the state (``mean_elements``:
+   the orbit kept if the current stopped, J2's short-period terms averaged out), not from the
+   osculating ones, which J2 moves by several km in a. After a main segment they are the mean
+   under that segment's law, continued.
+2. **Moving target** (``onboard_model.MovingTarget``), **field-aware matrix** and **power-aware
+   TOF** with the power overdrive: the law's solve, ``aware_law``; the vehicle's own J2 drift,
+   ``aware_drift``.
+3. **Mean perigee**: the law flown against the predicted mean perigee, ``mean_perigee_law``.
+4. **Whole revolutions, shot trims.** Segments last a whole number of draconic revolutions
+   (``aware_drift``). After the N main segments (the paper's split: segment k flies TOF_k / (N - k);
+   the last one the whole remaining change, rounded up to whole revolutions), ``trims`` short trim
+   segments land the remainder, their law refined by shooting (``trim_shooting``).
+
+Everything is a function of the state and the time at a segment start, so the same code serves the
+in-process flight and the guidance node (:class:`AwareSchedule`). Units: km, s, kg, A, rad, V, W.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+
+from edt_core.guidance.aware_drift import (
+    draconic_period_s,
+    measured_offsets,
+    quantize_s,
+    revolution_time_s,
+    whole_revolutions,
+)
+from edt_core.guidance.aware_law import solve_aware
+from edt_core.guidance.mean_perigee_law import AwarePlan, law_vector, with_perigee
+from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.planner import GuidanceRequestError
+from edt_core.guidance.trim_shooting import shoot_trim, within_limits
+from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
+from edt_core.physics.sim_time import NS_PER_S
+
+
+def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, target: MovingTarget,
+               model: PlantModel, options: AwareOptions, control_period_s: float | None = None,
+               strict: bool = True, previous: AwarePlan | None = None) -> AwarePlan:
+    """Segment ``index`` (0..N-1 main, N.. trims) planned from the inertial state at ``t_s``.
+
+    The mean elements are those under the ``previous`` main segment's law, continued, so that
+    law's short-period response (up to 1 km in a at 5 A) is not mistaken for a change of the mean;
+    at the start and after a trim they are the current-off mean, the final measure.
+    """
+    if previous is None or previous.kind == "trim":
+        # after a trim (a small current) the current-off mean is what the transfer is judged by
+        mean = mean_elements(state, t_s, model.params, model.env)
+        model = measured_offsets(state, t_s, model, mean)
+    else:
+        mean = mean_elements_under_law(state, t_s, model.params, model.env, law_vector(previous))
+        model = measured_offsets(state, t_s, model)
+    a_km, e = float(mean[0]), float(mean[1])
+    if not (a_km > 0.0 and 0.0 <= e < 1.0):
+        raise GuidanceRequestError("elements", f"need a > 0 and 0 <= e < 1, got a={a_km}, e={e}")
+    if index < main_segments:
+        remaining = main_segments - index
+        fraction = 1.0 / remaining
+        sol = solve_aware(mean, t_s, target, model, options, fraction, strict and index == 0)
+        a_rate = sol.delta[0] / sol.tof_s
+        if index < main_segments - 1:
+            revs = whole_revolutions(fraction * sol.tof_s, mean, model, options)
+            duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+            return with_perigee(AwarePlan("main", index, sol.x_a, sol.tof_s, duration, revs,
+                                           sol.delta, sol.limiting, mean, nodal=sol.nodal,
+                                           power_overdrive=sol.overdrive), t_s, model)
+        # the last main segment: the whole remaining change in whole revolutions (rounded up)
+        revs = whole_revolutions(sol.tof_s, mean, model, options, "up")
+        for _ in range(10):
+            duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+            fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration)
+            if fixed.needed_tof_s <= duration * (1.0 + 1e-9):
+                break
+            revs += 1
+        return with_perigee(AwarePlan("main", index, fixed.x_a, duration, duration, revs,
+                                       fixed.delta, sol.limiting, mean, nodal=fixed.nodal,
+                                       power_overdrive=fixed.overdrive), t_s, model)
+    # trim: whole revolutions at a reduced current, its law refined by shooting on the model
+    period = draconic_period_s(mean, model)
+    revs = options.trim_revolutions
+    averaged: AwarePlan | None = None
+    for _ in range(20):
+        duration = quantize_s(revolution_time_s(mean, 0.0, revs, model), control_period_s)
+        fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration,
+                            overdrive=False)
+        if fixed.needed_tof_s * options.trim_margin <= duration * (1.0 + 1e-9):
+            plan = with_perigee(AwarePlan("trim", index, fixed.x_a, duration, duration, revs,
+                                           fixed.delta, "duration", mean, nodal=fixed.nodal), t_s,
+                                 model)
+            averaged = averaged or plan
+            x_a = shoot_trim(state, t_s, plan, fixed.keep, target, model, options)
+            if np.all(np.isfinite(x_a)) and within_limits(x_a, plan, t_s, model, options):
+                return dataclasses.replace(plan, x_a=x_a)
+            if revs > 4 * options.trim_revolutions + averaged.revolutions:
+                break  # the shooting keeps leaving the limits: fly the averaged law
+        revs = max(revs + 1, math.ceil(fixed.needed_tof_s * options.trim_margin / period))
+    if averaged is None:
+        raise GuidanceRequestError("trim", f"no trim within the limits in {revs} revolutions")
+    return averaged
+
+
+class AwareSchedule:
+    """The environment-aware segment scheme run against integer-nanosecond time (like
+    ``segments.SegmentSchedule``, but fed the inertial state, which the mean elements need)."""
+
+    def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
+                 options: AwareOptions = AwareOptions(), control_period_s: float | None = None) -> None:
+        if segments < 1:
+            raise ValueError(f"segments: must be >= 1, got {segments}")
+        self.target = target
+        self.segments = segments
+        self.model = model
+        self.options = options
+        self.control_period_s = control_period_s
+        self.plan: AwarePlan | None = None
+        self.start_ns = 0
+        self.end_ns = 0
+        self.finished = False
+
+    def update(self, t_ns: int, state: np.ndarray) -> AwarePlan | None:
+        """Return the new plan if a segment starts at ``t_ns``, else None; sets ``finished``."""
+        if self.finished:
+            return None
+        if self.plan is not None and t_ns < self.end_ns:
+            return None
+        index = 0 if self.plan is None else self.plan.index + 1
+        if index >= self.segments + self.options.trims:
+            self.finished = True
+            return None
+        self.plan = self._plan(index, np.asarray(state, dtype=float), t_ns / NS_PER_S)
+        self.start_ns = t_ns
+        self.end_ns = t_ns + int(round(self.plan.duration_s * NS_PER_S))
+        return self.plan
+
+    def _plan(self, index: int, state: np.ndarray, t_s: float) -> AwarePlan:
+        """Segment ``index`` planned from the inertial ``state`` at ``t_s`` (:func:`plan_aware`)."""
+        return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
+                          self.control_period_s, strict=self.plan is None, previous=self.plan)

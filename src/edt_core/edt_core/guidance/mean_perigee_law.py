@@ -1,0 +1,93 @@
+"""The environment-aware segment plan and its mean-perigee law.
+
+With e ~ 1e-3 J2's short-period terms move the *osculating* perigee all around the orbit, so the
+law's cos nu and sin nu, if taken from the osculating nu, no longer act on the mean eccentricity
+vector (measured: 2 km of unplanned a in two days on Landsat). The law of a plan
+(:class:`AwarePlan`) is therefore flown with nu = u - omega_m(t), u the osculating argument of
+latitude and omega_m the predicted mean perigee (its value at the segment start plus its J2 drift
+and the tether's planned rate, :func:`with_perigee`): ``dop853.MODE_MEAN_PERIGEE`` in continuous
+current (:func:`law_vector`), :func:`sampled_mean_perigee_current_a` in the sampled controller.
+
+Units: km, s, A, rad.
+"""
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from edt_core.guidance.aware_drift import advance_mean
+from edt_core.guidance.current_law import eq11_a, hold_gains, true_anomaly_after
+from edt_core.guidance.onboard_model import PlantModel
+
+
+@dataclass(frozen=True)
+class AwarePlan:
+    """One segment of the environment-aware scheme."""
+
+    kind: str
+    """'main' or 'trim'."""
+    index: int
+    x_a: np.ndarray
+    tof_s: float
+    """Remaining time of flight of this solution [s]."""
+    duration_s: float
+    """Duration of this segment (whole revolutions; whole control periods if sampled) [s]."""
+    revolutions: int
+    delta: np.ndarray
+    """Paper-ordered change asked of the tether over the remaining TOF."""
+    limiting: str
+    """'current' or 'power': which limit set the TOF (for a trim: 'duration')."""
+    mean_start: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    t_ref_s: float = 0.0
+    """Segment start [s]; the mean perigee is omega_m(t) = argp_ref + argp_rate (t - t_ref)."""
+    argp_ref_rad: float = 0.0
+    argp_rate_rad_s: float = 0.0
+    nodal: bool = False
+    """The law's second and third terms are cos u and sin u (the nodal e-vector form)."""
+    power_overdrive: float = 1.0
+    """K of a power-overdriven law (``power_overdrive``; 1: within both limits everywhere)."""
+
+
+def with_perigee(plan: AwarePlan, t_s: float, model: PlantModel) -> AwarePlan:
+    """The plan with its mean-perigee model: J2 rate at the segment's middle plus the tether's."""
+    if plan.nodal:
+        return dataclasses.replace(plan, t_ref_s=t_s, argp_ref_rad=0.0, argp_rate_rad_s=0.0)
+    mid = advance_mean(plan.mean_start, plan.delta, 0.5 * plan.duration_s / plan.tof_s, 0.0, model)
+    _, argp_rate, _ = model.j2_rates(mid[0], mid[1], mid[2])
+    rate = argp_rate + plan.delta[2] / plan.tof_s
+    return dataclasses.replace(plan, t_ref_s=t_s, argp_ref_rad=float(plan.mean_start[4]),
+                               argp_rate_rad_s=rate)
+
+
+def sampled_mean_perigee_current_a(plan: AwarePlan, elements: np.ndarray, t_s: float,
+                                   control_period_s: float, current_limit_a: float) -> tuple[float, float]:
+    """The current to hold over one control period for the mean-perigee law of ``plan``
+    (:func:`sampled_mean_perigee_law_a`)."""
+    return sampled_mean_perigee_law_a(plan.x_a, elements, t_s, control_period_s, current_limit_a,
+                                      plan.argp_ref_rad, plan.argp_rate_rad_s, plan.t_ref_s)
+
+
+def sampled_mean_perigee_law_a(x_a: np.ndarray, elements: np.ndarray, t_s: float,
+                               control_period_s: float, current_limit_a: float, argp_ref_rad: float,
+                               argp_rate_rad_s: float, t_ref_s: float) -> tuple[float, float]:
+    """The current to hold over one control period for the mean-perigee law X with
+    omega_m(t) = argp_ref + argp_rate (t - t_ref): evaluated at the predicted mid-period (Kepler)
+    with the harmonics divided by the sinc of their phase advance over the period (as
+    ``current_law.sampled_current_a``). Returns (clipped to the current limit, unclipped) [A]."""
+    a_km, e, _, _, argp, nu = (float(v) for v in elements[:6])
+    if not (a_km > 0.0 and 0.0 <= e < 1.0):  # not a bound orbit: nothing the law can do
+        return 0.0, 0.0
+    nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)
+    gain_1, gain_2 = hold_gains(a_km, e, nu_mid, control_period_s)
+    u_mid = argp + nu_mid
+    argp_m = argp_ref_rad + argp_rate_rad_s * (t_s + 0.5 * control_period_s - t_ref_s)
+    law = eq11_a(x_a, u_mid - argp_m, 2.0 * u_mid, gain_1, gain_2)
+    return min(max(law, -current_limit_a), current_limit_a), law
+
+
+def law_vector(plan: AwarePlan) -> np.ndarray:
+    """The ``dop853.MODE_MEAN_PERIGEE`` law vector of a plan (7 entries)."""
+    return np.concatenate([np.asarray(plan.x_a, dtype=float)[:5],
+                           [plan.argp_ref_rad - plan.argp_rate_rad_s * plan.t_ref_s,
+                            plan.argp_rate_rad_s]])

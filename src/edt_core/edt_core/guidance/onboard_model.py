@@ -1,0 +1,140 @@
+"""The environment-aware guidance's onboard model and options: what the flight software believes.
+
+- :class:`PlantModel`: the plant as the guidance knows it (its parameter and environment vectors,
+  its current, resistance and power limits, the measured offsets of its own J2 drift rates), built
+  from the onboard description, and the first-order J2 secular rates of Omega, omega and M on it.
+- :class:`MovingTarget`: the target, another satellite's mean orbit given at its epoch, drifting
+  with its own first-order J2 secular rates of Omega and omega (``scenario.target_at_scenario_epoch``
+  moves it to the scenario epoch with the same rates).
+- :class:`AwareOptions`: the options of the scheme (``aware_schedule``), and ``FREE_INDEX``, the
+  elements that may be left free (as the paper drops an uncontrollable element).
+
+Units: km, s, kg, A, rad, V, W.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.elements import wrap_2pi
+from edt_core.physics.environment import ENV_GRAVITY, ENV_J2, ENV_J2_RADIUS
+from edt_core.physics.gravity import j2_secular_rates
+
+FREE_INDEX: dict[str, int] = {"argp": 2, "raan": 4}
+"""Index in the paper-ordered Delta of each element that may be left free."""
+
+
+PAPER_TO_ELEMENT: tuple[int, ...] = (0, 1, 4, 2, 3)
+
+
+@dataclass(frozen=True)
+class AwareOptions:
+    """Options of the environment-aware guidance."""
+
+    free: tuple[str, ...] = ()
+    """Target elements left free: a subset of ('argp', 'raan')."""
+    target_drift: bool = True
+    """The target drifts with its own J2 secular rates (when the plant has J2)."""
+    n_nu: int = 96
+    """Anomaly nodes of the numerical orbit average [-]."""
+    n_phase: int = 16
+    """Earth rotation angles the numerical average is taken over [-]."""
+    power_phases: int = 16
+    """Earth rotation angles at which the power limit is enumerated [-]."""
+    power_grid_step_rad: float = math.radians(5.0)
+    """Step of the (nu, omega) grid of the power enumeration [rad]."""
+    grid_step_rad: float = math.radians(1.0)
+    """Step of the current-limit enumeration grid (the paper's 1 deg) [rad]."""
+    trims: int = 2
+    """Trim segments after the main ones [-]."""
+    trim_revolutions: int = 2
+    """Least revolutions of a trim segment [-]."""
+    trim_margin: float = 1.5
+    """A trim lasts at least this times the least TOF within the limits of its first-guess law, so
+    that the shooting's corrections keep it within them [-]."""
+    power_overdrive: float = 1.5
+    """Overdrive K of the main segments' law where the power limit sets the TOF
+    (``power_overdrive``): the law is K times the one within both limits everywhere and is clipped
+    into them; 1: never clipped (the power-aware TOF of Eq. 16 generalised) [-]."""
+    shooting_iterations: int = 3
+    """Chord-Newton steps of a trim's shooting (``trim_shooting.shoot_trim``); 0: the averaged law as
+    it is."""
+    whole_days: bool = False
+    """With a rotating field, main segments also last whole days (of the Earth's rotation relative
+    to the orbit plane, 2 pi / (omega_E - dOmega/dt)): the field's longitude structure makes the
+    averaged rates vary over a day (measured: +-0.3 km of a on Landsat), which cancels only over
+    whole days. Rounded to whole days, then to whole revolutions. Off by default: the re-planning
+    takes up what a partial day leaves and the shot trims land exactly, while the rounding costs
+    up to half a day per segment (measured on Landsat: 1236.7 h with it, 1231.8 h without)."""
+    iterations: int = 30
+    nodal_below_e: float = 0.005
+    """Mean eccentricities (now and target) below this use the nodal e-vector form [-]."""
+
+
+@dataclass(frozen=True)
+class PlantModel:
+    """What the guidance knows of the plant: its parameter and environment vectors and limits."""
+
+    params: np.ndarray
+    env: np.ndarray
+    """The full environment vector (``TetherPlant.circuit_env``)."""
+    current_limit_a: float
+    resistance_ohm: float
+    power_limit_w: float
+    raan_rate_offset_rad_s: float = 0.0
+    argp_rate_offset_rad_s: float = 0.0
+    """Measured minus first-order J2 rates of the vehicle's own orbit (``aware_drift.measured_offsets``):
+    the first-order rates miss about 1e-3 deg/day of Omega on Landsat (J2^2 terms)."""
+
+    @property
+    def j2_on(self) -> bool:
+        return self.env.size > 1 and self.env[ENV_GRAVITY] == 1.0
+
+    @staticmethod
+    def build(environment, mass_kg: float, tether_length_km: float, current_limit_a: float,
+              resistance_ohm: float, power_limit_w: float) -> "PlantModel":
+        """The model of a plant with these parameters (the guidance node's view of it)."""
+        from edt_core.physics.environment import environment_array
+        from edt_core.physics.model_vectors import plant_params
+
+        params = plant_params(mass_kg, tether_length_km, current_limit_a)
+        env = environment_array(environment, resistance_ohm, power_limit_w, force_realistic=True)
+        return PlantModel(params, env, current_limit_a, resistance_ohm, power_limit_w)
+
+    @staticmethod
+    def of(plant) -> "PlantModel":
+        veh = plant.vehicle
+        return PlantModel(plant.params, plant.circuit_env, veh.current_limit_a, veh.resistance_ohm,
+                          veh.power_limit_w)
+
+    def first_order_rates(self, a_km: float, e: float, inclination_rad: float) -> tuple[float, float, float]:
+        """(dOmega/dt, domega/dt, dM/dt) [rad/s] to first order in J2; no J2: (0, 0, n)."""
+        if not self.j2_on:
+            return 0.0, 0.0, math.sqrt(MU_EARTH_KM3_S2 / a_km**3)
+        return j2_secular_rates(a_km, max(e, 0.0), inclination_rad, MU_EARTH_KM3_S2,
+                                self.env[ENV_J2], self.env[ENV_J2_RADIUS])
+
+    def j2_rates(self, a_km: float, e: float, inclination_rad: float) -> tuple[float, float, float]:
+        """The vehicle's own drift rates: first order plus the measured offsets [rad/s]."""
+        raan, argp, mean_motion = self.first_order_rates(a_km, e, inclination_rad)
+        return raan + self.raan_rate_offset_rad_s, argp + self.argp_rate_offset_rad_s, mean_motion
+
+
+@dataclass(frozen=True)
+class MovingTarget:
+    """Target mean elements [a, e, i, Omega, omega] at t = 0 (the epoch), drifting with J2."""
+
+    elements: np.ndarray
+    drift: bool = True
+    epoch_s: float = 0.0
+    """Time the elements are given at (simulation time from the environment's epoch) [s]."""
+
+    def at(self, t_s: float, model: PlantModel) -> np.ndarray:
+        out = np.array(self.elements[:5], dtype=float)
+        if self.drift:
+            raan_rate, argp_rate, _ = model.first_order_rates(out[0], out[1], out[2])
+            out[3] = wrap_2pi(out[3] + raan_rate * (t_s - self.epoch_s))
+            out[4] = wrap_2pi(out[4] + argp_rate * (t_s - self.epoch_s))
+        return out
