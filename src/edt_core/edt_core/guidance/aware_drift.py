@@ -9,8 +9,8 @@
 - The timing: segments last a whole number of draconic revolutions (:func:`draconic_period_s`,
   :func:`revolution_time_s` while the mean a grows), so the tether's own short-period response
   (in u) returns to its start value; optionally whole days of the Earth's rotation relative to the
-  orbit plane first (:func:`whole_revolutions`, ``AwareOptions.whole_days``); whole control periods
-  if the current is sampled (:func:`quantize_s`).
+  orbit plane first (:func:`whole_revolutions`, ``AwareOptions.whole_days``); the schedule then
+  rounds them to whole control periods if the current is sampled (``precise.quantize_s``).
 
 Units: km, s, rad.
 """
@@ -67,6 +67,7 @@ def whole_revolutions(duration_s: float, mean: np.ndarray, model: PlantModel, op
 
 
 def draconic_period_s(mean: np.ndarray, model: PlantModel) -> float:
+    """Period of the argument of latitude at these mean elements, 2 pi / (dM/dt + domega/dt) [s]."""
     _, argp_rate, m_rate = model.j2_rates(mean[0], mean[1], mean[2])
     return 2.0 * math.pi / (m_rate + argp_rate)
 
@@ -93,12 +94,6 @@ def revolution_time_s(mean: np.ndarray, a_rate_km_s: float, revolutions: int,
     return t
 
 
-def quantize_s(duration_s: float, control_period_s: float | None) -> float:
-    if control_period_s is None:
-        return duration_s
-    return max(1, round(duration_s / control_period_s)) * control_period_s
-
-
 def advance_mean(mean: np.ndarray, delta: np.ndarray, fraction: float, dt_s: float,
                   model: PlantModel) -> np.ndarray:
     """Mean elements after ``fraction`` of the tether's change and dt_s of J2 drift."""
@@ -113,6 +108,8 @@ def advance_mean(mean: np.ndarray, delta: np.ndarray, fraction: float, dt_s: flo
 
 
 def change_asked(mean: np.ndarray, goal: np.ndarray, drift: tuple[float, float]) -> np.ndarray:
+    """The paper-ordered change asked of the tether: ``goal`` minus ``mean`` less the own drift
+    (Delta Omega, Delta omega) [rad], angles wrapped."""
     return np.array([goal[0] - mean[0], goal[1] - mean[1], wrap_pi(goal[4] - mean[4] - drift[1]),
                      goal[2] - mean[2], wrap_pi(goal[3] - mean[3] - drift[0])])
 

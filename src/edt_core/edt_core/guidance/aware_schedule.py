@@ -28,7 +28,6 @@ import numpy as np
 from edt_core.guidance.aware_drift import (
     draconic_period_s,
     measured_offsets,
-    quantize_s,
     revolution_time_s,
     whole_revolutions,
 )
@@ -36,6 +35,7 @@ from edt_core.guidance.aware_law import solve_aware
 from edt_core.guidance.mean_perigee_law import AwarePlan, law_vector, with_perigee
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.planner import GuidanceRequestError
+from edt_core.guidance.precise import quantize_s
 from edt_core.guidance.trim_shooting import shoot_trim, within_limits
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
 from edt_core.physics.sim_time import NS_PER_S

@@ -20,11 +20,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import measured_offsets, quantize_s, revolution_time_s, whole_revolutions
+from edt_core.guidance.aware_drift import measured_offsets, revolution_time_s, whole_revolutions
 from edt_core.guidance.aware_law import use_nodal
 from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.precise import quantize_s
 from edt_core.guidance.time_bound import (
     DAY_S,
     BoundGrid,

@@ -16,10 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import draconic_period_s, measured_offsets, quantize_s
+from edt_core.guidance.aware_drift import draconic_period_s, measured_offsets
 from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.precise import quantize_s
 from edt_core.physics.elements import cartesian_to_elements, wrap_pi
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.sim_time import NS_PER_S
