@@ -314,7 +314,7 @@ def target_at_scenario_epoch(elements: np.ndarray, epoch_offset_s: float,
     scenario's epoch (negative: before), moved to the scenario's epoch (t = 0) with the
     first-order J2 secular rates of Omega and omega (``gravity.j2_secular_rates``; a, e and i have
     none). Without J2 the orbit does not drift: the elements as given. From t = 0 on, the guidance
-    moves them on with the same rates (``j2_targeting.MovingTarget``), so the target at any time t
+    moves them on with the same rates (``onboard_model.MovingTarget``), so the target at any time t
     is the given elements plus the rates times (t - epoch), the same to rounding."""
     out = np.array(elements[:5], dtype=float)
     if environment.gravity != "j2":

@@ -8,7 +8,7 @@ law, overdrive) are checked by ``planner.GuidanceOptions`` itself.
 
 from collections.abc import Sequence
 
-from edt_core.guidance.j2_targeting import FREE_INDEX
+from edt_core.guidance.onboard_model import FREE_INDEX
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
 
 MAX_SEGMENTS: int = 1000
