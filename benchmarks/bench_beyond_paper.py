@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 from edt_core.guidance.segments import SegmentSchedule
-from edt_tools.flight import FlightResult, fly
-from edt_tools.scenario import Scenario, load_scenario
+from edt_tools.flight.engine import FlightResult, fly
+from edt_tools.inputs.scenario import Scenario, load_scenario
 
 CASES = ("orbit_raising", "inclination_change", "landsat")
 DEG = 180.0 / math.pi
@@ -142,7 +142,7 @@ def phase_sweep(phases: list[float], configs: list[tuple[str, float, float | Non
 def graph_runs(lines: list[str]) -> None:
     import tempfile
 
-    from edt_tools.transfer import fly_graph
+    from edt_tools.graph.transfer import fly_graph
 
     lines += ["### Through the ROS 2 graph (orbit raising, precise)", "",
               "| control period | steps | wall [s] | steps/s | a [km] | e | omega [deg] | i [deg] "

@@ -22,8 +22,8 @@ from pathlib import Path
 
 import yaml
 from dask.distributed import Client, LocalCluster, wait
-from edt_tools.campaign_run import run_row
-from edt_tools.scenario import load_scenario_data
+from edt_tools.campaign.run import run_row
+from edt_tools.inputs.scenario import load_scenario_data
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEEDUP_CASE = "orbit_raising_realistic_campaign"

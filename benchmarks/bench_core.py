@@ -15,8 +15,8 @@ import time
 import numpy as np
 from edt_core.physics import constants
 from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian
-from edt_tools.flight import fly
-from edt_tools.scenario import load_scenario
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import load_scenario
 from scipy.integrate import solve_ivp
 
 MU = constants.MU_EARTH_KM3_S2

@@ -14,9 +14,9 @@ import math
 import time
 
 from edt_core.guidance.time_bound import BoundGrid
-from edt_tools.bound_command import scenario_bound
-from edt_tools.flight import fly
-from edt_tools.scenario import load_scenario
+from edt_tools.cli.bound_command import scenario_bound
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import load_scenario
 
 SCENARIOS = ("landsat_realistic_5kw", "landsat_realistic", "orbit_raising_realistic_2kw",
              "inclination_change_realistic_2kw")

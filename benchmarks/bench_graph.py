@@ -18,8 +18,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from edt_tools.flight import fly
-from edt_tools.scenario import load_scenario
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import load_scenario
 
 CASES = ("orbit_raising", "inclination_change", "landsat")
 

@@ -23,8 +23,8 @@ from edt_core.guidance import j2_targeting  # noqa: E402
 from edt_core.physics.elements import elements_from_degrees  # noqa: E402
 from edt_core.physics.environment import Environment, environment_array, field_t  # noqa: E402
 from edt_core.physics.plant import TetherPlant, Vehicle  # noqa: E402
-from edt_tools.flight import fly  # noqa: E402
-from edt_tools.scenario import load_scenario  # noqa: E402
+from edt_tools.flight.engine import fly  # noqa: E402
+from edt_tools.inputs.scenario import load_scenario  # noqa: E402
 from numba import njit  # noqa: E402
 
 

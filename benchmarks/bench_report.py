@@ -14,7 +14,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "report"))
 
-from edt_tools.report import write_report  # noqa: E402
+from edt_tools.report.transfer_report import write_report  # noqa: E402
 from synthetic_bag import write_synthetic_bag  # noqa: E402
 
 

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from edt_core.guidance.segments import element_errors
 from edt_core.physics.plant import TetherPlant
-from edt_tools.flight import FlightResult
-from edt_tools.scenario import Scenario
+from edt_tools.flight.engine import FlightResult
+from edt_tools.inputs.scenario import Scenario
 
 MU = 398600.4418
 NAMES = ("a [km]", "e", "i [deg]", "Omega [deg]", "omega [deg]")

@@ -2,7 +2,7 @@
 
 Every graph a test starts runs in its own ROS_DOMAIN_ID (discovery stays on localhost): two graphs
 in one domain see each other's endpoints and each other's ``/clock``. The ids come from
-``edt_tools.ros_domains`` (a lock file per id, shared with ``edt transfer``'s own choice of a
+``edt_tools.graph.ros_domains`` (a lock file per id, shared with ``edt transfer``'s own choice of a
 domain), so concurrent sessions and transfers never share one. A session keeps its last ``KEEP``
 ids locked (a graph lives for one test; the tests run one at a time) and releases older ones.
 """
@@ -11,7 +11,7 @@ import itertools
 import os
 from collections import deque
 
-from edt_tools.ros_domains import IDS, DomainLock, free_domain
+from edt_tools.graph.ros_domains import IDS, DomainLock, free_domain
 
 KEEP = 8
 
@@ -20,7 +20,7 @@ _calls = itertools.count()
 
 
 def unique_domain() -> int:
-    """A ROS_DOMAIN_ID that no other process taking its ids from edt_tools.ros_domains holds now."""
+    """A ROS_DOMAIN_ID that no other process taking its ids from edt_tools.graph.ros_domains holds now."""
     start = (os.getpid() * 7 + next(_calls) * 13) % len(IDS)
     held = free_domain(start, skip={lock.domain for lock in _held})
     _held.append(held)

@@ -10,7 +10,7 @@ data_files = [
     ('share/' + package_name, ['package.xml']),
 ]
 # Paths are relative to the package directory, where colcon runs setup.py.
-# config/fastdds_profile.xml: the Fast DDS profile of the graph's nodes (graph_processes.py).
+# config/fastdds_profile.xml: the Fast DDS profile of the graph's nodes (edt_tools/graph/processes.py).
 for sub, patterns in (('config', ('*.yaml', '*.xml')), ('launch', ('*.py',))):
     if os.path.isdir(sub):
         files = sorted(f for pattern in patterns for f in glob(os.path.join(sub, pattern)))
@@ -20,7 +20,7 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*']),
-    package_data={package_name: ['scenarios/*.yaml']},
+    package_data={package_name + '.inputs': ['scenarios/*.yaml']},
     include_package_data=False,
     data_files=data_files,
     install_requires=['setuptools'],
@@ -32,10 +32,10 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
-            'recorder = edt_tools.recorder_node:main',
-            'composed = edt_tools.composed:main',
-            'send_goal = edt_tools.send_goal:main',
-            'report = edt_tools.report:main',
+            'recorder = edt_tools.graph.recorder_node:main',
+            'composed = edt_tools.graph.composed:main',
+            'send_goal = edt_tools.graph.send_goal:main',
+            'report = edt_tools.report.transfer_report:main',
         ],
     },
 )

@@ -20,10 +20,10 @@ from edt_core.guidance.planner import GuidanceRequestError
 from edt_core.guidance.time_bound import BoundGrid, time_bound
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.environment import Environment
-from edt_tools.bound_command import scenario_bound
-from edt_tools.cli import main as edt_main
-from edt_tools.flight import fly
-from edt_tools.scenario import load_scenario
+from edt_tools.cli.bound_command import scenario_bound
+from edt_tools.cli.main import main as edt_main
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import load_scenario
 
 MU = 398600.4418
 MU_M = 8.0e6  # T km^3, the paper's dipole moment

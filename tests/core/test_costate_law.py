@@ -23,11 +23,11 @@ from edt_core.physics import dop853
 from edt_core.physics.elements import elements_to_cartesian, orbit_angles
 from edt_core.physics.environment import Environment
 from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_POWER
-from edt_tools.bound_command import scenario_bound
-from edt_tools.cli import main as edt_main
-from edt_tools.costate_plan import first_costate_plan
-from edt_tools.flight import fly
-from edt_tools.scenario import ScenarioError, load_scenario, scenario_from_dict
+from edt_tools.cli.bound_command import scenario_bound
+from edt_tools.cli.main import main as edt_main
+from edt_tools.flight.costate_plan import first_costate_plan
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import ScenarioError, load_scenario, scenario_from_dict
 
 MU = 398600.4418
 MU_M = 8.0e6  # T km^3, the paper's dipole moment
@@ -158,7 +158,8 @@ def test_bad_law_exits_2_with_one_line(case: str, argv: list[str], start: str, t
 @pytest.mark.parametrize("law,message", [("bang", r"^guidance\.law: must be one of eq11, costate"),
                                          (3, r"^guidance\.law: must be one of")], ids=["name", "number"])
 def test_scenario_law_key_is_checked(law: object, message: str) -> None:
-    text = (resources.files("edt_tools") / "scenarios" / "orbit_raising_realistic_2kw.yaml").read_text()
+    shipped = resources.files("edt_tools.inputs") / "scenarios"
+    text = (shipped / "orbit_raising_realistic_2kw.yaml").read_text()
     data = yaml.safe_load(text)
     data["guidance"]["law"] = law
     with pytest.raises(ScenarioError, match=message):
@@ -203,7 +204,7 @@ def test_finite_gain_costs_time_and_less_as_k_grows() -> None:
 def test_simulate_flies_the_costate_law_on_the_paper_plant(tmp_path, capsys) -> None:
     """``edt simulate --law costate`` on the paper's plant (aligned dipole, no power limit): the
     LP's optimum there is the sign law at I_max; a 10 km raise lands and never beats the bound."""
-    text = (resources.files("edt_tools") / "scenarios" / "orbit_raising.yaml").read_text()
+    text = (resources.files("edt_tools.inputs") / "scenarios" / "orbit_raising.yaml").read_text()
     data = yaml.safe_load(text)
     data["change"]["a_km"] = 10.0
     config, out, bound = tmp_path / "raise.yaml", tmp_path / "flight.json", tmp_path / "bound.json"

@@ -29,9 +29,9 @@ from edt_core.physics.environment import Environment
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, BOUND_POWER
-from edt_tools.flight import flight_software
-from edt_tools.scenario import scenario_from_dict
-from edt_tools.truth_errors import truth_model
+from edt_tools.flight.engine import flight_software
+from edt_tools.flight.truth_errors import truth_model
+from edt_tools.inputs.scenario import scenario_from_dict
 from numpy.testing import assert_allclose
 
 INITIAL = np.array([6878.0, 0.02, math.radians(30.0), 0.0, math.radians(30.0), 0.0])

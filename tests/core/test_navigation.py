@@ -20,9 +20,9 @@ from edt_core.guidance.terminal import GOALS, TerminalOptions
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.navigation import Fix, NavigationConfig, NavigationSensor, kepler_propagate
-from edt_tools.cli import main as edt_main
-from edt_tools.flight import fly
-from edt_tools.scenario import ScenarioError, scenario_from_dict
+from edt_tools.cli.main import main as edt_main
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import ScenarioError, scenario_from_dict
 from numpy.testing import assert_allclose, assert_array_equal
 
 MU = MU_EARTH_KM3_S2

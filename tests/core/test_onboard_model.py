@@ -14,9 +14,9 @@ import copy
 
 import numpy as np
 import pytest
-from edt_tools.flight import fly
-from edt_tools.parameters import scenario_overlay
-from edt_tools.scenario import ScenarioError, scenario_from_dict
+from edt_tools.flight.engine import fly
+from edt_tools.graph.parameters import scenario_overlay
+from edt_tools.inputs.scenario import ScenarioError, scenario_from_dict
 from numpy.testing import assert_array_equal
 
 PERIOD_S = 10.0

@@ -22,10 +22,9 @@ from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError, sol
 from edt_core.guidance.segments import remaining_change
 from edt_core.physics.elements import wrap_pi
 from edt_core.physics.plant import TetherPlant, Vehicle
-from edt_tools.scenario import load_scenario
+from edt_tools.cli import main as cli
+from edt_tools.inputs.scenario import load_scenario
 from numpy.testing import assert_allclose
-
-from edt_tools import cli
 
 MU = 398600.4418
 DEG = math.pi / 180.0

@@ -6,8 +6,8 @@ errors within the short-period bands of ``paper_bands``. Run with ``-s`` to see 
 
 import numpy as np
 import pytest
-from edt_tools.flight import fly
-from edt_tools.scenario import load_scenario
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import load_scenario
 from numpy.testing import assert_allclose
 from paper_bands import ERRATA_HALF_AMPLITUDE, NAMES, PAPER, TO_PRINTED, Flown, half_amplitude, verdict
 

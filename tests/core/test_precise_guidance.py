@@ -18,12 +18,11 @@ from edt_core.guidance.planner import GuidanceOptions
 from edt_core.guidance.segments import SegmentSchedule, Target
 from edt_core.physics.plant import Vehicle
 from edt_core.physics.sim_time import NS_PER_S
-from edt_tools.flight import FlightResult, fly
-from edt_tools.scenario import Scenario, ScenarioError, load_scenario, scenario_from_dict
+from edt_tools.cli import main as cli
+from edt_tools.flight.engine import FlightResult, fly
+from edt_tools.inputs.scenario import Scenario, ScenarioError, load_scenario, scenario_from_dict
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-from edt_tools import cli
 
 DEG = math.pi / 180.0
 CASES = ("orbit_raising", "inclination_change", "landsat")

@@ -24,8 +24,8 @@ from edt_core.physics.mean_elements import mean_elements, mean_elements_under_la
 from edt_core.physics.numerical_average import averaged_matrix_numeric
 from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_core.physics.tether_circuit import power_interval_a, supply_power_w
-from edt_tools.flight import fly
-from edt_tools.scenario import ScenarioError, load_scenario, scenario_from_dict
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import ScenarioError, load_scenario, scenario_from_dict
 from numpy.testing import assert_allclose
 
 MU = 398600.4418

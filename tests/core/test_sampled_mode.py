@@ -17,8 +17,8 @@ from edt_core.guidance.current_law import (
     true_anomaly_after,
 )
 from edt_core.physics.elements import elements_to_cartesian, wrap_pi
-from edt_tools.flight import fly
-from edt_tools.scenario import load_scenario
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import load_scenario
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 

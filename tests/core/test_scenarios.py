@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
-from edt_tools.scenario import ScenarioError, load_scenario, scenario_from_dict
+from edt_tools.inputs.scenario import ScenarioError, load_scenario, scenario_from_dict
 from numpy.testing import assert_allclose
 
 DEG = math.pi / 180.0

@@ -6,7 +6,7 @@ in its own ROS domain and namespace:
 - :func:`fly_faulted` runs ``edt transfer``'s own orchestrator (``transfer.fly_graph``) in this
   process, with an ``on_progress`` hook that kills nodes mid-flight (what ``edt transfer`` does
   about it is the behaviour under test);
-- :class:`LiveGraph` starts the nodes itself (``graph_processes.Graph``) and talks to the
+- :class:`LiveGraph` starts the nodes itself (``edt_tools.graph.processes.Graph``) and talks to the
   guidance with its own action client on a private rclpy Context: for faults where no
   orchestrator must intervene (a dead plant), for relays between nodes, and for goal after goal
   through one graph.
@@ -27,11 +27,11 @@ from pathlib import Path
 import numpy as np
 import ros_domains
 from edt_core.guidance.current_law import sampled_current_a
-from edt_tools.bag_reader import BagContents, read_bag
-from edt_tools.flight import FlightResult, fly
-from edt_tools.graph_processes import Graph
-from edt_tools.scenario import Scenario, scenario_from_dict
-from edt_tools.transfer import (
+from edt_tools.bag_io.reader import BagContents, read_bag
+from edt_tools.flight.engine import FlightResult, fly
+from edt_tools.graph import goals
+from edt_tools.graph.processes import Graph
+from edt_tools.graph.transfer import (
     Supervision,
     TransferError,
     fly_graph,
@@ -39,9 +39,8 @@ from edt_tools.transfer import (
     node_parameters,
     write_parameter_files,
 )
+from edt_tools.inputs.scenario import Scenario, scenario_from_dict
 from paper_bands import TO_PRINTED, half_amplitude
-
-from edt_tools import goals
 
 HERE = Path(__file__).resolve().parent
 
@@ -172,7 +171,7 @@ class Probe:
 
     def set_parameter(self, node_name: str, name: str, value, timeout_s: float = 60.0) -> None:
         """Set ``name`` of the running node ``node_name``; the request is sent again while no
-        answer comes (a reply can be dropped right after the client appears: edt_tools.goals)."""
+        answer comes (a reply can be dropped right after the client appears: edt_tools.graph.goals)."""
         from rcl_interfaces.srv import SetParameters
         from rclpy.parameter import Parameter
 
@@ -329,7 +328,7 @@ class LiveGraph:
         return spin_executor_until(self.executor, predicate, limit_s)
 
     def send(self, goal, timeout_s: float = 60.0, feedback=None):
-        """Send a goal (again while no answer comes: ``edt_tools.goals``); return its goal handle."""
+        """Send a goal (again while no answer comes: ``edt_tools.graph.goals``); return its goal handle."""
         self.spin_until(self.client.server_is_ready, timeout_s, "the Transfer action server")
         return goals.send_goal(self.client, goal, self.wait, timeout_s, feedback=feedback)
 
@@ -359,7 +358,7 @@ class LiveGraph:
             time.sleep(0.1)
 
     def result(self, handle, timeout_s: float = 120.0):
-        """The result of an accepted goal (asked again if its reply is lost: ``edt_tools.goals``)."""
+        """The result of an accepted goal (asked again if its reply is lost: ``edt_tools.graph.goals``)."""
         return goals.get_result(handle, self.wait, timeout_s).result
 
     def fly(self, goal, timeout_s: float = 120.0, feedback=None):

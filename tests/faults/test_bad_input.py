@@ -20,7 +20,7 @@ import yaml
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_to_cartesian
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
-from edt_tools.cli import main as edt_main
+from edt_tools.cli.main import main as edt_main
 from fault_graph import unique_domain
 from in_process import InProcess, trusting
 from rclpy.action import ActionClient
@@ -357,7 +357,7 @@ def test_wrong_type_through_the_parameter_service_gets_the_same_reason(here) -> 
 ], ids=["out-of-range", "wrong-type"])
 def test_node_refuses_to_start_with_an_invalid_parameter_file(tmp_path, param: str, value,
                                                               reason: str) -> None:
-    from edt_tools.graph_processes import executable_path
+    from edt_tools.graph.processes import executable_path
 
     params = tmp_path / "plant.yaml"
     params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {param: value}}}))

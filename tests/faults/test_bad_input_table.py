@@ -17,11 +17,11 @@ from pathlib import Path
 
 import pytest
 import yaml
-from edt_tools.scenario import load_scenario, shipped_scenarios
+from edt_tools.inputs import bounded_yaml
+from edt_tools.inputs.scenario import load_scenario, shipped_scenarios
+from edt_tools.report import results
 from fault_graph import unique_domain
 from test_bad_input import BAD_FILES, PHYSICS
-
-from edt_tools import bounded_yaml, results
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},

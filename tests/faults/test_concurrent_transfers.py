@@ -2,7 +2,7 @@
 
 Both used to fly in domain 0 as ``/edt``: one was answered ``busy`` by the other's guidance, the
 other deadlocked, and both bags held both graphs' messages. Now each transfer takes a free domain
-under a lock (edt_tools.ros_domains). A transfer given a domain (``--domain-id``,
+under a lock (edt_tools.graph.ros_domains). A transfer given a domain (``--domain-id``,
 ``ROS_DOMAIN_ID``) where another transfer flies, or where a graph's ``/clock`` or namespace is
 seen, exits 2 with one line before any node starts.
 """
@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 import ros_domains
-from edt_tools.flight import fly
-from edt_tools.scenario import scenario_from_dict
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import scenario_from_dict
 from fault_graph import LiveGraph, short_scenario, short_scenario_dict
 from transfer_runs import PERIOD_S, ROOT, closed_bag, scenario_file, start_transfer, transfer_env, wait_for
 
@@ -118,7 +118,7 @@ def test_a_domain_with_another_graph_is_refused(tmp_path: Path, case: str) -> No
 
 def test_a_transfer_never_takes_an_id_a_test_session_holds() -> None:
     """The tests and the transfers take their ids from one pool, one lock per id."""
-    from edt_tools import ros_domains as pool
+    from edt_tools.graph import ros_domains as pool
 
     held = {ros_domains.unique_domain() for _ in range(3)}
     with pool.claim_transfer_domain(None) as claim:

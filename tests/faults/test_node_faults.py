@@ -22,8 +22,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from edt_tools.bag_reader import read_bag
-from edt_tools.bag_recovery import bag_is_complete, mcap_file, reindex_bag
+from edt_tools.bag_io.reader import read_bag
+from edt_tools.bag_io.recovery import bag_is_complete, mcap_file, reindex_bag
 from fault_graph import (
     HERE,
     PERIOD_S,

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from edt_tools.bag_reader import read_bag
+from edt_tools.bag_io.reader import read_bag
 from fault_graph import (
     LiveGraph,
     assert_exact_copies,

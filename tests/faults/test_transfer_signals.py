@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 import ros_domains
-from edt_tools.stop_signals import Stopped, StopSignals
+from edt_tools.graph.stop_signals import Stopped, StopSignals
 from fault_graph import bag_so_far, short_scenario_dict
 from transfer_runs import TransferRun, closed_bag, scenario_file, start_transfer, wait_for
 

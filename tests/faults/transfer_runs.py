@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import process_tree
 import yaml
-from edt_tools.bag_reader import BagContents, read_bag
+from edt_tools.bag_io.reader import BagContents, read_bag
 
 ROOT = Path(__file__).resolve().parents[2]
 PERIOD_S = 60.0

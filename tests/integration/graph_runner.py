@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import ros_domains
-from edt_tools.bag_types import edt_typestore
+from edt_tools.bag_io.typestore import edt_typestore
 from rosbags.highlevel import AnyReader
 
 ROOT = Path(__file__).resolve().parents[2]

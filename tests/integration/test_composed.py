@@ -14,10 +14,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from edt_tools.bag_reader import BagContents, read_bag
-from edt_tools.bag_types import edt_typestore
-from edt_tools.flight import fly
-from edt_tools.scenario import load_scenario
+from edt_tools.bag_io.reader import BagContents, read_bag
+from edt_tools.bag_io.typestore import edt_typestore
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import load_scenario
 from elements_listener import read_messages
 from graph_runner import GraphRun, namespace_of, run_transfer, unique_domain
 from paper_bands import NAMES, half_amplitude, verdict

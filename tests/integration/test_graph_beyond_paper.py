@@ -11,9 +11,9 @@ import math
 
 import numpy as np
 import pytest
-from edt_tools.bag_reader import read_bag
-from edt_tools.flight import fly
-from edt_tools.scenario import load_scenario
+from edt_tools.bag_io.reader import read_bag
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import load_scenario
 from graph_runner import run_transfer
 from numpy.testing import assert_allclose
 

@@ -25,10 +25,10 @@ import numpy as np
 import pytest
 import yaml
 from edt_core.guidance.segments import SegmentSchedule
-from edt_tools.bag_reader import read_bag
-from edt_tools.costate_plan import first_costate_plan
-from edt_tools.flight import fly
-from edt_tools.scenario import load_scenario, scenario_from_dict
+from edt_tools.bag_io.reader import read_bag
+from edt_tools.flight.costate_plan import first_costate_plan
+from edt_tools.flight.engine import fly
+from edt_tools.inputs.scenario import load_scenario, scenario_from_dict
 from graph_runner import run_transfer, tether_currents
 from numpy.testing import assert_allclose
 

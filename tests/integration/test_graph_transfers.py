@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from edt_tools.bag_reader import read_bag
-from edt_tools.flight import FlightResult, fly
-from edt_tools.scenario import load_scenario
+from edt_tools.bag_io.reader import read_bag
+from edt_tools.flight.engine import FlightResult, fly
+from edt_tools.inputs.scenario import load_scenario
 from graph_runner import GraphRun, run_transfer
 from numpy.testing import assert_allclose
 from paper_bands import NAMES, PAPER, TO_PRINTED, half_amplitude, verdict

@@ -1,15 +1,15 @@
 """A synthetic edt bag of any length, written fast (for the report's speed test).
 
 One template message of each type is serialised by rosbags; the per-step fields are then written
-into copies of its bytes with numpy (the fixed CDR layout of bag_reader), and the result checked
+into copies of its bytes with numpy (the fixed CDR layout of edt_tools.bag_io.reader), and the result checked
 by deserialising messages with rosbags."""
 
 import math
 from pathlib import Path
 
 import numpy as np
-from edt_tools.bag_reader import _layout
-from edt_tools.bag_types import edt_typestore
+from edt_tools.bag_io.reader import _layout
+from edt_tools.bag_io.typestore import edt_typestore
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 NS = 1_000_000_000

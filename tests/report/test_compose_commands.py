@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from edt_tools.bag_reader import read_bag
+from edt_tools.bag_io.reader import read_bag
 from graph_runner import ROOT, unique_domain
 
 COMPOSE = ROOT / "docker" / "compose.yaml"

@@ -8,8 +8,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from edt_tools.bag_reader import read_bag
-from edt_tools.bag_types import EDT_TYPES, _msg_dir
+from edt_tools.bag_io.reader import read_bag
+from edt_tools.bag_io.typestore import EDT_TYPES, _msg_dir
 from graph_runner import ROOT
 from numpy.testing import assert_allclose
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore

@@ -18,7 +18,7 @@ import subprocess
 
 import pytest
 import yaml
-from edt_tools.parameters import record_qos_overrides, record_topics
+from edt_tools.graph.parameters import record_qos_overrides, record_topics
 from workspace_layout import (
     CONTAINER_INSTALL,
     ROOT,
@@ -202,7 +202,7 @@ def test_compose_header_documents_the_commands() -> None:
 def test_every_service_uses_the_installed_fast_dds_profile(compose: dict) -> None:
     """The same profile file as edt transfer and the launch file (participant lease 5 s), from the
     image's install of edt_tools: no copy of the XML in the compose file."""
-    from edt_tools.graph_processes import FAST_DDS_PROFILE_ENV, fast_dds_profile
+    from edt_tools.graph.processes import FAST_DDS_PROFILE_ENV, fast_dds_profile
 
     for name, service in compose["services"].items():
         path = service["environment"].get(FAST_DDS_PROFILE_ENV)
@@ -219,7 +219,7 @@ DDS_SERVICES = {"plant": "plant", "guidance": "guidance", "current_controller": 
 NODE_SOURCES = {"plant": "edt_sim/edt_sim/plant_node.py",
                 "guidance": "edt_guidance/edt_guidance/guidance_node.py",
                 "current_controller": "edt_guidance/edt_guidance/controller_node.py",
-                "send_goal": "edt_tools/edt_tools/send_goal.py"}
+                "send_goal": "edt_tools/edt_tools/graph/send_goal.py"}
 
 
 @pytest.fixture(scope="module")

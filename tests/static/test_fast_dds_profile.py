@@ -1,6 +1,6 @@
 """The Fast DDS profile of the graph's nodes: one source file, installed with edt_tools.
 
-``edt transfer`` (graph_processes.Graph), ``transfer.launch.py``, docker/compose.yaml and env.sh all
+``edt transfer`` (edt_tools.graph.processes.Graph), ``transfer.launch.py``, docker/compose.yaml and env.sh all
 point FASTDDS_DEFAULT_PROFILES_FILE at ``share/edt_tools/config/fastdds_profile.xml``
 (test_launch_file.py, test_container.py); this checks the file itself and that no other copy of
 its XML exists in the sources; tests/faults/test_loopback_sockets.py checks that Fast DDS loads it
@@ -9,7 +9,7 @@ its XML exists in the sources; tests/faults/test_loopback_sockets.py checks that
 
 import xml.etree.ElementTree as ET
 
-from edt_tools.graph_processes import FAST_DDS_PROFILE_FILE, fast_dds_profile
+from edt_tools.graph.processes import FAST_DDS_PROFILE_FILE, fast_dds_profile
 from workspace_layout import ROOT, SRC, share
 
 NS = {"dds": "http://www.eprosima.com"}

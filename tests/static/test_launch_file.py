@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from edt_tools.parameters import NODE_FILES, record_topics
+from edt_tools.graph.parameters import NODE_FILES, record_topics
 from workspace_layout import SRC, check_parameter_value, executable, rosbag2_qos_profile, share
 
 LAUNCH = SRC / "edt_bringup" / "launch" / "transfer.launch.py"
@@ -48,7 +48,7 @@ def test_every_executable_and_parameter_file_it_names_is_installed(tree: ast.Mod
 
 
 def test_it_starts_the_same_executables_as_edt_transfer(tree: ast.Module) -> None:
-    from edt_tools.graph_processes import NODES as GRAPH_NODES
+    from edt_tools.graph.processes import NODES as GRAPH_NODES
 
     launched = {node: (package, exe) for package, exe, node, _config in _literal(tree, "NODES")}
     assert launched == {n: GRAPH_NODES[n] for n in ("plant", "guidance", "current_controller")}
@@ -208,9 +208,9 @@ def test_send_goal_false_starts_the_nodes_only(launch_module) -> None:
 @pytest.mark.parametrize("record", ["false", "true"])
 def test_every_process_gets_the_fast_dds_profile_of_edt_transfer(launch_module, record: str, tmp_path: Path,
                                                                   monkeypatch) -> None:
-    """The lease profile edt transfer's nodes run with (graph_processes), set before any process
+    """The lease profile edt transfer's nodes run with (edt_tools.graph.processes), set before any process
     starts: the installed file of edt_tools, whose source is src/edt_tools/config."""
-    from edt_tools.graph_processes import FAST_DDS_PROFILE_ENV, Graph, fast_dds_profile
+    from edt_tools.graph.processes import FAST_DDS_PROFILE_ENV, Graph, fast_dds_profile
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.delenv(FAST_DDS_PROFILE_ENV, raising=False)
@@ -231,7 +231,7 @@ def test_every_process_gets_the_fast_dds_profile_of_edt_transfer(launch_module, 
 
 
 def test_a_fast_dds_profile_the_user_names_wins(launch_module, tmp_path: Path, monkeypatch) -> None:
-    from edt_tools.graph_processes import FAST_DDS_PROFILE_ENV, Graph
+    from edt_tools.graph.processes import FAST_DDS_PROFILE_ENV, Graph
 
     mine = "/home/me/my_profile.xml"
     monkeypatch.setenv(FAST_DDS_PROFILE_ENV, mine)

@@ -29,7 +29,8 @@ IMPORT_KEYS = {
     "rosgraph_msgs": "rosgraph_msgs", "ament_index_python": "ament_index_python",
     "action_msgs": "action_msgs",
     "launch": "launch", "launch_ros": "launch_ros", "setuptools": None,
-    "edt_core": "edt_core", "edt_msgs": "edt_msgs", "edt_ros": "edt_ros", "edt_sim": "edt_sim", "edt_guidance": "edt_guidance",
+    "edt_core": "edt_core", "edt_msgs": "edt_msgs", "edt_ros": "edt_ros",
+    "edt_sim": "edt_sim", "edt_guidance": "edt_guidance",
     "edt_tools": "edt_tools",
 }
 

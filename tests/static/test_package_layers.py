@@ -68,7 +68,7 @@ def test_every_module_has_its_layer() -> None:
     assert "edt_sim.plant_node" in dict(_modules_of("edt_sim"))
     assert "edt_core.physics.plant" in dict(_modules_of("edt_core.physics"))
     assert "edt_core.guidance.planner" in dict(_modules_of("edt_core.guidance"))
-    assert "edt_tools.recorder_node" in dict(_modules_of("edt_tools"))
+    assert "edt_tools.graph.recorder_node" in dict(_modules_of("edt_tools"))
 
 
 @pytest.mark.parametrize("layer", list(LAYERS))

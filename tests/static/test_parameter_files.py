@@ -5,8 +5,7 @@ import math
 
 import pytest
 import yaml
-from edt_tools.interface_docs import DOC, generate
-from edt_tools.parameters import (
+from edt_tools.graph.parameters import (
     NODE_FILES,
     SCENARIO_MAPPING,
     SHARED_KEYS,
@@ -17,8 +16,9 @@ from edt_tools.parameters import (
     scenario_overlay,
     shipped_parameters,
 )
-from edt_tools.scenario import load_scenario, shipped_scenarios
-from edt_tools.transfer import node_parameters, write_parameter_files
+from edt_tools.graph.transfer import node_parameters, write_parameter_files
+from edt_tools.inputs.scenario import load_scenario, shipped_scenarios
+from edt_tools.report.interface_docs import DOC, generate
 from workspace_layout import SRC, check_parameter_value, parameter_specs, share
 
 
@@ -44,7 +44,7 @@ def test_shipped_file_sets_every_declared_parameter_with_its_type_and_range(node
     declared = parameter_specs(node)
     missing = sorted(set(declared) - set(values))
     assert not missing, (f"{NODE_FILES[node][0]}/config/{NODE_FILES[node][1]} lacks {missing}: add them "
-                         "(and run `python -m edt_tools.interface_docs --write`)")
+                         "(and run `python -m edt_tools.report.interface_docs --write`)")
     for name, value in values.items():
         check_parameter_value(node, name, value)
 
@@ -113,4 +113,4 @@ def test_edt_transfer_run_files_are_shipped_files_plus_the_scenario(tmp_path) ->
 
 def test_docs_parameters_md_is_generated_from_the_sources() -> None:
     assert DOC.read_text() == generate(), (
-        "docs/parameters.md is stale: run `python -m edt_tools.interface_docs --write`")
+        "docs/parameters.md is stale: run `python -m edt_tools.report.interface_docs --write`")

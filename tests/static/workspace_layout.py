@@ -17,8 +17,8 @@ NODE_MODULES = {
     "plant": "edt_sim.plant_node",
     "guidance": "edt_guidance.guidance_node",
     "current_controller": "edt_guidance.controller_node",
-    "recorder": "edt_tools.recorder_node",
-    "send_goal": "edt_tools.send_goal",
+    "recorder": "edt_tools.graph.recorder_node",
+    "send_goal": "edt_tools.graph.send_goal",
 }
 
 

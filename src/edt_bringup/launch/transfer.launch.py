@@ -4,7 +4,7 @@
 
 Starts the same executables as ``edt transfer`` (plant, guidance, current_controller) with the
 same parameter files: each node gets its shipped file ``share/<package>/config/<node>.yaml`` and,
-on top, the scenario's overlay (generated at launch time by ``edt_tools.parameters``, the code
+on top, the scenario's overlay (generated at launch time by ``edt_tools.graph.parameters``, the code
 ``edt transfer`` uses). With ``record:=true`` it records the edt topics with
 ``ros2 bag record -s mcap --use-sim-time``; the goal sender (``edt_tools send_goal``) sends the
 scenario's Transfer goal, and when it exits (with the result code) the launch shuts down, which
@@ -72,8 +72,8 @@ def _config(package: str, name: str) -> str:
 
 
 def _setup(context, *args, **kwargs) -> list:
-    from edt_tools.graph_processes import FAST_DDS_PROFILE_ENV, fast_dds_profile
-    from edt_tools.parameters import launch_overlays, record_qos_overrides, record_topics
+    from edt_tools.graph.parameters import launch_overlays, record_qos_overrides, record_topics
+    from edt_tools.graph.processes import FAST_DDS_PROFILE_ENV, fast_dds_profile
 
     arg = {name: LaunchConfiguration(name).perform(context) for name, _default, _doc in ARGUMENTS}
     namespace = "/" + arg["namespace"].strip("/")

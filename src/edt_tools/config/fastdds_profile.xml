@@ -5,7 +5,7 @@
   FASTDDS_DEFAULT_PROFILES_FILE=<prefix>/share/edt_tools/config/fastdds_profile.xml.
   A participant's lease is 5 s (Fast DDS default 20 s), announced every 0.5 s: a node killed with
   kill -9 is dropped by the others after 5 s, so a restarted node gets the per-step topics again
-  (edt_tools/graph_processes.py, docs/faults.md).
+  (edt_tools/graph/processes.py, docs/faults.md).
   Transport: UDPv4 on the loopback interface only (the Fast DDS 3.x interface allowlist), so that
   every socket DDS receives on is bound to 127.0.0.1, not to 0.0.0.0 or the machine's addresses.
   Under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, rmw_fastrtps appends its own shared-memory and

@@ -2,6 +2,6 @@
 
 import sys
 
-from edt_tools.cli import main
+from edt_tools.cli.main import main
 
 sys.exit(main())

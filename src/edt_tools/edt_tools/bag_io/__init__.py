@@ -1,0 +1,1 @@
+"""Bag I/O: the edt typestore, reading a bag into arrays, recovering a killed recorder's bag."""

@@ -1,0 +1,1 @@
+"""Monte Carlo campaigns: one run, the results store, the ``edt campaign`` command."""

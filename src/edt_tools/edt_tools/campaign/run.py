@@ -1,0 +1,75 @@
+"""One run of a campaign: the dispersed scenario of run K, flown in-process, as one result row.
+
+The flight is :func:`edt_tools.flight.engine.fly` (the one in-process engine), so ``edt simulate
+--run K --seed S`` and a campaign's worker fly run K alike, to the bit.
+"""
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from edt_tools.inputs.dispersions import GOALS, dispersed_data, within_goals
+from edt_tools.inputs.limits import printable
+from edt_tools.inputs.scenario import Scenario, scenario_from_dict
+
+INPUT_COLUMNS = ("a_km", "e", "i_deg", "raan_deg", "argp_deg", "nu_deg", "tether_length_km",
+                 "tether_resistance_ohm", "mass_kg", "epoch_shift_h", "onboard_igrf_degree")
+ERROR_NAMES = tuple(GOALS)
+"""The error columns: ``err_<name>`` on the truth, ``est_err_<name>`` as the software estimates."""
+
+
+def run_scenario(data: dict, default_name: str, seed: int, run: int) -> tuple[Scenario, dict]:
+    """(run ``run``'s dispersed Scenario, its drawn inputs) of the nominal mapping ``data``."""
+    nominal = scenario_from_dict(data, default_name)
+    if nominal.dispersions is None:
+        raise ValueError("--run: the scenario has no dispersions block")
+    run_data, inputs = dispersed_data(data, nominal, nominal.dispersions, seed, run)
+    return scenario_from_dict(run_data, default_name), inputs
+
+
+def _errors_deg(errors: Any) -> dict[str, float]:
+    """[a, e, i, Omega, omega] (rad) as the named errors (deg)."""
+    a, e, i, raan, argp = (float(x) for x in np.asarray(errors, dtype=float)[:5])
+    return {"a_km": a, "e": e, "i_deg": math.degrees(i), "raan_deg": math.degrees(raan),
+            "argp_deg": math.degrees(argp)}
+
+
+def empty_row(run: int, seed: int) -> dict:
+    """A row with every measured value missing (a run that failed before it flew)."""
+    row: dict[str, Any] = {"run": run, "seed": seed}
+    row.update(dict.fromkeys(INPUT_COLUMNS, math.nan))
+    row["tof_h"] = math.nan
+    row.update({f"err_{k}": math.nan for k in ERROR_NAMES})
+    row.update({f"est_err_{k}": math.nan for k in ERROR_NAMES})
+    row.update({"converged": False, "succeeded": False, "trims": 0, "wall_s": 0.0, "error": ""})
+    return row
+
+
+def run_row(data: dict, default_name: str, seed: int, run: int, control_period_s: float | None) -> dict:
+    """Fly run ``run`` and return its row; a failure is a row (``error`` says why), never raised."""
+    from edt_tools.flight.engine import fly
+
+    wall0 = time.perf_counter()
+    row = empty_row(run, seed)
+    try:
+        scenario, inputs = run_scenario(data, default_name, seed, run)
+        row.update({k: float(v) for k, v in inputs.items()})
+        result = fly(scenario, control_period_s=control_period_s)
+        row["tof_h"] = result.flight_time_s / 3600.0
+        errors = _errors_deg(result.errors)
+        row.update({f"err_{k}": v for k, v in errors.items()})
+        estimated = getattr(result, "estimated_errors", None)  # onboard estimation, when flown
+        if estimated is not None:
+            row.update({f"est_err_{k}": v for k, v in _errors_deg(estimated).items()})
+        row["trims"] = sum(1 for law in result.laws if law.kind == "trim")
+        stopped = getattr(result, "stopped", "")
+        row["converged"] = not stopped
+        row["error"] = stopped
+        goals = scenario.dispersions.goals if scenario.dispersions is not None else GOALS
+        row["succeeded"] = bool(row["converged"] and within_goals(errors, goals, scenario.free))
+    except Exception as err:  # a failed run is a row of the campaign, never its crash
+        row["error"] = printable(f"{type(err).__name__}: {err}")
+    row["wall_s"] = time.perf_counter() - wall0
+    return row

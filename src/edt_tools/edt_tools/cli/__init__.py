@@ -1,0 +1,1 @@
+"""The ``edt`` command line: the subcommands' shared arguments and the in-process commands."""

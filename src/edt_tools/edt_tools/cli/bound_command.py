@@ -1,0 +1,95 @@
+"""``edt bound``: the least flight time any current within the limits could achieve (an LP)."""
+
+import argparse
+import math
+import time
+
+import numpy as np
+from edt_core.guidance.j2_targeting import MovingTarget, PlantModel
+from edt_core.guidance.planner import CHANGE_NAMES
+from edt_core.guidance.time_bound import VARIANTS, BoundGrid, TimeBound, time_bound
+from edt_core.physics.plant import TetherPlant
+
+from edt_tools.cli.arguments import _segments, add_scenario_arguments
+from edt_tools.inputs.scenario import Scenario, load_scenario
+from edt_tools.report import results
+
+VARIANT_LABELS: dict[str, str] = {
+    "bound": "current free in u and the Earth's rotation, both limits",
+    "bound_u_only": "current a function of u only, both limits",
+    "bound_no_power_limit": "current free in u and the Earth's rotation, |I| <= I_max only",
+    "bound_u_only_no_power_limit": "current a function of u only, |I| <= I_max only",
+}
+NODAL_KEYS: tuple[str, ...] = ("a_km", "ex", "ey", "i_deg", "raan_deg")
+
+
+def add_bound_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bound", help="the least TOF of any current within the limits (LP bound)")
+    add_scenario_arguments(p)
+    p.add_argument("--n-u", type=_segments, default=BoundGrid.n_u, metavar="N",
+                   help=f"argument-of-latitude nodes of the grid (default {BoundGrid.n_u})")
+    p.add_argument("--n-theta", type=_segments, default=BoundGrid.n_theta, metavar="N",
+                   help=f"Earth rotation angles of the grid (default {BoundGrid.n_theta})")
+    p.set_defaults(func=cmd_bound)
+
+
+def scenario_bound(scenario: Scenario, grid: BoundGrid) -> TimeBound:
+    """The bounds of a scenario's transfer on its plant (the truth: its limits and field)."""
+    plant = TetherPlant(scenario.initial, scenario.vehicle, environment=scenario.environment)
+    target = MovingTarget(np.asarray(scenario.target.elements, dtype=float),
+                          drift=scenario.environment.gravity == "j2")
+    return time_bound(plant.state, 0.0, target, PlantModel.of(plant), scenario.free, grid)
+
+
+def _change_json(delta: np.ndarray, keep: tuple[int, ...], nodal: bool) -> dict[str, float]:
+    keys = NODAL_KEYS if nodal else CHANGE_NAMES
+    out = {}
+    for k in keep:
+        out[keys[k]] = math.degrees(delta[k]) if keys[k].endswith("_deg") else float(delta[k])
+    return out
+
+
+def bound_json(scenario: Scenario, bound: TimeBound, wall_s: float) -> dict:
+    """The JSON result of ``edt bound``."""
+    veh = scenario.vehicle
+    main = bound.variants["bound"]
+    data = {"scenario": scenario.name}
+    data.update({f"{name}_h": bound.variants[name].tof_s / 3600.0 for name, _, _ in VARIANTS})
+    data["grid"] = {"n_u": bound.grid.n_u, "n_theta": bound.grid.n_theta}
+    keys = NODAL_KEYS if bound.nodal else CHANGE_NAMES
+    data["variants"] = {name: {
+        "tof_h": v.tof_s / 3600.0, "iterations": v.iterations,
+        "mean_power_W": v.mean_power_w, "peak_power_W": v.peak_power_w,
+        "energy_kWh": v.energy_j / 3.6e6, "at_band_end_share": v.at_band_end_share,
+        "costates": {keys[k]: float(c) for k, c in zip(bound.keep, v.costates, strict=True)},
+    } for name, v in bound.variants.items()}
+    data["form"] = "e-vector (nodal)" if bound.nodal else "elements"
+    data["targeted"] = [keys[k] for k in bound.keep]
+    data["change"] = _change_json(main.posed.delta, bound.keep, bound.nodal)
+    data["elements_start"] = results.elements_json(bound.mean_start[:5], with_nu=False)
+    data["elements_mid"] = results.elements_json(main.posed.mid, with_nu=False)
+    data["current_limit_A"] = veh.current_limit_a
+    data["power_limit_W"] = veh.power_limit_w if veh.power_limit_w < math.inf else None
+    data["resistance_ohm"] = veh.resistance_ohm
+    data["wall_s"] = wall_s
+    return data
+
+
+def cmd_bound(args: argparse.Namespace) -> int:
+    scenario = load_scenario(name=args.scenario, path=args.config)
+    wall0 = time.perf_counter()
+    bound = scenario_bound(scenario, BoundGrid(n_u=args.n_u, n_theta=args.n_theta))
+    data = bound_json(scenario, bound, time.perf_counter() - wall0)
+    if args.json:
+        results.write_json(data, args.json)
+    if args.json != "-":
+        print(f"scenario {scenario.name}: least flight time within the limits (LP on a "
+              f"{args.n_u} x {args.n_theta} grid in u and the Earth's rotation, at the "
+              "mid-transfer elements)")
+        for name, _, _ in VARIANTS:
+            v = bound.variants[name]
+            print(f"  {v.tof_s / 3600.0:9.1f} h  {VARIANT_LABELS[name]} (optimum: mean power "
+                  f"{v.mean_power_w / 1e3:.2f} kW, peak {v.peak_power_w / 1e3:.2f} kW, "
+                  f"energy {v.energy_j / 3.6e6:.0f} kWh)")
+        print(f"  targeted ({data['form']}): {', '.join(data['targeted'])}")
+    return 0

@@ -1,0 +1,147 @@
+"""The ``edt`` command line: plan, simulate (and, with ROS, transfer) a tether transfer."""
+
+import argparse
+import sys
+from collections.abc import Callable
+
+from edt_core.guidance.planner import GuidanceRequestError
+from edt_core.guidance.segments import SegmentSchedule
+
+from edt_tools.campaign.store import StoreError
+from edt_tools.cli.arguments import (
+    OneLineParser,
+    add_flight_arguments,
+    add_guidance_arguments,
+    add_scenario_arguments,
+    check_flight,
+    check_json,
+    scenario_of,
+)
+from edt_tools.cli.single_run import add_run_arguments, note_nominal
+from edt_tools.inputs.limits import printable
+from edt_tools.inputs.output_paths import OutputPathError
+from edt_tools.inputs.scenario import ScenarioError
+from edt_tools.report import results
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    scenario = scenario_of(args)
+    check_json(args)
+    if scenario.options.law == "costate":
+        from edt_tools.flight.costate_plan import costate_plan_json, costate_plan_lines, first_costate_plan
+
+        plan = first_costate_plan(scenario)
+        if args.json:
+            results.write_json(costate_plan_json(scenario, plan), args.json)
+        if args.json != "-":
+            print("\n".join(costate_plan_lines(scenario, plan)))
+        return 0
+    veh = scenario.vehicle
+    schedule = SegmentSchedule(scenario.target, scenario.segments, veh.current_limit_a, veh.mass_kg,
+                               veh.tether_length_km, scenario.options)
+    plan = schedule.update(0, scenario.initial)
+    x_a = plan.solution.x_a.tolist()
+    data = results.base_json(scenario, scenario.segments, None)
+    data.pop("control_period_s")
+    data.update(results.guidance_json(scenario.options))
+    data["laws"] = [{"t_start_s": 0.0, "duration_s": plan.duration_s, "tof_s": plan.solution.tof_s,
+                     "X_A": x_a, "overdrive": results.overdrive_json(plan.overdrive),
+                     "kind": plan.kind}]
+    data["X_A"] = x_a
+    data["tof_s"] = plan.solution.tof_s
+    if args.json:
+        results.write_json(data, args.json)
+    if args.json != "-":
+        print(f"scenario {scenario.name}: first current law (Eq. 11), {scenario.options.mode} "
+              f"guidance, overdrive {scenario.options.overdrive:g}")
+        print(results.law_table(x_a))
+        print(f"  TOF {results.hours_minutes(plan.solution.tof_s)} "
+              f"(first segment {results.hours_minutes(plan.duration_s)} of {plan.count}"
+              + (f", {plan.revolutions} revolutions)" if plan.revolutions else ")"))
+    return 0
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from edt_tools.flight.engine import fly
+
+    scenario = scenario_of(args)
+    check_json(args)
+    check_flight(scenario, args.segments or scenario.segments, args.control_period)
+    if args.seed is not None and args.run is None:
+        raise ScenarioError("--seed: needs --run K (the seed of a campaign's run)")
+    if args.run is None:
+        note_nominal(scenario, "simulate")
+    result = fly(scenario, segments=args.segments, control_period_s=args.control_period)
+    data = results.base_json(scenario, result.segments, result.control_period_s)
+    data.update(results.guidance_json(scenario.options))
+    data["laws"] = [{"t_start_s": law.t_start_s, "duration_s": law.duration_s, "tof_s": law.tof_s,
+                     "X_A": law.x_a, "overdrive": results.overdrive_json(law.overdrive),
+                     "kind": law.kind} for law in result.laws]
+    data["X_A"] = result.laws[0].x_a
+    data["tof_s"] = result.flight_time_s
+    data["final"] = results.elements_json(result.final)
+    data["error"] = results.errors_json(result.errors)
+    data["error_kind"] = result.error_kind
+    data["max_abs_current_A"] = result.max_abs_current_a
+    data["ohmic_energy_A2s"] = result.ohmic_energy_a2s
+    data["wall_s"] = result.wall_s
+    if hasattr(result, "extra_json"):  # the realistic plant: environment, mean errors, power
+        data.update(result.extra_json())
+    if args.json:
+        results.write_json(data, args.json)
+    if args.json != "-":
+        print(results.result_table(data))
+        if hasattr(result, "extra_json"):
+            from edt_tools.flight.realistic_result import summary_lines
+
+            print("\n".join(summary_lines(result)))
+    return 0
+
+
+def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = None
+                 ) -> argparse.ArgumentParser:
+    parser = OneLineParser(prog="edt", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p_plan = sub.add_parser("plan", help="the first current law and the TOF")
+    add_scenario_arguments(p_plan)
+    add_guidance_arguments(p_plan)
+    p_plan.set_defaults(func=cmd_plan)
+    p_sim = sub.add_parser("simulate", help="fly the whole transfer in-process")
+    add_scenario_arguments(p_sim)
+    add_flight_arguments(p_sim)
+    add_run_arguments(p_sim)
+    p_sim.set_defaults(func=cmd_simulate)
+    if extra is not None:
+        extra(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    from edt_tools.campaign.command import add_campaign_parser
+    from edt_tools.cli.bound_command import add_bound_parser
+    from edt_tools.graph.transfer import add_transfer_parser
+    from edt_tools.report.transfer_report import add_report_parser
+
+    def extra(sub: argparse._SubParsersAction) -> None:
+        add_transfer_parser(sub)
+        add_report_parser(sub)
+        add_bound_parser(sub)
+        add_campaign_parser(sub)
+
+    parser = build_parser(extra)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ScenarioError, GuidanceRequestError, OutputPathError, StoreError) as err:
+        print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
+        return 2
+    except results.OutputError as err:
+        print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"edt {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

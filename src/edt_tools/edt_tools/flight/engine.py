@@ -1,0 +1,241 @@
+"""The one in-process flight loop: the truth's plant, the sensor and the flight software.
+
+Every in-process transfer (``edt simulate``, the campaigns, the tests) is this loop over the same
+ROS-free objects the nodes run:
+
+- the truth: ``TetherPlant`` with the scenario's ``vehicle:`` and ``environment:``, and with
+  ``navigation:`` the ``NavigationSensor`` between it and the flight software;
+- the flight software, built only from the onboard description (``Scenario.onboard``): a
+  :class:`~edt_core.guidance.guidance.Guidance` (``select_guidance``) and a
+  :class:`~edt_core.guidance.current_controller.CurrentController`.
+
+The graph is the same loop cut at its topics: the plant node steps the plant, the guidance node
+calls ``Guidance.update`` with every elements message, the controller node calls
+``CurrentController.answer``.
+
+Sampled current (a control period given): the state is advanced one control period at a time in
+integer-nanosecond time, holding the controller's command; a segment changes at the first step at
+or after its planned end. Continuous current (no control period): each law is flown for its
+planned duration with the law evaluated at every right-hand-side evaluation (the paper); the
+plant's right-hand side applies the clip into both limits, and on a realistic plant the power
+figures are sampled every ``CONTINUOUS_SAMPLE_S``.
+"""
+
+import math
+import time
+
+import numpy as np
+from edt_core.guidance.current_controller import CurrentController
+from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
+from edt_core.guidance.j2_targeting import AwareOptions, PlantModel
+from edt_core.guidance.law import Law
+from edt_core.guidance.segments import Target, element_errors
+from edt_core.guidance.terminal import TerminalOptions
+from edt_core.physics import dop853
+from edt_core.physics.elements import cartesian_to_elements, orbit_angles
+from edt_core.physics.navigation import NavigationSensor
+from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km
+from edt_core.physics.plant import TetherPlant
+from edt_core.physics.sim_time import NS_PER_S, control_period_ns
+from edt_core.physics.tether_circuit import clip_current, supply_power_w
+
+from edt_tools.flight import truth_errors
+from edt_tools.flight.realistic_result import RealisticResult
+from edt_tools.flight.result import FlightResult, LawRecord
+from edt_tools.inputs.scenario import Scenario
+
+__all__ = ["FlightResult", "LawRecord", "fly"]
+
+CONTINUOUS_SAMPLE_S: float = 60.0
+"""Sampling interval of the EMF and power figures in continuous-current flights [s]."""
+MAX_FLIGHT_S: float = 3.0e7
+"""A transfer still running after this much simulated time is stopped (about 350 days) [s]."""
+COSTATE_STEP_S: float = 10.0
+"""Step of a costate-law flight asked for continuous current: the law is evaluated and held this
+long (the plant has no continuous form of it) [s]."""
+
+
+def onboard_model(scenario: Scenario) -> PlantModel:
+    """The flight software's model, from the onboard description only."""
+    onboard = scenario.onboard
+    ob = onboard.vehicle
+    return PlantModel.build(onboard.environment, ob.mass_kg, ob.tether_length_km, ob.current_limit_a,
+                            ob.resistance_ohm, ob.power_limit_w)
+
+
+def flight_software(scenario: Scenario, segments: int, control_period_s: float | None,
+                    aware_options: AwareOptions | None = None,
+                    terminal: TerminalOptions | None = None) -> tuple[Guidance, CurrentController]:
+    """The guidance and the controller of a scenario, built on its onboard model."""
+    onboard = scenario.onboard
+    ob = onboard.vehicle
+    model = onboard_model(scenario)
+    request = GuidanceRequest(scenario.target, segments, scenario.options, scenario.free,
+                              navigation=scenario.navigation is not None, aware_options=aware_options,
+                              terminal=terminal)
+    guidance = select_guidance(request, model, onboard.environment, control_period_s, ob.mass_kg,
+                               ob.tether_length_km, float(scenario.initial[0]))
+    return guidance, CurrentController(model, ob.current_limit_a, with_emf=scenario.is_realistic)
+
+
+def fly(scenario: Scenario, segments: int | None = None, control_period_s: float | None = None,
+        aware_options: AwareOptions | None = None, max_flight_s: float = MAX_FLIGHT_S,
+        terminal: TerminalOptions | None = None) -> FlightResult:
+    """Fly the scenario's transfer; ``control_period_s`` None means continuous current.
+
+    A realistic scenario (``Scenario.is_realistic``) gives a :class:`RealisticResult`; a flight
+    still going after ``max_flight_s`` or whose perigee falls below 100 km altitude is stopped
+    (``stopped`` says so). With ``navigation:`` (sampled current only) the flight software sees
+    only the sensor's measured state."""
+    n_seg = scenario.segments if segments is None else segments
+    if n_seg < 1:
+        raise ValueError(f"segments: must be >= 1, got {n_seg}")
+    if scenario.options.law == "costate" and control_period_s is None:
+        control_period_s = COSTATE_STEP_S
+    dt_ns = None if control_period_s is None else control_period_ns(control_period_s)
+    dt_s = None if dt_ns is None else dt_ns / NS_PER_S
+    sensor = None if scenario.navigation is None else NavigationSensor(scenario.navigation)
+    if sensor is not None and dt_s is None:
+        raise ValueError("navigation: needs the sampled controller (give a control period)")
+    realistic = scenario.is_realistic
+    veh = scenario.vehicle
+    plant = TetherPlant(scenario.initial, veh, environment=scenario.environment)
+    guidance, controller = flight_software(scenario, n_seg, dt_s, aware_options, terminal)
+    mu = float(controller.model.params[0])
+    if realistic:
+        result: FlightResult = RealisticResult(
+            scenario=scenario, segments=n_seg, control_period_s=control_period_s,
+            guidance=scenario.options.mode, resistance_ohm=veh.resistance_ohm,
+            power_limit_w=veh.power_limit_w)
+    else:
+        result = FlightResult(scenario=scenario, segments=n_seg, control_period_s=control_period_s)
+    wall0 = time.perf_counter()
+    t_ns = 0
+    while True:
+        truth_elements = plant.elements
+        if sensor is None:  # the flight software sees the truth
+            state, elements, fix = plant.state, truth_elements, None
+        else:
+            state = sensor.measure(plant.t_s, plant.state)
+            elements, fix = cartesian_to_elements(state[:3], state[3:], mu), sensor.fresh
+        law = guidance.update(t_ns, state, elements, fix)
+        if guidance.finished:
+            break
+        stopped = _stop_reason(t_ns, plant.t_s, truth_elements, max_flight_s)
+        if stopped:
+            result.stopped = stopped
+            break
+        if law is not None:
+            _record(result, law, guidance)
+            problem = controller.take(law)
+            if problem is not None:
+                raise RuntimeError(f"the guidance planned a law the controller refuses: {problem}")
+        if dt_s is None:
+            t_ns = _fly_continuous(plant, controller.law, result, realistic, max_flight_s)
+            continue
+        command = controller.command(controller.law, t_ns, state, elements, dt_s)
+        if realistic:  # the supply's figures on the truth
+            emf = plant.emf_v()
+            result.power.add(supply_power_w(command.current_a, emf, veh.resistance_ohm), emf, command.bound)
+        plant.step_sampled(dt_s, command.current_a)
+        result.max_abs_current_a = max(result.max_abs_current_a, abs(command.current_a))
+        t_ns += dt_ns
+        result.steps += 1
+    result.wall_s = time.perf_counter() - wall0
+    result.flight_time_s = plant.t_s if dt_s is None else t_ns / NS_PER_S
+    result.final = plant.elements
+    result.error_kind, result.errors = truth_errors.final_errors(scenario, result.final, plant.state,
+                                                                 plant.t_s)
+    if realistic:
+        _realistic_figures(result, plant, guidance, sensor, t_ns, state, elements)
+    result.rhs_evaluations = plant.rhs_evaluations
+    result.ohmic_energy_a2s = plant.ohmic_energy_a2s
+    return result
+
+
+def _stop_reason(t_ns: int, t_s: float, truth_elements: np.ndarray, max_flight_s: float) -> str:
+    if t_ns / NS_PER_S > max_flight_s or t_s > max_flight_s:
+        return f"flight time above {max_flight_s:g} s"
+    if _reentered(truth_elements):
+        return f"perigee below {MIN_PERIGEE_ALTITUDE_KM:g} km altitude (re-entry)"
+    return ""
+
+
+def _reentered(elements: np.ndarray) -> bool:
+    """The truth's osculating perigee is below ``MIN_PERIGEE_ALTITUDE_KM`` (the flight stops)."""
+    return perigee_altitude_km(elements[0], elements[1]) < MIN_PERIGEE_ALTITUDE_KM
+
+
+def _record(result: FlightResult, law: Law, guidance: Guidance) -> None:
+    result.laws.append(LawRecord(law.t_start_s, law.duration_s, law.tof_s, list(map(float, law.x_a)),
+                                 law.overdrive, law.kind, law.planned_max_abs_current_a))
+    if isinstance(result, RealisticResult) and isinstance(guidance, AwareGuidance):
+        result.power_overdrive.append(law.power_overdrive)
+
+
+def _fly_continuous(plant: TetherPlant, law: Law, result: FlightResult, realistic: bool,
+                    max_flight_s: float) -> int:
+    """Fly ``law`` to its end with the current evaluated continuously; the sim time reached [ns].
+
+    On the ideal plant the segment is one integration; on a realistic one it is split into
+    ``CONTINUOUS_SAMPLE_S`` intervals (the integrator's step carried over) at whose starts the
+    EMF and power figures are sampled, and the flight stops early on re-entry or time out."""
+    x_a = np.asarray(law.x_a, dtype=float)
+    if not realistic and not law.mean_perigee:
+        stats = plant.fly_law(law.duration_s, x_a, law.overdrive)
+        result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
+        return law.end_ns
+    end_s = law.end_ns / NS_PER_S
+    veh = plant.vehicle  # the truth's circuit: the plant's right-hand side clips with it
+    fresh = True
+    while plant.t_s < end_s - 1e-9:
+        if plant.t_s > max_flight_s or _reentered(plant.elements):
+            break
+        chunk = min(CONTINUOUS_SAMPLE_S, end_s - plant.t_s)
+        if isinstance(result, RealisticResult):
+            emf = plant.emf_v()
+            law_now = _law_now_a(plant, law)
+            limit = law.current_limit_a
+            current, bound = clip_current(max(-limit, min(limit, law_now)), emf, veh.resistance_ohm, limit,
+                                          veh.power_limit_w)
+            result.power.add(supply_power_w(current, emf, veh.resistance_ohm), emf, bound)
+        if law.mean_perigee:
+            stats = plant.fly_law_mean_perigee(chunk, x_a, law.argp_ref_rad, law.argp_rate_rad_s,
+                                               law.t_start_s, fresh)
+        elif fresh:
+            stats = plant.fly_law(chunk, x_a, law.overdrive)
+        else:  # the same law continued: keep the integrator's step size
+            stats = plant._advance(chunk, x_a, dop853.MODE_CONTINUOUS, 0.0, law.overdrive)
+        fresh = False
+        result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
+    return law.end_ns if plant.t_s >= end_s - 1e-9 else int(round(plant.t_s * NS_PER_S))
+
+
+def _law_now_a(plant: TetherPlant, law: Law) -> float:
+    """The law's value at the plant's state now (the continuous flight's power sample) [A]."""
+    y = plant.state
+    cos_nu, sin_nu, cos_u, sin_u = orbit_angles(*y, plant.params[0])
+    if law.mean_perigee:
+        argp_m = law.argp_ref_rad + law.argp_rate_rad_s * (plant.t_s - law.t_start_s)
+        cw, sw = math.cos(argp_m), math.sin(argp_m)
+        cos_nu, sin_nu = cos_u * cw + sin_u * sw, sin_u * cw - cos_u * sw
+    value = dop853.law_current_a(np.asarray(law.x_a, dtype=float), cos_nu, sin_nu, cos_u, sin_u)
+    return value if law.overdrive == 1.0 else law.overdrive * value
+
+
+def _realistic_figures(result: RealisticResult, plant: TetherPlant, guidance: Guidance,
+                       sensor: NavigationSensor | None, t_ns: int, state: np.ndarray,
+                       elements: np.ndarray) -> None:
+    """The mean and osculating errors on the truth, and what the flight software believed."""
+    scenario = result.scenario
+    truth = truth_errors.truth_model(scenario)
+    result.target_final = truth_errors.target_at_end(scenario, plant.t_s, truth)
+    result.mean_final = truth_errors.mean_final(scenario, plant.state, plant.t_s, truth)
+    result.mean_errors = element_errors(result.mean_final, Target(result.target_final))
+    result.osculating_errors = element_errors(result.final, Target(result.target_final))
+    if sensor is None:
+        return
+    belief = guidance.believed(t_ns, state, elements)
+    result.estimated_errors = belief.errors
+    result.navigation = {"fixes": sensor.fixes, "dropouts": sensor.dropouts} | belief.figures
+

@@ -1,0 +1,152 @@
+"""The realistic figures of a flight (J2, tilted or IGRF field, circuit, power limit, onboard model,
+navigation): the EMF and supply power over the steps, the mean and osculating errors against the
+target where it is at the end, what the flight software believed, and their text lines.
+
+``flight.fly`` fills them whenever a scenario leaves the paper's ideal model
+(``Scenario.is_realistic``).
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from edt_core.physics.tether_circuit import BOUND_NAMES, BOUND_POWER
+
+from edt_tools.flight.result import FlightResult
+
+
+@dataclass
+class PowerStats:
+    """EMF and supply power over the recorded steps (P > 0 delivered, < 0 harvested)."""
+
+    samples: int = 0
+    max_power_w: float = -math.inf
+    min_power_w: float = math.inf
+    sum_power_w: float = 0.0
+    max_abs_emf_v: float = 0.0
+    sum_abs_emf_v: float = 0.0
+    power_bound_steps: int = 0
+    current_bound_steps: int = 0
+
+    def add(self, power_w: float, emf_v: float, bound: int) -> None:
+        self.samples += 1
+        self.max_power_w = max(self.max_power_w, power_w)
+        self.min_power_w = min(self.min_power_w, power_w)
+        self.sum_power_w += power_w
+        self.max_abs_emf_v = max(self.max_abs_emf_v, abs(emf_v))
+        self.sum_abs_emf_v += abs(emf_v)
+        if bound == BOUND_POWER:
+            self.power_bound_steps += 1
+        elif BOUND_NAMES[bound] == "current":
+            self.current_bound_steps += 1
+
+    def json(self) -> dict[str, float | int]:
+        n = max(self.samples, 1)
+        return {"samples": self.samples, "max_power_W": self.max_power_w,
+                "min_power_W": self.min_power_w, "mean_power_W": self.sum_power_w / n,
+                "max_abs_emf_V": self.max_abs_emf_v, "mean_abs_emf_V": self.sum_abs_emf_v / n,
+                "power_bound_steps": self.power_bound_steps,
+                "current_bound_steps": self.current_bound_steps}
+
+
+@dataclass
+class RealisticResult(FlightResult):
+    """A :class:`FlightResult` with the realistic figures."""
+
+    guidance: str = "precise"
+    mean_final: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    target_final: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    mean_errors: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    """Mean final minus the target at the end, [a, e, i, Omega, omega] (free ones: not targeted)."""
+    osculating_errors: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    power: PowerStats = field(default_factory=PowerStats)
+    resistance_ohm: float = 0.0
+    power_limit_w: float = math.inf
+    stopped: str = ""
+    """Why the flight stopped early ('' if the guidance finished)."""
+    power_overdrive: list[float] = field(default_factory=list)
+    """K of each precise law (``power_overdrive``; 1: within both limits everywhere)."""
+    estimated_errors: np.ndarray | None = None
+    """With ``navigation:``: what the flight software believed at the end, its estimated mean
+    elements minus the target (on its model), [a, e, i, Omega, omega]."""
+    navigation: dict = field(default_factory=dict)
+    """With ``navigation:``: fixes and dropouts, the terminal phase's trims and convergence."""
+
+    def extra_json(self) -> dict:
+        names = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
+
+        def errs(v: np.ndarray) -> dict[str, float]:
+            return {n: (math.degrees(x) if n.endswith("_deg") else float(x))
+                    for n, x in zip(names, v, strict=True)}
+
+        env = self.scenario.environment
+        return {
+            "environment": environment_json(env),
+            "onboard": None if self.scenario.onboard_override is None
+            else onboard_json(self.scenario.onboard),
+            "guidance_realistic": self.guidance,
+            "free": list(self.scenario.free),
+            "tether_resistance_ohm": self.resistance_ohm,
+            "power_limit_W": None if math.isinf(self.power_limit_w) else self.power_limit_w,
+            "mean_error": errs(self.mean_errors),
+            "osculating_error": errs(self.osculating_errors),
+            "target_at_end": errs(np.concatenate([self.target_final[:1], self.target_final[1:2],
+                                                  self.target_final[2:5]])),
+            "power": self.power.json(),
+            "power_overdrive": self.power_overdrive,
+            "stopped": self.stopped,
+        } | ({} if self.estimated_errors is None else
+             {"estimated_error": errs(self.estimated_errors),
+              "navigation": self.navigation | {"estimated_error_history": [
+                  errs(e) for e in self.navigation.get("estimated_error_history", [])]}})
+
+
+def environment_json(env) -> dict:
+    """An :class:`Environment` as the JSON result gives it."""
+    return {"gravity": env.gravity, "field": env.field, "plasma": env.plasma,
+            "igrf_degree": env.igrf_degree, "epoch_utc": env.epoch_utc,
+            "tilt_deg": env.tilt_deg, "longitude_deg": env.longitude_deg}
+
+
+def onboard_json(onboard) -> dict:
+    """The flight software's model (``onboard:``) as the JSON result gives it."""
+    ob = onboard.vehicle
+    return {"environment": environment_json(onboard.environment), "mass_kg": ob.mass_kg,
+            "tether_length_km": ob.tether_length_km, "current_limit_A": ob.current_limit_a,
+            "tether_resistance_ohm": ob.resistance_ohm,
+            "power_limit_W": None if math.isinf(ob.power_limit_w) else ob.power_limit_w}
+
+
+def summary_lines(result: RealisticResult) -> list[str]:
+    """The realistic figures as text lines (after the common result table)."""
+    data = result.extra_json()
+    env = data["environment"]
+    p = data["power"]
+    lines = [f"realistic plant: gravity {env['gravity']}, field {env['field']}"
+             + (f" (degree {env['igrf_degree']})" if env["field"] == "igrf" else "")
+             + f", plasma {env['plasma']}, epoch {env['epoch_utc']}; guidance {data['guidance_realistic']}"
+             + (f", free {', '.join(data['free'])}" if data["free"] else ""),
+             f"  circuit: R {data['tether_resistance_ohm']:.1f} ohm, power limit "
+             + ("none" if data["power_limit_W"] is None else f"{data['power_limit_W']:.0f} W"),
+             f"  |V_emf| max {p['max_abs_emf_V']:.0f} V, mean {p['mean_abs_emf_V']:.0f} V; "
+             f"P max {p['max_power_W']:.0f} W, mean {p['mean_power_W']:.0f} W, min {p['min_power_W']:.0f} W; "
+             f"power-bound samples {p['power_bound_steps']} of {p['samples']}",
+             f"{'error vs target at end':<24}{'mean':>14}{'osculating':>14}"]
+    for key in ("a_km", "e", "i_deg", "raan_deg", "argp_deg"):
+        free = key[:-4] in data["free"] if key.endswith("_deg") else False
+        lines.append(f"  {key:<22}{data['mean_error'][key]:>14.3e}{data['osculating_error'][key]:>14.3e}"
+                     + ("  (free)" if free else ""))
+    if "estimated_error" in data:
+        nav = data["navigation"]
+        lines.append(f"  navigation: {nav['fixes']} fixes, {nav['dropouts']} dropouts"
+                     + (f"; terminal trims {nav['terminal_trims']}, estimate within the goals: "
+                        f"{'yes' if nav['converged'] else 'no'}" if "converged" in nav else ""))
+        lines.append("  estimated error (believed by the flight software): "
+                     + ", ".join(f"{k} {v:.3e}" for k, v in data["estimated_error"].items()))
+    if any(k > 1.0 for k in data["power_overdrive"]):
+        lines.append("  power overdrive K of the laws: "
+                     + ", ".join(f"{k:.2f}" for k in data["power_overdrive"])
+                     + " (clipped into both limits by the controller)")
+    if data["stopped"]:
+        lines.append(f"  stopped: {data['stopped']}")
+    return lines

@@ -1,0 +1,53 @@
+"""The final errors of a transfer, measured on the truth: one rule for ``simulate`` and ``transfer``.
+
+On a plant with J2 the osculating elements oscillate and the target drifts, so the errors are the
+truth's mean elements (``mean_elements``, current off) minus the target where its own J2 secular
+rates have moved it at the end (``error_kind`` ``mean``). Otherwise they are the final osculating
+elements minus the fixed target (``osculating``). The truth is the scenario's ``vehicle:`` and
+``environment:``, never the flight software's ``onboard:`` model.
+"""
+
+import numpy as np
+from edt_core.guidance.j2_targeting import MovingTarget, PlantModel
+from edt_core.guidance.segments import Target, element_errors
+from edt_core.physics.mean_elements import mean_elements
+
+from edt_tools.inputs.scenario import Scenario
+
+MEAN, OSCULATING = "mean", "osculating"
+
+
+def truth_model(scenario: Scenario) -> PlantModel:
+    """The truth's parameter and environment vectors (those of the scenario's plant)."""
+    veh = scenario.vehicle
+    return PlantModel.build(scenario.environment, veh.mass_kg, veh.tether_length_km, veh.current_limit_a,
+                            veh.resistance_ohm, veh.power_limit_w)
+
+
+def error_kind(scenario: Scenario) -> str:
+    return MEAN if scenario.environment.gravity == "j2" else OSCULATING
+
+
+def target_at_end(scenario: Scenario, t_s: float, model: PlantModel | None = None) -> np.ndarray:
+    """The target [a, e, i, Omega, omega] at ``t_s`` (moved with its J2 drift on a J2 truth)."""
+    target = MovingTarget(np.asarray(scenario.target.elements, dtype=float),
+                          drift=scenario.environment.gravity == "j2")
+    return target.at(t_s, model or truth_model(scenario))
+
+
+def mean_final(scenario: Scenario, state: np.ndarray, t_s: float,
+               model: PlantModel | None = None) -> np.ndarray:
+    """The truth's mean elements at the end, from its inertial state [km, km/s]."""
+    model = model or truth_model(scenario)
+    return mean_elements(np.asarray(state, dtype=float), t_s, model.params, model.env)
+
+
+def final_errors(scenario: Scenario, elements: np.ndarray, state: np.ndarray,
+                 t_s: float) -> tuple[str, np.ndarray]:
+    """(``error_kind``, final - target [a, e, i, Omega, omega], angles in (-pi, pi]) of the truth's
+    final osculating ``elements`` and inertial ``state`` at ``t_s``."""
+    if error_kind(scenario) == MEAN:
+        model = truth_model(scenario)
+        return MEAN, element_errors(mean_final(scenario, state, t_s, model),
+                                    Target(target_at_end(scenario, t_s, model)))
+    return OSCULATING, element_errors(np.asarray(elements, dtype=float), scenario.target)

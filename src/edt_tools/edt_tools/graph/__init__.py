@@ -1,0 +1,1 @@
+"""Orchestration of the ROS 2 node graph: processes, parameter overlays, goals, recorder."""

@@ -1,0 +1,165 @@
+"""The graph in one process: plant, guidance, current controller and recorder on one executor.
+
+The rclpy counterpart of a component container. The node classes are those that run alone
+(``ros2 run edt_sim plant``, ...); only how they start differs. It takes the same parameter
+files as the separate nodes, each node reading its own ``/**/<node>`` section::
+
+    ros2 run edt_tools composed --ros-args -r __ns:=/edt --params-file plant.yaml \\
+        --params-file guidance.yaml --params-file current_controller.yaml --params-file recorder.yaml
+
+``--nodes plant,guidance,current_controller`` leaves the recorder out (no bag). The topics stay
+on DDS with the nodes' QoS: Fast DDS hands a sample to a reader of the same process without the
+network, and ``ros2 bag record`` or any other process still subscribes to the graph.
+
+``--executor events`` (default; rclpy's events executor, ``single`` for ``SingleThreadedExecutor``):
+the recorder's and the guidance's polled subscriptions stay out of it (``PollingNode``) and are
+taken by their own wall-clock timers; the recorder's poll runs on a timer the container adds.
+
+SIGINT or SIGTERM stops the executor (no step advances after it), then the recorder takes
+what its readers hold until every publisher's readers acknowledged every sample (at most
+``FLUSH_TIMEOUT_S``), so the bag is complete; the bag is closed and the process exits 0. A node
+that refuses its parameters ends the process with exit 2 and one line naming the parameter.
+"""
+
+import argparse
+import contextlib
+import signal
+import sys
+import threading
+import time
+from collections.abc import Callable
+
+import rclpy
+from edt_ros.ros_common import FLUSH_TIMEOUT_S, fast_executor
+from edt_ros.ros_parameters import ParameterError
+from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import remove_ros_args
+
+NODE_ORDER = ("plant", "guidance", "current_controller", "recorder")
+"""The nodes of the graph, in the order they are created: the recorder, which creates the bag,
+last, so that a node that refuses its parameters leaves no file behind (nothing is published
+before the executor spins, and the plant waits for its readers before step 0)."""
+
+EXECUTORS: dict[str, Callable[[], rclpy.executors.Executor]] = {
+    "events": fast_executor,
+    "single": SingleThreadedExecutor,
+}
+
+ACK_WAIT = Duration(nanoseconds=10_000_000)
+"""How long each publisher is asked to wait for acknowledgements per round of the final drain."""
+
+
+def node_factory(name: str) -> Callable[[], Node]:
+    """The class of node ``name``, the one its own executable builds."""
+    if name == "plant":
+        from edt_sim.plant_node import PlantNode
+        return PlantNode
+    if name == "guidance":
+        from edt_guidance.guidance_node import GuidanceNode
+        return GuidanceNode
+    if name == "current_controller":
+        from edt_guidance.controller_node import ControllerNode
+        return ControllerNode
+    from edt_tools.graph.recorder_node import RecorderNode
+    return RecorderNode
+
+
+def node_list(text: str) -> tuple[str, ...]:
+    """'plant,guidance' -> the named nodes in creation order; ArgumentTypeError if one is unknown."""
+    names = {v.strip() for v in text.split(",") if v.strip()}
+    unknown = sorted(names - set(NODE_ORDER))
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(f"unknown node(s) {', '.join(unknown) or '(none given)'}; "
+                                         f"choose from {', '.join(NODE_ORDER)}")
+    return tuple(n for n in NODE_ORDER if n in names)
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """Bad arguments: exit 2 with one line that names the argument and the reason (no usage)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def parse_args(argv: list[str]) -> argparse.Namespace:
+    parser = OneLineParser(prog="composed", description=__doc__.splitlines()[0])
+    parser.add_argument("--nodes", type=node_list, default=NODE_ORDER,
+                        help=f"comma-separated nodes to run (default: {','.join(NODE_ORDER)})")
+    parser.add_argument("--executor", choices=tuple(EXECUTORS), default="events",
+                        help="executor of all the nodes (default: events)")
+    return parser.parse_args(argv)
+
+
+def stop_on_signals() -> threading.Event:
+    """An event set by SIGINT or SIGTERM. Installed after the executor is created: the events
+    executor installs handlers of its own that shut the context down at once."""
+    stop = threading.Event()
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda _signum, _frame: stop.set())
+    return stop
+
+
+def all_acked(publishers: list) -> bool:
+    acked = True
+    for publisher in publishers:
+        with contextlib.suppress(Exception):  # a publisher of a destroyed or invalid entity
+            acked = publisher.wait_for_all_acked(ACK_WAIT) and acked
+    return acked
+
+
+def drain(nodes: dict[str, Node], timeout_s: float = FLUSH_TIMEOUT_S) -> None:
+    """After the spin: the recorder takes what its readers hold until the readers of every
+    publisher (the recorder's among them) acknowledged every sample, within ``timeout_s``."""
+    recorder = nodes.get("recorder")
+    publishers = [pub for name, node in nodes.items() if name != "recorder" for pub in node.publishers]
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        taken = recorder.poll() if recorder is not None else 0
+        if all_acked(publishers) and not taken:
+            break
+    if recorder is not None:
+        recorder.poll()
+
+
+def run(argv: list[str]) -> int:
+    """Create the nodes, spin them on one executor until a signal, drain, close; the exit code."""
+    args = parse_args(remove_ros_args(argv)[1:])
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    nodes: dict[str, Node] = {}
+    try:
+        for name in args.nodes:
+            try:
+                nodes[name] = node_factory(name)()
+            except ParameterError as err:
+                print(f"[FATAL] refusing to start: {name}: parameter {err}", file=sys.stderr)
+                return 2
+        executor = EXECUTORS[args.executor]()
+        for node in nodes.values():
+            executor.add_node(node)
+        recorder = nodes.get("recorder")
+        if recorder is not None:
+            recorder.create_timer(recorder.poll_period_s, recorder.poll_and_flush,
+                                  clock=Clock(clock_type=ClockType.STEADY_TIME))
+        stop = stop_on_signals()
+        # spin_once in a loop: EventsExecutor.spin() does not run steady-clock timers here
+        while not stop.is_set() and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
+        drain(nodes)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        recorder = nodes.get("recorder")
+        if recorder is not None:
+            recorder.close_and_report()
+        for node in nodes.values():
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def main() -> None:
+    raise SystemExit(run(sys.argv))

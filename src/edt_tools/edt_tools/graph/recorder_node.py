@@ -1,0 +1,174 @@
+"""The recorder node: every message of the edt topics, raw CDR, into a rosbag2 MCAP bag.
+
+On a bare machine (no rosbag2) this does what ``ros2 bag record -s mcap`` does for the edt
+topics, with ``rosbags``. Each message is stored as received (no deserialisation); its bag
+timestamp is the simulation time of its header stamp, read from the CDR bytes, so the same
+flight gives the same bag. On SIGINT/SIGTERM the queued messages are drained and the bag closed.
+
+A recorder that is killed (``kill -9``) cannot write the MCAP summary and footer, nor
+``metadata.yaml``; so that the bag stays readable up to the kill, the pending chunk is closed and
+flushed to the file every ``flush_period_s`` of wall time (``edt_tools.bag_io.reader.read_bag``
+reads such a truncated bag, ``reindex_bag`` rewrites it complete).
+
+The subscriptions are polled (``ros_common.PolledGroup``): every ``poll_period_s`` the recorder
+takes all that arrived, so a message does not wake it and the lockstep loop keeps the CPU.
+"""
+
+import signal
+import struct
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from edt_core.physics.sim_time import NS_PER_S
+from edt_ros.ros_common import (
+    CURRENT_TOPIC,
+    ELEMENTS_TOPIC,
+    LAW_QOS,
+    LAW_TOPIC,
+    STEP_QOS,
+    PolledGroup,
+    PollingNode,
+    polled_callback,
+    take_all,
+)
+from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import HistoryPolicy, QoSProfile
+from rosbags.rosbag2 import StoragePlugin, Writer
+
+from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
+from edt_tools.bag_io.typestore import edt_typestore
+
+RECORD_LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability,
+                            durability=LAW_QOS.durability)
+"""The laws as the nodes publish them (reliable, latched) but keep-all on this side: with the
+nodes' keep-last-1 history, a law that arrives before the recorder took the one before it would
+replace it in the reader, and the bag would miss a segment's law."""
+TOPICS = ((ELEMENTS_TOPIC, OrbitalElements, STEP_QOS), (CURRENT_TOPIC, TetherCurrent, STEP_QOS),
+          (LAW_TOPIC, CurrentLaw, RECORD_LAW_QOS))
+
+PARAMETERS = [
+    ParameterSpec("bag_path", "", "Directory of the bag to create (must not exist)", read_only=True),
+    ParameterSpec("flush_period_s", 0.25,
+                  "Wall time between flushes of the written messages to the file (what a kill loses) [s]",
+                  0.01, 60.0),
+    ParameterSpec("poll_period_s", 0.01, "Wall time between takes of the received messages [s]",
+                  0.001, 1.0, True),
+]
+
+
+def header_stamp_ns(data: bytes) -> int:
+    """Header stamp of a CDR message whose first field is a std_msgs/Header [ns]."""
+    sec, nanosec = struct.unpack_from("<iI", data, 4)
+    return sec * NS_PER_S + nanosec
+
+
+class RecorderNode(PollingNode):
+    """Subscribes raw to the edt topics and writes a bag."""
+
+    def __init__(self) -> None:
+        # No /clock subscription: bag timestamps are the messages' own sim-time header stamps.
+        super().__init__("recorder")
+        values = declare_parameters(self, PARAMETERS)
+        path = Path(values["bag_path"])
+        if not values["bag_path"]:
+            raise ParameterError("bag_path: must be given")
+        if path.exists():
+            raise ParameterError(f"bag_path: {path} exists already (a bag is never overwritten)")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+        self.writer.open()
+        self.flush_period_s = values["flush_period_s"]
+        self.poll_period_s = values["poll_period_s"]
+        self.last_flush = time.monotonic()
+        self.unflushed = 0
+        store = edt_typestore()
+        self.counts: dict[str, int] = {}
+        self.polled = []
+        group = PolledGroup()
+        for topic, msg_type, qos in TOPICS:
+            name = self.resolve_topic_name(topic)
+            msgtype = f"edt_msgs/msg/{msg_type.__name__}"
+            connection = self.writer.add_connection(name, msgtype, typestore=store)
+            self.counts[name] = 0
+            sub = self.create_subscription(msg_type, topic, polled_callback, qos, raw=True,
+                                           callback_group=group)
+            self.polled.append((sub, connection, name))
+
+    def poll(self) -> int:
+        """Write every message received since the last poll; return how many."""
+        written = 0
+        for sub, connection, name in self.polled:
+            for data in take_all(sub):
+                self.writer.write(connection, header_stamp_ns(data), data)
+                self.counts[name] += 1
+                written += 1
+        self.unflushed += written
+        return written
+
+    def poll_and_flush(self) -> None:
+        """One poll and a flush if due: what the recorder's main loop (or a container's timer,
+        every ``poll_period_s``) does."""
+        self.poll()
+        self.maybe_flush()
+
+    def maybe_flush(self) -> None:
+        """Close the pending MCAP chunk and flush the file, at most every ``flush_period_s``."""
+        now = time.monotonic()
+        if not self.unflushed or now - self.last_flush < self.flush_period_s:
+            return
+        self.last_flush = now
+        self.unflushed = 0
+        storage = getattr(self.writer, "storage", None)  # rosbags' McapWriter
+        if storage is None or not hasattr(storage, "close_chunk"):
+            return
+        if storage.chunk.bio.tell():
+            storage.close_chunk()
+        storage.bio.flush()
+
+    def close(self) -> None:
+        if self.writer is not None:
+            self.writer.close()
+            self.writer = None
+
+    def close_and_report(self) -> None:
+        """Close the bag and print how many messages of each topic it holds."""
+        self.close()
+        counts = ", ".join(f"{topic} {n}" for topic, n in self.counts.items())
+        print(f"[INFO] recorder: bag closed: {counts}", file=sys.stderr, flush=True)
+
+
+def main() -> None:
+    rclpy.init(args=sys.argv, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop = {"requested": False}
+
+    def request_stop(_signum: int, _frame) -> None:
+        stop["requested"] = True
+
+    signal.signal(signal.SIGINT, request_stop)
+    signal.signal(signal.SIGTERM, request_stop)
+    try:
+        node = RecorderNode()
+    except ParameterError as err:
+        print(f"[FATAL] refusing to start: parameter {err}", file=sys.stderr)
+        rclpy.try_shutdown()
+        raise SystemExit(2) from None
+    executor = SingleThreadedExecutor()  # it honours PolledGroup; the events executor does not
+    executor.add_node(node)
+    try:
+        while not stop["requested"]:
+            executor.spin_once(timeout_sec=node.poll_period_s)  # services; otherwise a sleep
+            node.poll_and_flush()
+        # drain what DDS already delivered: stop when nothing arrives for 0.3 s
+        idle_since = time.monotonic()
+        while time.monotonic() - idle_since < 0.3:
+            executor.spin_once(timeout_sec=node.poll_period_s)
+            if node.poll():
+                idle_since = time.monotonic()
+    finally:
+        node.close_and_report()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    raise SystemExit(0)

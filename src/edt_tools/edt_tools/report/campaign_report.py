@@ -1,0 +1,126 @@
+"""A campaign's report: the success rate with its Clopper-Pearson 95 % interval, the percentiles of
+the TOF and of the true final errors, the worst runs with the command that reproduces each,
+``summary.md`` and the plots (matplotlib, Agg) with the goal lines drawn."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+from scipy.stats import beta
+
+from edt_tools.inputs.dispersions import goal_names
+
+WORST = 5
+
+
+def clopper_pearson(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
+    """The exact (Clopper-Pearson) two-sided interval of a binomial proportion."""
+    alpha = 1.0 - confidence
+    low = 0.0 if successes == 0 else float(beta.ppf(alpha / 2, successes, trials - successes + 1))
+    high = 1.0 if successes == trials else float(beta.ppf(1 - alpha / 2, successes + 1, trials - successes))
+    return low, high
+
+
+def _percentiles(values: np.ndarray, qs: tuple[float, ...]) -> dict[str, float | None]:
+    finite = values[np.isfinite(values)]
+    if finite.size == 0:
+        return {f"p{q:g}": None for q in qs}
+    return {f"p{q:g}": float(np.percentile(finite, q)) for q in qs}
+
+
+def summary_json(rows: dict[str, np.ndarray], scenario: str, free: tuple[str, ...]) -> dict:
+    """The fixed JSON keys (less ``workers``, ``wall_s``, ``runs_per_s``, ``out``) of the rows
+    (column name -> array)."""
+    runs = len(rows["run"])
+    succeeded = int(np.sum(rows["succeeded"]))
+    tof = np.asarray(rows["tof_h"], dtype=float)
+    tof_json = _percentiles(tof, (50, 95, 99))
+    tof_json["max"] = float(np.nanmax(tof)) if np.isfinite(tof).any() else None
+    errors = {}
+    for name in goal_names(free):
+        magnitude = np.abs(np.asarray(rows[f"err_{name}"], dtype=float))
+        entry = _percentiles(magnitude, (50, 99))
+        entry["max_abs"] = float(np.nanmax(magnitude)) if np.isfinite(magnitude).any() else None
+        errors[name] = entry
+    return {"scenario": scenario, "runs": runs, "succeeded": succeeded,
+            "success_rate": succeeded / runs if runs else 0.0,
+            "success_ci95": list(clopper_pearson(succeeded, runs)) if runs else [0.0, 1.0],
+            "tof_h": tof_json, "error_true": errors}
+
+
+def worst_runs(rows: dict[str, np.ndarray], goals: dict[str, float], free: tuple[str, ...],
+               count: int = WORST) -> list[tuple[int, float]]:
+    """(run, worst |error| / goal) of the ``count`` worst runs; a failed run ranks first (inf)."""
+    names = goal_names(free)
+    scores = []
+    for index, run in enumerate(rows["run"]):
+        ratios = [abs(float(rows[f"err_{n}"][index])) / goals[n] for n in names]
+        finite = all(math.isfinite(r) for r in ratios) and rows["converged"][index]
+        score = max(ratios) if finite else math.inf
+        scores.append((int(run), score))
+    return sorted(scores, key=lambda s: -s[1])[:count]
+
+
+def write_plots(rows: dict[str, np.ndarray], goals: dict[str, float], free: tuple[str, ...],
+                out: Path) -> list[str]:
+    """``errors.png`` (the true final errors, the goals as dashed lines) and ``tof.png``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = goal_names(free)
+    fig, axes = plt.subplots(1, len(names), figsize=(3.2 * len(names), 3.0), squeeze=False)
+    for ax, name in zip(axes[0], names, strict=True):
+        values = np.asarray(rows[f"err_{name}"], dtype=float)
+        ax.hist(values[np.isfinite(values)], bins=20, color="tab:blue")
+        for sign in (-1, 1):
+            ax.axvline(sign * goals[name], color="tab:red", linestyle="--")
+        ax.set_xlabel(f"final error {name}")
+    axes[0][0].set_ylabel("runs")
+    fig.tight_layout()
+    fig.savefig(out / "errors.png", dpi=90)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(4.5, 3.0))
+    tof = np.asarray(rows["tof_h"], dtype=float)
+    ax.hist(tof[np.isfinite(tof)], bins=20, color="tab:green")
+    if np.isfinite(tof).any():
+        ax.axvline(float(np.nanmedian(tof)) * 1.05, color="tab:red", linestyle="--", label="1.05 x median")
+        ax.legend()
+    ax.set_xlabel("time of flight [h]")
+    ax.set_ylabel("runs")
+    fig.tight_layout()
+    fig.savefig(out / "tof.png", dpi=90)
+    plt.close(fig)
+    return ["errors.png", "tof.png"]
+
+
+def _number(value: float | None, fmt: str = ".3g") -> str:
+    return "-" if value is None else format(value, fmt)
+
+
+def summary_markdown(data: dict, worst: list[tuple[int, float]], reproduce: dict[int, str],
+                     goals: dict[str, float], plots: list[str]) -> str:
+    """``summary.md``: the table the command prints, the worst runs and the plots."""
+    lo, hi = data["success_ci95"]
+    lines = [f"# Campaign {data['scenario']}", "",
+             f"{data['succeeded']} of {data['runs']} runs within the goals: success rate "
+             f"{100 * data['success_rate']:.1f} % (Clopper-Pearson 95 %: {100 * lo:.1f} to {100 * hi:.1f} %)",
+             f"on {data['workers']} workers in {data['wall_s']:.1f} s ({data['runs_per_s']:.3g} runs/s)", "",
+             "| | p50 | p95 | p99 | max | goal |", "|---|---|---|---|---|---|"]
+    tof = data["tof_h"]
+    lines.append(f"| TOF h | {_number(tof['p50'], '.2f')} | {_number(tof['p95'], '.2f')} | "
+                 f"{_number(tof['p99'], '.2f')} | {_number(tof['max'], '.2f')} | |")
+    for name, entry in data["error_true"].items():
+        lines.append(f"| \\|{name}\\| | {_number(entry['p50'])} | | {_number(entry['p99'])} | "
+                     f"{_number(entry['max_abs'])} | {goals[name]:g} |")
+    lines += ["", "## Worst runs (worst |error| / goal)", ""]
+    lines += [f"- run {run}: {score:.3g}  `{reproduce[run]}`" for run, score in worst]
+    lines += ["", *[f"![{p}]({p})" for p in plots], ""]
+    return "\n".join(lines)
+
+
+def columns(table) -> dict[str, np.ndarray]:
+    """A pyarrow table as column name -> numpy array."""
+    return {name: table.column(name).to_numpy(zero_copy_only=False) for name in table.column_names}
+
