@@ -41,8 +41,9 @@ def package_modules(package: str, folder: Path) -> list[tuple[str, Path]]:
     return out
 
 
-def imported_modules(path: Path, module: str) -> list[str]:
-    """The absolute names of the modules the file's import statements name (relative ones resolved)."""
+def imported_modules(path: Path, module: str, members: bool = False) -> list[str]:
+    """The absolute names of the modules the file's import statements name (relative ones resolved);
+    ``members``: also ``X.y`` for each ``from X import y`` (``y`` may be a submodule of ``X``)."""
     tree = ast.parse(path.read_text(), filename=str(path))
     package = module if path.name == "__init__.py" else module.rsplit(".", 1)[0]
     out = []
@@ -56,6 +57,8 @@ def imported_modules(path: Path, module: str) -> list[str]:
                 out.append(".".join([*base, node.module] if node.module else base))
             else:
                 out.append(node.module or "")
+            if members and node.module and not node.level:
+                out.extend(f"{node.module}.{alias.name}" for alias in node.names)
     return out
 
 

@@ -24,8 +24,8 @@ from edt_core.physics.elements import elements_to_cartesian, orbit_angles
 from edt_core.physics.environment import Environment
 from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_POWER
 from edt_tools.cli.bound_command import scenario_bound
+from edt_tools.cli.costate_plan import first_costate_plan
 from edt_tools.cli.main import main as edt_main
-from edt_tools.flight.costate_plan import first_costate_plan
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import ScenarioError, load_scenario, scenario_from_dict
 

@@ -26,7 +26,7 @@ import pytest
 import yaml
 from edt_core.guidance.segments import SegmentSchedule
 from edt_tools.bag_io.reader import read_bag
-from edt_tools.flight.costate_plan import first_costate_plan
+from edt_tools.cli.costate_plan import first_costate_plan
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario, scenario_from_dict
 from graph_runner import run_transfer, tether_currents

@@ -28,7 +28,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     scenario = scenario_of(args)
     check_json(args)
     if scenario.options.law == "costate":
-        from edt_tools.flight.costate_plan import costate_plan_json, costate_plan_lines, first_costate_plan
+        from edt_tools.cli.costate_plan import costate_plan_json, costate_plan_lines, first_costate_plan
 
         plan = first_costate_plan(scenario)
         if args.json:
