@@ -35,7 +35,7 @@ setup(
             'recorder = edt_tools.graph.recorder_node:main',
             'composed = edt_tools.graph.composed:main',
             'send_goal = edt_tools.graph.send_goal:main',
-            'report = edt_tools.report.transfer_report:main',
+            'report = edt_tools.cli.report_command:main',
         ],
     },
 )

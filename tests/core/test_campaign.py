@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from campaign_case import CASE, case, run_edt, write_case
-from edt_tools.campaign.command import CampaignProgress
 from edt_tools.campaign.run import run_row, run_scenario
+from edt_tools.cli.campaign_command import CampaignProgress
 from edt_tools.inputs.dispersions import run_rng
 from edt_tools.inputs.scenario import ScenarioError, scenario_from_dict
 from edt_tools.report.campaign_report import clopper_pearson

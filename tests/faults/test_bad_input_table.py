@@ -17,9 +17,9 @@ from pathlib import Path
 
 import pytest
 import yaml
+from edt_tools.flight import result_format
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.scenario import load_scenario, shipped_scenarios
-from edt_tools.report import results
 from fault_graph import unique_domain
 from test_bad_input import BAD_FILES, PHYSICS
 
@@ -277,5 +277,5 @@ def test_the_bounds_refuse_nothing_that_is_shipped_or_merged() -> None:
 def test_a_result_that_cannot_be_written_is_one_error_naming_json() -> None:
     """What a flight's end meets on a full disk (the path itself was checked before the flight)."""
     full = r"^--json: cannot write /dev/full: No space left on device$"
-    with pytest.raises(results.OutputError, match=full):
-        results.write_json({"a_km": 1.0}, "/dev/full")
+    with pytest.raises(result_format.OutputError, match=full):
+        result_format.write_json({"a_km": 1.0}, "/dev/full")

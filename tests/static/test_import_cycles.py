@@ -1,7 +1,7 @@
 """No import circle among the workspace's Python modules (issue 11): every import statement of every
 file under ``src/``, the lazy ones inside functions included, so no module needs another to be
-half-initialised, and the edt_tools subpackages the flight engine and the scenario input stand on
-import none of the tools above them."""
+half-initialised; and edt_tools' subpackages import one way, from the scenario input up to the
+command line."""
 
 from pathlib import Path
 
@@ -9,11 +9,16 @@ from python_imports import imported_modules, package_modules
 from workspace_layout import SRC
 
 PYTHON_PACKAGES = ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools")
-BOTTOM_LAYERS = {
+TOOLS_LAYERS = {
     # edt_tools subpackage -> the edt_tools subpackages it may import besides its own
     "edt_tools.inputs": (),
     "edt_tools.flight": ("edt_tools.inputs",),
     "edt_tools.bag_io": (),
+    "edt_tools.campaign": ("edt_tools.inputs", "edt_tools.flight"),
+    "edt_tools.graph": ("edt_tools.inputs", "edt_tools.flight", "edt_tools.bag_io"),
+    "edt_tools.report": ("edt_tools.inputs", "edt_tools.flight", "edt_tools.bag_io", "edt_tools.graph"),
+    "edt_tools.cli": ("edt_tools.inputs", "edt_tools.flight", "edt_tools.bag_io", "edt_tools.campaign",
+                      "edt_tools.graph", "edt_tools.report"),
 }
 
 
@@ -61,10 +66,10 @@ def test_no_import_cycle_among_src_modules() -> None:
     assert find_cycle(graph) == [], " -> ".join(find_cycle(graph))
 
 
-def test_the_tools_bottom_layers_import_nothing_above_them() -> None:
+def test_the_tools_subpackages_import_one_way() -> None:
     wrong = []
     for module, deps in import_graph().items():
-        for layer, allowed in BOTTOM_LAYERS.items():
+        for layer, allowed in TOOLS_LAYERS.items():
             if module == layer or module.startswith(layer + "."):
                 wrong += [f"{module} -> {dep}" for dep in deps if dep.startswith("edt_tools.")
                           and dep != "edt_tools"

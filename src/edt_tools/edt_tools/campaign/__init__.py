@@ -1,1 +1,1 @@
-"""Monte Carlo campaigns: one run, the results store, the ``edt campaign`` command."""
+"""Monte Carlo campaigns: one dispersed run flown in-process as a result row, the resumable results store."""

@@ -11,8 +11,8 @@ from edt_core.guidance.time_bound import VARIANTS, BoundGrid, TimeBound, time_bo
 from edt_core.physics.plant import TetherPlant
 
 from edt_tools.cli.arguments import _segments, add_scenario_arguments
+from edt_tools.flight import result_format
 from edt_tools.inputs.scenario import Scenario, load_scenario
-from edt_tools.report import results
 
 VARIANT_LABELS: dict[str, str] = {
     "bound": "current free in u and the Earth's rotation, both limits",
@@ -66,8 +66,8 @@ def bound_json(scenario: Scenario, bound: TimeBound, wall_s: float) -> dict:
     data["form"] = "e-vector (nodal)" if bound.nodal else "elements"
     data["targeted"] = [keys[k] for k in bound.keep]
     data["change"] = _change_json(main.posed.delta, bound.keep, bound.nodal)
-    data["elements_start"] = results.elements_json(bound.mean_start[:5], with_nu=False)
-    data["elements_mid"] = results.elements_json(main.posed.mid, with_nu=False)
+    data["elements_start"] = result_format.elements_json(bound.mean_start[:5], with_nu=False)
+    data["elements_mid"] = result_format.elements_json(main.posed.mid, with_nu=False)
     data["current_limit_A"] = veh.current_limit_a
     data["power_limit_W"] = veh.power_limit_w if veh.power_limit_w < math.inf else None
     data["resistance_ohm"] = veh.resistance_ohm
@@ -81,7 +81,7 @@ def cmd_bound(args: argparse.Namespace) -> int:
     bound = scenario_bound(scenario, BoundGrid(n_u=args.n_u, n_theta=args.n_theta))
     data = bound_json(scenario, bound, time.perf_counter() - wall0)
     if args.json:
-        results.write_json(data, args.json)
+        result_format.write_json(data, args.json)
     if args.json != "-":
         print(f"scenario {scenario.name}: least flight time within the limits (LP on a "
               f"{args.n_u} x {args.n_theta} grid in u and the Earth's rotation, at the "

@@ -5,8 +5,8 @@ from edt_core.guidance.costate_guidance import CostatePlan, plan_costate
 from edt_core.guidance.j2_targeting import AwareOptions, MovingTarget, PlantModel
 from edt_core.physics.plant import TetherPlant
 
+from edt_tools.flight import result_format
 from edt_tools.inputs.scenario import Scenario
-from edt_tools.report import results
 
 ROW_NAMES: tuple[str, ...] = ("a", "e", "omega", "i", "Omega")
 NODAL_ROW_NAMES: tuple[str, ...] = ("a", "e cos omega", "e sin omega", "i", "Omega")
@@ -26,9 +26,9 @@ def first_costate_plan(scenario: Scenario) -> CostatePlan:
 
 def costate_plan_json(scenario: Scenario, plan: CostatePlan) -> dict:
     """The JSON of ``edt plan`` for the costate law."""
-    data = results.base_json(scenario, scenario.segments, None)
+    data = result_format.base_json(scenario, scenario.segments, None)
     data.pop("control_period_s")
-    data.update(results.guidance_json(scenario.options))
+    data.update(result_format.guidance_json(scenario.options))
     data.update({"costates": plan.costates.tolist(), "nodal": plan.nodal, "tof_s": plan.tof_s,
                  "duration_s": plan.duration_s, "revolutions": plan.revolutions})
     return data
@@ -40,7 +40,7 @@ def costate_plan_lines(scenario: Scenario, plan: CostatePlan) -> list[str]:
     lines = [f"scenario {scenario.name}: first costate law, K {scenario.options.overdrive:g} "
              "(s = lambda . b per ampere, rates in km, rad, s)"]
     lines += [f"  lambda[{name}] {value: .6e}" for name, value in zip(names, plan.costates, strict=True)]
-    lines.append(f"  TOF {results.hours_minutes(plan.tof_s)} (first segment "
-                 f"{results.hours_minutes(plan.duration_s)} of {scenario.segments}, "
+    lines.append(f"  TOF {result_format.hours_minutes(plan.tof_s)} (first segment "
+                 f"{result_format.hours_minutes(plan.duration_s)} of {scenario.segments}, "
                  f"{plan.revolutions} revolutions)")
     return lines

@@ -18,10 +18,10 @@ from edt_tools.cli.arguments import (
     scenario_of,
 )
 from edt_tools.cli.single_run import add_run_arguments, note_nominal
+from edt_tools.flight import result_format
 from edt_tools.inputs.limits import printable
 from edt_tools.inputs.output_paths import OutputPathError
 from edt_tools.inputs.scenario import ScenarioError
-from edt_tools.report import results
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -32,7 +32,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         plan = first_costate_plan(scenario)
         if args.json:
-            results.write_json(costate_plan_json(scenario, plan), args.json)
+            result_format.write_json(costate_plan_json(scenario, plan), args.json)
         if args.json != "-":
             print("\n".join(costate_plan_lines(scenario, plan)))
         return 0
@@ -41,22 +41,22 @@ def cmd_plan(args: argparse.Namespace) -> int:
                                veh.tether_length_km, scenario.options)
     plan = schedule.update(0, scenario.initial)
     x_a = plan.solution.x_a.tolist()
-    data = results.base_json(scenario, scenario.segments, None)
+    data = result_format.base_json(scenario, scenario.segments, None)
     data.pop("control_period_s")
-    data.update(results.guidance_json(scenario.options))
+    data.update(result_format.guidance_json(scenario.options))
     data["laws"] = [{"t_start_s": 0.0, "duration_s": plan.duration_s, "tof_s": plan.solution.tof_s,
-                     "X_A": x_a, "overdrive": results.overdrive_json(plan.overdrive),
+                     "X_A": x_a, "overdrive": result_format.overdrive_json(plan.overdrive),
                      "kind": plan.kind}]
     data["X_A"] = x_a
     data["tof_s"] = plan.solution.tof_s
     if args.json:
-        results.write_json(data, args.json)
+        result_format.write_json(data, args.json)
     if args.json != "-":
         print(f"scenario {scenario.name}: first current law (Eq. 11), {scenario.options.mode} "
               f"guidance, overdrive {scenario.options.overdrive:g}")
-        print(results.law_table(x_a))
-        print(f"  TOF {results.hours_minutes(plan.solution.tof_s)} "
-              f"(first segment {results.hours_minutes(plan.duration_s)} of {plan.count}"
+        print(result_format.law_table(x_a))
+        print(f"  TOF {result_format.hours_minutes(plan.solution.tof_s)} "
+              f"(first segment {result_format.hours_minutes(plan.duration_s)} of {plan.count}"
               + (f", {plan.revolutions} revolutions)" if plan.revolutions else ")"))
     return 0
 
@@ -72,15 +72,15 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if args.run is None:
         note_nominal(scenario, "simulate")
     result = fly(scenario, segments=args.segments, control_period_s=args.control_period)
-    data = results.base_json(scenario, result.segments, result.control_period_s)
-    data.update(results.guidance_json(scenario.options))
+    data = result_format.base_json(scenario, result.segments, result.control_period_s)
+    data.update(result_format.guidance_json(scenario.options))
     data["laws"] = [{"t_start_s": law.t_start_s, "duration_s": law.duration_s, "tof_s": law.tof_s,
-                     "X_A": law.x_a, "overdrive": results.overdrive_json(law.overdrive),
+                     "X_A": law.x_a, "overdrive": result_format.overdrive_json(law.overdrive),
                      "kind": law.kind} for law in result.laws]
     data["X_A"] = result.laws[0].x_a
     data["tof_s"] = result.flight_time_s
-    data["final"] = results.elements_json(result.final)
-    data["error"] = results.errors_json(result.errors)
+    data["final"] = result_format.elements_json(result.final)
+    data["error"] = result_format.errors_json(result.errors)
     data["error_kind"] = result.error_kind
     data["max_abs_current_A"] = result.max_abs_current_a
     data["ohmic_energy_A2s"] = result.ohmic_energy_a2s
@@ -88,9 +88,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if hasattr(result, "extra_json"):  # the realistic plant: environment, mean errors, power
         data.update(result.extra_json())
     if args.json:
-        results.write_json(data, args.json)
+        result_format.write_json(data, args.json)
     if args.json != "-":
-        print(results.result_table(data))
+        print(result_format.result_table(data))
         if hasattr(result, "extra_json"):
             from edt_tools.flight.realistic_result import summary_lines
 
@@ -117,10 +117,10 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
 
 
 def main(argv: list[str] | None = None) -> int:
-    from edt_tools.campaign.command import add_campaign_parser
     from edt_tools.cli.bound_command import add_bound_parser
-    from edt_tools.graph.transfer import add_transfer_parser
-    from edt_tools.report.transfer_report import add_report_parser
+    from edt_tools.cli.campaign_command import add_campaign_parser
+    from edt_tools.cli.report_command import add_report_parser
+    from edt_tools.cli.transfer_command import add_transfer_parser
 
     def extra(sub: argparse._SubParsersAction) -> None:
         add_transfer_parser(sub)
@@ -135,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
     except (ScenarioError, GuidanceRequestError, OutputPathError, StoreError) as err:
         print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
         return 2
-    except results.OutputError as err:
+    except result_format.OutputError as err:
         print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:

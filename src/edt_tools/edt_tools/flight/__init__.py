@@ -1,1 +1,2 @@
-"""The in-process flight engine and what a flight gives (results, errors on the truth)."""
+"""The in-process flight engine and what a flight gives: its results, their JSON and tables, the
+errors on the truth."""

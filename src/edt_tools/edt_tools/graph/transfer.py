@@ -1,4 +1,5 @@
-"""``edt transfer``: fly a scenario through the ROS 2 node graph, in separate processes.
+"""``edt transfer``'s flight: a scenario flown through the ROS 2 node graph, in separate processes (the
+command, its arguments and checks: :mod:`edt_tools.cli.transfer_command`).
 
 Starts the recorder (with ``--bag``), the guidance, the current controller and the plant, sends
 the ``Transfer`` goal, shows progress from the action feedback, and prints and writes the same
@@ -16,11 +17,9 @@ another transfer or graph uses is refused (exit 2). SIGINT, SIGTERM and SIGHUP s
 order (:mod:`edt_tools.graph.stop_signals`), close the bag, and end with exit 130, 143 or 129.
 """
 
-import argparse
 import contextlib
 import os
 import sys
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -29,14 +28,13 @@ from pathlib import Path
 import numpy as np
 from edt_core.physics.sim_time import NS_PER_S
 
-from edt_tools.flight import truth_errors
+from edt_tools.flight import result_format, truth_errors
 from edt_tools.graph import goals, ros_domains
 from edt_tools.graph.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
 from edt_tools.graph.processes import Graph, describe_exit, last_error_line, with_fast_dds_profile
 from edt_tools.graph.progress import Progress
 from edt_tools.graph.stop_signals import Stopped, StopSignals
-from edt_tools.inputs.scenario import Scenario, ScenarioError
-from edt_tools.report import results
+from edt_tools.inputs.scenario import Scenario
 
 DEFAULT_CONTROL_PERIOD_S = 10.0
 
@@ -381,8 +379,8 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     # measured here on the truth (the plant's final elements), not taken from the flight software
     kind, errors = truth_errors.final_errors(scenario, final, np.array([*fe.position_km, *fe.velocity_km_s]),
                                              fe.header.stamp.sec + fe.header.stamp.nanosec * 1e-9)
-    data = results.base_json(scenario, segments, control_period_s)
-    data.update(results.guidance_json(scenario.options))
+    data = result_format.base_json(scenario, segments, control_period_s)
+    data.update(result_format.guidance_json(scenario.options))
     active = [law for law in laws if law.active]
     data["laws"] = [{"t_start_s": law.segment_start.sec + law.segment_start.nanosec * 1e-9,
                      "duration_s": law.segment_duration_s, "tof_s": law.tof_s, "X_A": list(law.x_a),
@@ -394,8 +392,8 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
         end = fe.header.stamp
         start = active[0].segment_start
         data["tof_s"] = ((end.sec - start.sec) * NS_PER_S + end.nanosec - start.nanosec) / NS_PER_S
-    data["final"] = results.elements_json(final)
-    data["error"] = results.errors_json(errors)
+    data["final"] = result_format.elements_json(final)
+    data["error"] = result_format.errors_json(errors)
     data["error_kind"] = kind
     data["max_abs_current_A"] = result.max_abs_current_a
     data["wall_s"] = wall_s
@@ -405,130 +403,3 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     data["steps"] = steps
     data["steps_per_s"] = steps / wall_s if wall_s > 0 else None
     return data
-
-
-def _domain_id(text: str) -> int:
-    try:
-        return ros_domains.requested_domain(int(text))
-    except (ValueError, ros_domains.DomainUnavailableError) as err:
-        raise argparse.ArgumentTypeError(f"must be an integer {ros_domains.VALID_IDS.start}-"
-                                         f"{ros_domains.VALID_IDS.stop - 1}, got {text[:20]!r}") from err
-
-
-def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
-    from edt_tools.cli.arguments import _positive_float, add_flight_arguments, add_scenario_arguments
-
-    p = sub.add_parser("transfer", help="fly the transfer through the ROS 2 node graph")
-    add_scenario_arguments(p)
-    add_flight_arguments(p)
-    p.set_defaults(control_period=None)
-    p.add_argument("--bag", metavar="DIR", help="record the edt topics to a rosbag2 MCAP bag in DIR")
-    p.add_argument("--run-dir", metavar="DIR", help="node logs and parameter files (default: a temp dir)")
-    p.add_argument("--namespace", default="/edt", help="ROS namespace of the graph (default /edt)")
-    p.add_argument("--domain-id", type=_domain_id, metavar="N",
-                   help="ROS domain of the graph, refused if in use (default: ROS_DOMAIN_ID if set, "
-                        "else a free one)")
-    p.add_argument("--log-level", default="info", choices=("debug", "info", "warn", "error", "fatal"))
-    p.add_argument("--quiet", action="store_true", help="no progress output")
-    p.add_argument("--compose", action="store_true",
-                   help="every node in one process on one executor (edt_tools/composed)")
-    p.add_argument("--timeout", type=_positive_float, default=3600.0, metavar="S",
-                   help="wall-clock limit of the flight [s]")
-    p.add_argument("--report", metavar="DIR",
-                   help="then write plots and summary.md of the bag to DIR (see `edt report`); "
-                        "records to DIR/bag unless --bag is given, node logs in DIR/run")
-    p.set_defaults(func=transfer_then_report)
-
-
-def check_transfer_outputs(args: argparse.Namespace) -> tuple[Path | None, Path | None]:
-    """Every output of ``edt transfer`` checked writable before anything starts (``--json``,
-    ``--report``, a new ``--bag``, ``--run-dir``): (the bag, the run directory) as absolute paths."""
-    from edt_tools.cli.arguments import check_json
-    from edt_tools.inputs.output_paths import check_directory
-
-    check_json(args)
-    if getattr(args, "report", None) is not None:
-        check_directory("--report", args.report)
-    bag = check_directory("--bag", args.bag, new=True) if args.bag is not None else None
-    run_dir = check_directory("--run-dir", args.run_dir) if args.run_dir is not None else None
-    return bag, run_dir
-
-
-def check_namespace(namespace: str) -> None:
-    """A namespace rclpy accepts (a relative one is taken under ``/``); else a ScenarioError
-    naming ``--namespace``."""
-    from rclpy.exceptions import InvalidNamespaceException
-    from rclpy.validate_namespace import validate_namespace
-
-    from edt_tools.inputs.limits import bounded_repr
-    from edt_tools.inputs.scenario import ScenarioError
-
-    try:
-        validate_namespace(namespace if namespace.startswith("/") else "/" + namespace)
-    except InvalidNamespaceException as err:
-        reason = str(err).splitlines()[0].removeprefix("Invalid namespace: namespace ").rstrip(":")
-        raise ScenarioError(f"--namespace: {reason}, got {bounded_repr(namespace)}") from None
-
-
-def cmd_transfer(args: argparse.Namespace) -> int:
-    from edt_tools.cli.arguments import check_flight, scenario_of
-    from edt_tools.cli.single_run import note_nominal
-    from edt_tools.inputs.limits import printable
-
-    scenario = scenario_of(args)
-    segments = args.segments or scenario.segments
-    period = args.control_period or DEFAULT_CONTROL_PERIOD_S
-    # bad input is refused here, before any process or file exists: the outputs, the bounds and
-    # a request the guidance cannot serve
-    check_namespace(args.namespace)
-    bag, run_dir = check_transfer_outputs(args)
-    if scenario.navigation is not None:  # not silently ignored: the graph has no sensor yet
-        raise ScenarioError("navigation: not flown by the graph yet (use: edt simulate --control-period S)")
-    check_flight(scenario, segments, period)
-    note_nominal(scenario, "transfer")
-    run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))
-    try:
-        data = fly_graph(scenario, segments, period, bag, run_dir, args.namespace, args.quiet,
-                         args.log_level, args.timeout, domain_id=args.domain_id, compose=args.compose)
-    except TransferError as err:
-        print(f"edt transfer: error: {printable(str(err))} (logs in {run_dir})", file=sys.stderr)
-        return err.exit_code
-    if args.json:
-        try:
-            results.write_json(data, args.json)
-        except results.OutputError as err:  # a full disk: the result is kept in the run directory
-            kept = run_dir / "result.json"
-            results.write_json(data, str(kept))
-            print(f"edt transfer: error: {printable(str(err))}; the result is in {kept}", file=sys.stderr)
-            return 1
-    if args.json != "-":
-        print(results.result_table(data))
-        print(f"steps {data['steps']}   {data['steps_per_s']:.0f} steps/s"
-              + (f"   bag {data['bag']}" if data["bag"] else ""))
-    return 0
-
-
-def transfer_then_report(args: argparse.Namespace) -> int:
-    """``edt transfer ... --report DIR``: fly, then report the bag (recorded to DIR/bag unless
-    ``--bag`` is given; node logs and parameter files in DIR/run unless ``--run-dir`` is)."""
-    from edt_tools.inputs.limits import printable
-    from edt_tools.report.transfer_report import ReportError, write_report
-
-    if not args.report:
-        return cmd_transfer(args)
-    out = Path(args.report)
-    if args.bag is None:
-        args.bag = str(out / "bag")
-    if args.run_dir is None:
-        args.run_dir = str(out / "run")
-    code = cmd_transfer(args)
-    if code != 0:
-        return code
-    title = args.scenario or Path(args.config).stem
-    try:
-        s, files = write_report(Path(args.bag).resolve(), out, args.run_dir, title, args.namespace)
-    except (ReportError, OSError, ValueError) as err:
-        print(f"edt transfer: error: --report: {printable(str(err))}", file=sys.stderr)
-        return 1
-    print(f"report {files['summary']}", file=sys.stderr if args.json == "-" else sys.stdout)
-    return 0

@@ -1,1 +1,2 @@
-"""Results and reports: JSON and tables, the report of a recorded transfer, of a campaign, the docs."""
+"""Reports: the plots and summary of a recorded transfer, a campaign's report, the generated
+docs/parameters.md."""

@@ -20,9 +20,10 @@ from pathlib import Path
 from edt_tools.campaign import store as campaign_store
 from edt_tools.campaign.run import run_row
 from edt_tools.cli.single_run import int_arg
+from edt_tools.flight import result_format
 from edt_tools.inputs.dispersions import check_runs, check_seed
 from edt_tools.inputs.scenario import ScenarioError, load_scenario_data, scenario_from_dict
-from edt_tools.report import campaign_report, results
+from edt_tools.report import campaign_report
 
 CONNECT_TIMEOUT_S = 5.0
 MAX_WORKERS = 256
@@ -186,7 +187,7 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     text = campaign_report.summary_markdown(summary, worst, reproduce, disp.goals, plots)
     (out / "summary.md").write_text(text)
     if args.json:
-        results.write_json(summary, args.json)
+        result_format.write_json(summary, args.json)
     if args.json != "-":
         print(text)
     return 0
