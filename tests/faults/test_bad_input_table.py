@@ -17,11 +17,11 @@ from pathlib import Path
 
 import pytest
 import yaml
-from edt_tools.scenario import load_scenario, shipped_scenarios
+from edt_tools.flight import result_format
+from edt_tools.inputs import bounded_yaml
+from edt_tools.inputs.scenario import load_scenario, shipped_scenarios
 from fault_graph import unique_domain
 from test_bad_input import BAD_FILES, PHYSICS
-
-from edt_tools import bounded_yaml, results
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
@@ -277,5 +277,5 @@ def test_the_bounds_refuse_nothing_that_is_shipped_or_merged() -> None:
 def test_a_result_that_cannot_be_written_is_one_error_naming_json() -> None:
     """What a flight's end meets on a full disk (the path itself was checked before the flight)."""
     full = r"^--json: cannot write /dev/full: No space left on device$"
-    with pytest.raises(results.OutputError, match=full):
-        results.write_json({"a_km": 1.0}, "/dev/full")
+    with pytest.raises(result_format.OutputError, match=full):
+        result_format.write_json({"a_km": 1.0}, "/dev/full")
