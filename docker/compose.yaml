@@ -67,7 +67,7 @@ services:
       - ./recordings:/bags
     command: [ros2, bag, record, -s, mcap, --use-sim-time,
               --qos-profile-overrides-path, /ws/install/edt_tools/share/edt_tools/config/record_qos.yaml,
-              --topics, /edt/elements, /edt/tether_current, /edt/current_law]
+              --topics, /edt/elements, /edt/tether_current, /edt/current_law, /edt/elements_truth]
 
   goal:
     <<: *edt

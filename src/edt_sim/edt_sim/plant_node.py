@@ -95,6 +95,9 @@ PARAMETERS = [
                   "stamp; each /clock costs every sim-time node a wake-up [s]", 0.0, 86400.0, True),
     ParameterSpec("expected_subscribers", 0,
                   "Elements subscribers to wait for before publishing step 0 [-]", 0, 100, True),
+    ParameterSpec("expected_truth_subscribers", 0,
+                  "With nav_enabled: elements_truth subscribers (recorders) to wait for before step 0 [-]",
+                  0, 100, True),
     publisher_parameter("command_publisher", "current_controller", CURRENT_TOPIC),
     publisher_parameter("law_publisher", "guidance", LAW_TOPIC),
     *ENVIRONMENT_PARAMETERS,
@@ -123,6 +126,7 @@ class PlantNode(Node):
         self.watchdog = CommandWatchdog()
         self.dt_s = self.lockstep.dt_s
         self.expected_subscribers = p["expected_subscribers"]
+        self.expected_truth_subscribers = p["expected_truth_subscribers"]
         self.clock_period_ns = int(round(p["clock_period_s"] * NS_PER_S))
         self.next_clock_ns = 0
         self.started = False
@@ -244,7 +248,9 @@ class PlantNode(Node):
     def on_watchdog(self) -> None:
         subscribers = self.elements_pub.get_subscription_count()
         if not self.started:
-            if subscribers >= self.expected_subscribers:
+            truth_ready = self.truth_pub is None or (
+                self.truth_pub.get_subscription_count() >= self.expected_truth_subscribers)
+            if subscribers >= self.expected_subscribers and truth_ready:
                 self.started = True
                 self.watchdog.known_subscribers = subscribers
                 self.watchdog.known_publishers = self.current_sub.get_publisher_count()

@@ -15,3 +15,7 @@
   history: keep_all
   reliability: reliable
   durability: transient_local
+/edt/elements_truth:
+  history: keep_all
+  reliability: reliable
+  durability: volatile

@@ -89,8 +89,6 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     # a request the guidance cannot serve
     check_namespace(args.namespace)
     bag, run_dir = check_transfer_outputs(args)
-    if scenario.navigation is not None:  # not silently ignored: the graph has no sensor yet
-        raise ScenarioError("navigation: not flown by the graph yet (use: edt simulate --control-period S)")
     check_flight(scenario, segments, period)
     note_nominal(scenario, "transfer")
     run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))

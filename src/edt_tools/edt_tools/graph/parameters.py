@@ -198,6 +198,15 @@ def scenario_overlay(scenario: Scenario, control_period_s: float) -> dict[str, d
         declared = _declares(node)
         shared = models[node]
         values.update({key: shared[key] for key in SHARED_KEYS if key in shared and key in declared})
+    nav = scenario.navigation
+    if nav is not None:  # the plant measures (the truth side); the guidance knows it is measured
+        out["plant"].update({"nav_enabled": True, "nav_position_sigma_m": float(nav.position_sigma_m),
+                             "nav_velocity_sigma_m_s": float(nav.velocity_sigma_m_s),
+                             "nav_period_s": float(nav.period_s),
+                             "nav_position_bias_m": float(nav.position_bias_m),
+                             "nav_dropout_probability": float(nav.dropout_probability),
+                             "nav_seed": int(nav.seed), "nav_propagation": nav.propagation})
+        out["guidance"]["navigation"] = True
     return out
 
 
@@ -219,20 +228,22 @@ def write_parameter_file(path: Path, node: str, values: dict[str, Any], comment:
 
 def record_topics(namespace: str) -> list[str]:
     """The fully qualified edt topics ``ros2 bag record`` records under ``namespace``."""
-    from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_TOPIC
+    from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, ELEMENTS_TRUTH_TOPIC, LAW_TOPIC
 
     ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
-    return [f"{ns}/{topic}" for topic in (ELEMENTS_TOPIC, CURRENT_TOPIC, LAW_TOPIC)]
+    # elements_truth carries messages only when the plant has a navigation sensor
+    return [f"{ns}/{topic}" for topic in (ELEMENTS_TOPIC, CURRENT_TOPIC, LAW_TOPIC, ELEMENTS_TRUTH_TOPIC)]
 
 
 def record_qos_overrides(namespace: str) -> dict[str, dict[str, Any]]:
     """``ros2 bag record --qos-profile-overrides-path`` content: the nodes' own QoS per topic, but
     keep-all for the latched law too (a keep-last-1 reader can lose a law that the next one
     replaces before the recorder took it; recorder_node.RECORD_LAW_QOS)."""
-    elements, current, law = record_topics(namespace)
+    elements, current, law, truth = record_topics(namespace)
     step = {"history": "keep_all", "reliability": "reliable", "durability": "volatile"}
     return {elements: dict(step), current: dict(step),
-            law: {"history": "keep_all", "reliability": "reliable", "durability": "transient_local"}}
+            law: {"history": "keep_all", "reliability": "reliable", "durability": "transient_local"},
+            truth: dict(step)}
 
 
 def launch_overlays(scenario_name: str, scenario_file: str, control_period_s: float, segments: int,
@@ -250,6 +261,8 @@ def launch_overlays(scenario_name: str, scenario_file: str, control_period_s: fl
     out = scenario_overlay(scenario, control_period_s)
     # guidance and controller subscribe to the elements; with record, ros2 bag record does too
     out["plant"]["expected_subscribers"] = 3 if record else 2
+    if record and scenario.navigation is not None:  # ros2 bag record reads the truth too
+        out["plant"]["expected_truth_subscribers"] = 1
     out["current_controller"]["expected_subscribers"] = 3 if record else 2
     if record:  # ros2 bag record --use-sim-time stamps what it receives with /clock
         out["plant"]["clock_period_s"] = 0.0

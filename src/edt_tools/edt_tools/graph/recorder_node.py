@@ -25,6 +25,7 @@ from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
+    ELEMENTS_TRUTH_TOPIC,
     LAW_QOS,
     LAW_TOPIC,
     STEP_QOS,
@@ -48,6 +49,8 @@ nodes' keep-last-1 history, a law that arrives before the recorder took the one 
 replace it in the reader, and the bag would miss a segment's law."""
 TOPICS = ((ELEMENTS_TOPIC, OrbitalElements, STEP_QOS), (CURRENT_TOPIC, TetherCurrent, STEP_QOS),
           (LAW_TOPIC, CurrentLaw, RECORD_LAW_QOS))
+TRUTH_TOPICS = ((ELEMENTS_TRUTH_TOPIC, OrbitalElements, STEP_QOS),)
+"""Recorded with ``record_truth``: the truth beside the measured elements (a navigation sensor)."""
 
 PARAMETERS = [
     ParameterSpec("bag_path", "", "Directory of the bag to create (must not exist)", read_only=True),
@@ -56,6 +59,8 @@ PARAMETERS = [
                   0.01, 60.0),
     ParameterSpec("poll_period_s", 0.01, "Wall time between takes of the received messages [s]",
                   0.001, 1.0, True),
+    ParameterSpec("record_truth", False, "Also record elements_truth (the plant's navigation sensor "
+                  "gives the flight software measured elements) [-]", read_only=True),
 ]
 
 
@@ -88,7 +93,7 @@ class RecorderNode(PollingNode):
         self.counts: dict[str, int] = {}
         self.polled = []
         group = PolledGroup()
-        for topic, msg_type, qos in TOPICS:
+        for topic, msg_type, qos in TOPICS + (TRUTH_TOPICS if values["record_truth"] else ()):
             name = self.resolve_topic_name(topic)
             msgtype = f"edt_msgs/msg/{msg_type.__name__}"
             connection = self.writer.add_connection(name, msgtype, typestore=store)

@@ -108,6 +108,11 @@ def node_parameters(scenario: Scenario, control_period_s: float, bag: Path | Non
     overlays["current_controller"]["expected_subscribers"] = expected_subscribers
     if bag is not None:
         overlays["recorder"] = {"bag_path": str(bag)}
+    if scenario.navigation is not None:
+        # the truth's readers: this process (the final errors) and the recorder
+        overlays["plant"]["expected_truth_subscribers"] = 1 + (bag is not None)
+        if bag is not None:
+            overlays["recorder"]["record_truth"] = True
     return run_parameters(overlays)
 
 
@@ -194,13 +199,13 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
                compose: bool = False) -> dict:
     """:func:`fly_graph` in domain ``domain_id``, stopping at the first signal ``stops`` notes."""
     import rclpy
-    from edt_ros.ros_common import LAW_QOS, LAW_TOPIC, TRANSFER_ACTION
+    from edt_ros.ros_common import ELEMENTS_TRUTH_TOPIC, LAW_QOS, LAW_TOPIC, TRANSFER_ACTION
     from rclpy.action import ActionClient
     from rclpy.node import Node
     from rclpy.qos import HistoryPolicy, QoSProfile
 
     from edt_msgs.action import Transfer
-    from edt_msgs.msg import CurrentLaw
+    from edt_msgs.msg import CurrentLaw, OrbitalElements
     from edt_tools.graph.send_goal import goal_of
 
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -223,6 +228,11 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     node.create_subscription(CurrentLaw, LAW_TOPIC, laws.append,
                              QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability,
                                         durability=LAW_QOS.durability))
+    truth: list[OrbitalElements] = []
+    if scenario.navigation is not None:  # the flight software sees measured elements; the truth here
+        node.create_subscription(OrbitalElements, ELEMENTS_TRUTH_TOPIC, lambda m: truth.__setitem__(
+            slice(None), [m]), QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                                          reliability=LAW_QOS.reliability))
     client = ActionClient(node, Transfer, TRANSFER_ACTION)
     executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
@@ -359,6 +369,10 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
         state["result"] = result
         progress.close()
         executor.spin_once(timeout_sec=0.1)
+        if scenario.navigation is not None and result.error_code == Transfer.Result.SUCCESS:
+            step = result.final_elements.step
+            spin_until(lambda: bool(truth) and truth[0].step == step,
+                       f"the truth's elements of the final step {step}", 10.0)
     except BaseException:
         progress.close()
         raise
@@ -374,9 +388,11 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
         name, code = next(iter(bad.items()))
         raise TransferError(f"node {name} exited with code {code}: "
                             f"{last_error_line(graph.nodes[name].log_path)}")
-    fe = result.final_elements
+    measured = result.final_elements
+    # measured here on the truth (the plant's final elements: with navigation its elements_truth,
+    # the flight software's being the measured ones), not taken from the flight software
+    fe = truth[0] if scenario.navigation is not None else measured
     final = np.array([fe.a_km, fe.e, fe.inclination_rad, fe.raan_rad, fe.argp_rad, fe.true_anomaly_rad])
-    # measured here on the truth (the plant's final elements), not taken from the flight software
     kind, errors = truth_errors.final_errors(scenario, final, np.array([*fe.position_km, *fe.velocity_km_s]),
                                              fe.header.stamp.sec + fe.header.stamp.nanosec * 1e-9)
     data = result_format.base_json(scenario, segments, control_period_s)
@@ -395,6 +411,10 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     data["final"] = result_format.elements_json(final)
     data["error"] = result_format.errors_json(errors)
     data["error_kind"] = kind
+    if scenario.navigation is not None:  # what the flight software believed (its estimate)
+        data["estimated_error"] = result_format.errors_json(
+            np.array([result.error_a_km, result.error_e, result.error_inclination_rad, result.error_raan_rad,
+                      result.error_argp_rad]))
     data["max_abs_current_A"] = result.max_abs_current_a
     data["wall_s"] = wall_s
     steps = int(round(data["tof_s"] / control_period_s))

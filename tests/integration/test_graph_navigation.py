@@ -1,0 +1,129 @@
+"""The graph with a navigation sensor: the flight software sees only measured elements.
+
+``edt transfer`` on an IGRF/J2 plant with a GPS-grade ``navigation:`` block (the real
+executables). Truths used here, outside the code under test:
+- the plant publishes the measurement on ``elements`` and the truth on ``elements_truth`` for the
+  same steps; at a fix the measurement is the truth plus Gaussian noise of the configured sigma
+  per axis, so the RMS of (measured - truth) over ~10^3 fixes is sigma within 15 %;
+- the controller never saw the truth: every command in the bag is, to the bit, what a
+  ``CurrentController`` on the onboard model computes from the law in hand and that step's
+  *measured* elements, and for most steps not what it computes from the truth's;
+- the graph flies what ``edt simulate`` flies (the same seed, the same sensor draws): the same
+  steps and the same truth at the end; the transfer's errors are the truth's, the flight
+  software's belief is reported beside them;
+- the truth's mean a moved towards the target (the flight did its job on the truth).
+"""
+
+import copy
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from edt_core.guidance.current_controller import CurrentController
+from edt_core.physics.sim_time import NS_PER_S
+from edt_guidance.law_message import law_of_message
+from edt_tools.bag_io.typestore import edt_typestore
+from edt_tools.flight.engine import fly, onboard_model
+from edt_tools.inputs.scenario import load_scenario
+from graph_runner import run_transfer
+from numpy.testing import assert_allclose
+from rosbags.highlevel import AnyReader
+
+PERIOD_S = 10.0
+SIGMA_M = 10.0
+RAISE_KM = 5.0
+SCENARIO = {
+    "name": "navigation_graph",
+    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
+    "initial": {"a_km": 6878.0, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
+    "change": {"a_km": RAISE_KM},
+    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13, "epoch_utc": "2003-01-01T00:00:00Z",
+                    "plasma": "corotating"},
+    "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
+    "navigation": {"position_sigma_m": SIGMA_M, "velocity_sigma_m_s": 0.05, "period_s": 10, "seed": 7},
+}
+
+
+def topic_messages(bag: Path) -> dict[str, list]:
+    """Every message of the bag by topic's last name, in order."""
+    out: dict[str, list] = {}
+    with AnyReader([bag], default_typestore=edt_typestore()) as reader:
+        for conn, _t, data in reader.messages():
+            out.setdefault(conn.topic.rsplit("/", 1)[-1], []).append(reader.deserialize(data, conn.msgtype))
+    return out
+
+
+def state(msg) -> np.ndarray:
+    return np.concatenate([np.asarray(msg.position_km, dtype=float),
+                           np.asarray(msg.velocity_km_s, dtype=float)])
+
+
+def elements(msg) -> np.ndarray:
+    return np.array([msg.a_km, msg.e, msg.inclination_rad, msg.raan_rad, msg.argp_rad, msg.true_anomaly_rad])
+
+
+def stamp_ns(msg) -> int:
+    return msg.header.stamp.sec * NS_PER_S + msg.header.stamp.nanosec
+
+
+@pytest.fixture(scope="module")
+def flown(tmp_path_factory: pytest.TempPathFactory):
+    tmp = tmp_path_factory.mktemp("navigation")
+    config = tmp / "scenario.yaml"
+    config.write_text(yaml.safe_dump(copy.deepcopy(SCENARIO)))
+    run = run_transfer(tmp / "graph", config, 1, PERIOD_S, timeout_s=900.0)
+    assert run.returncode == 0, f"edt transfer exited {run.returncode}: {run.stderr[-2000:]}"
+    scenario = load_scenario(path=config)
+    return scenario, run, topic_messages(run.bag), fly(scenario, control_period_s=PERIOD_S)
+
+
+def test_the_bag_holds_the_measured_and_the_true_elements_of_every_step(flown) -> None:
+    _, _, bag, _ = flown
+    measured, truth = bag["elements"], bag["elements_truth"]
+    assert [m.step for m in measured] == [t.step for t in truth] == list(range(len(truth)))
+    assert [stamp_ns(m) for m in measured] == [stamp_ns(t) for t in truth]
+    assert not any(t.fix for t in truth) and sum(m.fix for m in measured) > 0.9 * len(measured)
+    noise_m = np.array([1e3 * (state(m)[:3] - state(t)[:3]) for m, t in zip(measured, truth, strict=True)
+                        if m.fix])
+    rms_m = np.sqrt(np.mean(noise_m**2, axis=0))
+    assert_allclose(rms_m, SIGMA_M, rtol=0.15, err_msg="RMS of measured - truth per axis at the fixes")
+
+
+def test_every_command_is_computed_from_the_measured_elements_only(flown) -> None:
+    scenario, _, bag, _ = flown
+    by_step = {m.step: m for m in bag["elements"]}
+    truth_by_step = {t.step: t for t in bag["elements_truth"]}
+    laws = [law for law in map(law_of_message, bag["current_law"]) if law is not None]
+    controller = CurrentController(onboard_model(scenario), scenario.onboard.vehicle.current_limit_a)
+    commands = [c for c in bag["tether_current"] if c.law_active]
+    assert len(commands) > 100
+    differs = 0
+    for command in commands:
+        msg = by_step[command.step]
+        t_ns = stamp_ns(msg)
+        law = [law for law in laws if law.covers(t_ns)][-1]
+        seen = controller.command(law, t_ns, state(msg), elements(msg), PERIOD_S)
+        assert seen.current_a == command.current_a, f"step {command.step}"
+        true_msg = truth_by_step[command.step]
+        on_truth = controller.command(law, t_ns, state(true_msg), elements(true_msg), PERIOD_S)
+        differs += on_truth.current_a != seen.current_a
+    assert differs > 0.5 * len(commands), f"only {differs} of {len(commands)} commands depend on the noise"
+
+
+def test_the_graph_flies_what_simulate_flies_and_reports_the_truths_errors(flown) -> None:
+    scenario, run, bag, ref = flown
+    result = run.result
+    assert result["steps"] == ref.steps
+    assert_allclose(result["tof_s"], ref.flight_time_s, rtol=0, atol=1e-6)
+    final_truth = bag["elements_truth"][-1]
+    assert_allclose(result["final"]["a_km"], final_truth.a_km, rtol=0, atol=0)
+    assert_allclose(result["final"]["a_km"], ref.final[0], rtol=0, atol=1e-6)
+    assert_allclose(result["final"]["e"], ref.final[1], rtol=0, atol=1e-9)
+    assert result["error_kind"] == ref.error_kind == "mean"
+    for key, index in (("a_km", 0), ("e", 1)):
+        assert_allclose(result["error"][key], ref.errors[index], rtol=0, atol=1e-6, err_msg=key)
+        assert_allclose(result["estimated_error"][key], ref.estimated_errors[index], rtol=0, atol=1e-6,
+                        err_msg=f"estimated {key}")
+    # on the truth the orbit was raised: from 5 km short of the target to well within 1 km of it
+    assert abs(result["error"]["a_km"]) < 0.2 * RAISE_KM
