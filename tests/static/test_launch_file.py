@@ -180,7 +180,7 @@ def test_record_command_topics_and_qos(launch_module, tmp_path: Path, monkeypatc
     assert cmd[cmd.index("-o") + 1] == str(tmp_path / "b")
     topics = cmd[cmd.index("--topics") + 1:]
     assert topics == record_topics("/flight7") == ["/flight7/elements", "/flight7/tether_current",
-                                                    "/flight7/current_law"]
+                                                    "/flight7/current_law", "/flight7/elements_truth"]
     qos_file = Path(cmd[cmd.index("--qos-profile-overrides-path") + 1])
     qos = yaml.safe_load(qos_file.read_text())
     qos_file.unlink()
