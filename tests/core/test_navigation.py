@@ -177,9 +177,9 @@ def test_navigation_without_a_control_period_is_refused(tmp_path, capsys) -> Non
     assert not (tmp_path / "out.json").exists()
 
 
-def test_simulate_reports_the_estimate_and_transfer_refuses_navigation(tmp_path, capsys) -> None:
-    """``simulate`` flies one noisy flight and writes the estimated errors beside the true ones;
-    ``transfer`` (the graph, no sensor yet) refuses the block instead of ignoring it."""
+def test_simulate_reports_the_estimate_beside_the_truth(tmp_path) -> None:
+    """``simulate`` flies one noisy flight and writes the estimated errors beside the true ones
+    (the graph's flight of the same block: tests/integration/test_graph_navigation.py)."""
     import json
 
     import yaml
@@ -191,8 +191,4 @@ def test_simulate_reports_the_estimate_and_transfer_refuses_navigation(tmp_path,
     assert edt_main(["simulate", "--config", str(config), "--control-period", "10", "--json", str(out)]) == 0
     result = json.loads(out.read_text())
     assert set(result["estimated_error"]) == set(result["mean_error"]) and result["navigation"]["fixes"] > 0
-    capsys.readouterr()
-    code = edt_main(["transfer", "--config", str(config), "--run-dir", str(tmp_path / "run"), "--quiet"])
-    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
-    assert code == 2 and len(err) == 1 and err[0].startswith("edt transfer: error: navigation: "), err
-    assert not (tmp_path / "run").exists()
+    assert result["estimated_error"] != result["mean_error"], "the belief is the estimate, not the truth"

@@ -6,7 +6,9 @@ The orbit and target checks are ``edt_core.physics.orbit_checks``; the guidance 
 law, overdrive) are checked by ``planner.GuidanceOptions`` itself.
 """
 
+import reprlib
 from collections.abc import Sequence
+from typing import Any
 
 from edt_core.guidance.onboard_model import FREE_INDEX
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
@@ -14,13 +16,21 @@ from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
 MAX_SEGMENTS: int = 1000
 """Most segments a transfer may be split into (each re-plan costs a solve) [-]."""
 
+_REPR = reprlib.Repr()
+_REPR.maxstring, _REPR.maxlong, _REPR.maxlist = 60, 40, 8
+
+
+def shown(value: Any) -> str:
+    """A bounded repr of a value quoted in a message (hostile input can be huge)."""
+    return _REPR.repr(value)
+
 
 def segments_problem(segments: int, field: str = "segments") -> str | None:
     """``segments`` must be a count in [1, MAX_SEGMENTS]."""
     if segments < 1:
-        return f"{field}: must be >= 1, got {segments}"
+        return f"{field}: must be >= 1, got {shown(segments)}"
     if segments > MAX_SEGMENTS:
-        return f"{field}: must be at most {MAX_SEGMENTS}, got {segments}"
+        return f"{field}: must be at most {MAX_SEGMENTS}, got {shown(segments)}"
     return None
 
 
@@ -28,9 +38,9 @@ def free_problem(free: Sequence[str], field: str = "free_elements") -> str | Non
     """Free elements: known names (``argp``, ``raan``), each once."""
     for name in free:
         if name not in FREE_INDEX:
-            return f"{field}: unknown element {name!r} (allowed: {', '.join(FREE_INDEX)})"
+            return f"{field}: unknown element {shown(name)} (allowed: {', '.join(FREE_INDEX)})"
     if len(set(free)) != len(free):
-        return f"{field}: repeated element in {list(free)}"
+        return f"{field}: repeated element in {shown(list(free))}"
     return None
 
 

@@ -7,6 +7,7 @@ import math
 import sys
 
 from edt_core.guidance.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
+from edt_core.guidance.request_checks import MAX_SEGMENTS
 
 from edt_tools.inputs import limits
 from edt_tools.inputs.limits import bounded_repr, printable
@@ -37,8 +38,8 @@ def _segments(text: str) -> int:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be an integer, got {bounded_repr(text)}") from None
-    if not 1 <= value <= limits.MAX_SEGMENTS:
-        raise argparse.ArgumentTypeError(f"must be in [1, {limits.MAX_SEGMENTS}], got {bounded_repr(value)}")
+    if not 1 <= value <= MAX_SEGMENTS:
+        raise argparse.ArgumentTypeError(f"must be in [1, {MAX_SEGMENTS}], got {bounded_repr(value)}")
     return value
 
 

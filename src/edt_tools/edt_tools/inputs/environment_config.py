@@ -22,6 +22,8 @@ import datetime as _dt
 import math
 from typing import Any
 
+from edt_core.guidance.onboard_model import FREE_INDEX
+from edt_core.guidance.request_checks import free_problem
 from edt_core.physics.environment import GRAVITY_NAMES, PLASMA_NAMES, Environment, parse_epoch_utc
 from edt_core.physics.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
 
@@ -31,7 +33,7 @@ from edt_tools.inputs.limits import bounded_repr
 ENVIRONMENT_KEYS = {"gravity", "field", "tilt_deg", "longitude_deg", "igrf_degree", "epoch_utc",
                     "plasma"}
 CIRCUIT_KEYS = {"tether_resistance_ohm", "power_limit_W"}
-FREE_NAMES: tuple[str, ...] = ("argp", "raan")
+FREE_NAMES: tuple[str, ...] = tuple(FREE_INDEX)
 
 
 def _choice(block: dict, key: str, names: tuple[str, ...], default: str) -> str:
@@ -120,10 +122,7 @@ def free_from_value(value: Any) -> tuple[str, ...]:
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
         raise ValueError(f"guidance.free: must be a list of {', '.join(FREE_NAMES)}, "
                          f"got {bounded_repr(value)}")
-    for v in value:
-        if v not in FREE_NAMES:
-            raise ValueError(f"guidance.free: unknown element {bounded_repr(v)} "
-                             f"(allowed: {', '.join(FREE_NAMES)})")
-    if len(set(value)) != len(value):
-        raise ValueError(f"guidance.free: repeated element in {bounded_repr(value)}")
+    problem = free_problem(value, "guidance.free")
+    if problem is not None:
+        raise ValueError(problem)
     return tuple(value)

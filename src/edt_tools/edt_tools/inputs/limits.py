@@ -24,8 +24,6 @@ MAX_ANGLE_DEG = 360.0
 """|raan_deg|, |argp_deg|, |nu_deg| (initial, change and target) at most this [deg]."""
 MIN_GRID_STEP_DEG = 0.01
 """Finest enumeration grid of the guidance (its ``grid_step_deg`` minimum) [deg]."""
-MAX_SEGMENTS = 1000
-"""Most guidance segments a transfer may be split into."""
 MIN_CONTROL_PERIOD_S = 1.0e-3
 CONTROL_PERIODS_PER_ORBIT = 20
 """The control period is at least :data:`MIN_CONTROL_PERIOD_S` and at most 1/20 of the shorter of the

@@ -40,6 +40,7 @@ from edt_core.guidance.planner import (
     GuidanceRequestError,
     parse_overdrive,
 )
+from edt_core.guidance.request_checks import segments_problem
 from edt_core.guidance.segments import Target
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_from_degrees
@@ -279,11 +280,9 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     segments = guid.get("segments", 1)
     if isinstance(segments, bool) or not isinstance(segments, int):
         raise ScenarioError(f"guidance.segments: must be an integer, got {bounded_repr(segments)}")
-    if segments < 1:
-        raise ScenarioError(f"guidance.segments: must be >= 1, got {segments}")
-    if segments > limits.MAX_SEGMENTS:
-        raise ScenarioError(f"guidance.segments: must be at most {limits.MAX_SEGMENTS}, "
-                            f"got {bounded_repr(segments)}")
+    problem = segments_problem(segments, "guidance.segments")
+    if problem is not None:
+        raise ScenarioError(problem)
     matrix = guid.get("matrix", "corrected")
     if not isinstance(matrix, str) or matrix not in MATRIX_VARIANTS:
         raise ScenarioError(f"guidance.matrix: must be one of {', '.join(MATRIX_VARIANTS)}, "
