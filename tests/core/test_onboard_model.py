@@ -101,3 +101,17 @@ def test_the_graph_gives_the_plant_the_truth_and_the_flight_software_the_model()
         assert overlays[node]["env_field"] == "tilted_dipole", node
         assert overlays[node]["env_tilt_deg"] == 170.3, node
         assert overlays[node]["tether_resistance_ohm"] == 250.0, node
+
+
+def test_the_plant_flies_at_most_its_own_limit_whatever_the_onboard_model_believes() -> None:
+    """The flight software believes 5 A, the truth's supply gives 4 A: the first law is the one
+    planned for 5 A, and the plant clips every command to 4 A (as the plant node does)."""
+    data = copy.deepcopy(TRUTH)
+    data["vehicle"]["current_limit_A"] = 4.0
+    data["onboard"] = {"current_limit_A": 5.0}
+    believes_more = fly(scenario_from_dict(data), control_period_s=PERIOD_S)
+    matched_5a = fly(scenario(), control_period_s=PERIOD_S)  # the same onboard model, a 5 A truth
+    assert_array_equal(believes_more.laws[0].x_a, matched_5a.laws[0].x_a)
+    assert matched_5a.max_abs_current_a > 4.0  # the same laws ask for more than the truth gives
+    assert believes_more.max_abs_current_a == 4.0
+    assert not np.array_equal(believes_more.final, matched_5a.final), "the clip changed what was flown"

@@ -14,8 +14,9 @@ calls ``Guidance.update`` with every elements message, the controller node calls
 ``CurrentController.answer``.
 
 Sampled current (a control period given): the state is advanced one control period at a time in
-integer-nanosecond time, holding the controller's command; a segment changes at the first step at
-or after its planned end. Continuous current (no control period): each law is flown for its
+integer-nanosecond time, holding the controller's command as the plant node does
+(``physics.lockstep.LockstepPlant``: clipped to the truth's own current limit); a segment changes at
+the first step at or after its planned end. Continuous current (no control period): each law is flown for its
 planned duration with the law evaluated at every right-hand-side evaluation (the paper); the
 plant's right-hand side applies the clip into both limits, and on a realistic plant the power
 figures are sampled every ``CONTINUOUS_SAMPLE_S``.
@@ -33,6 +34,7 @@ from edt_core.guidance.segments import Target, element_errors
 from edt_core.guidance.terminal import TerminalOptions
 from edt_core.physics import dop853
 from edt_core.physics.elements import orbit_angles
+from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km
 from edt_core.physics.plant import TetherPlant
@@ -108,6 +110,7 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
             power_limit_w=veh.power_limit_w)
     else:
         result = FlightResult(scenario=scenario, segments=n_seg, control_period_s=control_period_s)
+    lockstep = None if dt_ns is None else LockstepPlant(plant, dt_ns, veh.current_limit_a)
     wall0 = time.perf_counter()
     t_ns = 0
     while True:
@@ -133,12 +136,13 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
             t_ns = _fly_continuous(plant, controller.law, result, realistic, max_flight_s)
             continue
         command = controller.command(controller.law, t_ns, state, elements, dt_s)
+        emf = plant.emf_v() if realistic else 0.0  # the truth's, at the period's start
+        lockstep.command(lockstep.step, command.current_a)  # the plant node's step, clipped to its limit
+        flown = lockstep.flown_current_a
         if realistic:  # the supply's figures on the truth
-            emf = plant.emf_v()
-            result.power.add(supply_power_w(command.current_a, emf, veh.resistance_ohm), emf, command.bound)
-        plant.step_sampled(dt_s, command.current_a)
-        result.max_abs_current_a = max(result.max_abs_current_a, abs(command.current_a))
-        t_ns += dt_ns
+            result.power.add(supply_power_w(flown, emf, veh.resistance_ohm), emf, command.bound)
+        result.max_abs_current_a = max(result.max_abs_current_a, abs(flown))
+        t_ns = lockstep.t_ns
         result.steps += 1
     result.wall_s = time.perf_counter() - wall0
     result.flight_time_s = plant.t_s if dt_s is None else t_ns / NS_PER_S
