@@ -18,6 +18,12 @@ A precise goal with ``law`` costate flies its main segments with the costate law
 (``costate_guidance.CostateSchedule``, as ``edt simulate``): its laws carry the costates and K
 (``law_kind`` costate); the landing trims stay Eq. 11 laws.
 
+With ``navigation`` true (the plant measures its state: a scenario's ``navigation:``) every
+elements message is read (keep-all), its fixes are kept and a precise goal plans from the mean
+elements estimated over the last revolution and ends with the closed-loop terminal phase, as
+``edt simulate`` does; the result's errors are then what the guidance believes (``edt transfer``
+measures the true ones on ``elements_truth``).
+
 The guidance does not wake on every control step: its elements and ``TetherCurrent``
 subscriptions are polled every ``poll_period_s`` of wall time (``ros_common.PolledGroup``). Each
 poll takes the latest elements (a keep-last-1 reader) and every command since the last poll (for
