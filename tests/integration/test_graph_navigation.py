@@ -127,3 +127,17 @@ def test_the_graph_flies_what_simulate_flies_and_reports_the_truths_errors(flown
                         err_msg=f"estimated {key}")
     # on the truth the orbit was raised: from 5 km short of the target to well within 1 km of it
     assert abs(result["error"]["a_km"]) < 0.2 * RAISE_KM
+
+
+def test_the_report_of_the_bag_gives_the_truths_final_elements(flown, tmp_path: Path) -> None:
+    import json
+
+    from edt_tools.cli.main import main as edt_main
+
+    _, run, bag, _ = flown
+    out = tmp_path / "report"
+    assert edt_main(["report", str(run.bag), "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    final_truth = bag["elements_truth"][-1]
+    assert summary["final"]["a_km"] == final_truth.a_km
+    assert summary["final"]["a_km"] != bag["elements"][-1].a_km, "the measurement is not the final"

@@ -19,6 +19,9 @@ from edt_tools.bag_io.typestore import edt_typestore
 
 ELEMENT_FIELDS = ("a_km", "e", "inclination_rad", "raan_rad", "argp_rad", "true_anomaly_rad")
 KINDS = ("OrbitalElements", "TetherCurrent", "CurrentLaw")
+TRUTH = "truth"
+"""The kind of the ``elements_truth`` topic (OrbitalElements of the truth, with a navigation sensor)."""
+ELEMENTS_TRUTH_TOPIC = "elements_truth"
 
 
 @dataclass
@@ -47,6 +50,10 @@ class BagContents:
     """The plant's control period of each elements message [s]."""
     frame_id: str = ""
     """The elements' header frame (``geomagnetic``)."""
+    truth_step: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    truth_elements: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))
+    """With a navigation sensor: the truth's elements (``elements_truth``; ``elements`` holds the
+    measurement), (n, 6) as ``elements``; empty otherwise."""
 
 
 class BagError(ValueError):
@@ -173,7 +180,9 @@ def _pick_topics(connections, namespace: str | None) -> dict[str, str]:
     found: dict[str, set[str]] = {}
     for conn in connections:
         kind = conn.msgtype.rsplit("/", 1)[-1]
-        if kind in KINDS and conn.msgtype.startswith("edt_msgs/"):
+        if conn.topic.rsplit("/", 1)[-1] == ELEMENTS_TRUTH_TOPIC:
+            kind = TRUTH
+        if kind in (*KINDS, TRUTH) and conn.msgtype.startswith("edt_msgs/"):
             if namespace is None or conn.topic.startswith("/" + namespace.strip("/") + "/"):
                 found.setdefault(kind, set()).add(conn.topic)
     for kind, names in found.items():
@@ -196,7 +205,7 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
     with open_reader(path, store) as reader:  # a killed recorder's bag: up to its last flush
         topics = _pick_topics(reader.connections, namespace)
         by_topic = {topic: kind for kind, topic in topics.items()}
-        step_msgs: dict[str, list[bytes]] = {"OrbitalElements": [], "TetherCurrent": []}
+        step_msgs: dict[str, list[bytes]] = {"OrbitalElements": [], "TetherCurrent": [], TRUTH: []}
         laws = []
         wanted = reader.connections if raw else [c for c in reader.connections if c.topic in by_topic]
         for conn, _timestamp, data in reader.messages(connections=wanted):
@@ -215,7 +224,10 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
         el, frame_id = _decode("OrbitalElements", step_msgs["OrbitalElements"],
                                deserializer("OrbitalElements"))
         cur, _ = _decode("TetherCurrent", step_msgs["TetherCurrent"], deserializer("TetherCurrent"))
+        truth, _ = _decode("OrbitalElements", step_msgs[TRUTH], deserializer("OrbitalElements"))
     elements = np.column_stack([el[name] for name in ELEMENT_FIELDS]) if len(el) else np.zeros((0, 6))
+    truth_elements = (np.column_stack([truth[name] for name in ELEMENT_FIELDS]) if len(truth)
+                      else np.zeros((0, 6)))
     return BagContents(
         elements_t_s=_times(el), elements_step=el["step"].astype(np.int64),
         elements=np.ascontiguousarray(elements, dtype=np.float64),
@@ -225,4 +237,5 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
         unclipped_current_a=cur["unclipped_current_a"].astype(np.float64),
         saturated=cur["saturated"].astype(bool), law_active=cur["law_active"].astype(bool),
         laws=laws, raw=raw_out, topics=topics, control_period_s=el["control_period_s"].astype(np.float64),
-        frame_id=frame_id)
+        frame_id=frame_id, truth_step=truth["step"].astype(np.int64),
+        truth_elements=np.ascontiguousarray(truth_elements, dtype=np.float64))

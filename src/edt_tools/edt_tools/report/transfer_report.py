@@ -107,6 +107,17 @@ def final_index(bag: BagContents) -> int:
     return int(match[-1]) if len(match) else last
 
 
+def true_elements(bag: BagContents, k: int, bag_path: str) -> np.ndarray:
+    """The truth's elements at the step of elements message ``k``: that message, or with a
+    navigation sensor (``elements`` the measurement) the ``elements_truth`` message of its step."""
+    if not len(bag.truth_elements):
+        return bag.elements[k]
+    match = np.nonzero(bag.truth_step == bag.elements_step[k])[0]
+    if not len(match):
+        raise ReportError(f"{bag_path}: elements_truth has no message of step {int(bag.elements_step[k])}")
+    return bag.truth_elements[match[-1]]
+
+
 def summarize(bag: BagContents, bag_path: str, title: str = "",
               node_parameters: dict[str, dict] | None = None) -> Summary:
     if len(bag.elements) == 0:
@@ -116,7 +127,7 @@ def summarize(bag: BagContents, bag_path: str, title: str = "",
     first_k = int(np.searchsorted(bag.elements_t_s, t0 - 1e-9))
     first_k = min(first_k, len(bag.elements) - 1)
     final_k = final_index(bag)
-    final = bag.elements[final_k]
+    final = true_elements(bag, final_k, bag_path)
     target = error = None
     if active:
         last = active[-1]
@@ -146,7 +157,8 @@ def summarize(bag: BagContents, bag_path: str, title: str = "",
         flight_time_s=float(bag.elements_t_s[final_k]) - t0,
         steps_after_end=int(np.count_nonzero(bag.current_step >= bag.elements_step[final_k])),
         final_index=final_k,
-        initial=_elements_deg(bag.elements[first_k]), final=_elements_deg(final), target=target,
+        initial=_elements_deg(true_elements(bag, first_k, bag_path)), final=_elements_deg(final),
+        target=target,
         error=error, segments=int(active[-1].segment_count) if active else 0,
         current_limit_a=float(active[-1].current_limit_a) if active else None,
         max_abs_current_a=float(np.max(np.abs(bag.current_a))) if len(bag.current_a) else 0.0,
