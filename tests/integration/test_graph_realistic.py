@@ -66,3 +66,28 @@ def test_every_bag_sample_is_within_both_limits(flown) -> None:
     assert bounds <= {"none", "current", "power"}, bounds
     assert math.isclose(np.max(power), ref.power.max_power_w, rel_tol=1e-12)
     assert np.max(np.abs(emf)) > 2000.0  # 15 km at 30 deg: kilovolts
+
+
+def test_the_report_measures_the_errors_as_the_transfer_does(flown, tmp_path) -> None:
+    """``edt report`` with the run's parameter files (the ``run`` folder beside the bag) knows the
+    truth (J2): its errors are the truth's mean elements against the moved target, the transfer's
+    own; a bag alone gives the osculating ones, and says so."""
+    import json
+    import shutil
+
+    from edt_tools.cli.main import main as edt_main
+
+    run, _ = flown
+    alone = tmp_path / "alone" / "bag"
+    shutil.copytree(run.bag, alone)
+    for bag, kind, extra in ((run.bag, "mean", ["--run-dir", str(run.run_dir)]), (alone, "osculating", [])):
+        out = tmp_path / f"report_{kind}"
+        assert edt_main(["report", str(bag), "--out", str(out), "--quiet", *extra]) == 0, kind
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["error_kind"] == kind
+        if kind == "mean":
+            for key in ("a_km", "e", "i_deg", "raan_deg", "argp_deg"):
+                assert_allclose(summary["error"][key], run.result["error"][key], rtol=0, atol=1e-9,
+                                err_msg=key)
+        else:
+            assert abs(summary["error"]["a_km"] - run.result["error"]["a_km"]) > 1e-6

@@ -50,10 +50,13 @@ class BagContents:
     """The plant's control period of each elements message [s]."""
     frame_id: str = ""
     """The elements' header frame (``geomagnetic``)."""
+    elements_state: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))
+    """(n, 6): each elements message's inertial position [km] and velocity [km/s]."""
     truth_step: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     truth_elements: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))
     """With a navigation sensor: the truth's elements (``elements_truth``; ``elements`` holds the
     measurement), (n, 6) as ``elements``; empty otherwise."""
+    truth_state: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))
 
 
 class BagError(ValueError):
@@ -228,6 +231,11 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
     elements = np.column_stack([el[name] for name in ELEMENT_FIELDS]) if len(el) else np.zeros((0, 6))
     truth_elements = (np.column_stack([truth[name] for name in ELEMENT_FIELDS]) if len(truth)
                       else np.zeros((0, 6)))
+
+    def states(arr: np.ndarray) -> np.ndarray:
+        if not len(arr):
+            return np.zeros((0, 6))
+        return np.ascontiguousarray(np.hstack([arr["position_km"], arr["velocity_km_s"]]), dtype=np.float64)
     return BagContents(
         elements_t_s=_times(el), elements_step=el["step"].astype(np.int64),
         elements=np.ascontiguousarray(elements, dtype=np.float64),
@@ -237,5 +245,5 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
         unclipped_current_a=cur["unclipped_current_a"].astype(np.float64),
         saturated=cur["saturated"].astype(bool), law_active=cur["law_active"].astype(bool),
         laws=laws, raw=raw_out, topics=topics, control_period_s=el["control_period_s"].astype(np.float64),
-        frame_id=frame_id, truth_step=truth["step"].astype(np.int64),
-        truth_elements=np.ascontiguousarray(truth_elements, dtype=np.float64))
+        frame_id=frame_id, elements_state=states(el), truth_step=truth["step"].astype(np.int64),
+        truth_elements=np.ascontiguousarray(truth_elements, dtype=np.float64), truth_state=states(truth))

@@ -46,8 +46,18 @@ def final_errors(scenario: Scenario, elements: np.ndarray, state: np.ndarray,
                  t_s: float) -> tuple[str, np.ndarray]:
     """(``error_kind``, final - target [a, e, i, Omega, omega], angles in (-pi, pi]) of the truth's
     final osculating ``elements`` and inertial ``state`` at ``t_s``."""
-    if error_kind(scenario) == MEAN:
-        model = truth_model(scenario)
-        return MEAN, element_errors(mean_final(scenario, state, t_s, model),
-                                    Target(target_at_end(scenario, t_s, model)))
-    return OSCULATING, element_errors(np.asarray(elements, dtype=float), scenario.target)
+    return errors_on(truth_model(scenario), scenario.environment.gravity == "j2",
+                     np.asarray(scenario.target.elements, dtype=float), 0.0, elements, state, t_s)
+
+
+def errors_on(model: PlantModel, j2: bool, target: np.ndarray, epoch_s: float, elements: np.ndarray,
+              state: np.ndarray, t_s: float) -> tuple[str, np.ndarray]:
+    """The rule of :func:`final_errors` on a truth given by its ``model`` (``j2``: its gravity has
+    J2) and the ``target`` [a, e, i, Omega, omega] given at ``epoch_s`` (what ``edt report`` knows
+    of a bag and its run's parameters)."""
+    if j2:
+        mean = mean_elements(np.asarray(state, dtype=float), t_s, model.params, model.env)
+        goal = MovingTarget(np.asarray(target, dtype=float), drift=True, epoch_s=epoch_s).at(t_s, model)
+        return MEAN, element_errors(mean, Target(goal))
+    fixed = Target(np.asarray(target, dtype=float))
+    return OSCULATING, element_errors(np.asarray(elements, dtype=float), fixed)

@@ -25,11 +25,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.segments import Target, element_errors
 from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_ros.environment_parameters import (
+    ENVIRONMENT_PARAMETERS,
+    circuit_from_parameters,
+    environment_from_parameters,
+)
 
 from edt_tools.bag_io.reader import BagContents, BagError, read_bag
 from edt_tools.bag_io.recovery import bag_is_complete, scan_mcap
+from edt_tools.flight import truth_errors
 from edt_tools.flight.result_format import hours_minutes
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.output_paths import check_directory
@@ -80,6 +87,9 @@ class Summary:
     """Control steps recorded after the final state (0 A, no law), not part of the transfer."""
     laws: list[dict] = field(default_factory=list)
     node_parameters: dict[str, dict] = field(default_factory=dict)
+    error_kind: str = "osculating"
+    """``osculating`` (final - target), or with the run's parameters of a J2 truth ``mean`` (the
+    truth's mean elements against the target moved with its J2 drift), as ``edt transfer``."""
 
     def to_json(self) -> dict:
         return dict(self.__dict__)
@@ -107,15 +117,29 @@ def final_index(bag: BagContents) -> int:
     return int(match[-1]) if len(match) else last
 
 
-def true_elements(bag: BagContents, k: int, bag_path: str) -> np.ndarray:
-    """The truth's elements at the step of elements message ``k``: that message, or with a
-    navigation sensor (``elements`` the measurement) the ``elements_truth`` message of its step."""
+def true_elements(bag: BagContents, k: int, bag_path: str) -> tuple[np.ndarray, np.ndarray]:
+    """The truth's (elements, inertial state) at the step of elements message ``k``: that message,
+    or with a navigation sensor (``elements`` the measurement) the ``elements_truth`` message of
+    its step."""
     if not len(bag.truth_elements):
-        return bag.elements[k]
+        return bag.elements[k], bag.elements_state[k]
     match = np.nonzero(bag.truth_step == bag.elements_step[k])[0]
     if not len(match):
         raise ReportError(f"{bag_path}: elements_truth has no message of step {int(bag.elements_step[k])}")
-    return bag.truth_elements[match[-1]]
+    return bag.truth_elements[match[-1]], bag.truth_state[match[-1]]
+
+
+def truth_of(node_parameters: dict[str, dict]) -> tuple[PlantModel, bool] | None:
+    """The truth's model and whether its gravity has J2, from the run's plant parameters (None
+    without them: the errors are then the osculating ones)."""
+    p = node_parameters.get("plant")
+    if not p or any(spec.name not in p for spec in ENVIRONMENT_PARAMETERS):
+        return None
+    environment = environment_from_parameters(p)
+    resistance_ohm, power_limit_w = circuit_from_parameters(p, p["tether_length_km"])
+    model = PlantModel.build(environment, p["mass_kg"], p["tether_length_km"], p["current_limit_a"],
+                             resistance_ohm, power_limit_w)
+    return model, environment.gravity == "j2"
 
 
 def summarize(bag: BagContents, bag_path: str, title: str = "",
@@ -127,13 +151,19 @@ def summarize(bag: BagContents, bag_path: str, title: str = "",
     first_k = int(np.searchsorted(bag.elements_t_s, t0 - 1e-9))
     first_k = min(first_k, len(bag.elements) - 1)
     final_k = final_index(bag)
-    final = true_elements(bag, final_k, bag_path)
+    final, final_state = true_elements(bag, final_k, bag_path)
     target = error = None
+    kind = truth_errors.OSCULATING
     if active:
         last = active[-1]
         tgt = np.array([last.target_a_km, last.target_e, last.target_inclination_rad,
                         last.target_raan_rad, last.target_argp_rad])
-        err = element_errors(final, Target(tgt))
+        truth = truth_of(node_parameters or {})
+        if truth is None:
+            err = element_errors(final, Target(tgt))
+        else:  # the rule of edt simulate and edt transfer (mean elements on a J2 truth)
+            kind, err = truth_errors.errors_on(*truth, tgt, t0, final, final_state,
+                                               float(bag.elements_t_s[final_k]))
         target = _elements_deg(tgt)
         error = _elements_deg(err)
     laws = []
@@ -157,7 +187,8 @@ def summarize(bag: BagContents, bag_path: str, title: str = "",
         flight_time_s=float(bag.elements_t_s[final_k]) - t0,
         steps_after_end=int(np.count_nonzero(bag.current_step >= bag.elements_step[final_k])),
         final_index=final_k,
-        initial=_elements_deg(true_elements(bag, first_k, bag_path)), final=_elements_deg(final),
+        initial=_elements_deg(true_elements(bag, first_k, bag_path)[0]), final=_elements_deg(final),
+        error_kind=kind,
         target=target,
         error=error, segments=int(active[-1].segment_count) if active else 0,
         current_limit_a=float(active[-1].current_limit_a) if active else None,
@@ -177,8 +208,11 @@ def summary_markdown(s: Summary, images: list[str]) -> str:
               "the first segment; angles in degrees, in the frame of the elements "
               f"(`{s.frame_id or 'n/a'}`). Errors are final minus target, angles wrapped to "
               "(-180, 180].", ""]
-    lines += ["## Final errors", "",
-              "| element | unit | initial | target | final | error (final − target) |",
+    lines += ["## Final errors", ""]
+    if s.error_kind == truth_errors.MEAN:
+        lines += ["The errors are the truth's mean elements against the target moved with its J2 drift "
+                  "to the end (as `edt transfer`); the elements columns are osculating.", ""]
+    lines += ["| element | unit | initial | target | final | error (final − target) |",
               "|---|---|---:|---:|---:|---:|"]
     for key, label, unit, fmt, _scale in ELEMENT_ROWS:
         tgt = s.target[key] if s.target else None
