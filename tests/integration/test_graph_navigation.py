@@ -98,6 +98,8 @@ def test_every_command_is_computed_from_the_measured_elements_only(flown) -> Non
     controller = CurrentController(onboard_model(scenario), scenario.onboard.vehicle.current_limit_a)
     commands = [c for c in bag["tether_current"] if c.law_active]
     assert len(commands) > 100
+    spans = [(law.start_ns, law.end_ns) for law in laws]
+    assert all(b[0] == a[1] for a, b in zip(spans, spans[1:])), f"a law is missing from the bag: {spans}"
     differs = 0
     for command in commands:
         msg = by_step[command.step]

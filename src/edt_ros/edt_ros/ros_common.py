@@ -30,14 +30,20 @@ STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1000,
 """Per-step topics (elements, tether current): reliable and keep-all, so that a subscriber that
 falls behind (the recorder) slows the lockstep loop down instead of losing messages."""
 
+LAW_HISTORY = 16
+"""Laws the guidance's writer keeps for late readers [-]."""
+
 LATEST_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                         reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 """A per-step topic read by polling: only the latest message is kept."""
 
-LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=LAW_HISTORY,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-"""The current law: latched, so that a controller that starts late still gets the latest law."""
+"""The current law: latched, so that a controller that starts late still gets the latest law. The
+writer keeps the last ``LAW_HISTORY`` laws, so that a reader whose match comes late (a recorder
+discovered after the first segments began, on a loaded machine) still gets every law in order;
+the laws before the latest never cover a pending step, so a late controller flies the latest."""
 
 
 class PolledGroup(CallbackGroup):
