@@ -15,6 +15,7 @@ executables). Truths used here, outside the code under test:
 """
 
 import copy
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
@@ -99,7 +100,7 @@ def test_every_command_is_computed_from_the_measured_elements_only(flown) -> Non
     commands = [c for c in bag["tether_current"] if c.law_active]
     assert len(commands) > 100
     spans = [(law.start_ns, law.end_ns) for law in laws]
-    assert all(b[0] == a[1] for a, b in zip(spans, spans[1:])), f"a law is missing from the bag: {spans}"
+    assert all(b[0] == a[1] for a, b in pairwise(spans)), f"a law is missing from the bag: {spans}"
     differs = 0
     for command in commands:
         msg = by_step[command.step]

@@ -6,7 +6,8 @@ vector (measured: 2 km of unplanned a in two days on Landsat). The law of a plan
 (:class:`AwarePlan`) is therefore flown with nu = u - omega_m(t), u the osculating argument of
 latitude and omega_m the predicted mean perigee (its value at the segment start plus its J2 drift
 and the tether's planned rate, :func:`with_perigee`): ``dop853.MODE_MEAN_PERIGEE`` in continuous
-current (:func:`law_vector`), :func:`sampled_mean_perigee_current_a` in the sampled controller.
+current (:func:`law_vector`), :func:`sampled_mean_perigee_law_a` in the sampled controller
+(``CurrentController``).
 
 Units: km, s, A, rad.
 """
@@ -58,14 +59,6 @@ def with_perigee(plan: AwarePlan, t_s: float, model: PlantModel) -> AwarePlan:
     rate = argp_rate + plan.delta[2] / plan.tof_s
     return dataclasses.replace(plan, t_ref_s=t_s, argp_ref_rad=float(plan.mean_start[4]),
                                argp_rate_rad_s=rate)
-
-
-def sampled_mean_perigee_current_a(plan: AwarePlan, elements: np.ndarray, t_s: float,
-                                   control_period_s: float, current_limit_a: float) -> tuple[float, float]:
-    """The current to hold over one control period for the mean-perigee law of ``plan``
-    (:func:`sampled_mean_perigee_law_a`)."""
-    return sampled_mean_perigee_law_a(plan.x_a, elements, t_s, control_period_s, current_limit_a,
-                                      plan.argp_ref_rad, plan.argp_rate_rad_s, plan.t_ref_s)
 
 
 def sampled_mean_perigee_law_a(x_a: np.ndarray, elements: np.ndarray, t_s: float,
