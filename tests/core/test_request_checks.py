@@ -46,4 +46,5 @@ def test_guidance_options_named_as_the_caller_names_them(options: dict, expected
 def test_hostile_values_are_quoted_bounded() -> None:
     huge = 10**300
     assert len(segments_problem(huge)) < 120
+    assert len(segments_problem(10**5000)) < 120  # beyond Python's int-to-str limit: no traceback
     assert len(free_problem(["x" * 1_000_000])) < 160

@@ -80,6 +80,8 @@ class ControllerNode(Node):
                                  p["current_limit_a"], resistance_ohm, power_limit_w)
         self.controller = CurrentController(model, p["current_limit_a"])
         self.pending: OrbitalElements | None = None
+        self.pending_arrays: tuple[np.ndarray, np.ndarray] = (np.zeros(6), np.zeros(6))
+        """The pending step's inertial state and elements, converted once (``on_elements``)."""
         self.pending_since_ns = 0
         self.expected_subscribers = p["expected_subscribers"]
         self.readers_ready = False
@@ -107,12 +109,14 @@ class ControllerNode(Node):
             self.answer(self.pending)
 
     def on_elements(self, msg: OrbitalElements) -> None:
-        values = (*elements_vector(msg), *msg.position_km, *msg.velocity_km_s, msg.control_period_s)
-        if not all(np.isfinite(values)):
+        state, elements = state_vector(msg), elements_vector(msg)  # once per step
+        if not (np.all(np.isfinite(state)) and np.all(np.isfinite(elements))
+                and np.isfinite(msg.control_period_s)):
             self.get_logger().error(f"elements of step {msg.step} with a non-finite field ignored",
                                     throttle_duration_sec=1.0)
             return
         self.pending = msg
+        self.pending_arrays = (state, elements)
         self.pending_since_ns = time.monotonic_ns()  # self.wall's clock (CLOCK_MONOTONIC), no Time built
         self.answer(msg)
 
@@ -121,8 +125,9 @@ class ControllerNode(Node):
         ``coast`` (the watchdog's paced call); otherwise keep it pending."""
         if self.controller.law is None or not self.readers_matched():
             return
-        command = self.controller.answer(stamp_ns(msg.header.stamp), state_vector(msg), elements_vector(msg),
-                                         msg.control_period_s, coast)
+        state, elements = self.pending_arrays
+        command = self.controller.answer(stamp_ns(msg.header.stamp), state, elements, msg.control_period_s,
+                                         coast)
         if command is None:
             return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
         out = self.fill(msg, command)

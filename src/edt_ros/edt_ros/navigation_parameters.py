@@ -6,6 +6,8 @@ a ``navigation:`` block. True: the plant node measures its state with
 ``elements`` and the truth on ``elements_truth``.
 """
 
+from dataclasses import fields
+
 from edt_core.physics.navigation import PROPAGATIONS, NavigationConfig
 
 from edt_ros.ros_parameters import ParameterSpec
@@ -24,12 +26,19 @@ NAVIGATION_PARAMETERS = [
 ]
 
 
+PREFIX = "nav_"
+"""``nav_<field>`` is the parameter of each ``NavigationConfig`` field."""
+
+
 def navigation_from_parameters(p: dict) -> NavigationConfig | None:
     """The sensor's settings from declared ``nav_*`` values; None when ``nav_enabled`` is false."""
     if not p["nav_enabled"]:
         return None
-    return NavigationConfig(position_sigma_m=p["nav_position_sigma_m"],
-                            velocity_sigma_m_s=p["nav_velocity_sigma_m_s"], period_s=p["nav_period_s"],
-                            position_bias_m=p["nav_position_bias_m"],
-                            dropout_probability=p["nav_dropout_probability"], seed=p["nav_seed"],
-                            propagation=p["nav_propagation"])
+    return NavigationConfig(**{f.name: p[PREFIX + f.name] for f in fields(NavigationConfig)})
+
+
+def navigation_parameters(config: NavigationConfig) -> dict:
+    """The ``nav_*`` values (each of its parameter's type) that give the plant ``config``."""
+    types = {spec.name: type(spec.default) for spec in NAVIGATION_PARAMETERS}
+    return {"nav_enabled": True} | {PREFIX + f.name: types[PREFIX + f.name](getattr(config, f.name))
+                                    for f in fields(NavigationConfig)}

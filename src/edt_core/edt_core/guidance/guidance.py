@@ -82,8 +82,6 @@ class Guidance(Protocol):
     target: Target
     law: Law | None
     """The law in hand (None before the first update)."""
-    laws: list[Law]
-    """Every law handed out, in order."""
 
     @property
     def finished(self) -> bool: ...
@@ -151,7 +149,6 @@ class SegmentGuidance:
         """Sign of the flown X against the planned one (``environment.field_polarity``)."""
         self.target = schedule.target
         self.law: Law | None = None
-        self.laws: list[Law] = []
 
     @property
     def finished(self) -> bool:
@@ -167,7 +164,6 @@ class SegmentGuidance:
         self.law = Law(plan.index, plan.count, t_ns, plan.duration_s, sol.tof_s, x_a,
                        self.schedule.current_limit_a, plan.overdrive, plan.kind,
                        planned_max_abs_current_a=sol.max_abs_current_a)
-        self.laws.append(self.law)
         return self.law
 
     def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief:
@@ -188,7 +184,6 @@ class AwareGuidance:
         self.fixes: deque[Fix] = deque()
         self.count = schedule.segments + schedule.options.trims
         self.law: Law | None = None
-        self.laws: list[Law] = []
 
     @property
     def finished(self) -> bool:
@@ -219,7 +214,6 @@ class AwareGuidance:
         if plan is None:
             return None
         self.law = self.law_of(plan, t_ns)
-        self.laws.append(self.law)
         return self.law
 
     def law_of(self, plan: AwarePlan | CostatePlan, t_ns: int) -> Law:

@@ -6,31 +6,22 @@ The orbit and target checks are ``edt_core.physics.orbit_checks``; the guidance 
 law, overdrive) are checked by ``planner.GuidanceOptions`` itself.
 """
 
-import reprlib
 from collections.abc import Sequence
-from typing import Any
 
+from edt_core.guidance.bounded_text import bounded_repr
 from edt_core.guidance.onboard_model import FREE_INDEX
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
 
 MAX_SEGMENTS: int = 1000
 """Most segments a transfer may be split into (each re-plan costs a solve) [-]."""
 
-_REPR = reprlib.Repr()
-_REPR.maxstring, _REPR.maxlong, _REPR.maxlist = 60, 40, 8
-
-
-def shown(value: Any) -> str:
-    """A bounded repr of a value quoted in a message (hostile input can be huge)."""
-    return _REPR.repr(value)
-
 
 def segments_problem(segments: int, field: str = "segments") -> str | None:
     """``segments`` must be a count in [1, MAX_SEGMENTS]."""
     if segments < 1:
-        return f"{field}: must be >= 1, got {shown(segments)}"
+        return f"{field}: must be >= 1, got {bounded_repr(segments)}"
     if segments > MAX_SEGMENTS:
-        return f"{field}: must be at most {MAX_SEGMENTS}, got {shown(segments)}"
+        return f"{field}: must be at most {MAX_SEGMENTS}, got {bounded_repr(segments)}"
     return None
 
 
@@ -38,9 +29,9 @@ def free_problem(free: Sequence[str], field: str = "free_elements") -> str | Non
     """Free elements: known names (``argp``, ``raan``), each once."""
     for name in free:
         if name not in FREE_INDEX:
-            return f"{field}: unknown element {shown(name)} (allowed: {', '.join(FREE_INDEX)})"
+            return f"{field}: unknown element {bounded_repr(name)} (allowed: {', '.join(FREE_INDEX)})"
     if len(set(free)) != len(free):
-        return f"{field}: repeated element in {shown(list(free))}"
+        return f"{field}: repeated element in {bounded_repr(list(free))}"
     return None
 
 

@@ -6,11 +6,12 @@ import dataclasses
 import math
 import sys
 
+from edt_core.guidance.bounded_text import bounded_repr
 from edt_core.guidance.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
 from edt_core.guidance.request_checks import MAX_SEGMENTS
 
 from edt_tools.inputs import limits
-from edt_tools.inputs.limits import bounded_repr, printable
+from edt_tools.inputs.limits import printable
 from edt_tools.inputs.output_paths import check_file
 from edt_tools.inputs.scenario import Scenario, ScenarioError, load_scenario
 

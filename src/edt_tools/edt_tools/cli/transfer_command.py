@@ -7,6 +7,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from edt_core.guidance.bounded_text import bounded_repr
+
 from edt_tools.cli.arguments import (
     _positive_float,
     add_flight_arguments,
@@ -19,7 +21,7 @@ from edt_tools.cli.single_run import note_nominal
 from edt_tools.flight import result_format
 from edt_tools.graph import ros_domains
 from edt_tools.graph.transfer import DEFAULT_CONTROL_PERIOD_S, TransferError, fly_graph
-from edt_tools.inputs.limits import bounded_repr, printable
+from edt_tools.inputs.limits import printable
 from edt_tools.inputs.output_paths import check_directory
 from edt_tools.inputs.scenario import ScenarioError
 from edt_tools.report.transfer_report import ReportError, write_report

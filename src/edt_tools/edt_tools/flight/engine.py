@@ -111,6 +111,7 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
     else:
         result = FlightResult(scenario=scenario, segments=n_seg, control_period_s=control_period_s)
     lockstep = None if dt_ns is None else LockstepPlant(plant, dt_ns, veh.current_limit_a)
+    matched = scenario.onboard_override is None and sensor is None
     wall0 = time.perf_counter()
     t_ns = 0
     while True:
@@ -136,7 +137,9 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
             t_ns = _fly_continuous(plant, controller.law, result, realistic, max_flight_s)
             continue
         command = controller.command(controller.law, t_ns, state, elements, dt_s)
-        emf = plant.emf_v() if realistic else 0.0  # the truth's, at the period's start
+        # the truth's V_emf at the period's start; when the flight software's model and state are the
+        # truth's (no onboard block, no sensor) its V_emf is that value already, to the bit
+        emf = (command.emf_v if matched else plant.emf_v()) if realistic else 0.0
         lockstep.command(lockstep.step, command.current_a)  # the plant node's step, clipped to its limit
         flown = lockstep.flown_current_a
         if realistic:  # the supply's figures on the truth

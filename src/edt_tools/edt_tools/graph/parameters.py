@@ -17,6 +17,7 @@ from typing import Any
 import yaml
 from edt_core.physics.environment import Environment
 from edt_core.physics.plant import Vehicle
+from edt_ros.navigation_parameters import navigation_parameters
 
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.scenario import Scenario
@@ -200,12 +201,7 @@ def scenario_overlay(scenario: Scenario, control_period_s: float) -> dict[str, d
         values.update({key: shared[key] for key in SHARED_KEYS if key in shared and key in declared})
     nav = scenario.navigation
     if nav is not None:  # the plant measures (the truth side); the guidance knows it is measured
-        out["plant"].update({"nav_enabled": True, "nav_position_sigma_m": float(nav.position_sigma_m),
-                             "nav_velocity_sigma_m_s": float(nav.velocity_sigma_m_s),
-                             "nav_period_s": float(nav.period_s),
-                             "nav_position_bias_m": float(nav.position_bias_m),
-                             "nav_dropout_probability": float(nav.dropout_probability),
-                             "nav_seed": int(nav.seed), "nav_propagation": nav.propagation})
+        out["plant"].update(navigation_parameters(nav))
         out["guidance"]["navigation"] = True
     return out
 

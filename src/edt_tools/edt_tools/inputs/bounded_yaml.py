@@ -21,9 +21,8 @@ import stat
 from typing import Any
 
 import yaml
+from edt_core.guidance.bounded_text import bounded_repr
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
-
-from edt_tools.inputs.limits import bounded_repr
 
 MAX_FILE_BYTES = 256 * 1024
 MAX_DEPTH = 32

@@ -28,9 +28,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from edt_core.guidance.bounded_text import bounded_repr
 
 from edt_tools.inputs import limits
-from edt_tools.inputs.limits import bounded_repr
 
 INITIAL_KEYS = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 PCT_KEYS = ("tether_length_pct", "tether_resistance_pct", "mass_pct")

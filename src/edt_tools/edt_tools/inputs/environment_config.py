@@ -22,13 +22,13 @@ import datetime as _dt
 import math
 from typing import Any
 
+from edt_core.guidance.bounded_text import bounded_repr
 from edt_core.guidance.onboard_model import FREE_INDEX
 from edt_core.guidance.request_checks import free_problem
 from edt_core.physics.environment import GRAVITY_NAMES, PLASMA_NAMES, Environment, parse_epoch_utc
 from edt_core.physics.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
 
 from edt_tools.inputs import limits
-from edt_tools.inputs.limits import bounded_repr
 
 ENVIRONMENT_KEYS = {"gravity", "field", "tilt_deg", "longitude_deg", "igrf_degree", "epoch_utc",
                     "plasma"}

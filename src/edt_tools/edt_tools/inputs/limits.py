@@ -8,9 +8,9 @@ CLI prints about input goes through :func:`printable` (no raw control characters
 """
 
 import math
-import reprlib
 from typing import Any
 
+from edt_core.guidance.bounded_text import bounded_repr
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 
 MASS_KG = (1.0, 1.0e6)
@@ -33,30 +33,6 @@ MAX_FLIGHT_TIME_S = 2 * 365.25 * 86400.0
 """Longest planned time of flight (2 years) ``simulate`` and ``transfer`` fly [s]."""
 MAX_CONTROL_STEPS = 10_000_000
 """Most control steps (planned time of flight / control period) of a sampled flight."""
-REPR_CHARS = 60
-"""Longest quoted value in an error message."""
-
-
-class _BoundedRepr(reprlib.Repr):
-    """reprlib with big integers described, not written out (a 5000-digit int has no repr)."""
-
-    def repr_int(self, x: int, level: int) -> str:
-        if x.bit_length() > 64:
-            return f"<an integer of {int(x.bit_length() * math.log10(2)) + 1} digits>"
-        return repr(x)
-
-
-_REPR = _BoundedRepr()
-_REPR.maxstring = _REPR.maxother = REPR_CHARS
-_REPR.maxlevel, _REPR.maxlist, _REPR.maxdict = 3, 6, 6
-
-
-def bounded_repr(value: Any) -> str:
-    """``repr(value)`` cut to about :data:`REPR_CHARS` characters; safe on any parsed value."""
-    text = _REPR.repr(value)
-    return text if len(text) <= REPR_CHARS + 10 else text[:REPR_CHARS] + "..."
-
-
 MAX_LINE_CHARS = 400
 """Longest error line printed (a message quoting a long value is cut)."""
 

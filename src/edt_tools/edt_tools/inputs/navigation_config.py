@@ -12,9 +12,10 @@ orbit (``kepler``) or holds it (``hold``). Errors are ValueError naming ``naviga
 
 from typing import Any
 
+from edt_core.guidance.bounded_text import bounded_repr
 from edt_core.physics.navigation import PROPAGATIONS, NavigationConfig
 
-from edt_tools.inputs.limits import bounded_repr, check_range, finite_number
+from edt_tools.inputs.limits import check_range, finite_number
 
 MAX_SEED = 2**63 - 1
 BOUNDS: dict[str, tuple[tuple[float, float], str]] = {

@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
+from edt_core.guidance.bounded_text import bounded_repr
 from edt_core.guidance.planner import (
     GUIDANCE_MODES,
     GuidanceOptions,
@@ -52,7 +53,6 @@ from edt_core.physics.plant import Vehicle
 
 from edt_tools.inputs import bounded_yaml, environment_config, limits, navigation_config
 from edt_tools.inputs.dispersions import Dispersions, parse_dispersions
-from edt_tools.inputs.limits import bounded_repr
 
 ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance",
