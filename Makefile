@@ -3,6 +3,8 @@ SHELL := /bin/bash
 ROOT := $(CURDIR)
 ENV := source $(ROOT)/ros2_ws/env.sh
 PY := $(ROOT)/ros2_ws/.venv/bin/python
+# tests and benchmarks in a private network namespace with only loopback (docs/faults.md)
+ISOLATED := $(ROOT)/ros2_ws/isolated.sh
 
 .PHONY: setup demo test test-faults lint bench bench-graph bench-composed bench-beyond clean
 
@@ -18,25 +20,25 @@ lint: setup
 	$(ENV) && ruff check src tests benchmarks
 
 test: setup lint
-	$(ENV) && $(PY) -m pytest tests -q
+	$(ENV) && $(ISOLATED) $(PY) -m pytest tests -q
 
 # Only the fault injection through the graph (kill -9 / SIGINT of nodes mid-transfer, a lossy
 # link; part of `make test`): about 1.5 min, up to 3 min on a loaded 2-core machine.
 test-faults: setup
-	$(ENV) && $(PY) -m pytest tests/faults/test_node_faults.py -q
+	$(ENV) && $(ISOLATED) $(PY) -m pytest tests/faults/test_node_faults.py -q
 
 bench: setup
-	$(ENV) && $(PY) benchmarks/bench_core.py
+	$(ENV) && $(ISOLATED) $(PY) benchmarks/bench_core.py
 
 bench-graph: setup
-	$(ENV) && $(PY) benchmarks/bench_graph.py
+	$(ENV) && $(ISOLATED) $(PY) benchmarks/bench_graph.py
 
 # The ceiling benchmark, the separated and the composed graph in one run (orbit raising, Landsat).
 bench-composed: setup
-	$(ENV) && $(PY) benchmarks/bench_composed.py
+	$(ENV) && $(ISOLATED) $(PY) benchmarks/bench_composed.py
 
 bench-beyond: setup
-	$(ENV) && $(PY) benchmarks/bench_beyond_paper.py --graph
+	$(ENV) && $(ISOLATED) $(PY) benchmarks/bench_beyond_paper.py --graph
 
 clean:
 	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log out

@@ -6,7 +6,7 @@ composed graph (one process, ``edt transfer --compose``), both with the bag reco
 wall time of the flight, lockstep steps per second, the ratio to the ceiling with the same
 readers (plant + controller + recorder + guidance-like reader), and the load average when each
 figure was taken (other work on the machine slows every figure down). Every process runs with
-ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST in a domain no test session holds (tests/ros_domains.py).
+the discovery range of edt_tools.graph.dds_network in a domain no test session holds (tests/ros_domains.py).
 
 Run: ``python benchmarks/bench_composed.py [--cases orbit_raising,landsat] [--control-period S]
 [--ceiling-steps N] [--repeats K] [--modes separated,composed]`` in a shell that sourced
@@ -25,6 +25,7 @@ from pathlib import Path
 
 import bench_lockstep_floor
 import ros_domains  # tests/ros_domains.py, on the path through bench_lockstep_floor
+from edt_tools.graph.dds_network import with_discovery_range
 
 CEILING_VARIANT = "+ recorder + guidance-like reader"
 """The ceiling row with the graph's readers: the one the separated graph is compared with."""
@@ -38,8 +39,7 @@ def fly(case: str, segments: int, period_s: float, mode: str) -> dict:
         cmd = [sys.executable, "-m", "edt_tools", "transfer", "--scenario", case, "--segments",
                str(segments), "--control-period", str(period_s), "--json", str(out), "--run-dir",
                str(Path(tmp) / "run"), "--bag", str(Path(tmp) / "bag"), "--quiet", *MODES[mode]]
-        env = dict(os.environ, ROS_DOMAIN_ID=str(ros_domains.unique_domain()),
-                   ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+        env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(ros_domains.unique_domain())))
         proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
         if proc.returncode != 0:
             raise RuntimeError(f"{case} {mode}: edt transfer exited {proc.returncode}: "

@@ -3,7 +3,8 @@
 For each paper case (5 segments, control period 10 s by default) it flies the transfer through
 the graph (plant, guidance, controller and recorder in separate processes, bag recorded) and
 in-process with ``edt simulate``'s sampled mode, and prints wall times and lockstep steps per
-second. Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST in its own domain.
+second. Every process runs on this machine's loopback only (edt_tools.graph.dds_network), in
+its own domain.
 
 Run: ``make bench-graph`` or, in a shell that sourced ros2_ws/env.sh,
 ``python benchmarks/bench_graph.py [--control-period S] [--cases a,b] [--no-bag]``.
@@ -19,6 +20,7 @@ import time
 from pathlib import Path
 
 from edt_tools.flight.engine import fly
+from edt_tools.graph.dds_network import with_discovery_range
 from edt_tools.inputs.scenario import load_scenario
 
 CASES = ("orbit_raising", "inclination_change", "landsat")
@@ -46,7 +48,7 @@ def main() -> None:
                    "--run-dir", str(Path(tmp) / "run"), "--quiet"]
             if not args.no_bag:
                 cmd += ["--bag", str(Path(tmp) / "bag")]
-            env = dict(os.environ, ROS_DOMAIN_ID=str(60 + k), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+            env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(60 + k)))
             proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
             if proc.returncode != 0:
                 print(f"{name}: edt transfer failed: {proc.stderr.strip()[-500:]}")

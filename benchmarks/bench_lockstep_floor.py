@@ -8,7 +8,8 @@ a recorder-like process that takes both topics raw by polling, and a third reade
 guidance's). The printed round trips per second are the most the edt graph could reach with
 no physics, no law and no integration at all.
 
-Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST in a domain of its own.
+Every process runs on this machine's loopback only (edt_tools.graph.dds_network), in a domain
+of its own.
 Run: ``python benchmarks/bench_lockstep_floor.py [--steps N] [--repeats K]`` in a shell that
 sourced ros2_ws/env.sh.
 """
@@ -22,6 +23,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import ros_domains  # noqa: E402  (tests/ros_domains.py: a domain no test session holds)
+from edt_tools.graph.dds_network import with_discovery_range  # noqa: E402
 
 ROLE_CODE = r'''
 import signal, sys, time, rclpy
@@ -84,7 +86,7 @@ VARIANTS = {
 
 
 def run_variant(extra: list[str], steps: int, domain: int) -> float:
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(domain)))
     readers = 1 + len(extra)
     others = [subprocess.Popen([sys.executable, "-c", ROLE_CODE, role, str(steps), str(readers)], env=env)
               for role in ["controller", *extra]]

@@ -64,7 +64,9 @@ done
 
 # Middleware and network: discovery never leaves the machine.
 export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
-export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+# LOCALHOST, or SUBNET in a private network namespace with only loopback (ros2_ws/isolated.sh).
+ROS_AUTOMATIC_DISCOVERY_RANGE="$(bash "$_edt_ws/discovery_range.sh")"
+export ROS_AUTOMATIC_DISCOVERY_RANGE
 export FASTDDS_BUILTIN_TRANSPORTS=UDPv4
 # edt's Fast DDS profile (loopback-only UDP, 5 s lease) for every process started from here, the
 # CLI's own client and the tests' in-process nodes included; the graph's nodes get it anyway.

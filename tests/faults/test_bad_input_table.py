@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 import yaml
 from edt_tools.flight import result_format
+from edt_tools.graph.dds_network import with_discovery_range
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.scenario import load_scenario, shipped_scenarios
 from fault_graph import unique_domain
@@ -214,8 +215,7 @@ def run_case(case: Case, folder: Path, domain: int) -> dict:
     if case.argv[0] == "report":
         bags(folder)
     before = tree(folder)
-    env = dict(os.environ, TMPDIR=str(folder / "tmp"), ROS_DOMAIN_ID=str(domain),
-               ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = with_discovery_range(dict(os.environ, TMPDIR=str(folder / "tmp"), ROS_DOMAIN_ID=str(domain)))
     proc = subprocess.run([str(ROOT / "edt"), *case.argv], capture_output=True, cwd=folder, env=env,
                           timeout=120)
     return {"code": proc.returncode, "stdout": proc.stdout, "stderr": proc.stderr,

@@ -1,17 +1,19 @@
-"""DDS stays on loopback: every socket the graph's nodes receive on is bound to 127.0.0.1.
+"""DDS stays on loopback: every socket of the graph's nodes is bound to 127.0.0.1.
 
-The graph's real executables (recorder, guidance, current_controller, plant) run with the
-installed Fast DDS profile (``edt_tools/config/fastdds_profile.xml``: a UDPv4 transport with the
-interface allowlist 127.0.0.1) and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, as ``edt transfer``
-starts them. Once the test's own node has discovered each of them (discovery works over loopback),
-each process's sockets are read from /proc (``/proc/<pid>/fd`` -> ``/proc/<pid>/net/{udp,tcp}{,6}``).
+The tests run in a private network namespace with only loopback (``make test`` runs pytest under
+``ros2_ws/isolated.sh``, as ``edt transfer`` runs its graph). There the discovery range is SUBNET
+(:mod:`edt_tools.graph.dds_network`) and the installed Fast DDS profile's UDPv4 transport, with
+the interface allowlist 127.0.0.1 and unicast discovery to 127.0.0.1, is each participant's only
+transport. The graph's real executables (recorder, guidance, current_controller, plant) are
+started; once the test's own node has discovered each of them, each process's sockets are read
+from /proc (``/proc/<pid>/fd`` -> ``/proc/<pid>/net/{udp,tcp}{,6}``).
 
-On main every node had its discovery and data sockets on 0.0.0.0 (and one on the machine's
-address). Now every socket on a fixed port (the domain's RTPS ports, discovery's unicast port) is
-on 127.0.0.1. The only others are the send sockets of the UDPv4 transport that rmw_fastrtps
-appends in LOCALHOST mode (no allowlist: rmw_fastrtps_shared_cpp's participant set-up), on
-ephemeral ports: one on 0.0.0.0 and one per other interface address at most; no locator is
-announced on them, so no DDS traffic is received there. No TCP socket at all.
+On main (23e32a3) every node had its discovery and data sockets on 0.0.0.0 and one on the
+machine's address; under LOCALHOST discovery on the host's network (where no namespace is
+allowed) rmw_fastrtps adds a UDPv4 transport of its own whose two send sockets are on 0.0.0.0
+and the machine's address (docs/faults.md). Here: every socket on 127.0.0.1, none on a multicast
+group, no TCP socket at all. ``test_isolated_sh`` shows that isolated.sh makes such a namespace
+from one that has another interface.
 """
 
 import ipaddress
@@ -21,6 +23,7 @@ import socket
 from pathlib import Path
 
 import pytest
+from edt_tools.graph.dds_network import private_network
 from fault_graph import LiveGraph, short_scenario
 
 NODES = ("recorder", "guidance", "current_controller", "plant")
@@ -61,24 +64,15 @@ def process_sockets(pid: int) -> list[tuple[str, str, int]]:
     return out
 
 
-def ephemeral_ports() -> range:
-    low, high = (int(v) for v in Path("/proc/sys/net/ipv4/ip_local_port_range").read_text().split())
-    return range(low, high + 1)
-
-
-def other_ipv4_addresses() -> set[str]:
-    """This machine's IPv4 addresses outside 127/8 (/proc/net/fib_trie's local host routes)."""
-    lines = Path("/proc/net/fib_trie").read_text().splitlines()
-    return {lines[k - 1].split()[-1] for k, line in enumerate(lines)
-            if "/32 host LOCAL" in line and not lines[k - 1].split()[-1].startswith("127.")}
-
-
 def is_loopback(address: str) -> bool:
     return ipaddress.ip_address(address).is_loopback
 
 
 @pytest.fixture(scope="module")
 def sockets(tmp_path_factory: pytest.TempPathFactory) -> dict[str, list[tuple[str, str, int]]]:
+    assert private_network(), ("the tests run in a private network namespace (make test: "
+                               "ros2_ws/isolated.sh); here the interfaces are "
+                               f"{[name for _, name in socket.if_nameindex()]}")
     tmp = tmp_path_factory.mktemp("loopback")
     with LiveGraph(tmp, short_scenario(), names=NODES) as g:
         for name, (topic, kind) in TOPIC_OF.items():
@@ -96,21 +90,8 @@ def sockets(tmp_path_factory: pytest.TempPathFactory) -> dict[str, list[tuple[st
 
 
 @pytest.mark.parametrize("name", NODES)
-def test_every_fixed_port_socket_is_on_loopback_and_no_tcp(sockets, name: str) -> None:
+def test_every_socket_is_on_loopback_and_no_tcp(sockets, name: str) -> None:
     found = sockets[name]
-    assert found, f"{name}: no socket found"
+    assert len(found) >= 2, f"{name}: discovery and data sockets expected, got {found}"
     assert not [s for s in found if s[0].startswith("tcp")], f"{name}: TCP sockets {found}"
-    ephemeral = ephemeral_ports()
-    fixed = [s for s in found if s[2] not in ephemeral]
-    assert len(fixed) >= 2, f"{name}: discovery and data ports expected, got {found}"
-    assert all(is_loopback(addr) for _proto, addr, _port in fixed), f"{name}: {fixed}"
-
-
-@pytest.mark.parametrize("name", NODES)
-def test_non_loopback_sockets_are_only_the_rmw_transports_send_sockets(sockets, name: str) -> None:
-    others = [s for s in sockets[name] if not is_loopback(s[1])]
-    ephemeral = ephemeral_ports()
-    assert all(port in ephemeral for _proto, _addr, port in others), f"{name}: {others}"
-    allowed = {"0.0.0.0"} | other_ipv4_addresses()
-    assert {addr for _proto, addr, _port in others} <= allowed, f"{name}: {others}"
-    assert len(others) <= len(allowed), f"{name}: one send socket per address at most, got {others}"
+    assert [s for s in found if not is_loopback(s[1])] == [], f"{name}: {found}"

@@ -24,6 +24,7 @@ import pytest
 import yaml
 from edt_tools.bag_io.reader import read_bag
 from edt_tools.bag_io.recovery import bag_is_complete, mcap_file, reindex_bag
+from edt_tools.graph.dds_network import with_discovery_range
 from fault_graph import (
     HERE,
     PERIOD_S,
@@ -303,7 +304,7 @@ def cli_transfer_interrupted(tmp_path: Path, victim: str,
     cmd = [sys.executable, "-m", "edt_tools", "transfer", "--config", str(config), "--control-period", "60",
            "--bag", str(bag), "--run-dir", str(run_dir), "--namespace", f"/edt_cli_{os.getpid()}_{domain}",
            "--quiet"]
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(domain)))
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=ROOT)
     try:
         deadline = time.monotonic() + 90.0

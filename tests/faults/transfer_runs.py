@@ -19,6 +19,7 @@ import numpy as np
 import process_tree
 import yaml
 from edt_tools.bag_io.reader import BagContents, read_bag
+from edt_tools.graph.dds_network import with_discovery_range
 
 ROOT = Path(__file__).resolve().parents[2]
 PERIOD_S = 60.0
@@ -35,7 +36,7 @@ def wait_for(predicate, timeout_s: float, what: str, period_s: float = 0.01) -> 
 def transfer_env(domain: int | None) -> dict[str, str]:
     """The environment of a transfer: ``ROS_DOMAIN_ID`` = ``domain``, or none (it picks one)."""
     env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env = with_discovery_range(env)
     if domain is not None:
         env["ROS_DOMAIN_ID"] = str(domain)
     return env

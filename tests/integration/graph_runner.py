@@ -9,6 +9,7 @@ from pathlib import Path
 
 import ros_domains
 from edt_tools.bag_io.typestore import edt_typestore
+from edt_tools.graph.dds_network import with_discovery_range
 from rosbags.highlevel import AnyReader
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -51,7 +52,7 @@ def run_transfer(tmp: Path, scenario: str | Path, segments: int, control_period_
     if bag_dir is not None:
         cmd += ["--bag", str(bag_dir)]
     cmd += extra or []
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(domain)))
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout_s, cwd=ROOT)
     result = json.loads(json_path.read_text()) if json_path.exists() else None
     return GraphRun(proc.returncode, proc.stdout, proc.stderr, result, bag_dir, tmp / "run")

@@ -17,6 +17,7 @@ import pytest
 from edt_tools.bag_io.reader import BagContents, read_bag
 from edt_tools.bag_io.typestore import edt_typestore
 from edt_tools.flight.engine import fly
+from edt_tools.graph.dds_network import with_discovery_range
 from edt_tools.inputs.scenario import load_scenario
 from elements_listener import read_messages
 from graph_runner import GraphRun, namespace_of, run_transfer, unique_domain
@@ -44,7 +45,7 @@ def flights(tmp_path_factory: pytest.TempPathFactory) -> tuple[GraphRun, GraphRu
     assert separated.returncode == 0, f"separated: exit {separated.returncode}: {separated.stderr[-2000:]}"
     domain = unique_domain()
     ready, out = tmp / "listener.ready", tmp / "listener.bin"
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(domain)))
     listener = subprocess.Popen([sys.executable, str(LISTENER), namespace_of(domain), str(out), str(ready)],
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
@@ -127,7 +128,7 @@ def test_another_process_subscribes_to_the_composed_graph(flights) -> None:
 def test_composed_refuses_a_bad_parameter_with_one_line_and_no_bag(tmp_path: Path) -> None:
     exe = Path(os.environ["EDT_ROS2_WS"]) / "install" / "edt_tools" / "lib" / "edt_tools" / "composed"
     bag = tmp_path / "bag"
-    env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(unique_domain())))
     proc = subprocess.run([str(exe), "--ros-args", "-r", "__ns:=/edt_bad", "-p", f"bag_path:={bag}",
                            "-p", "command_timeout_s:=-1.0"], env=env, capture_output=True, text=True,
                           timeout=120)

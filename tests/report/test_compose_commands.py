@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 from edt_tools.bag_io.reader import read_bag
+from edt_tools.graph.dds_network import with_discovery_range
 from graph_runner import ROOT, unique_domain
 
 COMPOSE = ROOT / "docker" / "compose.yaml"
@@ -39,7 +40,7 @@ def test_compose_services_fly_a_transfer_with_the_shipped_files(tmp_path: Path) 
     services = yaml.safe_load(COMPOSE.read_text())["services"]
     domain = unique_domain()
     namespace = f"/edt_compose_{os.getpid()}_{domain}"
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(domain)))
     env.update({k: str(v).replace("/ws/install/", f"{INSTALL}/")  # the Fast DDS profile file
                 for k, v in services["plant"]["environment"].items() if k != "ROS_DOMAIN_ID"})
     bag = tmp_path / "bag"

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import yaml
+from edt_tools.graph.dds_network import with_discovery_range
 from graph_runner import ROOT, unique_domain
 
 BAD_PLANT = {  # valid as a scenario (0 <= e < 1), but the plant's initial_e range is [0, 0.5]
@@ -23,7 +24,7 @@ def test_a_node_that_refuses_its_parameters_is_named_with_its_error(tmp_path: Pa
     cmd = [sys.executable, "-m", "edt_tools", "transfer", "--config", str(config), "--control-period", "60",
            "--run-dir", str(tmp_path / "run"), "--namespace", f"/edt_fail_{os.getpid()}_{domain}",
            "--quiet", "--log-level", "debug", "--timeout", "120"]
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(domain)))
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=180, cwd=ROOT)
     assert proc.returncode == 1, proc.stderr
     assert "edt transfer: error: node plant exited with code 2" in proc.stderr, proc.stderr

@@ -59,3 +59,15 @@ def test_default_participant_uses_only_a_udpv4_transport_allowed_on_loopback() -
         assert descriptor.find("dds:interfaceWhiteList", NS) is None, "the Fast DDS 3.x allowlist only"
         # more than the default 4 participants per host reachable through the initial peers
         assert int(descriptor.findtext("dds:maxInitialPeersRange", namespaces=NS)) >= 32
+
+
+def test_discovery_is_unicast_to_and_from_loopback() -> None:
+    """Initial peer and metatraffic unicast locator 127.0.0.1, no multicast locator: with SUBNET
+    discovery in a private namespace (edt_tools.graph.dds_network) no socket joins 239.255.0.1."""
+    root = ET.parse(fast_dds_profile()).getroot()
+    builtin = root.find("dds:profiles/dds:participant/dds:rtps/dds:builtin", NS)
+    for element in ("initialPeersList", "metatrafficUnicastLocatorList"):
+        found = builtin.findall(f"dds:{element}/dds:locator/dds:udpv4/dds:address", NS)
+        addresses = [a.text.strip() for a in found]
+        assert addresses == ["127.0.0.1"], (element, addresses)
+    assert builtin.find("dds:metatrafficMulticastLocatorList", NS) is None

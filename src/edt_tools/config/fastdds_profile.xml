@@ -8,9 +8,13 @@
   (edt_tools/graph/processes.py, docs/faults.md).
   Transport: UDPv4 on the loopback interface only (the Fast DDS 3.x interface allowlist), so that
   every socket DDS receives on is bound to 127.0.0.1, not to 0.0.0.0 or the machine's addresses.
-  Under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, rmw_fastrtps appends its own shared-memory and
-  UDPv4 transports after this one; this one, first, takes every receiving locator, and the rmw's
-  UDPv4 is left with send sockets only (docs/faults.md, tests/faults/test_loopback_sockets.py).
+  Discovery: unicast to and from 127.0.0.1 (no multicast locator, so no socket on 239.255.0.1).
+  In a private network namespace (ros2_ws/isolated.sh: edt transfer, make test, make demo) the
+  discovery range is SUBNET and this is the participant's only transport: every socket is on
+  127.0.0.1. Under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (anywhere else), rmw_fastrtps appends
+  its own shared-memory and UDPv4 transports after this one; this one, first, takes every
+  receiving locator, and the rmw's UDPv4 is left with two send sockets (docs/faults.md,
+  tests/faults/test_loopback_sockets.py).
 -->
 <dds xmlns="http://www.eprosima.com">
   <profiles>
@@ -33,6 +37,12 @@
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
           <discovery_config>
             <leaseDuration><sec>5</sec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>

@@ -20,6 +20,7 @@ from edt_tools.cli.arguments import (
 from edt_tools.cli.single_run import note_nominal
 from edt_tools.flight import result_format
 from edt_tools.graph import ros_domains
+from edt_tools.graph.dds_network import NETWORKS, enter_private_network
 from edt_tools.graph.transfer import DEFAULT_CONTROL_PERIOD_S, TransferError, fly_graph
 from edt_tools.inputs.limits import printable
 from edt_tools.inputs.output_paths import check_directory
@@ -46,6 +47,11 @@ def add_transfer_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--domain-id", type=_domain_id, metavar="N",
                    help="ROS domain of the graph, refused if in use (default: ROS_DOMAIN_ID if set, "
                         "else a free one)")
+    p.add_argument("--network", default="private", choices=NETWORKS,
+                   help="private: the graph in a network namespace of its own with only loopback "
+                        "(ros2_ws/isolated.sh; where none is allowed, the host's under LOCALHOST "
+                        "discovery); host: the host's network, for ROS tools in other shells "
+                        "(default private)")
     p.add_argument("--log-level", default="info", choices=("debug", "info", "warn", "error", "fatal"))
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.add_argument("--compose", action="store_true",
@@ -92,6 +98,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     check_namespace(args.namespace)
     bag, run_dir = check_transfer_outputs(args)
     check_flight(scenario, segments, period)
+    enter_private_network(sys.argv[1:], args.network)
     note_nominal(scenario, "transfer")
     run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))
     try:

@@ -4,7 +4,7 @@ command, its arguments and checks: :mod:`edt_tools.cli.transfer_command`).
 Starts the recorder (with ``--bag``), the guidance, the current controller and the plant, sends
 the ``Transfer`` goal, shows progress from the action feedback, and prints and writes the same
 result as ``edt simulate`` plus the bag, the number of control steps and steps per second.
-All DDS traffic stays on this machine (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``).
+All DDS traffic stays on this machine (:mod:`edt_tools.graph.dds_network`).
 
 Faults (:class:`Supervision`, docs/faults.md): a guidance or controller process that dies is
 started again and, for the guidance, the goal is sent again for the remaining segments; a dead
@@ -30,6 +30,7 @@ from edt_core.physics.sim_time import NS_PER_S
 
 from edt_tools.flight import result_format, truth_errors
 from edt_tools.graph import goals, ros_domains
+from edt_tools.graph.dds_network import with_discovery_range
 from edt_tools.graph.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
 from edt_tools.graph.processes import Graph, describe_exit, last_error_line, with_fast_dds_profile
 from edt_tools.graph.progress import Progress
@@ -127,8 +128,7 @@ def write_parameter_files(params: dict[str, dict], folder: Path) -> dict[str, Pa
 
 
 def graph_environment() -> dict[str, str]:
-    env = dict(os.environ)
-    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env = with_discovery_range(dict(os.environ))
     env.setdefault("FASTDDS_BUILTIN_TRANSPORTS", "UDPv4")
     env.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
     return env
@@ -154,7 +154,7 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     A SIGINT, SIGTERM or SIGHUP stops the nodes in order, prints one line that says so and where
     the bag is, and raises SystemExit(128 + the signal's number).
     """
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    os.environ.update(with_discovery_range(dict(os.environ)))
     # this process's participants too: the look for another graph is quicker with its announcements
     os.environ.update(with_fast_dds_profile(dict(os.environ)))
     try:
