@@ -82,3 +82,16 @@ def mentioning(text: str) -> list[int]:
         if text in cmdline and pid != os.getpid() and proc is not None and running(proc):
             out.append(pid)
     return out
+
+
+def describe(pids: list[int]) -> str:
+    """``pid state command line`` of each, for a failure message."""
+    lines = []
+    for pid in pids:
+        fields = _stat_fields(pid)
+        try:
+            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            cmdline = "(gone)"
+        lines.append(f"{pid} {fields[0] if fields else '?'} {cmdline[:300]}")
+    return "; ".join(lines)

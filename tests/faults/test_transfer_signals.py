@@ -16,6 +16,7 @@ import os
 import signal
 from pathlib import Path
 
+import process_tree
 import pytest
 import ros_domains
 from edt_tools.graph.stop_signals import Stopped, StopSignals
@@ -103,7 +104,10 @@ def test_a_killed_orchestrator_takes_its_nodes_down(tmp_path: Path) -> None:
     run = start_transfer(tmp_path / "killed", SCENARIO, domain=domain, extra=namespace)
     code, _ = stop_run(run, [(flying, signal.SIGKILL)])
     assert code == -signal.SIGKILL
-    wait_for(lambda: run.survivors() == [], 30.0, "the nodes to end after the orchestrator's kill")
+    try:
+        wait_for(lambda: run.survivors() == [], 30.0, "the nodes to end after the orchestrator's kill")
+    except AssertionError as err:
+        raise AssertionError(f"{err}: {process_tree.describe(run.survivors())}") from None
     closed_bag(run.bag)
     again = start_transfer(tmp_path / "again", scenario_file(tmp_path, short_scenario_dict(10.0, 1)),
                            domain=domain, extra=namespace)

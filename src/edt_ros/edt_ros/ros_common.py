@@ -123,9 +123,7 @@ def run_node(factory: Callable[[], Node],
     events executor would re-run on every spin; the composed graph runs it on the events executor).
     """
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = threading.Event()
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, lambda _signum, _frame: stop.set())
+    stop = stop_on_signals()
     node = None
     try:
         try:
@@ -146,6 +144,30 @@ def run_node(factory: Callable[[], Node],
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+STOP_DEADLINE_S = 20
+"""Longest a node process lasts once SIGINT or SIGTERM asked it to stop [s] (:func:`stop_on_signals`)."""
+
+
+def stop_on_signals() -> threading.Event:
+    """An event set by SIGINT or SIGTERM, in place of rclpy's handler (which would shut the context
+    down at once, and with it the writers before they flushed).
+
+    The first signal also arms ``alarm(STOP_DEADLINE_S)``: a process still there then is ended by
+    the kernel (SIGALRM's default action), whether it is stuck in the middleware or not, so that a
+    node never outlives its orchestrator (PR_SET_PDEATHSIG sends it SIGTERM) by more than that.
+    """
+    stop = threading.Event()
+
+    def request(_signum: int, _frame) -> None:
+        if not stop.is_set():
+            signal.alarm(STOP_DEADLINE_S)
+        stop.set()
+
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, request)
+    return stop
 
 
 FLUSH_TIMEOUT_S = 2.0

@@ -23,14 +23,12 @@ that refuses its parameters ends the process with exit 2 and one line naming the
 
 import argparse
 import contextlib
-import signal
 import sys
-import threading
 import time
 from collections.abc import Callable
 
 import rclpy
-from edt_ros.ros_common import FLUSH_TIMEOUT_S, fast_executor
+from edt_ros.ros_common import FLUSH_TIMEOUT_S, fast_executor, stop_on_signals
 from edt_ros.ros_parameters import ParameterError
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
@@ -92,15 +90,6 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--executor", choices=tuple(EXECUTORS), default="events",
                         help="executor of all the nodes (default: events)")
     return parser.parse_args(argv)
-
-
-def stop_on_signals() -> threading.Event:
-    """An event set by SIGINT or SIGTERM. Installed after the executor is created: the events
-    executor installs handlers of its own that shut the context down at once."""
-    stop = threading.Event()
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(signum, lambda _signum, _frame: stop.set())
-    return stop
 
 
 def all_acked(publishers: list) -> bool:

@@ -14,7 +14,6 @@ The subscriptions are polled (``ros_common.PolledGroup``): every ``poll_period_s
 takes all that arrived, so a message does not wake it and the lockstep loop keeps the CPU.
 """
 
-import signal
 import struct
 import sys
 import time
@@ -32,6 +31,7 @@ from edt_ros.ros_common import (
     PolledGroup,
     PollingNode,
     polled_callback,
+    stop_on_signals,
     take_all,
 )
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
@@ -147,13 +147,7 @@ class RecorderNode(PollingNode):
 
 def main() -> None:
     rclpy.init(args=sys.argv, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    stop = {"requested": False}
-
-    def request_stop(_signum: int, _frame) -> None:
-        stop["requested"] = True
-
-    signal.signal(signal.SIGINT, request_stop)
-    signal.signal(signal.SIGTERM, request_stop)
+    stop = stop_on_signals()
     try:
         node = RecorderNode()
     except ParameterError as err:
@@ -163,7 +157,7 @@ def main() -> None:
     executor = SingleThreadedExecutor()  # it honours PolledGroup; the events executor does not
     executor.add_node(node)
     try:
-        while not stop["requested"]:
+        while not stop.is_set():
             executor.spin_once(timeout_sec=node.poll_period_s)  # services; otherwise a sleep
             node.poll_and_flush()
         # drain what DDS already delivered: stop when nothing arrives for 0.3 s
