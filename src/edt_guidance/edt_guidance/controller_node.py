@@ -27,19 +27,21 @@ GIDs: ``edt_ros.trusted_publishers``). An active law is flown only if ``core.law
 it: finite, its limit at most the vehicle's ``current_limit_a``, physical (each refusal is logged).
 """
 
+import math
 import time
 
 import numpy as np
 from edt_core.guidance.current_controller import Command, CurrentController
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.constants import DEFAULT_MASS_KG
+from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_NAMES
+from edt_ros.cdr_fields import StepElements, step_elements
 from edt_ros.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
     environment_from_parameters,
 )
-from edt_ros.message_conversions import elements_vector, stamp_ns, state_vector
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
 from edt_ros.ros_parameters import ParameterSpec, declare_parameters
 from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
@@ -79,9 +81,8 @@ class ControllerNode(Node):
         model = PlantModel.build(environment_from_parameters(p), p["mass_kg"], p["tether_length_km"],
                                  p["current_limit_a"], resistance_ohm, power_limit_w)
         self.controller = CurrentController(model, p["current_limit_a"])
-        self.pending: OrbitalElements | None = None
-        self.pending_arrays: tuple[np.ndarray, np.ndarray] = (np.zeros(6), np.zeros(6))
-        """The pending step's inertial state and elements, converted once (``on_elements``)."""
+        self.pending: StepElements | None = None
+        """The step waiting for its command, read once from the elements' CDR bytes."""
         self.pending_since_ns = 0
         self.expected_subscribers = p["expected_subscribers"]
         self.readers_ready = False
@@ -89,7 +90,7 @@ class ControllerNode(Node):
         self.command_msg = TetherCurrent()
         self.current_pub = self.create_publisher(TetherCurrent, CURRENT_TOPIC, STEP_QOS)
         _, self.elements_pin = trusted_subscription(self, OrbitalElements, ELEMENTS_TOPIC, STEP_QOS,
-                                                    p["elements_publisher"], self.on_elements)
+                                                    p["elements_publisher"], self.on_elements_cdr, raw=True)
         _, self.law_pin = trusted_subscription(self, CurrentLaw, LAW_TOPIC, LAW_QOS, p["law_publisher"],
                                                self.on_law)
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
@@ -108,26 +109,28 @@ class ControllerNode(Node):
         if self.pending is not None:
             self.answer(self.pending)
 
-    def on_elements(self, msg: OrbitalElements) -> None:
-        state, elements = state_vector(msg), elements_vector(msg)  # once per step
-        if not (np.all(np.isfinite(state)) and np.all(np.isfinite(elements))
-                and np.isfinite(msg.control_period_s)):
+    def on_elements_cdr(self, data: bytes) -> None:
+        """A step's elements as CDR bytes: the fields read without building the message (about
+        20 us a step less than rclpy's deserialisation, ``edt_ros.cdr_fields``)."""
+        self.on_elements(step_elements(data))
+
+    def on_elements(self, msg: StepElements) -> None:
+        if not (np.isfinite(msg.state).all() and np.isfinite(msg.elements).all()
+                and math.isfinite(msg.control_period_s)):
             self.get_logger().error(f"elements of step {msg.step} with a non-finite field ignored",
                                     throttle_duration_sec=1.0)
             return
         self.pending = msg
-        self.pending_arrays = (state, elements)
         self.pending_since_ns = time.monotonic_ns()  # self.wall's clock (CLOCK_MONOTONIC), no Time built
         self.answer(msg)
 
-    def answer(self, msg: OrbitalElements, coast: bool = False) -> None:
+    def answer(self, msg: StepElements, coast: bool = False) -> None:
         """Command the step of ``msg`` if the law in hand covers it, or 0 A if the law is lost and
         ``coast`` (the watchdog's paced call); otherwise keep it pending."""
         if self.controller.law is None or not self.readers_matched():
             return
-        state, elements = self.pending_arrays
-        command = self.controller.answer(stamp_ns(msg.header.stamp), state, elements, msg.control_period_s,
-                                         coast)
+        t_ns = msg.stamp_sec * NS_PER_S + msg.stamp_nanosec
+        command = self.controller.answer(t_ns, msg.state, msg.elements, msg.control_period_s, coast)
         if command is None:
             return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
         out = self.fill(msg, command)
@@ -139,11 +142,11 @@ class ControllerNode(Node):
             self.get_logger().error(f"step {msg.step}: command not published ({err})",
                                     throttle_duration_sec=1.0)
 
-    def fill(self, msg: OrbitalElements, command: Command) -> TetherCurrent:
+    def fill(self, msg: StepElements, command: Command) -> TetherCurrent:
         """The ``TetherCurrent`` of ``command`` for the step of ``msg``: a flown step refills one
         message in every field; a coast (law lost) is a fresh all-zero message but these."""
         out = self.command_msg if command.law_active else TetherCurrent()
-        out.header.stamp = msg.header.stamp
+        out.header.stamp.sec, out.header.stamp.nanosec = msg.stamp_sec, msg.stamp_nanosec
         out.step = msg.step
         out.segment_index = self.controller.law.index
         out.limit_bound = BOUND_NAMES[command.bound]

@@ -133,9 +133,7 @@ def run_node(factory: Callable[[], Node],
             return 2
         executor = executor_factory()
         executor.add_node(node)
-        # spin_once in a loop: EventsExecutor.spin() does not run steady-clock timers here
-        while not stop.is_set() and rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
+        spin_until(executor, stop)
         flush_publishers(node, FLUSH_TIMEOUT_S)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -144,6 +142,24 @@ def run_node(factory: Callable[[], Node],
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+CONTEXT_CHECK_SPINS = 64
+"""``spin_until`` asks ``rclpy.ok()`` (a lock and a handle) once in this many spins."""
+
+
+def spin_until(executor: rclpy.executors.Executor, stop: threading.Event) -> None:
+    """``spin_once`` until ``stop`` is set or the context is shut down.
+
+    spin_once in a loop: EventsExecutor.spin() does not run steady-clock timers here. A lockstep
+    step is several spins, so the context is asked only every :data:`CONTEXT_CHECK_SPINS`.
+    """
+    spins = 0
+    while not stop.is_set():
+        executor.spin_once(timeout_sec=0.1)
+        spins += 1
+        if spins % CONTEXT_CHECK_SPINS == 0 and not rclpy.ok():
+            return
 
 
 STOP_DEADLINE_S = 20

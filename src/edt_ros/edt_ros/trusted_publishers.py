@@ -138,18 +138,28 @@ def trusted_subscription(node: Node, msg_type, topic: str, qos: QoSProfile, publ
     """A subscription whose ``callback`` gets only the messages of ``publisher_name``'s writer
     (with ``raw``, their serialized CDR bytes)."""
     pin = PublisherPin(node, topic, publisher_name)
+    retrying = False  # the retry timer runs only while messages are held
 
     def deliver(samples: list) -> None:
+        nonlocal retrying
         for msg in pin.filter(samples):
             callback(msg)
         if pin.held:
             timer.reset()
-        else:
+            retrying = True
+        elif retrying:
             timer.cancel()
+            retrying = False
+
+    def on_sample(msg, info: dict) -> None:
+        gid = publisher_gid(info)
+        if gid == pin.pinned and not pin.held:  # every step's case: no list, no filter, no timer call
+            callback(msg)
+        else:
+            deliver([(msg, gid)])
 
     timer = node.create_timer(RETRY_PERIOD_S, lambda: deliver([]),
                               clock=Clock(clock_type=ClockType.STEADY_TIME))
     timer.cancel()
-    subscription = node.create_subscription(
-        msg_type, topic, _WithInfo(lambda msg, info: deliver([(msg, publisher_gid(info))])), qos, raw=raw)
+    subscription = node.create_subscription(msg_type, topic, _WithInfo(on_sample), qos, raw=raw)
     return subscription, pin

@@ -28,7 +28,7 @@ import time
 from collections.abc import Callable
 
 import rclpy
-from edt_ros.ros_common import FLUSH_TIMEOUT_S, fast_executor, stop_on_signals
+from edt_ros.ros_common import FLUSH_TIMEOUT_S, fast_executor, spin_until, stop_on_signals
 from edt_ros.ros_parameters import ParameterError
 from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
@@ -134,9 +134,7 @@ def run(argv: list[str]) -> int:
             recorder.create_timer(recorder.poll_period_s, recorder.poll_and_flush,
                                   clock=Clock(clock_type=ClockType.STEADY_TIME))
         stop = stop_on_signals()
-        # spin_once in a loop: EventsExecutor.spin() does not run steady-clock timers here
-        while not stop.is_set() and rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
+        spin_until(executor, stop)
         drain(nodes)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
