@@ -2,8 +2,13 @@
 
 import numpy as np
 import pytest
-from edt_ros.cdr_fields import command_step_and_current, step_elements
-from rclpy.serialization import serialize_message
+from edt_ros.cdr_fields import (
+    CurrentWriter,
+    ElementsWriter,
+    command_step_and_current,
+    step_elements,
+)
+from rclpy.serialization import deserialize_message, serialize_message
 
 from edt_msgs.msg import OrbitalElements, TetherCurrent
 
@@ -39,3 +44,41 @@ def test_step_elements(frame_id: str, step: int, period_s: float) -> None:
     assert read.control_period_s == period_s, case
     np.testing.assert_array_equal(read.elements, values[:6], err_msg=case)
     np.testing.assert_array_equal(read.state, values[6:12], err_msg=case)
+
+
+def assert_rclpys_serialisation(packed: bytes, msg, case: str) -> None:
+    """rclpy's deserialiser reads ``msg`` back from ``packed``, which is as long as rclpy's own
+    serialisation. (Byte for byte they differ only in padding: rclpy's serialiser leaves whatever
+    its buffer held there, the writers put zeros.)"""
+    assert deserialize_message(packed, type(msg)) == msg, case
+    assert len(packed) == len(serialize_message(msg)), case
+
+
+@pytest.mark.parametrize("frame_id", ["", "g", "abc", "geomagnetic", "a" * 13])
+@pytest.mark.parametrize("fix", [False, True])
+def test_elements_writer_is_rclpys_serialisation(frame_id: str, fix: bool) -> None:
+    rng = np.random.default_rng(len(frame_id))
+    values = rng.normal(size=13) * 1e3
+    t_ns, step = 123_456_789_012_345, 2**33 + 5
+    msg = OrbitalElements(step=step, control_period_s=10.0, a_km=values[0], e=values[1],
+                          inclination_rad=values[2], raan_rad=values[3], argp_rad=values[4],
+                          true_anomaly_rad=values[5], position_km=values[6:9], velocity_km_s=values[9:12],
+                          current_a=values[12], fix=fix)
+    msg.header.frame_id = frame_id
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(t_ns, 10**9)
+    packed = ElementsWriter(frame_id).pack(t_ns, step, 10.0, values[:6].tolist(), values[6:12],
+                                           values[12], fix)
+    assert_rclpys_serialisation(packed, msg, f"frame_id {frame_id!r}")
+
+
+@pytest.mark.parametrize("frame_id", ["", "g", "abc", "geomagnetic"])
+@pytest.mark.parametrize("limit_bound", ["", "none", "power", "current"])
+def test_current_writer_is_rclpys_serialisation(frame_id: str, limit_bound: str) -> None:
+    fields = dict(step=2**40 + 3, current_a=-4.5, unclipped_current_a=-7.25, saturated=True, law_active=True,
+                  segment_index=2**32 - 1, emf_v=812.5, supply_voltage_v=-1.0e3, power_w=4.5e3,
+                  power_limit_w=5.0e3, limit_bound=limit_bound)
+    msg = TetherCurrent(**fields)
+    msg.header.frame_id = frame_id
+    msg.header.stamp.sec, msg.header.stamp.nanosec = 2**31 - 1, 999_999_999
+    packed = CurrentWriter(frame_id).pack(2**31 - 1, 999_999_999, **fields)
+    assert_rclpys_serialisation(packed, msg, f"frame_id {frame_id!r}, limit_bound {limit_bound!r}")

@@ -36,7 +36,7 @@ from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.constants import DEFAULT_MASS_KG
 from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_NAMES
-from edt_ros.cdr_fields import StepElements, step_elements
+from edt_ros.cdr_fields import CurrentWriter, StepElements, step_elements
 from edt_ros.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
@@ -87,7 +87,7 @@ class ControllerNode(Node):
         self.expected_subscribers = p["expected_subscribers"]
         self.readers_ready = False
         self.wall = Clock(clock_type=ClockType.STEADY_TIME)
-        self.command_msg = TetherCurrent()
+        self.writer = CurrentWriter()  # CDR bytes: no message object per step
         self.current_pub = self.create_publisher(TetherCurrent, CURRENT_TOPIC, STEP_QOS)
         _, self.elements_pin = trusted_subscription(self, OrbitalElements, ELEMENTS_TOPIC, STEP_QOS,
                                                     p["elements_publisher"], self.on_elements_cdr, raw=True)
@@ -133,7 +133,7 @@ class ControllerNode(Node):
         command = self.controller.answer(t_ns, msg.state, msg.elements, msg.control_period_s, coast)
         if command is None:
             return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
-        out = self.fill(msg, command)
+        out = self.pack(msg, command)
         self.pending = None
         try:
             self.current_pub.publish(out)
@@ -142,25 +142,20 @@ class ControllerNode(Node):
             self.get_logger().error(f"step {msg.step}: command not published ({err})",
                                     throttle_duration_sec=1.0)
 
-    def fill(self, msg: StepElements, command: Command) -> TetherCurrent:
-        """The ``TetherCurrent`` of ``command`` for the step of ``msg``: a flown step refills one
-        message in every field; a coast (law lost) is a fresh all-zero message but these."""
-        out = self.command_msg if command.law_active else TetherCurrent()
-        out.header.stamp.sec, out.header.stamp.nanosec = msg.stamp_sec, msg.stamp_nanosec
-        out.step = msg.step
-        out.segment_index = self.controller.law.index
-        out.limit_bound = BOUND_NAMES[command.bound]
-        if command.law_active:
-            power_limit_w = self.controller.power_limit_w
-            out.current_a = command.current_a
-            out.unclipped_current_a = command.unclipped_current_a
-            out.emf_v = command.emf_v
-            out.supply_voltage_v = command.current_a * self.controller.resistance_ohm - command.emf_v
-            out.power_w = command.power_w
-            out.power_limit_w = 0.0 if power_limit_w == float("inf") else power_limit_w
-            out.saturated = command.saturated
-            out.law_active = True
-        return out
+    def pack(self, msg: StepElements, command: Command) -> bytes:
+        """The ``TetherCurrent`` of ``command`` for the step of ``msg``, as CDR bytes: a coast (law
+        lost) is all zero but its stamp, step, segment and bound."""
+        law_index = self.controller.law.index
+        bound = BOUND_NAMES[command.bound]
+        if not command.law_active:
+            return self.writer.pack(msg.stamp_sec, msg.stamp_nanosec, msg.step, 0.0, 0.0, False, False,
+                                    law_index, 0.0, 0.0, 0.0, 0.0, bound)
+        power_limit_w = self.controller.power_limit_w
+        return self.writer.pack(
+            msg.stamp_sec, msg.stamp_nanosec, msg.step, command.current_a, command.unclipped_current_a,
+            command.saturated, True, law_index, command.emf_v,
+            command.current_a * self.controller.resistance_ohm - command.emf_v, command.power_w,
+            0.0 if power_limit_w == float("inf") else power_limit_w, bound)
 
     def readers_matched(self) -> bool:
         """Whether the expected readers matched once since the start (later a dead reader must not

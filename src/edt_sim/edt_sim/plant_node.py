@@ -45,7 +45,7 @@ from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import OrbitFields, orbit_problem
 from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_core.physics.sim_time import NS_PER_S
-from edt_ros.cdr_fields import command_step_and_current
+from edt_ros.cdr_fields import ElementsWriter, command_step_and_current
 from edt_ros.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
@@ -134,14 +134,11 @@ class PlantNode(Node):
         self.last_command_wall_ns = 0
         self.republished = 0
         self.publish_failed = False
-        self.elements_msg = OrbitalElements(control_period_s=self.dt_s)  # refilled every step
-        self.elements_msg.header.frame_id = "geomagnetic"
+        self.writer = ElementsWriter(frame_id="geomagnetic")  # CDR bytes: no message object per step
         self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
         config = navigation_from_parameters(p)
         self.sensor = None if config is None else NavigationSensor(config)
         """With ``nav_enabled``: the flight software sees only this sensor's measurements."""
-        self.truth_msg = OrbitalElements(control_period_s=self.dt_s)
-        self.truth_msg.header.frame_id = "geomagnetic"
         self.truth_pub = (None if self.sensor is None else
                           self.create_publisher(OrbitalElements, ELEMENTS_TRUTH_TOPIC, STEP_QOS))
         self.measured = self.measure()
@@ -172,12 +169,12 @@ class PlantNode(Node):
             if self.clock_period_ns:
                 self.next_clock_ns = self.t_ns - self.t_ns % self.clock_period_ns + self.clock_period_ns
         state, fix = self.measured
-        msg = self.fill(self.elements_msg, state, fix)
+        msg = self.pack(state, fix)
         # the steady clock of self.wall (CLOCK_MONOTONIC) without building a Time
         self.last_command_wall_ns = time.monotonic_ns()
         try:
             if self.truth_pub is not None:  # the truth first: it is recorded, nobody answers it
-                self.truth_pub.publish(self.fill(self.truth_msg, self.plant.state, False))
+                self.truth_pub.publish(self.pack(self.plant.state, False))
             self.elements_pub.publish(msg)
         except RuntimeError as err:  # rclpy's RCLError: 'cannot publish data'
             # the writer's keep-all history is full of samples a dead reader never acknowledged
@@ -196,17 +193,10 @@ class PlantNode(Node):
         state = self.sensor.measure(self.plant.t_s, self.plant.state)
         return state, self.sensor.fresh is not None
 
-    def fill(self, msg: OrbitalElements, state: np.ndarray, fix: bool) -> OrbitalElements:
-        """``msg`` refilled with the pending step's stamp, ``state`` and its elements."""
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(self.t_ns, NS_PER_S)
-        msg.step = self.step
-        (msg.a_km, msg.e, msg.inclination_rad, msg.raan_rad, msg.argp_rad,
-         msg.true_anomaly_rad) = self.plant.elements_of(state).tolist()
-        msg.position_km = state[:3]  # float64 arrays: stored as they are
-        msg.velocity_km_s = state[3:]
-        msg.current_a = self.lockstep.flown_current_a
-        msg.fix = fix
-        return msg
+    def pack(self, state: np.ndarray, fix: bool) -> bytes:
+        """The ``OrbitalElements`` of the pending step at ``state``, as CDR bytes."""
+        return self.writer.pack(self.t_ns, self.step, self.dt_s, self.plant.elements_of(state).tolist(),
+                                state, self.lockstep.flown_current_a, fix)
 
     def on_current_cdr(self, data: bytes) -> None:
         self.on_current(*command_step_and_current(data))
