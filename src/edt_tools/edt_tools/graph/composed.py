@@ -133,6 +133,8 @@ def run(argv: list[str]) -> int:
         if recorder is not None:
             recorder.create_timer(recorder.poll_period_s, recorder.poll_and_flush,
                                   clock=Clock(clock_type=ClockType.STEADY_TIME))
+        # after the executor is created: the events executor installs handlers of its own that
+        # shut the context down at once
         stop = stop_on_signals()
         spin_until(executor, stop)
         drain(nodes)
