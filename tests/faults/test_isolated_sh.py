@@ -4,8 +4,9 @@ From a namespace that has an interface besides ``lo`` (a veth pair, made in a sc
 so that the machine's own network is never touched), isolated.sh must run its command in a new
 namespace whose only interface is ``lo``, up, with the discovery range SUBNET, in the same process
 (unshare execs it, so signals reach the command). In such a namespace already, it must run the
-command there (no nested namespace). :func:`isolation_command` decides when ``edt transfer``
-re-runs itself under isolated.sh.
+command there (no nested namespace). Where ``unshare`` is refused, it must run the command where
+it is under LOCALHOST and say so in one line. :func:`isolation_command` decides when
+``edt transfer`` re-runs itself under isolated.sh.
 """
 
 import json
@@ -53,6 +54,25 @@ def test_in_a_private_namespace_already_the_namespace_is_kept() -> None:
     outer, inner = proc.stdout.splitlines()
     seen = json.loads(inner)
     assert seen["netns"] == outer and seen["range"] == "SUBNET", (outer, seen)
+
+
+def test_where_no_namespace_is_allowed_it_runs_the_command_under_localhost(tmp_path: Path) -> None:
+    """An ``unshare`` that is refused (a stand-in first on PATH, as on a machine that allows no user
+    namespaces): one line on stderr, and the command runs where it is, under LOCALHOST."""
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    (fake / "unshare").write_text("#!/bin/sh\necho 'unshare: Operation not permitted' >&2\nexit 1\n")
+    (fake / "unshare").chmod(0o755)
+    shell = (f"ip link add edt_v0 type veth peer name edt_v1 && readlink /proc/self/ns/net && "
+             f"PATH={fake}:$PATH exec bash {ISOLATED} {sys.executable} -c \"{PROBE}\"")
+    proc = subprocess.run([*SCRATCH, "--", "bash", "-c", shell], capture_output=True, text=True, timeout=60,
+                          env=dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET"))
+    assert proc.returncode == 0, proc.stderr
+    outer, inner = proc.stdout.splitlines()
+    seen = json.loads(inner)
+    assert seen["netns"] == outer and seen["range"] == "LOCALHOST", (outer, seen)
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "no private network namespace" in lines[0], proc.stderr
 
 
 def test_a_command_is_required() -> None:
