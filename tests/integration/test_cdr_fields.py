@@ -40,7 +40,7 @@ def test_step_elements(frame_id: str, step: int, period_s: float) -> None:
     msg.header.stamp.sec, msg.header.stamp.nanosec = 2**31 - 1, 999_999_999
     read = step_elements(serialize_message(msg))
     case = f"frame_id {frame_id!r}"
-    assert (read.stamp_sec, read.stamp_nanosec, read.step) == (2**31 - 1, 999_999_999, step), case
+    assert (read.t_ns, read.step) == ((2**31 - 1) * 10**9 + 999_999_999, step), case
     assert read.control_period_s == period_s, case
     np.testing.assert_array_equal(read.elements, values[:6], err_msg=case)
     np.testing.assert_array_equal(read.state, values[6:12], err_msg=case)
@@ -80,5 +80,5 @@ def test_current_writer_is_rclpys_serialisation(frame_id: str, limit_bound: str)
     msg = TetherCurrent(**fields)
     msg.header.frame_id = frame_id
     msg.header.stamp.sec, msg.header.stamp.nanosec = 2**31 - 1, 999_999_999
-    packed = CurrentWriter(frame_id).pack(2**31 - 1, 999_999_999, **fields)
+    packed = CurrentWriter(frame_id).pack((2**31 - 1) * 10**9 + 999_999_999, **fields)
     assert_rclpys_serialisation(packed, msg, f"frame_id {frame_id!r}, limit_bound {limit_bound!r}")

@@ -32,16 +32,10 @@ import time
 
 import numpy as np
 from edt_core.guidance.current_controller import Command, CurrentController
-from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.constants import DEFAULT_MASS_KG
-from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_NAMES
 from edt_ros.cdr_fields import CurrentWriter, StepElements, step_elements
-from edt_ros.environment_parameters import (
-    ENVIRONMENT_PARAMETERS,
-    circuit_from_parameters,
-    environment_from_parameters,
-)
+from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
 from edt_ros.ros_parameters import ParameterSpec, declare_parameters
 from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
@@ -77,10 +71,7 @@ class ControllerNode(Node):
         super().__init__("current_controller",
                          parameter_overrides=[Parameter("use_sim_time", value=True)])
         p = declare_parameters(self, PARAMETERS)
-        resistance_ohm, power_limit_w = circuit_from_parameters(p, p["tether_length_km"])
-        model = PlantModel.build(environment_from_parameters(p), p["mass_kg"], p["tether_length_km"],
-                                 p["current_limit_a"], resistance_ohm, power_limit_w)
-        self.controller = CurrentController(model, p["current_limit_a"])
+        self.controller = CurrentController(model_from_parameters(p), p["current_limit_a"])
         self.pending: StepElements | None = None
         """The step waiting for its command, read once from the elements' CDR bytes."""
         self.pending_since_ns = 0
@@ -129,8 +120,7 @@ class ControllerNode(Node):
         ``coast`` (the watchdog's paced call); otherwise keep it pending."""
         if self.controller.law is None or not self.readers_matched():
             return
-        t_ns = msg.stamp_sec * NS_PER_S + msg.stamp_nanosec
-        command = self.controller.answer(t_ns, msg.state, msg.elements, msg.control_period_s, coast)
+        command = self.controller.answer(msg.t_ns, msg.state, msg.elements, msg.control_period_s, coast)
         if command is None:
             return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
         out = self.pack(msg, command)
@@ -148,11 +138,11 @@ class ControllerNode(Node):
         law_index = self.controller.law.index
         bound = BOUND_NAMES[command.bound]
         if not command.law_active:
-            return self.writer.pack(msg.stamp_sec, msg.stamp_nanosec, msg.step, 0.0, 0.0, False, False,
-                                    law_index, 0.0, 0.0, 0.0, 0.0, bound)
+            return self.writer.pack(msg.t_ns, msg.step, 0.0, 0.0, False, False, law_index, 0.0, 0.0, 0.0,
+                                    0.0, bound)
         power_limit_w = self.controller.power_limit_w
         return self.writer.pack(
-            msg.stamp_sec, msg.stamp_nanosec, msg.step, command.current_a, command.unclipped_current_a,
+            msg.t_ns, msg.step, command.current_a, command.unclipped_current_a,
             command.saturated, True, law_index, command.emf_v,
             command.current_a * self.controller.resistance_ohm - command.emf_v, command.power_w,
             0.0 if power_limit_w == float("inf") else power_limit_w, bound)

@@ -19,7 +19,7 @@ from edt_core.physics.sim_time import NS_PER_S
 from rclpy.serialization import deserialize_message
 
 from edt_msgs.msg import OrbitalElements, TetherCurrent
-from edt_ros.message_conversions import elements_vector, state_vector
+from edt_ros.message_conversions import elements_vector, stamp_ns, state_vector
 
 CDR_LE = b"\x00\x01"
 """Encapsulation of little-endian plain CDR (what the fast path reads)."""
@@ -54,8 +54,7 @@ def command_step_and_current(data: bytes) -> tuple[int, float]:
 class StepElements:
     """What the current controller reads of an ``OrbitalElements``: the step it answers."""
 
-    stamp_sec: int
-    stamp_nanosec: int
+    t_ns: int  # the header stamp [ns of sim time]
     step: int
     control_period_s: float  # [s]
     elements: np.ndarray  # [a_km, e, i, Omega, omega, nu] (rad)
@@ -66,11 +65,12 @@ def step_elements(data: bytes) -> StepElements:
     """The :class:`StepElements` of an ``OrbitalElements`` in CDR bytes."""
     if data[:2] != CDR_LE:
         msg = deserialize_message(data, OrbitalElements)
-        return StepElements(msg.header.stamp.sec, msg.header.stamp.nanosec, msg.step,
-                            msg.control_period_s, elements_vector(msg), state_vector(msg))
+        return StepElements(stamp_ns(msg.header.stamp), msg.step, msg.control_period_s,
+                            elements_vector(msg), state_vector(msg))
     sec, nanosec = _STAMP.unpack_from(data, 4)
     values = _ELEMENTS_BODY.unpack_from(data, after_header(data))
-    return StepElements(sec, nanosec, values[0], values[1], np.array(values[2:8]), np.array(values[8:14]))
+    return StepElements(sec * NS_PER_S + nanosec, values[0], values[1], np.array(values[2:8]),
+                        np.array(values[8:14]))
 
 
 def _header_tail(frame_id: str) -> bytes:
@@ -101,10 +101,10 @@ class CurrentWriter:
     def __init__(self, frame_id: str = "") -> None:
         self._tail = _header_tail(frame_id)
 
-    def pack(self, sec: int, nanosec: int, step: int, current_a: float, unclipped_current_a: float,
+    def pack(self, t_ns: int, step: int, current_a: float, unclipped_current_a: float,
              saturated: bool, law_active: bool, segment_index: int, emf_v: float, supply_voltage_v: float,
              power_w: float, power_limit_w: float, limit_bound: str) -> bytes:
         bound = limit_bound.encode() + b"\0"
-        return b"".join((_ENCAPSULATION, _STAMP.pack(sec, nanosec), self._tail, _CURRENT_BODY.pack(
+        return b"".join((_ENCAPSULATION, _STAMP.pack(*divmod(t_ns, NS_PER_S)), self._tail, _CURRENT_BODY.pack(
             step, current_a, unclipped_current_a, saturated, law_active, segment_index, emf_v,
             supply_voltage_v, power_w, power_limit_w, len(bound)), bound))

@@ -7,6 +7,7 @@ limit. ``tether_resistance_ohm`` < 0 means "from the length" (1.5 mm^2 of alumin
 
 import math
 
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.environment import (
     DEFAULT_EPOCH_UTC,
     GRAVITY_NAMES,
@@ -55,3 +56,11 @@ def circuit_from_parameters(p: dict, tether_length_km: float) -> tuple[float, fl
         resistance = default_tether_resistance_ohm(tether_length_km)
     power = p["power_limit_w"]
     return float(resistance), (math.inf if power <= 0.0 else float(power))
+
+
+def model_from_parameters(p: dict) -> PlantModel:
+    """The vehicle model of a node's declared parameters (environment, circuit, mass, tether
+    length, current limit): the controller's onboard model, or the truth of a run's plant."""
+    resistance_ohm, power_limit_w = circuit_from_parameters(p, p["tether_length_km"])
+    return PlantModel.build(environment_from_parameters(p), p["mass_kg"], p["tether_length_km"],
+                            p["current_limit_a"], resistance_ohm, power_limit_w)

@@ -24,14 +24,14 @@ def truth_model(scenario: Scenario) -> PlantModel:
                             veh.resistance_ohm, veh.power_limit_w)
 
 
-def error_kind(scenario: Scenario) -> str:
-    return MEAN if scenario.environment.gravity == "j2" else OSCULATING
+def j2_truth(scenario: Scenario) -> bool:
+    """Whether the truth's gravity has J2 (then the errors are mean ones, the target moves)."""
+    return scenario.environment.gravity == "j2"
 
 
 def target_at_end(scenario: Scenario, t_s: float, model: PlantModel | None = None) -> np.ndarray:
     """The target [a, e, i, Omega, omega] at ``t_s`` (moved with its J2 drift on a J2 truth)."""
-    target = MovingTarget(np.asarray(scenario.target.elements, dtype=float),
-                          drift=scenario.environment.gravity == "j2")
+    target = MovingTarget(np.asarray(scenario.target.elements, dtype=float), drift=j2_truth(scenario))
     return target.at(t_s, model or truth_model(scenario))
 
 
@@ -46,7 +46,7 @@ def final_errors(scenario: Scenario, elements: np.ndarray, state: np.ndarray,
                  t_s: float) -> tuple[str, np.ndarray]:
     """(``error_kind``, final - target [a, e, i, Omega, omega], angles in (-pi, pi]) of the truth's
     final osculating ``elements`` and inertial ``state`` at ``t_s``."""
-    return errors_on(truth_model(scenario), scenario.environment.gravity == "j2",
+    return errors_on(truth_model(scenario), j2_truth(scenario),
                      np.asarray(scenario.target.elements, dtype=float), 0.0, elements, state, t_s)
 
 

@@ -30,7 +30,7 @@ from edt_core.physics.sim_time import NS_PER_S
 
 from edt_tools.flight import result_format, truth_errors
 from edt_tools.graph import goals, ros_domains
-from edt_tools.graph.dds_network import with_discovery_range
+from edt_tools.graph.dds_network import DISCOVERY_RANGE_ENV, discovery_range, with_discovery_range
 from edt_tools.graph.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
 from edt_tools.graph.processes import Graph, describe_exit, last_error_line, with_fast_dds_profile
 from edt_tools.graph.progress import Progress
@@ -154,7 +154,7 @@ def fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: P
     A SIGINT, SIGTERM or SIGHUP stops the nodes in order, prints one line that says so and where
     the bag is, and raises SystemExit(128 + the signal's number).
     """
-    os.environ.update(with_discovery_range(dict(os.environ)))
+    os.environ[DISCOVERY_RANGE_ENV] = discovery_range()
     # this process's participants too: the look for another graph is quicker with its announcements
     os.environ.update(with_fast_dds_profile(dict(os.environ)))
     try:

@@ -28,11 +28,7 @@ import numpy as np
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.segments import Target, element_errors
 from edt_core.physics.constants import MU_EARTH_KM3_S2
-from edt_ros.environment_parameters import (
-    ENVIRONMENT_PARAMETERS,
-    circuit_from_parameters,
-    environment_from_parameters,
-)
+from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
 
 from edt_tools.bag_io.reader import BagContents, BagError, read_bag
 from edt_tools.bag_io.recovery import bag_is_complete, scan_mcap
@@ -135,11 +131,7 @@ def truth_of(node_parameters: dict[str, dict]) -> tuple[PlantModel, bool] | None
     p = node_parameters.get("plant")
     if not p or any(spec.name not in p for spec in ENVIRONMENT_PARAMETERS):
         return None
-    environment = environment_from_parameters(p)
-    resistance_ohm, power_limit_w = circuit_from_parameters(p, p["tether_length_km"])
-    model = PlantModel.build(environment, p["mass_kg"], p["tether_length_km"], p["current_limit_a"],
-                             resistance_ohm, power_limit_w)
-    return model, environment.gravity == "j2"
+    return model_from_parameters(p), p["env_gravity"] == "j2"
 
 
 def summarize(bag: BagContents, bag_path: str, title: str = "",
