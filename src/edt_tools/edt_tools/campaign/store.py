@@ -7,12 +7,12 @@ the same folder is refused), ``parts/run_<K>.parquet``, ``runs.parquet`` (the me
 
 import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import pyarrow as pa
 import pyarrow.parquet as pq
+
+from edt_tools.atomic_file import atomic_write, write_text_atomic
 
 MANIFEST = "campaign.json"
 PARTS = "parts"
@@ -21,17 +21,6 @@ RUNS = "runs.parquet"
 
 class StoreError(ValueError):
     """An output folder that holds another campaign; the message names ``--out``."""
-
-
-def _atomic_write(path: Path, write) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def identity(data: dict, seed: int, control_period_s: float | None) -> dict:
@@ -62,7 +51,7 @@ def open_store(out: Path, ident: dict) -> None:
     if not (out / MANIFEST).exists():
         out.mkdir(parents=True, exist_ok=True)
         manifest = out / MANIFEST
-        _atomic_write(manifest, lambda tmp: Path(tmp).write_text(json.dumps(ident, indent=1)))
+        write_text_atomic(manifest, json.dumps(ident, indent=1))
     (out / PARTS).mkdir(exist_ok=True)
 
 
@@ -80,12 +69,12 @@ def finished_runs(out: Path) -> set[int]:
 def write_part(out: Path, row: dict) -> None:
     """Run ``row['run']``'s row as its own Parquet file, atomically."""
     table = pa.Table.from_pylist([row])
-    _atomic_write(part_path(out, row["run"]), lambda tmp: pq.write_table(table, tmp))
+    atomic_write(part_path(out, row["run"]), lambda tmp: pq.write_table(table, tmp))
 
 
 def merge(out: Path, runs: int) -> pa.Table:
     """The rows of runs 0 .. runs-1, ordered by run, written to ``runs.parquet`` (atomically)."""
     tables = [pq.read_table(part_path(out, k)) for k in range(runs) if part_path(out, k).exists()]
     table = pa.concat_tables(tables, promote_options="default") if tables else pa.table({})
-    _atomic_write(out / RUNS, lambda tmp: pq.write_table(table, tmp))
+    atomic_write(out / RUNS, lambda tmp: pq.write_table(table, tmp))
     return table

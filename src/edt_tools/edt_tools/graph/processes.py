@@ -30,6 +30,8 @@ from pathlib import Path
 
 from ament_index_python.packages import PackageNotFoundError, get_package_prefix, get_package_share_directory
 
+from edt_tools.atomic_file import write_text_atomic
+
 NODES: dict[str, tuple[str, str]] = {
     "plant": ("edt_sim", "plant"),
     "guidance": ("edt_guidance", "guidance"),
@@ -177,7 +179,7 @@ class Graph:
             proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                     env=self.env, start_new_session=True,
                                     preexec_fn=die_with_parent(os.getpid()))
-        (self.log_dir / f"{name}.pid").write_text(f"{proc.pid}\n")
+        write_text_atomic(self.log_dir / f"{name}.pid", f"{proc.pid}\n")
         node = NodeProcess(name, proc, log_path, cmd, starts)
         self.nodes[name] = node
         return node
