@@ -7,7 +7,12 @@ alone (a LocalCluster whose workers have each flown one warm-up run first, so th
 JIT-cache load of a worker process are not counted). The machine's load average is printed with
 each measurement: other users' jobs take cores from the workers.
 
-Run: ``python benchmarks/bench_campaign.py [--runs N] [--shipped-runs M] [--output FILE|-]``.
+The TOF goal is judged per run (``--reference-runs R``): each of the first R runs' TOF over that
+of the same dispersed truth flown without errors (the flight software on that truth, seeing the true
+state), since a tether 5 % shorter takes about 5 % longer whatever the guidance knows.
+
+Run: ``python benchmarks/bench_campaign.py [--runs N] [--shipped-runs M] [--reference-runs R]
+[--only NAME ...] [--skip-speedup] [--output FILE|-]``.
 """
 
 import argparse
@@ -20,13 +25,16 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import yaml
 from dask.distributed import Client, LocalCluster, wait
 from edt_tools.campaign.run import run_row
-from edt_tools.inputs.scenario import load_scenario_data
+from edt_tools.inputs.dispersions import dispersed_data
+from edt_tools.inputs.scenario import load_scenario_data, scenario_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEEDUP_CASE = "orbit_raising_realistic_campaign"
+CONTROL_PERIOD_S = 10.0
 SHIPPED = ("orbit_raising_realistic_campaign", "inclination_change_realistic_campaign",
            "landsat_realistic_campaign", "landsat_realistic_5kw_campaign")
 
@@ -92,20 +100,65 @@ def measure_speedup(runs: int, change_km: float | None, lines: list[str]) -> Non
               f"{walls[('campaign', 1)] / walls[('campaign', 2)]:.2f}x (goal >= 1.8x).", ""]
 
 
-def measure_shipped(runs: int, lines: list[str]) -> None:
-    lines += ["## Shipped campaigns", "", f"{runs} runs each, 2 workers, continuous current.", "",
-              "| scenario | succeeded | success rate | CI95 | TOF p50 h | TOF max h | runs/s | load avg |",
-              "|---|---|---|---|---|---|---|---|"]
-    for name in SHIPPED:
+def without_errors(data: dict) -> dict:
+    """The scenario mapping flown without errors: the flight software's model is the truth (no
+    ``onboard:``) and it sees the true state (no ``navigation:``); no dispersion."""
+    return {key: value for key, value in data.items() if key not in ("onboard", "navigation", "dispersions")}
+
+
+def flown_tof_h(data: dict, name: str, control_period_s: float) -> float:
+    from edt_tools.flight.engine import fly
+
+    return fly(scenario_from_dict(data, name), control_period_s=control_period_s).flight_time_s / 3600.0
+
+
+def tof_ratios(name: str, runs: int, control_period_s: float) -> tuple[list[float], float]:
+    """(TOF of runs 0..runs-1 over that of the same dispersed truth flown without errors; the
+    nominal scenario's TOF without errors [h])."""
+    data, _ = load_scenario_data(name=name)
+    nominal = scenario_from_dict(data, name)
+    free_data = [without_errors(dispersed_data(data, nominal, nominal.dispersions, 1, k)[0])
+                 for k in range(runs)]
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    with cluster, Client(cluster) as client:
+        rows = [client.submit(run_row, data, name, 1, k, control_period_s, pure=False) for k in range(runs)]
+        free = [client.submit(flown_tof_h, d, name, control_period_s, pure=False) for d in free_data]
+        nominal_tof = client.submit(flown_tof_h, without_errors(data), name, control_period_s, pure=False)
+        flown = zip(client.gather(rows), client.gather(free), strict=True)
+        return [row["tof_h"] / tof for row, tof in flown], nominal_tof.result()
+
+
+def measure_shipped(runs: int, reference_runs: int, names: tuple[str, ...], lines: list[str]) -> None:
+    lines += ["## Shipped campaigns", "", f"{runs} runs each, 2 workers, seed 1, the sampled controller at "
+              f"{CONTROL_PERIOD_S:g} s (what a campaign with navigation flies).", "",
+              "| scenario | succeeded | success rate | CI95 | TOF p50 h | TOF p99 h | TOF max h | runs/s | "
+              "load avg |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for name in names if runs > 0 else ():
         out = campaign_json(["--scenario", name, "--runs", str(runs), "--workers", "2"])
         lo, hi = out["success_ci95"]
-        lines.append(f"| {name} | {out['succeeded']}/{out['runs']} | {100 * out['success_rate']:.0f} % | "
-                     f"{100 * lo:.0f}-{100 * hi:.0f} % | {out['tof_h']['p50']:.1f} | "
-                     f"{out['tof_h']['max']:.1f} | "
-                     f"{out['runs_per_s']:.4f} | {load_average()} |")
+        lines.append(f"| {name} | {out['succeeded']}/{out['runs']} | {100 * out['success_rate']:.1f} % | "
+                     f"{100 * lo:.1f}-{100 * hi:.1f} % | {out['tof_h']['p50']:.1f} | "
+                     f"{out['tof_h']['p99']:.1f} | {out['tof_h']['max']:.1f} | {out['runs_per_s']:.4f} | "
+                     f"{load_average()} |")
         for element, entry in out["error_true"].items():
             lines.append(f"|   {element} p50 / p99 / max | {entry['p50']:.3g} / {entry['p99']:.3g} / "
-                         f"{entry['max_abs']:.3g} | | | | | | |")
+                         f"{entry['max_abs']:.3g} | | | | | | | |")
+    lines.append("")
+    if reference_runs <= 0:
+        return
+    lines += ["### TOF against the same run flown without errors", "",
+              f"Runs 0-{reference_runs - 1}: each run's TOF over that of its own dispersed truth flown with "
+              "the flight software on that truth and seeing the true state; and the nominal scenario's TOF "
+              "(no dispersion, no error).", "",
+              "| scenario | ratio p50 | ratio p99 | ratio max | nominal TOF h | load avg |",
+              "|---|---|---|---|---|---|"]
+    for name in names:
+        ratios, nominal_tof = tof_ratios(name, reference_runs, CONTROL_PERIOD_S)
+        p50, p99 = np.percentile(ratios, [50, 99])
+        lines.append(f"| {name} | {p50:.4f} | {p99:.4f} | {max(ratios):.4f} | {nominal_tof:.1f} | "
+                     f"{load_average()} |")
     lines.append("")
 
 
@@ -114,12 +167,18 @@ def main() -> int:
     parser.add_argument("--runs", type=int, default=16, help="runs of the speed-up measurement")
     parser.add_argument("--cut-km", type=float, help="cut the speed-up case to this raise in 1 segment")
     parser.add_argument("--shipped-runs", type=int, default=0, help="runs of each shipped campaign (0: skip)")
+    parser.add_argument("--reference-runs", type=int, default=0,
+                        help="runs of each shipped campaign also flown without errors, for the TOF ratio")
+    parser.add_argument("--only", nargs="*", choices=SHIPPED,
+                        help="shipped campaigns to measure (default: all)")
+    parser.add_argument("--skip-speedup", action="store_true", help="measure only the shipped campaigns")
     parser.add_argument("--output", default="-", help="markdown file, - for stdout")
     args = parser.parse_args()
     lines = ["# Campaign benchmark", "", f"{os.cpu_count()} cores; load average before: {load_average()}", ""]
-    measure_speedup(args.runs, args.cut_km, lines)
-    if args.shipped_runs > 0:
-        measure_shipped(args.shipped_runs, lines)
+    if not args.skip_speedup:
+        measure_speedup(args.runs, args.cut_km, lines)
+    if args.shipped_runs > 0 or args.reference_runs > 0:
+        measure_shipped(args.shipped_runs, args.reference_runs, args.only or SHIPPED, lines)
     text = "\n".join(lines)
     if args.output == "-":
         print(text)

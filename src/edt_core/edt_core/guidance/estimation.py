@@ -26,6 +26,7 @@ import numpy as np
 from edt_core.guidance.aware_drift import draconic_period_s, measured_offsets
 from edt_core.guidance.mean_perigee_law import AwarePlan, law_vector
 from edt_core.guidance.onboard_model import PlantModel
+from edt_core.guidance.orbit_fit import fitted_state
 from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian, wrap_2pi
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
 from edt_core.physics.navigation import Fix
@@ -98,11 +99,11 @@ def estimated_state(latest: np.ndarray, estimate: np.ndarray, mu: float,
 
 def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: PlantModel,
                    previous: AwarePlan | None) -> np.ndarray:
-    """The state the planner is given at a segment start at ``t_s``: ``latest`` (the measured state
-    now) carrying the mean elements fitted (:func:`window_mean`) to the fixes of the last
-    revolution (after a coast: of the whole coast), with the J2 drift removed and, if the
-    ``previous`` plan flew a law, its secular change fitted. Too few fixes (the first segment):
-    ``latest`` as it is."""
+    """The state the planner is given at a segment start at ``t_s``. After a coast: the coast's
+    orbit fitted to all its fixes (``orbit_fit.fitted_state``). After a law: ``latest`` (the
+    measured state now) carrying the mean elements fitted (:func:`window_mean`) to the fixes of the
+    last revolution, with the J2 drift removed and the law's secular change fitted. Too few fixes
+    (the first segment): ``latest`` as it is."""
     mu = float(model.params[0])
     osc = cartesian_to_elements(np.asarray(latest[:3], dtype=float), np.asarray(latest[3:], dtype=float), mu)
     period_s = draconic_period_s(osc, model)
@@ -111,6 +112,8 @@ def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: 
     window = [f for f in fixes if t_s - window_s - 1e-9 <= f.t_s <= t_s + 1e-9]
     if len(window) < 2 * HARMONICS + 2:
         return np.array(latest, dtype=float)
+    if previous is not None and previous.kind == "coast":  # one trajectory: fit it, not each fix
+        return fitted_state(window, t_s, model.params, model.env)
     flown = previous is not None and previous.kind in ("main", "trim")
     if flown:  # the fit under a law is the mean under it (its short-period response included)
         def mean_of(state: np.ndarray) -> np.ndarray:

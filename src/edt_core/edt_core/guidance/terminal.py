@@ -6,7 +6,7 @@ the scheme's trims, the guidance coasts (current off) for ``coast_revolutions`` 
 fits the mean elements to the fixes (``estimation``), compares the estimate with the target and,
 while the estimated error is outside the goal in any targeted element, plans one more shot trim
 from the estimated state, then coasts and judges again: the model error of one trim is corrected
-by the next. At most ``max_trims`` such trims are flown; the count and whether the estimate
+by the next. The estimate must be within ``acceptance`` of each goal, a margin for its own error. At most ``max_trims`` such trims are flown; the count and whether the estimate
 reached the goal are kept (``terminal_trims``, ``converged``).
 """
 
@@ -36,11 +36,15 @@ class TerminalOptions:
 
     max_trims: int = 6
     """Cap on the trims of the terminal phase [-]."""
-    coast_revolutions: int = 3
-    """Revolutions coasted (current off) to estimate before each judgement: the noise of the
-    estimate falls as 1/sqrt of the fixes (GPS-grade on Landsat, e = 1e-3: 0.03 deg of omega over
-    three revolutions) [-]."""
+    coast_revolutions: int = 1
+    """Revolutions coasted (current off) to estimate before each judgement: the coast's orbit is
+    fitted to all its fixes (``orbit_fit``); GPS-grade over one revolution of Landsat that is
+    3e-4 km of a and 0.002 deg of omega at e = 1e-3 [-]."""
     goals: tuple[float, ...] = GOALS
+    acceptance: float = 0.8
+    """The fraction of each goal the estimate must be within to end the phase: the margin covers
+    the estimate's own error (over one revolution about 1/30 of the goal in a, where it is largest),
+    so that the truth is within the goal too [-]."""
     open_loop_trims: bool = True
     """Fly the scheme's own trims (``AwareOptions.trims``, planned under the main law's estimate)
     before the terminal phase; False: the terminal phase's trims, planned after a coast, replace them
@@ -89,7 +93,8 @@ class TerminalSchedule(AwareSchedule):
                                             self.target.at(t_s, model))
         self.history.append(self.estimated_errors)
         kept = [k for k in range(5) if not any(FREE_ROW[f] == k for f in self.options.free)]
-        self.converged = bool(all(abs(self.estimated_errors[k]) <= self.terminal.goals[k] for k in kept))
+        limit = self.terminal.acceptance
+        self.converged = bool(all(abs(self.estimated_errors[k]) <= limit * self.terminal.goals[k] for k in kept))
         if self.converged or self.terminal_trims >= self.terminal.max_trims:
             self.finished = True
             return None
@@ -103,7 +108,7 @@ class TerminalSchedule(AwareSchedule):
         """The target the trim aims at: moved back by the vehicle's drift relative to the target's
         over the coast that follows (the target drifts at its first-order J2 rates, the vehicle
         also at the measured offsets: about 1e-3 deg/day of Omega on Landsat, 2e-4 deg over a
-        three-revolution coast), so that the two meet at the coast's end, where it is judged."""
+        coast of three revolutions), so that the two meet at the coast's end, where it is judged."""
         measured = measured_offsets(state, t_s, self.model)
         coast_s = self._coast(state, t_s).duration_s
         shift = np.zeros(5)
