@@ -23,10 +23,11 @@ MU = 398600.4418
 J2 = 1.08262668e-3
 R_E = 6378.137
 SIGMA = np.array([10.0e-3] * 3 + [0.05e-3] * 3)  # GPS grade [km, km/s]
+DEG = math.radians
 ORBITS = {  # [a km, e, i, Omega, omega, nu] rad
-    "landsat-like, e 1e-3, polar": np.array([7081.0, 0.0009, math.radians(98.1), 1.4, math.radians(34.0), 0.3]),
-    "orbit raising, e 0.02, 30 deg": np.array([6878.0, 0.02, math.radians(30.0), 0.0, math.radians(30.0), 2.0]),
-    "circular, equatorial-ish": np.array([7000.0, 1.0e-5, math.radians(0.5), 0.2, 0.0, 0.0]),
+    "landsat-like, e 1e-3, polar": np.array([7081.0, 0.0009, DEG(98.1), 1.4, DEG(34.0), 0.3]),
+    "orbit raising, e 0.02, 30 deg": np.array([6878.0, 0.02, DEG(30.0), 0.0, DEG(30.0), 2.0]),
+    "circular, equatorial-ish": np.array([7000.0, 1.0e-5, DEG(0.5), 0.2, 0.0, 0.0]),
 }
 
 

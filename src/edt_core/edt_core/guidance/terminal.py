@@ -6,8 +6,9 @@ the scheme's trims, the guidance coasts (current off) for ``coast_revolutions`` 
 fits the mean elements to the fixes (``estimation``), compares the estimate with the target and,
 while the estimated error is outside the goal in any targeted element, plans one more shot trim
 from the estimated state, then coasts and judges again: the model error of one trim is corrected
-by the next. The estimate must be within ``acceptance`` of each goal, a margin for its own error. At most ``max_trims`` such trims are flown; the count and whether the estimate
-reached the goal are kept (``terminal_trims``, ``converged``).
+by the next. The estimate must be within ``acceptance`` of each goal, a margin for its own error.
+At most ``max_trims`` such trims are flown; the count and whether the estimate reached the goal
+are kept (``terminal_trims``, ``converged``).
 """
 
 import dataclasses
@@ -93,8 +94,8 @@ class TerminalSchedule(AwareSchedule):
                                             self.target.at(t_s, model))
         self.history.append(self.estimated_errors)
         kept = [k for k in range(5) if not any(FREE_ROW[f] == k for f in self.options.free)]
-        limit = self.terminal.acceptance
-        self.converged = bool(all(abs(self.estimated_errors[k]) <= limit * self.terminal.goals[k] for k in kept))
+        limits = self.terminal.acceptance * np.asarray(self.terminal.goals)
+        self.converged = bool(all(abs(self.estimated_errors[k]) <= limits[k] for k in kept))
         if self.converged or self.terminal_trims >= self.terminal.max_trims:
             self.finished = True
             return None
