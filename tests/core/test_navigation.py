@@ -115,8 +115,11 @@ def test_estimate_sigma_falls_as_one_over_sqrt_n() -> None:
 
 @pytest.fixture(scope="module")
 def flights():
+    """The short raise without the scheme's open-loop trims (which on this case land it alone), so
+    that the terminal phase's own trims do the landing; capped at 6 and at 0 trims."""
     scenario = scenario_from_dict(copy.deepcopy(SHORT))
-    return {cap: fly(scenario, 1, 10.0, terminal=TerminalOptions(max_trims=cap)) for cap in (6, 0)}
+    return {cap: fly(scenario, 1, 10.0, terminal=TerminalOptions(max_trims=cap, open_loop_trims=False))
+            for cap in (6, 0)}
 
 
 def test_terminal_phase_lands_within_the_goals_on_the_truth(flights) -> None:

@@ -1,5 +1,6 @@
 """Onboard estimation of the mean elements from noisy navigation fixes (a batch fit over a
-revolution).
+revolution). After a coast the coast's orbit itself is fitted to its fixes (``orbit_fit``, far
+sharper); this module's per-fix average serves after a law, when the orbit is not the model's alone.
 
 One fix gives mean elements with the full navigation noise (GPS-grade 0.05 m/s is ~0.1 km of a).
 The mean elements are the osculating ones averaged over a draconic revolution
