@@ -36,7 +36,7 @@ from edt_core.guidance.mean_perigee_law import AwarePlan, law_vector, with_perig
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.planner import GuidanceRequestError
 from edt_core.guidance.precise import quantize_s
-from edt_core.guidance.trim_shooting import shoot_trim, within_limits
+from edt_core.guidance.trim_shooting import shoot_trim, shot_within_gain, within_limits
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
 from edt_core.physics.sim_time import NS_PER_S
 
@@ -96,6 +96,8 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
                                  model)
             averaged = averaged or plan
             x_a = shoot_trim(state, t_s, plan, fixed.keep, target, model, options)
+            if not shot_within_gain(x_a, plan.x_a, model, options):
+                return plan
             if np.all(np.isfinite(x_a)) and within_limits(x_a, plan, t_s, model, options):
                 return dataclasses.replace(plan, x_a=x_a)
             if revs > 4 * options.trim_revolutions + averaged.revolutions:

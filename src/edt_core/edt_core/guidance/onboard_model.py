@@ -61,6 +61,12 @@ class AwareOptions:
     shooting_iterations: int = 3
     """Chord-Newton steps of a trim's shooting (``trim_shooting.shoot_trim``); 0: the averaged law as
     it is."""
+    shot_gain_cap: float = math.inf
+    """A shot trim law whose largest term exceeds this times the averaged law's largest term (plus
+    1 % of the current limit) is not flown; the averaged law is. For a small correction the
+    shooting can answer with a law many times the averaged one that lands exactly on the model,
+    whose error then scales with that current (measured on Landsat: a 0.03 A correction shot to
+    0.7 A took omega from 0.026 to 0.34 deg). The terminal phase sets it; inf: never [-]."""
     whole_days: bool = False
     """With a rotating field, main segments also last whole days (of the Earth's rotation relative
     to the orbit plane, 2 pi / (omega_E - dOmega/dt)): the field's longitude structure makes the

@@ -51,6 +51,9 @@ class TerminalOptions:
     without it): a trim's model error is judged after the coast and corrected by the next one, so a
     short trim costs less time (measured on orbit_raising_realistic_campaign runs 0-14: 2-5 h less
     TOF, the same convergence) [-]."""
+    shot_gain_cap: float = 3.0
+    """``AwareOptions.shot_gain_cap`` in a flight with this phase: a trim whose shot law is more than
+    this times its averaged law flies the averaged one, whose error the next trim corrects [-]."""
     open_loop_trims: bool = True
     """Fly the scheme's own trims (``AwareOptions.trims``, planned under the main law's estimate)
     before the terminal phase; False: the terminal phase's trims, planned after a coast, replace them
@@ -71,7 +74,8 @@ class TerminalSchedule(AwareSchedule):
                  options: AwareOptions, control_period_s: float | None = None,
                  terminal: TerminalOptions | None = None) -> None:
         terminal = terminal or TerminalOptions()
-        options = dataclasses.replace(options, trim_revolutions=terminal.trim_revolutions)
+        options = dataclasses.replace(options, trim_revolutions=terminal.trim_revolutions,
+                                      shot_gain_cap=terminal.shot_gain_cap)
         if not terminal.open_loop_trims:
             options = dataclasses.replace(options, trims=0)
         super().__init__(target, segments, model, options, control_period_s)

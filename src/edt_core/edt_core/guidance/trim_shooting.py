@@ -87,6 +87,18 @@ def shoot_trim(state: np.ndarray, t_s: float, plan: AwarePlan, keep: tuple[int, 
     return x
 
 
+def shot_within_gain(x_shot: np.ndarray, x_averaged: np.ndarray, model: PlantModel,
+                     options: AwareOptions) -> bool:
+    """False if the shot law's largest term exceeds ``options.shot_gain_cap`` times the averaged
+    law's largest term plus 1 % of the current limit (``AwareOptions.shot_gain_cap``); True for a
+    law that is not finite, which the limits' check refuses."""
+    shot = float(np.max(np.abs(x_shot)))
+    if not math.isfinite(shot) or math.isinf(options.shot_gain_cap):
+        return True
+    averaged = float(np.max(np.abs(x_averaged)))
+    return shot <= options.shot_gain_cap * averaged + 0.01 * model.current_limit_a
+
+
 def within_limits(x_a: np.ndarray, plan: AwarePlan, t_s: float, model: PlantModel,
                   options: AwareOptions) -> bool:
     """True if the law X keeps both limits on the enumeration grid of ``aware_law.scaled_tof_s``."""

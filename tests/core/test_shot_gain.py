@@ -1,0 +1,81 @@
+"""The terminal phase's cap on a shot trim's gain (``AwareOptions.shot_gain_cap``).
+
+A shot trim law more than the cap times its averaged law (plus 1 % of the limit) is not flown; the
+averaged law is. Truths used here, outside the code under test: the rule's arithmetic, and the
+averaged law itself, which the same trim planned without shooting (``shooting_iterations=0``) is.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from edt_core.guidance.aware_schedule import plan_aware
+from edt_core.guidance.onboard_model import AwareOptions, MovingTarget
+from edt_core.guidance.terminal import TerminalOptions, TerminalSchedule
+from edt_core.guidance.trim_shooting import shot_within_gain
+from edt_core.physics.elements import elements_to_cartesian
+from edt_tools.flight.engine import onboard_model
+from edt_tools.inputs.scenario import scenario_from_dict
+from numpy.testing import assert_array_equal
+
+CASE = {  # a 0.3 km raise on the realistic plant, the flight software on IGRF degree 3
+    "name": "shot_gain_case",
+    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
+    "initial": {"a_km": 6878.0, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
+    "change": {"a_km": 0.3},
+    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
+                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
+    "onboard": {"field": "igrf", "igrf_degree": 3},
+    "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
+}
+LIMIT_A = 5.0
+
+
+class _Model:
+    current_limit_a = LIMIT_A
+
+
+@pytest.mark.parametrize("shot,averaged,cap,expected", [
+    pytest.param([0.9, -0.2], [0.3, 0.1], 3.0, True, id="at 3x"),
+    pytest.param([0.9 + 0.049, 0.0], [0.3, 0.1], 3.0, True, id="within 1 % of the limit over 3x"),
+    pytest.param([0.9 + 0.051, 0.0], [0.3, 0.1], 3.0, False, id="beyond 3x plus 1 % of the limit"),
+    pytest.param([0.0, -2.0], [0.3, 0.1], 3.0, False, id="a negative term counts by its size"),
+    pytest.param([0.04, 0.0], [0.0, 0.0], 3.0, True, id="a zero averaged law: 1 % of the limit"),
+    pytest.param([50.0, 0.0], [0.3, 0.1], math.inf, True, id="no cap"),
+    pytest.param([math.nan, 0.0], [0.3, 0.1], 3.0, True, id="not finite: left to the limits' check"),
+])
+def test_the_gain_rule(shot, averaged, cap, expected) -> None:
+    options = AwareOptions(shot_gain_cap=cap)
+    assert shot_within_gain(np.array(shot), np.array(averaged), _Model(), options) is expected
+
+
+@pytest.fixture(scope="module")
+def trim_inputs():
+    scenario = scenario_from_dict(CASE, "shot_gain_case")
+    model = onboard_model(scenario)
+    r, v = elements_to_cartesian(np.asarray(scenario.initial, dtype=float), float(model.params[0]))
+    target = MovingTarget(np.asarray(scenario.target.elements, dtype=float))
+    return np.concatenate([r, v]), target, model, AwareOptions(free=("argp", "raan"))
+
+
+def _trim(trim_inputs, **changes):
+    state, target, model, options = trim_inputs
+    return plan_aware(1, 1, state, 0.0, target, model, dataclasses.replace(options, **changes), 10.0,
+                      strict=False, previous=None)
+
+
+def test_a_capped_shot_flies_the_averaged_law(trim_inputs) -> None:
+    averaged = _trim(trim_inputs, shooting_iterations=0)
+    shot = _trim(trim_inputs)
+    capped = _trim(trim_inputs, shot_gain_cap=0.0)
+    assert np.max(np.abs(shot.x_a - averaged.x_a)) > 1e-4, "the shooting changes this trim's law"
+    assert_array_equal(capped.x_a, averaged.x_a)
+    assert capped.duration_s == averaged.duration_s
+
+
+def test_the_terminal_phase_sets_the_cap(trim_inputs) -> None:
+    _, target, model, options = trim_inputs
+    schedule = TerminalSchedule(target, 1, model, options, 10.0, TerminalOptions(shot_gain_cap=2.5))
+    assert schedule.options.shot_gain_cap == 2.5
+    assert math.isinf(AwareOptions().shot_gain_cap), "the open-loop scheme never caps"
