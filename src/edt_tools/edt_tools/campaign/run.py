@@ -65,10 +65,13 @@ def run_row(data: dict, default_name: str, seed: int, run: int, control_period_s
             row.update({f"est_err_{k}": v for k, v in _errors_deg(estimated).items()})
         row["trims"] = sum(1 for law in result.laws if law.kind == "trim")
         stopped = getattr(result, "stopped", "")
-        row["converged"] = not stopped
+        # converged: the flight ended on its own and its terminal phase (if flown) believed itself
+        # within the goals; succeeded: it ended on its own and the truth is within them
+        terminal = getattr(result, "navigation", {}) or {}
+        row["converged"] = not stopped and bool(terminal.get("converged", True))
         row["error"] = stopped
         goals = scenario.dispersions.goals if scenario.dispersions is not None else GOALS
-        row["succeeded"] = bool(row["converged"] and within_goals(errors, goals, scenario.free))
+        row["succeeded"] = bool(not stopped and within_goals(errors, goals, scenario.free))
     except Exception as err:  # a failed run is a row of the campaign, never its crash
         row["error"] = printable(f"{type(err).__name__}: {err}")
     row["wall_s"] = time.perf_counter() - wall0

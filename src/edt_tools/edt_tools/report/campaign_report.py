@@ -55,7 +55,7 @@ def worst_runs(rows: dict[str, np.ndarray], goals: dict[str, float], free: tuple
     scores = []
     for index, run in enumerate(rows["run"]):
         ratios = [abs(float(rows[f"err_{n}"][index])) / goals[n] for n in names]
-        finite = all(math.isfinite(r) for r in ratios) and rows["converged"][index]
+        finite = all(math.isfinite(r) for r in ratios) and not rows["error"][index]
         score = max(ratios) if finite else math.inf
         scores.append((int(run), score))
     return sorted(scores, key=lambda s: -s[1])[:count]
