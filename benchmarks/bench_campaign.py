@@ -59,12 +59,17 @@ def engine_wall_s(data: dict, runs: int, workers: int) -> float:
                            dashboard_address=None, silence_logs=logging.ERROR)
     with cluster, Client(cluster) as client:
         names = list(client.scheduler_info()["workers"])
-        wait([client.submit(run_row, data, "bench", 99, w, None, workers=[name], pure=False)
+        wait([client.submit(run_row, data, "bench", 99, w, CONTROL_PERIOD_S, workers=[name], pure=False)
               for w, name in enumerate(names)])
         t0 = time.perf_counter()
-        futures = [client.submit(run_row, data, "bench", 1, k, None, pure=False) for k in range(runs)]
-        wait(futures)
-        return time.perf_counter() - t0
+        futures = [client.submit(run_row, data, "bench", 1, k, CONTROL_PERIOD_S, pure=False)
+                   for k in range(runs)]
+        rows = client.gather(futures)
+        wall = time.perf_counter() - t0
+    failed = [row["error"] for row in rows if row["error"]]
+    if failed:  # a failed run takes no time: it would make the figure meaningless
+        raise RuntimeError(f"speed-up runs failed: {failed[0]}")
+    return wall
 
 
 def campaign_json(argv: list[str]) -> dict:
@@ -83,7 +88,8 @@ def measure_speedup(runs: int, change_km: float | None, lines: list[str]) -> Non
         config.write_text(yaml.safe_dump(data))
         lines += ["## Speed-up, 1 -> 2 workers", "",
                   f"{SPEEDUP_CASE}" + ("" if change_km is None else f" cut to a {change_km:g} km raise in "
-                                        "1 segment") + f", {runs} runs, continuous current.", "",
+                                        "1 segment")
+                  + f", {runs} runs, the sampled controller at {CONTROL_PERIOD_S:g} s.", "",
                   "| measurement | workers | wall s | runs/s | load average (1, 5, 15 min) |",
                   "|---|---|---|---|---|"]
         walls = {}
@@ -92,7 +98,8 @@ def measure_speedup(runs: int, change_km: float | None, lines: list[str]) -> Non
             lines.append(f"| engine (warm workers) | {workers} | {walls[('engine', workers)]:.1f} | "
                          f"{runs / walls[('engine', workers)]:.3f} | {load_average()} |")
         for workers in (1, 2):
-            out = campaign_json(["--config", str(config), "--runs", str(runs), "--workers", str(workers)])
+            out = campaign_json(["--config", str(config), "--runs", str(runs), "--workers", str(workers),
+                                 "--control-period", f"{CONTROL_PERIOD_S:g}"])
             walls[("campaign", workers)] = out["wall_s"]
             lines.append(f"| edt campaign (cluster start included) | {workers} | {out['wall_s']:.1f} | "
                          f"{out['runs_per_s']:.3f} | {load_average()} |")
