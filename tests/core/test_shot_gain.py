@@ -1,8 +1,9 @@
 """The terminal phase's cap on a shot trim's gain (``AwareOptions.shot_gain_cap``).
 
 A shot trim law more than the cap times its averaged law (plus 1 % of the limit) is not flown; the
-averaged law is. Truths used here, outside the code under test: the rule's arithmetic, and the
-averaged law itself, which the same trim planned without shooting (``shooting_iterations=0``) is.
+trim is planned longer, and at last its first averaged law flies. Truths used here, outside the
+code under test: the rule's arithmetic, and the averaged law itself, which the same trim planned
+without shooting (``shooting_iterations=0``) is.
 """
 
 import dataclasses
@@ -65,7 +66,7 @@ def _trim(trim_inputs, **changes):
                       strict=False, previous=None)
 
 
-def test_a_capped_shot_flies_the_averaged_law(trim_inputs) -> None:
+def test_a_shot_always_capped_ends_on_the_first_averaged_law(trim_inputs) -> None:
     averaged = _trim(trim_inputs, shooting_iterations=0)
     shot = _trim(trim_inputs)
     capped = _trim(trim_inputs, shot_gain_cap=0.0)

@@ -96,12 +96,11 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
                                  model)
             averaged = averaged or plan
             x_a = shoot_trim(state, t_s, plan, fixed.keep, target, model, options)
-            if not shot_within_gain(x_a, plan.x_a, model, options):
-                return plan
-            if np.all(np.isfinite(x_a)) and within_limits(x_a, plan, t_s, model, options):
+            if (np.all(np.isfinite(x_a)) and shot_within_gain(x_a, plan.x_a, model, options)
+                    and within_limits(x_a, plan, t_s, model, options)):
                 return dataclasses.replace(plan, x_a=x_a)
             if revs > 4 * options.trim_revolutions + averaged.revolutions:
-                break  # the shooting keeps leaving the limits: fly the averaged law
+                break  # the shooting keeps leaving the limits or the gain: fly the averaged law
         revs = max(revs + 1, math.ceil(fixed.needed_tof_s * options.trim_margin / period))
     if averaged is None:
         raise GuidanceRequestError("trim", f"no trim within the limits in {revs} revolutions")

@@ -63,7 +63,8 @@ class AwareOptions:
     it is."""
     shot_gain_cap: float = math.inf
     """A shot trim law whose largest term exceeds this times the averaged law's largest term (plus
-    1 % of the current limit) is not flown; the averaged law is. For a small correction the
+    1 % of the current limit) is not flown: the trim is planned one revolution longer, as for a
+    shot that leaves the limits (and at last flies the averaged law). For a small correction the
     shooting can answer with a law many times the averaged one that lands exactly on the model,
     whose error then scales with that current (measured on Landsat: a 0.03 A correction shot to
     0.7 A took omega from 0.026 to 0.34 deg). The terminal phase sets it; inf: never [-]."""

@@ -53,7 +53,7 @@ class TerminalOptions:
     TOF, the same convergence) [-]."""
     shot_gain_cap: float = 3.0
     """``AwareOptions.shot_gain_cap`` in a flight with this phase: a trim whose shot law is more than
-    this times its averaged law flies the averaged one, whose error the next trim corrects [-]."""
+    this times its averaged law is planned longer, whose error the next trim corrects [-]."""
     open_loop_trims: bool = True
     """Fly the scheme's own trims (``AwareOptions.trims``, planned under the main law's estimate)
     before the terminal phase; False: the terminal phase's trims, planned after a coast, replace them
