@@ -12,7 +12,7 @@ from pathlib import Path
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from edt_tools.atomic_file import atomic_write, write_text_atomic
+from edt_tools.inputs.atomic_file import atomic_write, write_text_atomic
 
 MANIFEST = "campaign.json"
 PARTS = "parts"

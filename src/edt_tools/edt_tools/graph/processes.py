@@ -30,7 +30,7 @@ from pathlib import Path
 
 from ament_index_python.packages import PackageNotFoundError, get_package_prefix, get_package_share_directory
 
-from edt_tools.atomic_file import write_text_atomic
+from edt_tools.inputs.atomic_file import write_text_atomic
 
 NODES: dict[str, tuple[str, str]] = {
     "plant": ("edt_sim", "plant"),
