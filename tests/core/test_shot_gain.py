@@ -19,22 +19,11 @@ from edt_core.physics.elements import elements_to_cartesian
 from edt_tools.flight.engine import onboard_model
 from edt_tools.inputs.scenario import scenario_from_dict
 from numpy.testing import assert_array_equal
+from test_navigation import SHORT
 
-CASE = {  # a 0.3 km raise on the realistic plant, the flight software on IGRF degree 3
-    "name": "shot_gain_case",
-    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
-    "initial": {"a_km": 6878.0, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
-    "change": {"a_km": 0.3},
-    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
-                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
-    "onboard": {"field": "igrf", "igrf_degree": 3},
-    "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
-}
-LIMIT_A = 5.0
-
-
-class _Model:
-    current_limit_a = LIMIT_A
+# navigation's short raise cut to 0.3 km, without the sensor: a trim planned from the true state
+CASE = {key: value for key, value in SHORT.items() if key != "navigation"} | {"name": "shot_gain_case",
+                                                                             "change": {"a_km": 0.3}}
 
 
 @pytest.mark.parametrize("shot,averaged,cap,expected", [
@@ -46,9 +35,11 @@ class _Model:
     pytest.param([50.0, 0.0], [0.3, 0.1], math.inf, True, id="no cap"),
     pytest.param([math.nan, 0.0], [0.3, 0.1], 3.0, True, id="not finite: left to the limits' check"),
 ])
-def test_the_gain_rule(shot, averaged, cap, expected) -> None:
+def test_the_gain_rule(trim_inputs, shot, averaged, cap, expected) -> None:
+    model = trim_inputs[2]
+    assert model.current_limit_a == 5.0, "the cases' 1 % of the limit is 0.05 A"
     options = AwareOptions(shot_gain_cap=cap)
-    assert shot_within_gain(np.array(shot), np.array(averaged), _Model(), options) is expected
+    assert shot_within_gain(np.array(shot), np.array(averaged), model, options) is expected
 
 
 @pytest.fixture(scope="module")
