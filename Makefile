@@ -19,8 +19,10 @@ demo: setup
 lint: setup
 	$(ENV) && ruff check src tests benchmarks
 
+# one pytest worker per core (pytest-xdist), each test file on one worker, so that a module's
+# shared flight (a module-scoped fixture) is flown once
 test: setup lint
-	$(ENV) && $(ISOLATED) $(PY) -m pytest tests -q
+	$(ENV) && $(ISOLATED) $(PY) -m pytest tests -q -n auto --dist loadfile
 
 # Only the fault injection through the graph (kill -9 / SIGINT of nodes mid-transfer, a lossy
 # link; part of `make test`): about 1.5 min, up to 3 min on a loaded 2-core machine.

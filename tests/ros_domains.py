@@ -3,8 +3,9 @@
 Every graph a test starts runs in its own ROS_DOMAIN_ID (discovery stays on localhost): two graphs
 in one domain see each other's endpoints and each other's ``/clock``. The ids come from
 ``edt_tools.graph.ros_domains`` (a lock file per id, shared with ``edt transfer``'s own choice of a
-domain), so concurrent sessions and transfers never share one. A session keeps its last ``KEEP``
-ids locked (a graph lives for one test; the tests run one at a time) and releases older ones.
+domain), so concurrent sessions and transfers never share one (each pytest-xdist worker is a
+session of its own). A session keeps its last ``KEEP`` ids locked (a graph lives for one test)
+and releases older ones.
 """
 
 import itertools

@@ -6,7 +6,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-from scipy.stats import beta
 
 from edt_tools.inputs.dispersions import goal_names
 
@@ -15,6 +14,8 @@ WORST = 5
 
 def clopper_pearson(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
     """The exact (Clopper-Pearson) two-sided interval of a binomial proportion."""
+    from scipy.stats import beta  # here: scipy.stats costs every edt command 0.5 s of start-up
+
     alpha = 1.0 - confidence
     low = 0.0 if successes == 0 else float(beta.ppf(alpha / 2, successes, trials - successes + 1))
     high = 1.0 if successes == trials else float(beta.ppf(1 - alpha / 2, successes + 1, trials - successes))
