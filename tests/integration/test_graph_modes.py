@@ -16,6 +16,10 @@ Cases (orbit raising by 10 km, one segment, sampled at 10 s):
   plant: the guidance publishes the costates, the controller evaluates the law on its onboard
   field each step and clips it into both limits; the published costates are those of the
   in-process plan, and every command of the bag is within both limits.
+
+``paper on IGRF`` flies as separate processes (the graph in which the sign bug was seen), the
+others composed in one process (``--compose``: the same node classes, the same messages, as
+test_composed.py shows), which is 2-4 times faster.
 """
 
 import copy
@@ -55,6 +59,8 @@ CASES = {
                              "guidance": {"segments": 1, "mode": "precise", "law": "costate",
                                           "overdrive": "inf", "free": ["argp", "raan"]}},
 }
+SEPARATED = "paper on IGRF"
+"""The case flown as separate processes; the others are composed."""
 CURRENT_LIMIT_A = 5.0
 SHORT_PERIOD_KM = 1.5
 """Half-amplitude bound of the short-period oscillation of osculating a here (J2 and the
@@ -71,7 +77,8 @@ def flown(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFacto
     tmp = tmp_path_factory.mktemp(case_data(case)["name"])
     config = Path(tmp) / "scenario.yaml"
     config.write_text(yaml.safe_dump(case_data(case)))
-    run = run_transfer(tmp / "graph", config, 1, PERIOD_S, timeout_s=600.0)
+    run = run_transfer(tmp / "graph", config, 1, PERIOD_S, timeout_s=600.0,
+                       extra=None if case == SEPARATED else ["--compose"])
     assert run.returncode == 0, f"{case}: edt transfer exited {run.returncode}: {run.stderr[-2000:]}"
     reference = fly(load_scenario(path=config), control_period_s=PERIOD_S)
     return case, run, reference

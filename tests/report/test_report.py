@@ -24,10 +24,11 @@ DEG = math.degrees(1.0)
 
 @pytest.fixture(scope="module")
 def flight(tmp_path_factory: pytest.TempPathFactory) -> tuple[GraphRun, Path]:
-    """orbit_raising, 1 segment at 60 s (about 3,500 steps) through the graph, with --report."""
+    """orbit_raising, 1 segment at 60 s (about 3,500 steps) through the composed graph (the report
+    reads the bag, whatever process the nodes ran in), with --report."""
     tmp = tmp_path_factory.mktemp("report_flight")
     report = tmp / "report"
-    run = run_transfer(tmp, "orbit_raising", 1, 60.0, extra=["--report", str(report)])
+    run = run_transfer(tmp, "orbit_raising", 1, 60.0, extra=["--report", str(report), "--compose"])
     assert run.returncode == 0, f"edt transfer --report exited {run.returncode}: {run.stderr[-3000:]}"
     return run, report
 

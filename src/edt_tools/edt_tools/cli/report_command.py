@@ -9,8 +9,10 @@ from edt_tools.cli.arguments import OneLineParser
 from edt_tools.flight.result_format import hours_minutes
 from edt_tools.inputs.limits import printable
 from edt_tools.inputs.output_paths import OutputPathError
-from edt_tools.report import transfer_report
-from edt_tools.report.transfer_report import DEFAULT_MAX_POINTS, ReportError, errors_table, write_report
+from edt_tools.report.plot_defaults import DEFAULT_MAX_POINTS
+
+# edt_tools.report.transfer_report (rclpy, rosbags, matplotlib) is imported when a report is made,
+# so that the other commands start without it
 
 
 def add_report_arguments(p: argparse.ArgumentParser) -> None:
@@ -32,6 +34,8 @@ def add_report_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
+    from edt_tools.report.transfer_report import ReportError, errors_table, write_report
+
     wall0 = time.perf_counter()
     try:
         s, files = write_report(args.bag, args.out, args.run_dir, args.title, args.namespace,
@@ -51,6 +55,8 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None) -> None:
     """``ros2 run edt_tools report BAG_DIR [--out DIR]`` (the same as ``edt report``)."""
+    from edt_tools.report import transfer_report
+
     parser = OneLineParser(prog="report", description=transfer_report.__doc__.split("\n\n")[0])
     add_report_arguments(parser)
     raise SystemExit(cmd_report(parser.parse_args(argv)))

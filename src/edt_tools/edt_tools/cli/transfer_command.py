@@ -21,11 +21,14 @@ from edt_tools.cli.single_run import note_nominal
 from edt_tools.flight import result_format
 from edt_tools.graph import ros_domains
 from edt_tools.graph.dds_network import NETWORKS, enter_private_network
-from edt_tools.graph.transfer import DEFAULT_CONTROL_PERIOD_S, TransferError, fly_graph
 from edt_tools.inputs.limits import printable
 from edt_tools.inputs.output_paths import check_directory
 from edt_tools.inputs.scenario import ScenarioError
-from edt_tools.report.transfer_report import ReportError, write_report
+
+DEFAULT_CONTROL_PERIOD_S = 10.0
+"""The graph's control period when neither the scenario nor --control-period sets one [s]."""
+# edt_tools.graph.transfer (rclpy through the node parameters) is imported when a transfer flies,
+# so that the other commands start without it
 
 
 def _domain_id(text: str) -> int:
@@ -90,6 +93,8 @@ def check_namespace(namespace: str) -> None:
 
 
 def cmd_transfer(args: argparse.Namespace) -> int:
+    from edt_tools.graph.transfer import TransferError, fly_graph
+
     scenario = scenario_of(args)
     segments = args.segments or scenario.segments
     period = args.control_period or DEFAULT_CONTROL_PERIOD_S
@@ -135,6 +140,8 @@ def transfer_then_report(args: argparse.Namespace) -> int:
     code = cmd_transfer(args)
     if code != 0:
         return code
+    from edt_tools.report.transfer_report import ReportError, write_report
+
     title = args.scenario or Path(args.config).stem
     try:
         s, files = write_report(Path(args.bag).resolve(), out, args.run_dir, title, args.namespace)

@@ -37,8 +37,6 @@ from edt_tools.graph.progress import Progress
 from edt_tools.graph.stop_signals import Stopped, StopSignals
 from edt_tools.inputs.scenario import Scenario
 
-DEFAULT_CONTROL_PERIOD_S = 10.0
-
 SERVER_ENDPOINTS = (("rt", "status", True), ("rt", "feedback", True), ("rq", "send_goalRequest", False),
                     ("rr", "send_goalReply", True), ("rq", "get_resultRequest", False),
                     ("rr", "get_resultReply", True))

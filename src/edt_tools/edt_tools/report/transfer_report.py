@@ -36,8 +36,8 @@ from edt_tools.flight import truth_errors
 from edt_tools.flight.result_format import hours_minutes
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.output_paths import check_directory
+from edt_tools.report.plot_defaults import DEFAULT_MAX_POINTS
 
-DEFAULT_MAX_POINTS = 4000
 ELEMENT_ROWS = (
     # key, label, unit, format, scale from the message's units
     ("a_km", "a", "km", "{:.4f}", 1.0),

@@ -1,0 +1,5 @@
+"""Defaults of the report's plots, apart from the report module (rclpy, rosbags, matplotlib), so that
+the command line can show them without importing it."""
+
+DEFAULT_MAX_POINTS = 4000
+"""Points per plotted curve (``transfer_report.envelope``); the numbers use every message [-]."""
