@@ -207,6 +207,8 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     from edt_tools.graph.send_goal import goal_of
 
     run_dir.mkdir(parents=True, exist_ok=True)
+    # started in this order: controller, plant, guidance, recorder flew orbit raising separated at about
+    # 870 steps/s instead of 1,400 (a writer sends to its readers in the order they matched)
     names = (["recorder"] if bag is not None else []) + ["guidance", "current_controller", "plant"]
     params = node_parameters(scenario, control_period_s, bag, expected_subscribers=len(names) - 1)
     for name, values in (overrides or {}).items():
