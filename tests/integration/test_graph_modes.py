@@ -19,7 +19,7 @@ Cases (orbit raising by 10 km, one segment, sampled at 10 s):
 
 ``paper on IGRF`` flies as separate processes (the graph in which the sign bug was seen), the
 others composed in one process (``--compose``: the same node classes, the same messages, as
-test_composed.py shows), which is 2-4 times faster.
+test_composed.py shows), which flies these short transfers in less wall time.
 """
 
 import copy
