@@ -180,6 +180,7 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
             e_goal = float(goal[1]) * np.array([math.cos(goal[4]), math.sin(goal[4])])
             delta[1:3] = e_goal - rot @ e0
             matrix[1:3] = (prop / tof) @ matrix[1:3]
+        matrix = np.asarray(model.authority_gains)[:, None] * matrix
         y = np.zeros(5)
         y[keep] = np.linalg.solve(matrix[np.ix_(keep, keep)], delta[keep])
         if nodal:
@@ -245,10 +246,9 @@ def _clipped_average(mid: np.ndarray, t_mid_s: float, nodal: bool, prop: np.ndar
                                                     options.n_nu, options.n_phase, nodal)
     lo, hi = power_overdrive.current_bounds(emf, model.resistance_ohm, model.current_limit_a,
                                             model.power_limit_w)
-    row_map = None
+    row_map = np.diag(np.asarray(model.authority_gains, dtype=float))
     if nodal and prop is not None:
-        row_map = np.eye(5)
-        row_map[1:3, 1:3] = prop / tof_s
+        row_map[1:3, 1:3] = row_map[1:3, 1:3] @ (prop / tof_s)
     return power_overdrive.ClippedAverage(dens, basis, lo, hi, row_map)
 
 

@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from edt_core.guidance.authority_calibration import AuthorityCalibration
 from edt_core.guidance.aware_drift import (
     draconic_period_s,
     measured_offsets,
@@ -121,6 +122,11 @@ class AwareSchedule:
         self.options = options
         self.control_period_s = control_period_s
         self.plan: AwarePlan | None = None
+        self.authority = AuthorityCalibration()
+        self.start_mean: np.ndarray | None = None
+        """The mean elements under the current main segment's law at its start (calibration)."""
+        self.planned_on = model
+        """The model the current segment was planned on (its authority gains)."""
         self.start_ns = 0
         self.end_ns = 0
         self.finished = False
@@ -141,6 +147,28 @@ class AwareSchedule:
         return self.plan
 
     def _plan(self, index: int, state: np.ndarray, t_s: float) -> AwarePlan:
-        """Segment ``index`` planned from the inertial ``state`` at ``t_s`` (:func:`plan_aware`)."""
-        return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
-                          self.control_period_s, strict=self.plan is None, previous=self.plan)
+        """Segment ``index`` planned from the inertial ``state`` at ``t_s`` (:func:`plan_aware`),
+        on the model with the authority measured over the main segments flown so far."""
+        if not self.options.calibrate_authority:
+            return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
+                              self.control_period_s, strict=self.plan is None, previous=self.plan)
+        previous = self.plan
+        # the last main segment is not measured: its law is solved for a fixed duration to land
+        # the whole remainder, and it makes measurably less than that (13 % of a on a 20 km raise
+        # with the model matched), which the trims take up
+        if (previous is not None and previous.kind == "main" and previous.index < self.segments - 1
+                and self.start_mean is not None):
+            self.authority.observe(previous, self.start_mean, self._mean_under(previous, state, t_s),
+                                   self.planned_on)
+        # trims are shot on the model's own dynamics (``trim_shooting``), which the gains do not
+        # scale: their first guess stays on the model too, so that both agree
+        gains = self.authority.gains if index < self.segments else self.model.authority_gains
+        self.planned_on = dataclasses.replace(self.model, authority_gains=gains)
+        plan = plan_aware(index, self.segments, state, t_s, self.target, self.planned_on, self.options,
+                          self.control_period_s, strict=previous is None, previous=previous)
+        self.start_mean = self._mean_under(plan, state, t_s) if plan.kind == "main" else None
+        return plan
+
+    def _mean_under(self, plan: AwarePlan, state: np.ndarray, t_s: float) -> np.ndarray:
+        """The mean elements of ``state`` under ``plan``'s law."""
+        return mean_elements_under_law(state, t_s, self.model.params, self.model.env, law_vector(plan))

@@ -75,6 +75,11 @@ class AwareOptions:
     whole days. Rounded to whole days, then to whole revolutions. Off by default: the re-planning
     takes up what a partial day leaves and the shot trims land exactly, while the rounding costs
     up to half a day per segment (measured on Landsat: 1236.7 h with it, 1231.8 h without)."""
+    calibrate_authority: bool = False
+    """Plan the main segments with the matrix's a and Omega rows scaled by the authority measured
+    over the main segments flown (``authority_calibration``): the onboard model's field or tether
+    may be off. On in a flight with the closed-loop terminal phase
+    (``terminal.TerminalOptions.calibrate_authority``) [-]."""
     iterations: int = 30
     nodal_below_e: float = 0.005
     """Mean eccentricities (now and target) below this use the nodal e-vector form [-]."""
@@ -94,6 +99,9 @@ class PlantModel:
     argp_rate_offset_rad_s: float = 0.0
     """Measured minus first-order J2 rates of the vehicle's own orbit (``aware_drift.measured_offsets``):
     the first-order rates miss about 1e-3 deg/day of Omega on Landsat (J2^2 terms)."""
+    authority_gains: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0, 1.0)
+    """Per paper-ordered row of the averaged matrix, the measured over the modelled control
+    authority (``authority_calibration``; 1: the model as it is) [-]."""
 
     @property
     def j2_on(self) -> bool:

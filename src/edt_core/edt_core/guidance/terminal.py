@@ -54,6 +54,14 @@ class TerminalOptions:
     shot_gain_cap: float = 3.0
     """``AwareOptions.shot_gain_cap`` in a flight with this phase: a trim whose shot law is more than
     this times its averaged law is planned longer, whose error the next trim corrects [-]."""
+    calibrate_authority: bool = True
+    """``AwareOptions.calibrate_authority`` in a flight with this phase: the main segments are
+    planned with the control authority measured over those flown (``authority_calibration``). Only
+    with this phase: the trims are shot on the onboard model's own dynamics, which the gains do not
+    scale, so a calibrated main phase leaves them more of the change and its model error; the
+    closed loop corrects that, an open-loop flight keeps it (measured, a tether 10 % shorter on
+    board, a 20 km raise without navigation: -0.024 km of a with the calibration, -0.014 km
+    without) [-]."""
     open_loop_trims: bool = True
     """Fly the scheme's own trims (``AwareOptions.trims``, planned under the main law's estimate)
     before the terminal phase; False: the terminal phase's trims, planned after a coast, replace them
@@ -75,7 +83,8 @@ class TerminalSchedule(AwareSchedule):
                  terminal: TerminalOptions | None = None) -> None:
         terminal = terminal or TerminalOptions()
         options = dataclasses.replace(options, trim_revolutions=terminal.trim_revolutions,
-                                      shot_gain_cap=terminal.shot_gain_cap)
+                                      shot_gain_cap=terminal.shot_gain_cap,
+                                      calibrate_authority=terminal.calibrate_authority)
         if not terminal.open_loop_trims:
             options = dataclasses.replace(options, trims=0)
         super().__init__(target, segments, model, options, control_period_s)

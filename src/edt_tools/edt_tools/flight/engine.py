@@ -239,6 +239,9 @@ def _realistic_figures(result: RealisticResult, plant: TetherPlant, guidance: Gu
     result.mean_final = truth_errors.mean_final(scenario, plant.state, plant.t_s, truth)
     result.mean_errors = element_errors(result.mean_final, Target(result.target_final))
     result.osculating_errors = element_errors(result.final, Target(result.target_final))
+    authority = getattr(getattr(guidance, "schedule", None), "authority", None)
+    if authority is not None:
+        result.authority_gains = list(authority.gains)
     if sensor is None:
         return
     belief = guidance.believed(t_ns, state, elements)

@@ -71,6 +71,9 @@ class RealisticResult(FlightResult):
     elements minus the target (on its model), [a, e, i, Omega, omega]."""
     navigation: dict = field(default_factory=dict)
     """With ``navigation:``: fixes and dropouts, the terminal phase's trims and convergence."""
+    authority_gains: list[float] = field(default_factory=list)
+    """The environment-aware guidance's measured over modelled control authority per paper-ordered
+    row [a, e, omega, i, Omega] at the end (``authority_calibration``; empty: not measured)."""
 
     def extra_json(self) -> dict:
         names = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
@@ -94,6 +97,7 @@ class RealisticResult(FlightResult):
                                                   self.target_final[2:5]])),
             "power": self.power.json(),
             "power_overdrive": self.power_overdrive,
+            "authority_gains": self.authority_gains,
             "stopped": self.stopped,
         } | ({} if self.estimated_errors is None else
              {"estimated_error": errs(self.estimated_errors),
@@ -147,6 +151,10 @@ def summary_lines(result: RealisticResult) -> list[str]:
         lines.append("  power overdrive K of the laws: "
                      + ", ".join(f"{k:.2f}" for k in data["power_overdrive"])
                      + " (clipped into both limits by the controller)")
+    if any(g != 1.0 for g in data["authority_gains"]):
+        gains = data["authority_gains"]
+        lines.append(f"  authority measured over modelled: a {gains[0]:.4f}, Omega {gains[4]:.4f} "
+                     "(the onboard model's matrix rows scaled by it after each main segment)")
     if data["stopped"]:
         lines.append(f"  stopped: {data['stopped']}")
     return lines
