@@ -20,6 +20,7 @@ import pytest
 from edt_core.guidance.authority_calibration import GAIN_RANGE, AuthorityCalibration
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions
+from edt_core.guidance.terminal import TerminalOptions
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.gravity import J2_EARTH, R_EARTH_J2_KM
 from edt_tools.flight.engine import fly, onboard_model
@@ -114,14 +115,16 @@ NAVIGATION = {"position_sigma_m": 10, "velocity_sigma_m_s": 0.05, "period_s": 10
 @pytest.fixture(scope="module")
 def short_tether_flights():
     """The truth's 15 km tether flown by a flight software that believes 13.5 km: calibrated
-    (asked for, and by default with navigation and its terminal phase) and not (the default)."""
+    (asked for, without and with navigation and its terminal phase) and not (the default)."""
     short = scenario(onboard={"tether_length_km": 13.5})
     navigated = scenario_from_dict({**copy.deepcopy(TRUTH), "onboard": {"tether_length_km": 13.5},
                                     "navigation": NAVIGATION})
     return {"calibrated": fly(short, control_period_s=10.0,
                               aware_options=AwareOptions(free=short.free, calibrate_authority=True)),
             "default": fly(short, control_period_s=10.0),
-            "navigated": fly(navigated, control_period_s=10.0)}
+            "navigated": fly(navigated, control_period_s=10.0,
+                             terminal=TerminalOptions(calibrate_authority=True)),
+            "navigated default": fly(navigated, control_period_s=10.0)}
 
 
 @pytest.mark.parametrize("flight", ["calibrated", "navigated"])
@@ -133,8 +136,9 @@ def test_a_short_onboard_tether_measures_the_truths_authority(short_tether_fligh
     assert gains[1:] == [1.0, 1.0, 1.0, 1.0], flight  # e, omega and i not calibrated; Omega free
 
 
-def test_without_navigation_the_model_is_flown_as_it_is(short_tether_flights) -> None:
-    assert short_tether_flights["default"].authority_gains == [1.0] * 5
+@pytest.mark.parametrize("flight", ["default", "navigated default"])
+def test_by_default_the_model_is_flown_as_it_is(short_tether_flights, flight: str) -> None:
+    assert short_tether_flights[flight].authority_gains == [1.0] * 5, flight
 
 
 def test_the_navigated_flight_lands_on_the_truth(short_tether_flights) -> None:

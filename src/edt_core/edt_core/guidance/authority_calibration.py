@@ -27,6 +27,11 @@ runs 0-3 and 5, summed TOF -1.2 %; orbit_raising_realistic_campaign runs 0-5, +0
 revolutions longer); every run within the goals either way. A 20 km raise whose onboard tether
 is 13.5 km (truth 15): 17.36 h against 20.52 h; 16.5 km on board and 100 km: 41.41 against
 43.02 h; the other two such cases alike. a's gain 1.08-1.12 and Omega's 1.02-1.05 on Landsat.
+The whole 200-run landsat_realistic_campaign with it: 198/200 within the goals (without: 200/200),
+TOF p50 1275.6 h (1280.5), p99 1366.0 h (1369.8); runs 58 and 69 reached the terminal phase's cap
+of trims, 21 h longer than without it. So it is off by default (``AwareOptions`` and
+``terminal.TerminalOptions.calibrate_authority``): a trade-study option until the trims, shot on the
+uncalibrated model, are calibrated too.
 
 A row is calibrated only when its predicted change is well above what the estimate can resolve
 (``MIN_CHANGE``), and the gain is kept in [``GAIN_RANGE``]. Units: km, rad, s.

@@ -78,8 +78,8 @@ class AwareOptions:
     calibrate_authority: bool = False
     """Plan the main segments with the matrix's a and Omega rows scaled by the authority measured
     over the main segments flown (``authority_calibration``): the onboard model's field or tether
-    may be off. On in a flight with the closed-loop terminal phase
-    (``terminal.TerminalOptions.calibrate_authority``) [-]."""
+    may be off. Off by default; a flight with the closed-loop terminal phase takes it from
+    ``terminal.TerminalOptions.calibrate_authority`` (off too: measured, see there) [-]."""
     iterations: int = 30
     nodal_below_e: float = 0.005
     """Mean eccentricities (now and target) below this use the nodal e-vector form [-]."""
