@@ -12,7 +12,6 @@ Truths used here, outside the code under test:
 """
 
 import copy
-import dataclasses
 import math
 
 import numpy as np
@@ -72,11 +71,10 @@ CASES = {
 }
 
 
-def segment_end(delta: list[float], ratios: tuple[float, float], j2_on: bool,
-                factor: float = 1.0) -> np.ndarray:
+def segment_end(delta: list[float], ratios: tuple[float, float], j2_on: bool) -> np.ndarray:
     """The mean elements after a segment that made ``ratios`` times the (uncalibrated) prediction
-    ``factor * delta * duration / tof`` in a and Omega, plus Omega's own J2 drift."""
-    share = factor * DURATION_S / TOF_S
+    ``delta * duration / tof`` in a and Omega, plus Omega's own J2 drift."""
+    share = DURATION_S / TOF_S
     end = START.copy()
     end[0] += ratios[0] * share * delta[0]
     end[3] += ratios[1] * share * delta[4]
@@ -102,10 +100,9 @@ def test_a_segment_planned_with_the_gain_measures_it_again() -> None:
     model = onboard_model(scenario())
     cal = AuthorityCalibration()
     cal.observe(plan(delta), START, segment_end(delta, ratios, True), model)
-    calibrated = dataclasses.replace(model, authority_gains=cal.gains)
-    # the second segment, planned on the calibrated model, is flown by the same truth: the
-    # uncalibrated model would have predicted 1 / g of what the calibrated one did
-    cal.observe(plan(delta), START, segment_end(delta, (1.0, 1.0), True), calibrated)
+    # the second segment, planned with those gains, is flown by the same truth: the uncalibrated
+    # model would have predicted 1 / g of what the calibrated one did
+    cal.observe(plan(delta), START, segment_end(delta, (1.0, 1.0), True), model)
     assert_allclose(np.array(cal.gains)[[0, 4]], ratios, rtol=1e-4, atol=0)
 
 

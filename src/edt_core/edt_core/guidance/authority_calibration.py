@@ -43,11 +43,11 @@ import numpy as np
 
 from edt_core.guidance.aware_drift import own_drift
 from edt_core.guidance.mean_perigee_law import AwarePlan
-from edt_core.guidance.onboard_model import PlantModel
+from edt_core.guidance.onboard_model import PAPER_TO_ELEMENT, PlantModel
 from edt_core.physics.elements import wrap_pi
 
-CALIBRATED_ROWS: dict[int, int] = {0: 0, 4: 3}
-"""Paper-ordered row of Delta (a, Omega) -> index of that element in [a, e, i, Omega, omega]."""
+CALIBRATED_ROWS: tuple[int, ...] = (0, 4)
+"""Paper-ordered rows of Delta calibrated: a and Omega."""
 MIN_CHANGE: dict[int, float] = {0: 1.0, 4: 2.0e-5}
 """Least summed predicted change of a row for its gain to be measured [km, rad]."""
 GAIN_RANGE: tuple[float, float] = (0.5, 2.0)
@@ -63,23 +63,25 @@ class AuthorityCalibration:
 
     def observe(self, flown: AwarePlan, start_mean: np.ndarray, end_mean: np.ndarray,
                 model: PlantModel) -> None:
-        """Add main segment ``flown`` (its plan, made on ``model``, whose ``authority_gains`` it
-        was planned with), whose mean elements [a, e, i, Omega, omega] under its own law were
-        ``start_mean`` at its start and ``end_mean`` at its end (both under the same law, so that
-        its short-period response, up to 1 km in a, is not taken for a change). The prediction
-        is summed as the uncalibrated model's (the plan's over the gain it was made with), so
-        that the gains stay the measured over the modelled authority."""
+        """Add main segment ``flown``, planned with this calibration's gains as they are now,
+        whose mean elements [a, e, i, Omega, omega] under its own law were ``start_mean`` at its
+        start and ``end_mean`` at its end (both under the same law, so that its short-period
+        response, up to 1 km in a, is not taken for a change); ``model`` gives the vehicle's own
+        J2 drift. The prediction is summed as the uncalibrated model's (the plan's over the gain
+        it was made with), so that the gains stay the measured over the modelled authority."""
         if flown.kind != "main" or not flown.tof_s > 0.0:
             return
         start = np.asarray(start_mean, dtype=float)
         end = np.asarray(end_mean, dtype=float)
         share = flown.duration_s / flown.tof_s
+        planned_with = self.gains
         raan_drift, _ = own_drift(start, end, flown.duration_s, model)
-        for row, k in CALIBRATED_ROWS.items():
+        for row in CALIBRATED_ROWS:
+            k = PAPER_TO_ELEMENT[row]
             change = end[k] - start[k]
             if row == 4:
                 change = wrap_pi(change - raan_drift)
-            self.predicted[row] += share * float(flown.delta[row]) / model.authority_gains[row]
+            self.predicted[row] += share * float(flown.delta[row]) / planned_with[row]
             self.actual[row] += change
 
     @property

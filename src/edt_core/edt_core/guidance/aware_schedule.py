@@ -44,19 +44,22 @@ from edt_core.physics.sim_time import NS_PER_S
 
 def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, target: MovingTarget,
                model: PlantModel, options: AwareOptions, control_period_s: float | None = None,
-               strict: bool = True, previous: AwarePlan | None = None) -> AwarePlan:
+               strict: bool = True, previous: AwarePlan | None = None,
+               mean_under_previous: np.ndarray | None = None) -> AwarePlan:
     """Segment ``index`` (0..N-1 main, N.. trims) planned from the inertial state at ``t_s``.
 
     The mean elements are those under the ``previous`` main segment's law, continued, so that
-    law's short-period response (up to 1 km in a at 5 A) is not mistaken for a change of the mean;
-    at the start and after a trim they are the current-off mean, the final measure.
+    law's short-period response (up to 1 km in a at 5 A) is not mistaken for a change of the mean
+    (``mean_under_previous``: those, if the caller has them already); at the start and after a
+    trim they are the current-off mean, the final measure.
     """
     if previous is None or previous.kind == "trim":
         # after a trim (a small current) the current-off mean is what the transfer is judged by
         mean = mean_elements(state, t_s, model.params, model.env)
         model = measured_offsets(state, t_s, model, mean)
     else:
-        mean = mean_elements_under_law(state, t_s, model.params, model.env, law_vector(previous))
+        mean = (mean_under_previous if mean_under_previous is not None else
+                mean_elements_under_law(state, t_s, model.params, model.env, law_vector(previous)))
         model = measured_offsets(state, t_s, model)
     a_km, e = float(mean[0]), float(mean[1])
     if not (a_km > 0.0 and 0.0 <= e < 1.0):
@@ -125,8 +128,6 @@ class AwareSchedule:
         self.authority = AuthorityCalibration()
         self.start_mean: np.ndarray | None = None
         """The mean elements under the current main segment's law at its start (calibration)."""
-        self.planned_on = model
-        """The model the current segment was planned on (its authority gains)."""
         self.start_ns = 0
         self.end_ns = 0
         self.finished = False
@@ -153,19 +154,21 @@ class AwareSchedule:
             return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
                               self.control_period_s, strict=self.plan is None, previous=self.plan)
         previous = self.plan
+        end_mean = None
+        if previous is not None and previous.kind == "main":
+            end_mean = self._mean_under(previous, state, t_s)
         # the last main segment is not measured: its law is solved for a fixed duration to land
         # the whole remainder, and it makes measurably less than that (13 % of a on a 20 km raise
         # with the model matched), which the trims take up
-        if (previous is not None and previous.kind == "main" and previous.index < self.segments - 1
-                and self.start_mean is not None):
-            self.authority.observe(previous, self.start_mean, self._mean_under(previous, state, t_s),
-                                   self.planned_on)
+        if end_mean is not None and previous.index < self.segments - 1 and self.start_mean is not None:
+            self.authority.observe(previous, self.start_mean, end_mean, self.model)
         # trims are shot on the model's own dynamics (``trim_shooting``), which the gains do not
         # scale: their first guess stays on the model too, so that both agree
         gains = self.authority.gains if index < self.segments else self.model.authority_gains
-        self.planned_on = dataclasses.replace(self.model, authority_gains=gains)
-        plan = plan_aware(index, self.segments, state, t_s, self.target, self.planned_on, self.options,
-                          self.control_period_s, strict=previous is None, previous=previous)
+        plan = plan_aware(index, self.segments, state, t_s, self.target,
+                          dataclasses.replace(self.model, authority_gains=gains), self.options,
+                          self.control_period_s, strict=previous is None, previous=previous,
+                          mean_under_previous=end_mean)
         self.start_mean = self._mean_under(plan, state, t_s) if plan.kind == "main" else None
         return plan
 
