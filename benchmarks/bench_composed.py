@@ -5,13 +5,18 @@ messages and QoS, no physics), then for each case the separated graph (four proc
 composed graph (one process, ``edt transfer --compose``), both with the bag recorded: steps,
 wall time of the flight, lockstep steps per second, the ratio to the ceiling with the same
 readers (plant + controller + recorder + guidance-like reader), and the load average when each
-figure was taken (other work on the machine slows every figure down). Every process runs with
-the discovery range of edt_tools.graph.dds_network in a domain no test session holds (tests/ros_domains.py).
+figure was taken (other work on the machine slows every figure down).
+
+The lockstep rate of this 2-vCPU VM drifts by 10-20 % from one minute to the next, so each
+separated flight is bracketed: the ceiling with the graph's readers is run just before and just
+after it, and the flight's ratio is to the mean of those two (``--pairs`` flights of each case;
+the median ratio is printed last). Every process runs with the discovery range of
+edt_tools.graph.dds_network in a domain no test session holds (tests/ros_domains.py).
 
 Run: ``python benchmarks/bench_composed.py [--cases orbit_raising,landsat] [--control-period S]
-[--ceiling-steps N] [--repeats K] [--modes separated,composed]`` in a shell that sourced
-ros2_ws/env.sh. Landsat at 10 s is the 302,804-step transfer of the goals (composed: at least
-6,000 steps/s and 55 s; separated: at least 0.9 of the ceiling).
+[--ceiling-steps N] [--repeats K] [--pairs P] [--modes separated,composed]`` in a shell that
+sourced ros2_ws/env.sh (``make bench-composed``). Landsat at 10 s is the 302,804-step transfer of
+the goals (composed: at least 6,000 steps/s and 55 s; separated: at least 0.9 of the ceiling).
 """
 
 import argparse
@@ -47,6 +52,12 @@ def fly(case: str, segments: int, period_s: float, mode: str) -> dict:
         return json.loads(out.read_text())
 
 
+def bracketed_ceiling(steps: int) -> float:
+    """One run of the ceiling with the graph's readers [round trips/s]."""
+    extra = bench_lockstep_floor.VARIANTS[CEILING_VARIANT]
+    return bench_lockstep_floor.run_variant(extra, steps, ros_domains.unique_domain())
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", default="orbit_raising,landsat")
@@ -54,20 +65,29 @@ def main() -> None:
     parser.add_argument("--control-period", type=float, default=10.0)
     parser.add_argument("--ceiling-steps", type=int, default=20000)
     parser.add_argument("--repeats", type=int, default=3, help="runs of each ceiling variant")
+    parser.add_argument("--pairs", type=int, default=3, help="bracketed separated flights of each case")
     parser.add_argument("--modes", default="separated,composed")
     args = parser.parse_args()
     table = bench_lockstep_floor.print_table(args.ceiling_steps, args.repeats)
     ceiling = statistics.median(table[CEILING_VARIANT])
     print(f"\nceiling with the graph's readers ({CEILING_VARIANT}): median {ceiling:,.0f} round trips/s")
-    print(f"control period {args.control_period:g} s, {args.segments} segments, bag recorded")
-    print(f"{'case':<16}{'mode':<11}{'steps':>9}{'wall s':>9}{'steps/s':>9}{'x ceiling':>11}"
+    print(f"control period {args.control_period:g} s, {args.segments} segments, bag recorded; a separated "
+          f"flight's ceiling is the mean of the runs just before and after it")
+    print(f"{'case':<16}{'mode':<11}{'steps':>9}{'wall s':>9}{'steps/s':>9}{'ceiling':>9}{'x ceiling':>11}"
           f"{'load 1 min':>12}")
+    ratios: dict[str, list[float]] = {}
     for case in args.cases.split(","):
         for mode in args.modes.split(","):
-            data = fly(case, args.segments, args.control_period, mode)
-            rate = data["steps_per_s"]
-            print(f"{case:<16}{mode:<11}{data['steps']:>9}{data['wall_s']:>9.1f}{rate:>9,.0f}"
-                  f"{rate / ceiling:>11.2f}{os.getloadavg()[0]:>12.1f}", flush=True)
+            for _ in range(args.pairs if mode == "separated" else 1):
+                before = bracketed_ceiling(args.ceiling_steps) if mode == "separated" else ceiling
+                data = fly(case, args.segments, args.control_period, mode)
+                after = bracketed_ceiling(args.ceiling_steps) if mode == "separated" else ceiling
+                rate, here = data["steps_per_s"], (before + after) / 2
+                ratios.setdefault(f"{case} {mode}", []).append(rate / here)
+                print(f"{case:<16}{mode:<11}{data['steps']:>9}{data['wall_s']:>9.1f}{rate:>9,.0f}"
+                      f"{here:>9,.0f}{rate / here:>11.2f}{os.getloadavg()[0]:>12.1f}", flush=True)
+    print("\nmedian ratio to the ceiling: " + ", ".join(
+        f"{name} {statistics.median(values):.2f} ({len(values)} flights)" for name, values in ratios.items()))
 
 
 if __name__ == "__main__":
