@@ -7,12 +7,14 @@ alone (a LocalCluster whose workers have each flown one warm-up run first, so th
 JIT-cache load of a worker process are not counted). The machine's load average is printed with
 each measurement: other users' jobs take cores from the workers.
 
-The TOF goal is judged per run (``--reference-runs R``): each of the first R runs' TOF over that
-of the same dispersed truth flown without errors (the flight software on that truth, seeing the true
-state), since a tether 5 % shorter takes about 5 % longer whatever the guidance knows.
+The TOF goal (``--reference-runs R``): the first R runs' TOFs against those of the same dispersed
+truths flown without errors (the flight software on that truth, seeing the true state), since a
+tether 5 % shorter takes about 5 % longer whatever the guidance knows: per run (ratio p50, p99,
+max) and as the goal states it, TOF p99 with errors over TOF p99 without. ``--rows-from DIR``
+takes the runs with errors from a finished ``edt campaign --out DIR`` of the same scenario.
 
 Run: ``python benchmarks/bench_campaign.py [--runs N] [--shipped-runs M] [--reference-runs R]
-[--only NAME ...] [--skip-speedup] [--output FILE|-]``.
+[--rows-from DIR] [--only NAME ...] [--skip-speedup] [--output FILE|-]``.
 """
 
 import argparse
@@ -26,9 +28,11 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pyarrow.parquet as pq
 import yaml
 from dask.distributed import Client, LocalCluster, wait
 from edt_tools.campaign.run import run_row
+from edt_tools.campaign.store import part_path
 from edt_tools.inputs.dispersions import dispersed_data
 from edt_tools.inputs.scenario import load_scenario_data, scenario_from_dict
 
@@ -119,9 +123,12 @@ def flown_tof_h(data: dict, name: str, control_period_s: float) -> float:
     return fly(scenario_from_dict(data, name), control_period_s=control_period_s).flight_time_s / 3600.0
 
 
-def tof_ratios(name: str, runs: int, control_period_s: float) -> tuple[list[float], float]:
-    """(TOF of runs 0..runs-1 over that of the same dispersed truth flown without errors; the
-    nominal scenario's TOF without errors [h])."""
+def tof_ratios(name: str, runs: int, control_period_s: float,
+               rows_from: Path | None = None) -> tuple[list[float], list[float], float]:
+    """(TOF of runs 0..runs-1 with the campaign's errors [h]; TOF of the same dispersed truths
+    flown without errors [h]; the nominal scenario's TOF without errors [h]). With ``rows_from``
+    (the ``--out`` folder of an ``edt campaign`` of ``name``, seed 1) the runs' TOFs are read from
+    its Parquet rows instead of being flown again (the same seed gives the same rows)."""
     data, _ = load_scenario_data(name=name)
     nominal = scenario_from_dict(data, name)
     free_data = [without_errors(dispersed_data(data, nominal, nominal.dispersions, 1, k)[0])
@@ -129,14 +136,24 @@ def tof_ratios(name: str, runs: int, control_period_s: float) -> tuple[list[floa
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address=None, silence_logs=logging.ERROR)
     with cluster, Client(cluster) as client:
-        rows = [client.submit(run_row, data, name, 1, k, control_period_s, pure=False) for k in range(runs)]
+        rows = None if rows_from is not None else [
+            client.submit(run_row, data, name, 1, k, control_period_s, pure=False) for k in range(runs)]
         free = [client.submit(flown_tof_h, d, name, control_period_s, pure=False) for d in free_data]
         nominal_tof = client.submit(flown_tof_h, without_errors(data), name, control_period_s, pure=False)
-        flown = zip(client.gather(rows), client.gather(free), strict=True)
-        return [row["tof_h"] / tof for row, tof in flown], nominal_tof.result()
+        flown = stored_tofs_h(rows_from, runs) if rows is None else [r["tof_h"] for r in client.gather(rows)]
+        return flown, client.gather(free), nominal_tof.result()
 
 
-def measure_shipped(runs: int, reference_runs: int, names: tuple[str, ...], lines: list[str]) -> None:
+def stored_tofs_h(out: Path, runs: int) -> list[float]:
+    """The TOFs of runs 0..runs-1 in a campaign's ``--out`` folder [h]."""
+    missing = [k for k in range(runs) if not part_path(out, k).exists()]
+    if missing:
+        raise SystemExit(f"--rows-from: {out} does not hold run {missing[0]} (of 0-{runs - 1})")
+    return [pq.read_table(part_path(out, k)).to_pylist()[0]["tof_h"] for k in range(runs)]
+
+
+def measure_shipped(runs: int, reference_runs: int, names: tuple[str, ...], lines: list[str],
+                    rows_from: Path | None = None) -> None:
     lines += ["## Shipped campaigns", "", f"{runs} runs each, 2 workers, seed 1, the sampled controller at "
               f"{CONTROL_PERIOD_S:g} s (what a campaign with navigation flies).", "",
               "| scenario | succeeded | success rate | CI95 | TOF p50 h | TOF p99 h | TOF max h | runs/s | "
@@ -159,13 +176,17 @@ def measure_shipped(runs: int, reference_runs: int, names: tuple[str, ...], line
               f"Runs 0-{reference_runs - 1}: each run's TOF over that of its own dispersed truth flown with "
               "the flight software on that truth and seeing the true state; and the nominal scenario's TOF "
               "(no dispersion, no error).", "",
-              "| scenario | ratio p50 | ratio p99 | ratio max | nominal TOF h | load avg |",
-              "|---|---|---|---|---|---|"]
+              "| scenario | runs | ratio p50 | ratio p99 | ratio max | TOF p99 with / without errors h "
+              "| p99 ratio | nominal TOF h | load avg |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for name in names:
-        ratios, nominal_tof = tof_ratios(name, reference_runs, CONTROL_PERIOD_S)
+        flown, free, nominal_tof = tof_ratios(name, reference_runs, CONTROL_PERIOD_S, rows_from)
+        ratios = [a / b for a, b in zip(flown, free, strict=True)]
         p50, p99 = np.percentile(ratios, [50, 99])
-        lines.append(f"| {name} | {p50:.4f} | {p99:.4f} | {max(ratios):.4f} | {nominal_tof:.1f} | "
-                     f"{load_average()} |")
+        with_p99, without_p99 = np.percentile(flown, 99), np.percentile(free, 99)
+        lines.append(f"| {name} | {reference_runs} | {p50:.4f} | {p99:.4f} | {max(ratios):.4f} | "
+                     f"{with_p99:.1f} / {without_p99:.1f} | {with_p99 / without_p99:.4f} | "
+                     f"{nominal_tof:.1f} | {load_average()} |")
     lines.append("")
 
 
@@ -176,6 +197,9 @@ def main() -> int:
     parser.add_argument("--shipped-runs", type=int, default=0, help="runs of each shipped campaign (0: skip)")
     parser.add_argument("--reference-runs", type=int, default=0,
                         help="runs of each shipped campaign also flown without errors, for the TOF ratio")
+    parser.add_argument("--rows-from", type=Path,
+                        help="an edt campaign --out folder (seed 1) of the one --only scenario: its rows "
+                             "are the runs with errors of the TOF ratio, instead of flying them again")
     parser.add_argument("--only", nargs="*", choices=SHIPPED,
                         help="shipped campaigns to measure (default: all)")
     parser.add_argument("--skip-speedup", action="store_true", help="measure only the shipped campaigns")
@@ -185,7 +209,9 @@ def main() -> int:
     if not args.skip_speedup:
         measure_speedup(args.runs, args.cut_km, lines)
     if args.shipped_runs > 0 or args.reference_runs > 0:
-        measure_shipped(args.shipped_runs, args.reference_runs, args.only or SHIPPED, lines)
+        if args.rows_from is not None and len(args.only or SHIPPED) != 1:
+            parser.error("--rows-from: give the one scenario of its campaign with --only")
+        measure_shipped(args.shipped_runs, args.reference_runs, args.only or SHIPPED, lines, args.rows_from)
     text = "\n".join(lines)
     if args.output == "-":
         print(text)
