@@ -78,11 +78,12 @@ def main() -> None:
     ratios: dict[str, list[float]] = {}
     for case in args.cases.split(","):
         for mode in args.modes.split(","):
-            for _ in range(args.pairs if mode == "separated" else 1):
-                before = bracketed_ceiling(args.ceiling_steps) if mode == "separated" else ceiling
+            separated = mode == "separated"
+            for _ in range(args.pairs if separated else 1):
+                before = bracketed_ceiling(args.ceiling_steps) if separated else ceiling
                 data = fly(case, args.segments, args.control_period, mode)
-                after = bracketed_ceiling(args.ceiling_steps) if mode == "separated" else ceiling
-                rate, here = data["steps_per_s"], (before + after) / 2
+                here = (before + bracketed_ceiling(args.ceiling_steps)) / 2 if separated else ceiling
+                rate = data["steps_per_s"]
                 ratios.setdefault(f"{case} {mode}", []).append(rate / here)
                 print(f"{case:<16}{mode:<11}{data['steps']:>9}{data['wall_s']:>9.1f}{rate:>9,.0f}"
                       f"{here:>9,.0f}{rate / here:>11.2f}{os.getloadavg()[0]:>12.1f}", flush=True)

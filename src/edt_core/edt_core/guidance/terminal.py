@@ -57,9 +57,8 @@ class TerminalOptions:
     calibrate_authority: bool = False
     """``AwareOptions.calibrate_authority`` in a flight with this phase: the main segments are
     planned with the control authority measured over those flown (``authority_calibration``). Off:
-    on, the 200-run landsat_realistic_campaign (seed 1) had 198/200 within the goals against
-    200/200 without, TOF p50 1275.6 h against 1280.5 h; its two misses (runs 58 and 69) reached
-    the cap of terminal trims, where without it they converge in 4-5 trims and 21 h sooner. Only
+    on, two of the 200 landsat_realistic_campaign runs reached the cap of terminal trims (the
+    figures are in ``authority_calibration``'s docstring). Only
     with this phase: the trims are shot on the onboard model's own dynamics, which the gains do not
     scale, so a calibrated main phase leaves them more of the change and its model error (a tether
     10 % shorter on board, a 20 km raise without navigation: -0.024 km of a with the calibration,
