@@ -146,6 +146,24 @@ def test_terminal_trims_are_capped(flights) -> None:
     assert len(capped.laws) < len(full.laws)
 
 
+def test_costate_main_segments_end_with_the_terminal_phase() -> None:
+    """The costate law's main segments with navigation (``TerminalSchedule(costate_gain=)``): the
+    coast and the judged trims follow the main segment directly (no open-loop trims planned from
+    the estimate over a powered revolution), and the truth lands within the goals."""
+    data = copy.deepcopy(SHORT)
+    data["guidance"] = dict(SHORT["guidance"], law="costate", overdrive="inf")
+    result = fly(scenario_from_dict(data), 1, 10.0)
+    nav = result.extra_json()["navigation"]
+    kinds = [law.kind for law in result.laws]
+    # the costate law's record carries its K (inf) and no Eq. 11 coefficients
+    assert math.isinf(result.laws[0].overdrive) and not any(result.laws[0].x_a), result.laws[0]
+    assert kinds[:2] == ["main", "coast"], kinds
+    assert nav["converged"] and kinds.count("coast") == nav["terminal_trims"] + 1, (nav, kinds)
+    assert all(math.isfinite(law.overdrive) for law in result.laws[1:]), result.laws
+    for k in range(3):  # a, e, i (argp and raan free)
+        assert abs(result.mean_errors[k]) <= GOALS[k], (k, result.mean_errors)
+
+
 BAD_ROWS = [
     ("unknown key", {"sigma_m": 1}, "navigation.sigma_m: unknown key"),
     ("negative sigma", {"position_sigma_m": -1}, "navigation.position_sigma_m: must be in [0, "),

@@ -177,6 +177,23 @@ def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
     return CostatePlan(index, costates, gain, nodal, tof, duration, revs, mean)
 
 
+def plan_costate_segment(schedule: AwareSchedule, index: int, state: np.ndarray, t_s: float,
+                         gain: float) -> CostatePlan | AwarePlan:
+    """Segment ``index`` of ``schedule`` (its target, model, options and the plan flown so far)
+    with the main segments on the costate law of gain ``gain``: :func:`plan_costate` for the main
+    segments, the precise landing (``plan_aware``'s trims) after them."""
+    previous = schedule.plan
+    if index < schedule.segments:
+        guess = 10.0 * DAY_S if previous is None else max(previous.tof_s - previous.duration_s,
+                                                           previous.duration_s)
+        return plan_costate(index, schedule.segments, state, t_s, schedule.target, schedule.model,
+                            schedule.options, gain, schedule.control_period_s, guess)
+    # the precise landing: the current-off mean after a costate segment, as after a trim
+    last = previous if isinstance(previous, AwarePlan) else None
+    return plan_aware(index, schedule.segments, state, t_s, schedule.target, schedule.model,
+                      schedule.options, schedule.control_period_s, strict=False, previous=last)
+
+
 class CostateSchedule(AwareSchedule):
     """:class:`AwareSchedule` whose main segments fly the costate law; the trims stay Eq. 11."""
 
@@ -186,13 +203,4 @@ class CostateSchedule(AwareSchedule):
         self.gain = gain
 
     def _plan(self, index: int, state: np.ndarray, t_s: float) -> CostatePlan | AwarePlan:
-        previous = self.plan
-        if index < self.segments:
-            guess = 10.0 * DAY_S if previous is None else max(previous.tof_s - previous.duration_s,
-                                                               previous.duration_s)
-            return plan_costate(index, self.segments, state, t_s, self.target, self.model,
-                                self.options, self.gain, self.control_period_s, guess)
-        # the precise landing: the current-off mean after a costate segment, as after a trim
-        last = previous if isinstance(previous, AwarePlan) else None
-        return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
-                          self.control_period_s, strict=False, previous=last)
+        return plan_costate_segment(self, index, state, t_s, self.gain)

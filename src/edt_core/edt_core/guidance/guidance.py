@@ -120,12 +120,13 @@ def select_guidance(request: GuidanceRequest, model: PlantModel, environment: En
                               drift=environment.gravity == "j2", epoch_s=request.epoch_s)
         options = request.aware_options or AwareOptions(free=request.free,
                                                         grid_step_rad=request.options.grid_step_rad)
-        if request.options.law == COSTATE:
-            schedule = CostateSchedule(target, request.segments, model, request.options.overdrive,
-                                       options, control_period_s)
-        elif request.navigation:
+        gain = request.options.overdrive if request.options.law == COSTATE else None
+        if request.navigation:
             schedule = TerminalSchedule(target, request.segments, model, options, control_period_s,
-                                        request.terminal or TerminalOptions())
+                                        request.terminal or TerminalOptions(), costate_gain=gain)
+        elif gain is not None:
+            schedule = CostateSchedule(target, request.segments, model, gain, options,
+                                       control_period_s)
         else:
             schedule = AwareSchedule(target, request.segments, model, options, control_period_s)
         memory_s = 0.0

@@ -19,6 +19,7 @@ import numpy as np
 
 from edt_core.guidance.aware_drift import draconic_period_s, measured_offsets
 from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
+from edt_core.guidance.costate_guidance import CostatePlan, plan_costate_segment
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.precise import quantize_s
@@ -63,10 +64,14 @@ class TerminalOptions:
     scale, so a calibrated main phase leaves them more of the change and its model error (a tether
     10 % shorter on board, a 20 km raise without navigation: -0.024 km of a with the calibration,
     -0.014 km without) [-]."""
-    open_loop_trims: bool = True
+    open_loop_trims: bool | None = None
     """Fly the scheme's own trims (``AwareOptions.trims``, planned under the main law's estimate)
-    before the terminal phase; False: the terminal phase's trims, planned after a coast, replace them
-    (measured on Landsat, seeds 1 and 2: 4 and 5 terminal trims instead of 3 and 4, TOF alike)."""
+    before the terminal phase; False: the terminal phase's trims, planned after a coast, replace them.
+    None (the default): True after Eq. 11 main segments (measured on Landsat, seeds 1 and 2: 4 and 5
+    terminal trims instead of 3 and 4, TOF alike), False after the costate law's, whose bang-bang
+    current biases the estimate fitted over the last powered revolution (landsat_realistic_campaign
+    runs 0-11, TOF over the run flown without errors: mean 1.020 against 1.023; the 5 kW one, runs
+    0-5: 1.023 against 1.031, largest 1.044 against 1.053)."""
 
 
 def mean_errors(mean: np.ndarray, goal: np.ndarray) -> np.ndarray:
@@ -77,24 +82,35 @@ def mean_errors(mean: np.ndarray, goal: np.ndarray) -> np.ndarray:
 
 class TerminalSchedule(AwareSchedule):
     """:class:`AwareSchedule` whose end is the closed-loop terminal phase (fed the estimated state);
-    ``estimated_errors``: the last estimate minus the target, [a, e, i, Omega, omega]."""
+    ``estimated_errors``: the last estimate minus the target, [a, e, i, Omega, omega].
+
+    ``costate_gain`` (K of the costate law, ``costate_guidance``): the main segments fly the
+    costate law instead of Eq. 11, as ``CostateSchedule``'s do; the landing and this phase stay
+    the same Eq. 11 trims."""
 
     def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
                  options: AwareOptions, control_period_s: float | None = None,
-                 terminal: TerminalOptions | None = None) -> None:
+                 terminal: TerminalOptions | None = None, costate_gain: float | None = None) -> None:
         terminal = terminal or TerminalOptions()
         options = dataclasses.replace(options, trim_revolutions=terminal.trim_revolutions,
                                       shot_gain_cap=terminal.shot_gain_cap,
                                       calibrate_authority=terminal.calibrate_authority)
-        if not terminal.open_loop_trims:
+        open_loop = terminal.open_loop_trims if terminal.open_loop_trims is not None else costate_gain is None
+        if not open_loop:
             options = dataclasses.replace(options, trims=0)
         super().__init__(target, segments, model, options, control_period_s)
         self.terminal = terminal
+        self.costate_gain = costate_gain
         self.terminal_trims = 0
         self.converged = False
         self.estimated_errors: np.ndarray | None = None
         self.history: list[np.ndarray] = []
         """The estimated errors at each judgement."""
+
+    def _plan(self, index: int, state: np.ndarray, t_s: float) -> CostatePlan | AwarePlan:
+        if self.costate_gain is None:
+            return super()._plan(index, state, t_s)
+        return plan_costate_segment(self, index, state, t_s, self.costate_gain)
 
     def _open_loop_done(self) -> bool:
         return self.plan is not None and (self.plan.kind == "coast"
