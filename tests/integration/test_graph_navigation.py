@@ -68,19 +68,29 @@ def stamp_ns(msg) -> int:
     return msg.header.stamp.sec * NS_PER_S + msg.header.stamp.nanosec
 
 
-@pytest.fixture(scope="module")
-def flown(tmp_path_factory: pytest.TempPathFactory):
-    tmp = tmp_path_factory.mktemp("navigation")
+LAWS = {"eq11": {}, "costate": {"law": "costate", "overdrive": "inf"}}
+"""The main segment's law: Eq. 11, or the costate law (the Landsat campaigns' main segments)."""
+NOISY_SHARE = {"eq11": 0.5, "costate": 0.2}
+"""Least share of the commands that the noise changes: Eq. 11's current is a smooth function of
+the state; the bang-bang costate law sits on +-I_max away from its switches, so there it is
+mostly the trims' commands (Eq. 11) and the switches that the noise moves."""
+
+
+@pytest.fixture(scope="module", params=list(LAWS))
+def flown(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory):
+    tmp = tmp_path_factory.mktemp(f"navigation_{request.param}")
     config = tmp / "scenario.yaml"
-    config.write_text(yaml.safe_dump(copy.deepcopy(SCENARIO)))
+    data = copy.deepcopy(SCENARIO)
+    data["guidance"].update(LAWS[request.param])
+    config.write_text(yaml.safe_dump(data))
     run = run_transfer(tmp / "graph", config, 1, PERIOD_S, timeout_s=900.0)
     assert run.returncode == 0, f"edt transfer exited {run.returncode}: {run.stderr[-2000:]}"
     scenario = load_scenario(path=config)
-    return scenario, run, topic_messages(run.bag), fly(scenario, control_period_s=PERIOD_S)
+    return scenario, run, topic_messages(run.bag), fly(scenario, control_period_s=PERIOD_S), request.param
 
 
 def test_the_bag_holds_the_measured_and_the_true_elements_of_every_step(flown) -> None:
-    _, _, bag, _ = flown
+    _, _, bag, _, _ = flown
     measured, truth = bag["elements"], bag["elements_truth"]
     assert [m.step for m in measured] == [t.step for t in truth] == list(range(len(truth)))
     assert [stamp_ns(m) for m in measured] == [stamp_ns(t) for t in truth]
@@ -92,7 +102,7 @@ def test_the_bag_holds_the_measured_and_the_true_elements_of_every_step(flown) -
 
 
 def test_every_command_is_computed_from_the_measured_elements_only(flown) -> None:
-    scenario, _, bag, _ = flown
+    scenario, _, bag, _, law_name = flown
     by_step = {m.step: m for m in bag["elements"]}
     truth_by_step = {t.step: t for t in bag["elements_truth"]}
     laws = [law for law in map(law_of_message, bag["current_law"]) if law is not None]
@@ -111,11 +121,12 @@ def test_every_command_is_computed_from_the_measured_elements_only(flown) -> Non
         true_msg = truth_by_step[command.step]
         on_truth = controller.command(law, t_ns, state(true_msg), elements(true_msg), PERIOD_S)
         differs += on_truth.current_a != seen.current_a
-    assert differs > 0.5 * len(commands), f"only {differs} of {len(commands)} commands depend on the noise"
+    assert differs > NOISY_SHARE[law_name] * len(commands), (
+        f"only {differs} of {len(commands)} commands depend on the noise")
 
 
 def test_the_graph_flies_what_simulate_flies_and_reports_the_truths_errors(flown) -> None:
-    scenario, run, bag, ref = flown
+    scenario, run, bag, ref, _ = flown
     result = run.result
     assert result["steps"] == ref.steps
     assert_allclose(result["tof_s"], ref.flight_time_s, rtol=0, atol=1e-6)
@@ -137,7 +148,7 @@ def test_the_report_of_the_bag_gives_the_truths_final_elements(flown, tmp_path: 
 
     from edt_tools.cli.main import main as edt_main
 
-    _, run, bag, _ = flown
+    _, run, bag, _, _ = flown
     out = tmp_path / "report"
     assert edt_main(["report", str(run.bag), "--out", str(out), "--quiet"]) == 0
     summary = json.loads((out / "summary.json").read_text())
