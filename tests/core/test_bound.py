@@ -9,6 +9,7 @@ grid's convergence on the Landsat rendezvous at 5 kW, an unreachable change (the
 outruns the tether's authority) named, and bad input refused with exit 2 and one line.
 """
 
+import dataclasses
 import json
 import math
 
@@ -66,9 +67,9 @@ def _circular_equatorial(a_km: float, nodes: int = 360) -> tuple[float, float]:
     return float(np.mean(rates)), float(np.mean(emfs))
 
 
-def _bound_of(a0_km: float, delta_a_km: float, power_limit_w: float, **kwargs):
+def _bound_of(a0_km: float, delta_a_km: float, power_limit_w: float, grid: BoundGrid = GRID, **kwargs):
     target = MovingTarget(np.array([a0_km + delta_a_km, 0.0, 0.0, 0.0, 0.0]), drift=False)
-    return time_bound(_state(a0_km), 0.0, target, _model(power_limit_w), grid=GRID, **kwargs)
+    return time_bound(_state(a0_km), 0.0, target, _model(power_limit_w), grid=grid, **kwargs)
 
 
 @pytest.mark.parametrize("a0_km,delta_a_km", [(6878.0, 200.0), (6878.0, -150.0), (7500.0, 50.0)],
@@ -106,6 +107,21 @@ def test_pure_a_change_at_the_power_limit_is_the_band_end_closed_form(delta_a_km
     for name in ("bound_no_power_limit", "bound_u_only_no_power_limit"):
         np.testing.assert_allclose(bound.variants[name].tof_s, abs(delta_a_km) / (I_MAX * rate),
                                    rtol=1e-9, err_msg=name)
+
+
+def test_a_cycling_iteration_settles_on_its_best_iterate_or_names_the_change() -> None:
+    """A ``tol`` that no iterate meets (negative), as when the LP's optimum moves in steps and the
+    iteration cycles around one: the best iterate is taken when it is within ``settle_tol`` (the
+    closed form to 1e-9), and without that margin the change is named."""
+    a0, delta = 6878.0, 200.0
+    rate, _ = _circular_equatorial(a0 + 0.5 * delta)
+    cycling = dataclasses.replace(GRID, tol=-1.0, iterations=12)
+    settled = _bound_of(a0, delta, math.inf, variants=(("bound", True, True),), grid=cycling)
+    assert settled.variants["bound"].iterations == cycling.iterations
+    np.testing.assert_allclose(settled.variants["bound"].tof_s, delta / (I_MAX * rate), rtol=1e-9)
+    with pytest.raises(GuidanceRequestError, match="change: the bound's iteration on T did not converge"):
+        _bound_of(a0, delta, math.inf, variants=(("bound", True, True),),
+                  grid=dataclasses.replace(cycling, settle_tol=0.0))
 
 
 CONVERGENCE_RTOL = 0.005

@@ -64,6 +64,12 @@ class BoundGrid:
     tol: float = 1e-9
     """Relative change of T between iterations at which the iteration stops [-]."""
     iterations: int = 40
+    settle_tol: float = 1e-6
+    """After ``iterations`` without ``tol``: the iterate with the least relative |F(T) - T| is
+    taken if that is within this. The LP's optimum can move in steps at the 1e-7 scale (a change
+    of vertex), and the iteration then cycles around the step: landsat_realistic_campaign run 59
+    (seed 1) cycled through |F - T| of 0.10 to 0.17 s at T = 583.39 h (8e-8 of T) at a re-plan;
+    1e-6 of T is 2 s there, a fifth of a control step [-]."""
 
 
 @dataclass(frozen=True)
@@ -275,6 +281,8 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
     iterated to the fixed point (the change's linear part in T is in the LP itself)."""
     tof = tof_guess_s
     history: list[tuple[float, float]] = []
+    settled: tuple[float, float, "LpSolution", tuple, RateGrid] | None = None
+    """The iterate with the least relative |F(T) - T| so far, with its LP."""
     for iteration in range(1, grid.iterations + 1):
         posed = pose_change(mean, t_s, target, model, tof, keep, nodal)
         step = 1e-6 * tof
@@ -296,10 +304,16 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
         if abs(new - tof) <= grid.tol * new:
             return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration,
                             sol, rows, rates, model)
+        if settled is None or abs(new - tof) / new < abs(settled[1] - settled[0]) / settled[1]:
+            settled = (tof, new, sol, rows, rates)
         history.append((tof, new))
         tof = secant_fixed_point(history)
         if not tof > 0.0:
             tof = new
+    if settled is not None and abs(settled[1] - settled[0]) <= grid.settle_tol * settled[1]:
+        _, new, sol, rows, rates = settled
+        return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), grid.iterations,
+                        sol, rows, rates, model)
     raise GuidanceRequestError("change", f"the bound's iteration on T did not converge in "
                                f"{grid.iterations} steps (last {tof / 3600.0:.6g} h)")
 
