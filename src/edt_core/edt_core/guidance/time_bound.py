@@ -281,7 +281,7 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
     iterated to the fixed point (the change's linear part in T is in the LP itself)."""
     tof = tof_guess_s
     history: list[tuple[float, float]] = []
-    settled: tuple[float, float, "LpSolution", tuple, RateGrid] | None = None
+    settled: tuple[float, float, LpSolution, tuple, RateGrid] | None = None
     """The iterate with the least relative |F(T) - T| so far, with its LP."""
     for iteration in range(1, grid.iterations + 1):
         posed = pose_change(mean, t_s, target, model, tof, keep, nodal)
