@@ -85,8 +85,9 @@ class TerminalSchedule(AwareSchedule):
     ``estimated_errors``: the last estimate minus the target, [a, e, i, Omega, omega].
 
     ``costate_gain`` (K of the costate law, ``costate_guidance``): the main segments fly the
-    costate law instead of Eq. 11, as ``CostateSchedule``'s do; the landing and this phase stay
-    the same Eq. 11 trims."""
+    costate law instead of Eq. 11, as ``CostateSchedule``'s do (``calibrate_authority``, which
+    scales Eq. 11's matrix, does not apply to them); the landing and this phase stay the same
+    Eq. 11 trims."""
 
     def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
                  options: AwareOptions, control_period_s: float | None = None,

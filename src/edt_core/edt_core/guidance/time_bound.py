@@ -64,12 +64,13 @@ class BoundGrid:
     tol: float = 1e-9
     """Relative change of T between iterations at which the iteration stops [-]."""
     iterations: int = 40
-    settle_tol: float = 1e-6
+    settle_tol: float = 1e-5
     """After ``iterations`` without ``tol``: the iterate with the least relative |F(T) - T| is
-    taken if that is within this. The LP's optimum can move in steps at the 1e-7 scale (a change
-    of vertex), and the iteration then cycles around the step: landsat_realistic_campaign run 59
-    (seed 1) cycled through |F - T| of 0.10 to 0.17 s at T = 583.39 h (8e-8 of T) at a re-plan;
-    1e-6 of T is 2 s there, a fifth of a control step [-]."""
+    taken if that is within this. The LP's optimum can move in steps (a change of vertex), and
+    the iteration then cycles around the step: at re-plans of seed 1, landsat_realistic_campaign
+    run 59 cycled through |F - T| of 0.10-0.17 s at T = 583.39 h (3e-7 of T at most) and
+    landsat_realistic_5kw_campaign run 40 through 6.5-10.6 s at T = 910.50 h (3e-6). 1e-5 of T
+    is 33 s there, three control steps of a plan re-made every 1/40 of the transfer [-]."""
 
 
 @dataclass(frozen=True)
