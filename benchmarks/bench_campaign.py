@@ -133,15 +133,15 @@ def tof_ratios(name: str, runs: int, control_period_s: float,
     nominal = scenario_from_dict(data, name)
     free_data = [without_errors(dispersed_data(data, nominal, nominal.dispersions, 1, k)[0])
                  for k in range(runs)]
+    stored = None if rows_from is None else stored_tofs_h(rows_from, runs)  # before any cluster starts
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address=None, silence_logs=logging.ERROR)
     with cluster, Client(cluster) as client:
-        rows = [] if rows_from is not None else [
+        rows = [] if stored is not None else [
             client.submit(run_row, data, name, 1, k, control_period_s, pure=False) for k in range(runs)]
         free = [client.submit(flown_tof_h, d, name, control_period_s, pure=False) for d in free_data]
         nominal_tof = client.submit(flown_tof_h, without_errors(data), name, control_period_s, pure=False)
-        flown = ([row["tof_h"] for row in client.gather(rows)] if rows_from is None
-                 else stored_tofs_h(rows_from, runs))
+        flown = stored if stored is not None else [row["tof_h"] for row in client.gather(rows)]
         return flown, client.gather(free), nominal_tof.result()
 
 

@@ -283,7 +283,7 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
     tof = tof_guess_s
     history: list[tuple[float, float]] = []
     settled: tuple[float, float, LpSolution, tuple, RateGrid] | None = None
-    """The iterate with the least relative |F(T) - T| so far, with its LP."""
+    """(relative |F(T) - T|, F(T), its LP, rows, rates) of the best iterate so far."""
     for iteration in range(1, grid.iterations + 1):
         posed = pose_change(mean, t_s, target, model, tof, keep, nodal)
         step = 1e-6 * tof
@@ -305,13 +305,14 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
         if abs(new - tof) <= grid.tol * new:
             return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration,
                             sol, rows, rates, model)
-        if settled is None or abs(new - tof) / new < abs(settled[1] - settled[0]) / settled[1]:
-            settled = (tof, new, sol, rows, rates)
+        residual = abs(new - tof) / new
+        if settled is None or residual < settled[0]:
+            settled = (residual, new, sol, rows, rates)
         history.append((tof, new))
         tof = secant_fixed_point(history)
         if not tof > 0.0:
             tof = new
-    if settled is not None and abs(settled[1] - settled[0]) <= grid.settle_tol * settled[1]:
+    if settled is not None and settled[0] <= grid.settle_tol:
         _, new, sol, rows, rates = settled
         return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), grid.iterations,
                         sol, rows, rates, model)
