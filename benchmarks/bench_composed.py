@@ -1,11 +1,12 @@
 """The graph against its transport ceiling, in one run (issue: composed nodes).
 
 Prints, in this order: the ceiling benchmark's table (``bench_lockstep_floor.py``: the graph's
-messages and QoS, no physics), then for each case the separated graph (four processes) and the
-composed graph (one process, ``edt transfer --compose``), both with the bag recorded: steps,
-wall time of the flight, lockstep steps per second, the ratio to the ceiling with the same
-readers (plant + controller + recorder + guidance-like reader), and the load average when each
-figure was taken (other work on the machine slows every figure down).
+messages, QoS and DDS set-up, no physics; ``--ceiling-dds default`` runs it on Fast DDS's default
+transports instead, as it ran before it took the graph's), then for each case the separated graph
+(four processes) and the composed graph (one process, ``edt transfer --compose``), both with the
+bag recorded: steps, wall time of the flight, lockstep steps per second, the ratio to the ceiling
+with the same readers (plant + controller + recorder + guidance-like reader), and the load
+average when each figure was taken (other work on the machine slows every figure down).
 
 The lockstep rate of this 2-vCPU VM drifts by 10-20 % from one minute to the next, so each
 separated flight is bracketed: the ceiling with the graph's readers is run just before and just
@@ -14,9 +15,10 @@ the median ratio is printed last). Every process runs with the discovery range o
 edt_tools.graph.dds_network in a domain no test session holds (tests/ros_domains.py).
 
 Run: ``python benchmarks/bench_composed.py [--cases orbit_raising,landsat] [--control-period S]
-[--ceiling-steps N] [--repeats K] [--pairs P] [--modes separated,composed]`` in a shell that
-sourced ros2_ws/env.sh (``make bench-composed``). Landsat at 10 s is the 302,804-step transfer of
-the goals (composed: at least 6,000 steps/s and 55 s; separated: at least 0.9 of the ceiling).
+[--ceiling-steps N] [--repeats K] [--pairs P] [--modes separated,composed] [--ceiling-dds D]``
+in a shell that sourced ros2_ws/env.sh (``make bench-composed``). Landsat at 10 s is the
+302,804-step transfer of the goals (composed: at least 6,000 steps/s and 55 s; separated: at
+least 0.9 of the ceiling).
 """
 
 import argparse
@@ -52,10 +54,10 @@ def fly(case: str, segments: int, period_s: float, mode: str) -> dict:
         return json.loads(out.read_text())
 
 
-def bracketed_ceiling(steps: int) -> float:
+def bracketed_ceiling(steps: int, dds: str) -> float:
     """One run of the ceiling with the graph's readers [round trips/s]."""
     extra = bench_lockstep_floor.VARIANTS[CEILING_VARIANT]
-    return bench_lockstep_floor.run_variant(extra, steps, ros_domains.unique_domain())
+    return bench_lockstep_floor.run_variant(extra, steps, ros_domains.unique_domain(), dds)
 
 
 def main() -> None:
@@ -67,8 +69,11 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3, help="runs of each ceiling variant")
     parser.add_argument("--pairs", type=int, default=3, help="bracketed separated flights of each case")
     parser.add_argument("--modes", default="separated,composed")
+    parser.add_argument("--ceiling-dds", choices=bench_lockstep_floor.DDS_SETUPS, default="graph",
+                        help="the ceiling on the graph's DDS set-up (default) or on Fast DDS's "
+                        "default transports (shared memory, which the graph does not use)")
     args = parser.parse_args()
-    table = bench_lockstep_floor.print_table(args.ceiling_steps, args.repeats)
+    table = bench_lockstep_floor.print_table(args.ceiling_steps, args.repeats, args.ceiling_dds)
     ceiling = statistics.median(table[CEILING_VARIANT])
     print(f"\nceiling with the graph's readers ({CEILING_VARIANT}): median {ceiling:,.0f} round trips/s")
     print(f"control period {args.control_period:g} s, {args.segments} segments, bag recorded; a separated "
@@ -80,9 +85,10 @@ def main() -> None:
         for mode in args.modes.split(","):
             separated = mode == "separated"
             for _ in range(args.pairs if separated else 1):
-                before = bracketed_ceiling(args.ceiling_steps) if separated else ceiling
+                before = bracketed_ceiling(args.ceiling_steps, args.ceiling_dds) if separated else ceiling
                 data = fly(case, args.segments, args.control_period, mode)
-                here = (before + bracketed_ceiling(args.ceiling_steps)) / 2 if separated else ceiling
+                after = bracketed_ceiling(args.ceiling_steps, args.ceiling_dds) if separated else ceiling
+                here = (before + after) / 2
                 rate = data["steps_per_s"]
                 ratios.setdefault(f"{case} {mode}", []).append(rate / here)
                 print(f"{case:<16}{mode:<11}{data['steps']:>9}{data['wall_s']:>9.1f}{rate:>9,.0f}"

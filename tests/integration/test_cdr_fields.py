@@ -1,5 +1,7 @@
 """The fields the nodes read from raw CDR bytes equal rclpy's deserialisation of the same bytes."""
 
+import math
+
 import numpy as np
 import pytest
 from edt_ros.cdr_fields import (
@@ -44,6 +46,30 @@ def test_step_elements(frame_id: str, step: int, period_s: float) -> None:
     assert read.control_period_s == period_s, case
     np.testing.assert_array_equal(read.elements, values[:6], err_msg=case)
     np.testing.assert_array_equal(read.state, values[6:12], err_msg=case)
+    assert read.finite, case
+
+
+FLOAT_FIELDS = ["control_period_s", "a_km", "e", "inclination_rad", "raan_rad", "argp_rad",
+                "true_anomaly_rad", *(f"position_km[{k}]" for k in range(3)),
+                *(f"velocity_km_s[{k}]" for k in range(3))]
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf], ids=["nan", "inf", "-inf"])
+@pytest.mark.parametrize("field", FLOAT_FIELDS)
+def test_step_elements_names_a_non_finite_field(field: str, bad: float) -> None:
+    """``finite`` is false when any float the controller computes with is not finite, and only
+    then (the flown ``current_a``, which it does not read, may be anything)."""
+    msg = OrbitalElements(step=7, control_period_s=10.0, a_km=7000.0, e=0.001, current_a=bad,
+                          position_km=[7000.0, 0.0, 0.0], velocity_km_s=[0.0, 7.5, 0.0])
+    assert step_elements(serialize_message(msg)).finite, "current_a alone"
+    name, _, index = field.partition("[")
+    if index:
+        values = list(getattr(msg, name))
+        values[int(index[:-1])] = bad
+        setattr(msg, name, values)
+    else:
+        setattr(msg, name, bad)
+    assert not step_elements(serialize_message(msg)).finite, f"{field} = {bad}"
 
 
 def assert_rclpys_serialisation(packed: bytes, msg, case: str) -> None:

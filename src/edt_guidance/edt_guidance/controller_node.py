@@ -27,10 +27,8 @@ GIDs: ``edt_ros.trusted_publishers``). An active law is flown only if ``core.law
 it: finite, its limit at most the vehicle's ``current_limit_a``, physical (each refusal is logged).
 """
 
-import math
 import time
 
-import numpy as np
 from edt_core.guidance.current_controller import Command, CurrentController
 from edt_core.physics.constants import DEFAULT_MASS_KG
 from edt_core.physics.tether_circuit import BOUND_NAMES
@@ -106,8 +104,7 @@ class ControllerNode(Node):
         self.on_elements(step_elements(data))
 
     def on_elements(self, msg: StepElements) -> None:
-        if not (np.isfinite(msg.state).all() and np.isfinite(msg.elements).all()
-                and math.isfinite(msg.control_period_s)):
+        if not msg.finite:
             self.get_logger().error(f"elements of step {msg.step} with a non-finite field ignored",
                                     throttle_duration_sec=1.0)
             return

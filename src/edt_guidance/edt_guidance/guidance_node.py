@@ -77,7 +77,6 @@ from edt_ros.trusted_publishers import PublisherPin, publisher_parameter
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 from edt_guidance.law_message import law_message
@@ -395,6 +394,6 @@ class GuidanceNode(PollingNode):
 
 
 def main() -> None:
-    raise SystemExit(run_node(GuidanceNode, SingleThreadedExecutor))
+    raise SystemExit(run_node(GuidanceNode))
 
 

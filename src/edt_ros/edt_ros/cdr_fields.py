@@ -11,8 +11,9 @@ Layout (little-endian CDR, as Fast DDS writes it here): a 4-byte encapsulation h
 each field aligned to its size relative to the end of the encapsulation header.
 """
 
+import math
 import struct
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from edt_core.physics.sim_time import NS_PER_S
@@ -50,27 +51,32 @@ def command_step_and_current(data: bytes) -> tuple[int, float]:
     return step, current_a
 
 
-@dataclass(frozen=True, slots=True)
-class StepElements:
-    """What the current controller reads of an ``OrbitalElements``: the step it answers."""
+class StepElements(NamedTuple):
+    """What the current controller reads of an ``OrbitalElements``: the step it answers (a named
+    tuple: built every control step at a tuple's cost)."""
 
     t_ns: int  # the header stamp [ns of sim time]
     step: int
     control_period_s: float  # [s]
-    elements: np.ndarray  # [a_km, e, i, Omega, omega, nu] (rad)
+    elements: tuple[float, ...]  # [a_km, e, i, Omega, omega, nu] (rad)
     state: np.ndarray  # inertial [km, km/s]
+    finite: bool  # every float above is finite [-]
 
 
 def step_elements(data: bytes) -> StepElements:
     """The :class:`StepElements` of an ``OrbitalElements`` in CDR bytes."""
     if data[:2] != CDR_LE:
         msg = deserialize_message(data, OrbitalElements)
+        elements, state = elements_vector(msg), state_vector(msg)
+        finite = bool(np.isfinite(elements).all() and np.isfinite(state).all()
+                      and math.isfinite(msg.control_period_s))
         return StepElements(stamp_ns(msg.header.stamp), msg.step, msg.control_period_s,
-                            elements_vector(msg), state_vector(msg))
+                            tuple(elements.tolist()), state, finite)
     sec, nanosec = _STAMP.unpack_from(data, 4)
     values = _ELEMENTS_BODY.unpack_from(data, after_header(data))
-    return StepElements(sec * NS_PER_S + nanosec, values[0], values[1], np.array(values[2:8]),
-                        np.array(values[8:14]))
+    # the floats' check on the unpacked values: a tenth of numpy's reductions on the arrays
+    return StepElements(sec * NS_PER_S + nanosec, values[0], values[1], values[2:8],
+                        np.array(values[8:14]), all(map(math.isfinite, values[1:14])))
 
 
 def _header_tail(frame_id: str) -> bytes:

@@ -119,8 +119,10 @@ def run_node(factory: Callable[[], Node],
     the recorder's bag holds every message. rclpy's own handler would shut the context down at
     once, and with it the writers.
 
-    The guidance passes ``SingleThreadedExecutor`` (its goals no longer park a coroutine that the
-    events executor would re-run on every spin; the composed graph runs it on the events executor).
+    Every node runs on the events executor here; a polled node is a :class:`PollingNode`, which
+    it leaves alone. It wakes a node for a fraction of the CPU of ``SingleThreadedExecutor``, whose
+    every wake rebuilds a wait set of all the node's entities (the guidance's action server and
+    parameter services): that CPU is taken from the lockstep pair on a 2-core machine.
     """
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = stop_on_signals()

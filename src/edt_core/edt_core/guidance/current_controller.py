@@ -19,9 +19,10 @@ taken only if ``law_check`` passes it. Units: s, ns, A, V, W, km, km/s, rad.
 """
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 from edt_core.guidance.costate_law import band_bound, costate_current_a
 from edt_core.guidance.current_law import sampled_current_a
@@ -34,9 +35,9 @@ from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, clip_current, supply_power_w
 
 
-@dataclass(frozen=True)
-class Command:
-    """One control period's command and the circuit figures it was clipped with."""
+class Command(NamedTuple):
+    """One control period's command and the circuit figures it was clipped with (a named tuple:
+    immutable, and built every control step at a tuple's cost)."""
 
     current_a: float
     """Current to hold over the control period [A]."""
@@ -122,28 +123,34 @@ class CurrentController:
         t_s = t_ns / NS_PER_S
         limit = law.current_limit_a
         r_ohm, p_max = self.resistance_ohm, self.power_limit_w
+        model = self.model
         if law.law_kind == COSTATE:
-            model = self.model
             unclipped, _s, emf = costate_current_a(law.costates, law.overdrive, state, t_s, model.params,
                                                    model.env, r_ohm, limit, p_max, law.costate_nodal)
             current, _ = clip_current(unclipped, emf, r_ohm, limit, p_max)
             bound = band_bound(current, emf, r_ohm, limit, p_max)
+            return Command(float(current), float(unclipped), float(emf),
+                           float(supply_power_w(current, emf, r_ohm)), int(bound))
+        if law.mean_perigee:
+            command, unclipped = sampled_mean_perigee_law_a(
+                law.x_a, elements, t_s, control_period_s, limit, law.argp_ref_rad,
+                law.argp_rate_rad_s, law.t_start_s)
         else:
-            if law.mean_perigee:
-                command, unclipped = sampled_mean_perigee_law_a(
-                    law.x_a, elements, t_s, control_period_s, limit, law.argp_ref_rad,
-                    law.argp_rate_rad_s, law.t_start_s)
-            else:
-                command, unclipped = sampled_current_a(law.x_a, elements, control_period_s, limit,
-                                                       law.overdrive)
-            emf = self.emf_v(t_s, state) if self.with_emf else 0.0
-            current, bound = clip_current(command, emf, r_ohm, limit, p_max)
-            if bound == BOUND_NONE and current != unclipped:
-                bound = BOUND_CURRENT  # the law's own clip to its limit
-        current = float(current)
-        return Command(current, float(unclipped), float(emf), float(supply_power_w(current, emf, r_ohm)),
-                       int(bound))
+            command, unclipped = sampled_current_a(law.x_a, elements, control_period_s, limit,
+                                                   law.overdrive)
+        return Command(*circuit_command(command, unclipped, state, t_s, model.params, model.env,
+                                        self.with_emf, r_ohm, limit, p_max))
 
-    def emf_v(self, t_s: float, state: np.ndarray) -> float:
-        """V_emf of the onboard field model at ``state`` [V]."""
-        return float(emf_and_field(state, t_s, self.model.params, self.model.env)[0])
+
+@njit(cache=True)
+def circuit_command(command_a: float, unclipped_a: float, state: np.ndarray, t_s: float,
+                    params: np.ndarray, env: np.ndarray, with_emf: bool, resistance_ohm: float,
+                    current_limit_a: float, power_limit_w: float) -> tuple:
+    """An Eq. 11 law's command (already within its own limit) clipped into both limits at the
+    V_emf of the onboard field at ``state`` (0 without ``with_emf``): the fields of
+    :class:`Command`, in one compiled call (the controller's every control step)."""
+    emf = emf_and_field(state, t_s, params, env)[0] if with_emf else 0.0
+    current, bound = clip_current(command_a, emf, resistance_ohm, current_limit_a, power_limit_w)
+    if bound == BOUND_NONE and current != unclipped_a:
+        bound = BOUND_CURRENT  # the law's own clip to its limit
+    return current, unclipped_a, emf, supply_power_w(current, emf, resistance_ohm), bound, True

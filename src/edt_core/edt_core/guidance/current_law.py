@@ -1,8 +1,16 @@
-"""Evaluation of the current law of Eq. 11 on grids and for one sampled control period."""
+"""Evaluation of the current law of Eq. 11 on grids and for one sampled control period.
+
+The per-step functions (:func:`sampled_current_a` and what it calls) are compiled with numba: the
+controller evaluates them every control step, and one compiled call costs a fraction of the
+interpreted tree of small functions (on the graph's critical path, where every microsecond is a
+lockstep step's). Powers are written with float exponents (``a**3.0``), which compile to the C
+library's ``pow`` as CPython's ``a**3`` does.
+"""
 
 import math
 
 import numpy as np
+from numba import njit
 
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 
@@ -31,9 +39,10 @@ def max_abs_current_a(x_a: np.ndarray, argp_rad: float, delta_argp_rad: float,
     return float(np.max(np.abs(law_current_grid_a(x_a, nu, argp))))
 
 
+@njit(cache=True)
 def true_anomaly_after(e: float, nu_rad: float, dt_s: float, a_km: float) -> float:
     """True anomaly dt_s later on the unperturbed Keplerian orbit (Kepler's equation by Newton)."""
-    n = math.sqrt(MU_EARTH_KM3_S2 / a_km**3)
+    n = math.sqrt(MU_EARTH_KM3_S2 / a_km**3.0)
     ecc_anom = 2.0 * math.atan2(math.sqrt(1.0 - e) * math.sin(nu_rad / 2.0),
                                 math.sqrt(1.0 + e) * math.cos(nu_rad / 2.0))
     mean_anom = ecc_anom - e * math.sin(ecc_anom) + n * dt_s
@@ -47,10 +56,12 @@ def true_anomaly_after(e: float, nu_rad: float, dt_s: float, a_km: float) -> flo
                             math.sqrt(1.0 - e) * math.cos(ecc_anom / 2.0))
 
 
+@njit(cache=True)
 def _sinc(x: float) -> float:
     return 1.0 if abs(x) < 1e-8 else math.sin(x) / x
 
 
+@njit(cache=True)
 def eq11_a(x_a: np.ndarray, nu_rad: float, two_u_rad: float, gain_1: float = 1.0,
            gain_2: float = 1.0) -> float:
     """Eq. 11, X1 + g1 (X2 cos nu + X3 sin nu) + g2 (X4 cos 2u + X5 sin 2u) [A], with the gains of
@@ -60,16 +71,18 @@ def eq11_a(x_a: np.ndarray, nu_rad: float, two_u_rad: float, gain_1: float = 1.0
             + gain_2 * (x_a[3] * math.cos(two_u_rad) + x_a[4] * math.sin(two_u_rad)))
 
 
+@njit(cache=True)
 def hold_gains(a_km: float, e: float, nu_mid_rad: float, control_period_s: float) -> tuple[float, float]:
     """(1 / sinc(w dt / 2), 1 / sinc(w dt)) for the first and second harmonics of u held over one
     control period, w = dnu/dt at mid-period (see :func:`sampled_current_a`)."""
     # rate of nu at mid-period, h / r^2 = n (1 + e cos nu)^2 / (1 - e^2)^(3/2)
-    rate = (math.sqrt(MU_EARTH_KM3_S2 / a_km**3) * (1.0 + e * math.cos(nu_mid_rad)) ** 2
+    rate = (math.sqrt(MU_EARTH_KM3_S2 / a_km**3.0) * (1.0 + e * math.cos(nu_mid_rad)) ** 2.0
             / (1.0 - e * e) ** 1.5)
     half_angle = 0.5 * rate * control_period_s
     return 1.0 / _sinc(half_angle), 1.0 / _sinc(2.0 * half_angle)
 
 
+@njit(cache=True)
 def overdriven_current_a(law_a: float, overdrive: float, current_limit_a: float) -> float:
     """clip(K law, -limit, limit) [A]; for K = inf the sign law, limit * sign(law) (0 at 0).
 
@@ -80,6 +93,7 @@ def overdriven_current_a(law_a: float, overdrive: float, current_limit_a: float)
     return min(max(overdrive * law_a, -current_limit_a), current_limit_a)
 
 
+@njit(cache=True)
 def sampled_current_a(x_a: np.ndarray, elements: np.ndarray, control_period_s: float,
                       current_limit_a: float, overdrive: float = 1.0) -> tuple[float, float]:
     """Current to hold over one control period: Eq. 11 at the predicted mid-period, times the
@@ -99,7 +113,7 @@ def sampled_current_a(x_a: np.ndarray, elements: np.ndarray, control_period_s: f
     jumps otherwise land on the control grid, which at 60 s periods biases the secular rates by
     ~1e-3 of their size.
     """
-    a_km, e, _, _, argp, nu = (float(v) for v in elements[:6])
+    a_km, e, argp, nu = elements[0], elements[1], elements[4], elements[5]
     nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)
     gain_1, gain_2 = hold_gains(a_km, e, nu_mid, control_period_s)
     law = eq11_a(x_a, nu_mid, 2.0 * (nu_mid + argp), gain_1, gain_2)
@@ -114,19 +128,26 @@ SIGN_LAW_PROBES: int = 8
 """Sub-intervals of a control period on which the sign law's crossings are bracketed [-]."""
 
 
+@njit(cache=True)
+def _law_on_arc_a(x_a: np.ndarray, e: float, nu_rad: float, argp_rad: float, a_km: float,
+                  t_s: float) -> float:
+    """Eq. 11 t_s after the state at nu_rad, along the Keplerian arc [A]."""
+    nu_t = true_anomaly_after(e, nu_rad, t_s, a_km) if t_s > 0.0 else nu_rad
+    return eq11_a(x_a, nu_t, 2.0 * (nu_t + argp_rad))
+
+
+@njit(cache=True)
 def _sign_law_average_a(x_a: np.ndarray, e: float, nu_rad: float, argp_rad: float, a_km: float,
                         dt_s: float, limit_a: float) -> float:
     """Time average over [0, dt] of limit * sign(law) along the Keplerian arc from nu_rad."""
-
-    def law_at(t_s: float) -> float:
-        nu_t = true_anomaly_after(e, nu_rad, t_s, a_km) if t_s > 0.0 else nu_rad
-        return eq11_a(x_a, nu_t, 2.0 * (nu_t + argp_rad))
-
-    times = [dt_s * k / SIGN_LAW_PROBES for k in range(SIGN_LAW_PROBES + 1)]
-    values = [law_at(t) for t in times]
-    if all(v > 0.0 for v in values):
+    times = np.empty(SIGN_LAW_PROBES + 1)
+    values = np.empty(SIGN_LAW_PROBES + 1)
+    for k in range(SIGN_LAW_PROBES + 1):
+        times[k] = dt_s * k / SIGN_LAW_PROBES
+        values[k] = _law_on_arc_a(x_a, e, nu_rad, argp_rad, a_km, times[k])
+    if np.all(values > 0.0):
         return limit_a
-    if all(v < 0.0 for v in values):
+    if np.all(values < 0.0):
         return -limit_a
     signed_time = 0.0
     for k in range(SIGN_LAW_PROBES):
@@ -137,7 +158,7 @@ def _sign_law_average_a(x_a: np.ndarray, e: float, nu_rad: float, argp_rad: floa
         left, right = lo, hi
         for _ in range(40):
             mid = 0.5 * (left + right)
-            if (law_at(mid) > 0.0) == (f_lo > 0.0):
+            if (_law_on_arc_a(x_a, e, nu_rad, argp_rad, a_km, mid) > 0.0) == (f_lo > 0.0):
                 left = mid
             else:
                 right = mid

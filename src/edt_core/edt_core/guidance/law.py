@@ -53,10 +53,12 @@ class Law:
     power_overdrive: float = 1.0
     """K of a power-overdriven precise law (``power_overdrive``; 1: within both limits everywhere)."""
 
-    @property
-    def end_ns(self) -> int:
-        """Sim time the segment ends at [ns] (every reader rounds the duration the same way)."""
-        return self.start_ns + int(round(self.duration_s * NS_PER_S))
+    end_ns: int = field(init=False, repr=False, compare=False)
+    """Sim time the segment ends at [ns] (every reader rounds the duration the same way); kept,
+    because the controller asks for it every control step."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "end_ns", self.start_ns + int(round(self.duration_s * NS_PER_S)))
 
     def covers(self, t_ns: int) -> bool:
         """True if a control step at ``t_ns`` belongs to this segment."""

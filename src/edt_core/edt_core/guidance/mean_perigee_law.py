@@ -16,6 +16,7 @@ import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from edt_core.guidance.aware_drift import advance_mean
 from edt_core.guidance.current_law import eq11_a, hold_gains, true_anomaly_after
@@ -61,14 +62,16 @@ def with_perigee(plan: AwarePlan, t_s: float, model: PlantModel) -> AwarePlan:
                                argp_rate_rad_s=rate)
 
 
+@njit(cache=True)
 def sampled_mean_perigee_law_a(x_a: np.ndarray, elements: np.ndarray, t_s: float,
                                control_period_s: float, current_limit_a: float, argp_ref_rad: float,
                                argp_rate_rad_s: float, t_ref_s: float) -> tuple[float, float]:
     """The current to hold over one control period for the mean-perigee law X with
     omega_m(t) = argp_ref + argp_rate (t - t_ref): evaluated at the predicted mid-period (Kepler)
     with the harmonics divided by the sinc of their phase advance over the period (as
-    ``current_law.sampled_current_a``). Returns (clipped to the current limit, unclipped) [A]."""
-    a_km, e, _, _, argp, nu = (float(v) for v in elements[:6])
+    ``current_law.sampled_current_a``, compiled as it is). Returns (clipped to the current limit,
+    unclipped) [A]."""
+    a_km, e, argp, nu = elements[0], elements[1], elements[4], elements[5]
     if not (a_km > 0.0 and 0.0 <= e < 1.0):  # not a bound orbit: nothing the law can do
         return 0.0, 0.0
     nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)

@@ -119,6 +119,19 @@ def cartesian_to_elements(r: np.ndarray, v: np.ndarray, mu: float) -> np.ndarray
 
 
 @njit(cache=True)
+def rotated_state_elements(rotation: np.ndarray, state: np.ndarray, mu: float) -> np.ndarray:
+    """:func:`cartesian_to_elements` of an inertial ``state`` [km, km/s] expressed in the frame of
+    ``rotation`` (r' = rotation r, v' = rotation v): one compiled call, no array temporaries in
+    Python (the plant's elements every control step)."""
+    r = np.empty(3)
+    v = np.empty(3)
+    for row in range(3):
+        r[row] = rotation[row, 0] * state[0] + rotation[row, 1] * state[1] + rotation[row, 2] * state[2]
+        v[row] = rotation[row, 0] * state[3] + rotation[row, 1] * state[4] + rotation[row, 2] * state[5]
+    return cartesian_to_elements(r, v, mu)
+
+
+@njit(cache=True)
 def elements_to_cartesian(elements: np.ndarray, mu: float) -> tuple:
     """Position [km] and velocity [km/s] of ``[a, e, i, Omega, omega, nu]`` (inverse of the above)."""
     a, e, inc, raan, argp, nu = (elements[0], elements[1], elements[2],

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from edt_core.physics import constants, dop853
-from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian, geomagnetic_rotation
+from edt_core.physics.elements import elements_to_cartesian, geomagnetic_rotation, rotated_state_elements
 from edt_core.physics.environment import Environment, emf_and_field, environment_array
 from edt_core.physics.model_vectors import plant_params
 from edt_core.physics.tether_circuit import default_tether_resistance_ohm
@@ -35,6 +35,11 @@ class Vehicle:
         if self.tether_resistance_ohm is None:
             return default_tether_resistance_ohm(self.tether_length_km)
         return self.tether_resistance_ohm
+
+
+_NO_LAW = np.zeros(5)
+"""The law vector of a sampled step (the integrator reads only the held current), one array for
+every step. Not marked read-only: numba would compile the integrator again for that type."""
 
 
 @dataclass
@@ -86,8 +91,7 @@ class TetherPlant:
 
     def elements_of(self, state: np.ndarray) -> np.ndarray:
         """The osculating geomagnetic elements of an inertial ``state`` [km, km/s] (a measured one)."""
-        return cartesian_to_elements(self.rotation @ state[:3], self.rotation @ state[3:],
-                                     constants.MU_EARTH_KM3_S2)
+        return rotated_state_elements(self.rotation, state, constants.MU_EARTH_KM3_S2)
 
     def _advance(self, duration_s: float, law_x: np.ndarray, mode: int, current_a: float,
                  gain: float = 1.0) -> StepStats:
@@ -108,7 +112,7 @@ class TetherPlant:
 
         The current is used as given; limiting it is the controller's job.
         """
-        return self._advance(duration_s, np.zeros(5), dop853.MODE_SAMPLED, float(current_a))
+        return self._advance(duration_s, _NO_LAW, dop853.MODE_SAMPLED, float(current_a))
 
     def fly_law_mean_perigee(self, duration_s: float, law_x_a: np.ndarray, argp_ref_rad: float,
                              argp_rate_rad_s: float, t_ref_s: float, fresh: bool = True) -> StepStats:

@@ -11,7 +11,9 @@ flushed to the file every ``flush_period_s`` of wall time (``edt_tools.bag_io.re
 reads such a truncated bag, ``reindex_bag`` rewrites it complete).
 
 The subscriptions are polled (``ros_common.PolledGroup``): every ``poll_period_s`` the recorder
-takes all that arrived, so a message does not wake it and the lockstep loop keeps the CPU.
+takes all that arrived, so a message does not wake it and the lockstep loop keeps the CPU. The
+process spins the events executor, which leaves a ``PollingNode``'s polled subscriptions alone
+and sleeps between polls for less CPU than ``SingleThreadedExecutor``'s wait set.
 """
 
 import struct
@@ -30,12 +32,12 @@ from edt_ros.ros_common import (
     STEP_QOS,
     PolledGroup,
     PollingNode,
+    fast_executor,
     polled_callback,
     stop_on_signals,
     take_all,
 )
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rosbags.rosbag2 import StoragePlugin, Writer
 
@@ -154,7 +156,7 @@ def main() -> None:
         print(f"[FATAL] refusing to start: parameter {err}", file=sys.stderr)
         rclpy.try_shutdown()
         raise SystemExit(2) from None
-    executor = SingleThreadedExecutor()  # it honours PolledGroup; the events executor does not
+    executor = fast_executor()  # a PollingNode: the executor leaves the polled subscriptions alone
     executor.add_node(node)
     try:
         while not stop.is_set():
