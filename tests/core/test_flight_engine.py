@@ -11,11 +11,13 @@ Truths used here, outside the code under test:
   truth's plant, scenario, vehicle or environment, or the truth's model vectors.
 """
 
+import dataclasses
 import gc
 import math
 
 import numpy as np
 import pytest
+from edt_core.guidance import current_law, mean_perigee_law
 from edt_core.guidance.aware_schedule import AwareSchedule
 from edt_core.guidance.costate_guidance import CostateSchedule
 from edt_core.guidance.current_controller import COAST, CurrentController
@@ -26,10 +28,16 @@ from edt_core.guidance.planner import GuidanceOptions
 from edt_core.guidance.segments import Target
 from edt_core.guidance.terminal import TerminalSchedule
 from edt_core.physics.elements import elements_to_cartesian
-from edt_core.physics.environment import Environment
+from edt_core.physics.environment import Environment, emf_and_field
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S
-from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, BOUND_POWER
+from edt_core.physics.tether_circuit import (
+    BOUND_CURRENT,
+    BOUND_NONE,
+    BOUND_POWER,
+    clip_current,
+    supply_power_w,
+)
 from edt_tools.flight.engine import flight_software
 from edt_tools.flight.truth_errors import truth_model
 from edt_tools.inputs.scenario import scenario_from_dict
@@ -121,6 +129,40 @@ def test_the_power_limit_clips_at_the_root_of_the_supply_power(power_limit_w: fl
     assert command.power_w <= power_limit_w, case
     assert_allclose(command.power_w, command.current_a * (command.current_a * r_ohm - v), rtol=1e-12,
                     err_msg=case)
+
+
+LAW_FORMS = [("Eq. 11", {}), ("overdrive 3", {"overdrive": 3.0}), ("sign law", {"overdrive": math.inf}),
+             ("mean perigee", {"mean_perigee": True, "argp_ref_rad": 0.4, "argp_rate_rad_s": 1e-6})]
+
+
+@pytest.mark.parametrize("label, form", LAW_FORMS, ids=[f[0] for f in LAW_FORMS])
+@pytest.mark.parametrize("power_limit_w", [math.inf, 800.0])
+def test_the_compiled_command_is_the_interpreted_one(label: str, form: dict, power_limit_w: float) -> None:
+    """The controller's compiled law and clip (``sampled_current_a``, ``circuit_command``) give, for
+    the elements as an array (the engine) and as the tuple the node reads from CDR (each compiles
+    once), the command of the same functions run by the interpreter (numba's ``py_func``)."""
+    controller = CurrentController(model(IGRF_J2, power_limit_w), LIMIT_A)
+    law = dataclasses.replace(eq11_law([0.8, 2.0, -1.5, 0.7, 0.3]), **form)
+    assert controller.take(law) is None, label
+    for nu_deg in (0.0, 47.0, 181.0, 300.0):
+        case = f"{label}, P_max {power_limit_w} W, nu {nu_deg} deg"
+        elements = INITIAL.copy()
+        elements[5] = math.radians(nu_deg)
+        state, t_s = state_of(elements), 120.0
+        as_array = controller.command(law, int(t_s * NS_PER_S), state, elements, 10.0)
+        as_tuple = controller.command(law, int(t_s * NS_PER_S), state, tuple(elements.tolist()), 10.0)
+        assert as_array == as_tuple, case
+        if law.mean_perigee:
+            command, unclipped = mean_perigee_law.sampled_mean_perigee_law_a.py_func(
+                law.x_a, elements, t_s, 10.0, LIMIT_A, law.argp_ref_rad, law.argp_rate_rad_s, law.t_start_s)
+        else:
+            command, unclipped = current_law.sampled_current_a.py_func(law.x_a, elements, 10.0, LIMIT_A,
+                                                                       law.overdrive)
+        emf = float(emf_and_field(state, t_s, controller.model.params, controller.model.env)[0])
+        current, _ = clip_current(command, emf, 280.0, LIMIT_A, power_limit_w)
+        assert_allclose([as_array.current_a, as_array.unclipped_current_a, as_array.emf_v, as_array.power_w],
+                        [current, unclipped, emf, supply_power_w(current, emf, 280.0)], rtol=1e-13,
+                        atol=1e-12, err_msg=case)
 
 
 def test_a_step_past_the_law_waits_then_coasts_once_the_law_is_lost() -> None:

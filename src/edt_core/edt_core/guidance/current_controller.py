@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from edt_core.guidance.costate_law import band_bound, costate_current_a
-from edt_core.guidance.current_law import sampled_current_a
+from edt_core.guidance.current_law import Elements, sampled_current_a
 from edt_core.guidance.law import COSTATE, LAW_KINDS, Law
 from edt_core.guidance.law_check import law_problem
 from edt_core.guidance.mean_perigee_law import sampled_mean_perigee_law_a
@@ -105,7 +105,7 @@ class CurrentController:
         """No next law came in time (guidance lost): waiting steps are answered with 0 A."""
         self.law_lost = True
 
-    def answer(self, t_ns: int, state: np.ndarray, elements: np.ndarray, control_period_s: float,
+    def answer(self, t_ns: int, state: np.ndarray, elements: Elements, control_period_s: float,
                coast: bool = False) -> Command | None:
         """The command of the step at ``t_ns``, or None while it waits for a law (no transfer, or
         past the segment's end; with ``coast`` and the law lost: :data:`COAST`)."""
@@ -116,7 +116,7 @@ class CurrentController:
             return self.command(law, t_ns, state, elements, control_period_s)
         return COAST if self.law_lost and coast else None
 
-    def command(self, law: Law, t_ns: int, state: np.ndarray, elements: np.ndarray,
+    def command(self, law: Law, t_ns: int, state: np.ndarray, elements: Elements,
                 control_period_s: float) -> Command:
         """The command of ``law`` for the control period starting at ``t_ns`` at the measured
         inertial ``state`` [km, km/s] and osculating ``elements``."""

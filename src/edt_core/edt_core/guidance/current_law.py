@@ -14,6 +14,10 @@ from numba import njit
 
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 
+Elements = np.ndarray | tuple[float, ...]
+"""Osculating ``[a_km, e, i, Omega, omega, nu]`` (rad): an array, or the tuple the controller node
+reads from the message's bytes (each compiles once)."""
+
 
 def law_current_grid_a(x_a: np.ndarray, nu_rad: np.ndarray, argp_rad: np.ndarray) -> np.ndarray:
     """Eq. 11 on a grid: I[j, k] at nu_rad[k] and argp_rad[j] [A]."""
@@ -94,7 +98,7 @@ def overdriven_current_a(law_a: float, overdrive: float, current_limit_a: float)
 
 
 @njit(cache=True)
-def sampled_current_a(x_a: np.ndarray, elements: np.ndarray, control_period_s: float,
+def sampled_current_a(x_a: np.ndarray, elements: Elements, control_period_s: float,
                       current_limit_a: float, overdrive: float = 1.0) -> tuple[float, float]:
     """Current to hold over one control period: Eq. 11 at the predicted mid-period, times the
     overdrive K (1: the paper's law; inf: the sign law) and clipped to the limit.

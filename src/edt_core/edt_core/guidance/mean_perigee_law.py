@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 
 from edt_core.guidance.aware_drift import advance_mean
-from edt_core.guidance.current_law import eq11_a, hold_gains, true_anomaly_after
+from edt_core.guidance.current_law import Elements, eq11_a, hold_gains, true_anomaly_after
 from edt_core.guidance.onboard_model import PlantModel
 
 
@@ -63,7 +63,7 @@ def with_perigee(plan: AwarePlan, t_s: float, model: PlantModel) -> AwarePlan:
 
 
 @njit(cache=True)
-def sampled_mean_perigee_law_a(x_a: np.ndarray, elements: np.ndarray, t_s: float,
+def sampled_mean_perigee_law_a(x_a: np.ndarray, elements: Elements, t_s: float,
                                control_period_s: float, current_limit_a: float, argp_ref_rad: float,
                                argp_rate_rad_s: float, t_ref_s: float) -> tuple[float, float]:
     """The current to hold over one control period for the mean-perigee law X with
