@@ -165,6 +165,19 @@ def test_the_compiled_command_is_the_interpreted_one(label: str, form: dict, pow
                         atol=1e-12, err_msg=case)
 
 
+def test_the_warm_up_changes_no_command() -> None:
+    """``CurrentController.warm_up`` (the node's, before the flight) keeps the law in hand and the
+    commands it gives, and refuses nothing."""
+    controller = CurrentController(model(IGRF_J2, 800.0), LIMIT_A)
+    law = eq11_law([0.8, 2.0, -1.5, 0.7, 0.3])
+    state = state_of(INITIAL)
+    assert controller.take(law) is None
+    before = controller.answer(0, state, INITIAL, 10.0)
+    controller.warm_up()
+    assert controller.law is law and controller.refused_laws == 0 and not controller.law_lost
+    assert controller.answer(0, state, INITIAL, 10.0) == before
+
+
 def test_a_step_past_the_law_waits_then_coasts_once_the_law_is_lost() -> None:
     controller = CurrentController(model(), LIMIT_A)
     state, elements = state_of(INITIAL), INITIAL

@@ -52,6 +52,20 @@ def test_only_the_answer_to_the_pending_step_is_flown() -> None:
     assert lockstep.flown_current_a == 0.0 and lockstep.step == 4
 
 
+
+def test_the_warm_up_moves_nothing() -> None:
+    """``TetherPlant.warm_up`` (the node's, before the flight) leaves the flight it precedes as it
+    would be without it: the same state, time, step size and counters, step for step."""
+    warmed, reference = TetherPlant(INITIAL), TetherPlant(INITIAL)
+    warmed.warm_up()
+    for current in (1.0, -2.5, 0.0):
+        assert (warmed.t_s, warmed.rhs_evaluations, warmed.ohmic_energy_a2s) == (
+            reference.t_s, reference.rhs_evaluations, reference.ohmic_energy_a2s), f"before {current} A"
+        assert_array_equal(warmed.state, reference.state, err_msg=f"before {current} A")
+        warmed.step_sampled(10.0, current)
+        reference.step_sampled(10.0, current)
+    assert_array_equal(warmed.state, reference.state)
+
 TICKS = [
     # label, [(waited_s, subscribers, publishers, transfer_active)], expected actions (timeout 5 s)
     ("idle: nothing", [(0.5, 1, 1, False), (60.0, 1, 1, False)], [NONE, NONE]),

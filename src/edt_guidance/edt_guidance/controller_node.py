@@ -70,6 +70,7 @@ class ControllerNode(Node):
                          parameter_overrides=[Parameter("use_sim_time", value=True)])
         p = declare_parameters(self, PARAMETERS)
         self.controller = CurrentController(model_from_parameters(p), p["current_limit_a"])
+        self.controller.warm_up()  # the compiled laws loaded before the flight, not on its first step
         self.pending: StepElements | None = None
         """The step waiting for its command, read once from the elements' CDR bytes."""
         self.pending_since_ns = 0

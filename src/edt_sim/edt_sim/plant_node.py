@@ -123,6 +123,7 @@ class PlantNode(Node):
                                  environment=environment_from_parameters(p))
         self.lockstep = LockstepPlant(self.plant, int(round(p["control_period_s"] * NS_PER_S)),
                                       self.vehicle.current_limit_a)
+        self.plant.warm_up()  # the compiled step loaded before the flight, not on its first step
         self.watchdog = CommandWatchdog()
         self.dt_s = self.lockstep.dt_s
         self.expected_subscribers = p["expected_subscribers"]

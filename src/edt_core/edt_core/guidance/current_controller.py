@@ -18,6 +18,7 @@ gives None); once the law is declared lost (:meth:`lose_law`, the node's watchdo
 taken only if ``law_check`` passes it. Units: s, ns, A, V, W, km, km/s, rad.
 """
 
+import dataclasses
 import math
 from typing import NamedTuple
 
@@ -30,6 +31,8 @@ from edt_core.guidance.law import COSTATE, LAW_KINDS, Law
 from edt_core.guidance.law_check import law_problem
 from edt_core.guidance.mean_perigee_law import sampled_mean_perigee_law_a
 from edt_core.guidance.onboard_model import PlantModel
+from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.environment import emf_and_field
 from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, clip_current, supply_power_w
@@ -76,6 +79,17 @@ class CurrentController:
         self.law: Law | None = None
         self.law_lost = False
         self.refused_laws = 0
+
+    def warm_up(self, elements: Elements = (7000.0, 0.01, 0.5, 0.0, 0.0, 0.0)) -> None:
+        """Evaluate every law form once at ``elements`` (as the caller will pass them: the node's
+        tuple), so that numba loads (or compiles) their functions now: some 0.2 s on the first
+        call, which would otherwise fall on the first control step of a flight. No state changes."""
+        r_km, v_km_s = elements_to_cartesian(np.asarray(elements, dtype=float), MU_EARTH_KM3_S2)
+        state = np.concatenate([r_km, v_km_s])
+        eq11 = Law(0, 1, 0, 1.0, 1.0, np.zeros(5), self.vehicle_limit_a)
+        forms = ({}, {"overdrive": math.inf}, {"mean_perigee": True}, {"law_kind": COSTATE})
+        for form in forms:
+            self.command(dataclasses.replace(eq11, **form), 0, state, elements, 1.0)
 
     def law_problem(self, law: Law) -> str | None:
         """Why ``law`` must not be flown ('field: reason'), or None."""

@@ -80,6 +80,14 @@ class TetherPlant:
         self.ohmic_energy_a2s = 0.0
         """Integral of I^2 dt since the start [A^2 s]."""
 
+    def warm_up(self) -> None:
+        """Run the sampled integrator and the element conversion once on a copy of the state, so
+        that numba loads (or compiles) them now and not on the first control step of a flight.
+        Nothing of the plant changes."""
+        dop853.integrate(self.state, self.t_s, self.t_s + 1.0, 0.0, self.rtol, self.atol, self.params,
+                         _NO_LAW, dop853.MODE_SAMPLED, 0.0, self.rotation, 1.0, self.env)
+        self.elements_of(self.state)
+
     def emf_v(self) -> float:
         """Motional EMF V_emf = L (v_rel x B) . e_r [V] at the current state and time."""
         return float(emf_and_field(self.state, self.t_s, self.params, self.circuit_env)[0])
