@@ -34,7 +34,7 @@ from edt_tools.graph.transfer import graph_environment  # noqa: E402
 STALL_S = 1.0
 """Wall time without an answer after which the plant role sends its pending step again [s]."""
 RUN_TIMEOUT_S = 300.0
-"""Longest a role process may run [s]; the plant role ends itself (exit 3) at this deadline."""
+"""Longest a role process may run [s]; the plant role ends itself then (exit 1, naming its step)."""
 
 ROLE_CODE = r'''
 import signal, sys, time, rclpy
