@@ -159,10 +159,12 @@ def test_the_compiled_command_is_the_interpreted_one(label: str, form: dict, pow
             command, unclipped = current_law.sampled_current_a.py_func(law.x_a, elements, 10.0, LIMIT_A,
                                                                        law.overdrive)
         emf = float(emf_and_field(state, t_s, controller.model.params, controller.model.env)[0])
-        current, _ = clip_current(command, emf, 280.0, LIMIT_A, power_limit_w)
+        r_ohm = controller.resistance_ohm
+        current, _ = clip_current(command, emf, r_ohm, LIMIT_A, power_limit_w)
         assert_allclose([as_array.current_a, as_array.unclipped_current_a, as_array.emf_v, as_array.power_w],
-                        [current, unclipped, emf, supply_power_w(current, emf, 280.0)], rtol=1e-13,
+                        [current, unclipped, emf, supply_power_w(current, emf, r_ohm)], rtol=1e-13,
                         atol=1e-12, err_msg=case)
+        assert as_array.law_active, case
 
 
 def test_the_warm_up_changes_no_command() -> None:

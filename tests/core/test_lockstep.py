@@ -52,7 +52,6 @@ def test_only_the_answer_to_the_pending_step_is_flown() -> None:
     assert lockstep.flown_current_a == 0.0 and lockstep.step == 4
 
 
-
 def test_the_warm_up_moves_nothing() -> None:
     """``TetherPlant.warm_up`` (the node's, before the flight) leaves the flight it precedes as it
     would be without it: the same state, time, step size and counters, step for step."""
@@ -65,6 +64,7 @@ def test_the_warm_up_moves_nothing() -> None:
         warmed.step_sampled(10.0, current)
         reference.step_sampled(10.0, current)
     assert_array_equal(warmed.state, reference.state)
+
 
 TICKS = [
     # label, [(waited_s, subscribers, publishers, transfer_active)], expected actions (timeout 5 s)

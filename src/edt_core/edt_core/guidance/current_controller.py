@@ -82,8 +82,8 @@ class CurrentController:
 
     def warm_up(self, elements: Elements = (7000.0, 0.01, 0.5, 0.0, 0.0, 0.0)) -> None:
         """Evaluate every law form once at ``elements`` (as the caller will pass them: the node's
-        tuple), so that numba loads (or compiles) their functions now: some 0.2 s on the first
-        call, which would otherwise fall on the first control step of a flight. No state changes."""
+        tuple), so that numba loads their functions now (about 26 ms from its cache, seconds to
+        compile without one), not on the first control step of a flight. No state changes."""
         r_km, v_km_s = elements_to_cartesian(np.asarray(elements, dtype=float), MU_EARTH_KM3_S2)
         state = np.concatenate([r_km, v_km_s])
         eq11 = Law(0, 1, 0, 1.0, 1.0, np.zeros(5), self.vehicle_limit_a)
@@ -162,9 +162,9 @@ def circuit_command(command_a: float, unclipped_a: float, state: np.ndarray, t_s
                     current_limit_a: float, power_limit_w: float) -> tuple:
     """An Eq. 11 law's command (already within its own limit) clipped into both limits at the
     V_emf of the onboard field at ``state`` (0 without ``with_emf``): the fields of
-    :class:`Command`, in one compiled call (the controller's every control step)."""
+    :class:`Command` but ``law_active``, in one compiled call (the controller's every control step)."""
     emf = emf_and_field(state, t_s, params, env)[0] if with_emf else 0.0
     current, bound = clip_current(command_a, emf, resistance_ohm, current_limit_a, power_limit_w)
     if bound == BOUND_NONE and current != unclipped_a:
         bound = BOUND_CURRENT  # the law's own clip to its limit
-    return current, unclipped_a, emf, supply_power_w(current, emf, resistance_ohm), bound, True
+    return current, unclipped_a, emf, supply_power_w(current, emf, resistance_ohm), bound

@@ -84,8 +84,7 @@ class TetherPlant:
         """Run the sampled integrator and the element conversion once on a copy of the state, so
         that numba loads (or compiles) them now and not on the first control step of a flight.
         Nothing of the plant changes."""
-        dop853.integrate(self.state, self.t_s, self.t_s + 1.0, 0.0, self.rtol, self.atol, self.params,
-                         _NO_LAW, dop853.MODE_SAMPLED, 0.0, self.rotation, 1.0, self.env)
+        self._integrate(1.0, _NO_LAW, dop853.MODE_SAMPLED, 0.0)
         self.elements_of(self.state)
 
     def emf_v(self) -> float:
@@ -101,16 +100,21 @@ class TetherPlant:
         """The osculating geomagnetic elements of an inertial ``state`` [km, km/s] (a measured one)."""
         return rotated_state_elements(self.rotation, state, constants.MU_EARTH_KM3_S2)
 
+    def _integrate(self, duration_s: float, law_x: np.ndarray, mode: int, current_a: float,
+                   gain: float = 1.0) -> tuple:
+        """``dop853.integrate`` from the plant's state and time over ``duration_s``; the plant keeps
+        nothing of it (:meth:`_advance` does)."""
+        return dop853.integrate(self.state, self.t_s, self.t_s + duration_s, self._h_s, self.rtol,
+                                self.atol, self.params, law_x, mode, current_a, self.rotation, gain,
+                                self.env)
+
     def _advance(self, duration_s: float, law_x: np.ndarray, mode: int, current_a: float,
                  gain: float = 1.0) -> StepStats:
-        t1 = self.t_s + duration_s
-        y, self._h_s, nfev, max_current, energy = dop853.integrate(
-            self.state, self.t_s, t1, self._h_s, self.rtol, self.atol, self.params, law_x, mode,
-            current_a, self.rotation, gain, self.env)
+        y, self._h_s, nfev, max_current, energy = self._integrate(duration_s, law_x, mode, current_a, gain)
         if mode == dop853.MODE_SAMPLED:
             energy = current_a * current_a * duration_s
         self.state = y
-        self.t_s = t1
+        self.t_s = self.t_s + duration_s
         self.rhs_evaluations += nfev
         self.ohmic_energy_a2s += energy
         return StepStats(nfev, max_current, energy)
