@@ -6,6 +6,10 @@
   A participant's lease is 5 s (Fast DDS default 20 s), announced every 0.5 s: a node killed with
   kill -9 is dropped by the others after 5 s, so a restarted node gets the per-step topics again
   (edt_tools/graph/processes.py, docs/faults.md).
+  Writers: a heartbeat every 0.1 s while a sample is unacknowledged (Fast DDS default 3 s). A node
+  that stops waits until its readers acknowledged what it sent (edt_ros.ros_common.flush_publishers),
+  and a reader acknowledges a last sample only in answer to a heartbeat: with 3 s, the guidance and
+  the controller each waited 1.5-2 s at the end of every transfer; with 0.1 s, under 0.1 s.
   Transport: UDPv4 on the loopback interface only (the Fast DDS 3.x interface allowlist), so that
   every socket DDS receives on is bound to 127.0.0.1, not to 0.0.0.0 or the machine's addresses.
   Discovery: unicast to and from 127.0.0.1 (no multicast locator, so no socket on 239.255.0.1).
@@ -50,5 +54,10 @@
         </builtin>
       </rtps>
     </participant>
+    <data_writer profile_name="edt_data_writer" is_default_profile="true">
+      <times>
+        <heartbeat_period><sec>0</sec><nanosec>100000000</nanosec></heartbeat_period>
+      </times>
+    </data_writer>
   </profiles>
 </dds>

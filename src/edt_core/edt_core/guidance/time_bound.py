@@ -29,7 +29,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
-from scipy.optimize import linprog
 
 from edt_core.guidance.aware_drift import advance_mean, change_asked, measured_offsets, own_drift
 from edt_core.guidance.aware_law import e_vector_propagation, kept_indices, secant_fixed_point, use_nodal
@@ -236,6 +235,9 @@ def _lp_max_rate_scale(a_eq: np.ndarray, d0: np.ndarray, d1: np.ndarray, lo: np.
                        hi: np.ndarray) -> LpSolution | None:
     """max s >= 0 [1/s] with a_eq I = d0 s + d1 and lo <= I <= hi; None if infeasible, s = inf if
     unbounded. The rows are scaled to unit size and s is solved in 1/day."""
+    # imported here: scipy.optimize costs every node and edt command 0.3 s of start-up
+    from scipy.optimize import linprog
+
     scale = np.max(np.abs(a_eq), axis=1) * max(float(np.max(np.abs(hi))), float(np.max(np.abs(lo))))
     scale = np.where(scale > 0.0, scale, np.maximum(np.abs(d0) / DAY_S + np.abs(d1), 1e-300))
     a_rows = np.hstack([a_eq, -(d0 / DAY_S)[:, None]]) / scale[:, None]

@@ -20,11 +20,12 @@ limit are evaluated by ``environment.environment_rhs``.
 ``rotation``: inertial -> geomagnetic axes; the law's angles are geomagnetic.
 """
 
+import importlib.util
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
-from scipy.integrate._ivp import dop853_coefficients as _coef
 
 from edt_core.physics.elements import orbit_angles
 from edt_core.physics.environment import environment_rhs
@@ -36,6 +37,21 @@ MODE_MEAN_PERIGEE: int = 2
 nu = u - omega_m with u the osculating argument of latitude. Used on the realistic plant, where J2's
 short-period terms move the osculating perigee of a near-circular orbit around the orbit."""
 
+
+def _scipy_dop853_coefficients():
+    """scipy's DOP853 tableau (``scipy/integrate/_ivp/dop853_coefficients.py``), loaded from its
+    file: importing it as ``scipy.integrate._ivp...`` runs ``scipy.integrate``'s package import
+    (scipy.optimize, linalg, special: 0.3-0.45 s), which every node process and every ``edt``
+    command would pay for a table of constants that needs only numpy."""
+    scipy_dir = Path(importlib.util.find_spec("scipy").submodule_search_locations[0])
+    path = scipy_dir / "integrate" / "_ivp" / "dop853_coefficients.py"
+    spec = importlib.util.spec_from_file_location("edt_core.physics._scipy_dop853_coefficients", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_coef = _scipy_dop853_coefficients()
 _N_STAGES = dop853_coefficients_n = _coef.N_STAGES
 _A = np.ascontiguousarray(_coef.A[:_N_STAGES, :_N_STAGES])
 _B = np.ascontiguousarray(_coef.A[_N_STAGES, :_N_STAGES])

@@ -8,15 +8,16 @@ the same folder is refused), ``parts/run_<K>.parquet``, ``runs.parquet`` (the me
 import hashlib
 import json
 from pathlib import Path
-
-import pyarrow as pa
-import pyarrow.parquet as pq
+from typing import TYPE_CHECKING
 
 from edt_tools.inputs.atomic_file import atomic_write, write_text_atomic
 
 MANIFEST = "campaign.json"
 PARTS = "parts"
 RUNS = "runs.parquet"
+
+if TYPE_CHECKING:
+    import pyarrow as pa
 
 
 class StoreError(ValueError):
@@ -68,12 +69,18 @@ def finished_runs(out: Path) -> set[int]:
 
 def write_part(out: Path, row: dict) -> None:
     """Run ``row['run']``'s row as its own Parquet file, atomically."""
+    import pyarrow as pa  # here (and in merge): every edt command imports this module for StoreError
+    import pyarrow.parquet as pq
+
     table = pa.Table.from_pylist([row])
     atomic_write(part_path(out, row["run"]), lambda tmp: pq.write_table(table, tmp))
 
 
-def merge(out: Path, runs: int) -> pa.Table:
+def merge(out: Path, runs: int) -> "pa.Table":
     """The rows of runs 0 .. runs-1, ordered by run, written to ``runs.parquet`` (atomically)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
     tables = [pq.read_table(part_path(out, k)) for k in range(runs) if part_path(out, k).exists()]
     table = pa.concat_tables(tables, promote_options="default") if tables else pa.table({})
     atomic_write(out / RUNS, lambda tmp: pq.write_table(table, tmp))
