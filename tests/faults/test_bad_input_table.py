@@ -1,10 +1,13 @@
-"""Bad input through the real ``./edt`` (issue 15): every case exits 2 with one line on stderr that
-names the field and the reason, before any graph starts, and creates no file or directory.
+"""Bad input to the ``edt`` command line in a process of its own (issue 15): every case exits 2 with
+one line on stderr that names the field and the reason, before any graph starts, and creates no
+file or directory.
 
 Each case runs in a directory of its own (the working directory, its outputs, and ``TMPDIR``, where
-``edt transfer`` would make its run directory), listed before and after. ``./edt`` writes its
-set-up's own lines (``[setup.sh] ...``) to stderr first; the command's output is what follows them.
-The cases run two at a time (each is a fresh interpreter: about 2 s of start-up).
+``edt transfer`` would make its run directory), listed before and after. The cases marked
+``through_edt`` (one or more of each command) run the real ``./edt``, which writes its set-up's own
+lines (``[setup.sh] ...``) to stderr first; the command's output is what follows them. The others
+run what ``./edt`` runs after its set-up, ``python -m edt_tools``, in a process forked from one that
+imported the command line once (:mod:`forked_cli`): a fresh interpreter costs 0.8 s of CPU a case.
 """
 
 import json
@@ -22,6 +25,7 @@ from edt_tools.graph.dds_network import with_discovery_range
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.scenario import load_scenario, shipped_scenarios
 from fault_graph import unique_domain
+from forked_cli import run_edt
 from test_bad_input import BAD_FILES, PHYSICS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -42,6 +46,7 @@ class Case:
     starts: str
     reason: str = ""
     files: dict[str, str | bytes] = field(default_factory=dict)
+    through_edt: bool = False
 
 
 def scenario_text(**blocks) -> str:
@@ -69,8 +74,9 @@ def laughs(levels: int = 9) -> str:
 
 
 def config_case(case_id: str, text: str | bytes, starts: str, reason: str = "",
-                command: str = "simulate", extra: tuple[str, ...] = ()) -> Case:
-    return Case(case_id, [command, "--config", "s.yaml", *extra], starts, reason, {"s.yaml": text})
+                command: str = "simulate", extra: tuple[str, ...] = (), through_edt: bool = False) -> Case:
+    return Case(case_id, [command, "--config", "s.yaml", *extra], starts, reason, {"s.yaml": text},
+                through_edt)
 
 
 def output_case(case_id: str, command: str, option: str, value: str, reason: str) -> Case:
@@ -79,8 +85,8 @@ def output_case(case_id: str, command: str, option: str, value: str, reason: str
 
 BINARY = b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR" + bytes(range(256))
 CASES: list[Case] = [
-    config_case("binary file", BINARY, "config:", "not UTF-8 text"),
-    config_case("binary file (transfer)", BINARY, "config:", "not UTF-8 text", "transfer"),
+    config_case("binary file", BINARY, "config:", "not UTF-8 text", through_edt=True),
+    config_case("binary file (transfer)", BINARY, "config:", "not UTF-8 text", "transfer", through_edt=True),
     config_case("100000 [", "[" * 100_000, "config:", "nested more than 32 levels"),
     config_case("3000 nested keys", "{a: " * 3000 + "1" + "}" * 3000, "config:",
                 "nested more than 32 levels"),
@@ -95,7 +101,7 @@ CASES: list[Case] = [
     config_case("current_limit_A 1e308", with_value("vehicle.current_limit_A", "1.0e+308"),
                 "vehicle.current_limit_A:", "must be in [0.001, 1000] A"),
     config_case("current_limit_A 1e308 (plan)", with_value("vehicle.current_limit_A", "1.0e+308"),
-                "vehicle.current_limit_A:", "must be in", "plan"),
+                "vehicle.current_limit_A:", "must be in", "plan", through_edt=True),
     config_case("tether_length_km 1e308", with_value("vehicle.tether_length_km", "1.0e+308"),
                 "vehicle.tether_length_km:", "must be in [0.01, 1000] km"),
     config_case("300-digit integer a_km", with_value("initial.a_km", BIG_INT), "initial.a_km:",
@@ -137,7 +143,7 @@ CASES: list[Case] = [
     output_case("json empty", "plan", "--json", "", "empty path"),
     Case("--config /dev/zero", ["simulate", "--config", "/dev/zero"], "config:", "a character device"),
     Case("--config a FIFO", ["transfer", "--config", "fifo.yaml"], "config:", "a FIFO",
-         {"fifo.yaml": "FIFO"}),
+         {"fifo.yaml": "FIFO"}, through_edt=True),
     Case("--config a directory", ["simulate", "--config", "."], "config:", "a directory"),
     Case("--config missing", ["simulate", "--config", "absent.yaml"], "config:", "No such file"),
     Case("--namespace with a space", ["transfer", *SHIPPED, "--namespace", "bad ns"], "--namespace:",
@@ -151,7 +157,7 @@ CASES: list[Case] = [
     Case("--report a file", ["transfer", *SHIPPED, "--report", "f.txt"], "--report:",
          "is not a directory", {"f.txt": "x"}),
     Case("report truncated MCAP", ["report", "cut_bag", "--out", "rep"], "cut_bag: truncated:",
-         "metadata.yaml lists 4003 messages, the MCAP file ends early"),
+         "metadata.yaml lists 4003 messages, the MCAP file ends early", through_edt=True),
     Case("report counts differ", ["report", "miscounted", "--out", "rep"],
          "miscounted: truncated or damaged:",
          "metadata.yaml lists 3000 messages on /edt/elements, the MCAP file holds 2001"),
@@ -216,9 +222,13 @@ def run_case(case: Case, folder: Path, domain: int) -> dict:
         bags(folder)
     before = tree(folder)
     env = with_discovery_range(dict(os.environ, TMPDIR=str(folder / "tmp"), ROS_DOMAIN_ID=str(domain)))
-    proc = subprocess.run([str(ROOT / "edt"), *case.argv], capture_output=True, cwd=folder, env=env,
-                          timeout=120)
-    return {"code": proc.returncode, "stdout": proc.stdout, "stderr": proc.stderr,
+    if case.through_edt:
+        proc = subprocess.run([str(ROOT / "edt"), *case.argv], capture_output=True, cwd=folder, env=env,
+                              timeout=120)
+        code, stdout, stderr = proc.returncode, proc.stdout, proc.stderr
+    else:
+        code, stdout, stderr = run_edt(case.argv, folder, env, folder.with_name(folder.name + ".streams"))
+    return {"code": code, "stdout": stdout, "stderr": stderr,
             "created": sorted(tree(folder) - before), "removed": sorted(before - tree(folder))}
 
 
@@ -249,6 +259,10 @@ def test_bad_input_is_one_line_exit_2_and_creates_nothing(case: Case, outcomes) 
     assert out["stdout"] == b"", f"{case.id}: nothing on stdout"
     assert not any(b < 0x20 and b not in (0x0A,) for b in out["stderr"]), \
         f"{case.id}: a raw control character on the terminal: {out['stderr']!r}"
+
+
+def test_every_command_of_the_table_runs_through_the_real_edt() -> None:
+    assert {c.argv[0] for c in CASES if c.through_edt} == {c.argv[0] for c in CASES}
 
 
 def test_exponent_numbers_are_numbers(tmp_path: Path) -> None:

@@ -20,9 +20,17 @@ ROOT = Path(__file__).resolve().parents[2]
 SHORT = "[setup.sh] up to date"
 
 FAKE_PYTHON = """#!/usr/bin/env bash
-# The venv's interpreter: logs its call; pip only logs; the probes (-c) run the real interpreter
-echo "python $*" >> "$(dirname "$0")/../../calls.log"
-[ "${1:-}" = -m ] && [ "${2:-}" = pip ] && exit 0
+# The venv's interpreter: logs its call; pip only logs (and a pip install of uv leaves a uv that
+# only logs); the probes (-c) run the real interpreter
+bin="$(dirname "$0")"
+echo "python $*" >> "$bin/../../calls.log"
+if [ "${1:-}" = -m ] && [ "${2:-}" = pip ]; then
+  if [ "${*: -1}" = uv ]; then
+    printf '#!/usr/bin/env bash\\necho "uv $*" >> "%s/../../calls.log"\\n' "$bin" > "$bin/uv"
+    chmod +x "$bin/uv"
+  fi
+  exit 0
+fi
 exec REAL_PYTHON "$@"
 """
 FAKE_COLCON = """#!/usr/bin/env bash
@@ -69,7 +77,8 @@ def run_setup(tree: Path, *args: str) -> tuple[str, list[str]]:
 
 
 def pip_runs(calls: list[str]) -> int:
-    return sum(call.startswith("python -m pip install") for call in calls)
+    """The installs of the requirements (uv's; pip's only if uv failed)."""
+    return sum(call.startswith("uv pip install") for call in calls)
 
 
 @pytest.fixture()

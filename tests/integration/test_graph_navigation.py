@@ -1,7 +1,8 @@
 """The graph with a navigation sensor: the flight software sees only measured elements.
 
 ``edt transfer`` on an IGRF/J2 plant with a GPS-grade ``navigation:`` block (the real
-executables). Truths used here, outside the code under test:
+executables: as separate processes for Eq. 11, composed in one process for the costate law, as
+test_composed.py shows the same messages). Truths used here, outside the code under test:
 - the plant publishes the measurement on ``elements`` and the truth on ``elements_truth`` for the
   same steps; at a fix the measurement is the truth plus Gaussian noise of the configured sigma
   per axis, so the RMS of (measured - truth) over ~10^3 fixes is sigma within 15 %;
@@ -74,6 +75,8 @@ NOISY_SHARE = {"eq11": 0.5, "costate": 0.2}
 """Least share of the commands that the noise changes: Eq. 11's current is a smooth function of
 the state; the bang-bang costate law sits on +-I_max away from its switches, so there it is
 mostly the trims' commands (Eq. 11) and the switches that the noise moves."""
+COMPOSED = {"costate"}
+"""The laws flown composed (``--compose``); the others as separate processes."""
 
 
 @pytest.fixture(scope="module", params=list(LAWS))
@@ -83,7 +86,8 @@ def flown(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFacto
     data = copy.deepcopy(SCENARIO)
     data["guidance"].update(LAWS[request.param])
     config.write_text(yaml.safe_dump(data))
-    run = run_transfer(tmp / "graph", config, 1, PERIOD_S, timeout_s=900.0)
+    run = run_transfer(tmp / "graph", config, 1, PERIOD_S, timeout_s=900.0,
+                       extra=["--compose"] if request.param in COMPOSED else None)
     assert run.returncode == 0, f"edt transfer exited {run.returncode}: {run.stderr[-2000:]}"
     scenario = load_scenario(path=config)
     return scenario, run, topic_messages(run.bag), fly(scenario, control_period_s=PERIOD_S), request.param

@@ -1,6 +1,9 @@
 """A realistic transfer through the graph: J2, IGRF-14, co-rotating plasma, 280 ohm and a 2 kW peak
 power limit (``orbit_raising_realistic_2kw``), flown by ``edt transfer`` with the
-environment-aware guidance, against the in-process sampled flight of the same algorithm.
+environment-aware guidance, against the in-process sampled flight of the same algorithm. The graph
+is composed in one process (test_composed.py: the same messages as separate processes; separated,
+these 43,392 steps took 23 s of wall time and 30 s of CPU instead of 8.5 s and 9 s); the realistic
+plant flies as separate processes in test_graph_modes.py (``paper on IGRF``).
 
 Truths: the in-process flight (``edt simulate --control-period``, the same guidance and the same
 controller clip, step for step); the limits written out here, checked on every ``TetherCurrent``
@@ -24,7 +27,8 @@ PERIOD_S = 30.0
 
 @pytest.fixture(scope="module")
 def flown(tmp_path_factory: pytest.TempPathFactory):
-    run = run_transfer(tmp_path_factory.mktemp("realistic"), SCENARIO, 5, PERIOD_S, timeout_s=1200.0)
+    run = run_transfer(tmp_path_factory.mktemp("realistic"), SCENARIO, 5, PERIOD_S, timeout_s=1200.0,
+                       extra=["--compose"])
     assert run.returncode == 0, f"edt transfer exited {run.returncode}: {run.stderr[-2000:]}"
     reference = fly(load_scenario(SCENARIO), control_period_s=PERIOD_S)
     return run, reference
