@@ -23,6 +23,7 @@ limit are evaluated by ``environment.environment_rhs``.
 import importlib.util
 import math
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 from numba import njit
@@ -38,7 +39,7 @@ nu = u - omega_m with u the osculating argument of latitude. Used on the realist
 short-period terms move the osculating perigee of a near-circular orbit around the orbit."""
 
 
-def _scipy_dop853_coefficients():
+def _scipy_dop853_coefficients() -> ModuleType:
     """scipy's DOP853 tableau (``scipy/integrate/_ivp/dop853_coefficients.py``), loaded from its
     file: importing it as ``scipy.integrate._ivp...`` runs ``scipy.integrate``'s package import
     (scipy.optimize, linalg, special: 0.3-0.45 s), which every node process and every ``edt``
