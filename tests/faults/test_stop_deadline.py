@@ -1,4 +1,5 @@
-"""A node process ends at most ``STOP_DEADLINE_S`` after SIGTERM, even stuck (edt_ros.ros_common).
+"""A node process ends at most ``STOP_DEADLINE_S`` after SIGTERM, even stuck (edt_ros.ros_common), and
+one that the orchestrator stops is aborted at its timeout with its stacks in its log.
 
 ``stop_on_signals`` is what every node process (run_node, the recorder, the composed graph)
 installs. A process that asked to stop but never gets there (here: a busy loop after the stop
@@ -6,11 +7,14 @@ event, as a node blocked in the middleware would be) must be ended by the kernel
 deadline; one that stops in time exits as it chose. The deadline is set to 1 s for the test.
 """
 
+import os
 import signal
 import subprocess
 import sys
+import time
 
 import pytest
+from edt_tools.graph.processes import Graph
 
 CHILD = r'''
 import sys, time
@@ -42,3 +46,36 @@ def test_a_stop_ends_the_process_by_the_deadline(behaviour: str, signum: int, co
     finally:
         proc.kill()
         proc.wait()
+
+
+STUCK_NODE = r'''
+import time
+from edt_ros import ros_common
+stop = ros_common.stop_on_signals()
+print("ready", flush=True)
+
+
+def stuck_after_the_stop_signal():
+    while True:
+        time.sleep(0.01)
+
+
+while not stop.is_set():
+    time.sleep(0.01)
+stuck_after_the_stop_signal()
+'''
+
+
+def test_a_node_that_does_not_stop_in_time_is_aborted_with_its_stacks_in_its_log(tmp_path) -> None:
+    """``Graph.stop``: SIGINT, then SIGABRT at the timeout (faulthandler writes every thread's
+    stack to the node's log: where it was stuck), then SIGKILL only if that does not end it."""
+    graph = Graph(log_dir=tmp_path, namespace="/edt_stuck", env=dict(os.environ))
+    node = graph.start("stuck", tmp_path / "none.yaml", command=[sys.executable, "-c", STUCK_NODE])
+    deadline = time.monotonic() + 60.0
+    while "ready" not in node.log_path.read_text():
+        assert time.monotonic() < deadline and node.alive(), node.log_path.read_text()
+        time.sleep(0.01)
+    codes = graph.stop(["stuck"], timeout_s=1.0)
+    assert codes == {"stuck": -signal.SIGABRT}
+    log = node.log_path.read_text()
+    assert "Fatal Python error: Aborted" in log and "in stuck_after_the_stop_signal" in log, log

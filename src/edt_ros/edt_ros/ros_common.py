@@ -1,6 +1,7 @@
 """What every edt node shares: topic names, QoS profiles and the process entry point."""
 
 import contextlib
+import faulthandler
 import signal
 import sys
 import threading
@@ -175,7 +176,11 @@ def stop_on_signals() -> threading.Event:
     The first signal also arms ``alarm(STOP_DEADLINE_S)``: a process still there then is ended by
     the kernel (SIGALRM's default action), whether it is stuck in the middleware or not, so that a
     node never outlives its orchestrator (PR_SET_PDEATHSIG sends it SIGTERM) by more than that.
+    ``faulthandler`` is enabled: a process that the orchestrator ends with SIGABRT for not stopping
+    in time (``edt_tools.graph.processes.Graph.stop``) writes the Python stack of every thread to
+    its log first.
     """
+    faulthandler.enable()
     stop = threading.Event()
 
     def request(_signum: int, _frame) -> None:

@@ -123,6 +123,10 @@ def die_with_parent(parent_pid: int):
     return request
 
 
+ABORT_GRACE_S = 2.0
+"""How long a node that did not stop in time has, after SIGABRT, to write its stacks and end [s]."""
+
+
 @dataclass
 class NodeProcess:
     name: str
@@ -195,7 +199,11 @@ class Graph:
         return [n for n in self.nodes.values() if not n.alive()]
 
     def stop(self, names: list[str], timeout_s: float = 10.0) -> dict[str, int]:
-        """SIGINT the named nodes, wait, escalate to SIGKILL; return their exit codes."""
+        """SIGINT the named nodes, wait, escalate; return their exit codes.
+
+        A node still running after ``timeout_s`` gets SIGABRT, whose faulthandler writes every
+        thread's Python stack to its log (``edt_ros.ros_common.stop_on_signals``), and SIGKILL
+        :data:`ABORT_GRACE_S` later if it is still there."""
         for name in names:
             node = self.nodes.get(name)
             if node is not None and node.alive():
@@ -209,6 +217,12 @@ class Graph:
                 continue
             try:
                 codes[name] = node.process.wait(timeout=max(0.1, deadline - time.monotonic()))
+                continue
+            except subprocess.TimeoutExpired:
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(node.process.pid, signal.SIGABRT)
+            try:
+                codes[name] = node.process.wait(timeout=ABORT_GRACE_S)
             except subprocess.TimeoutExpired:
                 with contextlib.suppress(ProcessLookupError):
                     os.killpg(node.process.pid, signal.SIGKILL)
