@@ -53,31 +53,39 @@ trap 'on_signal TERM 143' TERM
 trap 'on_signal HUP 129' HUP
 
 # --- nothing changed since the last complete set-up: done ----------------------------------------
-# Every ./edt command runs this script first; the whole check below starts five Pythons and hashes
-# the sources (0.4-0.5 s of CPU). A complete run leaves a stamp whose time is that run's start; if
-# no input of the check is newer than it (make's rule) and none is missing, nothing can differ.
+# Every ./edt command runs this script first; the whole check below starts Pythons and hashes the
+# sources (0.4-0.5 s of CPU). A complete run leaves a stamp; if every input of the check is there
+# and none is newer than the stamp (make's rule), nothing can differ. The stamp's time is the end
+# of that run, so what the run installed is older than it, unless a source changed while it ran:
+# then it is the run's start, and the next run checks again.
 READY_PYTHON="$VENV/.edt-ready-python"   # a complete --python-only run (or a complete run)
 READY_ALL="$WS/install/.edt-ready"       # a complete run
 READY="$READY_ALL"; [ "$PYTHON_ONLY" = 1 ] && READY="$READY_PYTHON"
-ready_inputs() {  # what the check reads: the files, and the folders whose entries it lists
-  printf '%s\0' "$WS/setup.sh" "$REQ" "$VENV/pyvenv.cfg" "$VENV/bin/python" "$VENV/.edt-pip-stamp" \
-    "$VENV/lib/python3.11/site-packages" "$VENV/lib/python3.11/site-packages/pip/__init__.py"
+ready_sources() {  # the inputs the set-up reads and does not write
+  printf '%s\0' "$WS/setup.sh" "$REQ" "$VENV/pyvenv.cfg" \
+    "$(readlink -f "$VENV/bin/python")"  # the interpreter itself (an upgrade)
   [ "$PYTHON_ONLY" = 1 ] && return 0
-  printf '%s\0' "$WS/install/setup.bash" "$WS/install/.edt-colcon-stamp"
   # the packages, their build files and their config/launch/resource folders; the messages whole
   find "$ROOT/src" -maxdepth 2 -print0
   find "$ROOT/src/edt_msgs" -print0
 }
-unchanged_since() {  # unchanged_since STAMP: every input is there and none is newer than STAMP
-  local inputs python
-  [ -f "$1" ] || return 1
-  python="$(readlink -f "$VENV/bin/python")" || return 1  # the interpreter itself (an upgrade)
-  mapfile -d '' -t inputs < <(ready_inputs 2>/dev/null)
-  inputs+=("$python")
-  stat -c '' -- "${inputs[@]}" >/dev/null 2>&1 || return 1
-  [ -z "$(find -L "${inputs[@]}" -maxdepth 0 -newer "$1" -print -quit 2>/dev/null)" ]
+ready_products() {  # what the set-up writes, and what a pip install or a clean changes
+  printf '%s\0' "$VENV/bin/python" "$VENV/.edt-pip-stamp" "$VENV/lib/python3.11/site-packages" \
+    "$VENV/lib/python3.11/site-packages/pip/__init__.py"
+  [ "$PYTHON_ONLY" = 1 ] && return 0
+  printf '%s\0' "$WS/install/setup.bash" "$WS/install/.edt-colcon-stamp"
 }
-if [ "$FORCE" = 0 ] && unchanged_since "$READY"; then
+none_newer() {  # none_newer STAMP LISTER...: every path the listers print is there, none newer than STAMP
+  local stamp="$1" lister inputs=()
+  [ -f "$stamp" ] || return 1
+  shift
+  for lister in "$@"; do
+    mapfile -d '' -t -O "${#inputs[@]}" inputs < <("$lister" 2>/dev/null)
+  done
+  stat -c '' -- "${inputs[@]}" >/dev/null 2>&1 || return 1
+  [ -z "$(find -L "${inputs[@]}" -maxdepth 0 -newer "$stamp" -print -quit 2>/dev/null)" ]
+}
+if [ "$FORCE" = 0 ] && none_newer "$READY" ready_sources ready_products; then
   log "up to date (nothing changed since the last set-up; --force redoes it)"
   exit 0
 fi
@@ -86,11 +94,16 @@ fi
 mkdir -p "$WS/log"
 exec 9>"$WS/log/.setup.lock"
 command -v flock >/dev/null 2>&1 && flock 9
-# this run's start: the stamp it leaves if it completes (an input changed during it is newer)
+# this run's start: a source changed during the run is newer than it
 STARTED="$WS/log/.edt-ready.$$"
 : > "$STARTED"
 trap 'rm -f "$STARTED"' EXIT
 rm -f "$READY_PYTHON" "$READY_ALL"  # while this runs, no other call takes the short way
+leave_stamp() {  # leave_stamp STAMP...: the end of this run, or its start if a source changed meanwhile
+  none_newer "$STARTED" ready_sources && touch "$STARTED"
+  local stamp
+  for stamp in "$@"; do cp -p "$STARTED" "$stamp"; done
+}
 
 # --- system prerequisites (Debian 12): only installed when missing ------------------------------
 pick_python() {
@@ -194,7 +207,7 @@ if [ "${#broken[@]}" -gt 0 ]; then
 fi
 
 if [ "$PYTHON_ONLY" = 1 ]; then
-  mv -f "$STARTED" "$READY_PYTHON"
+  leave_stamp "$READY_PYTHON"
   log "done (--python-only) in $((SECONDS - t0)) s"
   exit 0
 fi
@@ -233,6 +246,5 @@ else
   )
   echo "$colcon_key" > "$COLCON_STAMP"
 fi
-cp -p "$STARTED" "$READY_PYTHON"
-mv -f "$STARTED" "$READY_ALL"
+leave_stamp "$READY_PYTHON" "$READY_ALL"
 log "done in $((SECONDS - t0)) s; now: source $WS/env.sh"

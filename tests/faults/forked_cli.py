@@ -6,6 +6,7 @@ start-up and the imports of numpy and numba (0.8 s of CPU a call here). The serv
 multiprocessing's ``forkserver``: single-threaded when it forks, unlike a pytest worker.
 """
 
+import importlib.util
 import io
 import multiprocessing
 import os
@@ -31,8 +32,9 @@ def _edt(argv: list[str], cwd: str, env: dict[str, str], out: str, err: str) -> 
     sys.stdout = io.TextIOWrapper(io.FileIO(1, "w", closefd=False), encoding="utf-8")
     sys.stderr = io.TextIOWrapper(io.FileIO(2, "w", closefd=False), encoding="utf-8",
                                   errors="backslashreplace", line_buffering=True)
-    sys.argv = [str(Path(sys.executable)), *argv]
     from edt_tools.cli.main import main
+
+    sys.argv = [importlib.util.find_spec("edt_tools.__main__").origin, *argv]  # as ``python -m`` sets it
 
     sys.exit(main(argv))
 

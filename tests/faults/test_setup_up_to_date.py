@@ -25,6 +25,7 @@ FAKE_PYTHON = """#!/usr/bin/env bash
 bin="$(dirname "$0")"
 echo "python $*" >> "$bin/../../calls.log"
 if [ "${1:-}" = -m ] && [ "${2:-}" = pip ]; then
+  [ -n "${EDIT_DURING_PIP:-}" ] && echo "# edited during the install" >> "$EDIT_DURING_PIP"
   if [ "${*: -1}" = uv ]; then
     printf '#!/usr/bin/env bash\\necho "uv $*" >> "%s/../../calls.log"\\n' "$bin" > "$bin/uv"
     chmod +x "$bin/uv"
@@ -64,11 +65,11 @@ def fake_tree(tmp: Path) -> Path:
     return tmp
 
 
-def run_setup(tree: Path, *args: str) -> tuple[str, list[str]]:
+def run_setup(tree: Path, *args: str, **env_extra: str) -> tuple[str, list[str]]:
     """Run the copy; its stderr and the calls it made (python, pip, colcon) in this run."""
     log = tree / "ros2_ws/calls.log"
     before = log.read_text().splitlines() if log.exists() else []
-    env = dict(os.environ, PYTHON=sys.base_prefix + "/bin/python3.11")
+    env = dict(os.environ, PYTHON=sys.base_prefix + "/bin/python3.11", **env_extra)
     proc = subprocess.run(["bash", str(tree / "ros2_ws/setup.sh"), *args], cwd=tree, capture_output=True,
                           text=True, timeout=120, env=env)
     assert proc.returncode == 0, proc.stderr
@@ -87,16 +88,23 @@ def tree(tmp_path: Path) -> Path:
 
 
 def test_a_python_only_run_after_a_complete_one_takes_the_short_way_and_starts_no_python(tree: Path) -> None:
-    """What a run installs is newer than its stamp (its start): the run after it checks once more,
-    installs nothing, and leaves the stamp that the next run finds."""
+    """The stamp is the end of the run that installed: what it installed is older."""
     stderr, calls = run_setup(tree, "--python-only")
     assert pip_runs(calls) == 1 and SHORT not in stderr, (stderr, calls)
-    stderr, calls = run_setup(tree, "--python-only")
-    assert SHORT not in stderr and pip_runs(calls) == 0, (stderr, calls)
     stderr, calls = run_setup(tree, "--python-only")
     assert SHORT in stderr and calls == [], (stderr, calls)
     stderr, calls = run_setup(tree, "--python-only", "--force")
     assert SHORT not in stderr and pip_runs(calls) == 1, (stderr, calls)
+
+
+def test_a_source_edited_while_the_set_up_runs_is_checked_by_the_next_run(tree: Path) -> None:
+    """The requirements change while pip installs (after their key was taken): that run's stamp
+    is its start, so the next run checks again and installs the edited requirements."""
+    run_setup(tree, "--python-only", EDIT_DURING_PIP=str(tree / "requirements.txt"))
+    stderr, calls = run_setup(tree, "--python-only")
+    assert SHORT not in stderr and pip_runs(calls) == 1, (stderr, calls)
+    stderr, calls = run_setup(tree, "--python-only")
+    assert SHORT in stderr and calls == [], (stderr, calls)
 
 
 PYTHON_CHANGES = ("requirements edited", "setup.sh edited", "a package installed", "pip stamp gone",
@@ -122,15 +130,12 @@ def test_a_changed_input_takes_the_whole_way_once(tree: Path) -> None:
     """Each change in turn: the next run checks everything (and installs only if the
     requirements' key changed), the one after takes the short way again."""
     run_setup(tree, "--python-only")
-    run_setup(tree, "--python-only")
     for change in PYTHON_CHANGES:
         change_python_input(tree, change)
         stderr, calls = run_setup(tree, "--python-only")
         assert SHORT not in stderr and calls, f"{change}: {stderr} {calls}"
         installs = change in ("requirements edited", "pip stamp gone")
         assert pip_runs(calls) == installs, f"{change}: {calls}"
-        if installs:
-            run_setup(tree, "--python-only")
         stderr, calls = run_setup(tree, "--python-only")
         assert SHORT in stderr and calls == [], f"{change}: then the short way again: {stderr} {calls}"
 
@@ -155,7 +160,6 @@ def test_the_whole_set_up_rebuilds_on_a_build_input_and_only_then(tree: Path) ->
     in turn rebuilds once); a Python source is not (symlink-installed): the short way stays."""
     _, calls = run_setup(tree)
     assert sum(c.startswith("colcon") for c in calls) == 1, calls
-    run_setup(tree)  # what the first run installed is newer than its stamp
     stderr, calls = run_setup(tree)
     assert SHORT in stderr and calls == [], (stderr, calls)
     (tree / "src/edt_core/edt_core/physics/plant.py").write_text("X = 2\n")
@@ -166,6 +170,5 @@ def test_the_whole_set_up_rebuilds_on_a_build_input_and_only_then(tree: Path) ->
         stderr, calls = run_setup(tree)
         assert SHORT not in stderr and sum(c.startswith("colcon") for c in calls) == 1, \
             f"{change}: {stderr} {calls}"
-        run_setup(tree)
         stderr, calls = run_setup(tree)
         assert SHORT in stderr and calls == [], f"{change}: then the short way again: {stderr} {calls}"

@@ -11,10 +11,10 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 from edt_tools.graph.processes import Graph
+from transfer_runs import wait_for
 
 CHILD = r'''
 import sys, time
@@ -71,10 +71,8 @@ def test_a_node_that_does_not_stop_in_time_is_aborted_with_its_stacks_in_its_log
     stack to the node's log: where it was stuck), then SIGKILL only if that does not end it."""
     graph = Graph(log_dir=tmp_path, namespace="/edt_stuck", env=dict(os.environ))
     node = graph.start("stuck", tmp_path / "none.yaml", command=[sys.executable, "-c", STUCK_NODE])
-    deadline = time.monotonic() + 60.0
-    while "ready" not in node.log_path.read_text():
-        assert time.monotonic() < deadline and node.alive(), node.log_path.read_text()
-        time.sleep(0.01)
+    wait_for(lambda: "ready" in node.log_path.read_text() or not node.alive(), 60.0, "the node to start")
+    assert node.alive(), node.log_path.read_text()
     codes = graph.stop(["stuck"], timeout_s=1.0)
     assert codes == {"stuck": -signal.SIGABRT}
     log = node.log_path.read_text()

@@ -56,7 +56,7 @@ FLOAT_FIELDS = ["control_period_s", "a_km", "e", "inclination_rad", "raan_rad", 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf], ids=["nan", "inf", "-inf"])
 @pytest.mark.parametrize("field", FLOAT_FIELDS)
-def test_step_elements_names_a_non_finite_field(field: str, bad: float) -> None:
+def test_step_elements_is_not_finite_when_any_float_is_not(field: str, bad: float) -> None:
     """``finite`` is false when any float the controller computes with is not finite, and only
     then (the flown ``current_a``, which it does not read, may be anything)."""
     msg = OrbitalElements(step=7, control_period_s=10.0, a_km=7000.0, e=0.001, current_a=bad,

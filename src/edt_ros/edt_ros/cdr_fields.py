@@ -67,16 +67,19 @@ def step_elements(data: bytes) -> StepElements:
     """The :class:`StepElements` of an ``OrbitalElements`` in CDR bytes."""
     if data[:2] != CDR_LE:
         msg = deserialize_message(data, OrbitalElements)
-        elements, state = elements_vector(msg), state_vector(msg)
-        finite = bool(np.isfinite(elements).all() and np.isfinite(state).all()
-                      and math.isfinite(msg.control_period_s))
-        return StepElements(stamp_ns(msg.header.stamp), msg.step, msg.control_period_s,
-                            tuple(elements.tolist()), state, finite)
+        elements, state = tuple(elements_vector(msg).tolist()), state_vector(msg)
+        return StepElements(stamp_ns(msg.header.stamp), msg.step, msg.control_period_s, elements, state,
+                            _all_finite((msg.control_period_s, *elements, *state)))
     sec, nanosec = _STAMP.unpack_from(data, 4)
     values = _ELEMENTS_BODY.unpack_from(data, after_header(data))
     # the floats' check on the unpacked values: a tenth of numpy's reductions on the arrays
     return StepElements(sec * NS_PER_S + nanosec, values[0], values[1], values[2:8],
-                        np.array(values[8:14]), all(map(math.isfinite, values[1:14])))
+                        np.array(values[8:14]), _all_finite(values[1:14]))
+
+
+def _all_finite(values) -> bool:
+    """Every one of the floats ``values`` is finite."""
+    return all(map(math.isfinite, values))
 
 
 def _header_tail(frame_id: str) -> bytes:

@@ -127,6 +127,19 @@ ABORT_GRACE_S = 2.0
 """How long a node that did not stop in time has, after SIGABRT, to write its stacks and end [s]."""
 
 
+def _wait_escalating(process: subprocess.Popen, timeout_s: float) -> int:
+    """``process``'s exit code: waited for ``timeout_s``, then SIGABRT to its process group and
+    :data:`ABORT_GRACE_S` more, then SIGKILL."""
+    for signum, next_wait_s in ((signal.SIGABRT, ABORT_GRACE_S), (signal.SIGKILL, None)):
+        try:
+            return process.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(process.pid, signum)
+        timeout_s = next_wait_s
+    return process.wait()
+
+
 @dataclass
 class NodeProcess:
     name: str
@@ -215,18 +228,7 @@ class Graph:
             node = self.nodes.get(name)
             if node is None:
                 continue
-            try:
-                codes[name] = node.process.wait(timeout=max(0.1, deadline - time.monotonic()))
-                continue
-            except subprocess.TimeoutExpired:
-                with contextlib.suppress(ProcessLookupError):
-                    os.killpg(node.process.pid, signal.SIGABRT)
-            try:
-                codes[name] = node.process.wait(timeout=ABORT_GRACE_S)
-            except subprocess.TimeoutExpired:
-                with contextlib.suppress(ProcessLookupError):
-                    os.killpg(node.process.pid, signal.SIGKILL)
-                codes[name] = node.process.wait()
+            codes[name] = _wait_escalating(node.process, max(0.1, deadline - time.monotonic()))
         return codes
 
     def stop_all(self) -> dict[str, int]:
