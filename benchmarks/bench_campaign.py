@@ -31,7 +31,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import yaml
 from dask.distributed import Client, LocalCluster, wait
-from edt_tools.campaign.run import run_row
+from edt_tools.campaign.run import run_row, without_errors
 from edt_tools.campaign.store import part_path
 from edt_tools.inputs.dispersions import dispersed_data
 from edt_tools.inputs.scenario import load_scenario_data, scenario_from_dict
@@ -109,12 +109,6 @@ def measure_speedup(runs: int, change_km: float | None, lines: list[str]) -> Non
                          f"{out['runs_per_s']:.3f} | {load_average()} |")
     lines += ["", f"Speed-up: engine {walls[('engine', 1)] / walls[('engine', 2)]:.2f}x, edt campaign "
               f"{walls[('campaign', 1)] / walls[('campaign', 2)]:.2f}x (goal >= 1.8x).", ""]
-
-
-def without_errors(data: dict) -> dict:
-    """The scenario mapping flown without errors: the flight software's model is the truth (no
-    ``onboard:``) and it sees the true state (no ``navigation:``); no dispersion."""
-    return {key: value for key, value in data.items() if key not in ("onboard", "navigation", "dispersions")}
 
 
 def flown_tof_h(data: dict, name: str, control_period_s: float) -> float:

@@ -31,7 +31,7 @@ PERIOD_NS = 10 * 10**9
 
 
 def test_only_the_answer_to_the_pending_step_is_flown() -> None:
-    lockstep = LockstepPlant(TetherPlant(INITIAL), PERIOD_NS, 5.0)
+    lockstep = LockstepPlant(TetherPlant(INITIAL), PERIOD_NS)
     reference = TetherPlant(INITIAL)
     sequence = [(0, 1.0, FLOWN), (0, 2.0, STALE), (2, 2.0, STALE), (1, math.nan, NON_FINITE),
                 (1, math.inf, NON_FINITE), (1, 9.0, FLOWN), (2, -7.5, FLOWN), (1, 3.0, STALE),

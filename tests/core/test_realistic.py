@@ -300,7 +300,7 @@ def test_realistic_landsat_5kw_goals_power_and_overdrive() -> None:
     assert p.max_power_w <= 5000.0
     assert result.max_abs_current_a <= 5.0
     assert result.flight_time_s < 2300.0 * 3600
-    assert 0.01 * p.samples < p.power_bound_steps < 0.5 * p.samples
+    assert 0.01 * p.samples < p.at_limit_steps < 0.5 * p.samples
 
 
 def test_power_limit_is_never_exceeded_on_any_step() -> None:
@@ -314,7 +314,7 @@ def test_power_limit_is_never_exceeded_on_any_step() -> None:
     assert p.max_power_w <= 2000.0
     assert result.max_abs_current_a <= 5.0
     _assert_goals(_errors_deg(result), ())
-    assert p.power_bound_steps > 0  # the overdriven law is clipped by the controller
+    assert p.at_limit_steps > 0  # the overdriven law is clipped into the band by the controller
 
 
 def test_clipped_average_predicts_the_plant() -> None:

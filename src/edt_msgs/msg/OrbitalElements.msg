@@ -11,8 +11,10 @@ float64 argp_rad                # [rad] argument of periapsis, [0, 2 pi)
 float64 true_anomaly_rad        # [rad] true anomaly, [0, 2 pi)
 float64[3] position_km          # [km] inertial position
 float64[3] velocity_km_s        # [km/s] inertial velocity
-float64 current_a               # [A] current flown over the period that ended at this state
+float64 current_a               # [A] current the supply delivered at the start of the period that ended here (the command within the truth's current and power limits)
 # Navigation (appended, so that bags recorded before stay readable): on ``elements`` with a
 # navigation sensor the state and elements above are the measured ones, and the truth is on
 # ``elements_truth``; without one, ``elements`` is the truth.
 bool fix                        # [-] true: a new navigation fix was taken at this step
+# The vehicle's supply (appended): what its power system measured over the same period.
+float64 supply_power_w          # [W] supply power at that period's start, I (I R - V_emf) on the truth; > 0 delivered

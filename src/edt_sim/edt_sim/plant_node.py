@@ -121,8 +121,7 @@ class PlantNode(Node):
                                power_limit)
         self.plant = TetherPlant(initial, self.vehicle, rtol=p["rtol"], atol=p["atol"],
                                  environment=environment_from_parameters(p))
-        self.lockstep = LockstepPlant(self.plant, int(round(p["control_period_s"] * NS_PER_S)),
-                                      self.vehicle.current_limit_a)
+        self.lockstep = LockstepPlant(self.plant, int(round(p["control_period_s"] * NS_PER_S)))
         self.plant.warm_up()  # the compiled step loaded before the flight, not on its first step
         self.watchdog = CommandWatchdog()
         self.dt_s = self.lockstep.dt_s
@@ -197,7 +196,7 @@ class PlantNode(Node):
     def pack(self, state: np.ndarray, fix: bool) -> bytes:
         """The ``OrbitalElements`` of the pending step at ``state``, as CDR bytes."""
         return self.writer.pack(self.t_ns, self.step, self.dt_s, self.plant.elements_of(state).tolist(),
-                                state, self.lockstep.flown_current_a, fix)
+                                state, self.lockstep.flown_current_a, fix, self.lockstep.flown_power_w)
 
     def on_current_cdr(self, data: bytes) -> None:
         self.on_current(*command_step_and_current(data))

@@ -4,7 +4,8 @@ The step-size control is scipy's ``DOP853`` (same coefficients, error norm, safe
 step), written as one numba loop so that a whole transfer runs without a Python call per
 right-hand-side evaluation. Two current modes share the loop:
 
-- ``MODE_SAMPLED``: a constant current over the interval (the value is supplied from outside);
+- ``MODE_SAMPLED``: a constant commanded current over the interval (the value is supplied from
+  outside; the supply's power limit still applies at every stage);
 - ``MODE_CONTINUOUS``: the current law of Eq. 11 evaluated from the osculating state at every
   right-hand-side evaluation (the paper's simulation), times the overdrive gain K and clipped to
   the current limit (K = 1: the paper's law, bit for bit; K = inf: the sign law times the limit).
@@ -15,8 +16,8 @@ weights B at the stage times), without entering the error control.
 Parameter vector ``params``: [mu, mu_m, tether_length_km, mass_kg, current_limit_a, e_m (3)].
 Environment vector ``env`` (``edt_core.physics.environment``): ``env[0] == 0`` is the paper's ideal
 model (this module's own force code, unchanged); otherwise J2, the tilted or IGRF field (which need
-the time of each stage, measured from the environment's epoch) and, in continuous mode, the power
-limit are evaluated by ``environment.environment_rhs``.
+the time of each stage, measured from the environment's epoch) and the supply's power limit, in
+every current mode, are evaluated by ``environment.environment_rhs``.
 ``rotation``: inertial -> geomagnetic axes; the law's angles are geomagnetic.
 """
 
@@ -118,7 +119,7 @@ def _rhs(y: np.ndarray, out: np.ndarray, params: np.ndarray, law_x: np.ndarray, 
     else:
         current = current_a
     if env[0] != 0.0:
-        return environment_rhs(y, out, t_s, params, env, current, mode != MODE_SAMPLED)
+        return environment_rhs(y, out, t_s, params, env, current)
     grav = -mu / (r2 * rn)
     tether = params[2] * current * params[1] / (params[3] * r2 * r2)
     ex, ey, ez = params[5], params[6], params[7]

@@ -101,9 +101,9 @@ def environment_array(environment: Environment, resistance_ohm: float = 0.0,
                       power_limit_w: float = math.inf, force_realistic: bool = False) -> np.ndarray:
     """The ``env`` array of ``dop853._rhs``; ``np.zeros(1)`` for the paper's model.
 
-    ``power_limit_w`` is applied inside the right-hand side only in continuous current mode (in
-    sampled mode the controller clips). With the ideal environment, no power limit and not
-    ``force_realistic``, the paper's path is used.
+    ``power_limit_w`` is the truth's supply limit, applied inside the right-hand side in every
+    current mode. With the ideal environment, no power limit and not ``force_realistic``, the
+    paper's path is used.
     """
     if environment.is_ideal and not force_realistic and not power_limit_w < math.inf:
         return np.zeros(1)
@@ -184,10 +184,12 @@ def emf_and_field(y: np.ndarray, t_s: float, params: np.ndarray, env: np.ndarray
 
 @njit(cache=True)
 def environment_rhs(y: np.ndarray, out: np.ndarray, t_s: float, params: np.ndarray,
-                    env: np.ndarray, current_a: float, continuous: bool) -> float:
+                    env: np.ndarray, current_a: float) -> float:
     """dy/dt with the environment's gravity and field; return the current flown [A].
 
-    In continuous mode the (already current-limited) law value is clipped also to the power limit.
+    The (already current-limited) current is clipped also to the supply's power limit at the
+    instantaneous V_emf: the supply delivers at most P_max whatever it is asked (a held command of
+    the sampled mode as well as the continuous law).
     """
     mu = params[0]
     rx, ry, rz = y[0], y[1], y[2]
@@ -195,7 +197,7 @@ def environment_rhs(y: np.ndarray, out: np.ndarray, t_s: float, params: np.ndarr
     rn = math.sqrt(r2)
     bx, by, bz = field_t(rx, ry, rz, t_s, params, env)
     current = current_a
-    if continuous and env[ENV_POWER_LIMIT] < math.inf:
+    if env[ENV_POWER_LIMIT] < math.inf:
         emf = motional_emf_v(rx, ry, rz, y[3], y[4], y[5], bx, by, bz, params[2], plasma_rate_rad_s(env))
         current, _ = clip_current(current_a, emf, env[ENV_RESISTANCE], params[4], env[ENV_POWER_LIMIT])
     grav = -mu / (r2 * rn)

@@ -1,7 +1,8 @@
 """The plant's side of the lockstep: step k is flown only with the command that answers step k.
 
 The plant node publishes the elements of step k and waits; :meth:`LockstepPlant.command` flies the
-command that answers step k (clipped to the plant's own current limit) for one control period and
+command that answers step k for one control period, as the vehicle's own supply delivers it (within
+the truth's current and power limits at the truth's V_emf and resistance: ``TetherPlant.supply``), and
 moves to step k + 1; any other command (a duplicate, a late answer to an earlier step, a
 non-finite value) is refused, so nothing advances without its command and the same inputs give
 the same steps. :class:`CommandWatchdog` decides, on each wall-time tick, whether the pending step
@@ -15,6 +16,7 @@ from dataclasses import dataclass
 
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S
+from edt_core.physics.tether_circuit import BOUND_NONE, supply_power_w
 
 FLOWN, STALE, NON_FINITE = "flown", "stale", "non-finite"
 """What :meth:`LockstepPlant.command` did with a command."""
@@ -23,17 +25,23 @@ FLOWN, STALE, NON_FINITE = "flown", "stale", "non-finite"
 class LockstepPlant:
     """The truth's plant advanced one control period per answering command."""
 
-    def __init__(self, plant: TetherPlant, control_period_ns: int, current_limit_a: float) -> None:
+    def __init__(self, plant: TetherPlant, control_period_ns: int) -> None:
         self.plant = plant
         self.dt_ns = control_period_ns
         self.dt_s = control_period_ns / NS_PER_S
-        self.current_limit_a = current_limit_a
         self.step = 0
         """The pending step: the one whose elements were published last [-]."""
         self.t_ns = 0
         """Sim time of the pending step [ns]."""
         self.flown_current_a = 0.0
-        """The current flown into the pending step (0 A while holding) [A]."""
+        """The current the supply delivered at the start of the period that ended at the pending
+        step (0 A while holding) [A]."""
+        self.flown_emf_v = 0.0
+        """The truth's V_emf at that period's start [V] (0 on the paper's plant)."""
+        self.flown_bound = BOUND_NONE
+        """The truth's limit that set the delivered current (``tether_circuit.BOUND_*``)."""
+        self.flown_power_w = 0.0
+        """The supply's power at that period's start, P = I (I R - V_emf) on the truth [W]."""
 
     def command(self, step: int, current_a: float) -> str:
         """Fly ``current_a`` for one period if it answers the pending step (``FLOWN``); otherwise
@@ -42,9 +50,13 @@ class LockstepPlant:
             return STALE
         if not math.isfinite(current_a):
             return NON_FINITE
-        current = min(max(current_a, -self.current_limit_a), self.current_limit_a)
-        self.plant.step_sampled(self.dt_s, current)
+        current, self.flown_emf_v, self.flown_bound = self.plant.supply(current_a)
+        limit = self.plant.vehicle.current_limit_a
+        # the supply tracks the command within the power limit over the whole period (the
+        # right-hand side clips at every stage); ``current`` is what it delivers at the start
+        self.plant.step_sampled(self.dt_s, min(max(current_a, -limit), limit))
         self.flown_current_a = current
+        self.flown_power_w = supply_power_w(current, self.flown_emf_v, self.plant.vehicle.resistance_ohm)
         self.step += 1
         self.t_ns += self.dt_ns
         return FLOWN
@@ -52,6 +64,8 @@ class LockstepPlant:
     def hold(self) -> None:
         """No command came: the plant holds 0 A (and reports it with the re-published step)."""
         self.flown_current_a = 0.0
+        self.flown_bound = BOUND_NONE
+        self.flown_power_w = 0.0
 
 
 NONE, JOINED, TIMEOUT, STILL_WAITING = "none", "joined", "timeout", "still waiting"

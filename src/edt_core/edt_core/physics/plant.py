@@ -15,7 +15,7 @@ from edt_core.physics import constants, dop853
 from edt_core.physics.elements import elements_to_cartesian, geomagnetic_rotation, rotated_state_elements
 from edt_core.physics.environment import Environment, emf_and_field, environment_array
 from edt_core.physics.model_vectors import plant_params
-from edt_core.physics.tether_circuit import default_tether_resistance_ohm
+from edt_core.physics.tether_circuit import clip_current, default_tether_resistance_ohm
 
 
 @dataclass(frozen=True)
@@ -91,6 +91,18 @@ class TetherPlant:
         """Motional EMF V_emf = L (v_rel x B) . e_r [V] at the current state and time."""
         return float(emf_and_field(self.state, self.t_s, self.params, self.circuit_env)[0])
 
+    def supply(self, current_a: float) -> tuple[float, float, int]:
+        """What the vehicle's own supply delivers when asked for ``current_a`` now: (the current
+        within the truth's current and power limits at the truth's V_emf and resistance [A],
+        that V_emf [V] (0 on the paper's plant), the limit that set it, ``tether_circuit.BOUND_*``).
+
+        The same clip the right-hand side applies at every stage, evaluated at the state now."""
+        veh = self.vehicle
+        emf = self.emf_v() if self.env.size > 1 else 0.0
+        current, bound = clip_current(float(current_a), emf, veh.resistance_ohm, veh.current_limit_a,
+                                      veh.power_limit_w)
+        return float(current), emf, int(bound)
+
     @property
     def elements(self) -> np.ndarray:
         """Osculating geomagnetic elements ``[a_km, e, i, Omega, omega, nu]`` (angles in rad)."""
@@ -111,8 +123,8 @@ class TetherPlant:
     def _advance(self, duration_s: float, law_x: np.ndarray, mode: int, current_a: float,
                  gain: float = 1.0) -> StepStats:
         y, self._h_s, nfev, max_current, energy = self._integrate(duration_s, law_x, mode, current_a, gain)
-        if mode == dop853.MODE_SAMPLED:
-            energy = current_a * current_a * duration_s
+        if mode == dop853.MODE_SAMPLED and not self.vehicle.power_limit_w < math.inf:
+            energy = current_a * current_a * duration_s  # held exactly; the quadrature only rounds
         self.state = y
         self.t_s = self.t_s + duration_s
         self.rhs_evaluations += nfev
@@ -120,10 +132,9 @@ class TetherPlant:
         return StepStats(nfev, max_current, energy)
 
     def step_sampled(self, duration_s: float, current_a: float) -> StepStats:
-        """Advance ``duration_s`` holding ``current_a`` [A] constant (sampled mode, one control period).
-
-        The current is used as given; limiting it is the controller's job.
-        """
+        """Advance ``duration_s`` asking the supply for ``current_a`` [A] (sampled mode, one control
+        period). Within the current limit it is held as given; the supply's power limit pulls it in
+        at every stage where P = I (I R - V_emf) would exceed P_max (:meth:`supply` at the start)."""
         return self._advance(duration_s, _NO_LAW, dop853.MODE_SAMPLED, float(current_a))
 
     def fly_law_mean_perigee(self, duration_s: float, law_x_a: np.ndarray, argp_ref_rad: float,

@@ -1,5 +1,9 @@
 """One run of a campaign: the dispersed scenario of run K, flown in-process, as one result row.
 
+Each run is flown twice: with the campaign's errors (the onboard model and the navigation), and as
+the same dispersed truth flown without them (:func:`without_errors`), whose TOF is the reference of
+the run's TOF ratio (the campaign's time goal, judged per run).
+
 The flight is :func:`edt_tools.flight.engine.fly` (the one in-process engine), so ``edt simulate
 --run K --seed S`` and a campaign's worker fly run K alike, to the bit.
 """
@@ -16,17 +20,35 @@ from edt_tools.inputs.scenario import Scenario, scenario_from_dict
 
 INPUT_COLUMNS = ("a_km", "e", "i_deg", "raan_deg", "argp_deg", "nu_deg", "tether_length_km",
                  "tether_resistance_ohm", "mass_kg", "epoch_shift_h", "onboard_igrf_degree")
+POWER_COLUMNS = ("max_power_w", "power_at_limit_share", "power_above_limit_steps")
+"""The truth's supply figures of a run: its maximum P [W], the share of steps flown at the limit,
+the steps above it (the truth forbids them)."""
 ERROR_NAMES = tuple(GOALS)
 """The error columns: ``err_<name>`` on the truth, ``est_err_<name>`` as the software estimates."""
 
 
-def run_scenario(data: dict, default_name: str, seed: int, run: int) -> tuple[Scenario, dict]:
-    """(run ``run``'s dispersed Scenario, its drawn inputs) of the nominal mapping ``data``."""
+ERROR_SOURCES = ("onboard", "navigation")
+"""The keys of a scenario mapping that make the flight software differ from the truth."""
+
+
+def without_errors(data: dict) -> dict:
+    """The scenario mapping flown without errors: the flight software's model is the truth (no
+    ``onboard:``) and it sees the true state (no ``navigation:``); no dispersion."""
+    return {key: value for key, value in data.items() if key not in (*ERROR_SOURCES, "dispersions")}
+
+
+def run_data(data: dict, default_name: str, seed: int, run: int) -> tuple[dict, dict]:
+    """(run ``run``'s dispersed scenario mapping, its drawn inputs) of the nominal mapping ``data``."""
     nominal = scenario_from_dict(data, default_name)
     if nominal.dispersions is None:
         raise ValueError("--run: the scenario has no dispersions block")
-    run_data, inputs = dispersed_data(data, nominal, nominal.dispersions, seed, run)
-    return scenario_from_dict(run_data, default_name), inputs
+    return dispersed_data(data, nominal, nominal.dispersions, seed, run)
+
+
+def run_scenario(data: dict, default_name: str, seed: int, run: int) -> tuple[Scenario, dict]:
+    """(run ``run``'s dispersed Scenario, its drawn inputs) of the nominal mapping ``data``."""
+    dispersed, inputs = run_data(data, default_name, seed, run)
+    return scenario_from_dict(dispersed, default_name), inputs
 
 
 def _errors_deg(errors: Any) -> dict[str, float]:
@@ -41,6 +63,9 @@ def empty_row(run: int, seed: int) -> dict:
     row: dict[str, Any] = {"run": run, "seed": seed}
     row.update(dict.fromkeys(INPUT_COLUMNS, math.nan))
     row["tof_h"] = math.nan
+    row["tof_free_h"] = math.nan
+    row["tof_ratio"] = math.nan
+    row.update(dict.fromkeys(POWER_COLUMNS, math.nan))
     row.update({f"err_{k}": math.nan for k in ERROR_NAMES})
     row.update({f"est_err_{k}": math.nan for k in ERROR_NAMES})
     row.update({"converged": False, "succeeded": False, "trims": 0, "wall_s": 0.0, "error": ""})
@@ -54,10 +79,24 @@ def run_row(data: dict, default_name: str, seed: int, run: int, control_period_s
     wall0 = time.perf_counter()
     row = empty_row(run, seed)
     try:
-        scenario, inputs = run_scenario(data, default_name, seed, run)
+        dispersed, inputs = run_data(data, default_name, seed, run)
+        scenario = scenario_from_dict(dispersed, default_name)
         row.update({k: float(v) for k, v in inputs.items()})
         result = fly(scenario, control_period_s=control_period_s)
         row["tof_h"] = result.flight_time_s / 3600.0
+        if any(key in dispersed for key in ERROR_SOURCES):
+            free = fly(scenario_from_dict(without_errors(dispersed), default_name),
+                       control_period_s=control_period_s)
+            row["tof_free_h"] = free.flight_time_s / 3600.0
+        else:  # the run is its own truth without errors
+            row["tof_free_h"] = row["tof_h"]
+        row["tof_ratio"] = row["tof_h"] / row["tof_free_h"]
+        power = getattr(result, "power", None)  # the truth's supply (a realistic plant)
+        if power is not None and power.samples:
+            figures = power.json()
+            row.update({"max_power_w": figures["max_power_W"],
+                        "power_at_limit_share": figures["at_limit_share"],
+                        "power_above_limit_steps": float(figures["above_limit_steps"])})
         errors = _errors_deg(result.errors)
         row.update({f"err_{k}": v for k, v in errors.items()})
         estimated = getattr(result, "estimated_errors", None)  # onboard estimation, when flown

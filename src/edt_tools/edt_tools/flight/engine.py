@@ -14,8 +14,9 @@ calls ``Guidance.update`` with every elements message, the controller node calls
 ``CurrentController.answer``.
 
 Sampled current (a control period given): the state is advanced one control period at a time in
-integer-nanosecond time, holding the controller's command as the plant node does
-(``physics.lockstep.LockstepPlant``: clipped to the truth's own current limit); a segment changes at
+integer-nanosecond time, flying the controller's command as the plant node does
+(``physics.lockstep.LockstepPlant``: as the truth's own supply delivers it, within the truth's
+current and power limits); a segment changes at
 the first step at or after its planned end. Continuous current (no control period): each law is flown for its
 planned duration with the law evaluated at every right-hand-side evaluation (the paper); the
 plant's right-hand side applies the clip into both limits, and on a realistic plant the power
@@ -42,7 +43,7 @@ from edt_core.physics.sim_time import NS_PER_S, control_period_ns
 from edt_core.physics.tether_circuit import clip_current, supply_power_w
 
 from edt_tools.flight import truth_errors
-from edt_tools.flight.realistic_result import RealisticResult
+from edt_tools.flight.realistic_result import PowerStats, RealisticResult
 from edt_tools.flight.result import FlightResult, LawRecord
 from edt_tools.inputs.scenario import Scenario
 
@@ -107,11 +108,10 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
         result: FlightResult = RealisticResult(
             scenario=scenario, segments=n_seg, control_period_s=control_period_s,
             guidance=scenario.options.mode, resistance_ohm=veh.resistance_ohm,
-            power_limit_w=veh.power_limit_w)
+            power_limit_w=veh.power_limit_w, power=PowerStats(limit_w=veh.power_limit_w))
     else:
         result = FlightResult(scenario=scenario, segments=n_seg, control_period_s=control_period_s)
-    lockstep = None if dt_ns is None else LockstepPlant(plant, dt_ns, veh.current_limit_a)
-    matched = scenario.onboard_override is None and sensor is None
+    lockstep = None if dt_ns is None else LockstepPlant(plant, dt_ns)
     wall0 = time.perf_counter()
     t_ns = 0
     while True:
@@ -137,13 +137,10 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
             t_ns = _fly_continuous(plant, controller.law, result, realistic, max_flight_s)
             continue
         command = controller.command(controller.law, t_ns, state, elements, dt_s)
-        # the truth's V_emf at the period's start; when the flight software's model and state are the
-        # truth's (no onboard block, no sensor) its V_emf is that value already, to the bit
-        emf = (command.emf_v if matched else plant.emf_v()) if realistic else 0.0
-        lockstep.command(lockstep.step, command.current_a)  # the plant node's step, clipped to its limit
+        lockstep.command(lockstep.step, command.current_a)  # the plant node's step: the truth's supply
         flown = lockstep.flown_current_a
-        if realistic:  # the supply's figures on the truth
-            result.power.add(supply_power_w(flown, emf, veh.resistance_ohm), emf, command.bound)
+        if realistic:  # the supply's figures on the truth, at the period's start
+            result.power.add(lockstep.flown_power_w, lockstep.flown_emf_v, lockstep.flown_bound)
         result.max_abs_current_a = max(result.max_abs_current_a, abs(flown))
         t_ns = lockstep.t_ns
         result.steps += 1

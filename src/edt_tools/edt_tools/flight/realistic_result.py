@@ -15,10 +15,19 @@ from edt_core.physics.tether_circuit import BOUND_NAMES, BOUND_POWER
 from edt_tools.flight.result import FlightResult
 
 
+AT_LIMIT_TOLERANCE: float = 1e-6
+"""A step whose supply power is within this fraction of P_max counts as flown at the limit [-]."""
+
+
 @dataclass
 class PowerStats:
-    """EMF and supply power over the recorded steps (P > 0 delivered, < 0 harvested)."""
+    """The truth's EMF and supply power over the recorded steps (P > 0 delivered, < 0 harvested).
 
+    ``bound`` of each step is the truth's: the limit of the vehicle's supply that cut the command
+    (``power_bound_steps``: the supply delivered less than the flight software asked)."""
+
+    limit_w: float = math.inf
+    """The truth's supply limit P_max [W] (inf: none)."""
     samples: int = 0
     max_power_w: float = -math.inf
     min_power_w: float = math.inf
@@ -27,9 +36,17 @@ class PowerStats:
     sum_abs_emf_v: float = 0.0
     power_bound_steps: int = 0
     current_bound_steps: int = 0
+    at_limit_steps: int = 0
+    """Steps flown at the supply limit, P >= (1 - ``AT_LIMIT_TOLERANCE``) P_max."""
+    above_limit_steps: int = 0
+    """Steps with P > P_max (the truth's supply forbids them: 0 unless the plant is wrong)."""
 
     def add(self, power_w: float, emf_v: float, bound: int) -> None:
         self.samples += 1
+        if power_w >= (1.0 - AT_LIMIT_TOLERANCE) * self.limit_w:
+            self.at_limit_steps += 1
+        if power_w > self.limit_w:
+            self.above_limit_steps += 1
         self.max_power_w = max(self.max_power_w, power_w)
         self.min_power_w = min(self.min_power_w, power_w)
         self.sum_power_w += power_w
@@ -46,7 +63,11 @@ class PowerStats:
                 "min_power_W": self.min_power_w, "mean_power_W": self.sum_power_w / n,
                 "max_abs_emf_V": self.max_abs_emf_v, "mean_abs_emf_V": self.sum_abs_emf_v / n,
                 "power_bound_steps": self.power_bound_steps,
-                "current_bound_steps": self.current_bound_steps}
+                "current_bound_steps": self.current_bound_steps,
+                "at_limit_steps": self.at_limit_steps, "at_limit_share": self.at_limit_steps / n,
+                "above_limit_steps": self.above_limit_steps,
+                "max_power_over_limit": (self.max_power_w / self.limit_w
+                                         if 0.0 < self.limit_w < math.inf else None)}
 
 
 @dataclass
@@ -134,7 +155,8 @@ def summary_lines(result: RealisticResult) -> list[str]:
              + ("none" if data["power_limit_W"] is None else f"{data['power_limit_W']:.0f} W"),
              f"  |V_emf| max {p['max_abs_emf_V']:.0f} V, mean {p['mean_abs_emf_V']:.0f} V; "
              f"P max {p['max_power_W']:.0f} W, mean {p['mean_power_W']:.0f} W, min {p['min_power_W']:.0f} W; "
-             f"power-bound samples {p['power_bound_steps']} of {p['samples']}",
+             f"at the supply limit {p['at_limit_steps']} of {p['samples']} samples, above it "
+             f"{p['above_limit_steps']}; command cut by the supply {p['power_bound_steps']}",
              f"{'error vs target at end':<24}{'mean':>14}{'osculating':>14}"]
     for key in ("a_km", "e", "i_deg", "raan_deg", "argp_deg"):
         free = key[:-4] in data["free"] if key.endswith("_deg") else False

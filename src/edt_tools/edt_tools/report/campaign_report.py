@@ -37,6 +37,15 @@ def summary_json(rows: dict[str, np.ndarray], scenario: str, free: tuple[str, ..
     tof = np.asarray(rows["tof_h"], dtype=float)
     tof_json = _percentiles(tof, (50, 95, 99))
     tof_json["max"] = float(np.nanmax(tof)) if np.isfinite(tof).any() else None
+    ratio = np.asarray(rows["tof_ratio"], dtype=float)
+    ratio_json = _percentiles(ratio, (50, 99))
+    ratio_json["max"] = float(np.nanmax(ratio)) if np.isfinite(ratio).any() else None
+    free_p99 = _percentiles(np.asarray(rows["tof_free_h"], dtype=float), (99,))["p99"]
+    ratio_json["p99_over_p99"] = (tof_json["p99"] / free_p99 if tof_json["p99"] is not None and free_p99
+                                  else None)
+    power = {"max_power_W": _nanmax(rows["max_power_w"]),
+             "at_limit_share_max": _nanmax(rows["power_at_limit_share"]),
+             "above_limit_steps": _nansum(rows["power_above_limit_steps"])}
     errors = {}
     for name in goal_names(free):
         magnitude = np.abs(np.asarray(rows[f"err_{name}"], dtype=float))
@@ -46,7 +55,19 @@ def summary_json(rows: dict[str, np.ndarray], scenario: str, free: tuple[str, ..
     return {"scenario": scenario, "runs": runs, "succeeded": succeeded,
             "success_rate": succeeded / runs if runs else 0.0,
             "success_ci95": list(clopper_pearson(succeeded, runs)) if runs else [0.0, 1.0],
-            "tof_h": tof_json, "error_true": errors}
+            "tof_ratio": ratio_json, "tof_h": tof_json, "power": power, "error_true": errors}
+
+
+def _nanmax(values) -> float | None:
+    finite = np.asarray(values, dtype=float)
+    finite = finite[np.isfinite(finite)]
+    return float(finite.max()) if finite.size else None
+
+
+def _nansum(values) -> int | None:
+    finite = np.asarray(values, dtype=float)
+    finite = finite[np.isfinite(finite)]
+    return int(finite.sum()) if finite.size else None
 
 
 def worst_runs(rows: dict[str, np.ndarray], goals: dict[str, float], free: tuple[str, ...],
@@ -109,6 +130,15 @@ def summary_markdown(data: dict, worst: list[tuple[int, float]], reproduce: dict
              f"{100 * data['success_rate']:.1f} % (Clopper-Pearson 95 %: {100 * lo:.1f} to {100 * hi:.1f} %)",
              f"on {data['workers']} workers in {data['wall_s']:.1f} s ({data['runs_per_s']:.3g} runs/s)", "",
              "| | p50 | p95 | p99 | max | goal |", "|---|---|---|---|---|---|"]
+    ratio = data["tof_ratio"]
+    lines.insert(3, f"TOF over the same truth flown without errors, per run: p50 {_number(ratio['p50'], '.4f')}, "
+                    f"p99 {_number(ratio['p99'], '.4f')}, max {_number(ratio['max'], '.4f')} (p99 over p99: "
+                    f"{_number(ratio['p99_over_p99'], '.4f')}); goal 1.05")
+    power = data["power"]
+    if power["max_power_W"] is not None:
+        lines.insert(4, f"The truth's supply: P max {power['max_power_W']:.1f} W, at most "
+                        f"{100 * power['at_limit_share_max']:.1f} % of a run's steps at the limit, "
+                        f"{power['above_limit_steps']} steps above it")
     tof = data["tof_h"]
     lines.append(f"| TOF h | {_number(tof['p50'], '.2f')} | {_number(tof['p95'], '.2f')} | "
                  f"{_number(tof['p99'], '.2f')} | {_number(tof['max'], '.2f')} | |")
