@@ -30,7 +30,7 @@ TRUTH = {
     "name": "authority_case",
     "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
     "initial": {"a_km": 6878.0, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
-    "change": {"a_km": 20.0},
+    "target": {"a_km": 6898.0},  # 20 km above the initial osculating a, e and i as they are
     "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
                     "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
     "guidance": {"segments": 2, "mode": "precise", "free": ["argp", "raan"]},

@@ -18,6 +18,7 @@ from edt_tools.cli.campaign_command import CampaignProgress
 from edt_tools.inputs.dispersions import run_rng
 from edt_tools.inputs.scenario import ScenarioError, scenario_from_dict
 from edt_tools.report.campaign_report import clopper_pearson
+from numpy.testing import assert_allclose
 from scipy.stats import binom
 
 KNOWN_CI = [  # (successes, trials, low, high)
@@ -60,7 +61,11 @@ def test_the_truth_varies_and_the_onboard_model_keeps_the_nominal_vehicle() -> N
     assert scenario.onboard.environment.igrf_degree == 3 and scenario.environment.igrf_degree == 13
     assert scenario.initial_deg[0] == inputs["a_km"] != nominal.initial_deg[0]
     assert 0.0 <= inputs["nu_deg"] < 360.0
-    assert (scenario.target.elements == nominal.target.elements).all()  # an injection error, same goal
+    # an injection error, the same goal: the nominal request at the run's start phase, the change
+    # added to those elements' mean ones (a J2 truth, precise guidance)
+    at_phase = scenario_from_dict(dict(CASE, initial=dict(CASE["initial"], nu_deg=inputs["nu_deg"])))
+    assert_allclose(scenario.target.elements, at_phase.target.elements, rtol=1e-12, atol=1e-12)
+    assert at_phase.change_from == "mean"
     again, _ = run_scenario(CASE, "x", 1, 3)
     assert (again.initial == scenario.initial).all() and again.vehicle == scenario.vehicle
     other, _ = run_scenario(CASE, "x", 2, 3)

@@ -107,9 +107,10 @@ def test_zero_switching_commands_no_current() -> None:
 
 
 def _short_raise(law: str, gain: float, segments: int = 2):
-    """A 10 km raise on orbit_raising_realistic_2kw (IGRF, J2, 2 kW) in the precise mode."""
+    """A 10 km raise of the initial osculating a on orbit_raising_realistic_2kw (IGRF, J2, 2 kW) in
+    the precise mode, the other elements at their initial osculating values."""
     base = load_scenario(name="orbit_raising_realistic_2kw")
-    target = Target(base.target.elements + np.array([10.0 - 200.0, 0.0, 0.0, 0.0, 0.0]))
+    target = Target.from_change(base.initial, np.array([10.0, 0.0, 0.0, 0.0, 0.0]))
     options = dataclasses.replace(base.options, mode="precise", law=law, overdrive=gain)
     return dataclasses.replace(base, target=target, options=options, segments=segments)
 
@@ -188,6 +189,8 @@ def test_finite_gain_costs_time_and_less_as_k_grows() -> None:
     """K finite solved by Newton: never faster than the bang-bang's bound, faster as K grows (a
     fallback to the LP's duals would return the bound itself)."""
     base = load_scenario(name="orbit_raising_realistic_2kw")
+    # the scenario's change added to the initial osculating elements (e asked up by 1e-3 in mean)
+    base = dataclasses.replace(base, target=Target.from_change(base.initial, np.array([200.0, 0, 0, 0, 0])))
     tofs = []
     for gain in (math.inf, 16.0, 4.0, 1.0):
         scenario = dataclasses.replace(base, options=dataclasses.replace(

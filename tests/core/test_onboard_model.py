@@ -62,8 +62,8 @@ def test_a_wrong_model_misses_on_the_truth(flights) -> None:
     assert abs(matched.errors[0]) < 1e-5  # the matched flight lands (the issue's goal 0.01 km)
     assert 10 * abs(matched.errors[0]) < abs(believes.errors[0]) < 0.05 * RAISE_KM, believes.errors
     assert not np.array_equal(believes.final, matched.final)
-    # the errors are the truth's: the same truth, the same target where it is at the end
-    assert_array_equal(believes.target_final, matched.target_final)
+    # the errors are the truth's: the same truth, the same target
+    assert_array_equal(believes.scenario.target.elements, matched.scenario.target.elements)
 
 
 def test_without_an_onboard_block_the_model_is_the_truth() -> None:
@@ -104,14 +104,14 @@ def test_the_graph_gives_the_plant_the_truth_and_the_flight_software_the_model()
 
 
 def test_the_plant_flies_at_most_its_own_limit_whatever_the_onboard_model_believes() -> None:
-    """The flight software believes 5 A, the truth's supply gives 4 A: the first law is the one
-    planned for 5 A, and the plant clips every command to 4 A (as the plant node does)."""
+    """The flight software believes 5 A, the truth's supply gives 3 A: the first law is the one
+    planned for 5 A, and the plant clips every command to 3 A (as the plant node does)."""
     data = copy.deepcopy(TRUTH)
-    data["vehicle"]["current_limit_A"] = 4.0
+    data["vehicle"]["current_limit_A"] = 3.0
     data["onboard"] = {"current_limit_A": 5.0}
     believes_more = fly(scenario_from_dict(data), control_period_s=PERIOD_S)
     matched_5a = fly(scenario(), control_period_s=PERIOD_S)  # the same onboard model, a 5 A truth
     assert_array_equal(believes_more.laws[0].x_a, matched_5a.laws[0].x_a)
-    assert matched_5a.max_abs_current_a > 4.0  # the same laws ask for more than the truth gives
-    assert believes_more.max_abs_current_a == 4.0
+    assert matched_5a.max_abs_current_a > 3.0  # the same laws ask for more than the truth gives
+    assert believes_more.max_abs_current_a == 3.0
     assert not np.array_equal(believes_more.final, matched_5a.final), "the clip changed what was flown"

@@ -95,7 +95,8 @@ def test_the_fit_noise_falls_as_one_over_sqrt_n_without_bias() -> None:
 
 def test_at_gps_grade_the_fit_beats_the_per_fix_average() -> None:
     """One revolution, a fix each 10 s: the fitted e-vector is several times nearer the truth than
-    ``window_mean``'s average of each fix's elements (set by the fixes' velocity noise)."""
+    ``window_mean``'s average of each fix's elements (set by the fixes' velocity noise), though
+    the fit also estimates a position bias, which shares part of the e-vector's information."""
     elements = ORBITS["landsat-like, e 1e-3, polar"]
     period = 2.0 * math.pi * math.sqrt(elements[0] ** 3 / MU)
     times = np.arange(0.0, period, 10.0)
@@ -119,7 +120,32 @@ def test_at_gps_grade_the_fit_beats_the_per_fix_average() -> None:
         avg_e.append(abs(mean_now[1] * np.exp(1j * mean_now[4]) - mean_truth[1] * np.exp(1j * mean_truth[4])))
     one_fix_e = 2.0 * SIGMA[3] / math.sqrt(MU / elements[0])  # a velocity error dv moves e by ~2 dv / v
     assert max(fit_e) < 0.02 * one_fix_e, (fit_e, one_fix_e)
-    assert np.median(fit_e) < np.median(avg_e) / 4.0, (fit_e, avg_e)
+    assert np.median(fit_e) < np.median(avg_e) / 3.0, (fit_e, avg_e)
+
+
+@pytest.mark.parametrize("bias_m", [0.0, 50.0, 120.0, 200.0])
+def test_a_constant_position_bias_is_fitted_out(bias_m: float) -> None:
+    """Fixes biased by ``bias_m`` on every position axis (the sensor's ``position_bias_m``): the
+    fitted state is the truth's to the noise, where the bias alone would move e by about
+    |b| / a (2.9e-5 at 200 m): its e-vector error stays below 1e-6 and its position error below
+    the fixes' noise."""
+    elements = ORBITS["landsat-like, e 1e-3, polar"]
+    period = 2.0 * math.pi * math.sqrt(elements[0] ** 3 / MU)
+    times = np.arange(0.0, period, 10.0)
+    states = truth(elements, times)
+    m = model("j2")
+    rng = np.random.default_rng(int(bias_m) + 11)
+    bias = np.array([bias_m * 1e-3] * 3 + [0.0] * 3)
+    noisy = states + bias + rng.standard_normal(states.shape) * SIGMA
+    fixes = [Fix(float(t), s) for t, s in zip(times, noisy, strict=True)]
+    fit = fitted_state(fixes, float(times[-1]), m.params, m.env)
+    true_el = cartesian_to_elements(states[-1][:3], states[-1][3:], MU)
+    fit_el = cartesian_to_elements(fit[:3], fit[3:], MU)
+    e_error = abs(fit_el[1] * np.exp(1j * fit_el[4]) - true_el[1] * np.exp(1j * true_el[4]))
+    case = f"bias {bias_m:g} m"
+    assert e_error < 1e-6, (case, e_error)
+    assert np.linalg.norm(fit[:3] - states[-1][:3]) < SIGMA[0], case
+    assert abs(fit_el[0] - true_el[0]) < SIGMA[0], case
 
 
 @pytest.mark.parametrize("case, times, t_s", [

@@ -22,8 +22,9 @@ from numpy.testing import assert_array_equal
 from test_navigation import SHORT
 
 # navigation's short raise cut to 0.3 km, without the sensor: a trim planned from the true state
-CASE = {key: value for key, value in SHORT.items() if key != "navigation"} | {"name": "shot_gain_case",
-                                                                             "change": {"a_km": 0.3}}
+CASE = {key: value for key, value in SHORT.items() if key not in ("navigation", "change")} | {
+    "name": "shot_gain_case", "target": {"a_km": SHORT["initial"]["a_km"] + 0.3}}
+"""0.3 km above the initial osculating a (the others the initial osculating elements)."""
 
 
 @pytest.mark.parametrize("shot,averaged,cap,expected", [

@@ -57,14 +57,32 @@ def test_the_truths_power_never_exceeds_its_limit(case: str, period_s: float | N
     assert p.max_power_w <= POWER_LIMIT_W, label
     assert p.above_limit_steps == 0, label
     assert result.max_abs_current_a <= sc.vehicle.current_limit_a, label
+    assert p.at_limit_steps > 0, label  # the limit binds: the case tests something
     if case.endswith("low"):
         # believing less EMF against the thrust, or less resistance, the flight software asks for
-        # more current than the supply can give: the supply cuts it and flies at its limit
+        # more current than the supply can give: the supply cuts it
         assert p.power_bound_steps > 0, label
-        assert p.at_limit_steps > 0, label
-    elif period_s is not None:  # believing in less power than there is, the controller stays
-        # below the limit (in continuous flight the law runs in the plant, clipped by the truth)
-        assert p.at_limit_steps == 0 and p.power_bound_steps == 0, label
+
+
+@pytest.mark.parametrize("case", list(ONBOARD))
+def test_the_controller_learns_the_supply(case: str) -> None:
+    """From the supply's telemetry the controller fits the truth's resistance and the scale of its
+    EMF over the model's (the believed tether length over the true one, EMF being proportional to
+    it); believing only the resistance wrong (the same force), it then flies at the truth's limit
+    as often as the flight software that knows the truth does."""
+    sc = _scenario(ONBOARD[case])
+    result = fly(sc, 3, 30.0, max_flight_s=FLIGHT_S)
+    fit = result.supply_estimate
+    scale = sc.onboard.vehicle.tether_length_km / sc.vehicle.tether_length_km
+    assert_allclose(fit["resistance_ohm"], RESISTANCE_OHM, rtol=1e-3, err_msg=case)
+    assert_allclose(fit["emf_scale"], 1.0 / scale, rtol=1e-3, err_msg=case)
+    assert abs(fit["emf_bias_V"]) < 1.0, case
+    if not case.startswith("resistance"):
+        return
+    knows = fly(dataclasses.replace(sc, onboard_override=None), 3, 30.0, max_flight_s=FLIGHT_S)
+    assert knows.supply_estimate["resistance_ohm"] == pytest.approx(RESISTANCE_OHM, rel=1e-6)
+    share, known_share = (r.power.at_limit_steps / r.power.samples for r in (result, knows))
+    assert abs(share - known_share) < 0.05, (case, share, known_share)
 
 
 def plant_elements() -> np.ndarray:

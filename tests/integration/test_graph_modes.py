@@ -15,7 +15,9 @@ Cases (orbit raising by 10 km, one segment, sampled at 10 s):
 - ``costate on IGRF 2 kW``: the costate law (K = inf, the bang-bang) on ``orbit_raising_realistic_2kw``'s
   plant: the guidance publishes the costates, the controller evaluates the law on its onboard
   field each step and clips it into both limits; the published costates are those of the
-  in-process plan, and every command of the bag is within both limits.
+  in-process plan, and every command of the bag is within both limits;
+- ``costate 2 kW, resistance believed 10 % low``: the same with a controller that believes in more
+  power than the supply has: the plant node's supply cuts its commands to its own limit.
 
 ``paper on IGRF`` flies as separate processes (the graph in which the sign bug was seen), the
 others composed in one process (``--compose``: the same node classes, the same messages, as
@@ -58,6 +60,13 @@ CASES = {
                                          "tether_resistance_ohm": 280, "power_limit_W": 2000},
                              "guidance": {"segments": 1, "mode": "precise", "law": "costate",
                                           "overdrive": "inf", "free": ["argp", "raan"]}},
+    "costate 2 kW, resistance believed 10 % low": {
+        "environment": IGRF,
+        "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5,
+                    "tether_resistance_ohm": 280, "power_limit_W": 2000},
+        "onboard": {"tether_resistance_ohm": 252},
+        "guidance": {"segments": 1, "mode": "precise", "law": "costate", "overdrive": "inf",
+                     "free": ["argp", "raan"]}},
 }
 SEPARATED = "paper on IGRF"
 """The case flown as separate processes; the others are composed."""
@@ -65,6 +74,11 @@ CURRENT_LIMIT_A = 5.0
 SHORT_PERIOD_KM = 1.5
 """Half-amplitude bound of the short-period oscillation of osculating a here (J2 and the
 tether; about 1 km in the paper's orbit raising) [km]."""
+
+
+def tether_step_currents(bag_path: Path) -> list:
+    """(step, commanded current) of every ``TetherCurrent`` of the bag."""
+    return [(m.step, m.current_a) for m in tether_currents(bag_path)]
 
 
 def case_data(case: str) -> dict:
@@ -133,11 +147,46 @@ def test_every_bag_sample_is_within_both_limits(flown) -> None:
     power = np.array([m.power_w for m in commands])
     emf = np.array([m.emf_v for m in commands])
     assert np.max(power) <= vehicle["power_limit_W"], case
-    assert_allclose(power, current * (current * vehicle["tether_resistance_ohm"] - emf), rtol=1e-12,
-                    atol=1e-9, err_msg=case)
+    believed_ohm = case_data(case).get("onboard", {}).get("tether_resistance_ohm",
+                                                          vehicle["tether_resistance_ohm"])
+    # the controller's circuit: its own R (the fit to the supply's telemetry where it believes
+    # another) and V_emf: P = I V_supply, V_supply = I R - V_emf
+    supply_v = np.array([m.supply_voltage_v for m in commands])
+    assert_allclose(power, current * supply_v, rtol=1e-12, atol=1e-9, err_msg=case)
+    if believed_ohm == vehicle["tether_resistance_ohm"]:
+        assert_allclose(power, current * (current * believed_ohm - emf), rtol=1e-12,
+                        atol=1e-9, err_msg=case)
     bounds = {m.limit_bound for m in commands}
     assert "power" in bounds and bounds <= {"none", "current", "power"}, (case, bounds)
-    assert_allclose(np.max(power), ref.power.max_power_w, rtol=1e-12, atol=0, err_msg=case)
+    if believed_ohm == vehicle["tether_resistance_ohm"]:  # the controller's power is the truth's
+        assert_allclose(np.max(power), ref.power.max_power_w, rtol=1e-12, atol=0, err_msg=case)
+
+
+def test_the_plant_nodes_supply_holds_its_own_limit(flown) -> None:
+    """The truth's supply power of every step in the bag (the plant node's) is within the truth's
+    limit, its delivered current within the command; the JSON's figures are the bag's."""
+    case, run, ref = flown
+    vehicle = case_data(case)["vehicle"]
+    if "power_limit_W" not in vehicle:
+        return
+    bag = read_bag(run.bag, raw=False)
+    limit = vehicle["power_limit_W"]
+    assert bag.supply_power_w.size == bag.elements_step.size > 0, case
+    assert np.max(bag.supply_power_w) <= limit, case
+    # each step's delivered current and its supply power, on the truth's own circuit
+    delivered = bag.elements_current_a[1:]
+    commanded = {int(s): c for s, c in tether_step_currents(run.bag)}
+    asked = np.array([commanded[int(s) - 1] for s in bag.elements_step[1:]])
+    assert np.all(np.abs(delivered) <= np.abs(asked) + 1e-12), case
+    cut = np.abs(delivered) < np.abs(asked) - 1e-6  # more than the rounding of a fitted band
+    believes_more = "low" in case
+    assert bool(cut.any()) == believes_more, case
+    if believes_more:  # cut exactly to the limit: P = I (I R - V) = P_max with the truth's R, V
+        assert_allclose(bag.supply_power_w[1:][cut], limit, rtol=1e-9, err_msg=case)
+    figures = run.result["power"]
+    assert figures["above_limit_steps"] == 0, case
+    assert_allclose(figures["max_power_W"], np.max(bag.supply_power_w), rtol=0, atol=0, err_msg=case)
+    assert_allclose(figures["max_power_W"], ref.power.max_power_w, rtol=1e-9, err_msg=case)
 
 
 def test_the_truth_is_raised_towards_the_target(flown) -> None:

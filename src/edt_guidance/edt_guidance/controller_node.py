@@ -109,6 +109,7 @@ class ControllerNode(Node):
             self.get_logger().error(f"elements of step {msg.step} with a non-finite field ignored",
                                     throttle_duration_sec=1.0)
             return
+        self.controller.telemetry(msg.step, msg.t_ns, msg.state, msg.current_a, msg.supply_power_w)
         self.pending = msg
         self.pending_since_ns = time.monotonic_ns()  # self.wall's clock (CLOCK_MONOTONIC), no Time built
         self.answer(msg)

@@ -40,6 +40,7 @@ import math
 
 import numpy as np
 from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
+from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
 from edt_core.guidance.guidance import Guidance, GuidanceRequest, select_guidance
 from edt_core.guidance.law import Law
 from edt_core.guidance.law_check import LIMIT_RTOL
@@ -47,6 +48,7 @@ from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
 from edt_core.guidance.request_checks import free_problem, options_problem, segments_problem
 from edt_core.guidance.segments import Target, remaining_change
+from edt_core.guidance.supply_estimate import SupplyEstimate
 from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
 from edt_core.physics.navigation import Fix
 from edt_core.physics.orbit_checks import target_problem
@@ -131,6 +133,9 @@ class TransferRun:
         self.start_ns = start_ns
         self.start_step = start_step
         self.next_feedback_step = start_step
+        self.supply: SupplyEstimate | None = None
+        """The fit of the supply's resistance to its telemetry (under a power limit), the same the
+        controller makes: the guidance plans its next segments with it."""
         self.result: Transfer.Result | None = None
         self.max_abs_current_a = 0.0
         self.last_command_step = start_step - 1
@@ -257,6 +262,10 @@ class GuidanceNode(PollingNode):
             return
         state = state_vector(msg)
         fix = Fix(t_ns / NS_PER_S, state) if msg.fix else None
+        if run.supply is not None:
+            run.supply.take(msg.step, t_ns / NS_PER_S, state, msg.current_a, msg.supply_power_w)
+            fit = run.supply
+            run.guidance.use_supply(fit.resistance_ohm, fit.emf_scale, fit.emf_bias_v)
         try:
             law = run.guidance.update(t_ns, state, el, fix)
         except GuidanceRequestError as err:
@@ -266,7 +275,11 @@ class GuidanceNode(PollingNode):
             if self.commands_missing(run, msg):
                 self.deferred = msg  # finish at the next poll (the schedule update is idempotent)
                 return
-            self.finish(run, Transfer.Result.SUCCESS, "transfer complete", msg)
+            missed = run.guidance.miss()
+            if missed:
+                self.finish(run, Transfer.Result.MISSED, f"missed: {missed}", msg)
+            else:
+                self.finish(run, Transfer.Result.SUCCESS, "transfer complete", msg)
             return
         if law is not None:
             self.publish_law(law, run, t_ns)
@@ -340,21 +353,24 @@ class GuidanceNode(PollingNode):
             return Transfer.Result(error_code=code, message=message)
         latest = self.latest
         el = elements_vector(latest)
-        if goal.is_change:
-            target = Target.from_change(el[:5], np.array([goal.a_km, goal.e, goal.inclination_rad,
-                                                          goal.raan_rad, goal.argp_rad]))
-        else:
-            target = Target(np.array([goal.a_km, goal.e, goal.inclination_rad,
-                                      goal.raan_rad % (2 * math.pi), goal.argp_rad % (2 * math.pi)]))
-        problem = target_problem(target.elements)
-        if problem is not None:
-            return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
         t_ns = stamp_ns(latest.header.stamp)
         options = self.options(goal)
         mass_kg = self.get_parameter("mass_kg").value
         tether_length_km = self.get_parameter("tether_length_km").value
         model = PlantModel.build(self.environment, mass_kg, tether_length_km, goal.current_limit_a,
                                  self.resistance_ohm, self.power_limit_w)
+        if goal.is_change:
+            change = np.array([goal.a_km, goal.e, goal.inclination_rad, goal.raan_rad, goal.argp_rad])
+            base = el[:5]
+            if changes_mean_elements(self.environment.gravity, options.mode):
+                base = mean_change_base(state_vector(latest), t_ns / NS_PER_S, model.params, model.env, el)
+            target = Target.from_change(base, change)
+        else:
+            target = Target(np.array([goal.a_km, goal.e, goal.inclination_rad,
+                                      goal.raan_rad % (2 * math.pi), goal.argp_rad % (2 * math.pi)]))
+        problem = target_problem(target.elements)
+        if problem is not None:
+            return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
         free = tuple(goal.free_elements) or self.free_elements
         request = GuidanceRequest(target, goal.segments, options, free, navigation=self.navigation,
                                   epoch_s=t_ns / NS_PER_S)
@@ -365,6 +381,10 @@ class GuidanceNode(PollingNode):
         except GuidanceRequestError as err:
             return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
         run = TransferRun(goal_handle, guidance, options.mode, t_ns, latest.step)
+        if math.isfinite(model.power_limit_w):
+            run.supply = SupplyEstimate(model)
+            run.supply.take(latest.step, t_ns / NS_PER_S, state_vector(latest), latest.current_a,
+                            latest.supply_power_w)
         self.run = run
         self.publish_law(law, run, t_ns)
         self.send_feedback(run, latest, t_ns)

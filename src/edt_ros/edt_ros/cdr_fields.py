@@ -62,6 +62,8 @@ class StepElements(NamedTuple):
     elements: tuple[float, ...]  # [a_km, e, i, Omega, omega, nu] (rad)
     state: np.ndarray  # inertial [km, km/s]
     finite: bool  # every float above is finite [-]
+    current_a: float = 0.0  # delivered over the period that ended here [A]
+    supply_power_w: float = 0.0  # the supply's power at that period's start [W]
 
 
 def step_elements(data: bytes) -> StepElements:
@@ -70,12 +72,13 @@ def step_elements(data: bytes) -> StepElements:
         msg = deserialize_message(data, OrbitalElements)
         elements, state = tuple(elements_vector(msg).tolist()), state_vector(msg)
         return StepElements(stamp_ns(msg.header.stamp), msg.step, msg.control_period_s, elements, state,
-                            _all_finite((msg.control_period_s, *elements, *state)))
+                            _all_finite((msg.control_period_s, *elements, *state)), msg.current_a,
+                            msg.supply_power_w)
     sec, nanosec = _STAMP.unpack_from(data, 4)
     values = _ELEMENTS_BODY.unpack_from(data, after_header(data))
     # the floats' check on the unpacked values: a tenth of numpy's reductions on the arrays
     return StepElements(sec * NS_PER_S + nanosec, values[0], values[1], values[2:8],
-                        np.array(values[8:14]), _all_finite(values[1:14]))
+                        np.array(values[8:14]), _all_finite(values[1:14]), values[14], values[16])
 
 
 def _all_finite(values) -> bool:

@@ -81,7 +81,7 @@ def scaled_tof_s(y_as: np.ndarray, at: np.ndarray, argp_start: float, argp_sweep
                             model.params, model.env, options.power_phases)
         for j, k in enumerate(missing):
             nodes[k] = values[:, j, :]
-    emf = np.stack([nodes[int(k)] for k in index], axis=1)
+    emf = model.supply_emf_v(np.stack([nodes[int(k)] for k in index], axis=1))
     power = model.power_limit_w
     r = model.resistance_ohm
     disc = np.sqrt(law * law * emf * emf + 4.0 * r * law * law * power)
@@ -244,7 +244,8 @@ def _clipped_average(mid: np.ndarray, t_mid_s: float, nodal: bool, prop: np.ndar
     at = np.array(mid[:5], dtype=float)
     dens, basis, emf = power_overdrive.density_grid(at, t_mid_s, model.params, model.env,
                                                     options.n_nu, options.n_phase, nodal)
-    lo, hi = power_overdrive.current_bounds(emf, model.resistance_ohm, model.current_limit_a,
+    lo, hi = power_overdrive.current_bounds(model.supply_emf_v(emf), model.resistance_ohm,
+                                            model.current_limit_a,
                                             model.power_limit_w)
     row_map = np.diag(np.asarray(model.authority_gains, dtype=float))
     if nodal and prop is not None:

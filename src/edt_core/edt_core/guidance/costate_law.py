@@ -87,10 +87,13 @@ def command_a(switching: float, gain: float, lo_a: float, hi_a: float) -> float:
 @njit(cache=True)
 def costate_current_a(costates: np.ndarray, gain: float, y: np.ndarray, t_s: float,
                       params: np.ndarray, env: np.ndarray, resistance_ohm: float,
-                      current_limit_a: float, power_limit_w: float, nodal: bool) -> tuple:
+                      current_limit_a: float, power_limit_w: float, nodal: bool,
+                      emf_scale: float = 1.0, emf_bias_v: float = 0.0) -> tuple:
     """(I [A], s, V_emf [V]) of the costate law with ``costates`` (5, rows as :func:`instant_rates`)
-    and K = ``gain`` at the state ``y``, all on the model (``params``, ``env``, the limits)."""
+    and K = ``gain`` at the state ``y``, all on the model (``params``, ``env``, the limits), the
+    band taken at the model's V_emf times ``emf_scale`` plus ``emf_bias_v`` (``supply_estimate``)."""
     rates, emf = instant_rates(y, t_s, params, env, nodal)
+    emf = emf_scale * emf + emf_bias_v
     s = 0.0
     for k in range(5):
         if costates[k] != 0.0:

@@ -10,7 +10,9 @@ node converts messages to these arguments and the :class:`Command` back):
   onboard field (``costate_law.costate_current_a``);
 - then the command is clipped into the interval feasible under both |I| <= I_limit and the supply's
   peak power P = I (I R - V_emf) <= P_max (``tether_circuit.clip_current``), with V_emf of the
-  onboard field model at the measured state: the controller never sees the truth.
+  onboard field model at the measured state: the controller never sees the truth. Under a power
+  limit R and a bias of V_emf are fitted to the supply's telemetry (``supply_estimate``; fed by
+  :meth:`CurrentController.telemetry`) and used in that clip.
 
 A step the law in hand does not cover waits for the next law (:meth:`CurrentController.answer`
 gives None); once the law is declared lost (:meth:`lose_law`, the node's watchdog after
@@ -31,6 +33,7 @@ from edt_core.guidance.law import COSTATE, LAW_KINDS, Law
 from edt_core.guidance.law_check import law_problem
 from edt_core.guidance.mean_perigee_law import sampled_mean_perigee_law_a
 from edt_core.guidance.onboard_model import PlantModel
+from edt_core.guidance.supply_estimate import SupplyEstimate
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.environment import emf_and_field
@@ -72,8 +75,9 @@ class CurrentController:
 
     def __init__(self, model: PlantModel, vehicle_limit_a: float, with_emf: bool = True) -> None:
         self.model = model
-        self.resistance_ohm = model.resistance_ohm
         self.power_limit_w = model.power_limit_w
+        self.supply = SupplyEstimate(model) if math.isfinite(model.power_limit_w) else None
+        """The fit of the supply's resistance and EMF bias to its telemetry (with a power limit)."""
         self.vehicle_limit_a = vehicle_limit_a
         self.with_emf = with_emf or math.isfinite(model.power_limit_w)
         self.law: Law | None = None
@@ -90,6 +94,28 @@ class CurrentController:
         forms = ({}, {"overdrive": math.inf}, {"mean_perigee": True}, {"law_kind": COSTATE})
         for form in forms:
             self.command(dataclasses.replace(eq11, **form), 0, state, elements, 1.0)
+
+    @property
+    def resistance_ohm(self) -> float:
+        """The resistance the controller clips with: the supply's fitted one, or the model's [ohm]."""
+        return self.model.resistance_ohm if self.supply is None else self.supply.resistance_ohm
+
+    @property
+    def emf_scale(self) -> float:
+        """The fitted truth-over-model scale of V_emf (1 without a power limit) [-]."""
+        return 1.0 if self.supply is None else self.supply.emf_scale
+
+    @property
+    def emf_bias_v(self) -> float:
+        """The fitted bias added to the scaled model V_emf (0 without a power limit) [V]."""
+        return 0.0 if self.supply is None else self.supply.emf_bias_v
+
+    def telemetry(self, step: int, t_ns: int, state: np.ndarray, current_a: float,
+                  power_w: float) -> None:
+        """The supply's report that came with step ``step`` (at ``t_ns``, measured ``state``): the
+        current delivered and the power drawn over the period that ended there."""
+        if self.supply is not None:
+            self.supply.take(step, t_ns / NS_PER_S, state, current_a, power_w)
 
     def law_problem(self, law: Law) -> str | None:
         """Why ``law`` must not be flown ('field: reason'), or None."""
@@ -136,11 +162,13 @@ class CurrentController:
         inertial ``state`` [km, km/s] and osculating ``elements``."""
         t_s = t_ns / NS_PER_S
         limit = law.current_limit_a
-        r_ohm, p_max = self.resistance_ohm, self.power_limit_w
+        r_ohm, scale, bias = self.resistance_ohm, self.emf_scale, self.emf_bias_v
+        p_max = self.power_limit_w
         model = self.model
         if law.law_kind == COSTATE:
             unclipped, _s, emf = costate_current_a(law.costates, law.overdrive, state, t_s, model.params,
-                                                   model.env, r_ohm, limit, p_max, law.costate_nodal)
+                                                   model.env, r_ohm, limit, p_max, law.costate_nodal,
+                                                   scale, bias)
             current, _ = clip_current(unclipped, emf, r_ohm, limit, p_max)
             bound = band_bound(current, emf, r_ohm, limit, p_max)
             return Command(float(current), float(unclipped), float(emf),
@@ -153,17 +181,19 @@ class CurrentController:
             command, unclipped = sampled_current_a(law.x_a, elements, control_period_s, limit,
                                                    law.overdrive)
         return Command(*circuit_command(command, unclipped, state, t_s, model.params, model.env,
-                                        self.with_emf, r_ohm, limit, p_max))
+                                        self.with_emf, r_ohm, limit, p_max, scale, bias))
 
 
 @njit(cache=True)
 def circuit_command(command_a: float, unclipped_a: float, state: np.ndarray, t_s: float,
                     params: np.ndarray, env: np.ndarray, with_emf: bool, resistance_ohm: float,
-                    current_limit_a: float, power_limit_w: float) -> tuple:
+                    current_limit_a: float, power_limit_w: float, emf_scale: float,
+                    emf_bias_v: float) -> tuple:
     """An Eq. 11 law's command (already within its own limit) clipped into both limits at the
-    V_emf of the onboard field at ``state`` (0 without ``with_emf``): the fields of
-    :class:`Command` but ``law_active``, in one compiled call (the controller's every control step)."""
-    emf = emf_and_field(state, t_s, params, env)[0] if with_emf else 0.0
+    V_emf of the onboard field at ``state`` times ``emf_scale`` plus ``emf_bias_v`` (0 without
+    ``with_emf``): the fields of :class:`Command` but ``law_active``, in one compiled call (every
+    control step)."""
+    emf = emf_scale * emf_and_field(state, t_s, params, env)[0] + emf_bias_v if with_emf else 0.0
     current, bound = clip_current(command_a, emf, resistance_ohm, current_limit_a, power_limit_w)
     if bound == BOUND_NONE and current != unclipped_a:
         bound = BOUND_CURRENT  # the law's own clip to its limit

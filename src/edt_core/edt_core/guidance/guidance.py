@@ -20,6 +20,7 @@ Two implementations cover the four schemes:
 the campaigns all call it. Units: s, ns, km, rad, A.
 """
 
+import dataclasses
 import math
 from collections import deque
 from dataclasses import dataclass, field
@@ -76,6 +77,10 @@ class Belief:
     """The scheme's own figures (terminal trims, convergence, estimated-error history)."""
 
 
+SUPPLY_RTOL: float = 1e-4
+"""A fitted resistance and EMF scale this close to the model's (and a bias within 0.1 V) are not
+taken: no new model every step [-]."""
+
 class Guidance(Protocol):
     """The interface of every guidance scheme."""
 
@@ -94,6 +99,16 @@ class Guidance(Protocol):
         ...
 
     def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief: ...
+
+    def miss(self) -> str:
+        """Why the finished flight did not land within its goals as the flight software judges
+        them ('' if it did, or judges none)."""
+        ...
+
+    def use_supply(self, resistance_ohm: float, emf_scale: float, emf_bias_v: float) -> None:
+        """Plan the next segments with this tether resistance [ohm] and V_emf = ``emf_scale`` times
+        the model's plus ``emf_bias_v`` [V] (the fit to the supply's telemetry, ``supply_estimate``)."""
+        ...
 
 
 def is_paper_model(environment: Environment, power_limit_w: float) -> bool:
@@ -170,6 +185,12 @@ class SegmentGuidance:
     def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief:
         return Belief(OSCULATING, element_errors(np.asarray(elements, dtype=float), self.target))
 
+    def miss(self) -> str:
+        return ""  # the paper's scheme flies open loop: it judges no goal
+
+    def use_supply(self, resistance_ohm: float, emf_scale: float, emf_bias_v: float) -> None:
+        return None  # the paper's scheme knows no power limit
+
 
 class AwareGuidance:
     """The environment-aware scheme (and its costate and terminal variants) on ``schedule``;
@@ -226,6 +247,19 @@ class AwareGuidance:
         return Law(plan.index, self.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit, 1.0,
                    plan.kind, mean_perigee=True, argp_ref_rad=float(plan.argp_ref_rad),
                    argp_rate_rad_s=float(plan.argp_rate_rad_s), power_overdrive=float(plan.power_overdrive))
+
+    def use_supply(self, resistance_ohm: float, emf_scale: float, emf_bias_v: float) -> None:
+        m = self.model
+        if (abs(resistance_ohm - m.resistance_ohm) <= SUPPLY_RTOL * m.resistance_ohm
+                and abs(emf_scale - m.emf_scale) <= SUPPLY_RTOL and abs(emf_bias_v - m.emf_bias_v) <= 0.1):
+            return
+        self.model = dataclasses.replace(m, resistance_ohm=float(resistance_ohm), emf_scale=float(emf_scale),
+                                         emf_bias_v=float(emf_bias_v))
+        self.schedule.model = self.model
+
+    def miss(self) -> str:
+        sch = self.schedule
+        return sch.miss() if isinstance(sch, TerminalSchedule) else ""
 
     def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief:
         """Its (estimated) mean elements minus the target where it has drifted to at ``t_ns``."""

@@ -102,6 +102,16 @@ class PlantModel:
     authority_gains: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0, 1.0)
     """Per paper-ordered row of the averaged matrix, the measured over the modelled control
     authority (``authority_calibration``; 1: the model as it is) [-]."""
+    emf_scale: float = 1.0
+    emf_bias_v: float = 0.0
+    """The supply's V_emf as fitted to its telemetry, ``emf_scale`` times the model's plus
+    ``emf_bias_v`` (``supply_estimate``; 1 and 0: the model as it is) [-], [V]."""
+
+    def supply_emf_v(self, emf_v):
+        """The V_emf the current band is taken at, of the model's ``emf_v`` [V] (array or float)."""
+        if self.emf_scale == 1.0 and self.emf_bias_v == 0.0:
+            return emf_v
+        return self.emf_scale * emf_v + self.emf_bias_v
 
     @property
     def j2_on(self) -> bool:

@@ -5,7 +5,12 @@ force), so every fix of a coast measures the same trajectory. The fit finds the 
 first fix whose propagated trajectory (``dop853.integrate`` on the onboard model, no current)
 minimises the weighted squared residuals of all fixes, position and velocity:
 
-    min_x0  sum_k |r_k - r(t_k; x0)|^2 / sigma_r^2 + |v_k - v(t_k; x0)|^2 / sigma_v^2
+    min_(x0, b)  sum_k |r_k - r(t_k; x0) - b|^2 / sigma_r^2 + |v_k - v(t_k; x0)|^2 / sigma_v^2
+
+with b a constant bias of the measured positions (a receiver's or an antenna offset's): a displaced
+orbit is no orbit of the Earth's gravity (a circle moved by b has radial and along-track terms in
+the ratio 1:1, an ellipse 1:2) and the velocities are unbiased, so b is observable over a
+revolution and kept out of the fitted state, which a bias would otherwise move by about b / a in e
 
 by Gauss-Newton with the trajectory's sensitivity to x0 taken by forward differences (six extra
 propagations per iteration; the problem is nearly linear at navigation-noise scale, so three
@@ -68,16 +73,21 @@ def fitted_state(fixes: Sequence[Fix], t_s: float, params: np.ndarray, env: np.n
     steps = np.array([STEP[0]] * 3 + [STEP[1]] * 3)
     sigma = np.array([FIRST_SIGMA[0]] * 3 + [FIRST_SIGMA[1]] * 3)
     x0 = measured[0].copy()
+    bias = np.zeros(6)  # the position bias b in the first three, the velocity rows unbiased
     for _ in range(ITERATIONS):
         nominal = coast_trajectory(x0, t0, times, params, env)
-        residual = measured - nominal
-        jacobian = np.empty((times.size, 6, 6))
+        residual = measured - nominal - bias
+        jacobian = np.zeros((times.size, 6, 9))
         for j in range(6):
             moved = x0.copy()
             moved[j] += steps[j]
             jacobian[:, :, j] = (coast_trajectory(moved, t0, times, params, env) - nominal) / steps[j]
-        weighted = (jacobian / sigma[None, :, None]).reshape(-1, 6)
-        x0 = x0 + np.linalg.lstsq(weighted, (residual / sigma).reshape(-1), rcond=None)[0]
-        scatter = measured - coast_trajectory(x0, t0, times, params, env)
+        for j in range(3):
+            jacobian[:, j, 6 + j] = 1.0
+        weighted = (jacobian / sigma[None, :, None]).reshape(-1, 9)
+        delta = np.linalg.lstsq(weighted, (residual / sigma).reshape(-1), rcond=None)[0]
+        x0 = x0 + delta[:6]
+        bias[:3] += delta[6:]
+        scatter = measured - coast_trajectory(x0, t0, times, params, env) - bias
         sigma = np.repeat([np.sqrt(np.mean(scatter[:, :3] ** 2)), np.sqrt(np.mean(scatter[:, 3:] ** 2))], 3)
     return coast_trajectory(x0, t0, np.array([t_s]), params, env)[0]

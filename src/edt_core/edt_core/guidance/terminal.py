@@ -29,6 +29,8 @@ from edt_core.physics.sim_time import NS_PER_S
 
 GOALS: tuple[float, ...] = (0.01, 1.0e-5, math.radians(1e-4), math.radians(1e-4), math.radians(0.01))
 """Goal per element [a km, e, i rad, Omega rad, omega rad]."""
+GOAL_NAMES: tuple[str, ...] = ("a", "e", "i", "Omega", "omega")
+"""The elements of :data:`GOALS`, in its order."""
 FREE_ROW: dict[str, int] = {"raan": 3, "argp": 4}
 
 
@@ -141,6 +143,21 @@ class TerminalSchedule(AwareSchedule):
         plan = plan_aware(index, self.segments, state, t_s, self._ahead_of_the_coast(state, t_s), model,
                           self.options, self.control_period_s, strict=False, previous=None)
         return self._start(t_ns, plan)
+
+    def miss(self) -> str:
+        """Why the phase ended without believing itself within the goals ('' if it did, or has not
+        ended): the cap of trims reached, with the element furthest outside its goal as estimated."""
+        if not self.finished or self.converged or self.estimated_errors is None:
+            return ""
+        kept = [k for k in range(5) if not any(FREE_ROW[f] == k for f in self.options.free)]
+        goals = np.asarray(self.terminal.goals)
+        worst = max(kept, key=lambda k: abs(self.estimated_errors[k]) / goals[k])
+        error, goal = self.estimated_errors[worst], goals[worst]
+        if worst >= 2:
+            error, goal = math.degrees(error), math.degrees(goal)
+        unit = {0: " km", 1: ""}.get(worst, " deg")
+        return (f"{GOAL_NAMES[worst]} error {error:.3g}{unit} believed (goal {goal:.3g}{unit}) after "
+                f"{self.terminal_trims} terminal trims (the cap)")
 
     def _ahead_of_the_coast(self, state: np.ndarray, t_s: float) -> MovingTarget:
         """The target the trim aims at: moved back by the vehicle's drift relative to the target's

@@ -172,11 +172,12 @@ def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, n
                                             grid.n_theta, nodal, True)
     rates = gauss_rates(at, model.params[0], geo, force, nodal)
     rates = rates * (weight[None, :, None] / grid.n_theta)
+    emf = model.supply_emf_v(emf)
     lo, hi = _band_a(emf, model, power_limited)
     nu = 2.0 * math.pi * np.arange(grid.n_u) / grid.n_u
     fine = emf_grid_v(at, at[4:5], nu, t_grid, model.params, model.env,
                       BAND_THETA_FACTOR * grid.n_theta)[:, 0, :]
-    lo_u, hi_u = _band_a(fine, model, power_limited)
+    lo_u, hi_u = _band_a(model.supply_emf_v(fine), model, power_limited)
     return RateGrid(rates, lo, hi, np.maximum(lo_u.max(axis=0), lo.max(axis=0)),
                     np.minimum(hi_u.min(axis=0), hi.min(axis=0)), emf,
                     np.broadcast_to(weight[None, :] / grid.n_theta, emf.shape))

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from edt_tools.flight.result import main_and_landing_s
 from edt_tools.inputs.dispersions import GOALS, dispersed_data, within_goals
 from edt_tools.inputs.limits import printable
 from edt_tools.inputs.scenario import Scenario, scenario_from_dict
@@ -63,12 +64,15 @@ def empty_row(run: int, seed: int) -> dict:
     row: dict[str, Any] = {"run": run, "seed": seed}
     row.update(dict.fromkeys(INPUT_COLUMNS, math.nan))
     row["tof_h"] = math.nan
+    row["main_segments_h"] = math.nan
+    row["landing_h"] = math.nan
     row["tof_free_h"] = math.nan
     row["tof_ratio"] = math.nan
     row.update(dict.fromkeys(POWER_COLUMNS, math.nan))
     row.update({f"err_{k}": math.nan for k in ERROR_NAMES})
     row.update({f"est_err_{k}": math.nan for k in ERROR_NAMES})
-    row.update({"converged": False, "succeeded": False, "trims": 0, "wall_s": 0.0, "error": ""})
+    row.update({"converged": False, "succeeded": False, "trims": 0, "wall_s": 0.0, "error": "",
+                "missed": ""})
     return row
 
 
@@ -84,6 +88,8 @@ def run_row(data: dict, default_name: str, seed: int, run: int, control_period_s
         row.update({k: float(v) for k, v in inputs.items()})
         result = fly(scenario, control_period_s=control_period_s)
         row["tof_h"] = result.flight_time_s / 3600.0
+        main_s, landing_s = main_and_landing_s(result.laws, result.flight_time_s)
+        row["main_segments_h"], row["landing_h"] = main_s / 3600.0, landing_s / 3600.0
         if any(key in dispersed for key in ERROR_SOURCES):
             free = fly(scenario_from_dict(without_errors(dispersed), default_name),
                        control_period_s=control_period_s)
@@ -105,12 +111,14 @@ def run_row(data: dict, default_name: str, seed: int, run: int, control_period_s
         row["trims"] = sum(1 for law in result.laws if law.kind == "trim")
         stopped = getattr(result, "stopped", "")
         # converged: the flight ended on its own and its terminal phase (if flown) believed itself
-        # within the goals; succeeded: it ended on its own and the truth is within them
+        # within the goals; succeeded: it did not miss by its own judgement (``missed``) and the
+        # truth is within them
         terminal = getattr(result, "navigation", {}) or {}
-        row["converged"] = not stopped and bool(terminal.get("converged", True))
+        row["converged"] = not result.missed and bool(terminal.get("converged", True))
+        row["missed"] = result.missed
         row["error"] = stopped
         goals = scenario.dispersions.goals if scenario.dispersions is not None else GOALS
-        row["succeeded"] = bool(not stopped and within_goals(errors, goals, scenario.free))
+        row["succeeded"] = bool(not result.missed and within_goals(errors, goals, scenario.free))
     except Exception as err:  # a failed run is a row of the campaign, never its crash
         row["error"] = printable(f"{type(err).__name__}: {err}")
     row["wall_s"] = time.perf_counter() - wall0

@@ -17,8 +17,10 @@ from edt_tools.cli.arguments import (
     check_json,
     scenario_of,
 )
+from edt_tools.cli.exit_status import missed_exit
 from edt_tools.cli.single_run import add_run_arguments, note_nominal
 from edt_tools.flight import result_format
+from edt_tools.flight.result import main_and_landing_s
 from edt_tools.inputs.limits import printable
 from edt_tools.inputs.output_paths import OutputPathError
 from edt_tools.inputs.scenario import ScenarioError
@@ -79,12 +81,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
                      "kind": law.kind} for law in result.laws]
     data["X_A"] = result.laws[0].x_a
     data["tof_s"] = result.flight_time_s
+    data["main_segments_s"], data["landing_s"] = main_and_landing_s(result.laws, result.flight_time_s)
     data["final"] = result_format.elements_json(result.final)
     data["error"] = result_format.errors_json(result.errors)
     data["error_kind"] = result.error_kind
     data["max_abs_current_A"] = result.max_abs_current_a
     data["ohmic_energy_A2s"] = result.ohmic_energy_a2s
     data["wall_s"] = result.wall_s
+    data["missed"] = result.missed or None
     if hasattr(result, "extra_json"):  # the realistic plant: environment, mean errors, power
         data.update(result.extra_json())
     if args.json:
@@ -95,7 +99,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             from edt_tools.flight.realistic_result import summary_lines
 
             print("\n".join(summary_lines(result)))
-    return 0
+    return missed_exit("simulate", result.missed)
 
 
 def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = None

@@ -17,6 +17,7 @@ from edt_tools.cli.arguments import (
     check_json,
     scenario_of,
 )
+from edt_tools.cli.exit_status import missed_exit
 from edt_tools.cli.single_run import note_nominal
 from edt_tools.flight import result_format
 from edt_tools.graph import ros_domains
@@ -124,7 +125,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
         print(result_format.result_table(data))
         print(f"steps {data['steps']}   {data['steps_per_s']:.0f} steps/s"
               + (f"   bag {data['bag']}" if data["bag"] else ""))
-    return 0
+    return missed_exit("transfer", data["missed"] or "")
 
 
 def transfer_then_report(args: argparse.Namespace) -> int:

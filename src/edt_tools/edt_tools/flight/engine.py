@@ -31,6 +31,7 @@ from edt_core.guidance.current_controller import CurrentController
 from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
 from edt_core.guidance.law import Law
 from edt_core.guidance.onboard_model import AwareOptions, PlantModel
+from edt_core.guidance.planner import GuidanceRequestError
 from edt_core.guidance.segments import Target, element_errors
 from edt_core.guidance.terminal import TerminalOptions
 from edt_core.physics import dop853
@@ -121,12 +122,24 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
         else:
             state = sensor.measure(plant.t_s, plant.state)
             elements, fix = plant.elements_of(state), sensor.fresh
-        law = guidance.update(t_ns, state, elements, fix)
+        if lockstep is not None:  # the supply's report of the period that ended here
+            controller.telemetry(lockstep.step, t_ns, state, lockstep.flown_current_a,
+                                 lockstep.flown_power_w)
+            guidance.use_supply(controller.resistance_ohm, controller.emf_scale, controller.emf_bias_v)
+        try:
+            law = guidance.update(t_ns, state, elements, fix)
+        except GuidanceRequestError as err:
+            if t_ns == 0:  # the first plan: the request itself cannot be flown
+                raise
+            result.missed = f"re-plan failed at {t_ns / NS_PER_S / 3600.0:.2f} h: {err}"
+            break
         if guidance.finished:
+            result.missed = guidance.miss()
             break
         stopped = _stop_reason(t_ns, plant.t_s, truth_elements, max_flight_s)
         if stopped:
             result.stopped = stopped
+            result.missed = f"stopped: {stopped}"
             break
         if law is not None:
             _record(result, law, guidance)
@@ -140,7 +153,8 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
         lockstep.command(lockstep.step, command.current_a)  # the plant node's step: the truth's supply
         flown = lockstep.flown_current_a
         if realistic:  # the supply's figures on the truth, at the period's start
-            result.power.add(lockstep.flown_power_w, lockstep.flown_emf_v, lockstep.flown_bound)
+            result.power.add(lockstep.flown_power_w, lockstep.flown_emf_v, lockstep.flown_bound,
+                             abs(command.current_a) - abs(flown))
         result.max_abs_current_a = max(result.max_abs_current_a, abs(flown))
         t_ns = lockstep.t_ns
         result.steps += 1
@@ -151,6 +165,10 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
                                                                  plant.t_s)
     if realistic:
         _realistic_figures(result, plant, guidance, sensor, t_ns, state, elements)
+        if controller.supply is not None:
+            fit = controller.supply
+            result.supply_estimate = {"resistance_ohm": fit.resistance_ohm, "emf_scale": fit.emf_scale,
+                                      "emf_bias_V": fit.emf_bias_v, "observations": fit.observations}
     result.rhs_evaluations = plant.rhs_evaluations
     result.ohmic_energy_a2s = plant.ohmic_energy_a2s
     return result

@@ -14,17 +14,20 @@ from edt_core.physics.tether_circuit import BOUND_NAMES, BOUND_POWER
 
 from edt_tools.flight.result import FlightResult
 
-
 AT_LIMIT_TOLERANCE: float = 1e-6
 """A step whose supply power is within this fraction of P_max counts as flown at the limit [-]."""
+CUT_TOLERANCE_A: float = 1e-6
+"""A command the supply delivered to within this counts as delivered (a fitted band that is the
+truth's to rounding is not a cut) [A]."""
 
 
 @dataclass
 class PowerStats:
     """The truth's EMF and supply power over the recorded steps (P > 0 delivered, < 0 harvested).
 
-    ``bound`` of each step is the truth's: the limit of the vehicle's supply that cut the command
-    (``power_bound_steps``: the supply delivered less than the flight software asked)."""
+    ``bound`` of each step is the truth's: the limit of the vehicle's supply that set the current
+    (``power_bound_steps``: the power limit, and the supply delivered at least
+    ``CUT_TOLERANCE_A`` less than the flight software asked)."""
 
     limit_w: float = math.inf
     """The truth's supply limit P_max [W] (inf: none)."""
@@ -41,7 +44,8 @@ class PowerStats:
     above_limit_steps: int = 0
     """Steps with P > P_max (the truth's supply forbids them: 0 unless the plant is wrong)."""
 
-    def add(self, power_w: float, emf_v: float, bound: int) -> None:
+    def add(self, power_w: float, emf_v: float, bound: int, shortfall_a: float = math.inf) -> None:
+        """One step: the truth's P and V_emf, its bound and how much less than asked it delivered."""
         self.samples += 1
         if power_w >= (1.0 - AT_LIMIT_TOLERANCE) * self.limit_w:
             self.at_limit_steps += 1
@@ -52,7 +56,7 @@ class PowerStats:
         self.sum_power_w += power_w
         self.max_abs_emf_v = max(self.max_abs_emf_v, abs(emf_v))
         self.sum_abs_emf_v += abs(emf_v)
-        if bound == BOUND_POWER:
+        if bound == BOUND_POWER and shortfall_a > CUT_TOLERANCE_A:
             self.power_bound_steps += 1
         elif BOUND_NAMES[bound] == "current":
             self.current_bound_steps += 1
@@ -68,6 +72,19 @@ class PowerStats:
                 "above_limit_steps": self.above_limit_steps,
                 "max_power_over_limit": (self.max_power_w / self.limit_w
                                          if 0.0 < self.limit_w < math.inf else None)}
+
+
+def supply_figures(powers_w: np.ndarray, limit_w: float) -> dict:
+    """The truth's supply figures of a recorded flight (``edt transfer``: each step's
+    ``supply_power_w`` in its bag), the keys of :meth:`PowerStats.json` that need no EMF."""
+    powers_w = np.asarray(powers_w, dtype=float)
+    n = max(powers_w.size, 1)
+    at_limit = int(np.sum(powers_w >= (1.0 - AT_LIMIT_TOLERANCE) * limit_w))
+    max_power = float(powers_w.max()) if powers_w.size else -math.inf
+    return {"samples": int(powers_w.size), "max_power_W": max_power,
+            "mean_power_W": float(powers_w.sum()) / n, "at_limit_steps": at_limit,
+            "at_limit_share": at_limit / n, "above_limit_steps": int(np.sum(powers_w > limit_w)),
+            "max_power_over_limit": max_power / limit_w if 0.0 < limit_w < math.inf else None}
 
 
 @dataclass
@@ -92,6 +109,9 @@ class RealisticResult(FlightResult):
     elements minus the target (on its model), [a, e, i, Omega, omega]."""
     navigation: dict = field(default_factory=dict)
     """With ``navigation:``: fixes and dropouts, the terminal phase's trims and convergence."""
+    supply_estimate: dict | None = None
+    """What the flight software fitted of the supply at the end (``supply_estimate``): its
+    resistance, EMF scale and bias, and the periods fitted; None without a power limit."""
     authority_gains: list[float] = field(default_factory=list)
     """The environment-aware guidance's measured over modelled control authority per paper-ordered
     row [a, e, omega, i, Omega] at the end (``authority_calibration``; empty: not measured)."""
@@ -117,6 +137,7 @@ class RealisticResult(FlightResult):
             "target_at_end": errs(np.concatenate([self.target_final[:1], self.target_final[1:2],
                                                   self.target_final[2:5]])),
             "power": self.power.json(),
+            "supply_estimate": self.supply_estimate,
             "power_overdrive": self.power_overdrive,
             "authority_gains": self.authority_gains,
             "stopped": self.stopped,
@@ -169,6 +190,11 @@ def summary_lines(result: RealisticResult) -> list[str]:
                         f"{'yes' if nav['converged'] else 'no'}" if "converged" in nav else ""))
         lines.append("  estimated error (believed by the flight software): "
                      + ", ".join(f"{k} {v:.3e}" for k, v in data["estimated_error"].items()))
+    fit = data["supply_estimate"]
+    if fit is not None:
+        lines.append(f"  supply fitted by the flight software: R {fit['resistance_ohm']:.2f} ohm, "
+                     f"V_emf = {fit['emf_scale']:.4f} x model + {fit['emf_bias_V']:.1f} V "
+                     f"({fit['observations']} periods)")
     if any(k > 1.0 for k in data["power_overdrive"]):
         lines.append("  power overdrive K of the laws: "
                      + ", ".join(f"{k:.2f}" for k in data["power_overdrive"])

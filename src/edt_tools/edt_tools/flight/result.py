@@ -39,5 +39,21 @@ class FlightResult:
     ohmic_energy_a2s: float = 0.0
     """Integral of I^2 dt over the flight [A^2 s]."""
     wall_s: float = 0.0
+    missed: str = ""
+    """Why the flight ended without landing within its goals, in one line ('' if it landed, or
+    judges no goal): a re-plan that failed, a stop (re-entry, time), the terminal phase's cap."""
     steps: int = 0
     rhs_evaluations: int = 0
+
+
+LANDING_KINDS = ("trim", "coast")
+"""The kinds of law that land the transfer after its main segments."""
+
+
+def main_and_landing_s(laws: list[LawRecord], flight_time_s: float) -> tuple[float, float]:
+    """(the main segments' time, the landing's time after them) of a flight [s]: the main ones end
+    where the last law that is no trim or coast ends."""
+    main_end = max((law.t_start_s + law.duration_s for law in laws if law.kind not in LANDING_KINDS),
+                   default=0.0)
+    main_end = min(main_end, flight_time_s)
+    return main_end, flight_time_s - main_end

@@ -50,7 +50,8 @@ def base_json(scenario: Scenario, segments: int, control_period_s: float | None)
     return {"scenario": scenario.name, "segments": segments, "control_period_s": control_period_s,
             "initial": elements_json(scenario.initial),
             "target": elements_json(target_with_nu(scenario.target), with_nu=False),
-            "target_epoch_utc": scenario.target_epoch_utc or scenario.environment.epoch_utc}
+            "target_epoch_utc": scenario.target_epoch_utc or scenario.environment.epoch_utc,
+            "change_from": scenario.change_from}
 
 
 def target_with_nu(target: Target) -> np.ndarray:

@@ -7,8 +7,8 @@ the feedback (sim time against the planned flight time), logs the result and exi
     ros2 run edt_tools send_goal --ros-args -r __ns:=/edt -p scenario:=orbit_raising
 
 Exit status: the result's ``error_code`` (0 success, 1 invalid goal, 2 uncontrollable, 3 busy,
-4 canceled, 5 plant lost; see ``edt_msgs/action/Transfer``), or one of the codes below for the
-sender's own failures.
+4 canceled, 5 plant lost, 6 missed: flown to the end without landing within the goals; see
+``edt_msgs/action/Transfer``), or one of the codes below for the sender's own failures.
 """
 
 import math

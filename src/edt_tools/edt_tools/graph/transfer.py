@@ -203,6 +203,8 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     from rclpy.qos import HistoryPolicy, QoSProfile
 
     from edt_msgs.action import Transfer
+
+    flown_to_the_end = (Transfer.Result.SUCCESS, Transfer.Result.MISSED)  # final elements, a result
     from edt_msgs.msg import CurrentLaw, OrbitalElements
     from edt_tools.graph.send_goal import goal_of
 
@@ -369,7 +371,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
         state["result"] = result
         progress.close()
         executor.spin_once(timeout_sec=0.1)
-        if scenario.navigation is not None and result.error_code == Transfer.Result.SUCCESS:
+        if scenario.navigation is not None and result.error_code in flown_to_the_end:
             step = result.final_elements.step
             spin_until(lambda: bool(truth) and truth[0].step == step,
                        f"the truth's elements of the final step {step}", 10.0)
@@ -382,7 +384,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
         node.destroy_node()
         rclpy.try_shutdown(context=context)
     bad = {n: c for n, c in codes.items() if c != 0}
-    if result.error_code != Transfer.Result.SUCCESS:
+    if result.error_code not in flown_to_the_end:
         raise TransferError(f"transfer failed (error code {result.error_code}): {result.message}")
     if bad:
         name, code = next(iter(bad.items()))
@@ -416,10 +418,22 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
             np.array([result.error_a_km, result.error_e, result.error_inclination_rad, result.error_raan_rad,
                       result.error_argp_rad]))
     data["max_abs_current_A"] = result.max_abs_current_a
+    data["missed"] = (result.message.removeprefix("missed: ")
+                      if result.error_code == Transfer.Result.MISSED else None)
     data["wall_s"] = wall_s
     steps = int(round(data["tof_s"] / control_period_s))
     data["restarts"] = dict(view.restarts)
     data["bag"] = str(bag) if bag is not None else None
+    data["power"] = None if bag is None else _supply_json(bag, scenario)
     data["steps"] = steps
     data["steps_per_s"] = steps / wall_s if wall_s > 0 else None
     return data
+
+
+def _supply_json(bag: Path, scenario: Scenario) -> dict | None:
+    """The truth's supply figures of the recorded flight (None if the bag has no such field)."""
+    from edt_tools.bag_io.reader import read_bag
+    from edt_tools.flight.realistic_result import supply_figures
+
+    powers = read_bag(bag, raw=False).supply_power_w
+    return supply_figures(powers, scenario.vehicle.power_limit_w) if powers.size else None

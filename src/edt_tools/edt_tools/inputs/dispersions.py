@@ -11,7 +11,8 @@ Format (every key optional; unknown keys are rejected)::
                   runs: 200, seed: 1}
 
 ``initial`` holds Gaussian 1-sigma values added to the initial elements (the target stays the
-nominal one: a ``change:`` is taken from the nominal initial elements); the percentages are
+nominal one: a ``change:`` is taken from the nominal initial elements at the run's start phase,
+their mean elements on a J2 truth with the precise guidance); the percentages are
 uniform within +- that percent of the nominal value. The truth (``vehicle:``, ``environment:``,
 ``initial:``) varies; the onboard model keeps the nominal vehicle (it is written into the run's
 ``onboard:`` block). Run ``k`` of a campaign of seed ``S`` draws from
@@ -151,10 +152,7 @@ def dispersed_data(data: dict, nominal: Any, disp: Dispersions, seed: int, run: 
     loaded Scenario ``nominal``. The draws are made in a fixed order, whatever the block holds."""
     rng = run_rng(seed, run)
     out = copy.deepcopy(data)
-    if "change" in out:  # the target stays where the nominal initial elements plus the change put it
-        change = out.pop("change") or {}
-        out["target"] = {key: value + float(change.get(key, 0.0))
-                         for key, value in zip(INITIAL_KEYS, nominal.initial_deg[:5], strict=True)}
+    change = out.pop("change", None) if "change" in out else None
     inputs: dict[str, float] = {}
     initial = out["initial"]
     for key, nominal_value in zip(INITIAL_KEYS, nominal.initial_deg[:5], strict=True):
@@ -164,6 +162,12 @@ def dispersed_data(data: dict, nominal: Any, disp: Dispersions, seed: int, run: 
         inputs[key] = initial[key]
     phase = rng.uniform(0.0, 360.0) if disp.nu_deg is None else disp.nu_deg[rng.integers(len(disp.nu_deg))]
     initial["nu_deg"] = inputs["nu_deg"] = float(phase)
+    if change is not None:  # the nominal request at the run's start phase: an injection error
+        # (the Gaussian draws) does not move the goal; what the change is added to does not depend
+        # on the phase either (``Scenario.change_base_deg``: the mean elements on a J2 truth)
+        base = nominal.change_base_deg(float(phase))
+        out["target"] = {key: value + float((change or {}).get(key, 0.0))
+                         for key, value in zip(INITIAL_KEYS, base, strict=True)}
     veh = nominal.vehicle
     nominal_vehicle = {"tether_length_km": veh.tether_length_km, "tether_resistance_ohm": veh.resistance_ohm,
                        "mass_kg": veh.mass_kg}

@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
 from edt_core.guidance.planner import (
     GUIDANCE_MODES,
     GuidanceOptions,
@@ -101,6 +102,18 @@ class Scenario:
     ``target`` holds them moved to the scenario's epoch (:func:`target_at_scenario_epoch`)."""
     target_at_epoch: np.ndarray | None = None
     """The target's elements [a, e, i, Omega, omega] as given at ``target_epoch_utc``."""
+    change_from: str | None = None
+    """What ``change:`` was added to (:data:`MEAN` or :data:`OSCULATING` initial elements); None:
+    the scenario gives a ``target:``."""
+
+    def change_base_deg(self, nu_deg: float) -> tuple:
+        """What a ``change:`` is added to for the initial elements as written started at
+        ``nu_deg``: (a_km, e, i_deg, raan_deg, argp_deg), the mean ones when :attr:`change_from`
+        is :data:`MEAN`."""
+        if self.change_from != MEAN:
+            return tuple(self.initial_deg[:5])
+        initial = elements_from_degrees(*self.initial_deg[:5], nu_deg)
+        return initial_mean_deg(initial, self.vehicle, self.environment)
     onboard_override: Onboard | None = None
     """The ``onboard:`` block's model; None: the flight software's model is the truth."""
     dispersions: Dispersions | None = None
@@ -254,28 +267,6 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     a0, e0, i0, raan0, argp0, nu0 = _elements(init, "initial", initial_keys, {"nu_deg": 0.0})
     initial = elements_from_degrees(a0, e0, i0, raan0, argp0, nu0)
     _check_orbit(orbit_problem(a0, e0, initial[2], OrbitFields(prefix="initial.")))
-    if ("change" in data) == ("target" in data):
-        raise ScenarioError("change: give exactly one of 'change' and 'target'")
-    key = "change" if "change" in data else "target"
-    block = _mapping(data, key, set(ELEMENT_KEYS) | ({"epoch_utc"} if key == "target" else set()),
-                     required=True)
-    if key == "change":
-        values = _elements(block, key, ELEMENT_KEYS, dict.fromkeys(ELEMENT_KEYS, 0.0))
-        tgt = [a0 + values[0], e0 + values[1], i0 + values[2], raan0 + values[3], argp0 + values[4]]
-    else:
-        initial_values = dict(zip(ELEMENT_KEYS, (a0, e0, i0, raan0, argp0), strict=True))
-        tgt = _elements(block, key, ELEMENT_KEYS, initial_values)
-    target_rad = elements_from_degrees(*tgt, 0.0)[:5]
-    _check_orbit(target_problem((tgt[0], tgt[1], target_rad[2]), prefix=f"{key}.", inclination_field="i_deg"))
-    target_epoch, target_at_epoch = None, None
-    if "epoch_utc" in block:
-        try:
-            target_epoch, offset_s = environment_config.epoch_offset_s(block["epoch_utc"], "target.epoch_utc",
-                                                                       environment)
-        except ValueError as err:
-            raise ScenarioError(str(err)) from None
-        target_at_epoch = target_rad
-        target_rad = target_at_scenario_epoch(target_rad, offset_s, environment)
     guid = _mapping(data, "guidance", GUIDANCE_KEYS, required=False)
     segments = guid.get("segments", 1)
     if isinstance(segments, bool) or not isinstance(segments, int):
@@ -301,10 +292,56 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
                                   overdrive=overdrive, law=guid.get("law", "eq11"))
     except GuidanceRequestError as err:
         raise ScenarioError(f"guidance.{err}") from None
+    if ("change" in data) == ("target" in data):
+        raise ScenarioError("change: give exactly one of 'change' and 'target'")
+    key = "change" if "change" in data else "target"
+    block = _mapping(data, key, set(ELEMENT_KEYS) | ({"epoch_utc"} if key == "target" else set()),
+                     required=True)
+    change_from = None
+    if key == "change":
+        values = _elements(block, key, ELEMENT_KEYS, dict.fromkeys(ELEMENT_KEYS, 0.0))
+        base = (a0, e0, i0, raan0, argp0)
+        if changes_mean_elements(environment.gravity, mode):
+            change_from = MEAN
+            base = initial_mean_deg(initial, vehicle, environment)
+        else:
+            change_from = OSCULATING
+        tgt = [b + v for b, v in zip(base, values, strict=True)]
+    else:
+        initial_values = dict(zip(ELEMENT_KEYS, (a0, e0, i0, raan0, argp0), strict=True))
+        tgt = _elements(block, key, ELEMENT_KEYS, initial_values)
+    target_rad = elements_from_degrees(*tgt, 0.0)[:5]
+    _check_orbit(target_problem((tgt[0], tgt[1], target_rad[2]), prefix=f"{key}.", inclination_field="i_deg"))
+    target_epoch, target_at_epoch = None, None
+    if "epoch_utc" in block:
+        try:
+            target_epoch, offset_s = environment_config.epoch_offset_s(block["epoch_utc"], "target.epoch_utc",
+                                                                       environment)
+        except ValueError as err:
+            raise ScenarioError(str(err)) from None
+        target_at_epoch = target_rad
+        target_rad = target_at_scenario_epoch(target_rad, offset_s, environment)
     return Scenario(name=name, vehicle=vehicle, initial=initial, environment=environment, free=free,
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
-                    onboard_override=onboard, dispersions=disp, navigation=navigation, options=options)
+                    onboard_override=onboard, dispersions=disp, navigation=navigation, options=options,
+                    change_from=change_from)
+
+
+MEAN, OSCULATING = "mean", "osculating"
+"""What a ``change:`` is added to: the initial mean or osculating elements (``change_base``)."""
+
+
+def initial_mean_deg(initial: np.ndarray, vehicle: Vehicle, environment: Environment) -> tuple:
+    """The truth's mean elements of the initial state (a_km, e, i_deg, raan_deg, argp_deg)."""
+    from edt_core.guidance.onboard_model import PlantModel
+    from edt_core.physics.elements import elements_to_cartesian
+
+    model = PlantModel.build(environment, vehicle.mass_kg, vehicle.tether_length_km,
+                             vehicle.current_limit_a, vehicle.resistance_ohm, vehicle.power_limit_w)
+    r_km, v_km_s = elements_to_cartesian(np.asarray(initial, dtype=float), MU_EARTH_KM3_S2)
+    mean = mean_change_base(np.concatenate([r_km, v_km_s]), 0.0, model.params, model.env, initial)
+    return (float(mean[0]), float(mean[1]), *(math.degrees(x) for x in mean[2:5]))
 
 
 def target_at_scenario_epoch(elements: np.ndarray, epoch_offset_s: float,

@@ -52,7 +52,8 @@ def summary_json(rows: dict[str, np.ndarray], scenario: str, free: tuple[str, ..
         entry = _percentiles(magnitude, (50, 99))
         entry["max_abs"] = float(np.nanmax(magnitude)) if np.isfinite(magnitude).any() else None
         errors[name] = entry
-    return {"scenario": scenario, "runs": runs, "succeeded": succeeded,
+    missed = int(sum(bool(m) for m in rows["missed"]))
+    return {"scenario": scenario, "runs": runs, "succeeded": succeeded, "missed": missed,
             "success_rate": succeeded / runs if runs else 0.0,
             "success_ci95": list(clopper_pearson(succeeded, runs)) if runs else [0.0, 1.0],
             "tof_ratio": ratio_json, "tof_h": tof_json, "power": power, "error_true": errors}
@@ -128,10 +129,12 @@ def summary_markdown(data: dict, worst: list[tuple[int, float]], reproduce: dict
     lines = [f"# Campaign {data['scenario']}", "",
              f"{data['succeeded']} of {data['runs']} runs within the goals: success rate "
              f"{100 * data['success_rate']:.1f} % (Clopper-Pearson 95 %: {100 * lo:.1f} to {100 * hi:.1f} %)",
+             f"{data['missed']} runs ended without landing by their own judgement (column `missed`)",
              f"on {data['workers']} workers in {data['wall_s']:.1f} s ({data['runs_per_s']:.3g} runs/s)", "",
              "| | p50 | p95 | p99 | max | goal |", "|---|---|---|---|---|---|"]
     ratio = data["tof_ratio"]
-    lines.insert(3, f"TOF over the same truth flown without errors, per run: p50 {_number(ratio['p50'], '.4f')}, "
+    lines.insert(3, "TOF over the same truth flown without errors, per run: "
+                    f"p50 {_number(ratio['p50'], '.4f')}, "
                     f"p99 {_number(ratio['p99'], '.4f')}, max {_number(ratio['max'], '.4f')} (p99 over p99: "
                     f"{_number(ratio['p99_over_p99'], '.4f')}); goal 1.05")
     power = data["power"]

@@ -1,0 +1,91 @@
+"""What the flight software learns of the supply it does not know exactly: the tether's resistance
+and the error of its modelled motional EMF, fitted to the supply's own telemetry.
+
+Each control period the vehicle's power system reports the current it delivered and the power it
+drew (``OrbitalElements.current_a``, ``supply_power_w``): P = I (I R - V_emf) on the truth, so its
+voltage V_s = P / I = I R - V_emf. With the truth's EMF written as the onboard model's V_o times a
+scale k plus a bias b (a tether length or field strength that differs scales it; a field model of
+low degree adds a part that wanders along the orbit), V_s = R I - k V_o - b is linear in (R, k, b):
+a recursive least-squares fit with exponential forgetting whose prior is the onboard resistance,
+k = 1 and no bias. The controller clips with the fitted values, and the guidance plans its band
+with the fitted resistance. Units: A, W, V, ohm.
+"""
+
+import math
+
+import numpy as np
+
+from edt_core.physics.environment import emf_and_field
+
+FORGETTING: float = 0.9995
+"""Weight kept per control period by the older observations (a memory of about 2,000 periods) [-]."""
+PRIOR_SIGMA: tuple[float, float, float] = (0.2, 0.2, 300.0)
+"""1-sigma of the prior: resistance as a fraction of the onboard value [-], EMF scale [-], EMF
+bias [V]."""
+MIN_CURRENT_A: float = 0.05
+"""Periods with a smaller |I| are not fitted (V_s = P / I is not defined at 0 A) [A]."""
+MIN_OBSERVATIONS: int = 30
+"""Observations before the fit is used [-]."""
+
+
+class SupplyEstimate:
+    """The recursive fit of (R, k, b) from the supply's telemetry, on the onboard ``model``."""
+
+    def __init__(self, model) -> None:
+        self.model = model
+        r0 = float(model.resistance_ohm)
+        self.theta = np.array([r0, 1.0, 0.0])
+        sigma = np.array([PRIOR_SIGMA[0] * max(r0, 1.0), PRIOR_SIGMA[1], PRIOR_SIGMA[2]])
+        self.p = np.diag(sigma * sigma)
+        self.observations = 0
+        self._last: tuple | None = None
+        """(step, t_s, state) of the last step taken: the start of the period reported next."""
+
+    @property
+    def ready(self) -> bool:
+        return self.observations >= MIN_OBSERVATIONS
+
+    @property
+    def resistance_ohm(self) -> float:
+        """The fitted resistance (the onboard value until :attr:`ready`), at least 0 [ohm]."""
+        return max(float(self.theta[0]), 0.0) if self.ready else float(self.model.resistance_ohm)
+
+    @property
+    def emf_scale(self) -> float:
+        """The fitted truth-over-model EMF scale k (1 until :attr:`ready`) [-]."""
+        return float(self.theta[1]) if self.ready else 1.0
+
+    @property
+    def emf_bias_v(self) -> float:
+        """The fitted EMF bias b (0 until :attr:`ready`) [V]."""
+        return float(self.theta[2]) if self.ready else 0.0
+
+    def emf_v(self, model_emf_v: float) -> float:
+        """The truth's V_emf as fitted, k V_o + b, of the model's ``model_emf_v`` [V]."""
+        return self.emf_scale * model_emf_v + self.emf_bias_v
+
+    def take(self, step: int, t_s: float, state: np.ndarray, current_a: float, power_w: float) -> None:
+        """The measured ``state`` of control step ``step`` at ``t_s`` and the telemetry that came
+        with it (the period that ended there); a step given again adds nothing."""
+        last = self._last
+        if last is not None and step == last[0]:
+            return
+        if last is not None and step == last[0] + 1:
+            self.observe(last[2], last[1], current_a, power_w)
+        self._last = (step, t_s, np.array(state, dtype=float))
+
+    def observe(self, state: np.ndarray, t_s: float, current_a: float, power_w: float) -> None:
+        """One period's telemetry: ``current_a`` delivered and ``power_w`` drawn from the start of
+        the period whose measured inertial ``state`` [km, km/s] and time ``t_s`` are given."""
+        if not (abs(current_a) >= MIN_CURRENT_A and math.isfinite(power_w)):
+            return
+        emf_model = float(emf_and_field(state, t_s, self.model.params, self.model.env)[0])
+        self.update(np.array([current_a, -emf_model, -1.0]), power_w / current_a)
+
+    def update(self, regressor: np.ndarray, y_v: float) -> None:
+        """One RLS step of V_s = regressor . (R, k, b)."""
+        pf = self.p @ regressor
+        gain = pf / (FORGETTING + regressor @ pf)
+        self.theta = self.theta + gain * (y_v - regressor @ self.theta)
+        self.p = (self.p - np.outer(gain, pf)) / FORGETTING
+        self.observations += 1
