@@ -5,6 +5,7 @@
 #   bash ros2_ws/setup.sh                # everything
 #   bash ros2_ws/setup.sh --python-only  # venv + pip only (no ROS build)
 #   bash ros2_ws/setup.sh --force        # ignore the stamps, redo pip and colcon
+#   bash ros2_ws/setup.sh --ros-wheels   # print the ROS wheels' names, one a line (the container's list)
 #
 # Idempotent: pip runs only when requirements.txt or the ROS list changed, colcon only when
 # src/edt_msgs/** or a package.xml/setup.py/setup.cfg under src/ changed. Python sources of the
@@ -37,7 +38,8 @@ for arg in "$@"; do
   case "$arg" in
     --python-only) PYTHON_ONLY=1 ;;
     --force) FORCE=1 ;;
-    -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    --ros-wheels) printf '%s\n' "${ROS_PKGS[@]}"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "setup.sh: unknown argument: $arg" >&2; exit 2 ;;
   esac
 done
