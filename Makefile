@@ -6,7 +6,8 @@ PY := $(ROOT)/ros2_ws/.venv/bin/python
 # tests and benchmarks in a private network namespace with only loopback (docs/faults.md)
 ISOLATED := $(ROOT)/ros2_ws/isolated.sh
 
-.PHONY: setup demo test test-faults lint bench bench-graph bench-composed bench-beyond clean
+.PHONY: setup demo test test-faults lint bench bench-graph bench-composed bench-beyond clean \
+	container container-demo test-container
 
 setup:
 	bash ros2_ws/setup.sh
@@ -29,6 +30,20 @@ test: setup lint
 # link; part of `make test`): about 1.5 min, up to 3 min on a loaded 2-core machine.
 test-faults: setup
 	$(ENV) && $(ISOLATED) $(PY) -m pytest tests/faults/test_node_faults.py -q
+
+# The local container flavour (podman; docs/container.md): podman, runc, mmdebstrap where missing,
+# the Debian base images and the wheelhouse once (kept in /var/cache/edt), then the image.
+container: setup
+	bash docker/local/build.sh
+
+# Orbit raising with one container per node, the bag in out/container-demo/bag, then its report.
+container-demo: container
+	bash docker/local/demo.sh
+
+# The container tests (not part of `make test`; .ci/run runs them after it): the compose flight's
+# bag against the host's, the killed controller's container restarted, isolated.sh in a container.
+test-container: container
+	$(ENV) && $(ISOLATED) $(PY) -m pytest tests/container -q
 
 bench: setup
 	$(ENV) && $(ISOLATED) $(PY) benchmarks/bench_core.py

@@ -4,7 +4,7 @@
 #
 # builds the image (docker/Dockerfile, context: the repository root), flies the orbit_raising
 # scenario with the shipped parameter files, and records the edt topics to
-# docker/recordings/rosbag2_<date>-<time>/ on the host. When the goal service exits (with the
+# docker/recordings/rosbag2_<date>-<time>/ on the host (EDT_BAGS: another host folder). When the goal service exits (with the
 # Transfer result code), --exit-code-from stops the other services with SIGINT, which closes the
 # bag. Plain `docker compose up` flies the same and keeps the nodes running until Ctrl-C (which
 # also closes the bag). Then plot it on the host (`./edt report docker/recordings/<bag>`) or here:
@@ -12,7 +12,10 @@
 #
 # Network: host networking and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, so DDS discovery and
 # traffic stay on the host's loopback (the project's network rule); set ROS_DOMAIN_ID to keep
-# the graph apart from other ROS 2 graphs on the host. Every service uses edt_tools' Fast DDS
+# the graph apart from other ROS 2 graphs on the host. ipc: host, since under LOCALHOST discovery
+# rmw_fastrtps adds Fast DDS's shared-memory transport, which needs one /dev/shm for all nodes.
+# The local flavour (podman, Debian base, no ros2 CLI) is docker/compose.local.yaml over this
+# file: `make container-demo` (docs/container.md). Every service uses edt_tools' Fast DDS
 # profile (FASTDDS_DEFAULT_PROFILES_FILE; participant lease 5 s, as under `edt transfer`), so a
 # killed and restarted service gets the per-step topics again after 5 s, not the default 20 s.
 # EDT_UID/EDT_GID: owner of the bag files (default 1000:1000; e.g. EDT_UID=$(id -u)
@@ -25,6 +28,7 @@ x-edt: &edt
     context: ..
     dockerfile: docker/Dockerfile
   network_mode: host
+  ipc: host
   init: true
   stop_signal: SIGINT
   stop_grace_period: 30s
@@ -41,18 +45,22 @@ services:
     # expected_subscribers 3: guidance, current_controller and the recorder, so that the first
     # step is published only when the bag records it; /clock every step for ros2 bag record's
     # --use-sim-time receive stamps
-    command: [ros2, run, edt_sim, plant, --ros-args, -r, "__ns:=/edt",
+    entrypoint: [/entrypoint.sh, ros2, run, edt_sim, plant]
+    command: [--ros-args, -r, "__ns:=/edt",
               --params-file, /ws/install/edt_sim/share/edt_sim/config/plant.yaml,
               -p, "expected_subscribers:=3", -p, "clock_period_s:=0.0"]
 
   guidance:
     <<: *edt
-    command: [ros2, run, edt_guidance, guidance, --ros-args, -r, "__ns:=/edt",
+    entrypoint: [/entrypoint.sh, ros2, run, edt_guidance, guidance]
+    command: [--ros-args, -r, "__ns:=/edt",
               --params-file, /ws/install/edt_guidance/share/edt_guidance/config/guidance.yaml]
 
   current_controller:
     <<: *edt
-    command: [ros2, run, edt_guidance, current_controller, --ros-args, -r, "__ns:=/edt",
+    restart: on-failure  # a killed controller comes back and takes the flight up again
+    entrypoint: [/entrypoint.sh, ros2, run, edt_guidance, current_controller]
+    command: [--ros-args, -r, "__ns:=/edt",
               --params-file, /ws/install/edt_guidance/share/edt_guidance/config/current_controller.yaml,
               -p, "expected_subscribers:=3"]
 
@@ -64,7 +72,7 @@ services:
       HOME: /tmp
     working_dir: /bags
     volumes:
-      - ./recordings:/bags
+      - ${EDT_BAGS:-./recordings}:/bags
     command: [ros2, bag, record, -s, mcap, --use-sim-time,
               --qos-profile-overrides-path, /ws/install/edt_tools/share/edt_tools/config/record_qos.yaml,
               --topics, /edt/elements, /edt/tether_current, /edt/current_law, /edt/elements_truth]
@@ -73,7 +81,8 @@ services:
     <<: *edt
     restart: "no"
     depends_on: [plant, guidance, current_controller, recorder]
-    command: [ros2, run, edt_tools, send_goal, --ros-args, -r, "__ns:=/edt",
+    entrypoint: [/entrypoint.sh, ros2, run, edt_tools, send_goal]
+    command: [--ros-args, -r, "__ns:=/edt",
               --params-file, /ws/install/edt_tools/share/edt_tools/config/send_goal.yaml]
 
   report:
@@ -84,6 +93,6 @@ services:
       <<: *edt-env
       HOME: /tmp
     volumes:
-      - ./recordings:/bags
+      - ${EDT_BAGS:-./recordings}:/bags
     entrypoint: [/entrypoint.sh, ros2, run, edt_tools, report]
     command: [--help]

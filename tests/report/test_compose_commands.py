@@ -26,11 +26,12 @@ INSTALL = ROOT / "ros2_ws" / "install"
 FAST = {"plant": ["-p", "control_period_s:=60.0"], "goal": ["-p", "segments:=1"]}
 
 
-def local_command(command: list[str], namespace: str) -> list[str]:
-    assert command[:2] == ["ros2", "run"], command
-    package, exe = command[2:4]
+def local_command(service: dict, namespace: str) -> list[str]:
+    entrypoint, command = service["entrypoint"], service["command"]
+    assert entrypoint[:3] == ["/entrypoint.sh", "ros2", "run"], entrypoint
+    package, exe = entrypoint[3:]
     out = [str(INSTALL / package / "lib" / package / exe)]
-    for arg in command[4:]:
+    for arg in command:
         arg = arg.replace("/ws/install/", f"{INSTALL}/")
         out.append(f"__ns:={namespace}" if arg == "__ns:=/edt" else arg)
     return out
@@ -44,7 +45,7 @@ def test_compose_services_fly_a_transfer_with_the_shipped_files(tmp_path: Path) 
     env.update({k: str(v).replace("/ws/install/", f"{INSTALL}/")  # the Fast DDS profile file
                 for k, v in services["plant"]["environment"].items() if k != "ROS_DOMAIN_ID"})
     bag = tmp_path / "bag"
-    commands = {name: local_command(services[name]["command"], namespace) + FAST.get(name, [])
+    commands = {name: local_command(services[name], namespace) + FAST.get(name, [])
                 for name in ("plant", "guidance", "current_controller", "goal")}
     commands["recorder"] = [str(INSTALL / "edt_tools" / "lib" / "edt_tools" / "recorder"), "--ros-args",
                             "-r", f"__ns:={namespace}", "-p", f"bag_path:={bag}"]
