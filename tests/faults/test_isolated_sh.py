@@ -75,6 +75,32 @@ def test_where_no_namespace_is_allowed_it_runs_the_command_under_localhost(tmp_p
     assert len(lines) == 1 and "no private network namespace" in lines[0], proc.stderr
 
 
+def test_a_namespace_whose_lo_cannot_be_brought_up_is_passed_over_for_the_user_namespace_form(
+        tmp_path: Path) -> None:
+    """As root in a container with SYS_ADMIN and without NET_ADMIN: ``unshare --net`` is allowed,
+    bringing the new namespace's ``lo`` up is not (a stand-in ``unshare`` drops NET_ADMIN from what
+    ``--net`` runs). The probe must catch it and the user-namespace form run the command, with
+    only ``lo``, up, and nothing said."""
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    (fake / "unshare").write_text(
+        "#!/bin/sh\n"
+        'if [ "$1" = --net ]; then\n'
+        '  shift; [ "$1" = -- ] && shift\n'
+        '  exec /usr/bin/unshare --net -- setpriv --bounding-set -net_admin --inh-caps -net_admin -- "$@"\n'
+        "fi\n"
+        'exec /usr/bin/unshare "$@"\n')
+    (fake / "unshare").chmod(0o755)
+    shell = (f"ip link add edt_v0 type veth peer name edt_v1 && "
+             f"PATH={fake}:$PATH exec bash {ISOLATED} {sys.executable} -c \"{PROBE}\"")
+    proc = subprocess.run([*SCRATCH, "--", "bash", "-c", shell], capture_output=True, text=True, timeout=60,
+                          env=dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
+    assert proc.returncode == 0, proc.stderr
+    seen = json.loads(proc.stdout.splitlines()[-1])
+    assert seen["interfaces"] == ["lo"] and seen["lo_up"] and seen["range"] == "SUBNET", seen
+    assert proc.stderr == "", proc.stderr
+
+
 def test_a_command_is_required() -> None:
     proc = subprocess.run(["bash", str(ISOLATED)], capture_output=True, text=True, timeout=30)
     assert proc.returncode == 2 and "usage" in proc.stderr
