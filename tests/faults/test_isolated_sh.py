@@ -56,18 +56,26 @@ def test_in_a_private_namespace_already_the_namespace_is_kept() -> None:
     assert seen["netns"] == outer and seen["range"] == "SUBNET", (outer, seen)
 
 
-def test_where_no_namespace_is_allowed_it_runs_the_command_under_localhost(tmp_path: Path) -> None:
-    """An ``unshare`` that is refused (a stand-in first on PATH, as on a machine that allows no user
-    namespaces): one line on stderr, and the command runs where it is, under LOCALHOST."""
+def with_stand_in_unshare(tmp_path: Path, script: str, outer_range: str) -> subprocess.CompletedProcess:
+    """isolated.sh from a scratch namespace with a veth pair, a stand-in ``unshare`` (``script``)
+    first on PATH; stdout: the scratch namespace, then the probe's JSON."""
     fake = tmp_path / "bin"
     fake.mkdir()
-    (fake / "unshare").write_text("#!/bin/sh\necho 'unshare: Operation not permitted' >&2\nexit 1\n")
+    (fake / "unshare").write_text(script)
     (fake / "unshare").chmod(0o755)
     shell = (f"ip link add edt_v0 type veth peer name edt_v1 && readlink /proc/self/ns/net && "
              f"PATH={fake}:$PATH exec bash {ISOLATED} {sys.executable} -c \"{PROBE}\"")
     proc = subprocess.run([*SCRATCH, "--", "bash", "-c", shell], capture_output=True, text=True, timeout=60,
-                          env=dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET"))
+                          env=dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE=outer_range))
     assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def test_where_no_namespace_is_allowed_it_runs_the_command_under_localhost(tmp_path: Path) -> None:
+    """An ``unshare`` that is refused (a stand-in first on PATH, as on a machine that allows no user
+    namespaces): one line on stderr, and the command runs where it is, under LOCALHOST."""
+    proc = with_stand_in_unshare(tmp_path, "#!/bin/sh\necho 'unshare: Operation not permitted' >&2\nexit 1\n",
+                                 "SUBNET")
     outer, inner = proc.stdout.splitlines()
     seen = json.loads(inner)
     assert seen["netns"] == outer and seen["range"] == "LOCALHOST", (outer, seen)
@@ -81,21 +89,13 @@ def test_a_namespace_whose_lo_cannot_be_brought_up_is_passed_over_for_the_user_n
     bringing the new namespace's ``lo`` up is not (a stand-in ``unshare`` drops NET_ADMIN from what
     ``--net`` runs). The probe must catch it and the user-namespace form run the command, with
     only ``lo``, up, and nothing said."""
-    fake = tmp_path / "bin"
-    fake.mkdir()
-    (fake / "unshare").write_text(
+    proc = with_stand_in_unshare(tmp_path, (
         "#!/bin/sh\n"
         'if [ "$1" = --net ]; then\n'
         '  shift; [ "$1" = -- ] && shift\n'
         '  exec /usr/bin/unshare --net -- setpriv --bounding-set -net_admin --inh-caps -net_admin -- "$@"\n'
         "fi\n"
-        'exec /usr/bin/unshare "$@"\n')
-    (fake / "unshare").chmod(0o755)
-    shell = (f"ip link add edt_v0 type veth peer name edt_v1 && "
-             f"PATH={fake}:$PATH exec bash {ISOLATED} {sys.executable} -c \"{PROBE}\"")
-    proc = subprocess.run([*SCRATCH, "--", "bash", "-c", shell], capture_output=True, text=True, timeout=60,
-                          env=dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST"))
-    assert proc.returncode == 0, proc.stderr
+        'exec /usr/bin/unshare "$@"\n'), "LOCALHOST")
     seen = json.loads(proc.stdout.splitlines()[-1])
     assert seen["interfaces"] == ["lo"] and seen["lo_up"] and seen["range"] == "SUBNET", seen
     assert proc.stderr == "", proc.stderr
