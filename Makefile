@@ -22,9 +22,11 @@ lint: setup
 
 # pytest-xdist: one worker more than the cores (a fifth of the suite's wall time is spent waiting:
 # node start-ups, stops, leases, timeouts; the extra worker fills it), each test file on one worker,
-# so that a module's shared flight (a module-scoped fixture) is flown once
+# so that a module's shared flight (a module-scoped fixture) is flown once; tests/container is
+# `make test-container`'s
 test: setup lint
-	$(ENV) && $(ISOLATED) $(PY) -m pytest tests -q -n $$(( $$(nproc) + 1 )) --dist loadfile
+	$(ENV) && $(ISOLATED) $(PY) -m pytest tests -q -n $$(( $$(nproc) + 1 )) --dist loadfile \
+	  --ignore=tests/container
 
 # Only the fault injection through the graph (kill -9 / SIGINT of nodes mid-transfer, a lossy
 # link; part of `make test`): about 1.5 min, up to 3 min on a loaded 2-core machine.
