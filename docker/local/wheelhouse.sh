@@ -21,6 +21,8 @@ edt_log "pip wheel into $EDT_WHEELHOUSE"
 mkdir -p "$EDT_WHEELHOUSE"
 rm -f "$EDT_WHEELHOUSE/requirements.txt"
 printf '%s\n' "$wanted" > "$EDT_WHEELHOUSE/requirements.in"
+# (a pip.conf's find-links and extra indexes that hold no such package: one warning each, dropped)
 PIP_ROOT_USER_ACTION=ignore "$EDT_ROOT/ros2_ws/.venv/bin/python" -m pip wheel --disable-pip-version-check \
-  --no-input --progress-bar off -q -w "$EDT_WHEELHOUSE" -r "$EDT_WHEELHOUSE/requirements.in"
+  --no-input --progress-bar off -q -w "$EDT_WHEELHOUSE" -r "$EDT_WHEELHOUSE/requirements.in" \
+  2> >(grep -v "^WARNING: Location '.*' is ignored: it is neither a file nor a directory." >&2)
 mv "$EDT_WHEELHOUSE/requirements.in" "$EDT_WHEELHOUSE/requirements.txt"
