@@ -11,11 +11,14 @@ if [ -n "${ROS_DISTRO:-}" ] && [ -d "/opt/ros/$ROS_DISTRO" ]; then
   rosdep update --rosdistro "$ROS_DISTRO"
   PIP_BREAK_SYSTEM_PACKAGES=1 rosdep install --from-paths src --ignore-src --rosdistro "$ROS_DISTRO" \
     --default-yes
+  # rosdep's own commands (sudo dropped: the build runs as root), apt without recommends
   {
     echo 'set -euxo pipefail'
+    echo 'export PIP_BREAK_SYSTEM_PACKAGES=1'
     echo 'apt-get update && apt-get install -y --no-install-recommends python3-pip'
     rosdep install --simulate --reinstall --from-paths src --ignore-src --rosdistro "$ROS_DISTRO" \
-      --dependency-types exec | sed -n 's/^ *\(sudo -H \)\{0,1\}\(apt-get\|pip3\?\) /\2 /p'
+      --dependency-types exec | sed -n 's/^ *\(sudo -H \)\{0,1\}\(apt-get\|pip3\?\) /\2 /p' \
+      | sed 's/^apt-get install /apt-get install --no-install-recommends /'
     echo 'rm -rf /var/lib/apt/lists/* /root/.cache/pip'
   } > /opt/edt/runtime_deps.sh
   rm -rf /var/lib/apt/lists/* /root/.cache/pip
