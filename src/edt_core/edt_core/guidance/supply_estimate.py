@@ -6,9 +6,12 @@ drew (``OrbitalElements.current_a``, ``supply_power_w``): P = I (I R - V_emf) on
 voltage V_s = P / I = I R - V_emf. With the truth's EMF written as the onboard model's V_o times a
 scale k plus a bias b (a tether length or field strength that differs scales it; a field model of
 low degree adds a part that wanders along the orbit), V_s = R I - k V_o - b is linear in (R, k, b):
-a recursive least-squares fit with exponential forgetting whose prior is the onboard resistance,
-k = 1 and no bias. The controller clips with the fitted values, and the guidance plans its band
-with the fitted resistance. Units: A, W, V, ohm.
+a least-squares fit with exponential forgetting, kept in information form (the sum of each
+period's outer product, which stays positive however long the data leave a direction unexcited,
+as the bang-bang current at the power limit, a function of V_emf alone, does for long stretches),
+regularised by the prior (the onboard resistance, k = 1, no bias), to which an unexcited direction
+returns. The values given out are held within ``LIMITS`` of the prior. The controller clips with
+the fitted values, and the guidance plans its band with them. Units: A, W, V, ohm.
 """
 
 import math
@@ -26,6 +29,9 @@ MIN_CURRENT_A: float = 0.05
 """Periods with a smaller |I| are not fitted (V_s = P / I is not defined at 0 A) [A]."""
 MIN_OBSERVATIONS: int = 30
 """Observations before the fit is used [-]."""
+LIMITS: tuple[tuple[float, float], tuple[float, float], float] = ((0.5, 2.0), (0.5, 2.0), 1000.0)
+"""The fitted values given out are held within: resistance [0.5, 2] times the onboard value, EMF
+scale [0.5, 2], |EMF bias| 1000 V (a fit beyond them is no model of this supply)."""
 
 
 class SupplyEstimate:
@@ -34,9 +40,14 @@ class SupplyEstimate:
     def __init__(self, model) -> None:
         self.model = model
         r0 = float(model.resistance_ohm)
-        self.theta = np.array([r0, 1.0, 0.0])
+        self.prior = np.array([r0, 1.0, 0.0])
         sigma = np.array([PRIOR_SIGMA[0] * max(r0, 1.0), PRIOR_SIGMA[1], PRIOR_SIGMA[2]])
-        self.p = np.diag(sigma * sigma)
+        self.prior_information = np.diag(1.0 / (sigma * sigma))
+        self.information = np.zeros((3, 3))
+        """The forgetting sum of regressor outer products over the data's variance [per unit^2]."""
+        self.weighted = np.zeros(3)
+        """The forgetting sum of regressor times observation [per unit]."""
+        self.theta = self.prior.copy()
         self.observations = 0
         self._last: tuple | None = None
         """(step, t_s, state) of the last step taken: the start of the period reported next."""
@@ -48,17 +59,23 @@ class SupplyEstimate:
     @property
     def resistance_ohm(self) -> float:
         """The fitted resistance (the onboard value until :attr:`ready`), at least 0 [ohm]."""
-        return max(float(self.theta[0]), 0.0) if self.ready else float(self.model.resistance_ohm)
+        r0 = float(self.model.resistance_ohm)
+        if not self.ready:
+            return r0
+        lo, hi = LIMITS[0]
+        return min(max(float(self.theta[0]), lo * r0), hi * r0)
 
     @property
     def emf_scale(self) -> float:
         """The fitted truth-over-model EMF scale k (1 until :attr:`ready`) [-]."""
-        return float(self.theta[1]) if self.ready else 1.0
+        lo, hi = LIMITS[1]
+        return min(max(float(self.theta[1]), lo), hi) if self.ready else 1.0
 
     @property
     def emf_bias_v(self) -> float:
         """The fitted EMF bias b (0 until :attr:`ready`) [V]."""
-        return float(self.theta[2]) if self.ready else 0.0
+        bound = LIMITS[2]
+        return min(max(float(self.theta[2]), -bound), bound) if self.ready else 0.0
 
     def emf_v(self, model_emf_v: float) -> float:
         """The truth's V_emf as fitted, k V_o + b, of the model's ``model_emf_v`` [V]."""
@@ -83,9 +100,9 @@ class SupplyEstimate:
         self.update(np.array([current_a, -emf_model, -1.0]), power_w / current_a)
 
     def update(self, regressor: np.ndarray, y_v: float) -> None:
-        """One RLS step of V_s = regressor . (R, k, b)."""
-        pf = self.p @ regressor
-        gain = pf / (FORGETTING + regressor @ pf)
-        self.theta = self.theta + gain * (y_v - regressor @ self.theta)
-        self.p = (self.p - np.outer(gain, pf)) / FORGETTING
+        """One period's V_s = regressor . (R, k, b), weighted as one volt of noise."""
+        self.information = FORGETTING * self.information + np.outer(regressor, regressor)
+        self.weighted = FORGETTING * self.weighted + regressor * y_v
+        self.theta = np.linalg.solve(self.information + self.prior_information,
+                                     self.weighted + self.prior_information @ self.prior)
         self.observations += 1
