@@ -9,24 +9,31 @@ flies only the runs not yet on disk. At the end the parts are merged into ``runs
 """
 
 import argparse
-import logging
 import math
-import os
 import shlex
 import sys
 import time
 from pathlib import Path
 
 from edt_tools.campaign import store as campaign_store
-from edt_tools.campaign.run import run_row
+from edt_tools.campaign.cluster import close_client, open_client
+from edt_tools.campaign.flying import Campaign, FlownRuns, fly_runs
+from edt_tools.campaign.lock import CampaignLock
+from edt_tools.campaign.parts import read_parts, set_aside_line, verify_parts
+from edt_tools.campaign.paths import campaign_out, check_json_outside
 from edt_tools.cli.single_run import int_arg
 from edt_tools.flight import result_format
+from edt_tools.inputs.atomic_file import write_text_atomic
 from edt_tools.inputs.dispersions import check_runs, check_seed
+from edt_tools.inputs.limits import printable
 from edt_tools.inputs.scenario import ScenarioError, load_scenario_data, scenario_from_dict
 from edt_tools.report import campaign_report
 
-CONNECT_TIMEOUT_S = 5.0
 MAX_WORKERS = 256
+
+
+class IncompleteCampaignError(RuntimeError):
+    """Runs left unfinished by failures outside the flight (exit 1; a rerun flies them)."""
 
 
 class CampaignProgress:
@@ -77,28 +84,11 @@ def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
     engine.add_argument("--workers", type=int_arg(_workers), metavar="W",
                         help="local worker processes (default: the number of cores)")
     engine.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--out", metavar="DIR", help="results folder (default: campaign_<scenario>); "
+    p.add_argument("--out", metavar="DIR", help="results folder (default: out/campaign_<scenario>); "
                    "a rerun into it flies only the unfinished runs")
     p.add_argument("--control-period", type=_positive_float, metavar="S",
                    help="sampled current held for S seconds (default: continuous)")
     p.set_defaults(func=cmd_campaign)
-
-
-def _client(args: argparse.Namespace):
-    """(a Dask client, its worker count) of ``--scheduler`` or of a new loopback LocalCluster."""
-    from dask.distributed import Client, LocalCluster
-
-    if args.scheduler is not None:
-        try:
-            client = Client(args.scheduler, timeout=CONNECT_TIMEOUT_S)
-        except (OSError, TimeoutError, ValueError) as err:
-            raise ScenarioError(f"--scheduler: cannot connect to {args.scheduler}: "
-                                f"{type(err).__name__} {err}".strip()) from None
-        return client, len(client.scheduler_info().get("workers", {}))
-    workers = args.workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=logging.ERROR)
-    return Client(cluster), workers
 
 
 def reproduce_command(args: argparse.Namespace, run: int, seed: int) -> str:
@@ -109,44 +99,38 @@ def reproduce_command(args: argparse.Namespace, run: int, seed: int) -> str:
     return shlex.join(["./edt", "simulate", *source, "--run", str(run), "--seed", str(seed), *period])
 
 
-def _fly_pending(args, data, stem, seed, runs, out: Path) -> tuple[int, int]:
-    """Fly the runs not yet on disk; return (the worker count, the runs flown)."""
-    from dask.distributed import as_completed
+class InterruptedCampaignError(Exception):
+    """SIGINT during a campaign; the message says what is stored."""
 
-    ident = campaign_store.identity(data, seed, args.control_period)
-    campaign_store.check_store(out, ident)
-    pending = sorted(set(range(runs)) - campaign_store.finished_runs(out))
+
+def _fly_pending(args, campaign: Campaign, runs: int) -> tuple[int, FlownRuns]:
+    """Fly the runs not yet on disk (their parts verified first); (the worker count, what flew)."""
+    out = campaign.out
+    on_disk = verify_parts(out, campaign.ident)
+    if on_disk.set_aside:
+        print(f"edt campaign: {printable(set_aside_line(out, on_disk))}", file=sys.stderr)
+    pending = sorted(set(range(runs)) - on_disk.finished)
     if not pending:
-        return 0, 0
-    client, workers = _client(args)
+        return 0, FlownRuns()
+    client, workers = open_client(args.scheduler, args.workers)
+    progress = CampaignProgress(runs, runs - len(pending))
     try:
-        campaign_store.open_store(out, ident)
-        progress = CampaignProgress(runs, runs - len(pending))
-        futures = [client.submit(run_row, data, stem, seed, k, args.control_period, key=f"run-{seed}-{k}",
-                                 pure=False) for k in pending]
-        for future in as_completed(futures):
-            try:
-                row = future.result()
-            except Exception as err:  # a worker lost with the run: the run failed, the campaign goes on
-                row = _lost_row(future, seed, err)
-            campaign_store.write_part(out, row)
-            progress.advance()
-            future.release()
+        campaign_store.open_store(out, campaign.ident)
+        flown = fly_runs(client, workers, campaign, pending, progress.advance)
+    except KeyboardInterrupt:
+        stored = len(verify_parts(out, campaign.ident).finished & set(range(runs)))
+        raise InterruptedCampaignError(f"interrupted: {stored} of {runs} runs stored in {out} "
+                                  "(the same command flies the rest)") from None
     finally:
-        cluster = getattr(client, "cluster", None)
-        client.close()
-        if cluster is not None:
-            cluster.close()
-    return workers, len(pending)
+        close_client(client)
+    return workers, flown
 
 
-def _lost_row(future, seed: int, err: Exception) -> dict:
-    from edt_tools.campaign.run import empty_row
-    from edt_tools.inputs.limits import printable
-
-    row = empty_row(int(str(future.key).rsplit("-", 1)[1]), seed)
-    row["error"] = printable(f"{type(err).__name__}: {err}")
-    return row
+def _unfinished_line(flown: FlownRuns, runs: int) -> str:
+    first = sorted(flown.unfinished)[:5]
+    why = flown.unfinished[first[0]]
+    return (f"{len(flown.unfinished)} of {runs} runs unfinished, failed outside the flight (run "
+            f"{first[0]}: {why}); nothing stored for them: the same command flies them")
 
 
 NAVIGATION_CONTROL_PERIOD_S: float = 10.0
@@ -155,6 +139,18 @@ NAVIGATION_CONTROL_PERIOD_S: float = 10.0
 
 
 def cmd_campaign(args: argparse.Namespace) -> int:
+    """The campaign; one line and exit 1 if runs are left unfinished, 130 at SIGINT."""
+    try:
+        return _campaign(args)
+    except IncompleteCampaignError as err:
+        print(f"edt campaign: error: {printable(str(err))}", file=sys.stderr)
+        return 1
+    except InterruptedCampaignError as err:
+        print(f"edt campaign: {printable(str(err))}", file=sys.stderr)
+        return 130
+
+
+def _campaign(args: argparse.Namespace) -> int:
     data, stem = load_scenario_data(name=args.scenario, path=args.config)
     scenario = scenario_from_dict(data, default_name=stem)
     disp = scenario.dispersions
@@ -171,23 +167,36 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     check_json(args)
     runs = args.runs if args.runs is not None else disp.runs
     seed = args.seed if args.seed is not None else disp.seed
-    out = Path(args.out if args.out is not None else f"campaign_{scenario.name}")
+    out = campaign_out(args.out, scenario.name)
+    check_json_outside(args.json, out)
+    ident = campaign_store.identity(data, seed, args.control_period)
+    campaign_store.check_store(out, ident)
+    campaign = Campaign(data, stem, seed, args.control_period, ident, out)
     wall0 = time.perf_counter()
-    workers, flown = _fly_pending(args, data, stem, seed, runs, out)
-    wall_s = time.perf_counter() - wall0
-    rows = campaign_report.columns(campaign_store.merge(out, runs))
-    summary = campaign_report.summary_json(rows, scenario.name, scenario.free)
-    summary.update({"workers": workers, "wall_s": wall_s, "runs_per_s": flown / wall_s if wall_s > 0 else 0.0,
-                    "out": str(out.absolute())})
-    worst = campaign_report.worst_runs(rows, disp.goals, scenario.free)
-    reproduce = {run: reproduce_command(args, run, seed) for run, _ in worst}
-    summary["worst"] = [{"run": run, "score": score if math.isfinite(score) else None,
-                         "command": reproduce[run]} for run, score in worst]
-    plots = campaign_report.write_plots(rows, disp.goals, scenario.free, out)
-    text = campaign_report.summary_markdown(summary, worst, reproduce, disp.goals, plots)
-    (out / "summary.md").write_text(text)
+    with CampaignLock(out):
+        workers, flown = _fly_pending(args, campaign, runs)
+        wall_s = time.perf_counter() - wall0
+        if flown.unfinished:
+            raise IncompleteCampaignError(_unfinished_line(flown, runs))
+        table = read_parts(out, list(range(runs)))
+        campaign_store.write_runs(out, table)
+        rows = campaign_report.columns(table)
+        summary = campaign_report.summary_json(rows, scenario.name, scenario.free)
+        summary.update({"workers": workers, "wall_s": wall_s,
+                        "runs_per_s": flown.stored / wall_s if wall_s > 0 else 0.0, "out": str(out)})
+        worst = campaign_report.worst_runs(rows, disp.goals, scenario.free)
+        reproduce = {run: reproduce_command(args, run, seed) for run, _ in worst}
+        summary["worst"] = [{"run": run, "score": score if math.isfinite(score) else None,
+                             "command": reproduce[run]} for run, score in worst]
+        plots = campaign_report.write_plots(rows, disp.goals, scenario.free, out)
+        text = campaign_report.summary_markdown(summary, worst, reproduce, disp.goals, plots)
+        write_text_atomic(out / "summary.md", text)
     if args.json:
         result_format.write_json(summary, args.json)
     if args.json != "-":
         print(text)
+    if summary["runs"] and summary["failed"] == summary["runs"]:
+        print(f"edt campaign: error: every run failed ({printable(campaign_report.failure_text(summary))}); "
+              f"see {out / 'summary.md'}", file=sys.stderr)
+        return 1
     return 0

@@ -33,9 +33,25 @@ def _probe_directory(option: str, folder: Path) -> None:
     os.unlink(probe)
 
 
+NAME_MAX_BYTES = 255
+PATH_MAX_BYTES = 4095
+
+
+def check_lengths(option: str, path: str | os.PathLike) -> None:
+    """OutputPathError (or, for an input, the same one line) for a path the system cannot name:
+    a component over :data:`NAME_MAX_BYTES` bytes or the whole over :data:`PATH_MAX_BYTES`."""
+    raw = os.fsencode(path)
+    longest = max((len(part) for part in raw.split(b"/")), default=0)
+    if longest > NAME_MAX_BYTES:
+        raise OutputPathError(f"{option}: a file name of {longest} bytes (at most {NAME_MAX_BYTES})")
+    if len(raw) > PATH_MAX_BYTES:
+        raise OutputPathError(f"{option}: a path of {len(raw)} bytes (at most {PATH_MAX_BYTES})")
+
+
 def _nonempty(option: str, path: str | os.PathLike) -> Path:
     if str(path) == "":
         raise OutputPathError(f"{option}: empty path")
+    check_lengths(option, path)
     return Path(path).absolute()
 
 

@@ -10,6 +10,14 @@ import numpy as np
 from edt_tools.inputs.dispersions import goal_names
 
 WORST = 5
+FAILURE_KINDS = 5
+"""The most distinct failure reasons ``summary.md`` and the JSON list (the commonest first)."""
+
+
+def failure_text(data: dict) -> str:
+    """How many runs failed and why, in one line (the commonest reasons)."""
+    reasons = "; ".join(f"{f['runs']} x {f['error']}" for f in data["failures"])
+    return f"{data['failed']} of {data['runs']} runs failed: {reasons}" if data["failed"] else "no run failed"
 
 
 def clopper_pearson(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
@@ -43,7 +51,13 @@ def summary_json(rows: dict[str, np.ndarray], scenario: str, free: tuple[str, ..
         entry = _percentiles(magnitude, (50, 99))
         entry["max_abs"] = float(np.nanmax(magnitude)) if np.isfinite(magnitude).any() else None
         errors[name] = entry
-    return {"scenario": scenario, "runs": runs, "succeeded": succeeded,
+    errors_text = [str(e) for e in rows["error"] if e]
+    counts: dict[str, int] = {}
+    for text in errors_text:
+        counts[text] = counts.get(text, 0) + 1
+    failures = [{"error": text, "runs": n} for text, n in sorted(counts.items(), key=lambda c: -c[1])]
+    return {"scenario": scenario, "runs": runs, "succeeded": succeeded, "failed": len(errors_text),
+            "failures": failures[:FAILURE_KINDS],
             "success_rate": succeeded / runs if runs else 0.0,
             "success_ci95": list(clopper_pearson(succeeded, runs)) if runs else [0.0, 1.0],
             "tof_h": tof_json, "error_true": errors}
@@ -108,6 +122,7 @@ def summary_markdown(data: dict, worst: list[tuple[int, float]], reproduce: dict
              f"{data['succeeded']} of {data['runs']} runs within the goals: success rate "
              f"{100 * data['success_rate']:.1f} % (Clopper-Pearson 95 %: {100 * lo:.1f} to {100 * hi:.1f} %)",
              f"on {data['workers']} workers in {data['wall_s']:.1f} s ({data['runs_per_s']:.3g} runs/s)", "",
+             f"{failure_text(data)}", "",
              "| | p50 | p95 | p99 | max | goal |", "|---|---|---|---|---|---|"]
     tof = data["tof_h"]
     lines.append(f"| TOF h | {_number(tof['p50'], '.2f')} | {_number(tof['p95'], '.2f')} | "

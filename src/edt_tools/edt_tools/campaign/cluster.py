@@ -1,0 +1,34 @@
+"""The Dask client of a campaign: an existing scheduler (``--scheduler``) or an embedded
+``LocalCluster`` of worker processes on 127.0.0.1."""
+
+import logging
+import os
+
+from edt_tools.inputs.scenario import ScenarioError
+
+CONNECT_TIMEOUT_S = 5.0
+
+
+def open_client(scheduler: str | None, workers: int | None):
+    """(a Dask client, its worker count)."""
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, TimeoutError, ValueError) as err:
+            raise ScenarioError(f"--scheduler: cannot connect to {scheduler}: "
+                                f"{type(err).__name__} {err}".strip()) from None
+        return client, len(client.scheduler_info().get("workers", {}))
+    count = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return Client(cluster), count
+
+
+def close_client(client) -> None:
+    """Close the client and, if it made one, its LocalCluster."""
+    cluster = getattr(client, "cluster", None)
+    client.close()
+    if cluster is not None:
+        cluster.close()
