@@ -9,9 +9,18 @@ from edt_tools.inputs.scenario import ScenarioError
 CONNECT_TIMEOUT_S = 5.0
 
 
+def _quiet_distributed() -> None:
+    """Silence the client's own Dask loggers: a failure is reported as one line by the campaign."""
+    for name in list(logging.root.manager.loggerDict):
+        if name == "distributed" or name.startswith("distributed."):
+            logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+
+
 def open_client(scheduler: str | None, workers: int | None):
     """(a Dask client, its worker count)."""
     from dask.distributed import Client, LocalCluster
+
+    _quiet_distributed()
 
     if scheduler is not None:
         try:

@@ -74,7 +74,8 @@ def fly_runs(client, workers: int, campaign: Campaign, pending: list[int],
         except BaseException as err:  # noqa: BLE001 - outside the flight: left for a rerun
             if isinstance(err, KeyboardInterrupt):
                 raise
-            result.unfinished[run] = printable(f"{type(err).__name__}: {err}".strip())
+            first_line = str(err).strip().split("\n", 1)[0]
+            result.unfinished[run] = printable(f"{type(err).__name__}: {first_line}".strip())
         else:
             _store(campaign, row)
             result.stored += 1

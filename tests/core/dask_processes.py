@@ -1,0 +1,82 @@
+"""A Dask scheduler and worker started as separate processes on loopback (``python -m
+distributed.cli.dask_scheduler`` / ``dask_worker``), each in its own session, for the tests of
+``edt campaign --scheduler``."""
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+SRC = ROOT / "src"
+PROJECT_PATHS = [str(SRC / name) for name in ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools")]
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _env(with_project: bool) -> dict:
+    env = dict(os.environ)
+    paths = [p for p in env.get("PYTHONPATH", "").split(os.pathsep)
+             if p and not p.startswith(str(ROOT) + os.sep)]
+    env["PYTHONPATH"] = os.pathsep.join((PROJECT_PATHS if with_project else []) + paths)
+    return env
+
+
+def _accepts(port: int) -> bool:
+    try:
+        with socket.create_connection(("127.0.0.1", port), timeout=0.5):
+            return True
+    except OSError:
+        return False
+
+
+class DaskProcesses:
+    """``with DaskProcesses(log_dir) as d:`` a scheduler at ``d.address`` and one worker; every
+    process group is killed on exit."""
+
+    def __init__(self, log_dir: Path, scheduler_has_project: bool = True) -> None:
+        self.log_dir = log_dir
+        self.scheduler_has_project = scheduler_has_project
+        self.port = free_port()
+        self.address = f"tcp://127.0.0.1:{self.port}"
+        self.procs: list[subprocess.Popen] = []
+
+    def _start(self, module: str, args: list[str], with_project: bool, log: str) -> subprocess.Popen:
+        out = (self.log_dir / log).open("w")
+        proc = subprocess.Popen([sys.executable, "-m", module, *args], stdout=out, stderr=subprocess.STDOUT,
+                                env=_env(with_project), start_new_session=True)
+        self.procs.append(proc)
+        return proc
+
+    def __enter__(self) -> "DaskProcesses":
+        self.scheduler = self._start("distributed.cli.dask_scheduler",
+                                     ["--host", "127.0.0.1", "--port", str(self.port), "--no-dashboard"],
+                                     self.scheduler_has_project, "scheduler.log")
+        deadline = time.monotonic() + 60.0
+        while not _accepts(self.port):
+            assert self.scheduler.poll() is None, (self.log_dir / "scheduler.log").read_text()
+            assert time.monotonic() < deadline, "the scheduler did not listen within 60 s"
+            time.sleep(0.1)
+        self.worker = self._start("distributed.cli.dask_worker",
+                                  [self.address, "--nthreads", "1", "--nworkers", "1", "--no-dashboard",
+                                   "--host", "127.0.0.1"], True, "worker.log")
+        return self
+
+    def kill_scheduler(self) -> None:
+        os.killpg(self.scheduler.pid, signal.SIGKILL)
+        self.scheduler.wait(timeout=30)
+
+    def __exit__(self, *_exc) -> None:
+        for proc in self.procs:
+            try:
+                os.killpg(proc.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            proc.wait(timeout=30)
