@@ -30,8 +30,10 @@ from edt_core.guidance.segments import Target, element_errors
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
 
+from edt_tools.bag_io.bag_files import BagFileError, check_bag_files
 from edt_tools.bag_io.reader import BagContents, BagError, read_bag
 from edt_tools.bag_io.recovery import bag_is_complete, scan_mcap
+from edt_tools.bag_io.typestore import edt_typestore
 from edt_tools.flight import truth_errors
 from edt_tools.flight.result_format import hours_minutes
 from edt_tools.inputs import bounded_yaml
@@ -467,8 +469,14 @@ def metadata_counts(bag_path: Path) -> dict[str, int]:
 def read_complete_bag(bag_path: Path, namespace: str | None) -> BagContents:
     """The bag's edt messages; ReportError if it cannot be read or holds fewer messages than its
     ``metadata.yaml`` lists (an MCAP file cut short after the recorder finished)."""
-    if not (bag_path / "metadata.yaml").exists() and not bag_path.is_file():
-        raise ReportError(f"{bag_path}: not a rosbag2 bag (no metadata.yaml)")
+    if not bag_path.exists():
+        raise ReportError(f"{bag_path}: not a rosbag2 bag (no such file or folder)")
+    try:
+        check_bag_files(bag_path, set(edt_typestore().fielddefs))
+    except BagFileError as err:
+        raise ReportError(str(err)) from None
+    if bag_path.is_dir() and not (bag_path / "metadata.yaml").exists() and not any(bag_path.glob("*.mcap")):
+        raise ReportError(f"{bag_path}: not a rosbag2 bag (no metadata.yaml, no .mcap file)")
     listed = metadata_counts(bag_path) if bag_path.is_dir() else {}
     try:
         if listed and not bag_is_complete(bag_path):
