@@ -12,6 +12,9 @@ outruns the tether's authority) named, and bad input refused with exit 2 and one
 import dataclasses
 import json
 import math
+import subprocess
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,6 +29,8 @@ from edt_tools.cli.bound_command import scenario_bound
 from edt_tools.cli.main import main as edt_main
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[2]
 
 MU = 398600.4418
 MU_M = 8.0e6  # T km^3, the paper's dipole moment
@@ -181,7 +186,25 @@ BAD_INPUT = [
                                                                        "tether_length_km": 15,
                                                                        "current_limit_A": 5})),
      "edt bound: error: change"),
+    ("zero-change-with-j2", lambda tmp: _bad(tmp, lambda d: d.update(
+        change={"a_km": 0}, environment={"gravity": "j2"})), "edt bound: error: change: empty request"),
+    ("n-u-too-coarse", lambda tmp: ["--scenario", "orbit_raising", "--n-u", "3"],
+     "edt bound: error: --n-u: "),
+    ("n-theta-too-coarse", lambda tmp: ["--scenario", "orbit_raising", "--n-theta", "1"],
+     "edt bound: error: --n-theta: "),
+    ("grid-too-large", lambda tmp: ["--scenario", "orbit_raising", "--n-u", "900", "--n-theta", "900"],
+     "edt bound: error: --n-u x --n-theta: 900 x 900 = 810000 grid nodes"),
 ]
+
+
+def test_a_huge_grid_is_refused_at_once_through_edt() -> None:
+    t0 = time.monotonic()
+    proc = subprocess.run([str(ROOT / "edt"), "bound", "--scenario", "orbit_raising", "--n-u", "999",
+                           "--n-theta", "999"], capture_output=True, text=True, timeout=120)
+    lines = [line for line in proc.stderr.splitlines() if not line.startswith("[setup.sh]")]
+    assert proc.returncode == 2 and len(lines) == 1, proc.stderr
+    assert "998001 grid nodes, more than 131072" in lines[0]
+    assert time.monotonic() - t0 < 60.0
 
 
 @pytest.mark.parametrize("case,argv,start", BAD_INPUT, ids=[c[0] for c in BAD_INPUT])
@@ -197,13 +220,13 @@ def test_bad_input_exits_2_with_one_line_and_no_file(case, argv, start, tmp_path
 
 def test_json_keys(tmp_path, capsys) -> None:
     out = tmp_path / "bound.json"
-    assert edt_main(["bound", "--scenario", "orbit_raising", "--n-u", "48", "--n-theta", "2",
+    assert edt_main(["bound", "--scenario", "orbit_raising", "--n-u", "48", "--n-theta", "4",
                      "--json", str(out)]) == 0
     data = json.loads(out.read_text())
     for key in ("bound_h", "bound_u_only_h", "bound_no_power_limit_h", "grid", "change",
                 "elements_mid", "targeted"):
         assert key in data, key
-    assert data["grid"] == {"n_u": 48, "n_theta": 2}
+    assert data["grid"] == {"n_u": 48, "n_theta": 4}
     assert "least flight time" in capsys.readouterr().out
 
 

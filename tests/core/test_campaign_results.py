@@ -52,7 +52,8 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     return config, out
 
 
-def test_a_killed_scheduler_leaves_runs_unfinished_and_the_rerun_flies_them(reference, tmp_path: Path) -> None:
+def test_a_killed_scheduler_leaves_runs_unfinished_and_the_rerun_flies_them(reference,
+                                                                            tmp_path: Path) -> None:
     config, whole = reference
     out = tmp_path / "out"
     with DaskProcesses(tmp_path) as dask:

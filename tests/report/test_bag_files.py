@@ -32,8 +32,8 @@ def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def _report(bag_path: Path, out: Path, timeout_s: float = 120.0) -> tuple[subprocess.CompletedProcess, float]:
     """``./edt report``: the process and its wall time."""
     t0 = time.monotonic()
-    proc = subprocess.run([str(ROOT / "edt"), "report", str(bag_path), "--out", str(out)], capture_output=True,
-                          text=True, timeout=timeout_s)
+    proc = subprocess.run([str(ROOT / "edt"), "report", str(bag_path), "--out", str(out)],
+                          capture_output=True, text=True, timeout=timeout_s)
     return proc, time.monotonic() - t0
 
 

@@ -6,13 +6,13 @@ import time
 
 import numpy as np
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
-from edt_core.guidance.planner import CHANGE_NAMES
+from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError
 from edt_core.guidance.time_bound import VARIANTS, BoundGrid, TimeBound, time_bound
 from edt_core.physics.plant import TetherPlant
 
-from edt_tools.cli.arguments import _segments, add_scenario_arguments
+from edt_tools.cli.arguments import _segments, add_scenario_arguments, check_json
 from edt_tools.flight import result_format
-from edt_tools.inputs.scenario import Scenario, load_scenario
+from edt_tools.inputs.scenario import Scenario, ScenarioError, load_scenario
 
 VARIANT_LABELS: dict[str, str] = {
     "bound": "current free in u and the Earth's rotation, both limits",
@@ -21,6 +21,35 @@ VARIANT_LABELS: dict[str, str] = {
     "bound_u_only_no_power_limit": "current a function of u only, |I| <= I_max only",
 }
 NODAL_KEYS: tuple[str, ...] = ("a_km", "ex", "ey", "i_deg", "raan_deg")
+MIN_N_U = 16
+MIN_N_THETA = 4
+"""Coarsest grid: fewer nodes miss the law's 2u harmonic or the Earth's rotation, and the LP then
+finds no current for a change that finer grids reach."""
+MAX_GRID_NODES = 131_072
+"""Most grid nodes (n_u x n_theta): the LP's time and memory grow faster than the node count
+(docs/faults.md has the measurements)."""
+
+
+def check_grid(n_u: int, n_theta: int) -> None:
+    """Refuse a grid too coarse to mean anything or too large to solve in seconds."""
+    if n_u < MIN_N_U:
+        raise ScenarioError(f"--n-u: must be at least {MIN_N_U} (coarser grids miss the 2u harmonic), "
+                            f"got {n_u}")
+    if n_theta < MIN_N_THETA:
+        raise ScenarioError(f"--n-theta: must be at least {MIN_N_THETA} (coarser grids miss the Earth's "
+                            f"rotation), got {n_theta}")
+    if n_u * n_theta > MAX_GRID_NODES:
+        raise ScenarioError(f"--n-u x --n-theta: {n_u} x {n_theta} = {n_u * n_theta} grid nodes, more than "
+                            f"{MAX_GRID_NODES} (the LP's time and memory grow with the grid)")
+
+
+def check_change(scenario: Scenario) -> None:
+    """Refuse, as ``edt plan`` does, a scenario whose target is its initial orbit."""
+    delta = (np.asarray(scenario.target.elements[:5], dtype=float)
+             - np.asarray(scenario.initial[:5], dtype=float))
+    delta[2:] = (delta[2:] + math.pi) % (2.0 * math.pi) - math.pi
+    if not np.any(delta != 0.0):
+        raise GuidanceRequestError("change", "empty request: every element change is zero")
 
 
 def add_bound_parser(sub: argparse._SubParsersAction) -> None:
@@ -76,7 +105,10 @@ def bound_json(scenario: Scenario, bound: TimeBound, wall_s: float) -> dict:
 
 
 def cmd_bound(args: argparse.Namespace) -> int:
+    check_grid(args.n_u, args.n_theta)
     scenario = load_scenario(name=args.scenario, path=args.config)
+    check_change(scenario)
+    check_json(args)
     wall0 = time.perf_counter()
     bound = scenario_bound(scenario, BoundGrid(n_u=args.n_u, n_theta=args.n_theta))
     data = bound_json(scenario, bound, time.perf_counter() - wall0)
