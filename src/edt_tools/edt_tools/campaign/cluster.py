@@ -3,6 +3,7 @@
 
 import logging
 import os
+import signal
 
 from edt_tools.inputs.scenario import ScenarioError
 
@@ -30,8 +31,14 @@ def open_client(scheduler: str | None, workers: int | None):
                                 f"{type(err).__name__} {err}".strip()) from None
         return client, len(client.scheduler_info().get("workers", {}))
     count = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    # the worker processes start with SIGINT ignored (inherited through exec), so a Ctrl-C to the
+    # process group stops the campaign through its client alone, with no worker traceback
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None, silence_logs=logging.ERROR)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     return Client(cluster), count
 
 

@@ -17,7 +17,12 @@ from edt_tools.inputs.scenario import Scenario, ScenarioError, load_scenario
 
 
 class OneLineParser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line (the usage is in ``--help``), exit 2."""
+    """An argument parser whose errors are one line (the usage is in ``--help``), exit 2; an
+    option is never taken from a prefix of its name (``--run`` is not ``--run-dir``)."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> None:
         print(f"{self.prog}: error: {printable(message)} (see {self.prog} --help)", file=sys.stderr)

@@ -17,6 +17,7 @@ from edt_tools.cli.arguments import (
     check_json,
     scenario_of,
 )
+from edt_tools.cli.escaped_output import escape_stdout
 from edt_tools.cli.single_run import add_run_arguments, note_nominal
 from edt_tools.flight import result_format
 from edt_tools.inputs.limits import printable
@@ -128,6 +129,7 @@ def main(argv: list[str] | None = None) -> int:
         add_bound_parser(sub)
         add_campaign_parser(sub)
 
+    escape_stdout()
     parser = build_parser(extra)
     args = parser.parse_args(argv)
     try:
@@ -137,6 +139,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except result_format.OutputError as err:
         print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
+        return 1
+    except OSError as err:  # a write the checks could not foresee (a full disk): one line
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"edt {args.command}: error: {printable(where + (err.strerror or str(err)))}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print(f"edt {args.command}: interrupted", file=sys.stderr)

@@ -8,7 +8,7 @@ import time
 from edt_tools.cli.arguments import OneLineParser
 from edt_tools.flight.result_format import hours_minutes
 from edt_tools.inputs.limits import printable
-from edt_tools.inputs.output_paths import OutputPathError
+from edt_tools.inputs.output_paths import OutputPathError, check_lengths
 from edt_tools.report.plot_defaults import DEFAULT_MAX_POINTS
 
 # edt_tools.report.transfer_report (rclpy, rosbags, matplotlib) is imported when a report is made,
@@ -38,6 +38,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
     wall0 = time.perf_counter()
     try:
+        check_lengths("BAG_DIR", args.bag)
         s, files = write_report(args.bag, args.out, args.run_dir, args.title, args.namespace,
                                 max(16, args.max_points))
     except (ReportError, OutputPathError, ValueError) as err:  # bad input: nothing written

@@ -6,7 +6,7 @@ import sys
 from collections.abc import Callable
 
 from edt_tools.campaign.run import run_scenario
-from edt_tools.inputs.dispersions import check_runs, check_seed
+from edt_tools.inputs.dispersions import MAX_RUNS, check_seed
 from edt_tools.inputs.scenario import Scenario, ScenarioError, load_scenario_data, scenario_from_dict
 
 
@@ -21,7 +21,9 @@ def int_arg(check: Callable[[int, str], int]) -> Callable[[str], int]:
 
 
 def _run_index(value: int, where: str) -> int:
-    return check_runs(value + 1, where) - 1
+    if not 0 <= value < MAX_RUNS:
+        raise ValueError(f"{where}: must be in [0, {MAX_RUNS - 1}] (runs count from 0), got {value}")
+    return value
 
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:

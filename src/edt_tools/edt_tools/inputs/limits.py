@@ -44,6 +44,13 @@ def printable(text: str) -> str:
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
+def escaped(text: str) -> str:
+    """``text`` with each non-printable character but the newline escaped (no length cut)."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() or c == "\n" else repr(c)[1:-1] for c in text)
+
+
 def finite_number(value: Any, where: str) -> float:
     """``value`` as a finite float; ValueError naming ``where`` for anything else (a bool, a
     string, NaN, inf, an integer too large for a float)."""

@@ -240,6 +240,10 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     onboard = _onboard(data, veh)
     try:
         disp = parse_dispersions(data.get("dispersions"))
+        onboard_field = (onboard or Onboard(vehicle, environment)).environment.field
+        if disp is not None and disp.onboard_igrf_degrees and onboard_field != "igrf":
+            raise ValueError(f"dispersions.onboard_igrf_degree: the onboard field is {onboard_field}, "
+                             "not igrf (give onboard: {field: igrf} to draw its degree)")
         navigation = (navigation_config.navigation_from_dict(data["navigation"])
                       if "navigation" in data else None)
     except ValueError as err:
