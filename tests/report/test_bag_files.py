@@ -133,3 +133,13 @@ def test_a_killed_recorders_bag_folder_is_read_up_to_the_cut(tmp_path: Path) -> 
     steps = int(proc.stdout.split("steps", 1)[1].split()[0])
     assert 0 < steps < LONG_STEPS, proc.stdout
     assert (tmp_path / "rep" / "summary.md").is_file()
+
+
+def test_control_bytes_of_a_path_are_escaped_on_stdout(bag: Path, tmp_path: Path) -> None:
+    out = tmp_path / "rep\x1b[31m\x07"
+    proc = subprocess.run([str(ROOT / "edt"), "report", str(bag), "--out", str(out)], capture_output=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert not any(b < 0x20 and b != 0x0A for b in proc.stdout), proc.stdout
+    assert b"rep\\x1b[31m\\x07/summary.md" in proc.stdout
+    assert (out / "summary.md").is_file()

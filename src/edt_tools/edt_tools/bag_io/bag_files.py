@@ -83,4 +83,6 @@ def check_bag_files(bag: Path, known: set[str]) -> None:
         check_types(bag, info, known)
         names |= {PurePath(str(x)).name for x in info.get("relative_file_paths") or []}
     for name in sorted(names):
-        check_regular(bag / name, bag, MAX_BAG_BYTES)
+        path = bag / name
+        if path.exists() or path.is_symlink():  # a listed file that is missing is the reader's to report
+            check_regular(path, bag, MAX_BAG_BYTES)

@@ -117,6 +117,12 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
     return parser
 
 
+def command_parser(parser: argparse.ArgumentParser, command: str) -> argparse.ArgumentParser:
+    """The subcommand ``command``'s parser."""
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return sub.choices[command]
+
+
 def main(argv: list[str] | None = None) -> int:
     from edt_tools.cli.bound_command import add_bound_parser
     from edt_tools.cli.campaign_command import add_campaign_parser
@@ -131,7 +137,9 @@ def main(argv: list[str] | None = None) -> int:
 
     escape_stdout()
     parser = build_parser(extra)
-    args = parser.parse_args(argv)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:  # said by the command's own parser, so the line names the command
+        command_parser(parser, args.command).error(f"unrecognized arguments: {' '.join(unknown)}")
     try:
         return args.func(args)
     except (ScenarioError, GuidanceRequestError, OutputPathError, StoreError) as err:
