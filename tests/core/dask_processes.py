@@ -38,11 +38,12 @@ def _accepts(port: int) -> bool:
 
 
 class DaskProcesses:
-    """``with DaskProcesses(log_dir) as d:`` a scheduler at ``d.address`` and one worker; every
+    """``with DaskProcesses(log_dir) as d:`` a scheduler at ``d.address`` and its workers; every
     process group is killed on exit."""
 
-    def __init__(self, log_dir: Path, scheduler_has_project: bool = True) -> None:
+    def __init__(self, log_dir: Path, scheduler_has_project: bool = True, workers: int = 1) -> None:
         self.log_dir = log_dir
+        self.workers = workers
         self.scheduler_has_project = scheduler_has_project
         self.port = free_port()
         self.address = f"tcp://127.0.0.1:{self.port}"
@@ -64,9 +65,10 @@ class DaskProcesses:
             assert self.scheduler.poll() is None, (self.log_dir / "scheduler.log").read_text()
             assert time.monotonic() < deadline, "the scheduler did not listen within 60 s"
             time.sleep(0.1)
-        self.worker = self._start("distributed.cli.dask_worker",
-                                  [self.address, "--nthreads", "1", "--nworkers", "1", "--no-dashboard",
-                                   "--host", "127.0.0.1"], True, "worker.log")
+        if self.workers:
+            self._start("distributed.cli.dask_worker",
+                        [self.address, "--nthreads", "1", "--nworkers", str(self.workers), "--no-dashboard",
+                         "--host", "127.0.0.1"], True, "worker.log")
         return self
 
     def kill_scheduler(self) -> None:

@@ -112,6 +112,11 @@ BAD_ARGS = [  # (case id, arguments after --config FILE, the field the one-line 
     ("negative seed", ["--seed", "-1"], "--seed"),
     ("workers 0", ["--workers", "0"], "--workers"),
     ("unreachable scheduler", ["--scheduler", "tcp://127.0.0.1:9"], "--scheduler"),
+    ("workers above the cores", ["--workers", "200"], "--workers: at most"),
+    ("ucx scheduler", ["--scheduler", "ucx://127.0.0.1:9"], "--scheduler: must be tcp://HOST:PORT or tls://"),
+    ("tls scheduler, no credentials", ["--scheduler", "tls://127.0.0.1:9"], "--scheduler: tls:// needs"),
+    ("dashboard off loopback", ["--dashboard", "0.0.0.0:8787"], "--dashboard: must be on loopback"),
+    ("empty out", ["--out", ""], "--out: empty path"),
 ]
 
 

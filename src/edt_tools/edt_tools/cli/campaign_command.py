@@ -16,11 +16,18 @@ import time
 from pathlib import Path
 
 from edt_tools.campaign import store as campaign_store
-from edt_tools.campaign.cluster import close_client, open_client
+from edt_tools.campaign.cluster import (
+    SCHEMES,
+    close_client,
+    dashboard_address,
+    open_client,
+    scheduler_security,
+)
 from edt_tools.campaign.flying import Campaign, FlownRuns, fly_runs
 from edt_tools.campaign.lock import CampaignLock
 from edt_tools.campaign.parts import read_parts, set_aside_line, verify_parts
 from edt_tools.campaign.paths import campaign_out, check_json_outside
+from edt_tools.campaign.worker_limits import MAX_WORKERS, check_worker_count
 from edt_tools.cli.single_run import int_arg
 from edt_tools.flight import result_format
 from edt_tools.inputs.atomic_file import write_text_atomic
@@ -28,8 +35,6 @@ from edt_tools.inputs.dispersions import check_runs, check_seed
 from edt_tools.inputs.limits import printable
 from edt_tools.inputs.scenario import ScenarioError, load_scenario_data, scenario_from_dict
 from edt_tools.report import campaign_report
-
-MAX_WORKERS = 256
 
 
 class IncompleteCampaignError(RuntimeError):
@@ -71,6 +76,20 @@ def _workers(value: int, where: str) -> int:
     return value
 
 
+def _scheduler(text: str) -> str:
+    if not text.startswith(SCHEMES):
+        scheme = text.split("://", 1)[0] + "://" if "://" in text else "no scheme"
+        raise argparse.ArgumentTypeError(f"must be tcp://HOST:PORT or tls://HOST:PORT, got {scheme}")
+    return text
+
+
+def _dashboard(text: str) -> str:
+    try:
+        return dashboard_address(text)
+    except ValueError as err:
+        raise argparse.ArgumentTypeError(str(err)) from None
+
+
 def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
     from edt_tools.cli.arguments import _positive_float, add_scenario_arguments
 
@@ -83,7 +102,12 @@ def add_campaign_parser(sub: argparse._SubParsersAction) -> None:
     engine = p.add_mutually_exclusive_group()
     engine.add_argument("--workers", type=int_arg(_workers), metavar="W",
                         help="local worker processes (default: the number of cores)")
-    engine.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler, e.g. tcp://host:8786")
+    engine.add_argument("--scheduler", type=_scheduler, metavar="ADDRESS",
+                        help="an existing Dask scheduler, tcp://HOST:PORT or tls://HOST:PORT")
+    p.add_argument("--scheduler-security", metavar="FILE",
+                   help="a Dask configuration file with distributed.comm.tls (for a tls:// scheduler)")
+    p.add_argument("--dashboard", type=_dashboard, metavar="[127.0.0.1:]PORT",
+                   help="serve the LocalCluster's Dask dashboard there (default: no HTTP server)")
     p.add_argument("--out", metavar="DIR", help="results folder (default: out/campaign_<scenario>); "
                    "a rerun into it flies only the unfinished runs")
     p.add_argument("--control-period", type=_positive_float, metavar="S",
@@ -112,7 +136,7 @@ def _fly_pending(args, campaign: Campaign, runs: int) -> tuple[int, FlownRuns]:
     pending = sorted(set(range(runs)) - on_disk.finished)
     if not pending:
         return 0, FlownRuns()
-    client, workers = open_client(args.scheduler, args.workers)
+    client, workers = open_client(args.scheduler, args.workers, args.scheduler_security, args.dashboard)
     progress = CampaignProgress(runs, runs - len(pending))
     try:
         campaign_store.open_store(out, campaign.ident)
@@ -167,6 +191,14 @@ def _campaign(args: argparse.Namespace) -> int:
     check_json(args)
     runs = args.runs if args.runs is not None else disp.runs
     seed = args.seed if args.seed is not None else disp.seed
+    if args.scheduler is not None:
+        scheduler_security(args.scheduler, args.scheduler_security)  # refused before anything is made
+        if args.dashboard is not None:
+            raise ScenarioError("--dashboard: only for the embedded LocalCluster (not with --scheduler)")
+    else:
+        if args.scheduler_security is not None:
+            raise ScenarioError("--scheduler-security: only with a tls:// --scheduler")
+        args.workers = check_worker_count(args.workers)
     out = campaign_out(args.out, scenario.name)
     check_json_outside(args.json, out)
     ident = campaign_store.identity(data, seed, args.control_period)
