@@ -11,7 +11,9 @@ has no worker within :data:`WORKER_TIMEOUT_S`, is one line and exit 2.
 """
 
 import asyncio
+import contextlib
 import logging
+import os
 import signal
 
 from edt_tools.campaign.worker_limits import check_worker_count
@@ -152,9 +154,20 @@ def open_client(scheduler: str | None, workers: int | None, security_file: str |
     return _local(workers, dashboard)
 
 
-def close_client(client) -> None:
-    """Close the client and, if it made one, its LocalCluster."""
+def _kill_local_workers(cluster) -> None:
+    """SIGKILL the LocalCluster's worker processes (their runs are unfinished: nothing is lost)."""
+    for nanny in list(getattr(cluster, "workers", {}).values()):
+        pid = getattr(getattr(getattr(nanny, "process", None), "process", None), "pid", None)
+        if pid:
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
+
+
+def close_client(client, interrupted: bool = False) -> None:
+    """Close the client and, if it made one, its LocalCluster (at once when ``interrupted``)."""
     cluster = getattr(client, "cluster", None)
-    client.close()
+    if interrupted and cluster is not None:
+        _kill_local_workers(cluster)
+    client.close(timeout=CONNECT_TIMEOUT_S if interrupted else None)
     if cluster is not None:
-        cluster.close()
+        cluster.close(timeout=CONNECT_TIMEOUT_S if interrupted else None)

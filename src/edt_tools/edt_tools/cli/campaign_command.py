@@ -138,15 +138,15 @@ def _fly_pending(args, campaign: Campaign, runs: int) -> tuple[int, FlownRuns]:
         return 0, FlownRuns()
     client, workers = open_client(args.scheduler, args.workers, args.scheduler_security, args.dashboard)
     progress = CampaignProgress(runs, runs - len(pending))
+    interrupted = False
     try:
         campaign_store.open_store(out, campaign.ident)
         flown = fly_runs(client, workers, campaign, pending, progress.advance)
     except KeyboardInterrupt:
-        stored = len(verify_parts(out, campaign.ident).finished & set(range(runs)))
-        raise InterruptedCampaignError(f"interrupted: {stored} of {runs} runs stored in {out} "
-                                  "(the same command flies the rest)") from None
+        interrupted = True
+        raise
     finally:
-        close_client(client)
+        close_client(client, interrupted)
     return workers, flown
 
 
@@ -206,7 +206,12 @@ def _campaign(args: argparse.Namespace) -> int:
     campaign = Campaign(data, stem, seed, args.control_period, ident, out)
     wall0 = time.perf_counter()
     with CampaignLock(out):
-        workers, flown = _fly_pending(args, campaign, runs)
+        try:
+            workers, flown = _fly_pending(args, campaign, runs)
+        except KeyboardInterrupt:
+            stored = len(verify_parts(out, ident).finished & set(range(runs)))
+            raise InterruptedCampaignError(f"interrupted: {stored} of {runs} runs stored in {out} "
+                                           "(the same command flies the rest)") from None
         wall_s = time.perf_counter() - wall0
         if flown.unfinished:
             raise IncompleteCampaignError(_unfinished_line(flown, runs))
