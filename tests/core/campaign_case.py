@@ -59,3 +59,17 @@ def rows(out: Path) -> list[dict]:
     equal rows compare equal)."""
     table = pq.read_table(out / "runs.parquet").to_pylist()
     return [{k: _comparable(v) for k, v in row.items() if k not in TIMING_COLUMNS} for row in table]
+
+
+def group_alive(pgid: int) -> bool:
+    """True while a process of the group ``pgid`` lives."""
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def part_count(out: Path) -> int:
+    """The finished runs' parts of a campaign folder."""
+    return len(list((out / "parts").glob("run_*.parquet"))) if (out / "parts").is_dir() else 0

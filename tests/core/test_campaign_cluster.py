@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
-from campaign_case import case, edt_command, rows, run_edt, write_case
+from campaign_case import case, edt_command, group_alive, part_count, rows, run_edt, write_case
 
 RUNS = 10
 SEED = 5
@@ -59,16 +59,6 @@ def test_one_worker_gives_the_same_rows_as_two(two_workers, tmp_path: Path) -> N
     assert rows(tmp_path / "one") == rows(out)
 
 
-def _group_alive(pgid: int) -> bool:
-    try:
-        os.killpg(pgid, 0)
-    except ProcessLookupError:
-        return False
-    return True
-
-
-def _parts(out: Path) -> int:
-    return len(list((out / "parts").glob("run_*.parquet"))) if (out / "parts").is_dir() else 0
 
 
 def _wait_for(predicate, what: str, deadline_s: float = DEADLINE_S) -> None:
@@ -87,12 +77,12 @@ def test_resume_after_sigkill_loses_and_repeats_no_run(two_workers, tmp_path: Pa
     proc = subprocess.Popen(edt_command(*argv), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     try:
-        _wait_for(lambda: _parts(resumed) >= 3 or proc.poll() is not None, "no 3 finished runs")
+        _wait_for(lambda: part_count(resumed) >= 3 or proc.poll() is not None, "no 3 finished runs")
         assert proc.poll() is None, "the campaign ended before it was killed"
     finally:
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait(timeout=30)
-    _wait_for(lambda: not _group_alive(proc.pid), "a worker outlived the SIGKILL", 30.0)
+    _wait_for(lambda: not group_alive(proc.pid), "a worker outlived the SIGKILL", 30.0)
     killed = {int(p.stem[4:]) for p in (resumed / "parts").glob("run_*.parquet")}
     assert 3 <= len(killed) < runs
     for part in (resumed / "parts").glob("run_*.parquet"):

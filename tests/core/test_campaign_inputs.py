@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
-from campaign_case import case, edt_command, run_edt, write_case
+from campaign_case import case, edt_command, group_alive, part_count, run_edt, write_case
 
 STOP_DEADLINE_S = 5.0
 EDT = Path(__file__).resolve().parents[2] / "edt"
@@ -82,16 +82,6 @@ def test_a_scenario_name_never_becomes_a_path(tmp_path: Path) -> None:
     assert (work / "out" / "campaign_x_.._.._elsewhere" / "summary.md").is_file()
 
 
-def _parts(out: Path) -> int:
-    return len(list((out / "parts").glob("run_*.parquet"))) if (out / "parts").is_dir() else 0
-
-
-def _group_alive(pgid: int) -> bool:
-    try:
-        os.killpg(pgid, 0)
-    except ProcessLookupError:
-        return False
-    return True
 
 
 def test_sigint_to_the_group_ends_the_largest_campaign_within_5_s(tmp_path: Path) -> None:
@@ -102,7 +92,7 @@ def test_sigint_to_the_group_ends_the_largest_campaign_within_5_s(tmp_path: Path
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
         deadline = time.monotonic() + 240.0
-        while _parts(out) < 2:
+        while part_count(out) < 2:
             assert proc.poll() is None and time.monotonic() < deadline, "no 2 finished runs"
             time.sleep(0.05)
         os.killpg(proc.pid, signal.SIGINT)
@@ -118,6 +108,6 @@ def test_sigint_to_the_group_ends_the_largest_campaign_within_5_s(tmp_path: Path
     assert "interrupted:" in line and "of 100000 runs stored" in line, line
     assert wall < STOP_DEADLINE_S, f"{wall:.1f} s to stop"
     deadline = time.monotonic() + 30.0
-    while _group_alive(proc.pid):
+    while group_alive(proc.pid):
         assert time.monotonic() < deadline, "a worker outlived the campaign"
         time.sleep(0.05)
