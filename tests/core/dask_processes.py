@@ -41,12 +41,14 @@ class DaskProcesses:
     """``with DaskProcesses(log_dir) as d:`` a scheduler at ``d.address`` and its workers; every
     process group is killed on exit."""
 
-    def __init__(self, log_dir: Path, scheduler_has_project: bool = True, workers: int = 1) -> None:
+    def __init__(self, log_dir: Path, scheduler_has_project: bool = True, workers: int = 1,
+                 tls: list[str] | None = None) -> None:
         self.log_dir = log_dir
         self.workers = workers
+        self.tls = tls or []
         self.scheduler_has_project = scheduler_has_project
         self.port = free_port()
-        self.address = f"tcp://127.0.0.1:{self.port}"
+        self.address = f"{'tls' if tls else 'tcp'}://127.0.0.1:{self.port}"
         self.procs: list[subprocess.Popen] = []
 
     def _start(self, module: str, args: list[str], with_project: bool, log: str) -> subprocess.Popen:
@@ -58,7 +60,8 @@ class DaskProcesses:
 
     def __enter__(self) -> "DaskProcesses":
         self.scheduler = self._start("distributed.cli.dask_scheduler",
-                                     ["--host", "127.0.0.1", "--port", str(self.port), "--no-dashboard"],
+                                     ["--host", "127.0.0.1", "--port", str(self.port), "--no-dashboard",
+                                      *(["--protocol", "tls", *self.tls] if self.tls else [])],
                                      self.scheduler_has_project, "scheduler.log")
         deadline = time.monotonic() + 60.0
         while not _accepts(self.port):
@@ -68,7 +71,7 @@ class DaskProcesses:
         if self.workers:
             self._start("distributed.cli.dask_worker",
                         [self.address, "--nthreads", "1", "--nworkers", str(self.workers), "--no-dashboard",
-                         "--host", "127.0.0.1"], True, "worker.log")
+                         "--host", "127.0.0.1", *self.tls], True, "worker.log")
         return self
 
     def kill_scheduler(self) -> None:

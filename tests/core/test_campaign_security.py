@@ -5,6 +5,7 @@ never speaks, a scheduler without workers) is one line and exit 2 within its sta
 
 import http.client
 import http.server
+import json
 import os
 import signal
 import socket
@@ -16,6 +17,7 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+import yaml
 from campaign_case import edt_command, run_edt, write_case
 from dask_processes import DaskProcesses
 
@@ -175,3 +177,42 @@ def test_a_scheduler_without_workers_is_one_line_after_the_stated_wait(tmp_path:
     expected = f"edt campaign: error: --scheduler: {dask.address} has no worker after 20 s"
     assert lines == [expected], proc.stderr
     assert WORKER_TIMEOUT_S <= wall < WORKER_TIMEOUT_S + MARGIN_S, f"{wall:.1f} s"
+
+
+def _credentials(folder: Path) -> list[str]:
+    """PEM files of a fresh certificate (Dask's temporary kind) and the processes' TLS options."""
+    from distributed.security import Security
+
+    made = Security.temporary()
+    folder.mkdir()
+    for name, text in (("ca.pem", made.tls_ca_file), ("cert.pem", made.tls_client_cert),
+                       ("key.pem", made.tls_client_key)):
+        (folder / name).write_text(text)
+    return ["--tls-ca-file", str(folder / "ca.pem"), "--tls-cert", str(folder / "cert.pem"),
+            "--tls-key", str(folder / "key.pem")]
+
+
+def _security_file(path: Path, credentials: Path) -> Path:
+    path.write_text(yaml.safe_dump({"distributed": {"comm": {"require-encryption": True, "tls": {
+        "ca-file": str(credentials / "ca.pem"),
+        "client": {"cert": str(credentials / "cert.pem"), "key": str(credentials / "key.pem")}}}}}))
+    return path
+
+
+def test_a_tls_scheduler_takes_its_security_file_and_refuses_other_credentials(tmp_path: Path) -> None:
+    config = write_case(tmp_path)
+    tls = _credentials(tmp_path / "ours")
+    _credentials(tmp_path / "theirs")
+    ours = _security_file(tmp_path / "ours.yaml", tmp_path / "ours")
+    theirs = _security_file(tmp_path / "theirs.yaml", tmp_path / "theirs")
+    with DaskProcesses(tmp_path, tls=tls) as dask:
+        assert dask.address.startswith("tls://")
+        refused = run_edt("campaign", "--config", str(config), "--runs", "2", "--scheduler", dask.address,
+                          "--scheduler-security", str(theirs), "--out", str(tmp_path / "refused"))
+        flown = run_edt("campaign", "--config", str(config), "--runs", "2", "--scheduler", dask.address,
+                        "--scheduler-security", str(ours), "--out", str(tmp_path / "flown"), "--json", "-")
+    assert refused.returncode == 2, refused.stderr
+    lines = refused.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("edt campaign: error: --scheduler:"), refused.stderr
+    assert flown.returncode == 0, flown.stderr
+    assert json.loads(flown.stdout)["runs"] == 2

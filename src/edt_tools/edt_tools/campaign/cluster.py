@@ -59,7 +59,7 @@ def scheduler_security(address: str, security_file: str | None):
 
     try:
         loaded = bounded_yaml.load_file(security_file, "--scheduler-security")
-        with dask.config.set(loaded if isinstance(loaded, dict) else {}):
+        with dask.config.set(_dotted(loaded) if isinstance(loaded, dict) else {}):
             security = Security()
         security.get_connection_args("client")
     except bounded_yaml.YamlInputError as err:
@@ -69,6 +69,18 @@ def scheduler_security(address: str, security_file: str | None):
     if not security.tls_client_cert and not security.tls_ca_file:
         raise ScenarioError(f"--scheduler-security: {security_file}: no distributed.comm.tls certificates")
     return security
+
+
+def _dotted(tree: dict, prefix: str = "") -> dict:
+    """A nested Dask configuration as dotted keys (so that setting it keeps every other default)."""
+    out = {}
+    for key, value in tree.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(_dotted(value, name + "."))
+        else:
+            out[name] = value
+    return out
 
 
 async def _identity(address: str, security) -> dict:
