@@ -30,7 +30,6 @@ from edt_core.guidance.segments import Target, element_errors
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
 
-from edt_tools.bag_io.bag_files import BagFileError, check_bag_files
 from edt_tools.bag_io.reader import BagContents, BagError, read_bag
 from edt_tools.bag_io.recovery import bag_is_complete, scan_mcap
 from edt_tools.bag_io.typestore import edt_typestore
@@ -38,6 +37,7 @@ from edt_tools.flight import truth_errors
 from edt_tools.flight.result_format import hours_minutes
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.output_paths import check_directory
+from edt_tools.report.bag_files import BagFileError, check_bag_files
 from edt_tools.report.plot_defaults import DEFAULT_MAX_POINTS
 
 ELEMENT_ROWS = (
