@@ -31,8 +31,8 @@ import numpy as np
 import pyarrow.parquet as pq
 import yaml
 from dask.distributed import Client, LocalCluster, wait
-from edt_tools.campaign.run import run_row
 from edt_tools.campaign.parts import part_path
+from edt_tools.campaign.run import run_row
 from edt_tools.inputs.dispersions import dispersed_data
 from edt_tools.inputs.scenario import load_scenario_data, scenario_from_dict
 
