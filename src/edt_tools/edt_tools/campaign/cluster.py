@@ -134,6 +134,12 @@ def _existing(address: str, security_file: str | None):
     return client, len(client.scheduler_info().get("workers", {}))
 
 
+def _http_address(dashboard: str | None) -> dict:
+    """Without a dashboard the scheduler's HTTP server (stopped once the cluster runs) takes a free
+    loopback port, never Dask's default 8787, which another campaign may hold."""
+    return {} if dashboard is not None else {"dashboard_address": "127.0.0.1:0"}
+
+
 def _local(workers: int | None, dashboard: str | None):
     from dask.distributed import Client, LocalCluster
     from distributed.security import Security
@@ -145,7 +151,7 @@ def _local(workers: int | None, dashboard: str | None):
     try:
         cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, host="127.0.0.1",
                                security=Security.temporary(), dashboard_address=dashboard,
-                               silence_logs=logging.ERROR)
+                               scheduler_kwargs=_http_address(dashboard), silence_logs=logging.ERROR)
     finally:
         signal.signal(signal.SIGINT, previous)
     client = Client(cluster)
