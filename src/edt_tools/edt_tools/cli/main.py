@@ -17,6 +17,7 @@ from edt_tools.cli.arguments import (
     check_json,
     scenario_of,
 )
+from edt_tools.cli.escaped_output import escape_stdout
 from edt_tools.cli.exit_status import missed_exit
 from edt_tools.cli.single_run import add_run_arguments, note_nominal
 from edt_tools.flight import result_format
@@ -120,6 +121,12 @@ def build_parser(extra: Callable[[argparse._SubParsersAction], None] | None = No
     return parser
 
 
+def command_parser(parser: argparse.ArgumentParser, command: str) -> argparse.ArgumentParser:
+    """The subcommand ``command``'s parser."""
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return sub.choices[command]
+
+
 def main(argv: list[str] | None = None) -> int:
     from edt_tools.cli.bound_command import add_bound_parser
     from edt_tools.cli.campaign_command import add_campaign_parser
@@ -132,8 +139,11 @@ def main(argv: list[str] | None = None) -> int:
         add_bound_parser(sub)
         add_campaign_parser(sub)
 
+    escape_stdout()
     parser = build_parser(extra)
-    args = parser.parse_args(argv)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:  # said by the command's own parser, so the line names the command
+        command_parser(parser, args.command).error(f"unrecognized arguments: {' '.join(unknown)}")
     try:
         return args.func(args)
     except (ScenarioError, GuidanceRequestError, OutputPathError, StoreError) as err:
@@ -141,6 +151,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except result_format.OutputError as err:
         print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
+        return 1
+    except OSError as err:  # a write the checks could not foresee (a full disk): one line
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"edt {args.command}: error: {printable(where + (err.strerror or str(err)))}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print(f"edt {args.command}: interrupted", file=sys.stderr)
