@@ -22,6 +22,7 @@ from transfer_runs import PERIOD_S, ROOT, closed_bag, scenario_file, start_trans
 
 SCENARIO = short_scenario_dict(40.0, 1, name="concurrent_raise")
 """726 steps at 60 s."""
+LONG_SCENARIO = short_scenario_dict(400.0, 1, name="concurrent_long_raise")
 
 
 def assert_like_the_in_process_flight(data: dict, case: str) -> None:
@@ -71,10 +72,12 @@ def refusal(tmp: Path, domain: int, extra: list[str], env_domain: bool = False,
 
 def test_a_domain_another_transfer_flies_in_is_refused(tmp_path: Path) -> None:
     domain = ros_domains.unique_domain()
-    first = start_transfer(tmp_path / "first", scenario_file(tmp_path, SCENARIO),
+    # ten times the steps of SCENARIO: still flying while the second one starts on a loaded machine
+    first = start_transfer(tmp_path / "first", scenario_file(tmp_path, LONG_SCENARIO),
                            extra=["--domain-id", str(domain)])
     try:
         wait_for(lambda: bool(first.look()) or first.proc.poll() is not None, 120.0, "the first graph")
+        assert first.proc.poll() is None, "the first transfer ended before the second started"
         code, lines, _ = refusal(tmp_path / "second", domain, [])
         assert code == 2 and len(lines) == 1, (code, lines)
         assert f"domain {domain} is in use: another edt transfer (pid {first.proc.pid})" in lines[0], lines

@@ -153,9 +153,9 @@ def test_every_bag_sample_is_within_both_limits(flown) -> None:
     # another) and V_emf: P = I V_supply, V_supply = I R - V_emf
     supply_v = np.array([m.supply_voltage_v for m in commands])
     assert_allclose(power, current * supply_v, rtol=1e-12, atol=1e-9, err_msg=case)
-    if believed_ohm == vehicle["tether_resistance_ohm"]:
-        assert_allclose(power, current * (current * believed_ohm - emf), rtol=1e-12,
-                        atol=1e-9, err_msg=case)
+    if believed_ohm == vehicle["tether_resistance_ohm"]:  # the fit of the truth's R, to its rounding
+        assert_allclose(power, current * (current * believed_ohm - emf), rtol=1e-6,
+                        atol=1e-6, err_msg=case)
     bounds = {m.limit_bound for m in commands}
     assert "power" in bounds and bounds <= {"none", "current", "power"}, (case, bounds)
     if believed_ohm == vehicle["tether_resistance_ohm"]:  # the controller's power is the truth's

@@ -64,7 +64,10 @@ def test_every_bag_sample_is_within_both_limits(flown) -> None:
     power = np.array([m.power_w for m in msgs])
     assert np.max(np.abs(current)) <= 5.0
     assert np.max(power) <= 2000.0
-    assert_allclose(power, current * (current * 280.0 - emf), rtol=1e-12, atol=1e-9)
+    # the controller's R is its fit to the supply's telemetry: the truth's 280 ohm to its rounding
+    supply_v = np.array([m.supply_voltage_v for m in msgs])
+    assert_allclose(power, current * supply_v, rtol=1e-12, atol=1e-9)
+    assert_allclose(power, current * (current * 280.0 - emf), rtol=1e-6, atol=1e-6)
     assert all(m.power_limit_w == 2000.0 for m in msgs)
     bounds = {m.limit_bound for m in msgs}
     assert bounds <= {"none", "current", "power"}, bounds

@@ -8,6 +8,7 @@ import numpy as np
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError
 from edt_core.guidance.time_bound import VARIANTS, BoundGrid, TimeBound, time_bound
+from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.plant import TetherPlant
 
 from edt_tools.cli.arguments import _segments, add_scenario_arguments, check_json
@@ -44,9 +45,12 @@ def check_grid(n_u: int, n_theta: int) -> None:
 
 
 def check_change(scenario: Scenario) -> None:
-    """Refuse, as ``edt plan`` does, a scenario whose target is its initial orbit."""
-    delta = (np.asarray(scenario.target.elements[:5], dtype=float)
-             - np.asarray(scenario.initial[:5], dtype=float))
+    """Refuse, as ``edt plan`` does, a scenario whose target is its initial orbit (the elements a
+    ``change:`` was added to: the mean ones where ``change_from`` says so)."""
+    base = np.asarray(scenario.initial[:5], dtype=float)
+    if scenario.change_from is not None:
+        base = elements_from_degrees(*scenario.change_base_deg(scenario.initial_deg[5]), 0.0)[:5]
+    delta = np.asarray(scenario.target.elements[:5], dtype=float) - base
     delta[2:] = (delta[2:] + math.pi) % (2.0 * math.pi) - math.pi
     if not np.any(delta != 0.0):
         raise GuidanceRequestError("change", "empty request: every element change is zero")
