@@ -153,7 +153,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"edt {args.command}: error: {printable(str(err))}", file=sys.stderr)
         return 1
     except OSError as err:  # a write the checks could not foresee (a full disk): one line
-        where = f"{err.filename}: " if err.filename else ""
+        outputs = [f"{flag} {value}" for flag, value in (("--out", getattr(args, "out", None)),
+                                                       ("--json", getattr(args, "json", None)),
+                                                       ("--bag", getattr(args, "bag", None)))
+                   if value and value != "-"]
+        where = (f"{err.filename}: " if err.filename else
+                 f"writing {', '.join(outputs)}: " if outputs else "")
         print(f"edt {args.command}: error: {printable(where + (err.strerror or str(err)))}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
