@@ -10,6 +10,7 @@ import os
 import signal
 import socket
 import subprocess
+import sys
 import threading
 import time
 import urllib.error
@@ -83,15 +84,28 @@ def _answers_http(port: int) -> bool:
     return True
 
 
-def _dask_client_connects(address: str) -> bool:
-    from dask.distributed import Client
+CONNECT_PROBE = """
+import os, sys
+from dask.distributed import Client
+try:
+    Client(sys.argv[1], timeout=3)
+except Exception:
+    os._exit(1)
+print("connected", flush=True)
+os._exit(0)
+"""
+"""A client without credentials, in its own process: a refused Client left half-made in this one
+can deadlock the next one's start in its finaliser (distributed's LoopRunner)."""
 
+
+def _dask_client_connects(address: str) -> bool:
     try:
-        client = Client(address, timeout=3)
-    except Exception:  # noqa: BLE001 - any refusal
-        return False
-    client.close()
-    return True
+        proc = subprocess.run([sys.executable, "-c", CONNECT_PROBE, address], capture_output=True,
+                              text=True, timeout=60)
+        out = proc.stdout
+    except subprocess.TimeoutExpired as err:
+        out = err.stdout.decode() if isinstance(err.stdout, bytes) else (err.stdout or "")
+    return "connected" in out
 
 
 def test_no_one_else_connects_and_nothing_answers_http(tmp_path: Path) -> None:
