@@ -47,10 +47,19 @@ class SupplyEstimate:
         """The forgetting sum of regressor outer products over the data's variance [per unit^2]."""
         self.weighted = np.zeros(3)
         """The forgetting sum of regressor times observation [per unit]."""
-        self.theta = self.prior.copy()
+        self._theta: np.ndarray | None = self.prior.copy()
+        """The fit (R, k, b), solved when read after an update (None: not solved yet)."""
         self.observations = 0
         self._last: tuple | None = None
         """(step, t_s, state) of the last step taken: the start of the period reported next."""
+
+    @property
+    def theta(self) -> np.ndarray:
+        """The regularised least-squares fit (R [ohm], k [-], b [V])."""
+        if self._theta is None:
+            self._theta = np.linalg.solve(self.information + self.prior_information,
+                                          self.weighted + self.prior_information @ self.prior)
+        return self._theta
 
     @property
     def ready(self) -> bool:
@@ -103,6 +112,5 @@ class SupplyEstimate:
         """One period's V_s = regressor . (R, k, b), weighted as one volt of noise."""
         self.information = FORGETTING * self.information + np.outer(regressor, regressor)
         self.weighted = FORGETTING * self.weighted + regressor * y_v
-        self.theta = np.linalg.solve(self.information + self.prior_information,
-                                     self.weighted + self.prior_information @ self.prior)
+        self._theta = None
         self.observations += 1

@@ -48,8 +48,8 @@ def check_change(scenario: Scenario) -> None:
     """Refuse, as ``edt plan`` does, a scenario whose target is its initial orbit (the elements a
     ``change:`` was added to: the mean ones where ``change_from`` says so)."""
     base = np.asarray(scenario.initial[:5], dtype=float)
-    if scenario.change_from is not None:
-        base = elements_from_degrees(*scenario.change_base_deg(scenario.initial_deg[5]), 0.0)[:5]
+    if scenario.change_base is not None:
+        base = elements_from_degrees(*scenario.change_base, 0.0)[:5]
     delta = np.asarray(scenario.target.elements[:5], dtype=float) - base
     delta[2:] = (delta[2:] + math.pi) % (2.0 * math.pi) - math.pi
     if not np.any(delta != 0.0):

@@ -21,6 +21,21 @@ CUT_TOLERANCE_A: float = 1e-6
 truth's to rounding is not a cut) [A]."""
 
 
+def at_limit(power_w, limit_w: float):
+    """Flown at the supply limit: P >= (1 - ``AT_LIMIT_TOLERANCE``) P_max (a float or an array)."""
+    return power_w >= (1.0 - AT_LIMIT_TOLERANCE) * limit_w
+
+
+def above_limit(power_w, limit_w: float):
+    """Above the supply limit, P > P_max (the truth's supply forbids it; a float or an array)."""
+    return power_w > limit_w
+
+
+def power_over_limit(max_power_w: float, limit_w: float) -> float | None:
+    """The largest supply power over P_max (None without a finite, positive limit) [-]."""
+    return max_power_w / limit_w if 0.0 < limit_w < math.inf else None
+
+
 @dataclass
 class PowerStats:
     """The truth's EMF and supply power over the recorded steps (P > 0 delivered, < 0 harvested).
@@ -47,9 +62,9 @@ class PowerStats:
     def add(self, power_w: float, emf_v: float, bound: int, shortfall_a: float = math.inf) -> None:
         """One step: the truth's P and V_emf, its bound and how much less than asked it delivered."""
         self.samples += 1
-        if power_w >= (1.0 - AT_LIMIT_TOLERANCE) * self.limit_w:
+        if at_limit(power_w, self.limit_w):
             self.at_limit_steps += 1
-        if power_w > self.limit_w:
+        if above_limit(power_w, self.limit_w):
             self.above_limit_steps += 1
         self.max_power_w = max(self.max_power_w, power_w)
         self.min_power_w = min(self.min_power_w, power_w)
@@ -70,8 +85,7 @@ class PowerStats:
                 "current_bound_steps": self.current_bound_steps,
                 "at_limit_steps": self.at_limit_steps, "at_limit_share": self.at_limit_steps / n,
                 "above_limit_steps": self.above_limit_steps,
-                "max_power_over_limit": (self.max_power_w / self.limit_w
-                                         if 0.0 < self.limit_w < math.inf else None)}
+                "max_power_over_limit": power_over_limit(self.max_power_w, self.limit_w)}
 
 
 def supply_figures(powers_w: np.ndarray, limit_w: float) -> dict:
@@ -79,12 +93,13 @@ def supply_figures(powers_w: np.ndarray, limit_w: float) -> dict:
     ``supply_power_w`` in its bag), the keys of :meth:`PowerStats.json` that need no EMF."""
     powers_w = np.asarray(powers_w, dtype=float)
     n = max(powers_w.size, 1)
-    at_limit = int(np.sum(powers_w >= (1.0 - AT_LIMIT_TOLERANCE) * limit_w))
+    at_limit_steps = int(np.sum(at_limit(powers_w, limit_w)))
     max_power = float(powers_w.max()) if powers_w.size else -math.inf
     return {"samples": int(powers_w.size), "max_power_W": max_power,
-            "mean_power_W": float(powers_w.sum()) / n, "at_limit_steps": at_limit,
-            "at_limit_share": at_limit / n, "above_limit_steps": int(np.sum(powers_w > limit_w)),
-            "max_power_over_limit": max_power / limit_w if 0.0 < limit_w < math.inf else None}
+            "mean_power_W": float(powers_w.sum()) / n, "at_limit_steps": at_limit_steps,
+            "at_limit_share": at_limit_steps / n,
+            "above_limit_steps": int(np.sum(above_limit(powers_w, limit_w))),
+            "max_power_over_limit": power_over_limit(max_power, limit_w)}
 
 
 @dataclass

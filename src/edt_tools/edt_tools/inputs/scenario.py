@@ -105,6 +105,9 @@ class Scenario:
     change_from: str | None = None
     """What ``change:`` was added to (:data:`MEAN` or :data:`OSCULATING` initial elements); None:
     the scenario gives a ``target:``."""
+    change_base: tuple | None = None
+    """The elements ``change:`` was added to, (a_km, e, i_deg, raan_deg, argp_deg) (:meth:`change_base_deg`
+    at the initial true anomaly); None: the scenario gives a ``target:``."""
 
     def change_base_deg(self, nu_deg: float) -> tuple:
         """What a ``change:`` is added to for the initial elements as written started at
@@ -301,7 +304,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     key = "change" if "change" in data else "target"
     block = _mapping(data, key, set(ELEMENT_KEYS) | ({"epoch_utc"} if key == "target" else set()),
                      required=True)
-    change_from = None
+    change_from = base = None
     if key == "change":
         values = _elements(block, key, ELEMENT_KEYS, dict.fromkeys(ELEMENT_KEYS, 0.0))
         base = (a0, e0, i0, raan0, argp0)
@@ -329,7 +332,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
                     onboard_override=onboard, dispersions=disp, navigation=navigation, options=options,
-                    change_from=change_from)
+                    change_from=change_from, change_base=base)
 
 
 MEAN, OSCULATING = "mean", "osculating"
