@@ -10,8 +10,10 @@ apsidal rotation, ``PosedChange.row_map``) are folded into a 5-vector on the row
 peaks at I_max on the grid (K s in A).
 
 Main segments last whole revolutions of 1/(segments left) of the remaining bound; the last main
-one lasts the remaining bound itself; then the precise mode's trims (``plan_aware``: Eq. 11 laws
-shot on the onboard model, whole revolutions) land. Replanning each segment from the state corrects
+one lasts the remaining bound itself; then the landing: first, while the remaining change's least
+TOF is a fair share of a revolution, trims on the costate law clipped into the band
+(:func:`plan_costate_trim`), then the precise mode's trims (``plan_aware``: Eq. 11 laws shot on the
+onboard model, whole revolutions). Replanning each segment from the state corrects
 what the averaged LP leaves out (the elements' motion, the short-period terms, the grid).
 """
 
@@ -20,11 +22,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import measured_offsets, revolution_time_s, whole_revolutions
+from edt_core.guidance.aware_drift import (
+    draconic_period_s,
+    measured_offsets,
+    revolution_time_s,
+    whole_revolutions,
+)
 from edt_core.guidance.aware_law import use_nodal
 from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
+from edt_core.guidance.costate_shooting import shoot_costates
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.planner import GuidanceRequestError
 from edt_core.guidance.precise import quantize_s
 from edt_core.guidance.time_bound import (
     DAY_S,
@@ -32,6 +41,7 @@ from edt_core.guidance.time_bound import (
     VariantBound,
     least_tof,
     pose_change,
+    rate_grid,
     targeted_indices,
 )
 from edt_core.physics.mean_elements import mean_elements
@@ -177,6 +187,105 @@ def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
     return CostatePlan(index, costates, gain, nodal, tof, duration, revs, mean)
 
 
+# A landing trim on the costate law. An Eq. 11 trim must stay inside the current band unclipped
+# everywhere on the orbit, so under a power limit its amplitude is set by the orbit's point of
+# largest EMF; the costate law's clip(lambda . b) into the band at each point is not.
+
+MIN_REVOLUTION_SHARE: float = 0.1
+"""A costate trim is planned only for a remaining change whose least TOF is at least this share
+of a revolution; a smaller one is left to the precise Eq. 11 trims [-]."""
+MAX_EXTRA_REVOLUTIONS: int = 3
+"""Revolutions added beyond the first choice when the clipped law cannot reach the change [-]."""
+
+
+def solve_clipped_costates(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
+                           keep: tuple[int, ...], nodal: bool, duration_s: float,
+                           tol: float = 1e-10, iterations: int = 40) -> tuple | None:
+    """(lambda, M): the costates M^T lambda (5, rows as ``costate_law.instant_rates``; lambda one
+    per kept row, M the posed change's kept rows of its row map; the current in A is clip(s))
+    whose clipped current, averaged over the LP's grid at the trim's mid elements, reaches the
+    change posed over ``duration_s`` (``pose_change``) on the kept rows: damped Newton from the
+    unclipped (linear) solution; None if it does not converge (the change needs more than the band
+    gives in that time). Whole revolutions average the short-period response; the precise Eq. 11
+    trims that follow take up what the averaged grid leaves."""
+    rows = list(keep)
+    posed = pose_change(mean, t_s, target, model, duration_s, keep, nodal)
+    grid = rate_grid(posed.mid, posed.t_mid_s, model, COSTATE_GRID, nodal, True)
+    b_unit = grid.rates / grid.share[..., None]
+    mapped = posed.row_map[rows]
+    d = posed.delta[rows]
+    # each row's scale: the change the band's end would make in that row over the duration
+    reach = duration_s * np.abs(mapped @ np.einsum("jkc,jk->c", np.abs(grid.rates),
+                                                   np.maximum(np.abs(grid.lo_a), np.abs(grid.hi_a))))
+    scale = np.where(reach > 0.0, reach, 1.0)
+
+    def residual(lam: np.ndarray) -> np.ndarray:
+        current = np.clip(b_unit @ (mapped.T @ lam), grid.lo_a, grid.hi_a)
+        return (duration_s * mapped @ np.einsum("jkc,jk->c", grid.rates, current) - d) / scale
+
+    # the unclipped law: T * (row_map M row_map^T) lambda = Delta, M the grid's sum of b b^T
+    m_rows = mapped @ np.einsum("jkc,jkd->cd", grid.rates, b_unit) @ mapped.T
+    try:
+        lam = np.linalg.solve(duration_s * m_rows, d)
+    except np.linalg.LinAlgError:
+        return None
+    f = residual(lam)
+    for _ in range(iterations):
+        if float(np.max(np.abs(f))) <= tol:
+            return lam, mapped
+        jac = np.empty((lam.size, lam.size))
+        for col in range(lam.size):
+            probe = lam.copy()
+            probe[col] += 1e-7 * max(abs(lam[col]), float(np.max(np.abs(lam))), 1e-300)
+            jac[:, col] = (residual(probe) - f) / (probe[col] - lam[col])
+        step = np.linalg.lstsq(jac, -f, rcond=None)[0]
+        for _ in range(20):  # damped: the residual must fall
+            trial = residual(lam + step)
+            if float(np.max(np.abs(trial))) < float(np.max(np.abs(f))):
+                break
+            step *= 0.5
+        else:
+            return None
+        lam, f = lam + step, trial
+    return (lam, mapped) if float(np.max(np.abs(f))) <= tol else None
+
+
+def plan_costate_trim(index: int, state: np.ndarray, t_s: float, target: MovingTarget,
+                      model: PlantModel, options: AwareOptions,
+                      control_period_s: float | None = None) -> CostatePlan | None:
+    """Trim ``index`` on the clipped costate law from the inertial ``state`` at ``t_s`` (after a
+    segment: its current-off mean elements): the least whole revolutions (at least
+    ``trim_revolutions``) that hold the remaining change's least TOF times ``trim_margin``, and
+    lambda that solves T <clip(lambda . b)> = Delta(T) there (:func:`solve_clipped_costates`),
+    refined by shooting on the model in the flight's control periods (``costate_shooting``).
+    None without a power limit, if the remaining change is too small for one
+    (``MIN_REVOLUTION_SHARE``) or the law does not reach it within the revolutions tried."""
+    if not math.isfinite(model.power_limit_w):
+        return None  # within the current limit alone Eq. 11's trims reach the band's end
+    mean = mean_elements(state, t_s, model.params, model.env)
+    model = measured_offsets(state, t_s, model, mean)
+    nodal = use_nodal(mean, target, options)
+    keep = targeted_indices(mean, t_s, target, model, options.free, nodal)
+    period = draconic_period_s(mean, model)
+    try:
+        bound = least_tof(mean, t_s, target, model, keep, nodal, COSTATE_GRID, True, True, period)
+    except GuidanceRequestError:  # nothing left to the round-off, or not reachable: Eq. 11's trims
+        return None
+    if bound.tof_s < MIN_REVOLUTION_SHARE * period:
+        return None
+    first = max(options.trim_revolutions, math.ceil(bound.tof_s * options.trim_margin / period))
+    for revs in range(first, first + MAX_EXTRA_REVOLUTIONS + 1):
+        duration = quantize_s(revolution_time_s(mean, 0.0, revs, model), control_period_s)
+        solved = solve_clipped_costates(mean, t_s, target, model, keep, nodal, duration)
+        if solved is not None:
+            lam, mapped = solved
+            costates = (mapped.T @ lam if control_period_s is None else
+                        shoot_costates(state, t_s, lam, mapped, keep, nodal, duration, control_period_s,
+                                       target, model))
+            return CostatePlan(index, costates, 1.0, nodal, duration, duration, revs, mean, kind="trim")
+    return None
+
+
 def plan_costate_segment(schedule: AwareSchedule, index: int, state: np.ndarray, t_s: float,
                          gain: float) -> CostatePlan | AwarePlan:
     """Segment ``index`` of ``schedule`` (its target, model, options and the plan flown so far)
@@ -188,6 +297,11 @@ def plan_costate_segment(schedule: AwareSchedule, index: int, state: np.ndarray,
                                                            previous.duration_s)
         return plan_costate(index, schedule.segments, state, t_s, schedule.target, schedule.model,
                             schedule.options, gain, schedule.control_period_s, guess)
+    if isinstance(previous, CostatePlan) and previous.kind == "main":
+        trim = plan_costate_trim(index, state, t_s, schedule.target, schedule.model, schedule.options,
+                                 schedule.control_period_s)
+        if trim is not None:
+            return trim
     # the precise landing: the current-off mean after a costate segment, as after a trim
     last = previous if isinstance(previous, AwarePlan) else None
     return plan_aware(index, schedule.segments, state, t_s, schedule.target, schedule.model,

@@ -19,7 +19,7 @@ import numpy as np
 
 from edt_core.guidance.aware_drift import draconic_period_s, measured_offsets
 from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
-from edt_core.guidance.costate_guidance import CostatePlan, plan_costate_segment
+from edt_core.guidance.costate_guidance import CostatePlan, plan_costate_segment, plan_costate_trim
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.precise import quantize_s
@@ -88,8 +88,8 @@ class TerminalSchedule(AwareSchedule):
 
     ``costate_gain`` (K of the costate law, ``costate_guidance``): the main segments fly the
     costate law instead of Eq. 11, as ``CostateSchedule``'s do (``calibrate_authority``, which
-    scales Eq. 11's matrix, does not apply to them); the landing and this phase stay the same
-    Eq. 11 trims."""
+    scales Eq. 11's matrix, does not apply to them), and this phase's first trim flies the costate
+    law clipped into the band (``plan_costate_trim``, under a power limit), the next ones Eq. 11."""
 
     def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
                  options: AwareOptions, control_period_s: float | None = None,
@@ -140,8 +140,13 @@ class TerminalSchedule(AwareSchedule):
             return None
         self.terminal_trims += 1
         index = self.segments + self.options.trims + self.terminal_trims - 1
-        plan = plan_aware(index, self.segments, state, t_s, self._ahead_of_the_coast(state, t_s), model,
-                          self.options, self.control_period_s, strict=False, previous=None)
+        aim = self._ahead_of_the_coast(state, t_s)
+        plan = None
+        if self.costate_gain is not None and self.terminal_trims == 1:  # the landing after costate segments
+            plan = plan_costate_trim(index, state, t_s, aim, model, self.options, self.control_period_s)
+        if plan is None:
+            plan = plan_aware(index, self.segments, state, t_s, aim, model, self.options,
+                              self.control_period_s, strict=False, previous=None)
         return self._start(t_ns, plan)
 
     def miss(self) -> str:
