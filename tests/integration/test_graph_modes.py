@@ -114,12 +114,15 @@ def test_graph_equals_the_in_process_flight(flown) -> None:
 
 
 def test_the_costate_law_is_published_as_planned(flown) -> None:
-    """The costate case's laws: the main segment's costates are the in-process plan's, the
-    landing trims are Eq. 11 laws (as in-process); the bag's laws say so too."""
+    """The costate case's laws: the main segment's costates are the in-process plan's, under the
+    power limit the first landing trim flies the costate law too and the others are Eq. 11 laws
+    (as in-process); the bag's laws say so too."""
     case, run, ref = flown
     laws = run.result["laws"]
     costate = case_data(case)["guidance"].get("law") == "costate"
-    kinds = ["costate" if costate and law.kind == "main" else "eq11" for law in ref.laws]
+    kinds = [law.law_kind for law in ref.laws]
+    mains = sum(law.kind == "main" for law in ref.laws)
+    assert kinds == ["costate" if costate and k <= mains else "eq11" for k in range(len(ref.laws))], case
     assert [law["law"] for law in laws] == kinds, case
     if not costate:
         assert all(law["costates"] == [] for law in laws), case

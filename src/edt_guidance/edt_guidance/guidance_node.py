@@ -16,7 +16,9 @@ field-aware matrix, the power-aware TOF; ``free_elements`` left free); its laws 
 mean-perigee model and the result's errors are mean elements against the target at the end.
 A precise goal with ``law`` costate flies its main segments with the costate law
 (``costate_guidance.CostateSchedule``, as ``edt simulate``): its laws carry the costates and K
-(``law_kind`` costate); the landing trims stay Eq. 11 laws.
+(``law_kind`` costate); under a power limit the first landing trim flies the costate law too, the
+others are Eq. 11 laws. Under a power limit every elements message is read (keep-all): the supply
+fit takes each period's telemetry.
 
 With ``navigation`` true (the plant measures its state: a scenario's ``navigation:``) every
 elements message is read (keep-all), its fixes are kept and a precise goal plans from the mean
@@ -180,9 +182,11 @@ class GuidanceNode(PollingNode):
         self.law_pub = self.create_publisher(CurrentLaw, LAW_TOPIC, LAW_QOS)
         polled = PolledGroup()
         self.navigation = bool(self.params["navigation"])
-        # measured elements: every fix counts (the estimator's window), so every message is read
+        # measured elements: every fix counts (the estimator's window) and every period's supply
+        # telemetry (the supply fit, under a power limit), so every message is read
+        self.every_step = self.navigation or math.isfinite(self.power_limit_w)
         self.elements_sub = self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, polled_callback,
-                                                     STEP_QOS if self.navigation else LATEST_QOS,
+                                                     STEP_QOS if self.every_step else LATEST_QOS,
                                                      callback_group=polled)
         # raw: only step and current_a are read (cdr_fields), every command of every step
         self.current_sub = self.create_subscription(TetherCurrent, CURRENT_TOPIC, polled_callback,
@@ -222,7 +226,7 @@ class GuidanceNode(PollingNode):
         for data in self.command_pin.filter(take_all_with_gid(self.current_sub)):
             self.on_current(*command_step_and_current(data))
         latest = self.elements_pin.filter(take_all_with_gid(self.elements_sub))
-        messages = (latest if self.navigation else latest[-1:]) or (
+        messages = (latest if self.every_step else latest[-1:]) or (
             [self.deferred] if self.deferred is not None else [])
         self.deferred = None
         for msg in messages:

@@ -4,7 +4,7 @@ The clipped costate law of a trim (``costate_guidance.plan_costate_trim``) is so
 grid, an average over every rotation angle of the Earth; a trim of a few revolutions sees a part of
 a day only, and the field's longitude structure moves its change by tens of percent. As the Eq. 11
 trims are (``trim_shooting``), it is flown on the onboard model, one control period at a time as
-the controller commands it, and lambda corrected by chord Newton until the final current-off mean
+the controller commands it, and lambda corrected by Newton's method until the final current-off mean
 elements are on the target in the kept rows. Units: km, s, A, rad.
 """
 
@@ -18,8 +18,10 @@ from edt_core.physics import dop853
 from edt_core.physics.constants import DEFAULT_ATOL, DEFAULT_RTOL
 from edt_core.physics.mean_elements import mean_elements
 
-SHOOTING_ITERATIONS: int = 4
-"""Chord-Newton steps of :func:`shoot_costates` [-]."""
+SHOOTING_ITERATIONS: int = 8
+"""Newton steps of :func:`shoot_costates` at most [-]."""
+CONVERGED: float = 1e-9
+"""The shot is taken once each kept row's miss is this fraction of the grid law's [-]."""
 PROBE: float = 0.02
 """Relative step of the finite-difference Jacobian in lambda [-]."""
 
@@ -52,8 +54,9 @@ def shoot_costates(state: np.ndarray, t_s: float, lam: np.ndarray, mapped: np.nd
                    target: MovingTarget, model: PlantModel) -> np.ndarray:
     """The trim's costates (5, rows as ``costate_law.instant_rates``) = ``mapped``^T lambda with
     lambda (one per kept row) refined so that the model flown over ``duration_s`` in control
-    periods of ``period_s`` ends with its current-off mean elements on the target there (chord
-    Newton from the grid's lambda, kept while each step lands closer)."""
+    periods of ``period_s`` ends with its current-off mean elements on the target there (Newton
+    from the grid's lambda with the finite-difference Jacobian there and Broyden's updates, each
+    step kept while it lands closer)."""
     steps = int(round(duration_s / period_s))
     t_end = t_s + steps * period_s
     goal = target.at(t_end, model)
@@ -76,10 +79,16 @@ def shoot_costates(state: np.ndarray, t_s: float, lam: np.ndarray, mapped: np.nd
         jac[:, col] = (residual(probe) - f) / (probe[col] - lam[col])
     best, best_miss = lam, 1.0  # the grid's solution unless a step lands closer, row by row relative
     for _ in range(SHOOTING_ITERATIONS):
-        lam = lam + np.linalg.lstsq(jac, -f, rcond=None)[0]
-        f = residual(lam)
-        miss = float(np.max(np.abs(f) / scale))
+        step = np.linalg.lstsq(jac, -f, rcond=None)[0]
+        lam = lam + step
+        f_new = residual(lam)
+        miss = float(np.max(np.abs(f_new) / scale))
         if not miss < best_miss:
             break
         best, best_miss = lam, miss
+        if miss <= CONVERGED:
+            break
+        # Broyden's update: the clipped law's response bends as more of the orbit saturates
+        jac = jac + np.outer(f_new - f - jac @ step, step) / float(step @ step)
+        f = f_new
     return mapped.T @ best

@@ -79,7 +79,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     data.update(result_format.guidance_json(scenario.options))
     data["laws"] = [{"t_start_s": law.t_start_s, "duration_s": law.duration_s, "tof_s": law.tof_s,
                      "X_A": law.x_a, "overdrive": result_format.overdrive_json(law.overdrive),
-                     "kind": law.kind} for law in result.laws]
+                     "kind": law.kind, "law": law.law_kind} for law in result.laws]
     data["X_A"] = result.laws[0].x_a
     data["tof_s"] = result.flight_time_s
     data["main_segments_s"], data["landing_s"] = main_and_landing_s(result.laws, result.flight_time_s)

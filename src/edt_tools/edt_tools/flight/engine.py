@@ -189,7 +189,7 @@ def _reentered(elements: np.ndarray) -> bool:
 
 def _record(result: FlightResult, law: Law, guidance: Guidance) -> None:
     result.laws.append(LawRecord(law.t_start_s, law.duration_s, law.tof_s, list(map(float, law.x_a)),
-                                 law.overdrive, law.kind, law.planned_max_abs_current_a))
+                                 law.overdrive, law.kind, law.planned_max_abs_current_a, law.law_kind))
     if isinstance(result, RealisticResult) and isinstance(guidance, AwareGuidance):
         result.power_overdrive.append(law.power_overdrive)
 

@@ -19,6 +19,8 @@ class LawRecord:
     kind: str = "paper"
     planned_max_abs_current_a: float = 0.0
     """I_max of the law on the enumeration grid (Eq. 16; before the overdrive) [A]."""
+    law_kind: str = "eq11"
+    """The law's form (``Law.law_kind``: Eq. 11 or the costate law)."""
 
 
 @dataclass
