@@ -88,8 +88,9 @@ class TerminalSchedule(AwareSchedule):
 
     ``costate_gain`` (K of the costate law, ``costate_guidance``): the main segments fly the
     costate law instead of Eq. 11, as ``CostateSchedule``'s do (``calibrate_authority``, which
-    scales Eq. 11's matrix, does not apply to them), and this phase's first trim flies the costate
-    law clipped into the band (``plan_costate_trim``, under a power limit), the next ones Eq. 11."""
+    scales Eq. 11's matrix, does not apply to them), and this phase's trims fly the costate law
+    clipped into the band while the estimated change left is large (``plan_costate_trim``, under
+    a power limit), then Eq. 11."""
 
     def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
                  options: AwareOptions, control_period_s: float | None = None,
@@ -142,7 +143,7 @@ class TerminalSchedule(AwareSchedule):
         index = self.segments + self.options.trims + self.terminal_trims - 1
         aim = self._ahead_of_the_coast(state, t_s)
         plan = None
-        if self.costate_gain is not None and self.terminal_trims == 1:  # the landing after costate segments
+        if self.costate_gain is not None:  # after costate segments: while the change left is large
             plan = plan_costate_trim(index, state, t_s, aim, model, self.options, self.control_period_s)
         if plan is None:
             plan = plan_aware(index, self.segments, state, t_s, aim, model, self.options,
