@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from python_imports import import_with_blocked, imported_modules, package_modules
+from support.python_imports import import_with_blocked, imported_modules, package_modules
 
 ROOT = Path(__file__).resolve().parents[1]
 SRC_DIRS = [ROOT / "src" / "edt_core"]

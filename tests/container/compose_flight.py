@@ -9,7 +9,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from graph_runner import ROOT, unique_domain
+from graph_runner import ROOT
+from support.ros_domains import unique_domain
 
 FLY = ROOT / "docker" / "local" / "fly.sh"
 CONTAINERS_CONF = ROOT / "docker" / "local" / "containers.conf"

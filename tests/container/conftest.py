@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-# graph_runner (unique_domain) is shared with tests/integration
+# graph_runner (run_transfer, ROOT) is shared with tests/integration
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "integration"))
 
 

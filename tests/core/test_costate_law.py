@@ -28,8 +28,8 @@ from edt_tools.cli.costate_plan import first_costate_plan
 from edt_tools.cli.main import main as edt_main
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import ScenarioError, load_scenario, scenario_from_dict
+from support.constants import MU
 
-MU = 398600.4418
 MU_M = 8.0e6  # T km^3, the paper's dipole moment
 L_KM, MASS_KG, I_MAX, R_OHM = 15.0, 1000.0, 5.0, 280.0
 IDEAL = Environment(gravity="point", field="aligned_dipole", plasma="inertial")

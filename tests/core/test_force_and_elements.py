@@ -25,8 +25,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
+from support.constants import MU
 
-MU = 398600.4418
 MU_M = 8.0e6
 
 

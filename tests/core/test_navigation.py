@@ -17,15 +17,14 @@ import numpy as np
 import pytest
 from edt_core.guidance.estimation import window_mean
 from edt_core.guidance.terminal import GOALS, TerminalOptions
-from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.navigation import Fix, NavigationConfig, NavigationSensor, kepler_propagate
 from edt_tools.cli.main import main as edt_main
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import ScenarioError, scenario_from_dict
 from numpy.testing import assert_allclose, assert_array_equal
+from support.constants import MU
 
-MU = MU_EARTH_KM3_S2
 ORBIT = np.array([7000.0, 0.001, 1.0, 0.3, 0.5, 0.2])
 PERIOD_S = 2.0 * math.pi * math.sqrt(ORBIT[0] ** 3 / MU)
 SHORT = {  # a 10 km raise on the realistic plant, the flight software on IGRF degree 3

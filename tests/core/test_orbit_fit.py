@@ -18,8 +18,8 @@ from edt_core.physics.environment import Environment
 from edt_core.physics.navigation import Fix
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
+from support.constants import MU
 
-MU = 398600.4418
 J2 = 1.08262668e-3
 R_E = 6378.137
 SIGMA = np.array([10.0e-3] * 3 + [0.05e-3] * 3)  # GPS grade [km, km/s]

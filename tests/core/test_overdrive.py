@@ -25,8 +25,8 @@ from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_tools.cli import main as cli
 from edt_tools.inputs.scenario import load_scenario
 from numpy.testing import assert_allclose
+from support.constants import MU
 
-MU = 398600.4418
 DEG = math.pi / 180.0
 LIMIT_A = 5.0
 HEAVY = Vehicle(mass_kg=1.0e6, tether_length_km=15.0, current_limit_a=LIMIT_A)

@@ -9,7 +9,15 @@ import pytest
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario
 from numpy.testing import assert_allclose
-from paper_bands import ERRATA_HALF_AMPLITUDE, NAMES, PAPER, TO_PRINTED, Flown, half_amplitude, verdict
+from support.paper_bands import (
+    ERRATA_HALF_AMPLITUDE,
+    NAMES,
+    PAPER,
+    TO_PRINTED,
+    Flown,
+    half_amplitude,
+    verdict,
+)
 
 
 @pytest.fixture(scope="module")

@@ -28,8 +28,8 @@ from edt_core.physics.tether_circuit import power_interval_a, supply_power_w
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import ScenarioError, load_scenario, scenario_from_dict
 from numpy.testing import assert_allclose
+from support.constants import MU
 
-MU = 398600.4418
 PARAMS = np.array([MU, 8.0e6, 15.0, 1000.0, 5.0, 0.0, 0.0, -1.0])
 BASE = {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
         "change": {"a_km": 200}}

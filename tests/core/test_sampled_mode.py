@@ -21,8 +21,8 @@ from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
+from support.constants import MU
 
-MU = 398600.4418
 DEG = math.pi / 180.0
 X_LAW = np.array([1.65, -0.04, -0.02, -3.31, 0.7])
 

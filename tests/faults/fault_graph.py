@@ -25,7 +25,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import ros_domains
 from edt_core.guidance.current_law import sampled_current_a
 from edt_tools.bag_io.reader import BagContents, read_bag
 from edt_tools.flight.engine import FlightResult, fly
@@ -40,17 +39,14 @@ from edt_tools.graph.transfer import (
     write_parameter_files,
 )
 from edt_tools.inputs.scenario import Scenario, scenario_from_dict
-from paper_bands import TO_PRINTED, half_amplitude
+from support.paper_bands import TO_PRINTED, half_amplitude
+from support.ros_domains import unique_domain
 
 HERE = Path(__file__).resolve().parent
 
 PERIOD_S = 60.0
 """Control period of the fault runs [s] (short flights: a few hundred steps)."""
 
-
-def unique_domain() -> int:
-    """A ROS_DOMAIN_ID for one run that no concurrent test session holds (tests/ros_domains.py)."""
-    return ros_domains.unique_domain()
 
 
 def short_scenario_dict(delta_a_km: float = 40.0, segments: int = 3, name: str = "fault_raise") -> dict:
@@ -85,7 +81,7 @@ def band_violations(scenario: Scenario, ref: FlightResult, errors: np.ndarray) -
     """Elements whose final error is worse than the fault-free flight's beyond its band.
 
     The errors are osculating: each carries the short-period oscillation of half-amplitude h
-    (measured as in tests/paper_bands.py), so two flights of equal mean error differ by up to 2 h
+    (measured as in tests/support/paper_bands.py), so two flights of equal mean error differ by up to 2 h
     between samples. A faulted flight also re-plans from other states than the fault-free one
     (its mean error differs: flying the same 3-segment case with a coast of 0-200 steps before a
     2-segment re-plan gives omega errors of -1.0 to +0.9 deg, fault-free +0.62 deg, h 0.57 deg),

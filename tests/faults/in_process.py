@@ -4,10 +4,10 @@ import os
 import time
 
 import rclpy
-from fault_graph import unique_domain
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from support.ros_domains import unique_domain
 
 
 def trusting(node_name: str, *parameters: str) -> list[Parameter]:

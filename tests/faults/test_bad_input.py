@@ -21,11 +21,11 @@ from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_to_cartesian
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
 from edt_tools.cli.main import main as edt_main
-from fault_graph import unique_domain
 from in_process import InProcess, trusting
 from rclpy.action import ActionClient
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from support.ros_domains import unique_domain
 
 from edt_msgs.action import Transfer
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent

@@ -24,8 +24,8 @@ from edt_tools.flight import result_format
 from edt_tools.graph.dds_network import with_discovery_range
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.scenario import load_scenario, shipped_scenarios
-from fault_graph import unique_domain
 from forked_cli import run_edt
+from support.ros_domains import unique_domain
 from test_bad_input import BAD_FILES, PHYSICS
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -14,11 +14,12 @@ import time
 from pathlib import Path
 
 import pytest
-import ros_domains
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import scenario_from_dict
 from fault_graph import LiveGraph, short_scenario, short_scenario_dict
-from transfer_runs import PERIOD_S, ROOT, closed_bag, scenario_file, start_transfer, transfer_env, wait_for
+from support import ros_domains
+from support.polling import wait_for
+from transfer_runs import PERIOD_S, ROOT, closed_bag, scenario_file, start_transfer, transfer_env
 
 SCENARIO = short_scenario_dict(40.0, 1, name="concurrent_raise")
 """726 steps at 60 s."""

@@ -43,11 +43,11 @@ from fault_graph import (
     reference,
     short_scenario,
     stamps_ns,
-    unique_domain,
     unrecorded_commands,
 )
 from numpy.testing import assert_allclose
-from paper_bands import TO_PRINTED
+from support.paper_bands import TO_PRINTED
+from support.ros_domains import unique_domain
 
 ROOT = HERE.parents[1]
 SEGMENTS = 3

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import process_tree
 import pytest
-from transfer_runs import wait_for
+from support.polling import wait_for
 
 ROOT = Path(__file__).resolve().parents[2]
 

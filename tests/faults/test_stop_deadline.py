@@ -14,7 +14,7 @@ import sys
 
 import pytest
 from edt_tools.graph.processes import Graph
-from transfer_runs import wait_for
+from support.polling import wait_for
 
 CHILD = r'''
 import sys, time

@@ -18,10 +18,11 @@ from pathlib import Path
 
 import process_tree
 import pytest
-import ros_domains
 from edt_tools.graph.stop_signals import Stopped, StopSignals
 from fault_graph import bag_so_far, short_scenario_dict
-from transfer_runs import TransferRun, closed_bag, scenario_file, start_transfer, wait_for
+from support import ros_domains
+from support.polling import wait_for
+from transfer_runs import TransferRun, closed_bag, scenario_file, start_transfer
 
 SCENARIO = ["--scenario", "orbit_raising", "--segments", "1"]
 """3491 steps at 60 s: several seconds of flight, time enough to stop it mid-run."""

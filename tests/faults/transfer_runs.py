@@ -11,7 +11,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,14 +22,6 @@ from edt_tools.graph.dds_network import with_discovery_range
 
 ROOT = Path(__file__).resolve().parents[2]
 PERIOD_S = 60.0
-
-
-def wait_for(predicate, timeout_s: float, what: str, period_s: float = 0.01) -> None:
-    """Poll ``predicate()`` until it holds; AssertionError after ``timeout_s``."""
-    deadline = time.monotonic() + timeout_s
-    while not predicate():
-        assert time.monotonic() < deadline, f"timed out after {timeout_s:g} s waiting for {what}"
-        time.sleep(period_s)
 
 
 def transfer_env(domain: int | None) -> dict[str, str]:

@@ -7,17 +7,13 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-import ros_domains
 from edt_tools.bag_io.typestore import edt_typestore
 from edt_tools.graph.dds_network import with_discovery_range
 from rosbags.highlevel import AnyReader
+from support.ros_domains import unique_domain
 
 ROOT = Path(__file__).resolve().parents[2]
 
-
-def unique_domain() -> int:
-    """A ROS_DOMAIN_ID for one test run that no concurrent test session holds (tests/ros_domains.py)."""
-    return ros_domains.unique_domain()
 
 
 @dataclass

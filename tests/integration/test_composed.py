@@ -9,7 +9,6 @@ bands, and serve its topics over DDS to the other process.
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -20,21 +19,16 @@ from edt_tools.flight.engine import fly
 from edt_tools.graph.dds_network import with_discovery_range
 from edt_tools.inputs.scenario import load_scenario
 from elements_listener import read_messages
-from graph_runner import GraphRun, namespace_of, run_transfer, unique_domain
-from paper_bands import NAMES, half_amplitude, verdict
+from graph_runner import GraphRun, namespace_of, run_transfer
+from support.paper_bands import NAMES, half_amplitude, verdict
+from support.polling import wait_for
+from support.ros_domains import unique_domain
 
 CASE = ("orbit_raising", 1, 60.0)
 """3,491 steps: a whole transfer of the paper (Eq. 20) in seconds."""
 RUN_DEPENDENT = ("wall_s", "steps_per_s", "bag")
 """JSON keys that differ between two runs of the same inputs (wall time, the bag's path)."""
 LISTENER = Path(__file__).with_name("elements_listener.py")
-
-
-def wait_for(predicate, limit_s: float, what: str) -> None:
-    deadline = time.monotonic() + limit_s
-    while not predicate():
-        assert time.monotonic() < deadline, f"timed out after {limit_s:g} s waiting for {what}"
-        time.sleep(0.02)
 
 
 @pytest.fixture(scope="module")

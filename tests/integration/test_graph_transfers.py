@@ -18,7 +18,7 @@ from edt_tools.flight.engine import FlightResult, fly
 from edt_tools.inputs.scenario import load_scenario
 from graph_runner import GraphRun, run_transfer
 from numpy.testing import assert_allclose
-from paper_bands import NAMES, PAPER, TO_PRINTED, half_amplitude, verdict
+from support.paper_bands import NAMES, PAPER, TO_PRINTED, half_amplitude, verdict
 
 # (scenario, segments, control period [s], composed): every case at the default 10 s but the
 # inclination change (290,000 steps at 10 s), flown at 60 s to bound the run time; Landsat at 10 s

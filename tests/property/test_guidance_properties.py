@@ -9,24 +9,35 @@ least 100 km up. Changes: each element changed or not, |Delta a| <= 100 km, |Del
   0.1 % on a grid ten times finer than the planner's I_max enumeration (evaluated here, not with
   the core's grid code);
 - X scales exactly with 1/TOF: changing the current limit scales X and 1/TOF by the same factor,
-  and X * TOF solves A X TOF = Delta;
-- a flight of the averaged equations d(elements)/dt = A(elements) X over the TOF (integrated here
-  with scipy, A re-evaluated along the way) reaches the target to first order: the miss is small
-  against the change, and shrinks like the square of the change (second-order residual).
+  and X * TOF makes the change Delta on the orbit average of the Gauss equations
+  (``support.gauss_quadrature``, not the code's matrix) to within the first-order expansion in e
+  of the planner's matrix;
+- a flight of the orbit-averaged Gauss equations d(elements)/dt = A_q(elements) X over the TOF
+  (integrated here with scipy, the quadrature re-evaluated along the way) of a law planned on the
+  exact matrix reaches the target to first order: the miss is small against the change, and
+  shrinks like the square of the change (second-order residual).
 """
 
 import math
 
 import numpy as np
-from edt_core.guidance.averaged_matrix import averaged_matrix
+import pytest
 from edt_core.guidance.planner import GuidanceOptions, solve_law
 from edt_core.physics.constants import R_EARTH_KM
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
+from support.gauss_quadrature import orbit_averaged_rates, row_scale
 
 MASS_KG, LENGTH_KM, LIMIT_A = 1000.0, 15.0, 5.0
 OPTIONS = GuidanceOptions()
+EXACT = GuidanceOptions(matrix="exact")
+N_NU = 128
+"""Quadrature nodes of the truth: converged to round-off at e <= 0.05."""
+EXPANSION = {"corrected": 3.0, "exact": 0.0}
+"""|matrix - orbit average| <= EXPANSION e^2 of each row's largest entry: the corrected matrix is
+the average expanded to first order in e (the largest factor, about 5 / 2, is in the a row); the
+exact one is the average."""
 SETTINGS = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 angle = st.floats(0.0, 2.0 * math.pi, exclude_max=True)
@@ -77,26 +88,32 @@ def test_planned_law_within_the_limit_on_a_ten_times_finer_grid(case) -> None:
     assert peak >= LIMIT_A * 0.999, "the law uses the limit (TOF is the shortest at I_max = limit)"
 
 
+@pytest.mark.parametrize("variant", list(EXPANSION))
 @SETTINGS
 @given(orbit_and_change(), st.floats(0.05, 20.0))
-def test_x_scales_exactly_with_one_over_tof(case, factor) -> None:
+def test_x_scales_exactly_with_one_over_tof(variant, case, factor) -> None:
     el, delta = case
-    base = solve_law(el, delta, LIMIT_A, MASS_KG, LENGTH_KM, OPTIONS)
-    scaled = solve_law(el, delta, LIMIT_A * factor, MASS_KG, LENGTH_KM, OPTIONS)
+    options = GuidanceOptions(matrix=variant)
+    base = solve_law(el, delta, LIMIT_A, MASS_KG, LENGTH_KM, options)
+    scaled = solve_law(el, delta, LIMIT_A * factor, MASS_KG, LENGTH_KM, options)
     np.testing.assert_allclose(scaled.tof_s, base.tof_s / factor, rtol=1e-12)
     np.testing.assert_allclose(scaled.x_a, base.x_a * factor, rtol=1e-12, atol=1e-15 * LIMIT_A * factor)
     np.testing.assert_allclose(scaled.x_a * scaled.tof_s, base.x_a * base.tof_s, rtol=1e-12,
                                atol=1e-12 * np.max(np.abs(base.x_a * base.tof_s)))
-    a_matrix = averaged_matrix(el[0], el[1], el[2], el[4], MASS_KG, LENGTH_KM, OPTIONS.matrix)
-    np.testing.assert_allclose(a_matrix @ (base.x_a * base.tof_s), delta, rtol=1e-9,
-                               atol=1e-12 * (1.0 + np.max(np.abs(delta))))
+    truth = orbit_averaged_rates(el[0], el[1], el[2], el[4], MASS_KG, LENGTH_KM, el[3], N_NU)
+    x_tof = base.x_a * base.tof_s
+    made = truth @ x_tof
+    bound = (EXPANSION[variant] * el[1] ** 2 + 1e-9) * row_scale(truth)[:, 0] * np.sum(np.abs(x_tof))
+    assert np.all(np.abs(made - delta) <= bound), (
+        f"the law makes {made} on the orbit average for the change {delta} (bound {bound})")
 
 
 def fly_averaged(el: np.ndarray, x_a: np.ndarray, tof_s: float) -> np.ndarray:
-    """[a, e, omega, i, Omega] after d/dt = A(elements) X for tof_s (scipy DOP853)."""
+    """[a, e, omega, i, Omega] after d/dt = A_q(elements) X for tof_s (scipy DOP853), A_q the
+    orbit average of the Gauss equations."""
     def rhs(_t, y):
-        a, e, argp, inc, _raan = y
-        return averaged_matrix(a, e, inc, argp, MASS_KG, LENGTH_KM, OPTIONS.matrix) @ x_a
+        a, e, argp, inc, raan = y
+        return orbit_averaged_rates(a, e, inc, argp, MASS_KG, LENGTH_KM, raan, N_NU) @ x_a
 
     y0 = np.array([el[0], el[1], el[4], el[2], el[3]])
     sol = solve_ivp(rhs, (0.0, tof_s), y0, method="DOP853", rtol=1e-11, atol=1e-13)
@@ -105,11 +122,12 @@ def fly_averaged(el: np.ndarray, x_a: np.ndarray, tof_s: float) -> np.ndarray:
 
 
 def miss(el: np.ndarray, delta: np.ndarray) -> tuple[float, float]:
-    """(weighted miss of the target, weighted size of the change) of an averaged flight.
+    """(weighted miss of the target, weighted size of the change) of an averaged flight of the
+    law planned on the exact matrix.
 
     Weights: a by 1/a, e by 1, omega by e (the periapsis direction error), i and Omega by 1.
     """
-    sol = solve_law(el, delta, LIMIT_A, MASS_KG, LENGTH_KM, OPTIONS)
+    sol = solve_law(el, delta, LIMIT_A, MASS_KG, LENGTH_KM, EXACT)
     final = fly_averaged(el, sol.x_a, sol.tof_s)
     y0 = np.array([el[0], el[1], el[4], el[2], el[3]])
     w = np.array([1.0 / el[0], 1.0, el[1], 1.0, 1.0])

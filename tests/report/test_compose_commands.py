@@ -19,7 +19,8 @@ import numpy as np
 import yaml
 from edt_tools.bag_io.reader import read_bag
 from edt_tools.graph.dds_network import with_discovery_range
-from graph_runner import ROOT, unique_domain
+from graph_runner import ROOT
+from support.ros_domains import unique_domain
 
 COMPOSE = ROOT / "docker" / "compose.yaml"
 INSTALL = ROOT / "ros2_ws" / "install"

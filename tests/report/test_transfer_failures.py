@@ -8,7 +8,8 @@ from pathlib import Path
 
 import yaml
 from edt_tools.graph.dds_network import with_discovery_range
-from graph_runner import ROOT, unique_domain
+from graph_runner import ROOT
+from support.ros_domains import unique_domain
 
 BAD_PLANT = {  # valid as a scenario (0 <= e < 1), but the plant's initial_e range is [0, 0.5]
     "name": "bad_plant", "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5},

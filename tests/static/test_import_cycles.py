@@ -5,7 +5,7 @@ command line."""
 
 from pathlib import Path
 
-from python_imports import imported_modules, package_modules
+from support.python_imports import imported_modules, package_modules
 from workspace_layout import SRC
 
 PYTHON_PACKAGES = ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools")

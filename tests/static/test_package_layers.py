@@ -15,7 +15,7 @@ import shutil
 import subprocess
 
 import pytest
-from python_imports import import_with_blocked, imported_modules, package_modules
+from support.python_imports import import_with_blocked, imported_modules, package_modules
 from workspace_layout import ROOT, SRC, package_deps
 
 ORDER = ("edt_core", "edt_msgs", "edt_ros", "edt_guidance", "edt_sim", "edt_tools")

@@ -18,7 +18,8 @@ from edt_core.physics.plant import TetherPlant
 from edt_tools.flight.engine import FlightResult
 from edt_tools.inputs.scenario import Scenario
 
-MU = 398600.4418
+from support.constants import MU
+
 NAMES = ("a [km]", "e", "i [deg]", "Omega [deg]", "omega [deg]")
 TO_PRINTED = np.array([1.0, 1.0, 180.0 / math.pi, 180.0 / math.pi, 180.0 / math.pi])
 SUB_STEPS = 200
