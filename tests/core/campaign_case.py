@@ -11,20 +11,12 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import yaml
+from support.scenarios import realistic_raise
 
-CASE = {
-    "name": "tiny_campaign",
-    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
-    "initial": {"a_km": 6878.0, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
-    "change": {"a_km": 5.0},
-    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
-                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
-    "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
-    "onboard": {"field": "igrf", "igrf_degree": 3},
-    "dispersions": {"initial": {"a_km": 0.5, "e": 1.0e-4, "i_deg": 0.01, "raan_deg": 0.01, "argp_deg": 0.5},
-                    "nu_deg": "uniform", "tether_length_pct": 5, "tether_resistance_pct": 5, "mass_pct": 0,
-                    "runs": 10, "seed": 1},
-}
+CASE = realistic_raise(5.0, "tiny_campaign", dispersions={
+    "initial": {"a_km": 0.5, "e": 1.0e-4, "i_deg": 0.01, "raan_deg": 0.01, "argp_deg": 0.5},
+    "nu_deg": "uniform", "tether_length_pct": 5, "tether_resistance_pct": 5, "mass_pct": 0,
+    "runs": 10, "seed": 1})
 TIMING_COLUMNS = {"wall_s"}
 
 

@@ -15,7 +15,6 @@ import numpy as np
 import ppigrf
 import pytest
 from edt_core.physics import geomagnetic_field as gf
-from edt_core.physics.constants import MU_EARTH_KM3_S2 as MU
 from edt_core.physics.elements import elements_from_degrees, elements_to_cartesian
 from edt_core.physics.environment import (
     ENV_COEFFS,
@@ -24,7 +23,7 @@ from edt_core.physics.environment import (
     environment_array,
     field_t,
 )
-from edt_core.physics.gravity import J2_EARTH, R_EARTH_J2_KM, j2_secular_rates
+from edt_core.physics.gravity import j2_secular_rates
 from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_core.physics.tether_circuit import (
     BOUND_CURRENT,
@@ -38,6 +37,8 @@ from edt_core.physics.tether_circuit import (
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
+from support.constants import MU
+from support.j2_rates import SOLAR_YEAR_S, apsidal_rate, nodal_rate
 
 EPOCH = dt.datetime(2003, 1, 1)
 PARAMS = np.array([MU, 8.0e6, 15.0, 1000.0, 5.0, 0.0, 0.0, -1.0])
@@ -70,7 +71,7 @@ def test_j2_secular_rates_against_closed_form(case: tuple[float, float, float]) 
     raan_rate = (mean1[3] - mean0[3]) / elapsed
     argp_rate = (mean1[4] - mean0[4]) / elapsed
     ref = 0.5 * (mean0 + mean1)
-    raan_cf, argp_cf, _ = j2_secular_rates(ref[0], ref[1], ref[2], MU)
+    raan_cf, argp_cf = nodal_rate(ref[0], ref[1], ref[2]), apsidal_rate(ref[0], ref[1], ref[2])
     case_text = f"{case}: dOmega {raan_rate:.6e} vs {raan_cf:.6e}, domega {argp_rate:.6e} vs {argp_cf:.6e}"
     assert abs(raan_rate / raan_cf - 1.0) < 0.01, case_text
     if abs(argp_cf) > 1e-8:
@@ -286,6 +287,19 @@ def test_emf_and_field_layout() -> None:
     assert abs(emf) < 15.0 * 7.6 * 6e-5 * 1e6
 
 
-def test_j2_constants() -> None:
-    assert J2_EARTH == 1.08262668e-3
-    assert R_EARTH_J2_KM == 6378.137
+@pytest.mark.parametrize("case", [(6878.0, 0.02, 30.0), (7081.0, 0.0009, 98.14), (7500.0, 0.1, 63.4349),
+                                  (7000.0, 0.08, 140.0)], ids=str)
+def test_j2_secular_rates_are_the_closed_form(case: tuple[float, float, float]) -> None:
+    a, e, i_deg = case
+    raan_rate, argp_rate, _ = j2_secular_rates(a, e, math.radians(i_deg), MU)
+    assert_allclose(raan_rate, nodal_rate(a, e, math.radians(i_deg)), rtol=1e-13)
+    assert_allclose(argp_rate, apsidal_rate(a, e, math.radians(i_deg)), rtol=1e-13,
+                    atol=1e-13 * abs(raan_rate))  # the critical inclination: no apsidal rate
+
+
+def test_j2_makes_landsat_sun_synchronous() -> None:
+    """Landsat 7 and 8 fly a sun-synchronous orbit 705 km up (circular) at 98.2 deg: with the
+    code's J2 and reference radius the node turns once in a tropical year (to 0.5 %, the
+    published inclination's rounding)."""
+    raan_rate, _, _ = j2_secular_rates(6378.137 + 705.0, 0.0, math.radians(98.2), MU)
+    assert abs(raan_rate * SOLAR_YEAR_S / (2.0 * math.pi) - 1.0) < 0.005

@@ -24,20 +24,12 @@ from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import ScenarioError, scenario_from_dict
 from numpy.testing import assert_allclose, assert_array_equal
 from support.constants import MU
+from support.scenarios import realistic_raise
 
 ORBIT = np.array([7000.0, 0.001, 1.0, 0.3, 0.5, 0.2])
 PERIOD_S = 2.0 * math.pi * math.sqrt(ORBIT[0] ** 3 / MU)
-SHORT = {  # a 10 km raise on the realistic plant, the flight software on IGRF degree 3
-    "name": "navigation_case",
-    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
-    "initial": {"a_km": 6878.0, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
-    "change": {"a_km": 10.0},
-    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
-                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
-    "onboard": {"field": "igrf", "igrf_degree": 3},
-    "navigation": {"seed": 1},
-    "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
-}
+SHORT = realistic_raise(10.0, "navigation_case", navigation={"seed": 1})
+"""A 10 km raise on the realistic plant, the flight software on IGRF degree 3."""
 
 
 def truth_state() -> np.ndarray:

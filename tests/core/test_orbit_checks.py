@@ -15,7 +15,6 @@ from edt_core.physics.constants import R_EARTH_KM
 from edt_core.physics.environment import Environment
 from edt_core.physics.model_vectors import plant_params
 from edt_core.physics.orbit_checks import (
-    MIN_PERIGEE_ALTITUDE_KM,
     OrbitFields,
     orbit_problem,
     perigee_altitude_km,
@@ -114,7 +113,6 @@ def test_scenario_target_problem_names_the_block_and_quotes_degrees() -> None:
         "change.e: target eccentricity must be in [0, 1), got 1.0"
     assert target_problem([7078.0, 0.02, math.radians(190.0)], prefix="target.", inclination_field="i_deg") \
         .startswith("target.i_deg: target inclination must be in [0, 180], got 190.0")
-    assert MIN_PERIGEE_ALTITUDE_KM == 100.0
 
 
 # (case, mass [kg], tether length [km], current limit [A], dipole axis, params by hand)

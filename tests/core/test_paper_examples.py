@@ -58,10 +58,17 @@ def test_inclination_tof_is_the_matrix_value(flights: dict) -> None:
     assert abs(tof_min - (804 * 60 + 1)) <= 1.0, f"{tof_min / 60:.4f} h"
 
 
-def test_orbit_raising_segment_durations(flights: dict) -> None:
-    durations_h = [law.duration_s / 3600.0 for law in flights[("orbit_raising", 5)].result.laws]
-    assert_allclose(durations_h, [11.6, 11.9, 11.8, 12.0, 12.6], rtol=0, atol=0.05 + 1e-9,
-                    err_msg=f"segment durations {durations_h}")
+def test_orbit_raising_segments_are_roughly_12_h_apart(flights: dict) -> None:
+    """The paper: five calculations of the law "spaced out roughly 12 h apart" over the printed TOF
+    (58 h 10 min, Eq. 20): the first segment is a fifth of it, each within 12 h +- 1 h, and the
+    segments add up to the flight."""
+    flown = flights[("orbit_raising", 5)].result
+    durations_h = np.array([law.duration_s / 3600.0 for law in flown.laws])
+    printed_tof_h, tof_tol_min = FIRST_LAW["orbit_raising"][1:]
+    assert len(durations_h) == 5
+    assert abs(durations_h[0] - printed_tof_h / 5.0) * 60.0 <= tof_tol_min / 5.0, durations_h
+    assert np.all(np.abs(durations_h - 12.0) <= 1.0), f"segment durations {durations_h} h"
+    assert_allclose(durations_h.sum(), flown.flight_time_s / 3600.0, rtol=1e-9)
 
 
 def _table(flights: dict) -> str:

@@ -11,16 +11,9 @@ from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_tools.flight.engine import fly
 from edt_tools.flight.result import main_and_landing_s
 from edt_tools.inputs.scenario import scenario_from_dict
+from support.scenarios import realistic_raise
 
-BASE = {
-    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
-    "initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
-    "change": {"a_km": 10, "e": 0, "i_deg": 0, "raan_deg": 0, "argp_deg": 0},
-    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
-                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
-    "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
-    "onboard": {"field": "igrf", "igrf_degree": 3},
-}
+BASE = realistic_raise(10.0, "bias")
 KEPT = (0, 1, 2)
 """a, e, i: the elements judged (the node and perigee are free)."""
 

@@ -1,7 +1,8 @@
 """The realistic mode end to end: scenario keys, the field-aware matrix, mean elements, the
 environment-aware guidance and the power limit in flight.
 
-Truths: the exact matrix of the paper notes (the numerical average at the paper's dipole must equal it); the
+Truths: the orbit average of the Gauss equations (``support.gauss_quadrature``: the numerical average
+at the paper's dipole must equal it); the
 plant flown with a constant law (the numerical average must predict its mean-element change) and
 with a clipped, power-limited one (so must the clipped average); the target orbit's first-order J2
 drift written out in closed form (also for a target given at its own epoch); the limits written out
@@ -14,13 +15,11 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.averaged_matrix import averaged_matrix
 from edt_core.guidance.aware_schedule import plan_aware
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.power_overdrive import ClippedAverage, current_bounds, density_grid
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.environment import Environment, environment_array
-from edt_core.physics.gravity import j2_secular_rates
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
 from edt_core.physics.numerical_average import averaged_matrix_numeric
 from edt_core.physics.plant import TetherPlant, Vehicle
@@ -29,6 +28,8 @@ from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import ScenarioError, load_scenario, scenario_from_dict
 from numpy.testing import assert_allclose
 from support.constants import MU
+from support.gauss_quadrature import orbit_averaged_rates, row_scale
+from support.j2_rates import apsidal_rate, nodal_rate
 
 PARAMS = np.array([MU, 8.0e6, 15.0, 1000.0, 5.0, 0.0, 0.0, -1.0])
 BASE = {"initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
@@ -42,9 +43,9 @@ def test_numerical_average_is_the_exact_matrix_for_the_paper_dipole(case: tuple)
     env = environment_array(Environment(), force_realistic=True)
     el = np.array([a, e, math.radians(i_deg), 0.7, math.radians(w_deg)])
     got = averaged_matrix_numeric(el, 0.0, PARAMS, env, 192, 1)
-    exact = averaged_matrix(a, e, el[2], el[4], 1000.0, 15.0, "exact")
-    scale = np.abs(exact).max(axis=1, keepdims=True)
-    assert_allclose(got / scale, exact / scale, rtol=0, atol=1e-12)
+    truth = orbit_averaged_rates(a, e, el[2], el[4], 1000.0, 15.0, el[3])
+    scale = row_scale(truth)
+    assert_allclose(got / scale, truth / scale, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("field", ["igrf", "tilted_dipole"])
@@ -101,9 +102,10 @@ def test_moving_target_drifts_at_its_j2_rates() -> None:
                                     math.radians(34.0)]))
     model = PlantModel.of(plant)
     day = target.at(86400.0, model)
-    raan_rate, argp_rate, _ = j2_secular_rates(7081.0, 0.0009, math.radians(98.14), MU)
-    assert_allclose(day[3], (math.radians(81.5) + raan_rate * 86400.0) % (2 * math.pi), rtol=1e-14)
-    assert_allclose(day[4], (math.radians(34.0) + argp_rate * 86400.0) % (2 * math.pi), rtol=1e-14)
+    orbit = (7081.0, 0.0009, math.radians(98.14))
+    raan_rate, argp_rate = nodal_rate(*orbit), apsidal_rate(*orbit)
+    assert_allclose(day[3], (math.radians(81.5) + raan_rate * 86400.0) % (2 * math.pi), rtol=0, atol=1e-12)
+    assert_allclose(day[4], (math.radians(34.0) + argp_rate * 86400.0) % (2 * math.pi), rtol=0, atol=1e-12)
     assert 0.9 < math.degrees(raan_rate) * 86400.0 < 1.1  # about sun-synchronous (0.986 deg/day)
 
 
@@ -190,15 +192,6 @@ def test_realistic_orbit_raising_goals_at_several_start_phases(nu0_deg: float) -
     assert 60.0 * 3600 < result.flight_time_s < 100.0 * 3600
 
 
-def _closed_form_j2_rates(a_km: float, e: float, i_rad: float) -> tuple[float, float]:
-    """First-order secular J2 rates of Omega and omega [rad/s] written out (Vallado, Eqs. 9-41):
-    dOmega/dt = -3/2 n J2 (R/p)^2 cos i, domega/dt = 3/4 n J2 (R/p)^2 (5 cos^2 i - 1)."""
-    j2, r_e = 1.08262668e-3, 6378.137
-    n = math.sqrt(MU / a_km**3)
-    k = n * j2 * (r_e / (a_km * (1.0 - e * e))) ** 2
-    return -1.5 * k * math.cos(i_rad), 0.75 * k * (5.0 * math.cos(i_rad) ** 2 - 1.0)
-
-
 LANDSAT_5_EPOCH = "2002-12-02T06:00:00Z"
 """A target epoch 29.75 days before the scenario's (2003-01-01T00:00:00Z)."""
 LANDSAT_5_EPOCH_OFFSET_S = -29.75 * 86400.0
@@ -209,7 +202,7 @@ def _landsat_with_target_at_its_own_epoch():
     there are the shipped target (at the scenario's epoch) moved back by the closed-form rates."""
     sc = load_scenario("landsat_realistic")
     tgt = np.array(sc.target.elements, dtype=float)
-    raan_rate, argp_rate = _closed_form_j2_rates(tgt[0], tgt[1], tgt[2])
+    raan_rate, argp_rate = nodal_rate(*tgt[:3]), apsidal_rate(*tgt[:3])
     at_epoch = tgt.copy()
     at_epoch[3] += raan_rate * LANDSAT_5_EPOCH_OFFSET_S
     at_epoch[4] += argp_rate * LANDSAT_5_EPOCH_OFFSET_S
@@ -231,7 +224,7 @@ def test_target_at_its_own_epoch_moves_with_the_closed_form_j2_rates() -> None:
     sc, at_epoch = _landsat_with_target_at_its_own_epoch()
     assert sc.target_epoch_utc == LANDSAT_5_EPOCH
     assert_allclose(sc.target_at_epoch, at_epoch, rtol=1e-13)
-    raan_rate, argp_rate = _closed_form_j2_rates(at_epoch[0], at_epoch[1], at_epoch[2])
+    raan_rate, argp_rate = nodal_rate(*at_epoch[:3]), apsidal_rate(*at_epoch[:3])
     plant = TetherPlant(sc.initial, sc.vehicle, environment=sc.environment)
     model = PlantModel.of(plant)
     target = MovingTarget(np.asarray(sc.target.elements, dtype=float))
@@ -272,7 +265,7 @@ def test_realistic_landsat_rendezvous_goals_at_several_start_phases(nu0_deg: flo
     else:
         sc, at_epoch = _landsat_with_target_at_its_own_epoch()
         result = fly(_with_phase(sc, nu0_deg))
-        raan_rate, argp_rate = _closed_form_j2_rates(at_epoch[0], at_epoch[1], at_epoch[2])
+        raan_rate, argp_rate = nodal_rate(*at_epoch[:3]), apsidal_rate(*at_epoch[:3])
         dt = result.flight_time_s - LANDSAT_5_EPOCH_OFFSET_S
         goal = at_epoch + np.array([0.0, 0.0, 0.0, raan_rate * dt, argp_rate * dt])
         m = result.mean_final

@@ -17,19 +17,12 @@ import pytest
 import yaml
 from edt_tools.campaign.run import run_row
 from graph_runner import ROOT, run_transfer
+from support.scenarios import realistic_raise
 
 MISSED_EXIT = 3
-SCENARIO = {
-    "name": "believes_a_short_tether",
-    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
-    "initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30, "nu_deg": 0},
-    "change": {"a_km": 5, "e": 0, "i_deg": 0, "raan_deg": 0, "argp_deg": 0},
-    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
-                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
-    "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
-    "onboard": {"field": "igrf", "igrf_degree": 3, "tether_length_km": 7},
-    "navigation": {"position_sigma_m": 10, "velocity_sigma_m_s": 0.05, "period_s": 10, "seed": 1},
-}
+SCENARIO = realistic_raise(5.0, "believes_a_short_tether", onboard={"tether_length_km": 7},
+                           navigation={"position_sigma_m": 10, "velocity_sigma_m_s": 0.05, "period_s": 10,
+                                       "seed": 1})
 GOAL_A_KM = 0.01
 
 
