@@ -78,13 +78,13 @@ def test_a_bag_whose_mcap_is_no_regular_file_of_the_bag_is_refused_at_once(bag: 
 
 def test_the_refusal_takes_under_a_second_once_started(bag: Path, tmp_path: Path) -> None:
     """The device case in-process: the check itself, with the interpreter's start-up left out."""
-    from edt_tools.report.transfer_report import ReportError, read_complete_bag
+    from edt_tools.bag_io.complete_bag import IncompleteBagError, read_complete_bag
 
     folder, name = _copy_without_mcap(bag, tmp_path / "zero_bag")
     os.mknod(folder / name, stat.S_IFCHR | 0o600, os.makedev(1, 5))
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     t0 = time.monotonic()
-    with pytest.raises(ReportError, match="a character device"):
+    with pytest.raises(IncompleteBagError, match="a character device"):
         read_complete_bag(folder, None)
     assert time.monotonic() - t0 < MAX_WALL_S
     assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < MAX_RSS_MB * 1024

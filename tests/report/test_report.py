@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 from edt_core.guidance.segments import Target, element_errors
 from edt_tools.bag_io.reader import read_bag
-from edt_tools.report.transfer_report import envelope, write_report
+from edt_tools.report.transfer_plots import envelope
+from edt_tools.report.transfer_report import write_report
 from graph_runner import ROOT, GraphRun, run_transfer
 from synthetic_bag import write_synthetic_bag
 

@@ -13,7 +13,7 @@ TOOLS_LAYERS = {
     # edt_tools subpackage -> the edt_tools subpackages it may import besides its own
     "edt_tools.inputs": (),
     "edt_tools.flight": ("edt_tools.inputs",),
-    "edt_tools.bag_io": (),
+    "edt_tools.bag_io": ("edt_tools.inputs",),
     "edt_tools.campaign": ("edt_tools.inputs", "edt_tools.flight"),
     "edt_tools.graph": ("edt_tools.inputs", "edt_tools.flight", "edt_tools.bag_io"),
     "edt_tools.report": ("edt_tools.inputs", "edt_tools.flight", "edt_tools.bag_io", "edt_tools.graph"),

@@ -2,4 +2,4 @@
 the command line can show them without importing it."""
 
 DEFAULT_MAX_POINTS = 4000
-"""Points per plotted curve (``transfer_report.envelope``); the numbers use every message [-]."""
+"""Points per plotted curve (``transfer_plots.envelope``); the numbers use every message [-]."""
