@@ -37,7 +37,7 @@ from edt_core.physics.tether_circuit import (
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
-from support.constants import MU
+from support.constants import MU, R_J2_KM
 from support.j2_rates import SOLAR_YEAR_S, apsidal_rate, nodal_rate
 
 EPOCH = dt.datetime(2003, 1, 1)
@@ -301,5 +301,5 @@ def test_j2_makes_landsat_sun_synchronous() -> None:
     """Landsat 7 and 8 fly a sun-synchronous orbit 705 km up (circular) at 98.2 deg: with the
     code's J2 and reference radius the node turns once in a tropical year (to 0.5 %, the
     published inclination's rounding)."""
-    raan_rate, _, _ = j2_secular_rates(6378.137 + 705.0, 0.0, math.radians(98.2), MU)
+    raan_rate, _, _ = j2_secular_rates(R_J2_KM + 705.0, 0.0, math.radians(98.2), MU)
     assert abs(raan_rate * SOLAR_YEAR_S / (2.0 * math.pi) - 1.0) < 0.005
