@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from edt_core.guidance.segments import element_errors
+from edt_core.guidance.target import element_errors
 from edt_core.physics.plant import TetherPlant
 from edt_tools.flight.engine import FlightResult
 from edt_tools.inputs.scenario import Scenario

@@ -15,14 +15,14 @@ from importlib import resources
 import numpy as np
 import pytest
 import yaml
-from edt_core.guidance.costate_law import band_a, band_bound, command_a, costate_current_a
+from edt_core.guidance.costate_law import band_bound, command_a, costate_current_a
 from edt_core.guidance.onboard_model import PlantModel
-from edt_core.guidance.segments import Target
+from edt_core.guidance.target import Target
 from edt_core.guidance.time_bound import BoundGrid
 from edt_core.physics import dop853
 from edt_core.physics.elements import elements_to_cartesian, orbit_angles
 from edt_core.physics.environment import Environment
-from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_POWER
+from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_POWER, current_band_a
 from edt_tools.cli.bound_command import scenario_bound
 from edt_tools.cli.costate_plan import first_costate_plan
 from edt_tools.cli.main import main as edt_main
@@ -83,7 +83,7 @@ def test_command_within_both_limits_and_at_the_band_end(power_limit_w: float) ->
                                                 R_OHM, I_MAX, power_limit_w, True)
             assert abs(current) <= I_MAX * (1.0 + 1e-15), case
             assert current * (current * R_OHM - emf) <= power_limit_w * (1.0 + 1e-12), case
-            lo, hi = band_a(emf, R_OHM, I_MAX, power_limit_w)
+            lo, hi = current_band_a(emf, R_OHM, I_MAX, power_limit_w)
             if math.isinf(gain):
                 assert current == (hi if s > 0.0 else lo), case
                 kind = band_bound(current, emf, R_OHM, I_MAX, power_limit_w)

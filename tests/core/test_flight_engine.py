@@ -25,7 +25,7 @@ from edt_core.guidance.guidance import AwareGuidance, GuidanceRequest, SegmentGu
 from edt_core.guidance.law import COSTATE, Law
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.planner import GuidanceOptions
-from edt_core.guidance.segments import Target
+from edt_core.guidance.target import Target
 from edt_core.guidance.terminal import TerminalSchedule
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.environment import Environment, emf_and_field

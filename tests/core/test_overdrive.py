@@ -19,7 +19,7 @@ from edt_core.guidance import clipped_law
 from edt_core.guidance.averaged_matrix import averaged_matrix
 from edt_core.guidance.current_law import max_abs_current_a, sampled_current_a
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError, solve_law
-from edt_core.guidance.segments import remaining_change
+from edt_core.guidance.target import remaining_change
 from edt_core.physics.elements import wrap_pi
 from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_tools.cli import main as cli

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.terminal import GOALS
+from edt_core.guidance.target import GOALS
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_tools.flight.engine import fly
 from edt_tools.flight.result import main_and_landing_s

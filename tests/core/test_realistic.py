@@ -17,14 +17,14 @@ import pytest
 from edt_core.guidance.averaged_matrix import averaged_matrix
 from edt_core.guidance.aware_schedule import plan_aware
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.power_overdrive import ClippedAverage, current_bounds, density_grid
+from edt_core.guidance.power_overdrive import ClippedAverage, density_grid
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.environment import Environment, environment_array
 from edt_core.physics.gravity import j2_secular_rates
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
 from edt_core.physics.numerical_average import averaged_matrix_numeric
 from edt_core.physics.plant import TetherPlant, Vehicle
-from edt_core.physics.tether_circuit import power_interval_a, supply_power_w
+from edt_core.physics.tether_circuit import current_band_on_a, supply_power_w
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import ScenarioError, load_scenario, scenario_from_dict
 from numpy.testing import assert_allclose
@@ -338,7 +338,7 @@ def test_clipped_average_predicts_the_plant() -> None:
     flown = np.array([m_flown[0] - m_coast[0], math.remainder(m_flown[3] - m_coast[3], 2.0 * math.pi)])
     mid = 0.5 * (m0 + m_flown)
     dens, basis, emf = density_grid(mid[:5], 0.5 * duration, model.params, model.env, 96, 16, True)
-    lo, hi = current_bounds(emf, 280.0, 5.0, 5000.0)
+    lo, hi = current_band_on_a(emf, 280.0, 5.0, 5000.0)
     avg = ClippedAverage(dens, basis, lo, hi)
     assert 1.4 < avg.overdrive(plan.x_a) < 1.6
     rates, _ = avg.rates(plan.x_a)
@@ -349,22 +349,33 @@ def test_clipped_average_predicts_the_plant() -> None:
     assert_allclose(avg.matrix() / scale, matrix / scale, rtol=0, atol=1e-12)
 
 
-def test_current_bounds_are_the_roots_of_the_supply_power() -> None:
+def test_current_band_is_within_the_roots_of_the_supply_power() -> None:
     """lo and hi: |I| <= I_limit and R I^2 - V I = P_max at the power-limited end (written out)."""
     emf = np.linspace(-3000.0, 3000.0, 121)
-    lo, hi = current_bounds(emf, 280.0, 5.0, 5000.0)
+    lo, hi = current_band_on_a(emf, 280.0, 5.0, 5000.0)
     for v, a, b in zip(emf, lo, hi, strict=True):
         assert -5.0 <= a < 0.0 < b <= 5.0
         for end in (a, b):
             if abs(end) < 5.0:
-                assert math.isclose(end * (end * 280.0 - v), 5000.0, rel_tol=1e-12)
-        p_lo, p_hi = power_interval_a(v, 280.0, 5000.0)
-        assert math.isclose(max(p_lo, -5.0), a, rel_tol=1e-11)
-        assert math.isclose(min(p_hi, 5.0), b, rel_tol=1e-11)
+                assert math.isclose(end * (end * 280.0 - v), 5000.0, rel_tol=1e-11)
+                assert end * (end * 280.0 - v) <= 5000.0
     # thrust against 550 V of EMF at 5 kW: (-550 + sqrt(550^2 + 4 * 280 * 5000)) / 560 = 3.357 A
-    lo, hi = current_bounds(np.array([550.0]), 280.0, 5.0, 5000.0)
-    assert math.isclose(-lo[0], (-550.0 + math.sqrt(550.0**2 + 4.0 * 280.0 * 5000.0)) / 560.0, rel_tol=1e-12)
+    lo, hi = current_band_on_a(np.array([550.0]), 280.0, 5.0, 5000.0)
+    assert math.isclose(-lo[0], (-550.0 + math.sqrt(550.0**2 + 4.0 * 280.0 * 5000.0)) / 560.0, rel_tol=1e-11)
     assert hi[0] == 5.0
+
+
+def test_current_band_at_zero_resistance_is_the_half_line_of_the_power() -> None:
+    """R = 0: P = -V I <= P_max is I >= -P_max / V for V > 0 and I <= -P_max / V for V < 0 (no
+    limit at V = 0), within +-I_limit."""
+    emf = np.array([[-2000.0, -1000.0, -500.0], [0.0, 1000.0, 2000.0]])
+    lo, hi = current_band_on_a(emf, 0.0, 5.0, 1500.0)
+    assert lo.shape == hi.shape == emf.shape
+    for v, a, b in zip(emf.ravel(), lo.ravel(), hi.ravel(), strict=True):
+        expect_lo = max(-1500.0 / v, -5.0) if v > 0.0 else -5.0
+        expect_hi = min(-1500.0 / v, 5.0) if v < 0.0 else 5.0
+        assert math.isclose(a, expect_lo, rel_tol=1e-11), v
+        assert math.isclose(b, expect_hi, rel_tol=1e-11), v
 
 
 def test_supply_power_sign_in_flight() -> None:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from edt_core.guidance.segments import Target, element_errors
+from edt_core.guidance.target import Target, element_errors
 from edt_tools.bag_io.reader import read_bag
 from edt_tools.report.transfer_report import envelope, write_report
 from graph_runner import ROOT, GraphRun, run_transfer

@@ -47,8 +47,8 @@ from edt_core.guidance.law_check import LIMIT_RTOL
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
 from edt_core.guidance.request_checks import free_problem, options_problem, segments_problem
-from edt_core.guidance.segments import Target, remaining_change
 from edt_core.guidance.supply_estimate import SupplyEstimate
+from edt_core.guidance.target import Target, remaining_change
 from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
 from edt_core.physics.navigation import Fix
 from edt_core.physics.orbit_checks import target_problem

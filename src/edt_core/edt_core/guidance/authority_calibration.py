@@ -42,8 +42,9 @@ import math
 import numpy as np
 
 from edt_core.guidance.aware_drift import own_drift
+from edt_core.guidance.element_order import PAPER_TO_ELEMENT
 from edt_core.guidance.mean_perigee_law import AwarePlan
-from edt_core.guidance.onboard_model import PAPER_TO_ELEMENT, PlantModel
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.elements import wrap_pi
 
 CALIBRATED_ROWS: tuple[int, ...] = (0, 4)

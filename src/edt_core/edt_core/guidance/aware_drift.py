@@ -20,7 +20,8 @@ import math
 
 import numpy as np
 
-from edt_core.guidance.onboard_model import PAPER_TO_ELEMENT, AwareOptions, PlantModel
+from edt_core.guidance.element_order import from_paper, to_paper
+from edt_core.guidance.onboard_model import AwareOptions, PlantModel
 from edt_core.physics.elements import wrap_pi
 from edt_core.physics.mean_elements import mean_elements
 
@@ -97,9 +98,7 @@ def revolution_time_s(mean: np.ndarray, a_rate_km_s: float, revolutions: int,
 def advance_mean(mean: np.ndarray, delta: np.ndarray, fraction: float, dt_s: float,
                   model: PlantModel) -> np.ndarray:
     """Mean elements after ``fraction`` of the tether's change and dt_s of J2 drift."""
-    out = np.array(mean[:5], dtype=float)
-    for j, k in enumerate(PAPER_TO_ELEMENT):
-        out[k] += fraction * delta[j]
+    out = np.array(mean[:5], dtype=float) + from_paper(fraction * np.asarray(delta, dtype=float))
     out[1] = max(out[1], 1e-9)
     raan_rate, argp_rate, _ = model.j2_rates(out[0], out[1], out[2])
     out[3] += raan_rate * dt_s
@@ -110,8 +109,8 @@ def advance_mean(mean: np.ndarray, delta: np.ndarray, fraction: float, dt_s: flo
 def change_asked(mean: np.ndarray, goal: np.ndarray, drift: tuple[float, float]) -> np.ndarray:
     """The paper-ordered change asked of the tether: ``goal`` minus ``mean`` less the own drift
     (Delta Omega, Delta omega) [rad], angles wrapped."""
-    return np.array([goal[0] - mean[0], goal[1] - mean[1], wrap_pi(goal[4] - mean[4] - drift[1]),
-                     goal[2] - mean[2], wrap_pi(goal[3] - mean[3] - drift[0])])
+    return to_paper([goal[0] - mean[0], goal[1] - mean[1], goal[2] - mean[2],
+                     wrap_pi(goal[3] - mean[3] - drift[0]), wrap_pi(goal[4] - mean[4] - drift[1])])
 
 
 def measured_offsets(state: np.ndarray, t_s: float, model: PlantModel,

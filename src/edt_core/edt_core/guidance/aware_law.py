@@ -34,9 +34,11 @@ import numpy as np
 from edt_core.guidance import power_overdrive
 from edt_core.guidance.aware_drift import advance_mean, change_asked, own_drift
 from edt_core.guidance.current_law import enumeration_grid, law_current_grid_a
-from edt_core.guidance.onboard_model import FREE_INDEX, AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.element_order import free_paper_rows
+from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
 from edt_core.physics.numerical_average import averaged_matrix_numeric, emf_grid_v
+from edt_core.physics.tether_circuit import current_band_on_a
 
 
 def kept_indices(mean: np.ndarray, free: tuple[str, ...], delta: np.ndarray, strict: bool) -> list[int]:
@@ -46,7 +48,7 @@ def kept_indices(mean: np.ndarray, free: tuple[str, ...], delta: np.ndarray, str
         for k, reason in dropped.items():
             if delta[k] != 0.0 and CHANGE_NAMES[k] not in ("argp_deg", "raan_deg"):
                 raise GuidanceRequestError(CHANGE_NAMES[k], f"cannot be changed: {reason}")
-    keep = [k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in free}]
+    keep = [k for k in range(5) if k not in dropped and k not in free_paper_rows(free)]
     if not keep:
         raise GuidanceRequestError("change", "nothing the tether can change is requested")
     return keep
@@ -160,7 +162,7 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
     od_history: list[tuple[float, float]] = []
     if nodal:
         dropped = uncontrollable_elements(1.0, float(mean[2]))
-        keep = [k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in options.free}]
+        keep = [k for k in range(5) if k not in dropped and k not in free_paper_rows(options.free)]
     for iteration in range(options.iterations):
         goal = target.at(t_s + tof, model)
         drift = own_drift(mean, goal, tof, model)
@@ -244,9 +246,8 @@ def _clipped_average(mid: np.ndarray, t_mid_s: float, nodal: bool, prop: np.ndar
     at = np.array(mid[:5], dtype=float)
     dens, basis, emf = power_overdrive.density_grid(at, t_mid_s, model.params, model.env,
                                                     options.n_nu, options.n_phase, nodal)
-    lo, hi = power_overdrive.current_bounds(model.supply_emf_v(emf), model.resistance_ohm,
-                                            model.current_limit_a,
-                                            model.power_limit_w)
+    lo, hi = current_band_on_a(model.supply_emf_v(emf), model.resistance_ohm, model.current_limit_a,
+                               model.power_limit_w)
     row_map = np.diag(np.asarray(model.authority_gains, dtype=float))
     if nodal and prop is not None:
         row_map[1:3, 1:3] = row_map[1:3, 1:3] @ (prop / tof_s)

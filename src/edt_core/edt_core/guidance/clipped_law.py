@@ -23,6 +23,7 @@ import numpy as np
 from edt_core.guidance.averaged_matrix import averaged_matrix
 from edt_core.guidance.current_law import enumeration_grid, law_current_grid_a
 from edt_core.physics.constants import MU_EARTH_KM3_S2, MU_MAGNETIC_T_KM3
+from edt_core.physics.elements import keplerian_period_s
 
 GL_NODES: int = 32
 """Gauss-Legendre nodes per smooth piece of the orbit [-]."""
@@ -84,7 +85,7 @@ def rate_density(a_km: float, e: float, inclination_rad: float, argp_rad: float,
     nu = np.asarray(nu_rad, dtype=float)
     p = a_km * (1.0 - e * e)
     h = math.sqrt(MU_EARTH_KM3_S2 * p)
-    period = TWO_PI * math.sqrt(a_km**3 / MU_EARTH_KM3_S2)
+    period = keplerian_period_s(a_km, MU_EARTH_KM3_S2)
     k = tether_length_km * MU_MAGNETIC_T_KM3 / mass_kg
     ci, si = math.cos(inclination_rad), math.sin(inclination_rad)
     cos_nu, sin_nu = np.cos(nu), np.sin(nu)
@@ -317,7 +318,7 @@ def short_period(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limit_
     dens = rate_density(a_km, e, inc, argp, mass_kg, tether_length_km, nu)
     current = clipped_current_a(np.asarray(x_a, dtype=float), nu, argp, overdrive, limit_a)
     p = a_km * (1.0 - e * e)
-    period = TWO_PI * math.sqrt(a_km**3 / MU_EARTH_KM3_S2)
+    period = keplerian_period_s(a_km, MU_EARTH_KM3_S2)
     weight = (p / (1.0 + e * np.cos(nu))) ** 2 / (math.sqrt(MU_EARTH_KM3_S2 * p) * period)
     integrand = dens * current
     rates = integrand[:, :-1].sum(axis=1) * dnu
@@ -341,7 +342,7 @@ def latitude_drift_rate(x_a: np.ndarray, elements: np.ndarray, overdrive: float,
     q = pieces(np.asarray(x_a, dtype=float), argp, overdrive, limit_a)
     p = a_km * (1.0 - e * e)
     h = math.sqrt(MU_EARTH_KM3_S2 * p)
-    period = TWO_PI * math.sqrt(a_km**3 / MU_EARTH_KM3_S2)
+    period = keplerian_period_s(a_km, MU_EARTH_KM3_S2)
     k = tether_length_km * MU_MAGNETIC_T_KM3 / mass_kg
     ci = math.cos(inc)
     r = p / (1.0 + e * np.cos(q.nu))
@@ -371,6 +372,6 @@ def arc_matrix(elements: np.ndarray, nu_start_rad: float, nu_end_rad: float, mas
     half = 0.5 * (hi - lo)
     nu = ((0.5 * (hi + lo))[:, None] + half[:, None] * _GL_X[None, :]).ravel()
     weight = (half[:, None] * _GL_W[None, :]).ravel()
-    period = TWO_PI * math.sqrt(a_km**3 / MU_EARTH_KM3_S2)
+    period = keplerian_period_s(a_km, MU_EARTH_KM3_S2)
     dens = rate_density(a_km, e, inc, argp, mass_kg, tether_length_km, nu) * weight
     return period * dens @ basis(nu, argp).T

@@ -10,7 +10,7 @@ command is
 - K finite: I = clip(K s) into the band (an energy-weighted law that saturates; K s in A);
 - K = inf: the band's end with the sign of s (the time-optimal bang-bang of ``time_bound``),
 
-where the band [I_lo(V_emf), I_hi(V_emf)] is ``tether_circuit.clip_current``'s: |I| <= I_max and the
+where the band [I_lo(V_emf), I_hi(V_emf)] is ``tether_circuit.current_band_a``: |I| <= I_max and the
 supply's peak power I (I R - V_emf) <= P_max, V_emf on the same onboard model.
 
 On the paper's aligned dipole and a circular orbit, b is a combination of (1, cos u, sin u, cos 2u,
@@ -26,7 +26,7 @@ from numba import njit
 from edt_core.physics.elements import cartesian_to_elements, orbit_angles
 from edt_core.physics.environment import emf_and_field
 from edt_core.physics.numerical_average import gauss_rates, rsw_axes
-from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, BOUND_POWER, power_interval_a
+from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, BOUND_POWER, current_band_a
 
 
 @njit(cache=True)
@@ -54,20 +54,13 @@ def instant_rates(y: np.ndarray, t_s: float, params: np.ndarray, env: np.ndarray
     return gauss_rates(elements, mu, geo, force, nodal)[0, 0], emf
 
 
-@njit(cache=True)
-def band_a(emf_v: float, resistance_ohm: float, current_limit_a: float, power_limit_w: float) -> tuple:
-    """(lo, hi) [A]: the currents within |I| <= I_max and P(I) <= P_max at ``emf_v``."""
-    p_lo, p_hi = power_interval_a(emf_v, resistance_ohm, power_limit_w)
-    return max(p_lo, -current_limit_a), min(p_hi, current_limit_a)
-
-
 def band_bound(current_a: float, emf_v: float, resistance_ohm: float, current_limit_a: float,
                power_limit_w: float) -> int:
     """Which limit a command at an end of the band sits on (``tether_circuit``'s BOUND_*): the
     ends are feasible, so ``clip_current`` reports them as unclipped."""
     if abs(current_a) == current_limit_a:
         return BOUND_CURRENT
-    lo, hi = band_a(emf_v, resistance_ohm, current_limit_a, power_limit_w)
+    lo, hi = current_band_a(emf_v, resistance_ohm, current_limit_a, power_limit_w)
     return BOUND_POWER if current_a in (lo, hi) else BOUND_NONE
 
 
@@ -98,5 +91,5 @@ def costate_current_a(costates: np.ndarray, gain: float, y: np.ndarray, t_s: flo
     for k in range(5):
         if costates[k] != 0.0:
             s += costates[k] * rates[k]
-    lo, hi = band_a(emf, resistance_ohm, current_limit_a, power_limit_w)
+    lo, hi = current_band_a(emf, resistance_ohm, current_limit_a, power_limit_w)
     return command_a(s, gain, lo, hi), s, emf

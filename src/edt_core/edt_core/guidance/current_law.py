@@ -1,4 +1,4 @@
-"""Evaluation of the current law of Eq. 11 on grids and for one sampled control period.
+"""Evaluation of the current law of Eq. 11: on grids, for one sampled control period, and continuously.
 
 The per-step functions (:func:`sampled_current_a` and what it calls) are compiled with numba: the
 controller evaluates them every control step, and one compiled call costs a fraction of the
@@ -12,7 +12,10 @@ import math
 import numpy as np
 from numba import njit
 
+from edt_core.guidance.law import Law
 from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.dop853 import law_current_a, overdriven_current_a
+from edt_core.physics.elements import orbit_angles
 
 Elements = np.ndarray | tuple[float, ...]
 """Osculating ``[a_km, e, i, Omega, omega, nu]`` (rad): an array, or the tuple the controller node
@@ -87,17 +90,6 @@ def hold_gains(a_km: float, e: float, nu_mid_rad: float, control_period_s: float
 
 
 @njit(cache=True)
-def overdriven_current_a(law_a: float, overdrive: float, current_limit_a: float) -> float:
-    """clip(K law, -limit, limit) [A]; for K = inf the sign law, limit * sign(law) (0 at 0).
-
-    The same rule as the plant's continuous mode (``edt_core.physics.dop853.overdriven_current_a``).
-    """
-    if math.isinf(overdrive):
-        return math.copysign(current_limit_a, law_a) if law_a != 0.0 else 0.0
-    return min(max(overdrive * law_a, -current_limit_a), current_limit_a)
-
-
-@njit(cache=True)
 def sampled_current_a(x_a: np.ndarray, elements: Elements, control_period_s: float,
                       current_limit_a: float, overdrive: float = 1.0) -> tuple[float, float]:
     """Current to hold over one control period: Eq. 11 at the predicted mid-period, times the
@@ -169,3 +161,16 @@ def _sign_law_average_a(x_a: np.ndarray, e: float, nu_rad: float, argp_rad: floa
         cross = 0.5 * (left + right)
         signed_time += math.copysign(cross - lo, f_lo) + math.copysign(hi - cross, f_hi)
     return limit_a * signed_time / dt_s
+
+
+def continuous_current_a(law: Law, state: np.ndarray, t_s: float, mu: float) -> float:
+    """An Eq. 11 ``law`` at the inertial ``state`` [km, km/s] and time ``t_s`` as the plant's
+    continuous mode flies it: clip(K law) to its limit (K = inf: the sign law, 0 where the law is
+    0), with nu from the mean perigee for a mean-perigee law [A]."""
+    cos_nu, sin_nu, cos_u, sin_u = orbit_angles(*state, mu)
+    if law.mean_perigee:
+        argp_m = law.argp_ref_rad + law.argp_rate_rad_s * (t_s - law.t_start_s)
+        cw, sw = math.cos(argp_m), math.sin(argp_m)
+        cos_nu, sin_nu = cos_u * cw + sin_u * sw, sin_u * cw - cos_u * sw
+    value = law_current_a(np.asarray(law.x_a, dtype=float), cos_nu, sin_nu, cos_u, sin_u)
+    return overdriven_current_a(value, law.overdrive, law.current_limit_a)

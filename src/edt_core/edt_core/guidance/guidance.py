@@ -35,8 +35,10 @@ from edt_core.guidance.law import COSTATE, Law
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.planner import GuidanceOptions
-from edt_core.guidance.segments import SegmentSchedule, Target, element_errors
+from edt_core.guidance.segments import SegmentSchedule
+from edt_core.guidance.target import Target, element_errors
 from edt_core.guidance.terminal import TerminalOptions, TerminalSchedule
+from edt_core.physics.elements import keplerian_period_s
 from edt_core.physics.environment import Environment, field_polarity
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.navigation import Fix
@@ -148,7 +150,7 @@ def select_guidance(request: GuidanceRequest, model: PlantModel, environment: En
         if request.navigation:
             revolutions = max((request.terminal or TerminalOptions()).coast_revolutions, 1)
             a_km = max(initial_a_km, float(request.target.elements[0]))
-            memory_s = 1.2 * 2.0 * math.pi * math.sqrt(a_km**3 / float(model.params[0])) * revolutions
+            memory_s = 1.2 * keplerian_period_s(a_km, float(model.params[0])) * revolutions
         return AwareGuidance(schedule, estimate=request.navigation, memory_s=memory_s)
     schedule = SegmentSchedule(request.target, request.segments, model.current_limit_a, mass_kg,
                                tether_length_km, request.options, control_period_s=control_period_s)

@@ -6,8 +6,8 @@
 - :class:`MovingTarget`: the target, another satellite's mean orbit given at its epoch, drifting
   with its own first-order J2 secular rates of Omega and omega (``scenario.target_at_scenario_epoch``
   moves it to the scenario epoch with the same rates).
-- :class:`AwareOptions`: the options of the scheme (``aware_schedule``), and ``FREE_INDEX``, the
-  elements that may be left free (as the paper drops an uncontrollable element).
+- :class:`AwareOptions`: the options of the scheme (``aware_schedule``); the elements that may be
+  left free (as the paper drops an uncontrollable element) are ``element_order.FREE_ELEMENTS``.
 
 Units: km, s, kg, A, rad, V, W.
 """
@@ -21,12 +21,6 @@ from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import wrap_2pi
 from edt_core.physics.environment import ENV_GRAVITY, ENV_J2, ENV_J2_RADIUS
 from edt_core.physics.gravity import j2_secular_rates
-
-FREE_INDEX: dict[str, int] = {"argp": 2, "raan": 4}
-"""Index in the paper-ordered Delta of each element that may be left free."""
-
-
-PAPER_TO_ELEMENT: tuple[int, ...] = (0, 1, 4, 2, 3)
 
 
 @dataclass(frozen=True)

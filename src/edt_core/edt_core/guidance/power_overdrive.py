@@ -54,20 +54,6 @@ def density_grid(elements: np.ndarray, t_s: float, params: np.ndarray, env: np.n
     return dens, basis, emf
 
 
-def current_bounds(emf_v: np.ndarray, resistance_ohm: float, current_limit_a: float,
-                   power_limit_w: float) -> tuple[np.ndarray, np.ndarray]:
-    """(lo, hi) [A] at each EMF: {|I| <= I_limit} and {I (I R - V) <= P_max} (the roots of
-    R I^2 - V I = P_max, as ``tether_circuit.power_interval_a``, without its rounding margin)."""
-    v = np.asarray(emf_v, dtype=float)
-    if not power_limit_w < math.inf:
-        full = np.full(v.shape, current_limit_a)
-        return -full, full
-    disc = np.sqrt(v * v + 4.0 * resistance_ohm * power_limit_w)
-    hi = (v + disc) / (2.0 * resistance_ohm)
-    lo = (v - disc) / (2.0 * resistance_ohm)
-    return np.maximum(lo, -current_limit_a), np.minimum(hi, current_limit_a)
-
-
 class ClippedAverage:
     """The averaged rates of the clipped law on one density grid (see the module docstring)."""
 

@@ -42,12 +42,11 @@ import numpy as np
 from edt_core.guidance import clipped_law
 from edt_core.guidance.averaged_matrix import averaged_matrix
 from edt_core.guidance.current_law import max_abs_current_a, true_anomaly_after
+from edt_core.guidance.element_order import from_paper
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError, LawSolution, check_request
 from edt_core.physics.constants import MU_EARTH_KM3_S2
-from edt_core.physics.elements import wrap_pi
+from edt_core.physics.elements import keplerian_period_s, wrap_pi
 
-PAPER_TO_ELEMENT: tuple[int, ...] = (0, 1, 4, 2, 3)
-"""Index in ``[a, e, i, Omega, omega]`` of each entry of the paper-ordered Delta."""
 TRIM_FRACTION: float = 0.9
 """Largest part of the limit the trim's law may need in one revolution; beyond it the trim flies
 as many whole revolutions as keep it below [-]."""
@@ -66,16 +65,10 @@ class PrecisePlan:
     revolutions: int
 
 
-def period_s(a_km: float) -> float:
-    """Keplerian period [s]."""
-    return 2.0 * math.pi * math.sqrt(a_km**3 / MU_EARTH_KM3_S2)
-
-
 def advance(elements: np.ndarray, delta: np.ndarray, fraction: float) -> np.ndarray:
     """``elements`` ``[a, e, i, Omega, omega, ...]`` plus ``fraction`` of the paper-ordered delta."""
     out = np.array(elements, dtype=float)
-    for j, k in enumerate(PAPER_TO_ELEMENT):
-        out[k] += fraction * delta[j]
+    out[:5] += from_paper(fraction * np.asarray(delta, dtype=float))
     out[1] = max(out[1], 0.0)
     return out
 
@@ -83,11 +76,8 @@ def advance(elements: np.ndarray, delta: np.ndarray, fraction: float) -> np.ndar
 def short_period_elements(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limit_a: float,
                           mass_kg: float, tether_length_km: float) -> np.ndarray:
     """The law's short-period part at the elements' phase, in element order (6, nu part 0)."""
-    sp = clipped_law.short_period(x_a, elements, overdrive, limit_a, mass_kg, tether_length_km)
-    out = np.zeros(6)
-    for j, k in enumerate(PAPER_TO_ELEMENT):
-        out[k] = sp[j]
-    return out
+    return from_paper(clipped_law.short_period(x_a, elements, overdrive, limit_a, mass_kg,
+                                               tether_length_km), 6)
 
 
 def mean_like(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limit_a: float,
@@ -234,7 +224,8 @@ def _plan_precise(index: int, main_segments: int, elements: np.ndarray, delta: n
         x, tof = _law(elements, advance(elements, delta, 0.5), delta, keep, v, k)
         if index < main_segments - 1:
             share = 1.0 / (main_segments - index)
-            revs = round(tof * share / period_s(elements[0] + 0.5 * share * delta[0]))
+            revs = round(tof * share / keplerian_period_s(elements[0] + 0.5 * share * delta[0],
+                                                      MU_EARTH_KM3_S2))
             if revs >= 1:
                 for _ in range(2):
                     duration, mid = _timed(x, tof, elements, delta, k, revs, v)
@@ -274,7 +265,7 @@ def _arc_law(elements: np.ndarray, mid: np.ndarray, delta: np.ndarray, keep: lis
     extra = wrap_pi(true_anomaly_after(mid[1], nu0, duration_s - whole_s, mid[0]) - nu0)
     arc = clipped_law.arc_matrix(mid, nu0, nu0 + 2.0 * math.pi * revs + extra, v.mass_kg,
                                  v.length_km)
-    arc_time = revs * period_s(mid[0]) + (duration_s - whole_s)
+    arc_time = revs * keplerian_period_s(mid[0], MU_EARTH_KM3_S2) + (duration_s - whole_s)
     arc *= duration_s / arc_time
     x = np.zeros(5)
     x[keep] = np.linalg.solve(arc[np.ix_(keep, keep)], delta[keep])

@@ -9,7 +9,7 @@ law, overdrive) are checked by ``planner.GuidanceOptions`` itself.
 from collections.abc import Sequence
 
 from edt_core.guidance.bounded_text import bounded_repr
-from edt_core.guidance.onboard_model import FREE_INDEX
+from edt_core.guidance.element_order import FREE_ELEMENTS
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
 
 MAX_SEGMENTS: int = 1000
@@ -28,8 +28,8 @@ def segments_problem(segments: int, field: str = "segments") -> str | None:
 def free_problem(free: Sequence[str], field: str = "free_elements") -> str | None:
     """Free elements: known names (``argp``, ``raan``), each once."""
     for name in free:
-        if name not in FREE_INDEX:
-            return f"{field}: unknown element {bounded_repr(name)} (allowed: {', '.join(FREE_INDEX)})"
+        if name not in FREE_ELEMENTS:
+            return f"{field}: unknown element {bounded_repr(name)} (allowed: {', '.join(FREE_ELEMENTS)})"
     if len(set(free)) != len(free):
         return f"{field}: repeated element in {bounded_repr(list(free))}"
     return None

@@ -5,47 +5,14 @@ elements and the remaining change to the fixed target, with the I_avail scaling 
 segment flies TOF_k / (N - k), and the last one its whole TOF_k.
 """
 
-import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from edt_core.guidance.planner import GuidanceOptions, LawSolution, solve_law
 from edt_core.guidance.precise import plan_precise
-from edt_core.physics.elements import wrap_pi
+from edt_core.guidance.target import Target, remaining_change
 from edt_core.physics.sim_time import NS_PER_S
-
-TARGET_NAMES: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
-
-
-@dataclass(frozen=True)
-class Target:
-    """Target elements [a_km, e, i, Omega, omega] (rad)."""
-
-    elements: np.ndarray
-
-    @staticmethod
-    def from_change(initial: np.ndarray, change: np.ndarray) -> "Target":
-        """Target = initial + change, both ``[a, e, i, Omega, omega]``; angles wrapped."""
-        out = np.asarray(initial[:5], dtype=float) + np.asarray(change[:5], dtype=float)
-        out[3] %= 2.0 * math.pi
-        out[4] %= 2.0 * math.pi
-        return Target(out)
-
-
-def remaining_change(elements: np.ndarray, target: Target) -> np.ndarray:
-    """Delta from the elements to the target, paper order [a, e, omega, i, Omega]; angles wrapped
-    to (-pi, pi]."""
-    t = target.elements
-    return np.array([t[0] - elements[0], t[1] - elements[1], wrap_pi(t[4] - elements[4]),
-                     t[2] - elements[2], wrap_pi(t[3] - elements[3])])
-
-
-def element_errors(elements: np.ndarray, target: Target) -> np.ndarray:
-    """Final minus target, in the element order [a, e, i, Omega, omega]; angles in (-pi, pi]."""
-    t = target.elements
-    return np.array([elements[0] - t[0], elements[1] - t[1], elements[2] - t[2],
-                     wrap_pi(elements[3] - t[3]), wrap_pi(elements[4] - t[4])])
 
 
 @dataclass(frozen=True)

@@ -20,18 +20,14 @@ import numpy as np
 from edt_core.guidance.aware_drift import draconic_period_s, measured_offsets
 from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
 from edt_core.guidance.costate_guidance import CostatePlan, plan_costate_segment
+from edt_core.guidance.element_order import FREE_ELEMENTS
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.precise import quantize_s
-from edt_core.physics.elements import cartesian_to_elements, wrap_pi
+from edt_core.guidance.target import GOAL_NAMES, GOALS, Target, element_errors
+from edt_core.physics.elements import cartesian_to_elements
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.sim_time import NS_PER_S
-
-GOALS: tuple[float, ...] = (0.01, 1.0e-5, math.radians(1e-4), math.radians(1e-4), math.radians(0.01))
-"""Goal per element [a km, e, i rad, Omega rad, omega rad]."""
-GOAL_NAMES: tuple[str, ...] = ("a", "e", "i", "Omega", "omega")
-"""The elements of :data:`GOALS`, in its order."""
-FREE_ROW: dict[str, int] = {"raan": 3, "argp": 4}
 
 
 @dataclass(frozen=True)
@@ -74,12 +70,6 @@ class TerminalOptions:
     current biases the estimate fitted over the last powered revolution (landsat_realistic_campaign
     runs 0-11, TOF over the run flown without errors: mean 1.020 against 1.023; the 5 kW one, runs
     0-5: 1.023 against 1.031, largest 1.044 against 1.053)."""
-
-
-def mean_errors(mean: np.ndarray, goal: np.ndarray) -> np.ndarray:
-    """Mean minus the goal, [a, e, i, Omega, omega], angles wrapped to (-pi, pi]."""
-    return np.array([mean[0] - goal[0], mean[1] - goal[1], mean[2] - goal[2],
-                     wrap_pi(mean[3] - goal[3]), wrap_pi(mean[4] - goal[4])])
 
 
 class TerminalSchedule(AwareSchedule):
@@ -129,10 +119,10 @@ class TerminalSchedule(AwareSchedule):
         if self.plan.kind != "coast":
             return self._start(t_ns, self._coast(state, t_s))
         model = self.model
-        self.estimated_errors = mean_errors(mean_elements(state, t_s, model.params, model.env),
-                                            self.target.at(t_s, model))
+        self.estimated_errors = element_errors(mean_elements(state, t_s, model.params, model.env),
+                                               Target(self.target.at(t_s, model)))
         self.history.append(self.estimated_errors)
-        kept = [k for k in range(5) if not any(FREE_ROW[f] == k for f in self.options.free)]
+        kept = [k for k in range(5) if k not in {FREE_ELEMENTS[f] for f in self.options.free}]
         limits = self.terminal.acceptance * np.asarray(self.terminal.goals)
         self.converged = bool(all(abs(self.estimated_errors[k]) <= limits[k] for k in kept))
         if self.converged or self.terminal_trims >= self.terminal.max_trims:
@@ -149,7 +139,7 @@ class TerminalSchedule(AwareSchedule):
         ended): the cap of trims reached, with the element furthest outside its goal as estimated."""
         if not self.finished or self.converged or self.estimated_errors is None:
             return ""
-        kept = [k for k in range(5) if not any(FREE_ROW[f] == k for f in self.options.free)]
+        kept = [k for k in range(5) if k not in {FREE_ELEMENTS[f] for f in self.options.free}]
         goals = np.asarray(self.terminal.goals)
         worst = max(kept, key=lambda k: abs(self.estimated_errors[k]) / goals[k])
         error, goal = self.estimated_errors[worst], goals[worst]

@@ -12,7 +12,7 @@ the least T is the linear programme
 
 where Delta(T) = Delta_0 + Delta_1 T is the change the precise guidance asks for (the target's and
 the vehicle's own J2 drift over T make it linear in T: ``aware_drift.own_drift``/``change_asked``), and
-[I_lo, I_hi] is the feasible band of ``tether_circuit.clip_current``: |I| <= I_max and the supply's
+[I_lo, I_hi] is the feasible band ``tether_circuit.current_band_a``: |I| <= I_max and the supply's
 peak power I (I R - V_emf) <= P_max. Free elements (``argp``, ``raan``) are not constrained. For a
 near-circular orbit the e-vector rows take the guidance's form (the apsidal rotation over T,
 ``e_vector_propagation``), and the mid-transfer elements move with T: both are fixed by a secant
@@ -28,16 +28,16 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from edt_core.guidance.aware_drift import advance_mean, change_asked, measured_offsets, own_drift
 from edt_core.guidance.aware_law import e_vector_propagation, kept_indices, secant_fixed_point, use_nodal
-from edt_core.guidance.onboard_model import FREE_INDEX, AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.element_order import free_paper_rows
+from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
 from edt_core.physics.environment import ENV_OMEGA, ENV_THETA0
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.numerical_average import emf_grid_v, force_grid, gauss_rates
-from edt_core.physics.tether_circuit import power_interval_a
+from edt_core.physics.tether_circuit import current_band_on_a
 
 DAY_S: float = 86400.0
 NODAL_NAMES: tuple[str, ...] = ("a_km", "e (e-vector x)", "argp_deg (e-vector y)", "i_deg", "raan_deg")
@@ -186,22 +186,7 @@ def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, n
 def _band_a(emf: np.ndarray, model: PlantModel, power_limited: bool) -> tuple[np.ndarray, np.ndarray]:
     """(lo, hi) [A] of the currents within |I| <= I_max and, if ``power_limited``, P <= P_max."""
     power = model.power_limit_w if power_limited else math.inf
-    lo, hi = _band_grid(np.ascontiguousarray(emf, dtype=float).ravel(), model.resistance_ohm,
-                        power, model.current_limit_a)
-    return lo.reshape(emf.shape), hi.reshape(emf.shape)
-
-
-@njit(cache=True)
-def _band_grid(emf_v: np.ndarray, resistance_ohm: float, power_limit_w: float,
-               current_limit_a: float) -> tuple:
-    """``tether_circuit.power_interval_a`` within +-I_max at every EMF of ``emf_v``."""
-    lo = np.empty(emf_v.size)
-    hi = np.empty(emf_v.size)
-    for k in range(emf_v.size):
-        p_lo, p_hi = power_interval_a(emf_v[k], resistance_ohm, power_limit_w)
-        lo[k] = max(p_lo, -current_limit_a)
-        hi[k] = min(p_hi, current_limit_a)
-    return lo, hi
+    return current_band_on_a(emf, model.resistance_ohm, model.current_limit_a, power)
 
 
 def pose_change(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
@@ -350,7 +335,7 @@ def targeted_indices(mean: np.ndarray, t_s: float, target: MovingTarget, model: 
     """The rows the guidance steers (``solve_aware``): not free and controllable here."""
     if nodal:
         dropped = uncontrollable_elements(1.0, float(mean[2]))
-        return tuple(k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in free})
+        return tuple(k for k in range(5) if k not in dropped and k not in free_paper_rows(free))
     goal = target.at(t_s + DAY_S, model)
     delta = change_asked(mean, goal, own_drift(mean, goal, DAY_S, model))
     return tuple(kept_indices(mean, free, delta, strict=True))

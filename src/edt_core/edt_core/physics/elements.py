@@ -39,6 +39,13 @@ def wrap_pi(angle_rad: float) -> float:
 
 
 @njit(cache=True)
+def keplerian_period_s(a_km: float, mu: float) -> float:
+    """The Keplerian period 2 pi sqrt(a^3 / mu) [s] (``a**3.0`` compiles to the C library's ``pow``,
+    as CPython's ``a**3`` is)."""
+    return 2.0 * math.pi * math.sqrt(a_km**3.0 / mu)
+
+
+@njit(cache=True)
 def orbit_angles(px: float, py: float, pz: float, vx: float, vy: float, vz: float,
                  mu: float) -> tuple:
     """Angles the current law needs: (cos nu, sin nu, cos u, sin u) with u = omega + nu.

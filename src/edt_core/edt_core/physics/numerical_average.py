@@ -26,7 +26,7 @@ import math
 import numpy as np
 from numba import njit
 
-from edt_core.physics.elements import elements_to_cartesian
+from edt_core.physics.elements import elements_to_cartesian, keplerian_period_s
 from edt_core.physics.environment import ENV_OMEGA, emf_and_field, field_t
 
 SIDEREAL_DAY_S: float = 2.0 * math.pi / 7.292115e-5
@@ -79,7 +79,7 @@ def orbit_samples(elements: np.ndarray, mu: float, n_nu: int, nodal: bool) -> tu
     a, e, inc, raan, argp = elements[0], elements[1], elements[2], elements[3], elements[4]
     p = a * (1.0 - e * e)
     h = math.sqrt(mu * p)
-    period = 2.0 * math.pi * math.sqrt(a * a * a / mu)
+    period = keplerian_period_s(a, mu)
     dnu = 2.0 * math.pi / n_nu
     ecc_factor = math.sqrt((1.0 - e) / (1.0 + e))
     geo = np.empty((n_nu, 5))

@@ -149,16 +149,19 @@ class TetherPlant:
             self._h_s = 0.0
         return self._advance(duration_s, law, dop853.MODE_MEAN_PERIGEE, 0.0)
 
-    def fly_law(self, duration_s: float, law_x_a: np.ndarray, overdrive: float = 1.0) -> StepStats:
+    def fly_law(self, duration_s: float, law_x_a: np.ndarray, overdrive: float = 1.0,
+                fresh: bool = True) -> StepStats:
         """Advance ``duration_s`` with the law of Eq. 11 evaluated continuously, times the
         overdrive K and clipped to the limit (K = 1: the paper's law; K = inf: the sign law).
 
         A new law is a discontinuity of the right-hand side, so the first step is selected afresh
-        (as ``solve_ivp`` does for each call).
+        (as ``solve_ivp`` does for each call); ``fresh`` False continues the same law with the step
+        size carried over (a flight split into sampling intervals).
         """
         gain = float(overdrive)
         if not gain >= 1.0:
             raise ValueError(f"overdrive: must be >= 1 (inf for the sign law), got {overdrive}")
-        self._h_s = 0.0
+        if fresh:
+            self._h_s = 0.0
         return self._advance(duration_s, np.asarray(law_x_a, dtype=float),
                              dop853.MODE_CONTINUOUS, 0.0, gain)

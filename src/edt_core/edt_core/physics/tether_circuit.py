@@ -23,6 +23,7 @@ Units: V, A, ohm, W; the EMF is computed from km, km/s and T (factor 1e6: km * k
 
 import math
 
+import numpy as np
 from numba import njit
 
 ALUMINIUM_RESISTIVITY_OHM_M: float = 2.8e-8
@@ -94,6 +95,35 @@ def power_interval_a(emf_v: float, resistance_ohm: float, power_limit_w: float) 
         lo = (v - disc) / (2.0 * resistance_ohm)
         hi = 2.0 * p / (disc - v)
     return lo * (1.0 - POWER_MARGIN), hi * (1.0 - POWER_MARGIN)
+
+
+@njit(cache=True)
+def current_band_a(emf_v: float, resistance_ohm: float, current_limit_a: float,
+                   power_limit_w: float) -> tuple:
+    """(lo, hi) [A]: the currents within |I| <= I_max and P(I) <= P_max at ``emf_v``
+    (:func:`power_interval_a` within +-I_max; every law, planner and the controller clip into it)."""
+    p_lo, p_hi = power_interval_a(emf_v, resistance_ohm, power_limit_w)
+    return max(p_lo, -current_limit_a), min(p_hi, current_limit_a)
+
+
+@njit(cache=True)
+def current_band_grid_a(emf_v: np.ndarray, resistance_ohm: float, current_limit_a: float,
+                        power_limit_w: float) -> tuple:
+    """:func:`current_band_a` at every EMF of the contiguous 1-D ``emf_v``: (lo[n], hi[n]) [A]."""
+    lo = np.empty(emf_v.size)
+    hi = np.empty(emf_v.size)
+    for k in range(emf_v.size):
+        lo[k], hi[k] = current_band_a(emf_v[k], resistance_ohm, current_limit_a, power_limit_w)
+    return lo, hi
+
+
+def current_band_on_a(emf_v: np.ndarray, resistance_ohm: float, current_limit_a: float,
+                      power_limit_w: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`current_band_a` on an array of EMFs of any shape: (lo, hi) of that shape [A]."""
+    emf = np.asarray(emf_v, dtype=float)
+    lo, hi = current_band_grid_a(np.ascontiguousarray(emf).ravel(), resistance_ohm, current_limit_a,
+                                 power_limit_w)
+    return lo.reshape(emf.shape), hi.reshape(emf.shape)
 
 
 @njit(cache=True)

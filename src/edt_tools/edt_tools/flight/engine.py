@@ -23,19 +23,17 @@ plant's right-hand side applies the clip into both limits, and on a realistic pl
 figures are sampled every ``CONTINUOUS_SAMPLE_S``.
 """
 
-import math
 import time
 
 import numpy as np
 from edt_core.guidance.current_controller import CurrentController
+from edt_core.guidance.current_law import continuous_current_a
 from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
 from edt_core.guidance.law import Law
 from edt_core.guidance.onboard_model import AwareOptions, PlantModel
 from edt_core.guidance.planner import GuidanceRequestError
-from edt_core.guidance.segments import Target, element_errors
+from edt_core.guidance.target import Target, element_errors
 from edt_core.guidance.terminal import TerminalOptions
-from edt_core.physics import dop853
-from edt_core.physics.elements import orbit_angles
 from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km
@@ -215,33 +213,18 @@ def _fly_continuous(plant: TetherPlant, law: Law, result: FlightResult, realisti
         chunk = min(CONTINUOUS_SAMPLE_S, end_s - plant.t_s)
         if isinstance(result, RealisticResult):
             emf = plant.emf_v()
-            law_now = _law_now_a(plant, law)
-            limit = law.current_limit_a
-            current, bound = clip_current(max(-limit, min(limit, law_now)), emf, veh.resistance_ohm, limit,
+            law_now = continuous_current_a(law, plant.state, plant.t_s, plant.params[0])
+            current, bound = clip_current(law_now, emf, veh.resistance_ohm, law.current_limit_a,
                                           veh.power_limit_w)
             result.power.add(supply_power_w(current, emf, veh.resistance_ohm), emf, bound)
         if law.mean_perigee:
             stats = plant.fly_law_mean_perigee(chunk, x_a, law.argp_ref_rad, law.argp_rate_rad_s,
                                                law.t_start_s, fresh)
-        elif fresh:
-            stats = plant.fly_law(chunk, x_a, law.overdrive)
-        else:  # the same law continued: keep the integrator's step size
-            stats = plant._advance(chunk, x_a, dop853.MODE_CONTINUOUS, 0.0, law.overdrive)
+        else:  # after the first chunk the same law continued: the integrator's step kept
+            stats = plant.fly_law(chunk, x_a, law.overdrive, fresh)
         fresh = False
         result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
     return law.end_ns if plant.t_s >= end_s - 1e-9 else int(round(plant.t_s * NS_PER_S))
-
-
-def _law_now_a(plant: TetherPlant, law: Law) -> float:
-    """The law's value at the plant's state now (the continuous flight's power sample) [A]."""
-    y = plant.state
-    cos_nu, sin_nu, cos_u, sin_u = orbit_angles(*y, plant.params[0])
-    if law.mean_perigee:
-        argp_m = law.argp_ref_rad + law.argp_rate_rad_s * (plant.t_s - law.t_start_s)
-        cw, sw = math.cos(argp_m), math.sin(argp_m)
-        cos_nu, sin_nu = cos_u * cw + sin_u * sw, sin_u * cw - cos_u * sw
-    value = dop853.law_current_a(np.asarray(law.x_a, dtype=float), cos_nu, sin_nu, cos_u, sin_u)
-    return value if law.overdrive == 1.0 else law.overdrive * value
 
 
 def _realistic_figures(result: RealisticResult, plant: TetherPlant, guidance: Guidance,

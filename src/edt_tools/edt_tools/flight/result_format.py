@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 from edt_core.guidance.planner import GuidanceOptions
-from edt_core.guidance.segments import Target
+from edt_core.guidance.target import Target
 
 from edt_tools.inputs.scenario import Scenario
 

@@ -9,7 +9,7 @@ elements minus the fixed target (``osculating``). The truth is the scenario's ``
 
 import numpy as np
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
-from edt_core.guidance.segments import Target, element_errors
+from edt_core.guidance.target import Target, element_errors
 from edt_core.physics.mean_elements import mean_elements
 
 from edt_tools.inputs.scenario import Scenario

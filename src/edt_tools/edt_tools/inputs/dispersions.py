@@ -29,7 +29,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from edt_core.guidance import target
 from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.guidance.element_order import ARGP, ECC, INC, RAAN, SMA
 
 from edt_tools.inputs import limits
 
@@ -37,9 +39,12 @@ INITIAL_KEYS = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 PCT_KEYS = ("tether_length_pct", "tether_resistance_pct", "mass_pct")
 DISPERSION_KEYS = {"initial", "nu_deg", "epoch_h", "onboard_igrf_degree", "goals", "runs", "seed",
                    *PCT_KEYS}
-GOALS: dict[str, float] = {"a_km": 0.01, "e": 1.0e-5, "argp_deg": 0.01, "i_deg": 1.0e-4,
-                           "raan_deg": 1.0e-4}
-"""|true final error| at most this (mean elements against the moving target) is a success."""
+GOALS: dict[str, float] = {"a_km": target.GOALS[SMA], "e": target.GOALS[ECC],
+                           "argp_deg": math.degrees(target.GOALS[ARGP]),
+                           "i_deg": math.degrees(target.GOALS[INC]),
+                           "raan_deg": math.degrees(target.GOALS[RAAN])}
+"""|true final error| at most this (mean elements against the moving target) is a success: the
+core's ``target.GOALS`` in the scenario file's units."""
 MAX_RUNS = 100_000
 MAX_PCT = 50.0
 MAX_EPOCH_H = 24.0 * 366.0

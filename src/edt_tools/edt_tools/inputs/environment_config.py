@@ -23,7 +23,7 @@ import math
 from typing import Any
 
 from edt_core.guidance.bounded_text import bounded_repr
-from edt_core.guidance.onboard_model import FREE_INDEX
+from edt_core.guidance.element_order import FREE_ELEMENTS
 from edt_core.guidance.request_checks import free_problem
 from edt_core.physics.environment import GRAVITY_NAMES, PLASMA_NAMES, Environment, parse_epoch_utc
 from edt_core.physics.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
@@ -33,7 +33,7 @@ from edt_tools.inputs import limits
 ENVIRONMENT_KEYS = {"gravity", "field", "tilt_deg", "longitude_deg", "igrf_degree", "epoch_utc",
                     "plasma"}
 CIRCUIT_KEYS = {"tether_resistance_ohm", "power_limit_W"}
-FREE_NAMES: tuple[str, ...] = tuple(FREE_INDEX)
+FREE_NAMES: tuple[str, ...] = tuple(FREE_ELEMENTS)
 
 
 def _choice(block: dict, key: str, names: tuple[str, ...], default: str) -> str:

@@ -12,6 +12,7 @@ from typing import Any
 
 from edt_core.guidance.bounded_text import bounded_repr
 from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.elements import keplerian_period_s
 
 MASS_KG = (1.0, 1.0e6)
 TETHER_LENGTH_KM = (0.01, 1000.0)
@@ -65,10 +66,6 @@ def finite_number(value: Any, where: str) -> float:
     return out
 
 
-def orbit_period_s(a_km: float) -> float:
-    return 2.0 * math.pi * math.sqrt(a_km**3 / MU_EARTH_KM3_S2)
-
-
 def check_range(value: float, bounds: tuple[float, float], where: str, unit: str) -> None:
     """Raise ValueError naming ``where`` unless ``value`` is within the closed ``bounds``."""
     low, high = bounds
@@ -79,7 +76,7 @@ def check_range(value: float, bounds: tuple[float, float], where: str, unit: str
 def check_control_period(control_period_s: float, a_km: tuple[float, float], where: str) -> None:
     """The control period against :data:`MIN_CONTROL_PERIOD_S` and the orbit periods of the
     semimajor axes ``a_km`` (initial, target); ValueError naming ``where``."""
-    high = orbit_period_s(min(a_km)) / CONTROL_PERIODS_PER_ORBIT
+    high = keplerian_period_s(float(min(a_km)), MU_EARTH_KM3_S2) / CONTROL_PERIODS_PER_ORBIT
     if not MIN_CONTROL_PERIOD_S <= control_period_s <= high:
         raise ValueError(f"{where}: must be in [{MIN_CONTROL_PERIOD_S:g}, {high:.4g}] s (at most "
                          f"1/{CONTROL_PERIODS_PER_ORBIT} of the orbit period at a = {min(a_km):.6g} km), "

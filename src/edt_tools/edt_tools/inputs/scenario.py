@@ -43,7 +43,7 @@ from edt_core.guidance.planner import (
     parse_overdrive,
 )
 from edt_core.guidance.request_checks import segments_problem
-from edt_core.guidance.segments import Target
+from edt_core.guidance.target import Target
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.environment import Environment

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 from edt_core.guidance.onboard_model import PlantModel
-from edt_core.guidance.segments import Target, element_errors
+from edt_core.guidance.target import Target, element_errors
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
 
