@@ -22,7 +22,7 @@ from edt_core.guidance.aware_schedule import AwareSchedule
 from edt_core.guidance.costate_guidance import CostateSchedule
 from edt_core.guidance.current_controller import COAST, CurrentController
 from edt_core.guidance.guidance import AwareGuidance, GuidanceRequest, SegmentGuidance, select_guidance
-from edt_core.guidance.law import COSTATE, Law
+from edt_core.guidance.law import Law, LawKind
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.planner import GuidanceOptions
 from edt_core.guidance.target import Target
@@ -73,7 +73,8 @@ SELECTION = [
      None),
     ("precise on IGRF and J2", "precise", IGRF_J2, math.inf, (), "eq11", False, AwareGuidance, AwareSchedule,
      None),
-    ("precise costate", "precise", PAPER, math.inf, (), COSTATE, False, AwareGuidance, CostateSchedule, None),
+    ("precise costate", "precise", PAPER, math.inf, (), LawKind.COSTATE, False, AwareGuidance,
+     CostateSchedule, None),
     ("precise with navigation", "precise", IGRF_J2, math.inf, (), "eq11", True, AwareGuidance,
      TerminalSchedule, None),
 ]
@@ -201,7 +202,7 @@ def test_a_step_past_the_law_waits_then_coasts_once_the_law_is_lost() -> None:
     (eq11_law([1.0, 0, 0, 0, 0], limit_a=LIMIT_A * 2), "current_limit_a"),
     (eq11_law([math.nan, 0, 0, 0, 0]), "x_a"),
     (eq11_law([40.0, 40.0, 0, 0, 0]), "x_a"),
-    (Law(0, 1, 0, 60.0, 60.0, np.zeros(5), LIMIT_A, math.inf, law_kind=COSTATE, costates=np.zeros(3)),
+    (Law(0, 1, 0, 60.0, 60.0, np.zeros(5), LIMIT_A, math.inf, law_kind=LawKind.COSTATE, costates=np.zeros(3)),
      "costates"),
     (Law(0, 1, 0, 60.0, 60.0, np.zeros(5), LIMIT_A, law_kind="pd"), "law_kind"),
 ], ids=["limit above the vehicle's", "NaN", "not physical", "costates rows", "unknown kind"])

@@ -42,7 +42,7 @@ import numpy as np
 from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
 from edt_core.guidance.guidance import Guidance, GuidanceRequest, select_guidance
-from edt_core.guidance.law import Law
+from edt_core.guidance.law import Law, LawKind
 from edt_core.guidance.law_check import LIMIT_RTOL
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
@@ -160,7 +160,7 @@ def goal_problem(goal: Transfer.Goal) -> str | None:
         return f"control_period_s: must be >= 0, got {goal.control_period_s}"
     # the goal's empty values mean the defaults: mode paper, overdrive 1, law eq11
     options = {"mode": goal.guidance_mode or "paper", "overdrive": goal.overdrive or 1.0,
-               "law": goal.law or "eq11"}
+               "law": goal.law or LawKind.EQ11}
     return (segments_problem(goal.segments) or options_problem(options, GOAL_FIELDS)
             or free_problem(list(goal.free_elements)))
 
@@ -205,7 +205,7 @@ class GuidanceNode(PollingNode):
         return GuidanceOptions(matrix=self.get_parameter("matrix").value,
                                grid_step_rad=math.radians(self.get_parameter("grid_step_deg").value),
                                mode=goal.guidance_mode or "paper", overdrive=goal.overdrive or 1.0,
-                               law=goal.law or "eq11")
+                               law=goal.law or LawKind.EQ11)
 
     # -- laws ------------------------------------------------------------------------------------
     def publish_law(self, law: Law | None, run: TransferRun | None, stamp_ns_: int) -> None:

@@ -2,7 +2,7 @@
 flies the one it receives, field for field (``core.law``)."""
 
 import numpy as np
-from edt_core.guidance.law import EQ11, Law
+from edt_core.guidance.law import Law, LawKind
 from edt_core.physics.sim_time import NS_PER_S
 
 from edt_msgs.msg import CurrentLaw
@@ -27,7 +27,7 @@ def law_message(law: Law | None, target_elements: np.ndarray | None = None, guid
     msg.overdrive = float(law.overdrive)
     msg.guidance_mode = guidance_mode
     msg.law_kind = law.law_kind
-    if law.law_kind == EQ11:
+    if law.law_kind == LawKind.EQ11:
         msg.mean_perigee = law.mean_perigee
         msg.argp_ref_rad = law.argp_ref_rad
         msg.argp_rate_rad_s = law.argp_rate_rad_s
@@ -48,6 +48,6 @@ def law_of_message(msg: CurrentLaw) -> Law | None:
     start_ns = msg.segment_start.sec * NS_PER_S + msg.segment_start.nanosec
     return Law(msg.segment_index, msg.segment_count, start_ns, msg.segment_duration_s, msg.tof_s,
                np.asarray(msg.x_a, dtype=float), msg.current_limit_a, msg.overdrive or 1.0,
-               law_kind=msg.law_kind or EQ11, mean_perigee=msg.mean_perigee,
+               law_kind=msg.law_kind or LawKind.EQ11, mean_perigee=msg.mean_perigee,
                argp_ref_rad=msg.argp_ref_rad, argp_rate_rad_s=msg.argp_rate_rad_s,
                costates=np.asarray(msg.costates, dtype=float), costate_nodal=msg.costate_nodal)

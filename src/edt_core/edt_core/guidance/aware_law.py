@@ -142,6 +142,25 @@ def e_vector_propagation(mean: np.ndarray, goal: np.ndarray, tof_s: float,
     return np.array([[c, -sn], [sn, c]]), m
 
 
+def nodal_e_change(mean: np.ndarray, goal: np.ndarray, tof_s: float,
+                   model: PlantModel) -> tuple[np.ndarray, np.ndarray]:
+    """(Delta, M) of the nodal form: Delta the change of the mean e-vector (e cos omega,
+    e sin omega) the tether must make over ``tof_s`` to reach the ``goal``'s, J2's rotation of the
+    vehicle's own e-vector taken out, and M of :func:`e_vector_propagation` (M / tof_s maps the
+    averaged rates of the e-vector rows onto it)."""
+    rot, prop = e_vector_propagation(mean, goal, tof_s, model)
+    e0 = float(mean[1]) * np.array([math.cos(mean[4]), math.sin(mean[4])])
+    e_goal = float(goal[1]) * np.array([math.cos(goal[4]), math.sin(goal[4])])
+    return e_goal - rot @ e0, prop
+
+
+def nodal_kept_rows(mean: np.ndarray, free: tuple[str, ...]) -> list[int]:
+    """The paper-ordered rows the nodal form steers: controllable at the mean inclination and not
+    left free."""
+    dropped = uncontrollable_elements(1.0, float(mean[2]))
+    return [k for k in range(5) if k not in dropped and k not in free_paper_rows(free)]
+
+
 def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
                 options: AwareOptions, segment_fraction: float, strict: bool,
                 fixed_tof_s: float | None = None, tof_guess_s: float | None = None,
@@ -161,8 +180,7 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
     od_guess: tuple[np.ndarray, float] | None = None
     od_history: list[tuple[float, float]] = []
     if nodal:
-        dropped = uncontrollable_elements(1.0, float(mean[2]))
-        keep = [k for k in range(5) if k not in dropped and k not in free_paper_rows(options.free)]
+        keep = nodal_kept_rows(mean, options.free)
     for iteration in range(options.iterations):
         goal = target.at(t_s + tof, model)
         drift = own_drift(mean, goal, tof, model)
@@ -177,10 +195,7 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
         matrix = averaged_matrix_numeric(mid, t_s + 0.5 * seg, model.params, model.env,
                                          options.n_nu, options.n_phase, nodal)
         if nodal:
-            rot, prop = e_vector_propagation(mean, goal, tof, model)
-            e0 = float(mean[1]) * np.array([math.cos(mean[4]), math.sin(mean[4])])
-            e_goal = float(goal[1]) * np.array([math.cos(goal[4]), math.sin(goal[4])])
-            delta[1:3] = e_goal - rot @ e0
+            delta[1:3], prop = nodal_e_change(mean, goal, tof, model)
             matrix[1:3] = (prop / tof) @ matrix[1:3]
         matrix = np.asarray(model.authority_gains)[:, None] * matrix
         y = np.zeros(5)

@@ -23,6 +23,7 @@ import numpy as np
 from edt_core.guidance.aware_drift import measured_offsets, revolution_time_s, whole_revolutions
 from edt_core.guidance.aware_law import use_nodal
 from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
+from edt_core.guidance.law import LawKind
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.precise import quantize_s
@@ -57,7 +58,7 @@ class CostatePlan:
     revolutions: int
     mean_start: np.ndarray
     kind: str = "main"
-    law: str = "costate"
+    law: LawKind = LawKind.COSTATE
     power_overdrive: float = 1.0
     x_a: np.ndarray = field(default_factory=lambda: np.zeros(5))
     """No Eq. 11 law (zeros; the law record's slot)."""

@@ -29,7 +29,7 @@ from numba import njit
 
 from edt_core.guidance.costate_law import band_bound, costate_current_a
 from edt_core.guidance.current_law import Elements, sampled_current_a
-from edt_core.guidance.law import COSTATE, LAW_KINDS, Law
+from edt_core.guidance.law import Law, LawKind
 from edt_core.guidance.law_check import law_problem
 from edt_core.guidance.mean_perigee_law import sampled_mean_perigee_law_a
 from edt_core.guidance.onboard_model import PlantModel
@@ -91,7 +91,7 @@ class CurrentController:
         r_km, v_km_s = elements_to_cartesian(np.asarray(elements, dtype=float), MU_EARTH_KM3_S2)
         state = np.concatenate([r_km, v_km_s])
         eq11 = Law(0, 1, 0, 1.0, 1.0, np.zeros(5), self.vehicle_limit_a)
-        forms = ({}, {"overdrive": math.inf}, {"mean_perigee": True}, {"law_kind": COSTATE})
+        forms = ({}, {"overdrive": math.inf}, {"mean_perigee": True}, {"law_kind": LawKind.COSTATE})
         for form in forms:
             self.command(dataclasses.replace(eq11, **form), 0, state, elements, 1.0)
 
@@ -119,9 +119,9 @@ class CurrentController:
 
     def law_problem(self, law: Law) -> str | None:
         """Why ``law`` must not be flown ('field: reason'), or None."""
-        if law.law_kind not in LAW_KINDS:
-            return f"law_kind: must be one of {', '.join(LAW_KINDS)}, got {law.law_kind!r}"
-        if law.law_kind == COSTATE:
+        if law.law_kind not in tuple(LawKind):
+            return f"law_kind: must be one of {', '.join(LawKind)}, got {str(law.law_kind)!r}"
+        if law.law_kind == LawKind.COSTATE:
             costates = np.asarray(law.costates, dtype=float)
             if costates.shape != (5,):
                 return f"costates: must have 5 rows, got {costates.size}"
@@ -165,7 +165,7 @@ class CurrentController:
         r_ohm, scale, bias = self.resistance_ohm, self.emf_scale, self.emf_bias_v
         p_max = self.power_limit_w
         model = self.model
-        if law.law_kind == COSTATE:
+        if law.law_kind == LawKind.COSTATE:
             unclipped, _s, emf = costate_current_a(law.costates, law.overdrive, state, t_s, model.params,
                                                    model.env, r_ohm, limit, p_max, law.costate_nodal,
                                                    scale, bias)

@@ -31,7 +31,7 @@ import numpy as np
 from edt_core.guidance.aware_schedule import AwareSchedule
 from edt_core.guidance.costate_guidance import CostatePlan, CostateSchedule
 from edt_core.guidance.estimation import estimate_state
-from edt_core.guidance.law import COSTATE, Law
+from edt_core.guidance.law import Law, LawKind
 from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
 from edt_core.guidance.planner import GuidanceOptions
@@ -124,7 +124,7 @@ def needs_aware_guidance(request: GuidanceRequest, environment: Environment, pow
     and the request needs nothing of it (free elements, the costate law, estimation)."""
     return request.options.mode == "precise" and (
         not is_paper_model(environment, power_limit_w) or bool(request.free)
-        or request.options.law == COSTATE or request.navigation)
+        or request.options.law == LawKind.COSTATE or request.navigation)
 
 
 def select_guidance(request: GuidanceRequest, model: PlantModel, environment: Environment,
@@ -137,7 +137,7 @@ def select_guidance(request: GuidanceRequest, model: PlantModel, environment: En
                               drift=environment.gravity == "j2", epoch_s=request.epoch_s)
         options = request.aware_options or AwareOptions(free=request.free,
                                                         grid_step_rad=request.options.grid_step_rad)
-        gain = request.options.overdrive if request.options.law == COSTATE else None
+        gain = request.options.overdrive if request.options.law == LawKind.COSTATE else None
         if request.navigation:
             schedule = TerminalSchedule(target, request.segments, model, options, control_period_s,
                                         request.terminal or TerminalOptions(), costate_gain=gain)
@@ -244,7 +244,8 @@ class AwareGuidance:
         limit = self.model.current_limit_a
         if isinstance(plan, CostatePlan):
             return Law(plan.index, self.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit,
-                       float(plan.gain), plan.kind, COSTATE, costates=np.asarray(plan.costates, dtype=float),
+                       float(plan.gain), plan.kind, LawKind.COSTATE,
+                       costates=np.asarray(plan.costates, dtype=float),
                        costate_nodal=bool(plan.nodal), power_overdrive=float(plan.power_overdrive))
         return Law(plan.index, self.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit, 1.0,
                    plan.kind, mean_perigee=True, argp_ref_rad=float(plan.argp_ref_rad),

@@ -7,13 +7,18 @@ to and from the message field for field). Units: s, ns, A, rad.
 """
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 
 import numpy as np
 
 from edt_core.physics.sim_time import NS_PER_S
 
-EQ11, COSTATE = "eq11", "costate"
-LAW_KINDS = (EQ11, COSTATE)
+
+class LawKind(StrEnum):
+    """How a law's current is computed: Eq. 11 (``eq11``) or the costate law (``costate``)."""
+
+    EQ11 = "eq11"
+    COSTATE = "costate"
 
 
 @dataclass(frozen=True)
@@ -38,7 +43,7 @@ class Law:
     """K of clip(K law) (Eq. 11 laws), or the costate law's gain K (inf: bang-bang) [-]."""
     kind: str = "paper"
     """'paper', 'main', 'trim' or 'coast' (what the segment does)."""
-    law_kind: str = EQ11
+    law_kind: LawKind = LawKind.EQ11
     """``eq11`` or ``costate`` (how the current is computed)."""
     mean_perigee: bool = False
     """Eq. 11 with nu = u - omega_m(t), omega_m = argp_ref + argp_rate (t - t_start): the

@@ -9,6 +9,7 @@ import numpy as np
 from edt_core.guidance.averaged_matrix import MatrixVariant, averaged_matrix
 from edt_core.guidance.clipped_law import OverdriveSolveError, solve_clipped
 from edt_core.guidance.current_law import max_abs_current_a
+from edt_core.guidance.law import LawKind
 
 CHANGE_NAMES: tuple[str, ...] = ("a_km", "e", "argp_deg", "i_deg", "raan_deg")
 """User-facing names of the entries of Delta (paper order), used in error messages."""
@@ -33,7 +34,6 @@ class GuidanceRequestError(ValueError):
 
 GuidanceMode = Literal["paper", "precise"]
 GUIDANCE_MODES: tuple[str, ...] = ("paper", "precise")
-CURRENT_LAWS: tuple[str, ...] = ("eq11", "costate")
 """The main segments' current law: Eq. 11 (the paper's) or the costate law (``costate_law``)."""
 
 
@@ -77,15 +77,15 @@ class GuidanceOptions:
     grid_step_rad: float = DEFAULT_GRID_STEP_RAD
     mode: GuidanceMode = "paper"
     overdrive: float = 1.0
-    law: str = "eq11"
+    law: LawKind = LawKind.EQ11
 
     def __post_init__(self) -> None:
         if self.mode not in GUIDANCE_MODES:
             raise GuidanceRequestError("mode", f"must be one of {', '.join(GUIDANCE_MODES)}, "
                                        f"got {self.mode!r}")
-        if self.law not in CURRENT_LAWS:
-            raise GuidanceRequestError("law", f"must be one of {', '.join(CURRENT_LAWS)}, got {self.law!r}")
-        if self.law == "costate" and self.mode != "precise":
+        if self.law not in tuple(LawKind):
+            raise GuidanceRequestError("law", f"must be one of {', '.join(LawKind)}, got {str(self.law)!r}")
+        if self.law == LawKind.COSTATE and self.mode != "precise":
             raise GuidanceRequestError("law", "costate needs the precise guidance (mode precise)")
         object.__setattr__(self, "overdrive", parse_overdrive(self.overdrive))
 

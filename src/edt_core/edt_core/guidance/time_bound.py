@@ -30,10 +30,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from edt_core.guidance.aware_drift import advance_mean, change_asked, measured_offsets, own_drift
-from edt_core.guidance.aware_law import e_vector_propagation, kept_indices, secant_fixed_point, use_nodal
-from edt_core.guidance.element_order import free_paper_rows
+from edt_core.guidance.aware_law import (
+    kept_indices,
+    nodal_e_change,
+    nodal_kept_rows,
+    secant_fixed_point,
+    use_nodal,
+)
 from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
+from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError
 from edt_core.physics.environment import ENV_OMEGA, ENV_THETA0
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.numerical_average import emf_grid_v, force_grid, gauss_rates
@@ -199,10 +204,7 @@ def pose_change(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
     mid = advance_mean(mean, delta, 0.5, 0.5 * tof_s, model)
     row_map = np.eye(5)
     if nodal:
-        rot, prop = e_vector_propagation(mean, goal, tof_s, model)
-        e0 = float(mean[1]) * np.array([math.cos(mean[4]), math.sin(mean[4])])
-        e_goal = float(goal[1]) * np.array([math.cos(goal[4]), math.sin(goal[4])])
-        delta[1:3] = e_goal - rot @ e0
+        delta[1:3], prop = nodal_e_change(mean, goal, tof_s, model)
         row_map[1:3, 1:3] = prop / tof_s
     return PosedChange(delta, row_map, mid, t_s + 0.5 * tof_s)
 
@@ -334,8 +336,7 @@ def targeted_indices(mean: np.ndarray, t_s: float, target: MovingTarget, model: 
                      free: tuple[str, ...], nodal: bool) -> tuple[int, ...]:
     """The rows the guidance steers (``solve_aware``): not free and controllable here."""
     if nodal:
-        dropped = uncontrollable_elements(1.0, float(mean[2]))
-        return tuple(k for k in range(5) if k not in dropped and k not in free_paper_rows(free))
+        return tuple(nodal_kept_rows(mean, free))
     goal = target.at(t_s + DAY_S, model)
     delta = change_asked(mean, goal, own_drift(mean, goal, DAY_S, model))
     return tuple(kept_indices(mean, free, delta, strict=True))

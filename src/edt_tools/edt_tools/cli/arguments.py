@@ -7,7 +7,8 @@ import math
 import sys
 
 from edt_core.guidance.bounded_text import bounded_repr
-from edt_core.guidance.planner import CURRENT_LAWS, GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
+from edt_core.guidance.law import LawKind
+from edt_core.guidance.planner import GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
 from edt_core.guidance.request_checks import MAX_SEGMENTS
 
 from edt_tools.inputs import limits
@@ -70,7 +71,7 @@ def add_guidance_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--overdrive", type=_overdrive, metavar="K",
                         help="current clip(K law): K >= 1, inf for the sign law (default: the "
                              "scenario's, 1 = the paper's law)")
-    parser.add_argument("--law", choices=CURRENT_LAWS,
+    parser.add_argument("--law", choices=[kind.value for kind in LawKind],
                         help="main segments' current law: eq11 (the paper's) or costate (precise "
                              "guidance; default: the scenario's)")
 

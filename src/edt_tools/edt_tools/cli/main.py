@@ -4,6 +4,7 @@ import argparse
 import sys
 from collections.abc import Callable
 
+from edt_core.guidance.law import LawKind
 from edt_core.guidance.planner import GuidanceRequestError
 from edt_core.guidance.segments import SegmentSchedule
 
@@ -30,7 +31,7 @@ from edt_tools.inputs.scenario import ScenarioError
 def cmd_plan(args: argparse.Namespace) -> int:
     scenario = scenario_of(args)
     check_json(args)
-    if scenario.options.law == "costate":
+    if scenario.options.law == LawKind.COSTATE:
         from edt_tools.cli.costate_plan import costate_plan_json, costate_plan_lines, first_costate_plan
 
         plan = first_costate_plan(scenario)

@@ -29,7 +29,7 @@ import numpy as np
 from edt_core.guidance.current_controller import CurrentController
 from edt_core.guidance.current_law import continuous_current_a
 from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
-from edt_core.guidance.law import Law
+from edt_core.guidance.law import Law, LawKind
 from edt_core.guidance.onboard_model import AwareOptions, PlantModel
 from edt_core.guidance.planner import GuidanceRequestError
 from edt_core.guidance.target import Target, element_errors
@@ -92,7 +92,7 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
     n_seg = scenario.segments if segments is None else segments
     if n_seg < 1:
         raise ValueError(f"segments: must be >= 1, got {n_seg}")
-    if scenario.options.law == "costate" and control_period_s is None:
+    if scenario.options.law == LawKind.COSTATE and control_period_s is None:
         control_period_s = COSTATE_STEP_S
     dt_ns = None if control_period_s is None else control_period_ns(control_period_s)
     dt_s = None if dt_ns is None else dt_ns / NS_PER_S

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from edt_core.guidance.law import LawKind
 from edt_core.guidance.planner import GuidanceOptions
 from edt_core.guidance.target import Target
 
@@ -41,7 +42,7 @@ def overdrive_json(overdrive: float) -> float | str:
 def guidance_json(options: GuidanceOptions) -> dict[str, Any]:
     """The guidance mode and overdrive of a result."""
     out = {"guidance": options.mode, "overdrive": overdrive_json(options.overdrive)}
-    if options.law != "eq11":  # the paper's law: the output as it always was
+    if options.law != LawKind.EQ11:  # the paper's law: the output of the paper's flights
         out["law"] = options.law
     return out
 

@@ -17,6 +17,7 @@ import sys
 import time
 
 import rclpy
+from edt_core.guidance.law import LawKind
 from edt_ros.ros_common import TRANSFER_ACTION
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from rclpy.action import ActionClient
@@ -66,7 +67,7 @@ def goal_of(scenario: Scenario, segments: int = 0, control_period_s: float = 0.0
     # the scenario's guidance options, as `edt transfer` sends them
     goal.guidance_mode = str(scenario.options.mode)
     goal.overdrive = float(scenario.options.overdrive)
-    goal.law = str(getattr(scenario.options, "law", "eq11"))
+    goal.law = str(getattr(scenario.options, "law", LawKind.EQ11))
     goal.free_elements = list(getattr(scenario, "free", ()))
     return goal
 

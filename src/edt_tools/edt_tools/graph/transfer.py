@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from edt_core.guidance.law import LawKind
 from edt_core.physics.sim_time import NS_PER_S
 
 from edt_tools.flight import result_format, truth_errors
@@ -402,7 +403,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     active = [law for law in laws if law.active]
     data["laws"] = [{"t_start_s": law.segment_start.sec + law.segment_start.nanosec * 1e-9,
                      "duration_s": law.segment_duration_s, "tof_s": law.tof_s, "X_A": list(law.x_a),
-                     "law": law.law_kind or "eq11", "costates": list(law.costates)}
+                     "law": law.law_kind or LawKind.EQ11, "costates": list(law.costates)}
                     for law in active]
     data["X_A"] = list(active[0].x_a) if active else []
     data["tof_s"] = result.flight_time_s

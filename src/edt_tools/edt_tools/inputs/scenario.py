@@ -36,6 +36,7 @@ import numpy as np
 from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.bounded_text import bounded_repr
 from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
+from edt_core.guidance.law import LawKind
 from edt_core.guidance.planner import (
     GUIDANCE_MODES,
     GuidanceOptions,
@@ -135,7 +136,7 @@ class Scenario:
         navigation): its result carries the realistic figures (EMF, power, mean errors)."""
         return (not self.environment.is_ideal or self.vehicle.power_limit_w < math.inf
                 or bool(self.free) or self.onboard_override is not None or self.navigation is not None
-                or self.options.law == "costate")
+                or self.options.law == LawKind.COSTATE)
 
 
 def _number(value: Any, where: str) -> float:
@@ -293,7 +294,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     try:
         overdrive = parse_overdrive(guid.get("overdrive", 1.0))
         options = GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg), mode=mode,
-                                  overdrive=overdrive, law=guid.get("law", "eq11"))
+                                  overdrive=overdrive, law=guid.get("law", LawKind.EQ11))
     except GuidanceRequestError as err:
         raise ScenarioError(f"guidance.{err}") from None
     if ("change" in data) == ("target" in data):
