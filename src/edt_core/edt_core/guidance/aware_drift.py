@@ -8,9 +8,8 @@
   (:func:`change_asked`); :func:`advance_mean` gives the mean elements part-way through a segment.
 - The timing: segments last a whole number of draconic revolutions (:func:`draconic_period_s`,
   :func:`revolution_time_s` while the mean a grows), so the tether's own short-period response
-  (in u) returns to its start value; optionally whole days of the Earth's rotation relative to the
-  orbit plane first (:func:`whole_revolutions`, ``AwareOptions.whole_days``); the schedule then
-  rounds them to whole control periods if the current is sampled (``precise.quantize_s``).
+  (in u) returns to its start value (:func:`whole_revolutions`); the schedule then rounds them to
+  whole control periods if the current is sampled (``precise.quantize_s``).
 
 Units: km, s, rad.
 """
@@ -21,7 +20,7 @@ import math
 import numpy as np
 
 from edt_core.guidance.element_order import from_paper, to_paper
-from edt_core.guidance.onboard_model import AwareOptions, PlantModel
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.elements import wrap_pi
 from edt_core.physics.mean_elements import mean_elements
 
@@ -46,24 +45,12 @@ def own_drift(mean: np.ndarray, target: np.ndarray, tof_s: float,
     return raan * tof_s / 12.0, argp * tof_s / 12.0
 
 
-def relative_day_s(mean: np.ndarray, model: PlantModel) -> float:
-    """Period of the Earth's rotation relative to the orbit plane [s] (inf for a fixed field)."""
-    if model.env.size <= 1 or model.env[2] == 0.0:  # ENV_FIELD: aligned dipole does not rotate
-        return math.inf
-    raan_rate, _, _ = model.j2_rates(mean[0], mean[1], mean[2])
-    return 2.0 * math.pi / (model.env[4] - raan_rate)  # ENV_OMEGA
-
-
-def whole_revolutions(duration_s: float, mean: np.ndarray, model: PlantModel, options: AwareOptions,
+def whole_revolutions(duration_s: float, mean: np.ndarray, model: PlantModel,
                       rounding: str = "nearest") -> int:
-    """Revolutions for a segment of about ``duration_s``: whole days first (rotating field,
-    ``options.whole_days``), then whole draconic revolutions (>= 1)."""
+    """Whole draconic revolutions (>= 1) for a segment of about ``duration_s``, to the nearest or
+    (``rounding`` 'up') the next."""
     period = draconic_period_s(mean, model)
-    day = relative_day_s(mean, model)
     rnd = (lambda v: math.ceil(v - 1e-9)) if rounding == "up" else round
-    if options.whole_days and math.isfinite(day) and duration_s > 0.5 * day:
-        duration_s = max(1, rnd(duration_s / day)) * day
-        return max(1, round(duration_s / period))
     return max(1, rnd(duration_s / period))
 
 

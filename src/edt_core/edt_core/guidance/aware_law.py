@@ -15,7 +15,7 @@
    that on every point of the enumeration grid (nu over [0, 2 pi), omega over the range it sweeps
    until t_f, including its J2 drift) both |I| <= I_limit and the supply power
    P = I (I R - V_emf) <= P_max hold, with V_emf computed from the field model on that grid at the
-   mid-segment elements and at ``power_phases`` Earth rotation angles (the worst one counts). For
+   mid-segment elements and at ``POWER_PHASES`` Earth rotation angles (the worst one counts). For
    each point the largest feasible 1/TOF is the positive root of R Y^2 s^2 - Y V s = P_max; the TOF
    is the largest 1/s over the grid. Where the power limit sets that TOF, the main segments fly the
    **power overdrive** instead (``power_overdrive``): a law ``options.power_overdrive`` (K = 1.5)
@@ -39,6 +39,15 @@ from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantMod
 from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
 from edt_core.physics.numerical_average import averaged_matrix_numeric, emf_grid_v
 from edt_core.physics.tether_circuit import current_band_on_a
+
+N_PHASE: int = 16
+"""Earth rotation angles the numerical average is taken over [-]."""
+POWER_PHASES: int = 16
+"""Earth rotation angles at which the power limit is enumerated [-]."""
+POWER_GRID_STEP_RAD: float = math.radians(5.0)
+"""Step of the (nu, omega) grid of the power enumeration [rad]."""
+NODAL_BELOW_E: float = 0.005
+"""Mean eccentricities (now and target) below this use the nodal e-vector form [-]."""
 
 
 def kept_indices(mean: np.ndarray, free: tuple[str, ...], delta: np.ndarray, strict: bool) -> list[int]:
@@ -67,9 +76,9 @@ def scaled_tof_s(y_as: np.ndarray, at: np.ndarray, argp_start: float, argp_sweep
     tof_current = float(np.max(np.abs(law_current_grid_a(y_as, nu, argp)))) / model.current_limit_a
     if not model.power_limit_w < math.inf:
         return tof_current, "current"
-    nu_p, argp_p = enumeration_grid(argp_start, argp_sweep, options.power_grid_step_rad)
+    nu_p, argp_p = enumeration_grid(argp_start, argp_sweep, POWER_GRID_STEP_RAD)
     law = law_current_grid_a(y_as, nu_p, argp_p)[None, :, :]
-    step = options.power_grid_step_rad
+    step = POWER_GRID_STEP_RAD
     n_full = max(1, round(2.0 * math.pi / step))
     index = np.round(np.mod(argp_p, 2.0 * math.pi) / (2.0 * math.pi / n_full)).astype(int) % n_full
     # V_emf on the nodes of the whole (omega, nu) torus the grid's omega values fall on, computed
@@ -80,7 +89,7 @@ def scaled_tof_s(y_as: np.ndarray, at: np.ndarray, argp_start: float, argp_sweep
     missing = sorted({int(k) for k in index} - set(nodes))
     if missing:
         values = emf_grid_v(where[0], np.array(missing) * (2.0 * math.pi / n_full), nu_p, where[1],
-                            model.params, model.env, options.power_phases)
+                            model.params, model.env, POWER_PHASES)
         for j, k in enumerate(missing):
             nodes[k] = values[:, j, :]
     emf = model.supply_emf_v(np.stack([nodes[int(k)] for k in index], axis=1))
@@ -112,7 +121,7 @@ class AwareSolution:
 
 def use_nodal(mean: np.ndarray, target: "MovingTarget", options: AwareOptions) -> bool:
     """Near-circular (now and at the target) with omega targeted: the e-vector form."""
-    return (max(float(mean[1]), float(target.elements[1])) < options.nodal_below_e
+    return (max(float(mean[1]), float(target.elements[1])) < NODAL_BELOW_E
             and "argp" not in options.free)
 
 
@@ -193,7 +202,7 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
         seg = segment_fraction * tof
         mid = advance_mean(mean, delta, 0.5 * segment_fraction, 0.5 * seg, model)
         matrix = averaged_matrix_numeric(mid, t_s + 0.5 * seg, model.params, model.env,
-                                         options.n_nu, options.n_phase, nodal)
+                                         options.n_nu, N_PHASE, nodal)
         if nodal:
             delta[1:3], prop = nodal_e_change(mean, goal, tof, model)
             matrix[1:3] = (prop / tof) @ matrix[1:3]
@@ -260,7 +269,7 @@ def _clipped_average(mid: np.ndarray, t_mid_s: float, nodal: bool, prop: np.ndar
     """The clipped-law average at the mid-segment elements (rows as the solve's matrix)."""
     at = np.array(mid[:5], dtype=float)
     dens, basis, emf = power_overdrive.density_grid(at, t_mid_s, model.params, model.env,
-                                                    options.n_nu, options.n_phase, nodal)
+                                                    options.n_nu, N_PHASE, nodal)
     lo, hi = current_band_on_a(model.supply_emf_v(emf), model.resistance_ohm, model.current_limit_a,
                                model.power_limit_w)
     row_map = np.diag(np.asarray(model.authority_gains, dtype=float))

@@ -41,6 +41,10 @@ from edt_core.guidance.trim_shooting import shoot_trim, shot_within_gain, within
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
 from edt_core.physics.sim_time import NS_PER_S
 
+TRIM_MARGIN: float = 1.5
+"""A trim lasts at least this times the least TOF within the limits of its first-guess law, so
+that the shooting's corrections keep it within them [-]."""
+
 
 def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, target: MovingTarget,
                model: PlantModel, options: AwareOptions, control_period_s: float | None = None,
@@ -70,13 +74,13 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
         sol = solve_aware(mean, t_s, target, model, options, fraction, strict and index == 0)
         a_rate = sol.delta[0] / sol.tof_s
         if index < main_segments - 1:
-            revs = whole_revolutions(fraction * sol.tof_s, mean, model, options)
+            revs = whole_revolutions(fraction * sol.tof_s, mean, model)
             duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
             return with_perigee(AwarePlan("main", index, sol.x_a, sol.tof_s, duration, revs,
                                            sol.delta, sol.limiting, mean, nodal=sol.nodal,
                                            power_overdrive=sol.overdrive), t_s, model)
         # the last main segment: the whole remaining change in whole revolutions (rounded up)
-        revs = whole_revolutions(sol.tof_s, mean, model, options, "up")
+        revs = whole_revolutions(sol.tof_s, mean, model, "up")
         for _ in range(10):
             duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
             fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration)
@@ -94,7 +98,7 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
         duration = quantize_s(revolution_time_s(mean, 0.0, revs, model), control_period_s)
         fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration,
                             overdrive=False)
-        if fixed.needed_tof_s * options.trim_margin <= duration * (1.0 + 1e-9):
+        if fixed.needed_tof_s * TRIM_MARGIN <= duration * (1.0 + 1e-9):
             plan = with_perigee(AwarePlan("trim", index, fixed.x_a, duration, duration, revs,
                                            fixed.delta, "duration", mean, nodal=fixed.nodal), t_s,
                                  model)
@@ -105,7 +109,7 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
                 return dataclasses.replace(plan, x_a=x_a)
             if revs > 4 * options.trim_revolutions + averaged.revolutions:
                 break  # the shooting keeps leaving the limits or the gain: fly the averaged law
-        revs = max(revs + 1, math.ceil(fixed.needed_tof_s * options.trim_margin / period))
+        revs = max(revs + 1, math.ceil(fixed.needed_tof_s * TRIM_MARGIN / period))
     if averaged is None:
         raise GuidanceRequestError("trim", f"no trim within the limits in {revs} revolutions")
     return averaged

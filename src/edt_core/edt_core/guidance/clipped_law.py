@@ -38,14 +38,6 @@ def is_sign_law(overdrive: float) -> bool:
     return math.isinf(overdrive)
 
 
-def check_overdrive(overdrive: float) -> float:
-    """The overdrive as a float; ValueError unless K >= 1 (inf allowed) and not NaN."""
-    value = float(overdrive)
-    if math.isnan(value) or value < 1.0:
-        raise ValueError(f"overdrive: must be >= 1 (inf for the sign law), got {overdrive}")
-    return value
-
-
 def basis(nu_rad: np.ndarray, argp_rad: float) -> np.ndarray:
     """The basis currents of Eq. 11, (1, cos nu, sin nu, cos 2u, sin 2u), as rows (5 x n)."""
     nu = np.asarray(nu_rad, dtype=float)

@@ -169,7 +169,7 @@ def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
         costates, tof = sol.costates, sol.tof_s
     remaining = main_segments - index
     if remaining > 1:
-        revs = whole_revolutions(tof / remaining, mean, model, options)
+        revs = whole_revolutions(tof / remaining, mean, model)
         a_rate = bound.posed.delta[0] / bound.tof_s
         duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
     else:

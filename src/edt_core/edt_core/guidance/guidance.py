@@ -37,7 +37,7 @@ from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantMod
 from edt_core.guidance.planner import GuidanceOptions
 from edt_core.guidance.segments import SegmentSchedule
 from edt_core.guidance.target import Target, element_errors
-from edt_core.guidance.terminal import TerminalOptions, TerminalSchedule
+from edt_core.guidance.terminal import COAST_REVOLUTIONS, TerminalOptions, TerminalSchedule
 from edt_core.physics.elements import keplerian_period_s
 from edt_core.physics.environment import Environment, field_polarity
 from edt_core.physics.mean_elements import mean_elements
@@ -148,9 +148,8 @@ def select_guidance(request: GuidanceRequest, model: PlantModel, environment: En
             schedule = AwareSchedule(target, request.segments, model, options, control_period_s)
         memory_s = 0.0
         if request.navigation:
-            revolutions = max((request.terminal or TerminalOptions()).coast_revolutions, 1)
             a_km = max(initial_a_km, float(request.target.elements[0]))
-            memory_s = 1.2 * keplerian_period_s(a_km, float(model.params[0])) * revolutions
+            memory_s = 1.2 * keplerian_period_s(a_km, float(model.params[0])) * COAST_REVOLUTIONS
         return AwareGuidance(schedule, estimate=request.navigation, memory_s=memory_s)
     schedule = SegmentSchedule(request.target, request.segments, model.current_limit_a, mass_kg,
                                tether_length_km, request.options, control_period_s=control_period_s)

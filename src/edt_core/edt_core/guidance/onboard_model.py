@@ -29,25 +29,14 @@ class AwareOptions:
 
     free: tuple[str, ...] = ()
     """Target elements left free: a subset of ('argp', 'raan')."""
-    target_drift: bool = True
-    """The target drifts with its own J2 secular rates (when the plant has J2)."""
     n_nu: int = 96
     """Anomaly nodes of the numerical orbit average [-]."""
-    n_phase: int = 16
-    """Earth rotation angles the numerical average is taken over [-]."""
-    power_phases: int = 16
-    """Earth rotation angles at which the power limit is enumerated [-]."""
-    power_grid_step_rad: float = math.radians(5.0)
-    """Step of the (nu, omega) grid of the power enumeration [rad]."""
     grid_step_rad: float = math.radians(1.0)
     """Step of the current-limit enumeration grid (the paper's 1 deg) [rad]."""
     trims: int = 2
     """Trim segments after the main ones [-]."""
     trim_revolutions: int = 2
     """Least revolutions of a trim segment [-]."""
-    trim_margin: float = 1.5
-    """A trim lasts at least this times the least TOF within the limits of its first-guess law, so
-    that the shooting's corrections keep it within them [-]."""
     power_overdrive: float = 1.5
     """Overdrive K of the main segments' law where the power limit sets the TOF
     (``power_overdrive``): the law is K times the one within both limits everywhere and is clipped
@@ -62,21 +51,13 @@ class AwareOptions:
     shooting can answer with a law many times the averaged one that lands exactly on the model,
     whose error then scales with that current (measured on Landsat: a 0.03 A correction shot to
     0.7 A took omega from 0.026 to 0.34 deg). The terminal phase sets it; inf: never [-]."""
-    whole_days: bool = False
-    """With a rotating field, main segments also last whole days (of the Earth's rotation relative
-    to the orbit plane, 2 pi / (omega_E - dOmega/dt)): the field's longitude structure makes the
-    averaged rates vary over a day (measured: +-0.3 km of a on Landsat), which cancels only over
-    whole days. Rounded to whole days, then to whole revolutions. Off by default: the re-planning
-    takes up what a partial day leaves and the shot trims land exactly, while the rounding costs
-    up to half a day per segment (measured on Landsat: 1236.7 h with it, 1231.8 h without)."""
     calibrate_authority: bool = False
     """Plan the main segments with the matrix's a and Omega rows scaled by the authority measured
     over the main segments flown (``authority_calibration``): the onboard model's field or tether
     may be off. Off by default; a flight with the closed-loop terminal phase takes it from
     ``terminal.TerminalOptions.calibrate_authority`` (off too: measured, see there) [-]."""
     iterations: int = 30
-    nodal_below_e: float = 0.005
-    """Mean eccentricities (now and target) below this use the nodal e-vector form [-]."""
+    """Fixed-point iterations of the TOF of one solve (``aware_law.solve_aware``) [-]."""
 
 
 @dataclass(frozen=True)

@@ -2,11 +2,11 @@
 
 Open loop, the last trim's model error (its law shot on the onboard model) and the navigation
 error of the state it was planned from become the final error. Here, after the main segments and
-the scheme's trims, the guidance coasts (current off) for ``coast_revolutions`` while the estimator
+the scheme's trims, the guidance coasts (current off) for ``COAST_REVOLUTIONS`` while the estimator
 fits the mean elements to the fixes (``estimation``), compares the estimate with the target and,
 while the estimated error is outside the goal in any targeted element, plans one more shot trim
 from the estimated state, then coasts and judges again: the model error of one trim is corrected
-by the next. The estimate must be within ``acceptance`` of each goal, a margin for its own error.
+by the next. The estimate must be within ``ACCEPTANCE`` of each goal, a margin for its own error.
 At most ``max_trims`` such trims are flown; the count and whether the estimate reached the goal
 are kept (``terminal_trims``, ``converged``).
 """
@@ -29,6 +29,13 @@ from edt_core.physics.elements import cartesian_to_elements
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.sim_time import NS_PER_S
 
+COAST_REVOLUTIONS: int = 1
+"""Revolutions coasted (current off) to estimate before each judgement: the coast's orbit is
+fitted to all its fixes (``orbit_fit``) [-]."""
+ACCEPTANCE: float = 0.8
+"""The fraction of each goal the estimate must be within to end the phase: the margin covers the
+estimate's own error, so that the truth is within the goal too [-]."""
+
 
 @dataclass(frozen=True)
 class TerminalOptions:
@@ -36,15 +43,7 @@ class TerminalOptions:
 
     max_trims: int = 6
     """Cap on the trims of the terminal phase [-]."""
-    coast_revolutions: int = 1
-    """Revolutions coasted (current off) to estimate before each judgement: the coast's orbit is
-    fitted to all its fixes (``orbit_fit``); GPS-grade over one revolution of Landsat that is
-    3e-4 km of a and 0.002 deg of omega at e = 1e-3 [-]."""
     goals: tuple[float, ...] = GOALS
-    acceptance: float = 0.8
-    """The fraction of each goal the estimate must be within to end the phase: the margin covers
-    the estimate's own error (over one revolution about 1/30 of the goal in a, where it is largest),
-    so that the truth is within the goal too [-]."""
     trim_revolutions: int = 1
     """Least revolutions of a trim in a flight with this phase (``AwareOptions.trim_revolutions``, 2
     without it): a trim's model error is judged after the coast and corrected by the next one, so a
@@ -123,7 +122,7 @@ class TerminalSchedule(AwareSchedule):
                                                Target(self.target.at(t_s, model)))
         self.history.append(self.estimated_errors)
         kept = [k for k in range(5) if k not in {FREE_ELEMENTS[f] for f in self.options.free}]
-        limits = self.terminal.acceptance * np.asarray(self.terminal.goals)
+        limits = ACCEPTANCE * np.asarray(self.terminal.goals)
         self.converged = bool(all(abs(self.estimated_errors[k]) <= limits[k] for k in kept))
         if self.converged or self.terminal_trims >= self.terminal.max_trims:
             self.finished = True
@@ -164,7 +163,7 @@ class TerminalSchedule(AwareSchedule):
 
     def _coast(self, state: np.ndarray, t_s: float) -> AwarePlan:
         osc = cartesian_to_elements(state[:3], state[3:], float(self.model.params[0]))
-        revs = self.terminal.coast_revolutions
+        revs = COAST_REVOLUTIONS
         duration = quantize_s(revs * draconic_period_s(osc, self.model), self.control_period_s)
         return AwarePlan("coast", self.plan.index, np.zeros(5), duration, duration, revs, np.zeros(5),
                          "coast", np.array(osc), t_ref_s=t_s)

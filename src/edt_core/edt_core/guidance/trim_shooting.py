@@ -1,13 +1,12 @@
 """The environment-aware trims' law refined by shooting on the guidance's own model of the plant.
 
-After the main segments, short trim segments (two revolutions or more, within 1 / ``trim_margin``
-of the limits) land the remainder: their law is the averaged one refined by **shooting**
-(:func:`shoot_trim`): the guidance's own model of the plant is flown over the trim and X corrected
-by Newton's method until the final current-off mean elements are on the target
-(:func:`targeted_difference`). The orbit average alone leaves the response to the field's daily
-(longitude) structure, which a finite segment does not average out: measured 15 % of a trim's
-e-vector change on Landsat, 0.011 deg of omega at the end. :func:`within_limits` checks that the
-shot law still keeps both limits.
+After the main segments, short trim segments (two revolutions or more, within
+1 / ``aware_schedule.TRIM_MARGIN`` of the limits) land the remainder: their law is the averaged one
+refined by **shooting** (:func:`shoot_trim`): the guidance's own model of the plant is flown over
+the trim and X corrected by Newton's method until the final current-off mean elements are on the
+target (:func:`targeted_difference`). The orbit average alone leaves the response to the field's
+daily (longitude) structure, which a finite segment does not average out. :func:`within_limits`
+checks that the shot law still keeps both limits.
 
 Units: km, s, A, rad.
 """
