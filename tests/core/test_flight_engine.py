@@ -84,7 +84,7 @@ SELECTION = [
 def test_one_place_picks_the_scheme_from_the_request_and_the_onboard_model(case) -> None:
     label, mode, env, power_w, free, law, navigation, scheme, schedule, polarity = case
     request = GuidanceRequest(TARGET, 2, GuidanceOptions(mode=mode, law=law), free, navigation=navigation)
-    guidance = select_guidance(request, model(env, power_w), env, 10.0, 1000.0, 15.0, INITIAL[0])
+    guidance = select_guidance(request, model(env, power_w), env, 10.0, INITIAL[0])
     assert type(guidance) is scheme, label
     if schedule is not None:
         assert type(guidance.schedule) is schedule, label

@@ -374,8 +374,8 @@ class GuidanceNode(PollingNode):
         free = tuple(goal.free_elements) or self.free_elements
         request = GuidanceRequest(target, goal.segments, options, free, navigation=self.navigation,
                                   epoch_s=t_ns / NS_PER_S)
-        guidance = select_guidance(request, model, self.environment, latest.control_period_s, mass_kg,
-                                   tether_length_km, float(el[0]))
+        guidance = select_guidance(request, model, self.environment, latest.control_period_s,
+                                   float(el[0]))
         try:
             law = guidance.update(t_ns, state_vector(latest), el)
         except GuidanceRequestError as err:

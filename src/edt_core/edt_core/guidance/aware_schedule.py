@@ -136,6 +136,11 @@ class AwareSchedule:
         self.end_ns = 0
         self.finished = False
 
+    @property
+    def count(self) -> int:
+        """Segments planned in all so far (main and trims): every plan's index is below it [-]."""
+        return self.segments + self.options.trims
+
     def update(self, t_ns: int, state: np.ndarray) -> AwarePlan | None:
         """Return the new plan if a segment starts at ``t_ns``, else None; sets ``finished``."""
         if self.finished:

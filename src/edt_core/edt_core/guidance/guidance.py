@@ -128,8 +128,7 @@ def needs_aware_guidance(request: GuidanceRequest, environment: Environment, pow
 
 
 def select_guidance(request: GuidanceRequest, model: PlantModel, environment: Environment,
-                    control_period_s: float | None, mass_kg: float, tether_length_km: float,
-                    initial_a_km: float) -> "SegmentGuidance | AwareGuidance":
+                    control_period_s: float | None, initial_a_km: float) -> "SegmentGuidance | AwareGuidance":
     """The guidance scheme a request gets on the onboard model (``environment`` and ``model`` from
     the onboard description; ``initial_a_km`` sizes the estimator's memory)."""
     if needs_aware_guidance(request, environment, model.power_limit_w):
@@ -151,8 +150,8 @@ def select_guidance(request: GuidanceRequest, model: PlantModel, environment: En
             a_km = max(initial_a_km, float(request.target.elements[0]))
             memory_s = 1.2 * keplerian_period_s(a_km, float(model.params[0])) * COAST_REVOLUTIONS
         return AwareGuidance(schedule, estimate=request.navigation, memory_s=memory_s)
-    schedule = SegmentSchedule(request.target, request.segments, model.current_limit_a, mass_kg,
-                               tether_length_km, request.options, control_period_s=control_period_s)
+    schedule = SegmentSchedule(request.target, request.segments, model.current_limit_a, model.mass_kg,
+                               model.tether_length_km, request.options, control_period_s=control_period_s)
     return SegmentGuidance(schedule, field_polarity(model.params, model.env))
 
 
@@ -205,7 +204,6 @@ class AwareGuidance:
         self.estimate = estimate
         self.memory_s = memory_s
         self.fixes: deque[Fix] = deque()
-        self.count = schedule.segments + schedule.options.trims
         self.law: Law | None = None
 
     @property
@@ -242,11 +240,11 @@ class AwareGuidance:
     def law_of(self, plan: AwarePlan | CostatePlan, t_ns: int) -> Law:
         limit = self.model.current_limit_a
         if isinstance(plan, CostatePlan):
-            return Law(plan.index, self.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit,
+            return Law(plan.index, self.schedule.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit,
                        float(plan.gain), plan.kind, LawKind.COSTATE,
                        costates=np.asarray(plan.costates, dtype=float),
                        costate_nodal=bool(plan.nodal), power_overdrive=float(plan.power_overdrive))
-        return Law(plan.index, self.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit, 1.0,
+        return Law(plan.index, self.schedule.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit, 1.0,
                    plan.kind, mean_perigee=True, argp_ref_rad=float(plan.argp_ref_rad),
                    argp_rate_rad_s=float(plan.argp_rate_rad_s), power_overdrive=float(plan.power_overdrive))
 

@@ -103,6 +103,16 @@ class PlantModel:
         env = environment_array(environment, resistance_ohm, power_limit_w, force_realistic=True)
         return PlantModel(params, env, current_limit_a, resistance_ohm, power_limit_w)
 
+    @property
+    def mass_kg(self) -> float:
+        """The vehicle's mass the model holds [kg]."""
+        return float(self.params[3])
+
+    @property
+    def tether_length_km(self) -> float:
+        """The tether's length the model holds [km]."""
+        return float(self.params[2])
+
     @staticmethod
     def of(plant) -> "PlantModel":
         veh = plant.vehicle

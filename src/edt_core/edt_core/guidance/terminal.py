@@ -104,6 +104,11 @@ class TerminalSchedule(AwareSchedule):
             return super()._plan(index, state, t_s)
         return plan_costate_segment(self, index, state, t_s, self.costate_gain)
 
+    @property
+    def count(self) -> int:
+        """Segments planned in all so far: the scheme's and the terminal trims flown or flying [-]."""
+        return self.segments + self.options.trims + self.terminal_trims
+
     def _open_loop_done(self) -> bool:
         return self.plan is not None and (self.plan.kind == "coast"
                                           or self.plan.index + 1 >= self.segments + self.options.trims)

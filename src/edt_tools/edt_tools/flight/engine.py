@@ -75,8 +75,8 @@ def flight_software(scenario: Scenario, segments: int, control_period_s: float |
     request = GuidanceRequest(scenario.target, segments, scenario.options, scenario.free,
                               navigation=scenario.navigation is not None, aware_options=aware_options,
                               terminal=terminal)
-    guidance = select_guidance(request, model, onboard.environment, control_period_s, ob.mass_kg,
-                               ob.tether_length_km, float(scenario.initial[0]))
+    guidance = select_guidance(request, model, onboard.environment, control_period_s,
+                               float(scenario.initial[0]))
     return guidance, CurrentController(model, ob.current_limit_a, with_emf=scenario.is_realistic)
 
 
