@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from edt_core.guidance.segments import SegmentSchedule
+from edt_core.guidance.paper.segments import SegmentSchedule
 from edt_tools.flight.engine import FlightResult, fly
 from edt_tools.inputs.scenario import Scenario, load_scenario
 

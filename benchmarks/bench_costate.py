@@ -13,7 +13,7 @@ import dataclasses
 import math
 import time
 
-from edt_core.guidance.time_bound import BoundGrid
+from edt_core.guidance.costate.least_tof import BoundGrid
 from edt_tools.cli.bound_command import scenario_bound
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario

@@ -27,7 +27,7 @@ def _core_files() -> list[tuple[str, Path]]:
 
 def test_core_dirs_found() -> None:
     names = [name for name, _ in _core_files()]
-    assert "edt_core.physics.plant" in names and "edt_core.guidance.planner" in names, names
+    assert "edt_core.physics.plant" in names and "edt_core.guidance.paper.planner" in names, names
 
 
 def test_importing_core_loads_no_ros() -> None:

@@ -16,10 +16,10 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.authority_calibration import GAIN_RANGE, AuthorityCalibration
-from edt_core.guidance.mean_perigee_law import AwarePlan
-from edt_core.guidance.onboard_model import AwareOptions
-from edt_core.guidance.terminal import TerminalOptions
+from edt_core.guidance.aware.authority_calibration import GAIN_RANGE, AuthorityCalibration
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan
+from edt_core.guidance.navigation.terminal import TerminalOptions
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.gravity import J2_EARTH, R_EARTH_J2_KM
 from edt_tools.flight.engine import fly, onboard_model

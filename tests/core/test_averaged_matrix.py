@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.averaged_matrix import averaged_matrix, coupling_constant
+from edt_core.guidance.paper.averaged_matrix import averaged_matrix, coupling_constant
 from numpy.testing import assert_allclose
 
 MU = 398600.4418  # km^3/s^2, Earth

@@ -19,10 +19,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from edt_core.guidance.aware_law import solve_aware
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import GuidanceRequestError
-from edt_core.guidance.time_bound import BoundGrid, time_bound
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.solve import solve_aware
+from edt_core.guidance.costate.least_tof import BoundGrid, time_bound
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.request import GuidanceRequestError
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.environment import Environment
 from edt_tools.cli.bound_command import scenario_bound

@@ -15,10 +15,10 @@ from importlib import resources
 import numpy as np
 import pytest
 import yaml
-from edt_core.guidance.costate_law import band_bound, command_a, costate_current_a
+from edt_core.guidance.costate.least_tof import BoundGrid
+from edt_core.guidance.law.costate_law import band_bound, command_a, costate_current_a
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.target import Target
-from edt_core.guidance.time_bound import BoundGrid
 from edt_core.physics import dop853
 from edt_core.physics.elements import elements_to_cartesian, orbit_angles
 from edt_core.physics.environment import Environment

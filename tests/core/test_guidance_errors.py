@@ -8,12 +8,8 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.planner import (
-    GuidanceOptions,
-    GuidanceRequestError,
-    LawSolution,
-    solve_law,
-)
+from edt_core.guidance.paper.planner import LawSolution, solve_law
+from edt_core.guidance.request import GuidanceOptions, GuidanceRequestError
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose

@@ -15,9 +15,9 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.estimation import window_mean
+from edt_core.guidance.navigation.estimation import window_mean
+from edt_core.guidance.navigation.terminal import TerminalOptions
 from edt_core.guidance.target import GOALS
-from edt_core.guidance.terminal import TerminalOptions
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.navigation import Fix, NavigationConfig, NavigationSensor, kepler_propagate

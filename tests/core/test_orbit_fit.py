@@ -1,4 +1,4 @@
-"""The batch orbit fit over a coast (``edt_core.guidance.orbit_fit``).
+"""The batch orbit fit over a coast (``edt_core.guidance.navigation.orbit_fit``).
 
 Truth trajectories come from scipy's ``solve_ivp`` on a J2 acceleration written out here (not the
 plant's integrator). Checked: noise-free fixes give back the truth's state; the noise of the fit
@@ -10,9 +10,9 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.estimation import window_mean
+from edt_core.guidance.navigation.estimation import window_mean
+from edt_core.guidance.navigation.orbit_fit import fitted_state
 from edt_core.guidance.onboard_model import PlantModel
-from edt_core.guidance.orbit_fit import fitted_state
 from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian
 from edt_core.physics.environment import Environment
 from edt_core.physics.navigation import Fix

@@ -15,10 +15,11 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance import clipped_law
-from edt_core.guidance.averaged_matrix import averaged_matrix
-from edt_core.guidance.current_law import max_abs_current_a, sampled_current_a
-from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError, solve_law
+from edt_core.guidance.law.current_law import max_abs_current_a, sampled_current_a
+from edt_core.guidance.paper import clipped_law, dipole_average
+from edt_core.guidance.paper.averaged_matrix import averaged_matrix
+from edt_core.guidance.paper.planner import solve_law
+from edt_core.guidance.request import GuidanceOptions, GuidanceRequestError
 from edt_core.guidance.target import remaining_change
 from edt_core.physics.elements import wrap_pi
 from edt_core.physics.plant import TetherPlant, Vehicle
@@ -75,7 +76,7 @@ def test_clipped_averages_against_the_plant(name: str, overdrive: float,
     change[2] = wrap_pi(change[2])
     change[4] = wrap_pi(change[4])
     truth = change / (ORBITS * period)
-    rates, _ = clipped_law.averaged_rates(x_a, elements[:5], overdrive, LIMIT_A, HEAVY.mass_kg,
+    rates, _ = dipole_average.averaged_rates(x_a, elements[:5], overdrive, LIMIT_A, HEAVY.mass_kg,
                                           HEAVY.tether_length_km)
     exact = averaged_matrix(elements[0], elements[1], elements[2], elements[4], HEAVY.mass_kg,
                             HEAVY.tether_length_km, "exact")
@@ -87,13 +88,13 @@ def test_clipped_averages_against_the_plant(name: str, overdrive: float,
 @pytest.mark.parametrize("overdrive", [2.0, 3.0, math.inf])
 def test_jacobian_matches_finite_differences(overdrive: float) -> None:
     elements, x_a = _case("retrograde-e0.05")
-    _, jac = clipped_law.averaged_rates(x_a, elements[:5], overdrive, LIMIT_A, 1000.0, 15.0)
+    _, jac = dipole_average.averaged_rates(x_a, elements[:5], overdrive, LIMIT_A, 1000.0, 15.0)
     fd = np.empty((5, 5))
     for j in range(5):
         step = np.zeros(5)
         step[j] = 1e-6
-        up = clipped_law.averaged_rates(x_a + step, elements[:5], overdrive, LIMIT_A, 1000.0, 15.0)[0]
-        down = clipped_law.averaged_rates(x_a - step, elements[:5], overdrive, LIMIT_A, 1000.0,
+        up = dipole_average.averaged_rates(x_a + step, elements[:5], overdrive, LIMIT_A, 1000.0, 15.0)[0]
+        down = dipole_average.averaged_rates(x_a - step, elements[:5], overdrive, LIMIT_A, 1000.0,
                                           15.0)[0]
         fd[:, j] = (up - down) / 2e-6
     scale = np.abs(fd).max(axis=1, keepdims=True)
@@ -116,7 +117,7 @@ def test_overdrive_solution_gives_the_change(name: str) -> None:
         sol = solve_law(sc.initial, delta, veh.current_limit_a, veh.mass_kg, veh.tether_length_km,
                         GuidanceOptions(overdrive=k))
         assert sol.overdrive == k
-        rates, _ = clipped_law.averaged_rates(sol.x_a, sc.initial[:5], k, veh.current_limit_a,
+        rates, _ = dipole_average.averaged_rates(sol.x_a, sc.initial[:5], k, veh.current_limit_a,
                                               veh.mass_kg, veh.tether_length_km)
         assert np.all(np.abs(sol.tof_s * rates - delta) <= 1e-9 * scale), f"{name} K={k}"
         assert sol.max_abs_current_a == pytest.approx(veh.current_limit_a, rel=1e-9)
@@ -251,7 +252,7 @@ def test_fixed_time_clipped_law(overdrive: float) -> None:
                                        sc.initial[4], delta[2], DEG, fixed_tof_s=1.2 * fast.tof_s,
                                        start_overdrive=overdrive)
     assert tof == 1.2 * fast.tof_s
-    rates, _ = clipped_law.averaged_rates(x, sc.initial[:5], overdrive, veh.current_limit_a,
+    rates, _ = dipole_average.averaged_rates(x, sc.initial[:5], overdrive, veh.current_limit_a,
                                           veh.mass_kg, veh.tether_length_km)
     exact = averaged_matrix(*sc.initial[[0, 1, 2, 4]], veh.mass_kg, veh.tether_length_km, "exact")
     scale = veh.current_limit_a * np.abs(exact).max(axis=1) * tof

@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.planner import GuidanceOptions
-from edt_core.guidance.segments import SegmentSchedule
+from edt_core.guidance.paper.segments import SegmentSchedule
+from edt_core.guidance.request import GuidanceOptions
 from edt_core.guidance.target import Target
 from edt_core.physics.plant import Vehicle
 from edt_core.physics.sim_time import NS_PER_S

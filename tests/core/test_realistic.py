@@ -14,10 +14,11 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.averaged_matrix import averaged_matrix
-from edt_core.guidance.aware_schedule import plan_aware
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.power_overdrive import ClippedAverage, density_grid
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.power_overdrive import ClippedAverage, density_grid
+from edt_core.guidance.aware.schedule import plan_aware
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.paper.averaged_matrix import averaged_matrix
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.environment import Environment, environment_array
 from edt_core.physics.gravity import j2_secular_rates

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.current_law import (
+from edt_core.guidance.law.current_law import (
     law_current_grid_a,
     max_abs_current_a,
     sampled_current_a,

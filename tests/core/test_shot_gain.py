@@ -11,10 +11,11 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.aware_schedule import plan_aware
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget
-from edt_core.guidance.terminal import TerminalOptions, TerminalSchedule
-from edt_core.guidance.trim_shooting import shot_within_gain
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.schedule import plan_aware
+from edt_core.guidance.aware.trim_shooting import shot_within_gain
+from edt_core.guidance.navigation.terminal import TerminalOptions, TerminalSchedule
+from edt_core.guidance.onboard_model import MovingTarget
 from edt_core.physics.elements import elements_to_cartesian
 from edt_tools.flight.engine import onboard_model
 from edt_tools.inputs.scenario import scenario_from_dict

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.supply_estimate import LIMITS, SupplyEstimate
+from edt_core.guidance.law.supply_estimate import LIMITS, SupplyEstimate
 from numpy.testing import assert_allclose
 
 TRUE = (290.0, 1.07, 25.0)  # R [ohm], k [-], b [V]

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 import ros_domains
-from edt_core.guidance.current_law import sampled_current_a
+from edt_core.guidance.law.current_law import sampled_current_a
 from edt_tools.bag_io.reader import BagContents, read_bag
 from edt_tools.flight.engine import FlightResult, fly
 from edt_tools.graph import goals

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from edt_core.guidance.law_check import RMS_LIMIT_FACTOR, law_problem
+from edt_core.guidance.law.law_check import RMS_LIMIT_FACTOR, law_problem
 from edt_ros.ros_common import LAW_QOS, LAW_TOPIC
 from edt_tools.bag_io.reader import BagContents, read_bag
 from fault_graph import (

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from edt_core.guidance.segments import SegmentSchedule
+from edt_core.guidance.paper.segments import SegmentSchedule
 from edt_tools.bag_io.reader import read_bag
 from edt_tools.cli.costate_plan import first_costate_plan
 from edt_tools.flight.engine import fly

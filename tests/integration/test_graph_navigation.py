@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from edt_core.guidance.current_controller import CurrentController
+from edt_core.guidance.law.current_controller import CurrentController
 from edt_core.physics.sim_time import NS_PER_S
 from edt_guidance.law_message import law_of_message
 from edt_tools.bag_io.typestore import edt_typestore

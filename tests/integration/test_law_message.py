@@ -10,7 +10,8 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.law import Law, LawKind
+from edt_core.guidance.law.law import Law
+from edt_core.guidance.request import LawKind
 from edt_guidance.law_message import law_message, law_of_message
 
 from edt_msgs.msg import CurrentLaw

@@ -18,8 +18,9 @@ least 100 km up. Changes: each element changed or not, |Delta a| <= 100 km, |Del
 import math
 
 import numpy as np
-from edt_core.guidance.averaged_matrix import averaged_matrix
-from edt_core.guidance.planner import GuidanceOptions, solve_law
+from edt_core.guidance.paper.averaged_matrix import averaged_matrix
+from edt_core.guidance.paper.planner import solve_law
+from edt_core.guidance.request import GuidanceOptions
 from edt_core.physics.constants import R_EARTH_KM
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st

@@ -67,7 +67,7 @@ def test_every_module_has_its_layer() -> None:
     assert "edt_ros.ros_common" in dict(_modules_of("edt_ros"))
     assert "edt_sim.plant_node" in dict(_modules_of("edt_sim"))
     assert "edt_core.physics.plant" in dict(_modules_of("edt_core.physics"))
-    assert "edt_core.guidance.planner" in dict(_modules_of("edt_core.guidance"))
+    assert "edt_core.guidance.paper.planner" in dict(_modules_of("edt_core.guidance"))
     assert "edt_tools.graph.recorder_node" in dict(_modules_of("edt_tools"))
 
 

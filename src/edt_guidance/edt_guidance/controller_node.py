@@ -29,7 +29,7 @@ it: finite, its limit at most the vehicle's ``current_limit_a``, physical (each 
 
 import time
 
-from edt_core.guidance.current_controller import Command, CurrentController
+from edt_core.guidance.law.current_controller import Command, CurrentController
 from edt_core.physics.constants import DEFAULT_MASS_KG
 from edt_core.physics.tether_circuit import BOUND_NAMES
 from edt_ros.cdr_fields import CurrentWriter, StepElements, step_elements

@@ -39,15 +39,15 @@ the elements the guidance re-plans from are those of the boundary step whatever 
 import math
 
 import numpy as np
-from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
 from edt_core.guidance.guidance import Guidance, GuidanceRequest, select_guidance
-from edt_core.guidance.law import Law, LawKind
-from edt_core.guidance.law_check import LIMIT_RTOL
+from edt_core.guidance.law.law import Law
+from edt_core.guidance.law.law_check import LIMIT_RTOL
+from edt_core.guidance.law.supply_estimate import SupplyEstimate
 from edt_core.guidance.onboard_model import PlantModel
-from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
+from edt_core.guidance.paper.averaged_matrix import MATRIX_VARIANTS
+from edt_core.guidance.request import GuidanceOptions, GuidanceRequestError, LawKind
 from edt_core.guidance.request_checks import free_problem, options_problem, segments_problem
-from edt_core.guidance.supply_estimate import SupplyEstimate
 from edt_core.guidance.target import Target, remaining_change
 from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
 from edt_core.physics.navigation import Fix

@@ -2,7 +2,8 @@
 flies the one it receives, field for field (``core.law``)."""
 
 import numpy as np
-from edt_core.guidance.law import Law, LawKind
+from edt_core.guidance.law.law import Law
+from edt_core.guidance.request import LawKind
 from edt_core.physics.sim_time import NS_PER_S
 
 from edt_msgs.msg import CurrentLaw

@@ -28,16 +28,17 @@ from typing import Protocol
 
 import numpy as np
 
-from edt_core.guidance.aware_schedule import AwareSchedule
-from edt_core.guidance.costate_guidance import CostatePlan, CostateSchedule
-from edt_core.guidance.estimation import estimate_state
-from edt_core.guidance.law import Law, LawKind
-from edt_core.guidance.mean_perigee_law import AwarePlan
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import GuidanceOptions
-from edt_core.guidance.segments import SegmentSchedule
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan
+from edt_core.guidance.aware.schedule import AwareSchedule
+from edt_core.guidance.costate.planner import CostatePlan, CostateSchedule
+from edt_core.guidance.law.law import Law
+from edt_core.guidance.navigation.estimation import estimate_state
+from edt_core.guidance.navigation.terminal import COAST_REVOLUTIONS, TerminalOptions, TerminalSchedule
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.paper.segments import SegmentSchedule
+from edt_core.guidance.request import GuidanceOptions, LawKind
 from edt_core.guidance.target import Target, element_errors
-from edt_core.guidance.terminal import COAST_REVOLUTIONS, TerminalOptions, TerminalSchedule
 from edt_core.physics.elements import keplerian_period_s
 from edt_core.physics.environment import Environment, field_polarity
 from edt_core.physics.mean_elements import mean_elements

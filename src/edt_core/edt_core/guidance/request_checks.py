@@ -3,14 +3,14 @@
 Each returns the first problem as one line ``'field: reason'`` (None: no problem), with the field
 named by the caller (``guidance.segments`` in a scenario, ``segments`` in a ``Transfer`` goal).
 The orbit and target checks are ``edt_core.physics.orbit_checks``; the guidance options (mode,
-law, overdrive) are checked by ``planner.GuidanceOptions`` itself.
+law, overdrive) are checked by ``request.GuidanceOptions`` itself.
 """
 
 from collections.abc import Sequence
 
-from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.bounded_text import bounded_repr
 from edt_core.guidance.element_order import FREE_ELEMENTS
-from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
+from edt_core.guidance.request import GuidanceOptions, GuidanceRequestError
 
 MAX_SEGMENTS: int = 1000
 """Most segments a transfer may be split into (each re-plan costs a solve) [-]."""

@@ -17,7 +17,7 @@ Gauss equations (radial R, along-track S, normal W; p = a (1 - e^2), h = sqrt(mu
 Rows of the matrix: the paper's order (a, e, omega, i, Omega); columns: the basis currents.
 
 The grid (``orbit_samples``, ``force_grid``) and the Gauss equations (``gauss_rates``) serve the
-clipped average of ``edt_core.guidance.power_overdrive`` too. Also here: the motional EMF on the
+clipped average of ``edt_core.guidance.aware.power_overdrive`` too. Also here: the motional EMF on the
 enumeration grid of the power-aware TOF scaling.
 """
 

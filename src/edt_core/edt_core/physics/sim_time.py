@@ -14,3 +14,10 @@ def control_period_ns(control_period_s: float) -> int:
     if dt_ns <= 0:
         raise ValueError(f"control_period_s: must be > 0, got {control_period_s}")
     return dt_ns
+
+
+def quantize_s(duration_s: float, control_period_s: float | None) -> float:
+    """A duration rounded to a whole number (>= 1) of control periods (None: unchanged)."""
+    if control_period_s is None:
+        return duration_s
+    return max(1, round(duration_s / control_period_s)) * control_period_s

@@ -6,9 +6,8 @@ import dataclasses
 import math
 import sys
 
-from edt_core.guidance.bounded_text import bounded_repr
-from edt_core.guidance.law import LawKind
-from edt_core.guidance.planner import GUIDANCE_MODES, GuidanceRequestError, parse_overdrive
+from edt_core.bounded_text import bounded_repr
+from edt_core.guidance.request import GUIDANCE_MODES, GuidanceRequestError, LawKind, parse_overdrive
 from edt_core.guidance.request_checks import MAX_SEGMENTS
 
 from edt_tools.inputs import limits
@@ -106,7 +105,7 @@ def check_flight(scenario: Scenario, segments: int, control_period_s: float | No
     """Refuse, before anything is flown, a flight outside the documented bounds (``limits``): a
     control period against the orbit periods, a planned time of flight or a number of control
     steps too large; a request the guidance cannot serve raises its GuidanceRequestError."""
-    from edt_core.guidance.segments import plan_segment
+    from edt_core.guidance.paper.segments import plan_segment
 
     veh = scenario.vehicle
     if scenario.navigation is not None and control_period_s is None:

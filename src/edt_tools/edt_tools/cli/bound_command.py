@@ -5,9 +5,9 @@ import math
 import time
 
 import numpy as np
+from edt_core.guidance.costate.least_tof import VARIANTS, BoundGrid, TimeBound, time_bound
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
-from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError
-from edt_core.guidance.time_bound import VARIANTS, BoundGrid, TimeBound, time_bound
+from edt_core.guidance.request import CHANGE_NAMES, GuidanceRequestError
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.plant import TetherPlant
 

@@ -1,8 +1,9 @@
 """``edt plan --law costate``: the first segment of the costate guidance (costates, bound, duration)."""
 
 import numpy as np
-from edt_core.guidance.costate_guidance import CostatePlan, plan_costate
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.costate.planner import CostatePlan, plan_costate
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.physics.plant import TetherPlant
 
 from edt_tools.flight import result_format

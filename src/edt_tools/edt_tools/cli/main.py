@@ -4,9 +4,8 @@ import argparse
 import sys
 from collections.abc import Callable
 
-from edt_core.guidance.law import LawKind
-from edt_core.guidance.planner import GuidanceRequestError
-from edt_core.guidance.segments import SegmentSchedule
+from edt_core.guidance.paper.segments import SegmentSchedule
+from edt_core.guidance.request import GuidanceRequestError, LawKind
 
 from edt_tools.campaign.store import StoreError
 from edt_tools.cli.arguments import (

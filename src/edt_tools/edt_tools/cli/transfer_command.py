@@ -7,7 +7,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.bounded_text import bounded_repr
 
 from edt_tools.cli.arguments import (
     _positive_float,

@@ -7,7 +7,7 @@ ROS-free objects the nodes run:
   ``navigation:`` the ``NavigationSensor`` between it and the flight software;
 - the flight software, built only from the onboard description (``Scenario.onboard``): a
   :class:`~edt_core.guidance.guidance.Guidance` (``select_guidance``) and a
-  :class:`~edt_core.guidance.current_controller.CurrentController`.
+  :class:`~edt_core.guidance.law.current_controller.CurrentController`.
 
 The graph is the same loop cut at its topics: the plant node steps the plant, the guidance node
 calls ``Guidance.update`` with every elements message, the controller node calls
@@ -26,14 +26,15 @@ figures are sampled every ``CONTINUOUS_SAMPLE_S``.
 import time
 
 import numpy as np
-from edt_core.guidance.current_controller import CurrentController
-from edt_core.guidance.current_law import continuous_current_a
+from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
-from edt_core.guidance.law import Law, LawKind
-from edt_core.guidance.onboard_model import AwareOptions, PlantModel
-from edt_core.guidance.planner import GuidanceRequestError
+from edt_core.guidance.law.current_controller import CurrentController
+from edt_core.guidance.law.current_law import continuous_current_a
+from edt_core.guidance.law.law import Law
+from edt_core.guidance.navigation.terminal import TerminalOptions
+from edt_core.guidance.onboard_model import PlantModel
+from edt_core.guidance.request import GuidanceRequestError, LawKind
 from edt_core.guidance.target import Target, element_errors
-from edt_core.guidance.terminal import TerminalOptions
 from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km

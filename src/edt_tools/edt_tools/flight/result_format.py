@@ -11,8 +11,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from edt_core.guidance.law import LawKind
-from edt_core.guidance.planner import GuidanceOptions
+from edt_core.guidance.request import GuidanceOptions, LawKind
 from edt_core.guidance.target import Target
 
 from edt_tools.inputs.scenario import Scenario

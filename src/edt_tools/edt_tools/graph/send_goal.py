@@ -17,7 +17,7 @@ import sys
 import time
 
 import rclpy
-from edt_core.guidance.law import LawKind
+from edt_core.guidance.request import LawKind
 from edt_ros.ros_common import TRANSFER_ACTION
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from rclpy.action import ActionClient

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from edt_core.guidance.law import LawKind
+from edt_core.guidance.request import LawKind
 from edt_core.physics.sim_time import NS_PER_S
 
 from edt_tools.flight import result_format, truth_errors

@@ -21,7 +21,7 @@ import stat
 from typing import Any
 
 import yaml
-from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.bounded_text import bounded_repr
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 MAX_FILE_BYTES = 256 * 1024

@@ -29,8 +29,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from edt_core.bounded_text import bounded_repr
 from edt_core.guidance import target
-from edt_core.guidance.bounded_text import bounded_repr
 from edt_core.guidance.element_order import ARGP, ECC, INC, RAAN, SMA
 
 from edt_tools.inputs import limits

@@ -22,7 +22,7 @@ import datetime as _dt
 import math
 from typing import Any
 
-from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.bounded_text import bounded_repr
 from edt_core.guidance.element_order import FREE_ELEMENTS
 from edt_core.guidance.request_checks import free_problem
 from edt_core.physics.environment import GRAVITY_NAMES, PLASMA_NAMES, Environment, parse_epoch_utc

@@ -10,7 +10,7 @@ CLI prints about input goes through :func:`printable` (no raw control characters
 import math
 from typing import Any
 
-from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.bounded_text import bounded_repr
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import keplerian_period_s
 

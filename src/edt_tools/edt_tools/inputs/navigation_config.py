@@ -12,7 +12,7 @@ orbit (``kepler``) or holds it (``hold``). Errors are ValueError naming ``naviga
 
 from typing import Any
 
-from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.bounded_text import bounded_repr
 from edt_core.physics.navigation import PROPAGATIONS, NavigationConfig
 
 from edt_tools.inputs.limits import check_range, finite_number

@@ -33,14 +33,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
-from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.bounded_text import bounded_repr
 from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
-from edt_core.guidance.law import LawKind
-from edt_core.guidance.planner import (
+from edt_core.guidance.paper.averaged_matrix import MATRIX_VARIANTS
+from edt_core.guidance.request import (
     GUIDANCE_MODES,
     GuidanceOptions,
     GuidanceRequestError,
+    LawKind,
     parse_overdrive,
 )
 from edt_core.guidance.request_checks import segments_problem

@@ -24,10 +24,10 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import draconic_period_s, measured_offsets
-from edt_core.guidance.mean_perigee_law import AwarePlan, law_vector
+from edt_core.guidance.aware.drift import draconic_period_s, measured_offsets
+from edt_core.guidance.aware.plan import AwarePlan, law_vector
+from edt_core.guidance.navigation.orbit_fit import fitted_state
 from edt_core.guidance.onboard_model import PlantModel
-from edt_core.guidance.orbit_fit import fitted_state
 from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian, wrap_2pi
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
 from edt_core.physics.navigation import Fix

@@ -27,13 +27,14 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from edt_core.guidance.costate_law import band_bound, costate_current_a
-from edt_core.guidance.current_law import Elements, sampled_current_a
-from edt_core.guidance.law import Law, LawKind
-from edt_core.guidance.law_check import law_problem
-from edt_core.guidance.mean_perigee_law import sampled_mean_perigee_law_a
+from edt_core.guidance.law.costate_law import band_bound, costate_current_a
+from edt_core.guidance.law.current_law import Elements, sampled_current_a
+from edt_core.guidance.law.law import Law
+from edt_core.guidance.law.law_check import law_problem
+from edt_core.guidance.law.mean_perigee_law import sampled_mean_perigee_law_a
+from edt_core.guidance.law.supply_estimate import SupplyEstimate
 from edt_core.guidance.onboard_model import PlantModel
-from edt_core.guidance.supply_estimate import SupplyEstimate
+from edt_core.guidance.request import LawKind
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.environment import emf_and_field

@@ -31,12 +31,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from edt_core.guidance import power_overdrive
-from edt_core.guidance.aware_drift import advance_mean, change_asked, own_drift
-from edt_core.guidance.current_law import enumeration_grid, law_current_grid_a
+from edt_core.guidance.aware import power_overdrive
+from edt_core.guidance.aware.drift import advance_mean, change_asked, own_drift
+from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.element_order import free_paper_rows
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
+from edt_core.guidance.law.current_law import enumeration_grid, law_current_grid_a
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.request import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
 from edt_core.physics.numerical_average import averaged_matrix_numeric, emf_grid_v
 from edt_core.physics.tether_circuit import current_band_on_a
 

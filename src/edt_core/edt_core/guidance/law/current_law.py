@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit
 
-from edt_core.guidance.law import Law
+from edt_core.guidance.law.law import Law
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.dop853 import law_current_a, overdriven_current_a
 from edt_core.physics.elements import orbit_angles

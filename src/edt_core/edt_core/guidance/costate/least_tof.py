@@ -29,16 +29,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import advance_mean, change_asked, measured_offsets, own_drift
-from edt_core.guidance.aware_law import (
+from edt_core.guidance.aware.drift import advance_mean, change_asked, measured_offsets, own_drift
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.solve import (
     kept_indices,
     nodal_e_change,
     nodal_kept_rows,
     secant_fixed_point,
     use_nodal,
 )
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.request import CHANGE_NAMES, GuidanceRequestError
 from edt_core.physics.environment import ENV_OMEGA, ENV_THETA0
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.numerical_average import emf_grid_v, force_grid, gauss_rates

@@ -27,7 +27,7 @@ of the limit (after an overdriven main phase the unclipped trim law is the slowe
 
 Durations are predicted as times: the mean semimajor axis grows at its averaged rate and the
 mean argument of latitude advances at the mean motion plus its averaged drift
-(``clipped_law.latitude_drift_rate``). With a control period (the sampled flight and the graph) a
+(``dipole_average.latitude_drift_rate``). With a control period (the sampled flight and the graph) a
 duration is rounded to a whole number of periods and the law solved for that exact duration, so a
 segment ends exactly at a control step. Everything here is a function of the state and time at a
 segment start: the same code serves ``edt simulate`` and the guidance node through
@@ -39,13 +39,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from edt_core.guidance import clipped_law
-from edt_core.guidance.averaged_matrix import averaged_matrix
-from edt_core.guidance.current_law import max_abs_current_a, true_anomaly_after
 from edt_core.guidance.element_order import from_paper
-from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError, LawSolution, check_request
+from edt_core.guidance.law.current_law import max_abs_current_a, true_anomaly_after
+from edt_core.guidance.paper import clipped_law, dipole_average
+from edt_core.guidance.paper.averaged_matrix import averaged_matrix
+from edt_core.guidance.paper.planner import LawSolution, check_request
+from edt_core.guidance.request import GuidanceOptions, GuidanceRequestError
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import keplerian_period_s, wrap_pi
+from edt_core.physics.sim_time import quantize_s
 
 TRIM_FRACTION: float = 0.9
 """Largest part of the limit the trim's law may need in one revolution; beyond it the trim flies
@@ -76,7 +78,7 @@ def advance(elements: np.ndarray, delta: np.ndarray, fraction: float) -> np.ndar
 def short_period_elements(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limit_a: float,
                           mass_kg: float, tether_length_km: float) -> np.ndarray:
     """The law's short-period part at the elements' phase, in element order (6, nu part 0)."""
-    return from_paper(clipped_law.short_period(x_a, elements, overdrive, limit_a, mass_kg,
+    return from_paper(dipole_average.short_period(x_a, elements, overdrive, limit_a, mass_kg,
                                                tether_length_km), 6)
 
 
@@ -109,13 +111,6 @@ def revolution_time_s(a_mean_km: float, a_rate_km_s: float, drift_rad_s: float,
         if abs(step) < 1e-9:
             break
     return t
-
-
-def quantize_s(duration_s: float, control_period_s: float | None) -> float:
-    """A duration rounded to a whole number (>= 1) of control periods (None: unchanged)."""
-    if control_period_s is None:
-        return duration_s
-    return max(1, round(duration_s / control_period_s)) * control_period_s
 
 
 class _Vehicle:
@@ -161,11 +156,11 @@ def _law(start: np.ndarray, at: np.ndarray, delta: np.ndarray, keep: list[int], 
 
 
 def _rates(x_a: np.ndarray, at: np.ndarray, overdrive: float, v: _Vehicle) -> np.ndarray:
-    return clipped_law.averaged_rates(x_a, at, overdrive, v.limit_a, v.mass_kg, v.length_km)[0]
+    return dipole_average.averaged_rates(x_a, at, overdrive, v.limit_a, v.mass_kg, v.length_km)[0]
 
 
 def _drift(x_a: np.ndarray, at: np.ndarray, overdrive: float, v: _Vehicle) -> float:
-    return clipped_law.latitude_drift_rate(x_a, at, overdrive, v.limit_a, v.mass_kg, v.length_km)
+    return dipole_average.latitude_drift_rate(x_a, at, overdrive, v.limit_a, v.mass_kg, v.length_km)
 
 
 def _solution(x_a: np.ndarray, tof_s: float, start: np.ndarray, delta: np.ndarray,
@@ -259,11 +254,11 @@ def _arc_law(elements: np.ndarray, mid: np.ndarray, delta: np.ndarray, keep: lis
              v: _Vehicle, revs: int, whole_s: float, duration_s: float) -> np.ndarray:
     """The unclipped law giving ``delta`` in ``duration_s``, which is ``whole_s`` (``revs`` whole
     revolutions) rounded to the control period: solved with the first-order change over the arc
-    actually flown (``clipped_law.arc_matrix``), so the short-period change of the part of a
+    actually flown (``dipole_average.arc_matrix``), so the short-period change of the part of a
     revolution gained or lost is accounted for."""
     nu0 = float(elements[4] + elements[5] - mid[4])  # the start's argument of latitude kept
     extra = wrap_pi(true_anomaly_after(mid[1], nu0, duration_s - whole_s, mid[0]) - nu0)
-    arc = clipped_law.arc_matrix(mid, nu0, nu0 + 2.0 * math.pi * revs + extra, v.mass_kg,
+    arc = dipole_average.arc_matrix(mid, nu0, nu0 + 2.0 * math.pi * revs + extra, v.mass_kg,
                                  v.length_km)
     arc_time = revs * keplerian_period_s(mid[0], MU_EARTH_KM3_S2) + (duration_s - whole_s)
     arc *= duration_s / arc_time

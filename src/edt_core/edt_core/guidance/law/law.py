@@ -7,18 +7,11 @@ to and from the message field for field). Units: s, ns, A, rad.
 """
 
 from dataclasses import dataclass, field
-from enum import StrEnum
 
 import numpy as np
 
+from edt_core.guidance.request import LawKind
 from edt_core.physics.sim_time import NS_PER_S
-
-
-class LawKind(StrEnum):
-    """How a law's current is computed: Eq. 11 (``eq11``) or the costate law (``costate``)."""
-
-    EQ11 = "eq11"
-    COSTATE = "costate"
 
 
 @dataclass(frozen=True)

@@ -15,10 +15,11 @@ import math
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import advance_mean
-from edt_core.guidance.aware_law import scaled_tof_s
-from edt_core.guidance.mean_perigee_law import AwarePlan, law_vector
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.aware.drift import advance_mean
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan, law_vector
+from edt_core.guidance.aware.solve import scaled_tof_s
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.physics.elements import wrap_pi
 from edt_core.physics.mean_elements import mean_elements
 

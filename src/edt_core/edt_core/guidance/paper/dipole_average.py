@@ -1,15 +1,16 @@
-"""Exact orbit averages of the clipped, overdriven current law, and the law that achieves a change.
+"""Exact orbit averages of the clipped, overdriven current law at fixed elements.
 
-The overdrive law (issue 6) commands ``I = clip(K * law(nu, u), -limit, +limit)`` with ``law`` the
-law of Eq. 11 scaled as the paper scales it (its enumerated maximum equals the limit, Eq. 16) and
-``K >= 1`` the overdrive; ``K = 1`` is the paper's law, ``K = inf`` the sign law
-``limit * sign(law)``. Clipping makes the orbit averages nonlinear in X, so Eq. 14 no longer holds;
-here they are computed exactly at fixed elements (no expansion in e): the Gauss equations of the
-tether force (Eq. 6 before its expansion), weighted by dt = r^2 / h dnu, integrated over one orbit
-piecewise between the anomalies where the clipped current has a kink or a jump (the roots of
+The overdrive law commands ``I = clip(K * law(nu, u), -limit, +limit)`` with ``law`` the law of
+Eq. 11 scaled as the paper scales it (its enumerated maximum equals the limit, Eq. 16) and ``K >= 1``
+the overdrive; ``K = 1`` is the paper's law, ``K = inf`` the sign law ``limit * sign(law)``. Clipping
+makes the orbit averages nonlinear in X, so Eq. 14 no longer holds; here they are computed exactly
+at fixed elements (no expansion in e): the Gauss equations of the aligned dipole's tether force
+(Eq. 6 before its expansion), weighted by dt = r^2 / h dnu, integrated over one orbit piecewise
+between the anomalies where the clipped current has a kink or a jump (the roots of
 ``K law = +-limit``, or of ``law = 0`` for the sign law, found on a grid and refined by bisection),
 with Gauss-Legendre quadrature on each smooth piece. For an unclipped law the result is the exact
-matrix of docs/paper_notes.md times X.
+matrix of docs/paper_notes.md times X. Also the law's short-period part, the latitude drift and the
+first-order change over an arc (``paper.precise``).
 
 Units as in the rest of the core: km, s, kg, A, rad; rates in the paper's order
 (a [km/s], e [1/s], omega, i, Omega [rad/s]).
@@ -20,15 +21,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from edt_core.guidance.averaged_matrix import averaged_matrix
-from edt_core.guidance.current_law import enumeration_grid, law_current_grid_a
+from edt_core.guidance.law.current_law import law_current_grid_a
 from edt_core.physics.constants import MU_EARTH_KM3_S2, MU_MAGNETIC_T_KM3
 from edt_core.physics.elements import keplerian_period_s
 
 GL_NODES: int = 32
-"""Gauss-Legendre nodes per smooth piece of the orbit [-]."""
 ROOT_GRID: int = 720
-"""Anomaly samples used to bracket the kinks and jumps of the clipped current [-]."""
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(GL_NODES)
 TWO_PI = 2.0 * math.pi
 
@@ -190,110 +188,7 @@ def averaged_rates(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limi
     return rates, jac
 
 
-def enumerated_max(x_a: np.ndarray, argp_rad: float, delta_argp_rad: float,
-                   step_rad: float) -> tuple[float, np.ndarray]:
-    """I_max of Eq. 16 on the paper's enumeration grid, and its gradient with respect to X."""
-    nu, argp = enumeration_grid(argp_rad, delta_argp_rad, step_rad)
-    values = law_current_grid_a(x_a, nu, argp)
-    j, k = np.unravel_index(int(np.argmax(np.abs(values))), values.shape)
-    sign = 1.0 if values[j, k] >= 0.0 else -1.0
-    return float(abs(values[j, k])), sign * basis(np.array([nu[k]]), float(argp[j]))[:, 0]
-
-
-def overdrive_path(overdrive: float, start: float = 1.0, ratio: float = 1.6,
-                   finite_max: float = 64.0) -> list[float]:
-    """The values of K a continuation walks from ``start`` to ``overdrive`` (geometric steps; the
-    sign law is reached from K = ``finite_max``)."""
-    if start == overdrive:
-        return [overdrive]
-    end = finite_max if is_sign_law(overdrive) else overdrive
-    path = []
-    k = start
-    while k * ratio < end:
-        k *= ratio
-        path.append(k)
-    if not path or path[-1] != end:
-        path.append(end)
-    if is_sign_law(overdrive):
-        path.append(math.inf)
-    return path
-
-
-class OverdriveSolveError(ArithmeticError):
-    """Newton's method did not find X for the requested change."""
-
-
-def solve_clipped(delta: np.ndarray, elements: np.ndarray, keep: list[int], overdrive: float,
-                  limit_a: float, mass_kg: float, tether_length_km: float, x0_a: np.ndarray,
-                  tof0_s: float, argp_rad: float, delta_argp_rad: float, step_rad: float,
-                  fixed_tof_s: float | None = None, start_overdrive: float = 1.0,
-                  tol: float = 1e-11, max_iter: int = 40) -> tuple[np.ndarray, float]:
-    """X and TOF with ``TOF * averaged_rates(X) = delta`` (rows ``keep``) for the clipped law.
-
-    With ``fixed_tof_s`` None the law is scaled as the paper scales it (its enumerated maximum,
-    over nu and omega in [argp, argp + delta_argp], equals the limit) and the TOF is an unknown:
-    the time those averages give with that law, the shortest they allow for that scaling.
-    Otherwise the TOF is fixed and X is the only unknown. Newton's method from (x0_a, tof0_s),
-    a solution at ``start_overdrive`` (1: the paper's, unclipped), with a backtracking line search,
-    walking the overdrive to ``overdrive`` (see :func:`overdrive_path`). ``elements``
-    ``[a, e, i, Omega, omega]`` are where the averages are taken. Returns (X, TOF).
-    """
-    delta = np.asarray(delta, dtype=float)
-    keep = list(keep)
-    n = len(keep)
-    a_km, e, inc, _, argp = (float(v) for v in elements[:5])
-    unit = averaged_matrix(a_km, e, inc, argp, mass_kg, tether_length_km, "exact")
-    row_scale = np.maximum(np.abs(unit).max(axis=1)[keep] * limit_a * tof0_s, 1e-300)
-    free_tof = fixed_tof_s is None
-    x = np.zeros(5)
-    x[keep] = np.asarray(x0_a, dtype=float)[keep]
-    tof = tof0_s if free_tof else float(fixed_tof_s)
-
-    def residual(x_full: np.ndarray, tof_s: float, k: float) -> tuple[np.ndarray, np.ndarray]:
-        rates, jac = averaged_rates(x_full, elements, k, limit_a, mass_kg, tether_length_km)
-        f = (tof_s * rates[keep] - delta[keep]) / row_scale
-        dfx = tof_s * jac[np.ix_(keep, keep)] / row_scale[:, None] * limit_a
-        if not free_tof:
-            return f, dfx
-        peak, grad = enumerated_max(x_full, argp_rad, delta_argp_rad, step_rad)
-        jac_full = np.zeros((n + 1, n + 1))
-        jac_full[:n, :n] = dfx
-        jac_full[:n, n] = rates[keep] * tof0_s / row_scale
-        jac_full[n, :n] = grad[keep]
-        return np.concatenate([f, [(peak - limit_a) / limit_a]]), jac_full
-
-    path = overdrive_path(overdrive, start_overdrive)
-    for k in path:
-        f, jac = residual(x, tof, k)
-        norm = float(np.max(np.abs(f)))
-        for _ in range(max_iter):
-            if norm < tol:
-                break
-            step = np.linalg.lstsq(jac, -f, rcond=None)[0]
-            lam = 1.0
-            while True:
-                x_try = x.copy()
-                x_try[keep] += lam * limit_a * step[:n]
-                tof_try = tof + lam * tof0_s * step[n] if free_tof else tof
-                if tof_try > 0.0:
-                    f_try, jac_try = residual(x_try, tof_try, k)
-                    norm_try = float(np.max(np.abs(f_try)))
-                    if norm_try < norm or lam < 1e-3:
-                        break
-                lam *= 0.5
-            if not norm_try < norm:
-                break  # no further progress (the enumerated maximum switched node): stop here
-            x, tof, f, jac, norm = x_try, tof_try, f_try, jac_try, norm_try
-        if k == path[-1] and not norm < 1e-7:
-            raise OverdriveSolveError(f"overdrive {overdrive}: Newton's method did not converge "
-                                      f"(residual {norm:.3g})")
-    return x, tof
-
-
 SHORT_PERIOD_GRID: int = 1024
-"""Anomaly samples of the short-period quadrature [-]."""
-
-
 def short_period(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limit_a: float,
                  mass_kg: float, tether_length_km: float,
                  grid: int = SHORT_PERIOD_GRID) -> np.ndarray:

@@ -9,8 +9,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from edt_core.guidance.planner import GuidanceOptions, LawSolution, solve_law
-from edt_core.guidance.precise import plan_precise
+from edt_core.guidance.paper.planner import LawSolution, solve_law
+from edt_core.guidance.paper.precise import plan_precise
+from edt_core.guidance.request import GuidanceOptions
 from edt_core.guidance.target import Target, remaining_change
 from edt_core.physics.sim_time import NS_PER_S
 

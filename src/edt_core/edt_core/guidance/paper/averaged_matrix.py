@@ -9,13 +9,12 @@ currents (1, cos nu, sin nu, cos 2u, sin 2u) of Eq. 11, each per ampere. Three v
 """
 
 import math
-from typing import Literal
 
 import numpy as np
 
+from edt_core.guidance.request import MatrixVariant
 from edt_core.physics.constants import MU_EARTH_KM3_S2, MU_MAGNETIC_T_KM3
 
-MatrixVariant = Literal["corrected", "paper", "exact"]
 MATRIX_VARIANTS: tuple[str, ...] = ("corrected", "paper", "exact")
 
 

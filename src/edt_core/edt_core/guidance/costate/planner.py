@@ -20,14 +20,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import measured_offsets, revolution_time_s, whole_revolutions
-from edt_core.guidance.aware_law import use_nodal
-from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
-from edt_core.guidance.law import LawKind
-from edt_core.guidance.mean_perigee_law import AwarePlan
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.precise import quantize_s
-from edt_core.guidance.time_bound import (
+from edt_core.guidance.aware.drift import measured_offsets, revolution_time_s, whole_revolutions
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan
+from edt_core.guidance.aware.schedule import AwareSchedule, plan_aware
+from edt_core.guidance.aware.solve import use_nodal
+from edt_core.guidance.costate.least_tof import (
     DAY_S,
     BoundGrid,
     VariantBound,
@@ -35,7 +33,10 @@ from edt_core.guidance.time_bound import (
     pose_change,
     targeted_indices,
 )
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.request import LawKind
 from edt_core.physics.mean_elements import mean_elements
+from edt_core.physics.sim_time import quantize_s
 
 COSTATE_GRID: BoundGrid = BoundGrid(n_u=96, n_theta=16)
 """The grid of the segments' LP (``time_bound``'s default)."""

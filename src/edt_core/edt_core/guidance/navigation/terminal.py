@@ -17,17 +17,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import draconic_period_s, measured_offsets
-from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
-from edt_core.guidance.costate_guidance import CostatePlan, plan_costate_segment
+from edt_core.guidance.aware.drift import draconic_period_s, measured_offsets
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan
+from edt_core.guidance.aware.schedule import AwareSchedule, plan_aware
+from edt_core.guidance.costate.planner import CostatePlan, plan_costate_segment
 from edt_core.guidance.element_order import FREE_ELEMENTS
-from edt_core.guidance.mean_perigee_law import AwarePlan
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.precise import quantize_s
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.target import GOAL_NAMES, GOALS, Target, element_errors
 from edt_core.physics.elements import cartesian_to_elements
 from edt_core.physics.mean_elements import mean_elements
-from edt_core.physics.sim_time import NS_PER_S
+from edt_core.physics.sim_time import NS_PER_S, quantize_s
 
 COAST_REVOLUTIONS: int = 1
 """Revolutions coasted (current off) to estimate before each judgement: the coast's orbit is

@@ -9,7 +9,7 @@
 - The timing: segments last a whole number of draconic revolutions (:func:`draconic_period_s`,
   :func:`revolution_time_s` while the mean a grows), so the tether's own short-period response
   (in u) returns to its start value (:func:`whole_revolutions`); the schedule then rounds them to
-  whole control periods if the current is sampled (``precise.quantize_s``).
+  whole control periods if the current is sampled (``sim_time.quantize_s``).
 
 Units: km, s, rad.
 """

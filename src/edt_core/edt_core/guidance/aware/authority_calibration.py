@@ -41,9 +41,9 @@ import math
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import own_drift
+from edt_core.guidance.aware.drift import own_drift
+from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.element_order import PAPER_TO_ELEMENT
-from edt_core.guidance.mean_perigee_law import AwarePlan
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.elements import wrap_pi
 

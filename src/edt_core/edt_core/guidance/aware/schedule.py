@@ -25,21 +25,21 @@ import math
 
 import numpy as np
 
-from edt_core.guidance.authority_calibration import AuthorityCalibration
-from edt_core.guidance.aware_drift import (
+from edt_core.guidance.aware.authority_calibration import AuthorityCalibration
+from edt_core.guidance.aware.drift import (
     draconic_period_s,
     measured_offsets,
     revolution_time_s,
     whole_revolutions,
 )
-from edt_core.guidance.aware_law import solve_aware
-from edt_core.guidance.mean_perigee_law import AwarePlan, law_vector, with_perigee
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import GuidanceRequestError
-from edt_core.guidance.precise import quantize_s
-from edt_core.guidance.trim_shooting import shoot_trim, shot_within_gain, within_limits
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan, law_vector, with_perigee
+from edt_core.guidance.aware.solve import solve_aware
+from edt_core.guidance.aware.trim_shooting import shoot_trim, shot_within_gain, within_limits
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.request import GuidanceRequestError
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
-from edt_core.physics.sim_time import NS_PER_S
+from edt_core.physics.sim_time import NS_PER_S, quantize_s
 
 TRIM_MARGIN: float = 1.5
 """A trim lasts at least this times the least TOF within the limits of its first-guess law, so
