@@ -174,7 +174,7 @@ def main(argv: list[str] | None = None) -> int:
              "15 km, 5 A limit), errors final osculating minus target (the paper's Eqs. 20-29), "
              "start phase nu0 = 0 unless stated, continuous current unless stated. Precise mode: "
              "5 main segments of whole revolutions and a trim revolution (see "
-             "`src/edt_core/edt_core/guidance/precise.py`). Overdrive K: the flown current is "
+             "`src/edt_core/edt_core/guidance/paper/precise.py`). Overdrive K: the flown current is "
              "clip(K law, -5 A, 5 A), K = inf the sign law; the integral of I^2 dt times the tether "
              "resistance is the ohmic loss.", "", "## The paper's three cases", ""]
     for name in CASES:

@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 for package in ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools"):
     sys.path.insert(0, str(ROOT / "src" / package))
 
-from edt_core.guidance import aware_schedule  # noqa: E402
+from edt_core.guidance.aware import schedule as aware_schedule  # noqa: E402
 from edt_core.physics.elements import elements_from_degrees  # noqa: E402
 from edt_core.physics.environment import Environment, environment_array, field_t  # noqa: E402
 from edt_core.physics.plant import TetherPlant, Vehicle  # noqa: E402

@@ -1,4 +1,4 @@
-"""The in-flight calibration of the control authority (``edt_core/guidance/authority_calibration.py``).
+"""The in-flight calibration of the control authority (``edt_core/guidance/aware/authority_calibration.py``).
 
 Truths used here, outside the code under test:
 - a main segment whose mean elements moved by g times what its plan predicted (the law completes

@@ -10,12 +10,12 @@ another runs is aborted at once with ``BUSY``; an invalid or uncontrollable goal
 (inactive) law and ends the goal as canceled.
 
 On a realistic plant (``env_*`` parameters other than point gravity and the aligned dipole, or a
-power limit) a ``precise`` goal is flown by the environment-aware scheme (``aware_schedule``: mean
+power limit) a ``precise`` goal is flown by the environment-aware scheme (``aware.schedule``: mean
 elements from the state, the target drifting with its J2 rates from the goal's start, the
 field-aware matrix, the power-aware TOF; ``free_elements`` left free); its laws carry the
 mean-perigee model and the result's errors are mean elements against the target at the end.
 A precise goal with ``law`` costate flies its main segments with the costate law
-(``costate_guidance.CostateSchedule``, as ``edt simulate``): its laws carry the costates and K
+(``costate.planner.CostateSchedule``, as ``edt simulate``): its laws carry the costates and K
 (``law_kind`` costate); the landing trims stay Eq. 11 laws.
 
 With ``navigation`` true (the plant measures its state: a scenario's ``navigation:``) every

@@ -10,9 +10,9 @@ Two implementations cover the four schemes:
   model (``segments.SegmentSchedule``, osculating elements, a fixed target). On a field that
   points the other way from the paper's dipole (IGRF) the laws are flown negated
   (``environment.field_polarity``).
-- :class:`AwareGuidance`: the environment-aware scheme (``aware_schedule.AwareSchedule``: mean
+- :class:`AwareGuidance`: the environment-aware scheme (``aware.schedule.AwareSchedule``: mean
   elements, the J2-drifting target, the field- and power-aware laws), its costate-law main segments
-  (``costate_guidance.CostateSchedule``) and, with navigation, its closed-loop terminal phase
+  (``costate.planner.CostateSchedule``) and, with navigation, its closed-loop terminal phase
   (``terminal.TerminalSchedule``) fed the mean elements estimated from the fixes of the last
   revolution (``estimation.estimate_state``).
 

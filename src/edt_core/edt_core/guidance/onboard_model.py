@@ -33,7 +33,7 @@ class PlantModel:
     power_limit_w: float
     raan_rate_offset_rad_s: float = 0.0
     argp_rate_offset_rad_s: float = 0.0
-    """Measured minus first-order J2 rates of the vehicle's own orbit (``aware_drift.measured_offsets``):
+    """Measured minus first-order J2 rates of the vehicle's own orbit (``aware.drift.measured_offsets``):
     the first-order rates miss about 1e-3 deg/day of Omega on Landsat (J2^2 terms)."""
     authority_gains: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0, 1.0)
     """Per paper-ordered row of the averaged matrix, the measured over the modelled control

@@ -14,9 +14,9 @@ rate, so a segment of ``duration_s`` was to make ``delta * duration_s / tof_s``.
 secular change is the tether's alone (a; Omega after the vehicle's own J2 drift is taken off) the
 ratio of the summed actual to the summed predicted change over the main segments so far is that
 row's gain, and the next main segments scale the matrix's row by it
-(``PlantModel.authority_gains``, ``aware_law.solve_aware``). The e-vector and i rows keep gain 1:
+(``PlantModel.authority_gains``, ``aware.solve.solve_aware``). The e-vector and i rows keep gain 1:
 their change per segment is small against the J2 rotation and the estimate's noise (i's measured
-gain scattered 0.56-1.32 between segments on Landsat). The schedule (``aware_schedule``) does not
+gain scattered 0.56-1.32 between segments on Landsat). The schedule (``aware.schedule``) does not
 measure the last main segment (solved for a fixed duration, it makes less than it was solved for
 even on a matched model) and plans the trims, shot on the model's own dynamics, without the gains.
 

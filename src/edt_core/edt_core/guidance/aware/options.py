@@ -39,4 +39,4 @@ class AwareOptions:
     may be off. Off by default; a flight with the closed-loop terminal phase takes it from
     ``terminal.TerminalOptions.calibrate_authority`` (off too: measured, see there) [-]."""
     iterations: int = 30
-    """Fixed-point iterations of the TOF of one solve (``aware_law.solve_aware``) [-]."""
+    """Fixed-point iterations of the TOF of one solve (``aware.solve.solve_aware``) [-]."""

@@ -1,6 +1,6 @@
 """The power-limited overdrive: orbit averages of the law clipped into the current *and* power bounds.
 
-Why. The power-aware TOF (Eq. 16 generalised, ``aware_law.scaled_tof_s``) scales the law X = Y / TOF
+Why. The power-aware TOF (Eq. 16 generalised, ``aware.solve.scaled_tof_s``) scales the law X = Y / TOF
 until it is within both limits at *every* point of the enumeration grid, the Earth's rotation
 included. On Landsat with 5 kW the tightest point is the thrust side over the poles at the peak EMF
 (1.5 kV: at most 2.3 A), while on most of the orbit the power allows 3.4 A against the EMF and the

@@ -8,11 +8,11 @@ What it does differently from the paper's scheme, at every segment start (:func:
    osculating ones, which J2 moves by several km in a. After a main segment they are the mean
    under that segment's law, continued.
 2. **Moving target** (``onboard_model.MovingTarget``), **field-aware matrix** and **power-aware
-   TOF** with the power overdrive: the law's solve, ``aware_law``; the vehicle's own J2 drift,
-   ``aware_drift``.
+   TOF** with the power overdrive: the law's solve, ``aware.solve``; the vehicle's own J2 drift,
+   ``aware.drift``.
 3. **Mean perigee**: the law flown against the predicted mean perigee, ``mean_perigee_law``.
 4. **Whole revolutions, shot trims.** Segments last a whole number of draconic revolutions
-   (``aware_drift``). After the N main segments (the paper's split: segment k flies TOF_k / (N - k);
+   (``aware.drift``). After the N main segments (the paper's split: segment k flies TOF_k / (N - k);
    the last one the whole remaining change, rounded up to whole revolutions), ``trims`` short trim
    segments land the remainder, their law refined by shooting (``trim_shooting``).
 

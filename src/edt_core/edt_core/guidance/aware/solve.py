@@ -1,7 +1,7 @@
 """The environment-aware law X for the remaining change, solved from the mean elements at a segment start.
 
 1. **Moving target.** The change asked of the tether is the target at the *predicted end* t_f minus
-   where the vehicle's own J2 drift takes it by then (``aware_drift.change_asked``). t_f depends on
+   where the vehicle's own J2 drift takes it by then (``aware.drift.change_asked``). t_f depends on
    the law's TOF and the TOF on the change: fixed-point iteration (:func:`solve_aware`). Elements
    listed in ``free`` (argp, raan) are left where they end up (their rows and the matching law
    coefficients are dropped, :func:`kept_indices`). Near-circular orbits with omega targeted use

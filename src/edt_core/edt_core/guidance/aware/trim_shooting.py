@@ -1,7 +1,7 @@
 """The environment-aware trims' law refined by shooting on the guidance's own model of the plant.
 
 After the main segments, short trim segments (two revolutions or more, within
-1 / ``aware_schedule.TRIM_MARGIN`` of the limits) land the remainder: their law is the averaged one
+1 / ``aware.schedule.TRIM_MARGIN`` of the limits) land the remainder: their law is the averaged one
 refined by **shooting** (:func:`shoot_trim`): the guidance's own model of the plant is flown over
 the trim and X corrected by Newton's method until the final current-off mean elements are on the
 target (:func:`targeted_difference`). The orbit average alone leaves the response to the field's
@@ -101,7 +101,7 @@ def shot_within_gain(x_shot: np.ndarray, x_averaged: np.ndarray, model: PlantMod
 
 def within_limits(x_a: np.ndarray, plan: AwarePlan, t_s: float, model: PlantModel,
                   options: AwareOptions) -> bool:
-    """True if the law X keeps both limits on the enumeration grid of ``aware_law.scaled_tof_s``."""
+    """True if the law X keeps both limits on the enumeration grid of ``aware.solve.scaled_tof_s``."""
     y = np.asarray(x_a, dtype=float) * plan.duration_s
     mid = advance_mean(plan.mean_start, plan.delta, 0.5, 0.5 * plan.duration_s, model)
     if plan.nodal:

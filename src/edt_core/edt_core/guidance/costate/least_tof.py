@@ -11,12 +11,12 @@ the least T is the linear programme
     maximise s  subject to  mean(b I) = Delta_0 s + Delta_1,  I_lo(u, theta) <= I <= I_hi(u, theta),
 
 where Delta(T) = Delta_0 + Delta_1 T is the change the precise guidance asks for (the target's and
-the vehicle's own J2 drift over T make it linear in T: ``aware_drift.own_drift``/``change_asked``), and
+the vehicle's own J2 drift over T make it linear in T: ``aware.drift.own_drift``/``change_asked``), and
 [I_lo, I_hi] is the feasible band ``tether_circuit.current_band_a``: |I| <= I_max and the supply's
 peak power I (I R - V_emf) <= P_max. Free elements (``argp``, ``raan``) are not constrained. For a
 near-circular orbit the e-vector rows take the guidance's form (the apsidal rotation over T,
 ``e_vector_propagation``), and the mid-transfer elements move with T: both are fixed by a secant
-iteration on T (``aware_law.secant_fixed_point``), the LP solved at each step (scipy's HiGHS).
+iteration on T (``aware.solve.secant_fixed_point``), the LP solved at each step (scipy's HiGHS).
 
 Variants: a current depending on u only (the band the intersection over theta, the rates the mean
 over theta) and no power limit (the band [-I_max, I_max]). It is a bound of the averaged problem
@@ -197,7 +197,7 @@ def _band_a(emf: np.ndarray, model: PlantModel, power_limited: bool) -> tuple[np
 
 def pose_change(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
                 tof_s: float, keep: tuple[int, ...], nodal: bool) -> PosedChange:
-    """The change over ``tof_s`` as ``aware_law.solve_aware`` poses it for the whole transfer
+    """The change over ``tof_s`` as ``aware.solve.solve_aware`` poses it for the whole transfer
     (segment fraction 1): the target where it is at the end minus the vehicle's own drift."""
     goal = target.at(t_s + tof_s, model)
     delta = change_asked(mean, goal, own_drift(mean, goal, tof_s, model))

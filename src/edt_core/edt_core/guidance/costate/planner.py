@@ -1,8 +1,8 @@
 """The guidance of the costate law (``costate_law``): costates lambda at each segment boundary.
 
-Each main segment solves, from the measured state, the time-optimal LP of ``time_bound`` for the
+Each main segment solves, from the measured state, the time-optimal LP of ``costate.least_tof`` for the
 whole remaining change as the precise guidance poses it (the target where it is at the end, the
-vehicle's own J2 drift over the TOF: ``time_bound.pose_change``; T by the fixed point there). The
+vehicle's own J2 drift over the TOF: ``costate.least_tof.pose_change``; T by the fixed point there). The
 LP's duals are the costates: at K = inf the controller flies the band's end with the sign of
 s = lambda . b, the bound's optimum. The rows of the LP (nodal: the e-vector rows through the
 apsidal rotation, ``PosedChange.row_map``) are folded into a 5-vector on the rows of
@@ -39,7 +39,7 @@ from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.sim_time import quantize_s
 
 COSTATE_GRID: BoundGrid = BoundGrid(n_u=96, n_theta=16)
-"""The grid of the segments' LP (``time_bound``'s default)."""
+"""The grid of the segments' LP (``costate.least_tof``'s default)."""
 
 
 @dataclass(frozen=True)

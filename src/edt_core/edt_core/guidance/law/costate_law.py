@@ -8,7 +8,7 @@ lambda (one per row; zero on rows not steered) the switching function is s = lam
 command is
 
 - K finite: I = clip(K s) into the band (an energy-weighted law that saturates; K s in A);
-- K = inf: the band's end with the sign of s (the time-optimal bang-bang of ``time_bound``),
+- K = inf: the band's end with the sign of s (the time-optimal bang-bang of ``costate.least_tof``),
 
 where the band [I_lo(V_emf), I_hi(V_emf)] is ``tether_circuit.current_band_a``: |I| <= I_max and the
 supply's peak power I (I R - V_emf) <= P_max, V_emf on the same onboard model.

@@ -75,7 +75,7 @@ class TerminalSchedule(AwareSchedule):
     """:class:`AwareSchedule` whose end is the closed-loop terminal phase (fed the estimated state);
     ``estimated_errors``: the last estimate minus the target, [a, e, i, Omega, omega].
 
-    ``costate_gain`` (K of the costate law, ``costate_guidance``): the main segments fly the
+    ``costate_gain`` (K of the costate law, ``costate.planner``): the main segments fly the
     costate law instead of Eq. 11, as ``CostateSchedule``'s do (``calibrate_authority``, which
     scales Eq. 11's matrix, does not apply to them); the landing and this phase stay the same
     Eq. 11 trims."""
