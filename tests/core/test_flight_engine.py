@@ -18,7 +18,7 @@ import math
 import numpy as np
 import pytest
 from edt_core.guidance.aware.schedule import AwareSchedule
-from edt_core.guidance.costate.planner import CostateSchedule
+from edt_core.guidance.costate.planner import CostatePlanner
 from edt_core.guidance.guidance import AwareGuidance, GuidanceRequest, SegmentGuidance, select_guidance
 from edt_core.guidance.law import current_law, mean_perigee_law
 from edt_core.guidance.law.current_controller import COAST, CurrentController
@@ -74,7 +74,7 @@ SELECTION = [
     ("precise on IGRF and J2", "precise", IGRF_J2, math.inf, (), "eq11", False, AwareGuidance, AwareSchedule,
      None),
     ("precise costate", "precise", PAPER, math.inf, (), LawKind.COSTATE, False, AwareGuidance,
-     CostateSchedule, None),
+     AwareSchedule, None),
     ("precise with navigation", "precise", IGRF_J2, math.inf, (), "eq11", True, AwareGuidance,
      TerminalSchedule, None),
 ]
@@ -88,6 +88,8 @@ def test_one_place_picks_the_scheme_from_the_request_and_the_onboard_model(case)
     assert type(guidance) is scheme, label
     if schedule is not None:
         assert type(guidance.schedule) is schedule, label
+        planner = getattr(guidance.schedule, "schedule", guidance.schedule).planner
+        assert isinstance(planner, CostatePlanner) == (law == LawKind.COSTATE), label
         assert guidance.estimate == navigation, label
     else:
         assert guidance.polarity == polarity, label

@@ -148,9 +148,10 @@ def test_terminal_trims_are_capped(flights) -> None:
 
 
 def test_costate_main_segments_end_with_the_terminal_phase() -> None:
-    """The costate law's main segments with navigation (``TerminalSchedule(costate_gain=)``): the
-    coast and the judged trims follow the main segment directly (no open-loop trims planned from
-    the estimate over a powered revolution), and the truth lands within the goals."""
+    """The costate law's main segments with navigation (a ``CostatePlanner`` schedule in the
+    ``TerminalSchedule``): the coast and the judged trims follow the main segment directly (no
+    open-loop trims planned from the estimate over a powered revolution), and the truth lands
+    within the goals."""
     data = copy.deepcopy(SHORT)
     data["guidance"] = dict(SHORT["guidance"], law="costate", overdrive="inf")
     result = fly(scenario_from_dict(data), 1, 10.0)

@@ -12,9 +12,9 @@ import math
 import numpy as np
 import pytest
 from edt_core.guidance.aware.options import AwareOptions
-from edt_core.guidance.aware.schedule import plan_aware
+from edt_core.guidance.aware.schedule import AwareSchedule, plan_aware
 from edt_core.guidance.aware.trim_shooting import shot_within_gain
-from edt_core.guidance.navigation.terminal import TerminalOptions, TerminalSchedule
+from edt_core.guidance.navigation.terminal import TerminalOptions, TerminalSchedule, with_terminal
 from edt_core.guidance.onboard_model import MovingTarget
 from edt_core.physics.elements import elements_to_cartesian
 from edt_tools.flight.engine import onboard_model
@@ -70,6 +70,8 @@ def test_a_shot_always_capped_ends_on_the_first_averaged_law(trim_inputs) -> Non
 
 def test_the_terminal_phase_sets_the_cap(trim_inputs) -> None:
     _, target, model, options = trim_inputs
-    schedule = TerminalSchedule(target, 1, model, options, 10.0, TerminalOptions(shot_gain_cap=2.5))
+    terminal = TerminalOptions(shot_gain_cap=2.5)
+    inner = AwareSchedule(target, 1, model, with_terminal(options, terminal, False), 10.0)
+    schedule = TerminalSchedule(inner, terminal)
     assert schedule.options.shot_gain_cap == 2.5
     assert math.isinf(AwareOptions().shot_gain_cap), "the open-loop scheme never caps"

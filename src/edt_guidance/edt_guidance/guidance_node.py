@@ -15,7 +15,7 @@ elements from the state, the target drifting with its J2 rates from the goal's s
 field-aware matrix, the power-aware TOF; ``free_elements`` left free); its laws carry the
 mean-perigee model and the result's errors are mean elements against the target at the end.
 A precise goal with ``law`` costate flies its main segments with the costate law
-(``costate.planner.CostateSchedule``, as ``edt simulate``): its laws carry the costates and K
+(``costate.planner.CostatePlanner``, as ``edt simulate``): its laws carry the costates and K
 (``law_kind`` costate); the landing trims stay Eq. 11 laws.
 
 With ``navigation`` true (the plant measures its state: a scenario's ``navigation:``) every

@@ -11,10 +11,10 @@ Two implementations cover the four schemes:
   points the other way from the paper's dipole (IGRF) the laws are flown negated
   (``environment.field_polarity``).
 - :class:`AwareGuidance`: the environment-aware scheme (``aware.schedule.AwareSchedule``: mean
-  elements, the J2-drifting target, the field- and power-aware laws), its costate-law main segments
-  (``costate.planner.CostateSchedule``) and, with navigation, its closed-loop terminal phase
-  (``terminal.TerminalSchedule``) fed the mean elements estimated from the fixes of the last
-  revolution (``estimation.estimate_state``).
+  elements, the J2-drifting target, the field- and power-aware laws) with its main segments planned
+  on Eq. 11 or on the costate law (``costate.planner.CostatePlanner``) and, with navigation, wrapped
+  in the closed-loop terminal phase (``navigation.terminal.TerminalSchedule``) fed the mean elements
+  estimated from the fixes of the last revolution (``navigation.estimation.estimate_state``).
 
 :func:`select_guidance` decides which one a request gets; ``edt simulate``, the guidance node and
 the campaigns all call it. Units: s, ns, km, rad, A.
@@ -31,10 +31,15 @@ import numpy as np
 from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.aware.schedule import AwareSchedule
-from edt_core.guidance.costate.planner import CostatePlan, CostateSchedule
+from edt_core.guidance.costate.planner import CostatePlan, CostatePlanner
 from edt_core.guidance.law.law import Law
 from edt_core.guidance.navigation.estimation import estimate_state
-from edt_core.guidance.navigation.terminal import COAST_REVOLUTIONS, TerminalOptions, TerminalSchedule
+from edt_core.guidance.navigation.terminal import (
+    COAST_REVOLUTIONS,
+    TerminalOptions,
+    TerminalSchedule,
+    with_terminal,
+)
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.paper.segments import SegmentSchedule
 from edt_core.guidance.request import GuidanceOptions, LawKind
@@ -137,15 +142,14 @@ def select_guidance(request: GuidanceRequest, model: PlantModel, environment: En
                               drift=environment.gravity == "j2", epoch_s=request.epoch_s)
         options = request.aware_options or AwareOptions(free=request.free,
                                                         grid_step_rad=request.options.grid_step_rad)
-        gain = request.options.overdrive if request.options.law == LawKind.COSTATE else None
+        costate_main = request.options.law == LawKind.COSTATE
+        planner = CostatePlanner(request.options.overdrive) if costate_main else None
+        terminal = request.terminal or TerminalOptions()
         if request.navigation:
-            schedule = TerminalSchedule(target, request.segments, model, options, control_period_s,
-                                        request.terminal or TerminalOptions(), costate_gain=gain)
-        elif gain is not None:
-            schedule = CostateSchedule(target, request.segments, model, gain, options,
-                                       control_period_s)
-        else:
-            schedule = AwareSchedule(target, request.segments, model, options, control_period_s)
+            options = with_terminal(options, terminal, costate_main)
+        schedule = AwareSchedule(target, request.segments, model, options, control_period_s, planner)
+        if request.navigation:
+            schedule = TerminalSchedule(schedule, terminal)
         memory_s = 0.0
         if request.navigation:
             a_km = max(initial_a_km, float(request.target.elements[0]))
@@ -197,7 +201,8 @@ class AwareGuidance:
     """The environment-aware scheme (and its costate and terminal variants) on ``schedule``;
     ``estimate``: plan from the mean elements estimated from the fixes kept ``memory_s``."""
 
-    def __init__(self, schedule: AwareSchedule, estimate: bool = False, memory_s: float = 0.0) -> None:
+    def __init__(self, schedule: AwareSchedule | TerminalSchedule, estimate: bool = False,
+                 memory_s: float = 0.0) -> None:
         self.schedule = schedule
         self.model = schedule.model
         self.moving_target = schedule.target

@@ -22,6 +22,7 @@ in-process flight and the guidance node (:class:`AwareSchedule`). Units: km, s, 
 
 import dataclasses
 import math
+from typing import Protocol
 
 import numpy as np
 
@@ -115,12 +116,20 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
     return averaged
 
 
+class SegmentPlanner(Protocol):
+    """What plans an aware schedule's segment ``index`` from the inertial ``state`` at ``t_s`` (the
+    schedule gives its target, model, options and the plan flown so far)."""
+
+    def __call__(self, schedule: "AwareSchedule", index: int, state: np.ndarray, t_s: float): ...
+
+
 class AwareSchedule:
     """The environment-aware segment scheme run against integer-nanosecond time (like
     ``segments.SegmentSchedule``, but fed the inertial state, which the mean elements need)."""
 
     def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
-                 options: AwareOptions = AwareOptions(), control_period_s: float | None = None) -> None:
+                 options: AwareOptions = AwareOptions(), control_period_s: float | None = None,
+                 planner: "SegmentPlanner | None" = None) -> None:
         if segments < 1:
             raise ValueError(f"segments: must be >= 1, got {segments}")
         self.target = target
@@ -128,6 +137,9 @@ class AwareSchedule:
         self.model = model
         self.options = options
         self.control_period_s = control_period_s
+        self.planner: SegmentPlanner = planner or plan_eq11_segment
+        """Plans segment ``index`` (main and trims): Eq. 11 (:func:`plan_eq11_segment`) or the
+        costate law's main segments (``costate.planner.CostatePlanner``)."""
         self.plan: AwarePlan | None = None
         self.authority = AuthorityCalibration()
         self.start_mean: np.ndarray | None = None
@@ -151,36 +163,39 @@ class AwareSchedule:
         if index >= self.segments + self.options.trims:
             self.finished = True
             return None
-        self.plan = self._plan(index, np.asarray(state, dtype=float), t_ns / NS_PER_S)
+        self.plan = self.planner(self, index, np.asarray(state, dtype=float), t_ns / NS_PER_S)
         self.start_ns = t_ns
         self.end_ns = t_ns + int(round(self.plan.duration_s * NS_PER_S))
         return self.plan
 
-    def _plan(self, index: int, state: np.ndarray, t_s: float) -> AwarePlan:
-        """Segment ``index`` planned from the inertial ``state`` at ``t_s`` (:func:`plan_aware`),
-        on the model with the authority measured over the main segments flown so far."""
-        if not self.options.calibrate_authority:
-            return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
-                              self.control_period_s, strict=self.plan is None, previous=self.plan)
-        previous = self.plan
-        end_mean = None
-        if previous is not None and previous.kind == "main":
-            end_mean = self._mean_under(previous, state, t_s)
-        # the last main segment is not measured: its law is solved for a fixed duration to land
-        # the whole remainder, and it makes measurably less than that (13 % of a on a 20 km raise
-        # with the model matched), which the trims take up
-        if end_mean is not None and previous.index < self.segments - 1 and self.start_mean is not None:
-            self.authority.observe(previous, self.start_mean, end_mean, self.model)
-        # trims are shot on the model's own dynamics (``trim_shooting``), which the gains do not
-        # scale: their first guess stays on the model too, so that both agree
-        gains = self.authority.gains if index < self.segments else self.model.authority_gains
-        plan = plan_aware(index, self.segments, state, t_s, self.target,
-                          dataclasses.replace(self.model, authority_gains=gains), self.options,
-                          self.control_period_s, strict=previous is None, previous=previous,
-                          mean_under_previous=end_mean)
-        self.start_mean = self._mean_under(plan, state, t_s) if plan.kind == "main" else None
-        return plan
-
-    def _mean_under(self, plan: AwarePlan, state: np.ndarray, t_s: float) -> np.ndarray:
+    def mean_under(self, plan: AwarePlan, state: np.ndarray, t_s: float) -> np.ndarray:
         """The mean elements of ``state`` under ``plan``'s law."""
         return mean_elements_under_law(state, t_s, self.model.params, self.model.env, law_vector(plan))
+
+
+def plan_eq11_segment(schedule: AwareSchedule, index: int, state: np.ndarray, t_s: float) -> AwarePlan:
+    """Segment ``index`` of ``schedule`` on Eq. 11 from the inertial ``state`` at ``t_s``
+    (:func:`plan_aware`); with ``calibrate_authority`` on the model with the authority measured over
+    the main segments flown so far."""
+    if not schedule.options.calibrate_authority:
+        return plan_aware(index, schedule.segments, state, t_s, schedule.target, schedule.model,
+                          schedule.options, schedule.control_period_s, strict=schedule.plan is None,
+                          previous=schedule.plan)
+    previous = schedule.plan
+    end_mean = None
+    if previous is not None and previous.kind == "main":
+        end_mean = schedule.mean_under(previous, state, t_s)
+    # the last main segment is not measured: its law is solved for a fixed duration to land
+    # the whole remainder, and it makes measurably less than that (13 % of a on a 20 km raise
+    # with the model matched), which the trims take up
+    if end_mean is not None and previous.index < schedule.segments - 1 and schedule.start_mean is not None:
+        schedule.authority.observe(previous, schedule.start_mean, end_mean, schedule.model)
+    # trims are shot on the model's own dynamics (``trim_shooting``), which the gains do not
+    # scale: their first guess stays on the model too, so that both agree
+    gains = schedule.authority.gains if index < schedule.segments else schedule.model.authority_gains
+    plan = plan_aware(index, schedule.segments, state, t_s, schedule.target,
+                      dataclasses.replace(schedule.model, authority_gains=gains), schedule.options,
+                      schedule.control_period_s, strict=previous is None, previous=previous,
+                      mean_under_previous=end_mean)
+    schedule.start_mean = schedule.mean_under(plan, state, t_s) if plan.kind == "main" else None
+    return plan

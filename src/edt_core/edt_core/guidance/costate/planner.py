@@ -196,13 +196,13 @@ def plan_costate_segment(schedule: AwareSchedule, index: int, state: np.ndarray,
                       schedule.options, schedule.control_period_s, strict=False, previous=last)
 
 
-class CostateSchedule(AwareSchedule):
-    """:class:`AwareSchedule` whose main segments fly the costate law; the trims stay Eq. 11."""
+@dataclass(frozen=True)
+class CostatePlanner:
+    """The segment planner (``aware.schedule.SegmentPlanner``) whose main segments fly the costate
+    law of gain ``gain`` [-] (inf: bang-bang); the trims stay Eq. 11."""
 
-    def __init__(self, target: MovingTarget, segments: int, model: PlantModel, gain: float,
-                 options: AwareOptions, control_period_s: float | None = None) -> None:
-        super().__init__(target, segments, model, options, control_period_s)
-        self.gain = gain
+    gain: float
 
-    def _plan(self, index: int, state: np.ndarray, t_s: float) -> CostatePlan | AwarePlan:
-        return plan_costate_segment(self, index, state, t_s, self.gain)
+    def __call__(self, schedule: AwareSchedule, index: int, state: np.ndarray,
+                 t_s: float) -> CostatePlan | AwarePlan:
+        return plan_costate_segment(schedule, index, state, t_s, self.gain)

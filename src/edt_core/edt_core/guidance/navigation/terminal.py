@@ -21,7 +21,6 @@ from edt_core.guidance.aware.drift import draconic_period_s, measured_offsets
 from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.aware.schedule import AwareSchedule, plan_aware
-from edt_core.guidance.costate.planner import CostatePlan, plan_costate_segment
 from edt_core.guidance.element_order import FREE_ELEMENTS
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.target import GOAL_NAMES, GOALS, Target, element_errors
@@ -71,38 +70,64 @@ class TerminalOptions:
     0-5: 1.023 against 1.031, largest 1.044 against 1.053)."""
 
 
-class TerminalSchedule(AwareSchedule):
-    """:class:`AwareSchedule` whose end is the closed-loop terminal phase (fed the estimated state);
-    ``estimated_errors``: the last estimate minus the target, [a, e, i, Omega, omega].
+def with_terminal(options: AwareOptions, terminal: TerminalOptions, costate_main: bool) -> AwareOptions:
+    """The options of the schedule a terminal phase wraps: its trims' least revolutions, shot-gain
+    cap and authority calibration from ``terminal``, and no open-loop trims unless
+    ``terminal.open_loop_trims`` (None: only after Eq. 11 main segments, ``costate_main`` False)."""
+    options = dataclasses.replace(options, trim_revolutions=terminal.trim_revolutions,
+                                  shot_gain_cap=terminal.shot_gain_cap,
+                                  calibrate_authority=terminal.calibrate_authority)
+    open_loop = terminal.open_loop_trims if terminal.open_loop_trims is not None else not costate_main
+    return options if open_loop else dataclasses.replace(options, trims=0)
 
-    ``costate_gain`` (K of the costate law, ``costate.planner``): the main segments fly the
-    costate law instead of Eq. 11, as ``CostateSchedule``'s do (``calibrate_authority``, which
-    scales Eq. 11's matrix, does not apply to them); the landing and this phase stay the same
-    Eq. 11 trims."""
 
-    def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
-                 options: AwareOptions, control_period_s: float | None = None,
-                 terminal: TerminalOptions | None = None, costate_gain: float | None = None) -> None:
-        terminal = terminal or TerminalOptions()
-        options = dataclasses.replace(options, trim_revolutions=terminal.trim_revolutions,
-                                      shot_gain_cap=terminal.shot_gain_cap,
-                                      calibrate_authority=terminal.calibrate_authority)
-        open_loop = terminal.open_loop_trims if terminal.open_loop_trims is not None else costate_gain is None
-        if not open_loop:
-            options = dataclasses.replace(options, trims=0)
-        super().__init__(target, segments, model, options, control_period_s)
-        self.terminal = terminal
-        self.costate_gain = costate_gain
+class TerminalSchedule:
+    """The closed-loop terminal phase after the segments of ``schedule`` (any aware schedule, its
+    options made by :func:`with_terminal`), fed the estimated state; ``estimated_errors``: the last
+    estimate minus the target, [a, e, i, Omega, omega]. The terminal trims are Eq. 11 trims."""
+
+    def __init__(self, schedule: AwareSchedule, terminal: TerminalOptions | None = None) -> None:
+        self.schedule = schedule
+        self.terminal = terminal or TerminalOptions()
+        self.plan: AwarePlan | None = None
+        """The plan in hand: the wrapped schedule's, then the coasts and the terminal trims."""
+        self.start_ns = 0
+        self.end_ns = 0
+        self.finished = False
         self.terminal_trims = 0
         self.converged = False
         self.estimated_errors: np.ndarray | None = None
         self.history: list[np.ndarray] = []
         """The estimated errors at each judgement."""
 
-    def _plan(self, index: int, state: np.ndarray, t_s: float) -> CostatePlan | AwarePlan:
-        if self.costate_gain is None:
-            return super()._plan(index, state, t_s)
-        return plan_costate_segment(self, index, state, t_s, self.costate_gain)
+    @property
+    def target(self) -> MovingTarget:
+        return self.schedule.target
+
+    @property
+    def segments(self) -> int:
+        return self.schedule.segments
+
+    @property
+    def options(self) -> AwareOptions:
+        return self.schedule.options
+
+    @property
+    def control_period_s(self) -> float | None:
+        return self.schedule.control_period_s
+
+    @property
+    def authority(self):
+        """The wrapped schedule's authority calibration."""
+        return self.schedule.authority
+
+    @property
+    def model(self) -> PlantModel:
+        return self.schedule.model
+
+    @model.setter
+    def model(self, model: PlantModel) -> None:
+        self.schedule.model = model
 
     @property
     def count(self) -> int:
@@ -117,7 +142,10 @@ class TerminalSchedule(AwareSchedule):
         if self.finished or (self.plan is not None and t_ns < self.end_ns):
             return None
         if not self._open_loop_done():
-            return super().update(t_ns, state)
+            plan = self.schedule.update(t_ns, state)
+            if plan is not None:
+                self._start(t_ns, plan)
+            return plan
         t_s = t_ns / NS_PER_S
         state = np.asarray(state, dtype=float)
         if self.plan.kind != "coast":
