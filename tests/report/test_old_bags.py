@@ -15,7 +15,7 @@ from numpy.testing import assert_allclose
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from synthetic_bag import write_synthetic_bag
 
-VERSION_2_MARK = "# Version 2 (issue 13)"
+VERSION_2_MARK = "# Version 2: "
 """The comment line that starts the fields version 2 of CurrentLaw.msg appended."""
 
 

@@ -22,7 +22,7 @@ string guidance_mode            # [-] paper | precise
 bool mean_perigee               # [-] true: use omega_m(t) above instead of the osculating perigee
 float64 argp_ref_rad            # [rad] omega_m at segment_start
 float64 argp_rate_rad_s         # [rad/s] rate of omega_m
-# Version 2 (issue 13): the costate law (core/costate_law.py): I = clip(K s) or, K = inf, the end of
+# Version 2: the costate law (edt_core/guidance/law/costate_law.py): I = clip(K s) or, K = inf, the end of
 # the band of both limits with the sign of s; s = costates . b(r, v, B) on the onboard field, b the
 # instantaneous rates per ampere of the rows (a [km], e, omega, i, Omega [rad]) or, costate_nodal,
 # (a, e cos omega, e sin omega, i, Omega); K is the overdrive above (K s in A). These fields were

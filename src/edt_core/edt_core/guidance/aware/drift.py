@@ -7,7 +7,7 @@
   asked of the tether is the target at the predicted end minus where that drift takes the vehicle
   (:func:`change_asked`); :func:`advance_mean` gives the mean elements part-way through a segment.
 - The timing: segments last a whole number of draconic revolutions (:func:`draconic_period_s`,
-  :func:`revolution_time_s` while the mean a grows), so the tether's own short-period response
+  :func:`draconic_turns_time_s` while the mean a grows), so the tether's own short-period response
   (in u) returns to its start value (:func:`whole_revolutions`); the schedule then rounds them to
   whole control periods if the current is sampled (``sim_time.quantize_s``).
 
@@ -60,7 +60,7 @@ def draconic_period_s(mean: np.ndarray, model: PlantModel) -> float:
     return 2.0 * math.pi / (m_rate + argp_rate)
 
 
-def revolution_time_s(mean: np.ndarray, a_rate_km_s: float, revolutions: int,
+def draconic_turns_time_s(mean: np.ndarray, a_rate_km_s: float, revolutions: int,
                       model: PlantModel) -> float:
     """Time for ``revolutions`` draconic turns while the mean a grows at ``a_rate_km_s``."""
     target = 2.0 * math.pi * revolutions

@@ -85,14 +85,14 @@ class ClippedAverage:
         return float(np.max(ratio))
 
 
-class OverdriveError(ArithmeticError):
+class PowerOverdriveError(ArithmeticError):
     """No clipped law achieves the change in the given time."""
 
 
 def solve_fixed(avg: ClippedAverage, delta: np.ndarray, keep: list[int], tof_s: float,
                 x0_a: np.ndarray, tol: float = 1e-10, max_iter: int = 60) -> np.ndarray:
     """X with ``tof_s * rates(X) = delta`` on the rows ``keep`` (the other terms 0): Newton's method
-    from ``x0_a`` with a backtracking line search. Raises :class:`OverdriveError` if it fails."""
+    from ``x0_a`` with a backtracking line search. Raises :class:`PowerOverdriveError` if it fails."""
     x = np.zeros(5)
     x[keep] = np.asarray(x0_a, dtype=float)[keep]
     scale = np.maximum(np.abs(avg.matrix()[np.ix_(keep, keep)]).max(axis=1) * tof_s, 1e-300)
@@ -127,7 +127,7 @@ def solve_fixed(avg: ClippedAverage, delta: np.ndarray, keep: list[int], tof_s: 
         x, f, jac, norm = trial, f_try, jac_try, norm_try
     if norm < 1e-7:
         return x
-    raise OverdriveError(f"no clipped law for this change in {tof_s:.6g} s (residual {norm:.3g})")
+    raise PowerOverdriveError(f"no clipped law for this change in {tof_s:.6g} s (residual {norm:.3g})")
 
 
 def solve_overdrive(avg: ClippedAverage, delta: np.ndarray, keep: list[int], overdrive: float,
@@ -161,7 +161,7 @@ def solve_overdrive(avg: ClippedAverage, delta: np.ndarray, keep: list[int], ove
         try:
             x = solve_fixed(avg, delta, keep, math.exp(t_try), x0)
             k = math.log(avg.overdrive(x))
-        except OverdriveError:
+        except PowerOverdriveError:
             x, k = None, math.nan
         if x is not None and abs(k - log_target) < rel_tol:
             return x, math.exp(t_try)
@@ -185,7 +185,7 @@ def solve_overdrive(avg: ClippedAverage, delta: np.ndarray, keep: list[int], ove
 def solve_fixed_continued(avg: ClippedAverage, delta: np.ndarray, keep: list[int], tof_s: float,
                           tof_linear_s: float, x_linear_a: np.ndarray, steps: int = 8) -> np.ndarray:
     """:func:`solve_fixed` for ``tof_s`` reached from the linear law at ``tof_linear_s`` in
-    ``steps`` geometric steps of the TOF (continuation); raises :class:`OverdriveError`."""
+    ``steps`` geometric steps of the TOF (continuation); raises :class:`PowerOverdriveError`."""
     x = np.asarray(x_linear_a, dtype=float)
     t_prev = tof_linear_s
     for j in range(1, steps + 1):

@@ -30,7 +30,7 @@ from edt_core.guidance.aware.authority_calibration import AuthorityCalibration
 from edt_core.guidance.aware.drift import (
     draconic_period_s,
     measured_offsets,
-    revolution_time_s,
+    draconic_turns_time_s,
     whole_revolutions,
 )
 from edt_core.guidance.aware.options import AwareOptions
@@ -76,14 +76,14 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
         a_rate = sol.delta[0] / sol.tof_s
         if index < main_segments - 1:
             revs = whole_revolutions(fraction * sol.tof_s, mean, model)
-            duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+            duration = quantize_s(draconic_turns_time_s(mean, a_rate, revs, model), control_period_s)
             return with_perigee(AwarePlan("main", index, sol.x_a, sol.tof_s, duration, revs,
                                            sol.delta, sol.limiting, mean, nodal=sol.nodal,
                                            power_overdrive=sol.overdrive), t_s, model)
         # the last main segment: the whole remaining change in whole revolutions (rounded up)
         revs = whole_revolutions(sol.tof_s, mean, model, "up")
         for _ in range(10):
-            duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+            duration = quantize_s(draconic_turns_time_s(mean, a_rate, revs, model), control_period_s)
             fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration)
             if fixed.needed_tof_s <= duration * (1.0 + 1e-9):
                 break
@@ -96,7 +96,7 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
     revs = options.trim_revolutions
     averaged: AwarePlan | None = None
     for _ in range(20):
-        duration = quantize_s(revolution_time_s(mean, 0.0, revs, model), control_period_s)
+        duration = quantize_s(draconic_turns_time_s(mean, 0.0, revs, model), control_period_s)
         fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration,
                             overdrive=False)
         if fixed.needed_tof_s * TRIM_MARGIN <= duration * (1.0 + 1e-9):

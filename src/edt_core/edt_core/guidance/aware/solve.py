@@ -289,7 +289,7 @@ def _fixed_overdrive(y: np.ndarray, tof_s: float, need_linear_s: float, mid: np.
     try:
         x = power_overdrive.solve_fixed_continued(avg, delta, keep, tof_s, need_linear_s,
                                                   y / need_linear_s)
-    except power_overdrive.OverdriveError:
+    except power_overdrive.PowerOverdriveError:
         return AwareSolution(y / tof_s, tof_s, 2.0 * tof_s, delta, "power", nodal, tuple(keep))
     k = avg.overdrive(x)
     need = tof_s if k <= options.power_overdrive * (1.0 + 1e-9) else tof_s * k / options.power_overdrive

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from edt_core.guidance.aware.drift import measured_offsets, revolution_time_s, whole_revolutions
+from edt_core.guidance.aware.drift import measured_offsets, draconic_turns_time_s, whole_revolutions
 from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.aware.schedule import AwareSchedule, plan_aware
@@ -172,7 +172,7 @@ def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
     if remaining > 1:
         revs = whole_revolutions(tof / remaining, mean, model)
         a_rate = bound.posed.delta[0] / bound.tof_s
-        duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+        duration = quantize_s(draconic_turns_time_s(mean, a_rate, revs, model), control_period_s)
     else:
         revs = 0
         duration = quantize_s(tof, control_period_s)

@@ -118,7 +118,7 @@ class CurrentController:
         if self.supply is not None:
             self.supply.take(step, t_ns / NS_PER_S, state, current_a, power_w)
 
-    def law_problem(self, law: Law) -> str | None:
+    def refusal(self, law: Law) -> str | None:
         """Why ``law`` must not be flown ('field: reason'), or None."""
         if law.law_kind not in tuple(LawKind):
             return f"law_kind: must be one of {', '.join(LawKind)}, got {str(law.law_kind)!r}"
@@ -134,7 +134,7 @@ class CurrentController:
     def take(self, law: Law | None) -> str | None:
         """Fly ``law`` from now (None: no transfer, no answers); the refusal's reason, or None."""
         if law is not None:
-            problem = self.law_problem(law)
+            problem = self.refusal(law)
             if problem is not None:
                 self.refused_laws += 1
                 return problem

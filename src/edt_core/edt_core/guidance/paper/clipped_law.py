@@ -45,7 +45,7 @@ def overdrive_path(overdrive: float, start: float = 1.0, ratio: float = 1.6,
     return path
 
 
-class OverdriveSolveError(ArithmeticError):
+class ClippedLawError(ArithmeticError):
     """Newton's method did not find X for the requested change."""
 
 
@@ -111,6 +111,6 @@ def solve_clipped(delta: np.ndarray, elements: np.ndarray, keep: list[int], over
                 break  # no further progress (the enumerated maximum switched node): stop here
             x, tof, f, jac, norm = x_try, tof_try, f_try, jac_try, norm_try
         if k == path[-1] and not norm < 1e-7:
-            raise OverdriveSolveError(f"overdrive {overdrive}: Newton's method did not converge "
+            raise ClippedLawError(f"overdrive {overdrive}: Newton's method did not converge "
                                       f"(residual {norm:.3g})")
     return x, tof

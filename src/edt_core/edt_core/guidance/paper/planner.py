@@ -7,7 +7,7 @@ import numpy as np
 
 from edt_core.guidance.law.current_law import max_abs_current_a
 from edt_core.guidance.paper.averaged_matrix import averaged_matrix
-from edt_core.guidance.paper.clipped_law import OverdriveSolveError, solve_clipped
+from edt_core.guidance.paper.clipped_law import ClippedLawError, solve_clipped
 from edt_core.guidance.request import (
     CHANGE_NAMES,
     GuidanceOptions,
@@ -95,7 +95,7 @@ def solve_law(elements: np.ndarray, delta: np.ndarray, current_limit_a: float, m
                                        options.overdrive, current_limit_a, mass_kg,
                                        tether_length_km, x_a, tof_s, argp, float(delta[2]),
                                        options.grid_step_rad)
-        except OverdriveSolveError as err:
+        except ClippedLawError as err:
             raise GuidanceRequestError("overdrive", str(err)) from None
     return LawSolution(x_a=x_a, tof_s=tof_s,
                        max_abs_current_a=max_abs_current_a(x_a, argp, float(delta[2]),

@@ -1,4 +1,4 @@
-"""Precise guidance (issue 6): whole revolutions, mid-segment exact averages and a final trim.
+"""Precise guidance: whole revolutions, mid-segment exact averages and a final trim.
 
 Why the paper's final errors stay at the size of the short-period terms: the osculating elements
 are a mean part, which the averaged equations (Eq. 14) advance, plus a short-period part that is a
@@ -91,7 +91,7 @@ def mean_like(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limit_a: 
     return out
 
 
-def revolution_time_s(a_mean_km: float, a_rate_km_s: float, drift_rad_s: float,
+def latitude_turns_time_s(a_mean_km: float, a_rate_km_s: float, drift_rad_s: float,
                       revolutions: int) -> float:
     """Time for the mean argument of latitude to advance ``revolutions`` turns when the mean
     semimajor axis grows linearly at ``a_rate_km_s`` and the latitude drifts ``drift_rad_s``
@@ -147,7 +147,7 @@ def _law(start: np.ndarray, at: np.ndarray, delta: np.ndarray, keep: list[int], 
                                              v.length_km, warm[0], warm[1], float(start[4]),
                                              float(delta[2]), v.options.grid_step_rad,
                                              start_overdrive=overdrive)
-        except clipped_law.OverdriveSolveError:
+        except clipped_law.ClippedLawError:
             pass  # start again from the unclipped law
     x0, tof0 = _linear_law(start, at, delta, keep, v)
     return clipped_law.solve_clipped(delta, at, keep, overdrive, v.limit_a, v.mass_kg, v.length_km,
@@ -176,7 +176,7 @@ def _timed(x_a: np.ndarray, tof_s: float, elements: np.ndarray, delta: np.ndarra
     ``delta`` in ``tof_s``), and the mid-segment mean elements."""
     start_mean = mean_like(x_a, elements, overdrive, v.limit_a, v.mass_kg, v.length_km)
     a_rate = _rates(x_a, start_mean, overdrive, v)[0]
-    duration = revolution_time_s(start_mean[0], a_rate, _drift(x_a, start_mean, overdrive, v),
+    duration = latitude_turns_time_s(start_mean[0], a_rate, _drift(x_a, start_mean, overdrive, v),
                                  revolutions)
     return duration, advance(start_mean, delta, 0.5 * min(duration / tof_s, 1.0))
 
@@ -196,7 +196,7 @@ def plan_precise(index: int, main_segments: int, elements: np.ndarray, delta: np
     try:
         return _plan_precise(index, main_segments, elements, delta, current_limit_a, mass_kg,
                              tether_length_km, options, strict, control_period_s)
-    except clipped_law.OverdriveSolveError as err:
+    except clipped_law.ClippedLawError as err:
         raise GuidanceRequestError("overdrive", str(err)) from None
 
 
@@ -242,7 +242,7 @@ def _last_main(index: int, elements: np.ndarray, delta: np.ndarray, keep: list[i
     k = v.options.overdrive
     mid = advance(mean_like(x, elements, k, v.limit_a, v.mass_kg, v.length_km), delta, 0.5)
     x, tof = _law(elements, mid, delta, keep, v, k, warm=(x, tof) if k != 1.0 else None)
-    revs = math.floor(tof / revolution_time_s(mid[0], 0.0, 0.0, 1))
+    revs = math.floor(tof / latitude_turns_time_s(mid[0], 0.0, 0.0, 1))
     if revs < 1:
         return None
     duration, _ = _timed(x, tof, elements, delta, k, revs, v)
@@ -271,14 +271,14 @@ def _trim(index: int, elements: np.ndarray, delta: np.ndarray, keep: list[int], 
           control_period_s: float | None) -> PrecisePlan:
     """The trim: whole revolutions (one unless more are needed) at K = 1, for its exact duration."""
     x_limit, tof = _linear_law(elements, advance(elements, delta, 0.5), delta, keep, v)
-    one = revolution_time_s(elements[0], 0.0, 0.0, 1)
+    one = latitude_turns_time_s(elements[0], 0.0, 0.0, 1)
     revs = max(1, math.ceil(tof / (TRIM_FRACTION * one)))
     duration = revs * one
     x = x_limit * tof / duration
     for _ in range(2):
         start_mean = mean_like(x, elements, 1.0, v.limit_a, v.mass_kg, v.length_km)
         mid = advance(start_mean, delta, 0.5)
-        whole = revolution_time_s(start_mean[0], delta[0] / duration, _drift(x, mid, 1.0, v), revs)
+        whole = latitude_turns_time_s(start_mean[0], delta[0] / duration, _drift(x, mid, 1.0, v), revs)
         duration = quantize_s(whole, control_period_s)
         x = _arc_law(elements, mid, delta, keep, v, revs, whole, duration)
     return PrecisePlan("trim", index, _solution(x, duration, elements, delta, 1.0, v), duration,
