@@ -29,8 +29,8 @@ import numpy as np
 from edt_core.guidance.aware.authority_calibration import AuthorityCalibration
 from edt_core.guidance.aware.drift import (
     draconic_period_s,
-    measured_offsets,
     draconic_turns_time_s,
+    measured_offsets,
     whole_revolutions,
 )
 from edt_core.guidance.aware.options import AwareOptions

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from edt_core.guidance.aware.drift import measured_offsets, draconic_turns_time_s, whole_revolutions
+from edt_core.guidance.aware.drift import draconic_turns_time_s, measured_offsets, whole_revolutions
 from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.aware.schedule import AwareSchedule, plan_aware
