@@ -22,7 +22,7 @@ from edt_core.guidance.costate.planner import CostatePlanner
 from edt_core.guidance.guidance import AwareGuidance, GuidanceRequest, SegmentGuidance, select_guidance
 from edt_core.guidance.law import current_law, mean_perigee_law
 from edt_core.guidance.law.current_controller import COAST, CurrentController
-from edt_core.guidance.law.law import Law
+from edt_core.guidance.law.law import Law, LawForm
 from edt_core.guidance.navigation.terminal import TerminalSchedule
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.request import GuidanceOptions, LawKind
@@ -134,8 +134,8 @@ def test_the_power_limit_clips_at_the_root_of_the_supply_power(power_limit_w: fl
                     err_msg=case)
 
 
-LAW_FORMS = [("Eq. 11", {}), ("overdrive 3", {"overdrive": 3.0}), ("sign law", {"overdrive": math.inf}),
-             ("mean perigee", {"mean_perigee": True, "argp_ref_rad": 0.4, "argp_rate_rad_s": 1e-6})]
+LAW_FORMS = [("Eq. 11", {}), ("overdrive 3", {"gain": 3.0}), ("sign law", {"gain": math.inf}),
+             ("mean perigee", {"form": LawForm.MEAN_PERIGEE, "argp_ref_rad": 0.4, "argp_rate_rad_s": 1e-6})]
 
 
 @pytest.mark.parametrize("label, form", LAW_FORMS, ids=[f[0] for f in LAW_FORMS])
@@ -155,12 +155,12 @@ def test_the_compiled_command_is_the_interpreted_one(label: str, form: dict, pow
         as_array = controller.command(law, int(t_s * NS_PER_S), state, elements, 10.0)
         as_tuple = controller.command(law, int(t_s * NS_PER_S), state, tuple(elements.tolist()), 10.0)
         assert as_array == as_tuple, case
-        if law.mean_perigee:
+        if law.form == LawForm.MEAN_PERIGEE:
             command, unclipped = mean_perigee_law.sampled_mean_perigee_law_a.py_func(
                 law.x_a, elements, t_s, 10.0, LIMIT_A, law.argp_ref_rad, law.argp_rate_rad_s, law.t_start_s)
         else:
             command, unclipped = current_law.sampled_current_a.py_func(law.x_a, elements, 10.0, LIMIT_A,
-                                                                       law.overdrive)
+                                                                       law.gain)
         emf = float(emf_and_field(state, t_s, controller.model.params, controller.model.env)[0])
         r_ohm = controller.resistance_ohm
         current, _ = clip_current(command, emf, r_ohm, LIMIT_A, power_limit_w)
@@ -204,9 +204,9 @@ def test_a_step_past_the_law_waits_then_coasts_once_the_law_is_lost() -> None:
     (eq11_law([1.0, 0, 0, 0, 0], limit_a=LIMIT_A * 2), "current_limit_a"),
     (eq11_law([math.nan, 0, 0, 0, 0]), "x_a"),
     (eq11_law([40.0, 40.0, 0, 0, 0]), "x_a"),
-    (Law(0, 1, 0, 60.0, 60.0, np.zeros(5), LIMIT_A, math.inf, law_kind=LawKind.COSTATE, costates=np.zeros(3)),
+    (Law(0, 1, 0, 60.0, 60.0, np.zeros(5), LIMIT_A, math.inf, form=LawForm.COSTATE, costates=np.zeros(3)),
      "costates"),
-    (Law(0, 1, 0, 60.0, 60.0, np.zeros(5), LIMIT_A, law_kind="pd"), "law_kind"),
+    (Law(0, 1, 0, 60.0, 60.0, np.zeros(5), LIMIT_A, form="pd"), "form"),
 ], ids=["limit above the vehicle's", "NaN", "not physical", "costates rows", "unknown kind"])
 def test_a_law_the_vehicle_cannot_fly_is_refused_and_the_law_in_hand_kept(law: Law, field: str) -> None:
     controller = CurrentController(model(), LIMIT_A)

@@ -3,7 +3,7 @@
 For each elements message (step k at sim time t_k) it answers one ``TetherCurrent``:
 - with an active law and t_k before the law's segment end: Eq. 11 at the predicted middle of the
   control period, times the law's overdrive and clipped to its current limit (``sampled_current_a``);
-  for a costate law (``law_kind`` costate) the costate law at the step's state on the onboard field
+  for a costate law (``LawForm.COSTATE``) the costate law at the step's state on the onboard field
   model (``costate_law.costate_current_a``: clip(K s) or the band's end by the sign of s, K the
   law's overdrive), its ``limit_bound`` the band's end it sits on (``costate_law.band_bound``);
 - at or after the segment end: it waits for the law of the next segment (the guidance plans it

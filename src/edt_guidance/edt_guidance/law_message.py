@@ -2,7 +2,7 @@
 flies the one it receives, field for field (``core.law``)."""
 
 import numpy as np
-from edt_core.guidance.law.law import Law
+from edt_core.guidance.law.law import Law, LawForm
 from edt_core.guidance.request import LawKind
 from edt_core.physics.sim_time import NS_PER_S
 
@@ -25,11 +25,11 @@ def law_message(law: Law | None, target_elements: np.ndarray | None = None, guid
     msg.segment_duration_s = law.duration_s
     msg.tof_s = law.tof_s
     msg.current_limit_a = law.current_limit_a
-    msg.overdrive = float(law.overdrive)
+    msg.overdrive = float(law.gain)
     msg.guidance_mode = guidance_mode
-    msg.law_kind = law.law_kind
-    if law.law_kind == LawKind.EQ11:
-        msg.mean_perigee = law.mean_perigee
+    msg.law_kind = LawKind.COSTATE if law.form == LawForm.COSTATE else LawKind.EQ11
+    if law.form != LawForm.COSTATE:
+        msg.mean_perigee = law.form == LawForm.MEAN_PERIGEE
         msg.argp_ref_rad = law.argp_ref_rad
         msg.argp_rate_rad_s = law.argp_rate_rad_s
     else:
@@ -43,12 +43,22 @@ def law_message(law: Law | None, target_elements: np.ndarray | None = None, guid
 
 def law_of_message(msg: CurrentLaw) -> Law | None:
     """The law a message carries (None for the inactive law); an overdrive of 0 means 1, an empty
-    ``law_kind`` Eq. 11 (version-1 laws)."""
+    ``law_kind`` Eq. 11 (version-1 laws); a kind neither Eq. 11 nor costate is kept as the form, for
+    the controller to refuse."""
     if not msg.active:
         return None
     start_ns = msg.segment_start.sec * NS_PER_S + msg.segment_start.nanosec
     return Law(msg.segment_index, msg.segment_count, start_ns, msg.segment_duration_s, msg.tof_s,
                np.asarray(msg.x_a, dtype=float), msg.current_limit_a, msg.overdrive or 1.0,
-               law_kind=msg.law_kind or LawKind.EQ11, mean_perigee=msg.mean_perigee,
+               form=_form(msg.law_kind or LawKind.EQ11, msg.mean_perigee),
                argp_ref_rad=msg.argp_ref_rad, argp_rate_rad_s=msg.argp_rate_rad_s,
                costates=np.asarray(msg.costates, dtype=float), costate_nodal=msg.costate_nodal)
+
+
+def _form(law_kind: str, mean_perigee: bool) -> str:
+    """The law's form of a message's ``law_kind`` and ``mean_perigee``."""
+    if law_kind == LawKind.COSTATE:
+        return LawForm.COSTATE
+    if law_kind == LawKind.EQ11:
+        return LawForm.MEAN_PERIGEE if mean_perigee else LawForm.EQ11
+    return law_kind

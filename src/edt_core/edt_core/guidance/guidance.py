@@ -32,7 +32,7 @@ from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.aware.schedule import AwareSchedule
 from edt_core.guidance.costate.planner import CostatePlan, CostatePlanner
-from edt_core.guidance.law.law import Law
+from edt_core.guidance.law.law import Law, LawForm
 from edt_core.guidance.navigation.estimation import estimate_state
 from edt_core.guidance.navigation.terminal import (
     COAST_REVOLUTIONS,
@@ -247,11 +247,11 @@ class AwareGuidance:
         limit = self.model.current_limit_a
         if isinstance(plan, CostatePlan):
             return Law(plan.index, self.schedule.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit,
-                       float(plan.gain), plan.kind, LawKind.COSTATE,
+                       float(plan.gain), plan.kind, LawForm.COSTATE,
                        costates=np.asarray(plan.costates, dtype=float),
                        costate_nodal=bool(plan.nodal), power_overdrive=float(plan.power_overdrive))
         return Law(plan.index, self.schedule.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit, 1.0,
-                   plan.kind, mean_perigee=True, argp_ref_rad=float(plan.argp_ref_rad),
+                   plan.kind, LawForm.MEAN_PERIGEE, argp_ref_rad=float(plan.argp_ref_rad),
                    argp_rate_rad_s=float(plan.argp_rate_rad_s), power_overdrive=float(plan.power_overdrive))
 
     def use_supply(self, resistance_ohm: float, emf_scale: float, emf_bias_v: float) -> None:

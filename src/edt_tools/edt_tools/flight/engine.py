@@ -30,7 +30,7 @@ from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
 from edt_core.guidance.law.current_controller import CurrentController
 from edt_core.guidance.law.current_law import continuous_current_a
-from edt_core.guidance.law.law import Law
+from edt_core.guidance.law.law import Law, LawForm
 from edt_core.guidance.navigation.terminal import TerminalOptions
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.request import GuidanceRequestError, LawKind
@@ -188,7 +188,7 @@ def _reentered(elements: np.ndarray) -> bool:
 
 def _record(result: FlightResult, law: Law, guidance: Guidance) -> None:
     result.laws.append(LawRecord(law.t_start_s, law.duration_s, law.tof_s, list(map(float, law.x_a)),
-                                 law.overdrive, law.kind, law.planned_max_abs_current_a))
+                                 law.gain, law.kind, law.planned_max_abs_current_a))
     if isinstance(result, RealisticResult) and isinstance(guidance, AwareGuidance):
         result.power_overdrive.append(law.power_overdrive)
 
@@ -201,8 +201,8 @@ def _fly_continuous(plant: TetherPlant, law: Law, result: FlightResult, realisti
     ``CONTINUOUS_SAMPLE_S`` intervals (the integrator's step carried over) at whose starts the
     EMF and power figures are sampled, and the flight stops early on re-entry or time out."""
     x_a = np.asarray(law.x_a, dtype=float)
-    if not realistic and not law.mean_perigee:
-        stats = plant.fly_law(law.duration_s, x_a, law.overdrive)
+    if not realistic and law.form != LawForm.MEAN_PERIGEE:
+        stats = plant.fly_law(law.duration_s, x_a, law.gain)
         result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
         return law.end_ns
     end_s = law.end_ns / NS_PER_S
@@ -218,11 +218,11 @@ def _fly_continuous(plant: TetherPlant, law: Law, result: FlightResult, realisti
             current, bound = clip_current(law_now, emf, veh.resistance_ohm, law.current_limit_a,
                                           veh.power_limit_w)
             result.power.add(supply_power_w(current, emf, veh.resistance_ohm), emf, bound)
-        if law.mean_perigee:
+        if law.form == LawForm.MEAN_PERIGEE:
             stats = plant.fly_law_mean_perigee(chunk, x_a, law.argp_ref_rad, law.argp_rate_rad_s,
                                                law.t_start_s, fresh)
         else:  # after the first chunk the same law continued: the integrator's step kept
-            stats = plant.fly_law(chunk, x_a, law.overdrive, fresh)
+            stats = plant.fly_law(chunk, x_a, law.gain, fresh)
         fresh = False
         result.max_abs_current_a = max(result.max_abs_current_a, stats.max_abs_current_a)
     return law.end_ns if plant.t_s >= end_s - 1e-9 else int(round(plant.t_s * NS_PER_S))

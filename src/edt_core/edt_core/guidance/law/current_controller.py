@@ -29,12 +29,11 @@ from numba import njit
 
 from edt_core.guidance.law.costate_law import band_bound, costate_current_a
 from edt_core.guidance.law.current_law import Elements, sampled_current_a
-from edt_core.guidance.law.law import Law
+from edt_core.guidance.law.law import Law, LawForm
 from edt_core.guidance.law.law_check import law_problem
 from edt_core.guidance.law.mean_perigee_law import sampled_mean_perigee_law_a
 from edt_core.guidance.law.supply_estimate import SupplyEstimate
 from edt_core.guidance.onboard_model import PlantModel
-from edt_core.guidance.request import LawKind
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.environment import emf_and_field
@@ -92,7 +91,7 @@ class CurrentController:
         r_km, v_km_s = elements_to_cartesian(np.asarray(elements, dtype=float), MU_EARTH_KM3_S2)
         state = np.concatenate([r_km, v_km_s])
         eq11 = Law(0, 1, 0, 1.0, 1.0, np.zeros(5), self.vehicle_limit_a)
-        forms = ({}, {"overdrive": math.inf}, {"mean_perigee": True}, {"law_kind": LawKind.COSTATE})
+        forms = ({}, {"gain": math.inf}, {"form": LawForm.MEAN_PERIGEE}, {"form": LawForm.COSTATE})
         for form in forms:
             self.command(dataclasses.replace(eq11, **form), 0, state, elements, 1.0)
 
@@ -120,15 +119,15 @@ class CurrentController:
 
     def refusal(self, law: Law) -> str | None:
         """Why ``law`` must not be flown ('field: reason'), or None."""
-        if law.law_kind not in tuple(LawKind):
-            return f"law_kind: must be one of {', '.join(LawKind)}, got {str(law.law_kind)!r}"
-        if law.law_kind == LawKind.COSTATE:
+        if law.form not in tuple(LawForm):
+            return f"form: must be one of {', '.join(LawForm)}, got {str(law.form)!r}"
+        if law.form == LawForm.COSTATE:
             costates = np.asarray(law.costates, dtype=float)
             if costates.shape != (5,):
                 return f"costates: must have 5 rows, got {costates.size}"
             if not np.all(np.isfinite(costates)):
                 return f"costates: must be finite, got {costates.tolist()}"
-        return law_problem(law.x_a, law.current_limit_a, law.duration_s, law.overdrive,
+        return law_problem(law.x_a, law.current_limit_a, law.duration_s, law.gain,
                            self.vehicle_limit_a)
 
     def take(self, law: Law | None) -> str | None:
@@ -166,21 +165,21 @@ class CurrentController:
         r_ohm, scale, bias = self.resistance_ohm, self.emf_scale, self.emf_bias_v
         p_max = self.power_limit_w
         model = self.model
-        if law.law_kind == LawKind.COSTATE:
-            unclipped, _s, emf = costate_current_a(law.costates, law.overdrive, state, t_s, model.params,
+        if law.form == LawForm.COSTATE:
+            unclipped, _s, emf = costate_current_a(law.costates, law.gain, state, t_s, model.params,
                                                    model.env, r_ohm, limit, p_max, law.costate_nodal,
                                                    scale, bias)
             current, _ = clip_current(unclipped, emf, r_ohm, limit, p_max)
             bound = band_bound(current, emf, r_ohm, limit, p_max)
             return Command(float(current), float(unclipped), float(emf),
                            float(supply_power_w(current, emf, r_ohm)), int(bound))
-        if law.mean_perigee:
+        if law.form == LawForm.MEAN_PERIGEE:
             command, unclipped = sampled_mean_perigee_law_a(
                 law.x_a, elements, t_s, control_period_s, limit, law.argp_ref_rad,
                 law.argp_rate_rad_s, law.t_start_s)
         else:
             command, unclipped = sampled_current_a(law.x_a, elements, control_period_s, limit,
-                                                   law.overdrive)
+                                                   law.gain)
         return Command(*circuit_command(command, unclipped, state, t_s, model.params, model.env,
                                         self.with_emf, r_ohm, limit, p_max, scale, bias))
 

@@ -7,11 +7,20 @@ to and from the message field for field). Units: s, ns, A, rad.
 """
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 
 import numpy as np
 
-from edt_core.guidance.request import LawKind
 from edt_core.physics.sim_time import NS_PER_S
+
+
+class LawForm(StrEnum):
+    """How a law's current is computed: Eq. 11 on the osculating nu, Eq. 11 with nu measured from
+    the predicted mean perigee (the environment-aware scheme's), or the costate law."""
+
+    EQ11 = "eq11"
+    MEAN_PERIGEE = "mean_perigee"
+    COSTATE = "costate"
 
 
 @dataclass(frozen=True)
@@ -32,15 +41,14 @@ class Law:
     """X1..X5 of Eq. 11 [A] (zeros for a costate law)."""
     current_limit_a: float
     """The limit the law is clipped to [A]."""
-    overdrive: float = 1.0
-    """K of clip(K law) (Eq. 11 laws), or the costate law's gain K (inf: bang-bang) [-]."""
+    gain: float = 1.0
+    """The law's gain K: the flown current is clip(K law) (Eq. 11 forms; 1: the paper's law, inf:
+    the sign law) or clip(K s) (the costate form; inf: bang-bang) [-]."""
     kind: str = "paper"
     """'paper', 'main', 'trim' or 'coast' (what the segment does)."""
-    law_kind: LawKind = LawKind.EQ11
-    """``eq11`` or ``costate`` (how the current is computed)."""
-    mean_perigee: bool = False
-    """Eq. 11 with nu = u - omega_m(t), omega_m = argp_ref + argp_rate (t - t_start): the
-    environment-aware scheme's law (``mean_perigee_law.sampled_mean_perigee_law_a``)."""
+    form: LawForm = LawForm.EQ11
+    """How the current is computed. ``MEAN_PERIGEE``: Eq. 11 with nu = u - omega_m(t),
+    omega_m = argp_ref + argp_rate (t - t_start) (``mean_perigee_law.sampled_mean_perigee_law_a``)."""
     argp_ref_rad: float = 0.0
     argp_rate_rad_s: float = 0.0
     costates: np.ndarray = field(default_factory=lambda: np.zeros(5))
