@@ -1,30 +1,10 @@
-"""The current-controller node: I(nu, omega) of Eq. 11 each control step, within the current limit.
+"""The current-controller node: one ``TetherCurrent`` per elements message, from the law in hand.
 
-For each elements message (step k at sim time t_k) it answers one ``TetherCurrent``:
-- with an active law and t_k before the law's segment end: Eq. 11 at the predicted middle of the
-  control period, times the law's overdrive and clipped to its current limit (``sampled_current_a``);
-  for a costate law (``LawForm.COSTATE``) the costate law at the step's state on the onboard field
-  model (``costate_law.costate_current_a``: clip(K s) or the band's end by the sign of s, K the
-  law's overdrive), its ``limit_bound`` the band's end it sits on (``costate_law.band_bound``);
-- at or after the segment end: it waits for the law of the next segment (the guidance plans it
-  from the same elements); if none comes within ``law_timeout_s`` of wall time (guidance lost), it
-  commands 0 A (``law_active`` false) until a new law arrives, one step per watchdog tick (about
-  20 steps per second of wall time, so that sim time does not race ahead of a restarted guidance,
-  whose first law starts at the elements it planned from);
-- with no law or an inactive one (no transfer), it does not answer: the plant idles at 0 A;
-- until ``expected_subscribers`` readers of its commands have matched once (a controller that
-  just started, before the recorder's reader matched its writer), it holds the answer, so that
-  the bag gets every command; that wait does not count against ``law_timeout_s``.
-Every commanded current is then clipped into the interval feasible under both |I| <= I_limit and
-the peak supply power P = I (I R - V_emf) <= P_max (``tether_circuit.clip_current``; parameters
-``power_limit_w``, ``tether_resistance_ohm`` and the ``env_*`` field model), with V_emf from the
-state of the step; V_emf, P and the limit that bound are published in the ``TetherCurrent``.
-Messages with a non-finite field are ignored (logged at most once per second).
-
-Laws are accepted only from the graph's guidance and elements only from its plant (node names
-``law_publisher`` and ``elements_publisher`` in the controller's namespace, pinned to their writer
-GIDs: ``edt_ros.trusted_publishers``). An active law is flown only if ``core.law_check`` passes
-it: finite, its limit at most the vehicle's ``current_limit_a``, physical (each refusal is logged).
+Each step it asks the core's ``law.current_controller.CurrentController`` for the command of the
+law in hand within both limits (its V_emf, power and bound published with it); past a segment's end
+it waits for the next law, and after ``law_timeout_s`` of wall time without one it commands 0 A.
+Laws come only from the graph's guidance and elements only from its plant
+(``edt_ros.trusted_publishers``); a law the controller refuses is logged and not flown.
 """
 
 import time

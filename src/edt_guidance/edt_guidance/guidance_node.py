@@ -1,39 +1,11 @@
-"""The guidance node: the ``Transfer`` action server and the segment scheme of Fig. 2.
+"""The guidance node: the ``Transfer`` action server around the core's guidance.
 
-On a goal it plans segment 0 from the latest elements and publishes the ``CurrentLaw``
-(latched); at the first elements at or after a segment's planned end it re-plans from those
-elements (the ``core.guidance`` scheme ``select_guidance`` picks, as ``edt simulate`` does); after
-the last segment it
-publishes an inactive law and returns the result. One goal at a time: a goal that arrives while
-another runs is aborted at once with ``BUSY``; an invalid or uncontrollable goal is aborted with
-``INVALID_GOAL`` or ``UNCONTROLLABLE`` and a message naming the field. Cancel publishes a zero
-(inactive) law and ends the goal as canceled.
-
-On a realistic plant (``env_*`` parameters other than point gravity and the aligned dipole, or a
-power limit) a ``precise`` goal is flown by the environment-aware scheme (``aware.schedule``: mean
-elements from the state, the target drifting with its J2 rates from the goal's start, the
-field-aware matrix, the power-aware TOF; ``free_elements`` left free); its laws carry the
-mean-perigee model and the result's errors are mean elements against the target at the end.
-A precise goal with ``law`` costate flies its main segments with the costate law
-(``costate.planner.CostatePlanner``, as ``edt simulate``): its laws carry the costates and K
-(``law_kind`` costate); the landing trims stay Eq. 11 laws.
-
-With ``navigation`` true (the plant measures its state: a scenario's ``navigation:``) every
-elements message is read (keep-all), its fixes are kept and a precise goal plans from the mean
-elements estimated over the last revolution and ends with the closed-loop terminal phase, as
-``edt simulate`` does; the result's errors are then what the guidance believes (``edt transfer``
-measures the true ones on ``elements_truth``).
-
-The guidance does not wake on every control step: its elements and ``TetherCurrent``
-subscriptions are polled every ``poll_period_s`` of wall time (``ros_common.PolledGroup``). Each
-poll takes the latest elements (a keep-last-1 reader) and every command since the last poll (for
-the result's largest |I|: what the plant flew, since the plant flies exactly the commands of the
-controller, clipped to its limit, which the controller's are within). Elements are taken only from
-the graph's plant and commands only from its controller (``elements_publisher`` and
-``command_publisher``, pinned to their writer GIDs: ``edt_ros.trusted_publishers``), so that a
-rogue ``TetherCurrent`` cannot make the result report a current that was never flown. The
-lockstep loop waits at a segment boundary for the next law, so
-the elements the guidance re-plans from are those of the boundary step whatever the poll phase.
+On a goal it builds the flight software on its onboard model (``guidance.select_guidance``, as
+``edt simulate`` does), publishes each segment's ``CurrentLaw`` (latched) at the first elements at
+or after the last one's end, and returns the result after the last segment. One goal at a time
+(``BUSY`` otherwise); a bad goal is aborted with ``INVALID_GOAL`` or ``UNCONTROLLABLE`` naming the
+field. Elements and commands are polled every ``poll_period_s`` and taken only from the graph's
+plant and controller (``edt_ros.trusted_publishers``).
 """
 
 import math
