@@ -34,7 +34,7 @@ class PlantModel:
     raan_rate_offset_rad_s: float = 0.0
     argp_rate_offset_rad_s: float = 0.0
     """Measured minus first-order J2 rates of the vehicle's own orbit (``aware.drift.measured_offsets``):
-    the first-order rates miss about 1e-3 deg/day of Omega on Landsat (J2^2 terms)."""
+    the first-order rates miss the J2^2 terms."""
     authority_gains: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0, 1.0)
     """Per paper-ordered row of the averaged matrix, the measured over the modelled control
     authority (``authority_calibration``; 1: the model as it is) [-]."""

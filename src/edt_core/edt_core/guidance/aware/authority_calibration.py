@@ -16,22 +16,13 @@ ratio of the summed actual to the summed predicted change over the main segments
 row's gain, and the next main segments scale the matrix's row by it
 (``PlantModel.authority_gains``, ``aware.solve.solve_aware``). The e-vector and i rows keep gain 1:
 their change per segment is small against the J2 rotation and the estimate's noise (i's measured
-gain scattered 0.56-1.32 between segments on Landsat). The schedule (``aware.schedule``) does not
+gain scatters widely between segments). The schedule (``aware.schedule``) does not
 measure the last main segment (solved for a fixed duration, it makes less than it was solved for
 even on a matched model) and plans the trims, shot on the model's own dynamics, without the gains.
 
-Measured, with and without it (campaign runs, onboard IGRF degree 3 and GPS-grade navigation):
-landsat_realistic_campaign runs 0-11, TOF over that of each run's truth flown without errors,
-mean 1.064 -> 1.060, largest 1.109 -> 1.075 (summed TOF -0.35 %); landsat_realistic_5kw_campaign
-runs 0-3 and 5, summed TOF -1.2 %; orbit_raising_realistic_campaign runs 0-5, +0.7 % (run 0 two
-revolutions longer); every run within the goals either way. A 20 km raise whose onboard tether
-is 13.5 km (truth 15): 17.36 h against 20.52 h; 16.5 km on board and 100 km: 41.41 against
-43.02 h; the other two such cases alike. a's gain 1.08-1.12 and Omega's 1.02-1.05 on Landsat.
-The whole 200-run landsat_realistic_campaign with it: 198/200 within the goals (without: 200/200),
-TOF p50 1275.6 h (1280.5), p99 1366.0 h (1369.8); runs 58 and 69 reached the terminal phase's cap
-of trims, 21 h longer than without it. So it is off by default (``AwareOptions`` and
-``terminal.TerminalOptions.calibrate_authority``): a trade-study option until the trims, shot on the
-uncalibrated model, are calibrated too.
+It is off by default (``AwareOptions`` and
+``navigation.terminal.TerminalOptions.calibrate_authority``): a trade-study option until the trims,
+shot on the uncalibrated model, are calibrated too (the campaign figures: docs/realistic.md).
 
 A row is calibrated only when its predicted change is well above what the estimate can resolve
 (``MIN_CHANGE``), and the gain is kept in [``GAIN_RANGE``]. Units: km, rad, s.

@@ -1,8 +1,8 @@
 """The vehicle's own secular J2 drift and the timing of the environment-aware segments.
 
 - The drift: the vehicle's Omega and omega move with its J2 secular rates (first order plus the
-  offsets measured on the orbit itself, :func:`measured_offsets`: the first-order rates miss about
-  1e-3 deg/day of Omega on Landsat, J2^2 terms). Over the TOF they are integrated with Simpson's rule
+  offsets measured on the orbit itself, :func:`measured_offsets`: the first-order rates miss the
+  J2^2 terms). Over the TOF they are integrated with Simpson's rule
   along the straight path in a, e, i from now to the target (:func:`own_drift`), and the change
   asked of the tether is the target at the predicted end minus where that drift takes the vehicle
   (:func:`change_asked`); :func:`advance_mean` gives the mean elements part-way through a segment.

@@ -31,12 +31,11 @@ class AwareOptions:
     1 % of the current limit) is not flown: the trim is planned one revolution longer, as for a
     shot that leaves the limits (and at last flies the averaged law). For a small correction the
     shooting can answer with a law many times the averaged one that lands exactly on the model,
-    whose error then scales with that current (measured on Landsat: a 0.03 A correction shot to
-    0.7 A took omega from 0.026 to 0.34 deg). The terminal phase sets it; inf: never [-]."""
+    whose error then scales with that current. The terminal phase sets it; inf: never [-]."""
     calibrate_authority: bool = False
     """Plan the main segments with the matrix's a and Omega rows scaled by the authority measured
     over the main segments flown (``authority_calibration``): the onboard model's field or tether
     may be off. Off by default; a flight with the closed-loop terminal phase takes it from
-    ``terminal.TerminalOptions.calibrate_authority`` (off too: measured, see there) [-]."""
+    ``navigation.terminal.TerminalOptions.calibrate_authority`` (off too, see there) [-]."""
     iterations: int = 30
     """Fixed-point iterations of the TOF of one solve (``aware.solve.solve_aware``) [-]."""

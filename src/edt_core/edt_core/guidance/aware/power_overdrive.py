@@ -2,10 +2,9 @@
 
 Why. The power-aware TOF (Eq. 16 generalised, ``aware.solve.scaled_tof_s``) scales the law X = Y / TOF
 until it is within both limits at *every* point of the enumeration grid, the Earth's rotation
-included. On Landsat with 5 kW the tightest point is the thrust side over the poles at the peak EMF
-(1.5 kV: at most 2.3 A), while on most of the orbit the power allows 3.4 A against the EMF and the
-full 5 A with it: the law so scaled draws 0.7 kW on average against the 5 kW allowed, and is on the
-power bound on 26 of 186,000 samples (measured). The overdrive flies
+included. The tightest point (the thrust side at the peak EMF) then sets the law everywhere, while
+on most of the orbit the power allows more: the law so scaled draws far less than the supply's
+limit on average and is on the power bound at few points. The overdrive flies
 
     I = clip(law(nu, u), I_lo, I_hi),  [I_lo, I_hi] = {|I| <= I_limit} and {I (I R - V_emf) <= P_max}
 
@@ -141,7 +140,7 @@ def solve_overdrive(avg: ClippedAverage, delta: np.ndarray, keep: list[int], ove
     that overshoots K or has no clipped law at all (below), by the secant method in (log T, log K)
     where both ends are laws and by bisection otherwise; every Newton solve starts from the law at
     the upper end (continuation). The family of clipped laws has a shortest TOF (a fold: the
-    Jacobian of the averages turns singular, measured on Landsat at 5 kW near K = 1.8): if K is not
+    Jacobian of the averages turns singular): if K is not
     reached before it, the TOF is the fold's times (1 + ``fold_margin``), where the law still
     responds to the re-planning. ``guess`` (X, TOF), a solution for a nearby change (the previous
     iteration of the caller's fixed point), is tried first."""

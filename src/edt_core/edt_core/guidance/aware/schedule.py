@@ -186,8 +186,8 @@ def plan_eq11_segment(schedule: AwareSchedule, index: int, state: np.ndarray, t_
     if previous is not None and previous.kind == "main":
         end_mean = schedule.mean_under(previous, state, t_s)
     # the last main segment is not measured: its law is solved for a fixed duration to land
-    # the whole remainder, and it makes measurably less than that (13 % of a on a 20 km raise
-    # with the model matched), which the trims take up
+    # the whole remainder, and it makes less than that even on a matched model, which the trims
+    # take up
     if end_mean is not None and previous.index < schedule.segments - 1 and schedule.start_mean is not None:
         schedule.authority.observe(previous, schedule.start_mean, end_mean, schedule.model)
     # trims are shot on the model's own dynamics (``trim_shooting``), which the gains do not

@@ -250,8 +250,8 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
 
 def secant_fixed_point(history: list[tuple[float, float]]) -> float:
     """The next TOF of the fixed point TOF = F(TOF) from its (input, output) pairs: the secant
-    step through the last two (measured on Landsat: F' about +0.3 far from the fixed point, about
-    -0.5 near it, where plain iteration oscillates), else F's."""
+    step through the last two (F' turns negative near the fixed point, where plain iteration
+    oscillates), else F's."""
     t1, f1 = history[-1]
     if len(history) < 2:
         return f1

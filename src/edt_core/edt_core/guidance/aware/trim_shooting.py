@@ -48,8 +48,8 @@ def shoot_trim(state: np.ndarray, t_s: float, plan: AwarePlan, keep: tuple[int, 
     secular rate only. Over a finite segment the law's periodic response, at the orbit's and at
     the Earth's rotation frequency relative to the orbit plane (the IGRF's longitude structure),
     does not return to its start value, and the mean e-vector of a 1e-3 eccentricity orbit is
-    moved by it (measured: 1e-6 per 0.1 A of sin 2u in a day on Landsat, 15 % of the trim's
-    e-vector change, 0.01 deg of omega). Flown, it is included to the model's accuracy."""
+    moved by it by a part of the trim's e-vector change. Flown, it is included to the model's
+    accuracy."""
     if options.shooting_iterations <= 0:
         return np.asarray(plan.x_a, dtype=float)
     from edt_core.physics import dop853

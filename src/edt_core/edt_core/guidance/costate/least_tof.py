@@ -72,10 +72,8 @@ class BoundGrid:
     settle_tol: float = 1e-5
     """After ``iterations`` without ``tol``: the iterate with the least relative |F(T) - T| is
     taken if that is within this. The LP's optimum can move in steps (a change of vertex), and
-    the iteration then cycles around the step: at re-plans of seed 1, landsat_realistic_campaign
-    run 59 cycled through |F - T| of 0.10-0.17 s at T = 583.39 h (3e-7 of T at most) and
-    landsat_realistic_5kw_campaign run 40 through 6.5-10.6 s at T = 910.50 h (3e-6). 1e-5 of T
-    is 33 s there, three control steps of a plan re-made every 1/40 of the transfer [-]."""
+    the iteration then cycles around the step, within a few 1e-6 of T: 1e-5 of T is a few control
+    steps of a plan re-made every 1/40 of the transfer [-]."""
 
 
 @dataclass(frozen=True)

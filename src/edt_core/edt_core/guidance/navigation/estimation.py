@@ -122,9 +122,8 @@ def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: 
     else:
         def mean_of(state: np.ndarray) -> np.ndarray:
             return mean_elements(state, t_s, model.params, model.env)
-    # the drift is removed with the rates at the mean elements (the osculating a is km off: 0.5 %
-    # of the rates) and, once, with the measured ones (first order misses 1e-3 deg/day of Omega,
-    # 1e-4 deg over a three-revolution window): first estimate, then refit
+    # the drift is removed with the rates at the mean elements (the osculating a is km off) and,
+    # once, with the measured ones (first order misses the J2^2 terms): first estimate, then refit
     raan_rate, argp_rate, _ = model.j2_rates(osc[0], osc[1], osc[2])
     estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, flown)
     measured = measured_offsets(estimated_state(latest, estimate, mu, mean_of), t_s, model)

@@ -46,28 +46,22 @@ class TerminalOptions:
     trim_revolutions: int = 1
     """Least revolutions of a trim in a flight with this phase (``AwareOptions.trim_revolutions``, 2
     without it): a trim's model error is judged after the coast and corrected by the next one, so a
-    short trim costs less time (measured on orbit_raising_realistic_campaign runs 0-14: 2-5 h less
-    TOF, the same convergence) [-]."""
+    short trim costs less time [-]."""
     shot_gain_cap: float = 3.0
     """``AwareOptions.shot_gain_cap`` in a flight with this phase: a trim whose shot law is more than
     this times its averaged law is planned longer, whose error the next trim corrects [-]."""
     calibrate_authority: bool = False
     """``AwareOptions.calibrate_authority`` in a flight with this phase: the main segments are
-    planned with the control authority measured over those flown (``authority_calibration``). Off:
-    on, two of the 200 landsat_realistic_campaign runs reached the cap of terminal trims (the
-    figures are in ``authority_calibration``'s docstring). Only
-    with this phase: the trims are shot on the onboard model's own dynamics, which the gains do not
-    scale, so a calibrated main phase leaves them more of the change and its model error (a tether
-    10 % shorter on board, a 20 km raise without navigation: -0.024 km of a with the calibration,
-    -0.014 km without) [-]."""
+    planned with the control authority measured over those flown (``aware.authority_calibration``).
+    Off: the trims are shot on the onboard model's own dynamics, which the gains do not scale, so a
+    calibrated main phase leaves them more of the change and its model error, and more runs reach
+    the cap of terminal trims (docs/realistic.md) [-]."""
     open_loop_trims: bool | None = None
     """Fly the scheme's own trims (``AwareOptions.trims``, planned under the main law's estimate)
     before the terminal phase; False: the terminal phase's trims, planned after a coast, replace them.
-    None (the default): True after Eq. 11 main segments (measured on Landsat, seeds 1 and 2: 4 and 5
-    terminal trims instead of 3 and 4, TOF alike), False after the costate law's, whose bang-bang
-    current biases the estimate fitted over the last powered revolution (landsat_realistic_campaign
-    runs 0-11, TOF over the run flown without errors: mean 1.020 against 1.023; the 5 kW one, runs
-    0-5: 1.023 against 1.031, largest 1.044 against 1.053)."""
+    None (the default): True after Eq. 11 main segments (fewer terminal trims for the same TOF),
+    False after the costate law's, whose bang-bang current biases the estimate fitted over the last
+    powered revolution (docs/realistic.md)."""
 
 
 def with_terminal(options: AwareOptions, terminal: TerminalOptions, costate_main: bool) -> AwareOptions:
@@ -184,8 +178,7 @@ class TerminalSchedule:
     def _ahead_of_the_coast(self, state: np.ndarray, t_s: float) -> MovingTarget:
         """The target the trim aims at: moved back by the vehicle's drift relative to the target's
         over the coast that follows (the target drifts at its first-order J2 rates, the vehicle
-        also at the measured offsets: about 1e-3 deg/day of Omega on Landsat, 7e-5 deg over a
-        one-revolution coast), so that the two meet at the coast's end, where it is judged."""
+        also at the measured offsets), so that the two meet at the coast's end, where it is judged."""
         measured = measured_offsets(state, t_s, self.model)
         coast_s = self._coast(state, t_s).duration_s
         shift = np.zeros(5)
