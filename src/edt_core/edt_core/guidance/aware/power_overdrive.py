@@ -31,7 +31,11 @@ import math
 import numpy as np
 from numba import njit
 
+from edt_core.guidance.damped_newton import damped_newton, solve_step
 from edt_core.physics.numerical_average import force_grid, gauss_rates
+
+MIN_LAM: float = 2.0**-13
+"""Least step fraction of the line search [-]."""
 
 
 @njit(cache=True)
@@ -101,29 +105,12 @@ def solve_fixed(avg: ClippedAverage, delta: np.ndarray, keep: list[int], tof_s: 
         return ((tof_s * rates[keep] - delta[keep]) / scale,
                 tof_s * jac[np.ix_(keep, keep)] / scale[:, None])
 
-    f, jac = resid(x)
-    norm = float(np.max(np.abs(f)))
-    for _ in range(max_iter):
-        if norm < tol:
-            return x
-        try:
-            step = np.linalg.solve(jac, -f)
-        except np.linalg.LinAlgError:
-            step = np.linalg.lstsq(jac, -f, rcond=None)[0]
-        if not np.all(np.isfinite(step)):
-            break
-        lam = 1.0
-        while lam > 1e-4:
-            trial = x.copy()
-            trial[keep] += lam * step
-            f_try, jac_try = resid(trial)
-            norm_try = float(np.max(np.abs(f_try)))
-            if norm_try < norm:
-                break
-            lam *= 0.5
-        if not norm_try < norm:
-            break
-        x, f, jac, norm = trial, f_try, jac_try, norm_try
+    def trial(xv: np.ndarray, step: np.ndarray, lam: float) -> np.ndarray:
+        out = xv.copy()
+        out[keep] += lam * step
+        return out
+
+    x, norm = damped_newton(resid, x, trial, tol, max_iter, MIN_LAM, solve_step)
     if norm < 1e-7:
         return x
     raise PowerOverdriveError(f"no clipped law for this change in {tof_s:.6g} s (residual {norm:.3g})")

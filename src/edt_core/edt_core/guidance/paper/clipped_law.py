@@ -11,9 +11,13 @@ import math
 
 import numpy as np
 
+from edt_core.guidance.damped_newton import damped_newton
 from edt_core.guidance.law.current_law import enumeration_grid, law_current_grid_a
 from edt_core.guidance.paper.averaged_matrix import averaged_matrix
 from edt_core.guidance.paper.dipole_average import averaged_rates, basis, is_sign_law
+
+MIN_LAM: float = 2.0**-10
+"""Least step fraction of the line search [-]."""
 
 
 def enumerated_max(x_a: np.ndarray, argp_rad: float, delta_argp_rad: float,
@@ -88,28 +92,17 @@ def solve_clipped(delta: np.ndarray, elements: np.ndarray, keep: list[int], over
         jac_full[n, :n] = grad[keep]
         return np.concatenate([f, [(peak - limit_a) / limit_a]]), jac_full
 
+    def trial(point: tuple[np.ndarray, float], step: np.ndarray, lam: float) -> tuple | None:
+        x_try = point[0].copy()
+        x_try[keep] += lam * limit_a * step[:n]
+        tof_try = point[1] + lam * tof0_s * step[n] if free_tof else point[1]
+        return (x_try, tof_try) if tof_try > 0.0 else None
+
     path = overdrive_path(overdrive, start_overdrive)
     for k in path:
-        f, jac = residual(x, tof, k)
-        norm = float(np.max(np.abs(f)))
-        for _ in range(max_iter):
-            if norm < tol:
-                break
-            step = np.linalg.lstsq(jac, -f, rcond=None)[0]
-            lam = 1.0
-            while True:
-                x_try = x.copy()
-                x_try[keep] += lam * limit_a * step[:n]
-                tof_try = tof + lam * tof0_s * step[n] if free_tof else tof
-                if tof_try > 0.0:
-                    f_try, jac_try = residual(x_try, tof_try, k)
-                    norm_try = float(np.max(np.abs(f_try)))
-                    if norm_try < norm or lam < 1e-3:
-                        break
-                lam *= 0.5
-            if not norm_try < norm:
-                break  # no further progress (the enumerated maximum switched node): stop here
-            x, tof, f, jac, norm = x_try, tof_try, f_try, jac_try, norm_try
+        # stops where no step makes progress (the enumerated maximum switched node)
+        (x, tof), norm = damped_newton(lambda point, k=k: residual(point[0], point[1], k), (x, tof), trial,
+                                       tol, max_iter, MIN_LAM)
         if k == path[-1] and not norm < 1e-7:
             raise ClippedLawError(f"overdrive {overdrive}: Newton's method did not converge "
                                       f"(residual {norm:.3g})")
