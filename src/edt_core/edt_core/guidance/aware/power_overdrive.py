@@ -110,7 +110,7 @@ def solve_fixed(avg: ClippedAverage, delta: np.ndarray, keep: list[int], tof_s: 
         out[keep] += lam * step
         return out
 
-    x, norm = damped_newton(resid, x, trial, tol, max_iter, MIN_LAM, solve_step)
+    x, norm, _ = damped_newton(resid, x, trial, tol, max_iter, MIN_LAM, solve_step)
     if norm < 1e-7:
         return x
     raise PowerOverdriveError(f"no clipped law for this change in {tof_s:.6g} s (residual {norm:.3g})")

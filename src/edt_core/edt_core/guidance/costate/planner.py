@@ -33,6 +33,7 @@ from edt_core.guidance.costate.least_tof import (
     pose_change,
     targeted_indices,
 )
+from edt_core.guidance.damped_newton import damped_newton, lstsq_step
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.request import LawKind
 from edt_core.physics.mean_elements import mean_elements
@@ -88,6 +89,8 @@ class GainSolution:
 
 MAX_LOG_TOF_STEP: float = 0.3
 """Largest change of log T in one Newton step of :func:`solve_finite_gain` [-]."""
+MIN_LAM: float = 2.0**-11
+"""Least step fraction of :func:`solve_finite_gain`'s line search [-]."""
 
 
 def _safe_residual(residual, z: np.ndarray) -> np.ndarray:
@@ -127,29 +130,28 @@ def solve_finite_gain(bound: VariantBound, keep: tuple[int, ...], mean: np.ndarr
         d = delta(tof)
         return np.append(tof * rates[rows] - d, lam @ d - 1.0) / np.append(np.abs(d) + 1e-300, 1.0)
 
-    z = np.append(bound.costates, math.log(bound.tof_s * (1.0 + 1.0 / gain)))
-    f = residual(z)
-    for iteration in range(1, iterations + 1):
+    def jacobian(z: np.ndarray, f: np.ndarray, _unused: None) -> np.ndarray:
+        """Forward differences of the residual at ``z``."""
         jac = np.empty((z.size, z.size))
         for col in range(z.size):
-            step = 1e-6 * max(abs(z[col]), 1e-3 if col == z.size - 1 else float(np.max(np.abs(z[:-1]))))
+            h = 1e-6 * max(abs(z[col]), 1e-3 if col == z.size - 1 else float(np.max(np.abs(z[:-1]))))
             probe = z.copy()
-            probe[col] += step
-            jac[:, col] = (residual(probe) - f) / step
-        step = np.linalg.lstsq(jac, -f, rcond=None)[0]
-        step *= min(1.0, MAX_LOG_TOF_STEP / max(abs(step[-1]), 1e-300))
-        for _ in range(12):  # damped: the residual must fall
-            trial = _safe_residual(residual, z + step)
-            if float(np.max(np.abs(trial))) < float(np.max(np.abs(f))):
-                break
-            step *= 0.5
-        else:
-            break
-        z, f = z + step, trial
-        if float(np.max(np.abs(f))) <= tol:
-            lam = lam5(z[:-1])
-            peak = float(np.max(np.abs(b_unit @ lam)))
-            return GainSolution(lam * (model.current_limit_a / peak), math.exp(z[-1]), iteration)
+            probe[col] += h
+            jac[:, col] = (residual(probe) - f) / h
+        return jac
+
+    def capped_step(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        step = lstsq_step(jac, rhs)
+        return step * min(1.0, MAX_LOG_TOF_STEP / max(abs(step[-1]), 1e-300))
+
+    z = np.append(bound.costates, math.log(bound.tof_s * (1.0 + 1.0 / gain)))
+    z, norm, steps = damped_newton(lambda zv: (_safe_residual(residual, zv), None), z,
+                                   lambda zv, step, lam: zv + step * lam, tol, iterations, MIN_LAM,
+                                   capped_step, jacobian)
+    if norm < tol:
+        lam = lam5(z[:-1])
+        peak = float(np.max(np.abs(b_unit @ lam)))
+        return GainSolution(lam * (model.current_limit_a / peak), math.exp(z[-1]), steps)
     return GainSolution(folded_costates(bound, keep, model.current_limit_a, gain), bound.tof_s, 0)
 
 

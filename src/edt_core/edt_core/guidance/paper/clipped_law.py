@@ -101,7 +101,7 @@ def solve_clipped(delta: np.ndarray, elements: np.ndarray, keep: list[int], over
     path = overdrive_path(overdrive, start_overdrive)
     for k in path:
         # stops where no step makes progress (the enumerated maximum switched node)
-        (x, tof), norm = damped_newton(lambda point, k=k: residual(point[0], point[1], k), (x, tof), trial,
+        (x, tof), norm, _ = damped_newton(lambda point, k=k: residual(point[0], point[1], k), (x, tof), trial,
                                        tol, max_iter, MIN_LAM)
         if k == path[-1] and not norm < 1e-7:
             raise ClippedLawError(f"overdrive {overdrive}: Newton's method did not converge "
