@@ -18,7 +18,7 @@ CORE_DIRS = {"edt_core.physics": ROOT / "src" / "edt_core" / "edt_core" / "physi
 FORBIDDEN = ("rclpy", "edt_msgs", "edt_ros", "edt_sim", "edt_guidance", "edt_tools", "rosidl",
              "rcl_interfaces", "builtin_interfaces", "std_msgs")
 THIRD_PARTY_ALLOWED = {"numpy", "scipy", "numba", "ppigrf"}  # ppigrf: IGRF coefficients only
-CORE_PACKAGES = tuple(CORE_DIRS)
+CORE_PACKAGES = (*CORE_DIRS, "edt_core.bounded_text")  # the quoting of user input in messages
 
 
 def _core_files() -> list[tuple[str, Path]]:

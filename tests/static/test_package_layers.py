@@ -26,7 +26,7 @@ LAYERS = {
     # module prefix -> the workspace modules (prefixes) it may import besides its own
     "edt_core": (),
     "edt_core.physics": (),
-    "edt_core.guidance": ("edt_core.physics",),
+    "edt_core.guidance": ("edt_core.physics", "edt_core.bounded_text"),
     "edt_ros": ("edt_msgs", "edt_core"),
     "edt_sim": ("edt_msgs", "edt_core", "edt_ros"),
     "edt_guidance": ("edt_msgs", "edt_core", "edt_ros"),
