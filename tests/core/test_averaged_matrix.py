@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.averaged_matrix import averaged_matrix, coupling_constant
+from edt_core.guidance.paper.averaged_matrix import averaged_matrix, coupling_constant
 from numpy.testing import assert_allclose
 from support.constants import MU, MU_MAGNETIC
 from support.gauss_quadrature import N_NU, orbit_averaged_rates, row_scale

@@ -15,8 +15,9 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.estimation import window_mean
-from edt_core.guidance.terminal import GOALS, TerminalOptions
+from edt_core.guidance.navigation.estimation import window_mean
+from edt_core.guidance.navigation.terminal import TerminalOptions
+from edt_core.guidance.target import GOALS
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.navigation import Fix, NavigationConfig, NavigationSensor, kepler_propagate
 from edt_tools.cli.main import main as edt_main
@@ -138,9 +139,10 @@ def test_terminal_trims_are_capped(flights) -> None:
 
 
 def test_costate_main_segments_end_with_the_terminal_phase() -> None:
-    """The costate law's main segments with navigation (``TerminalSchedule(costate_gain=)``): the
-    coast and the judged trims follow the main segment directly (no open-loop trims planned from
-    the estimate over a powered revolution), and the truth lands within the goals."""
+    """The costate law's main segments with navigation (a ``CostatePlanner`` schedule in the
+    ``TerminalSchedule``): the coast and the judged trims follow the main segment directly (no
+    open-loop trims planned from the estimate over a powered revolution), and the truth lands
+    within the goals."""
     data = copy.deepcopy(SHORT)
     data["guidance"] = dict(SHORT["guidance"], law="costate", overdrive="inf")
     result = fly(scenario_from_dict(data), 1, 10.0)

@@ -22,7 +22,8 @@ import math
 
 import numpy as np
 import pytest
-from edt_core.guidance.planner import GuidanceOptions, solve_law
+from edt_core.guidance.paper.planner import solve_law
+from edt_core.guidance.request import GuidanceOptions
 from edt_core.physics.constants import R_EARTH_KM
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st

@@ -1,56 +1,27 @@
-"""The guidance node: the ``Transfer`` action server and the segment scheme of Fig. 2.
+"""The guidance node: the ``Transfer`` action server around the core's guidance.
 
-On a goal it plans segment 0 from the latest elements and publishes the ``CurrentLaw``
-(latched); at the first elements at or after a segment's planned end it re-plans from those
-elements (the ``core.guidance`` scheme ``select_guidance`` picks, as ``edt simulate`` does); after
-the last segment it
-publishes an inactive law and returns the result. One goal at a time: a goal that arrives while
-another runs is aborted at once with ``BUSY``; an invalid or uncontrollable goal is aborted with
-``INVALID_GOAL`` or ``UNCONTROLLABLE`` and a message naming the field. Cancel publishes a zero
-(inactive) law and ends the goal as canceled.
-
-On a realistic plant (``env_*`` parameters other than point gravity and the aligned dipole, or a
-power limit) a ``precise`` goal is flown by the environment-aware scheme (``aware_schedule``: mean
-elements from the state, the target drifting with its J2 rates from the goal's start, the
-field-aware matrix, the power-aware TOF; ``free_elements`` left free); its laws carry the
-mean-perigee model and the result's errors are mean elements against the target at the end.
-A precise goal with ``law`` costate flies its main segments with the costate law
-(``costate_guidance.CostateSchedule``, as ``edt simulate``): its laws carry the costates and K
-(``law_kind`` costate); under a power limit the first landing trim flies the costate law too, the
-others are Eq. 11 laws. Under a power limit every elements message is read (keep-all): the supply
-fit takes each period's telemetry.
-
-With ``navigation`` true (the plant measures its state: a scenario's ``navigation:``) every
-elements message is read (keep-all), its fixes are kept and a precise goal plans from the mean
-elements estimated over the last revolution and ends with the closed-loop terminal phase, as
-``edt simulate`` does; the result's errors are then what the guidance believes (``edt transfer``
-measures the true ones on ``elements_truth``).
-
-The guidance does not wake on every control step: its elements and ``TetherCurrent``
-subscriptions are polled every ``poll_period_s`` of wall time (``ros_common.PolledGroup``). Each
-poll takes the latest elements (a keep-last-1 reader) and every command since the last poll (for
-the result's largest |I|: what the plant flew, since the plant flies exactly the commands of the
-controller, clipped to its limit, which the controller's are within). Elements are taken only from
-the graph's plant and commands only from its controller (``elements_publisher`` and
-``command_publisher``, pinned to their writer GIDs: ``edt_ros.trusted_publishers``), so that a
-rogue ``TetherCurrent`` cannot make the result report a current that was never flown. The
-lockstep loop waits at a segment boundary for the next law, so
-the elements the guidance re-plans from are those of the boundary step whatever the poll phase.
+On a goal it builds the flight software on its onboard model (``guidance.select_guidance``, as
+``edt simulate`` does), publishes each segment's ``CurrentLaw`` (latched) at the first elements at
+or after the last one's end, and returns the result after the last segment. One goal at a time
+(``BUSY`` otherwise); a bad goal is aborted with ``INVALID_GOAL`` or ``UNCONTROLLABLE`` naming the
+field. Elements and commands are polled every ``poll_period_s`` and taken only from the graph's
+plant and controller (``edt_ros.trusted_publishers``); every elements message is read with
+navigation (its fixes) or a power limit (the supply fit's telemetry).
 """
 
 import math
 
 import numpy as np
-from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
 from edt_core.guidance.guidance import Guidance, GuidanceRequest, select_guidance
-from edt_core.guidance.law import Law
-from edt_core.guidance.law_check import LIMIT_RTOL
+from edt_core.guidance.law.law import Law
+from edt_core.guidance.law.law_check import LIMIT_RTOL
+from edt_core.guidance.law.supply_estimate import SupplyEstimate
 from edt_core.guidance.onboard_model import PlantModel
-from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
+from edt_core.guidance.paper.averaged_matrix import MATRIX_VARIANTS
+from edt_core.guidance.request import GuidanceOptions, GuidanceRequestError, LawKind
 from edt_core.guidance.request_checks import free_problem, options_problem, segments_problem
-from edt_core.guidance.segments import Target, remaining_change
-from edt_core.guidance.supply_estimate import SupplyEstimate
+from edt_core.guidance.target import Target, remaining_change
 from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
 from edt_core.physics.navigation import Fix
 from edt_core.physics.orbit_checks import target_problem
@@ -162,7 +133,7 @@ def goal_problem(goal: Transfer.Goal) -> str | None:
         return f"control_period_s: must be >= 0, got {goal.control_period_s}"
     # the goal's empty values mean the defaults: mode paper, overdrive 1, law eq11
     options = {"mode": goal.guidance_mode or "paper", "overdrive": goal.overdrive or 1.0,
-               "law": goal.law or "eq11"}
+               "law": goal.law or LawKind.EQ11}
     return (segments_problem(goal.segments) or options_problem(options, GOAL_FIELDS)
             or free_problem(list(goal.free_elements)))
 
@@ -209,7 +180,7 @@ class GuidanceNode(PollingNode):
         return GuidanceOptions(matrix=self.get_parameter("matrix").value,
                                grid_step_rad=math.radians(self.get_parameter("grid_step_deg").value),
                                mode=goal.guidance_mode or "paper", overdrive=goal.overdrive or 1.0,
-                               law=goal.law or "eq11")
+                               law=goal.law or LawKind.EQ11)
 
     # -- laws ------------------------------------------------------------------------------------
     def publish_law(self, law: Law | None, run: TransferRun | None, stamp_ns_: int) -> None:
@@ -378,8 +349,8 @@ class GuidanceNode(PollingNode):
         free = tuple(goal.free_elements) or self.free_elements
         request = GuidanceRequest(target, goal.segments, options, free, navigation=self.navigation,
                                   epoch_s=t_ns / NS_PER_S)
-        guidance = select_guidance(request, model, self.environment, latest.control_period_s, mass_kg,
-                                   tether_length_km, float(el[0]))
+        guidance = select_guidance(request, model, self.environment, latest.control_period_s,
+                                   float(el[0]))
         try:
             law = guidance.update(t_ns, state_vector(latest), el)
         except GuidanceRequestError as err:

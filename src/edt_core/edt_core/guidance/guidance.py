@@ -10,11 +10,11 @@ Two implementations cover the four schemes:
   model (``segments.SegmentSchedule``, osculating elements, a fixed target). On a field that
   points the other way from the paper's dipole (IGRF) the laws are flown negated
   (``environment.field_polarity``).
-- :class:`AwareGuidance`: the environment-aware scheme (``aware_schedule.AwareSchedule``: mean
-  elements, the J2-drifting target, the field- and power-aware laws), its costate-law main segments
-  (``costate_guidance.CostateSchedule``) and, with navigation, its closed-loop terminal phase
-  (``terminal.TerminalSchedule``) fed the mean elements estimated from the fixes of the last
-  revolution (``estimation.estimate_state``).
+- :class:`AwareGuidance`: the environment-aware scheme (``aware.schedule.AwareSchedule``: mean
+  elements, the J2-drifting target, the field- and power-aware laws) with its main segments planned
+  on Eq. 11 or on the costate law (``costate.planner.CostatePlanner``) and, with navigation, wrapped
+  in the closed-loop terminal phase (``navigation.terminal.TerminalSchedule``) fed the mean elements
+  estimated from the fixes of the last revolution (``navigation.estimation.estimate_state``).
 
 :func:`select_guidance` decides which one a request gets; ``edt simulate``, the guidance node and
 the campaigns all call it. Units: s, ns, km, rad, A.
@@ -28,15 +28,23 @@ from typing import Protocol
 
 import numpy as np
 
-from edt_core.guidance.aware_schedule import AwareSchedule
-from edt_core.guidance.costate_guidance import CostatePlan, CostateSchedule
-from edt_core.guidance.estimation import estimate_state
-from edt_core.guidance.law import COSTATE, Law
-from edt_core.guidance.mean_perigee_law import AwarePlan
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import GuidanceOptions
-from edt_core.guidance.segments import SegmentSchedule, Target, element_errors
-from edt_core.guidance.terminal import TerminalOptions, TerminalSchedule
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan
+from edt_core.guidance.aware.schedule import AwareSchedule
+from edt_core.guidance.costate.planner import CostatePlan, CostatePlanner, plan_costate_trim
+from edt_core.guidance.law.law import Law, LawForm
+from edt_core.guidance.navigation.estimation import estimate_state
+from edt_core.guidance.navigation.terminal import (
+    COAST_REVOLUTIONS,
+    TerminalOptions,
+    TerminalSchedule,
+    with_terminal,
+)
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.paper.segments import SegmentSchedule
+from edt_core.guidance.request import GuidanceOptions, LawKind
+from edt_core.guidance.target import Target, element_errors
+from edt_core.physics.elements import keplerian_period_s
 from edt_core.physics.environment import Environment, field_polarity
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.navigation import Fix
@@ -122,12 +130,11 @@ def needs_aware_guidance(request: GuidanceRequest, environment: Environment, pow
     and the request needs nothing of it (free elements, the costate law, estimation)."""
     return request.options.mode == "precise" and (
         not is_paper_model(environment, power_limit_w) or bool(request.free)
-        or request.options.law == COSTATE or request.navigation)
+        or request.options.law == LawKind.COSTATE or request.navigation)
 
 
 def select_guidance(request: GuidanceRequest, model: PlantModel, environment: Environment,
-                    control_period_s: float | None, mass_kg: float, tether_length_km: float,
-                    initial_a_km: float) -> "SegmentGuidance | AwareGuidance":
+                    control_period_s: float | None, initial_a_km: float) -> "SegmentGuidance | AwareGuidance":
     """The guidance scheme a request gets on the onboard model (``environment`` and ``model`` from
     the onboard description; ``initial_a_km`` sizes the estimator's memory)."""
     if needs_aware_guidance(request, environment, model.power_limit_w):
@@ -135,23 +142,21 @@ def select_guidance(request: GuidanceRequest, model: PlantModel, environment: En
                               drift=environment.gravity == "j2", epoch_s=request.epoch_s)
         options = request.aware_options or AwareOptions(free=request.free,
                                                         grid_step_rad=request.options.grid_step_rad)
-        gain = request.options.overdrive if request.options.law == COSTATE else None
+        costate_main = request.options.law == LawKind.COSTATE
+        planner = CostatePlanner(request.options.overdrive) if costate_main else None
+        terminal = request.terminal or TerminalOptions()
         if request.navigation:
-            schedule = TerminalSchedule(target, request.segments, model, options, control_period_s,
-                                        request.terminal or TerminalOptions(), costate_gain=gain)
-        elif gain is not None:
-            schedule = CostateSchedule(target, request.segments, model, gain, options,
-                                       control_period_s)
-        else:
-            schedule = AwareSchedule(target, request.segments, model, options, control_period_s)
+            options = with_terminal(options, terminal, costate_main)
+        schedule = AwareSchedule(target, request.segments, model, options, control_period_s, planner)
+        if request.navigation:
+            schedule = TerminalSchedule(schedule, terminal, plan_costate_trim if costate_main else None)
         memory_s = 0.0
         if request.navigation:
-            revolutions = max((request.terminal or TerminalOptions()).coast_revolutions, 1)
             a_km = max(initial_a_km, float(request.target.elements[0]))
-            memory_s = 1.2 * 2.0 * math.pi * math.sqrt(a_km**3 / float(model.params[0])) * revolutions
+            memory_s = 1.2 * keplerian_period_s(a_km, float(model.params[0])) * COAST_REVOLUTIONS
         return AwareGuidance(schedule, estimate=request.navigation, memory_s=memory_s)
-    schedule = SegmentSchedule(request.target, request.segments, model.current_limit_a, mass_kg,
-                               tether_length_km, request.options, control_period_s=control_period_s)
+    schedule = SegmentSchedule(request.target, request.segments, model.current_limit_a, model.mass_kg,
+                               model.tether_length_km, request.options, control_period_s=control_period_s)
     return SegmentGuidance(schedule, field_polarity(model.params, model.env))
 
 
@@ -196,7 +201,8 @@ class AwareGuidance:
     """The environment-aware scheme (and its costate and terminal variants) on ``schedule``;
     ``estimate``: plan from the mean elements estimated from the fixes kept ``memory_s``."""
 
-    def __init__(self, schedule: AwareSchedule, estimate: bool = False, memory_s: float = 0.0) -> None:
+    def __init__(self, schedule: AwareSchedule | TerminalSchedule, estimate: bool = False,
+                 memory_s: float = 0.0) -> None:
         self.schedule = schedule
         self.model = schedule.model
         self.moving_target = schedule.target
@@ -204,7 +210,6 @@ class AwareGuidance:
         self.estimate = estimate
         self.memory_s = memory_s
         self.fixes: deque[Fix] = deque()
-        self.count = schedule.segments + schedule.options.trims
         self.law: Law | None = None
 
     @property
@@ -241,11 +246,12 @@ class AwareGuidance:
     def law_of(self, plan: AwarePlan | CostatePlan, t_ns: int) -> Law:
         limit = self.model.current_limit_a
         if isinstance(plan, CostatePlan):
-            return Law(plan.index, self.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit,
-                       float(plan.gain), plan.kind, COSTATE, costates=np.asarray(plan.costates, dtype=float),
+            return Law(plan.index, self.schedule.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit,
+                       float(plan.gain), plan.kind, LawForm.COSTATE,
+                       costates=np.asarray(plan.costates, dtype=float),
                        costate_nodal=bool(plan.nodal), power_overdrive=float(plan.power_overdrive))
-        return Law(plan.index, self.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit, 1.0,
-                   plan.kind, mean_perigee=True, argp_ref_rad=float(plan.argp_ref_rad),
+        return Law(plan.index, self.schedule.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit, 1.0,
+                   plan.kind, LawForm.MEAN_PERIGEE, argp_ref_rad=float(plan.argp_ref_rad),
                    argp_rate_rad_s=float(plan.argp_rate_rad_s), power_overdrive=float(plan.power_overdrive))
 
     def use_supply(self, resistance_ohm: float, emf_scale: float, emf_bias_v: float) -> None:

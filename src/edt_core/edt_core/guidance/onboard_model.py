@@ -6,8 +6,6 @@
 - :class:`MovingTarget`: the target, another satellite's mean orbit given at its epoch, drifting
   with its own first-order J2 secular rates of Omega and omega (``scenario.target_at_scenario_epoch``
   moves it to the scenario epoch with the same rates).
-- :class:`AwareOptions`: the options of the scheme (``aware_schedule``), and ``FREE_INDEX``, the
-  elements that may be left free (as the paper drops an uncontrollable element).
 
 Units: km, s, kg, A, rad, V, W.
 """
@@ -22,68 +20,6 @@ from edt_core.physics.elements import wrap_2pi
 from edt_core.physics.environment import ENV_GRAVITY, ENV_J2, ENV_J2_RADIUS
 from edt_core.physics.gravity import j2_secular_rates
 
-FREE_INDEX: dict[str, int] = {"argp": 2, "raan": 4}
-"""Index in the paper-ordered Delta of each element that may be left free."""
-
-
-PAPER_TO_ELEMENT: tuple[int, ...] = (0, 1, 4, 2, 3)
-
-
-@dataclass(frozen=True)
-class AwareOptions:
-    """Options of the environment-aware guidance."""
-
-    free: tuple[str, ...] = ()
-    """Target elements left free: a subset of ('argp', 'raan')."""
-    target_drift: bool = True
-    """The target drifts with its own J2 secular rates (when the plant has J2)."""
-    n_nu: int = 96
-    """Anomaly nodes of the numerical orbit average [-]."""
-    n_phase: int = 16
-    """Earth rotation angles the numerical average is taken over [-]."""
-    power_phases: int = 16
-    """Earth rotation angles at which the power limit is enumerated [-]."""
-    power_grid_step_rad: float = math.radians(5.0)
-    """Step of the (nu, omega) grid of the power enumeration [rad]."""
-    grid_step_rad: float = math.radians(1.0)
-    """Step of the current-limit enumeration grid (the paper's 1 deg) [rad]."""
-    trims: int = 2
-    """Trim segments after the main ones [-]."""
-    trim_revolutions: int = 2
-    """Least revolutions of a trim segment [-]."""
-    trim_margin: float = 1.5
-    """A trim lasts at least this times the least TOF within the limits of its first-guess law, so
-    that the shooting's corrections keep it within them [-]."""
-    power_overdrive: float = 1.5
-    """Overdrive K of the main segments' law where the power limit sets the TOF
-    (``power_overdrive``): the law is K times the one within both limits everywhere and is clipped
-    into them; 1: never clipped (the power-aware TOF of Eq. 16 generalised) [-]."""
-    shooting_iterations: int = 3
-    """Chord-Newton steps of a trim's shooting (``trim_shooting.shoot_trim``); 0: the averaged law as
-    it is."""
-    shot_gain_cap: float = math.inf
-    """A shot trim law whose largest term exceeds this times the averaged law's largest term (plus
-    1 % of the current limit) is not flown: the trim is planned one revolution longer, as for a
-    shot that leaves the limits (and at last flies the averaged law). For a small correction the
-    shooting can answer with a law many times the averaged one that lands exactly on the model,
-    whose error then scales with that current (measured on Landsat: a 0.03 A correction shot to
-    0.7 A took omega from 0.026 to 0.34 deg). The terminal phase sets it; inf: never [-]."""
-    whole_days: bool = False
-    """With a rotating field, main segments also last whole days (of the Earth's rotation relative
-    to the orbit plane, 2 pi / (omega_E - dOmega/dt)): the field's longitude structure makes the
-    averaged rates vary over a day (measured: +-0.3 km of a on Landsat), which cancels only over
-    whole days. Rounded to whole days, then to whole revolutions. Off by default: the re-planning
-    takes up what a partial day leaves and the shot trims land exactly, while the rounding costs
-    up to half a day per segment (measured on Landsat: 1236.7 h with it, 1231.8 h without)."""
-    calibrate_authority: bool = False
-    """Plan the main segments with the matrix's a and Omega rows scaled by the authority measured
-    over the main segments flown (``authority_calibration``): the onboard model's field or tether
-    may be off. Off by default; a flight with the closed-loop terminal phase takes it from
-    ``terminal.TerminalOptions.calibrate_authority`` (off too: measured, see there) [-]."""
-    iterations: int = 30
-    nodal_below_e: float = 0.005
-    """Mean eccentricities (now and target) below this use the nodal e-vector form [-]."""
-
 
 @dataclass(frozen=True)
 class PlantModel:
@@ -97,8 +33,8 @@ class PlantModel:
     power_limit_w: float
     raan_rate_offset_rad_s: float = 0.0
     argp_rate_offset_rad_s: float = 0.0
-    """Measured minus first-order J2 rates of the vehicle's own orbit (``aware_drift.measured_offsets``):
-    the first-order rates miss about 1e-3 deg/day of Omega on Landsat (J2^2 terms)."""
+    """Measured minus first-order J2 rates of the vehicle's own orbit (``aware.drift.measured_offsets``):
+    the first-order rates miss the J2^2 terms."""
     authority_gains: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0, 1.0)
     """Per paper-ordered row of the averaged matrix, the measured over the modelled control
     authority (``authority_calibration``; 1: the model as it is) [-]."""
@@ -127,6 +63,16 @@ class PlantModel:
         params = plant_params(mass_kg, tether_length_km, current_limit_a)
         env = environment_array(environment, resistance_ohm, power_limit_w, force_realistic=True)
         return PlantModel(params, env, current_limit_a, resistance_ohm, power_limit_w)
+
+    @property
+    def mass_kg(self) -> float:
+        """The vehicle's mass the model holds [kg]."""
+        return float(self.params[3])
+
+    @property
+    def tether_length_km(self) -> float:
+        """The tether's length the model holds [km]."""
+        return float(self.params[2])
 
     @staticmethod
     def of(plant) -> "PlantModel":

@@ -17,7 +17,7 @@ Gauss equations (radial R, along-track S, normal W; p = a (1 - e^2), h = sqrt(mu
 Rows of the matrix: the paper's order (a, e, omega, i, Omega); columns: the basis currents.
 
 The grid (``orbit_samples``, ``force_grid``) and the Gauss equations (``gauss_rates``) serve the
-clipped average of ``edt_core.guidance.power_overdrive`` too. Also here: the motional EMF on the
+clipped average of ``edt_core.guidance.aware.power_overdrive`` too. Also here: the motional EMF on the
 enumeration grid of the power-aware TOF scaling.
 """
 
@@ -26,7 +26,7 @@ import math
 import numpy as np
 from numba import njit
 
-from edt_core.physics.elements import elements_to_cartesian
+from edt_core.physics.elements import elements_to_cartesian, keplerian_period_s
 from edt_core.physics.environment import ENV_OMEGA, emf_and_field, field_t
 
 SIDEREAL_DAY_S: float = 2.0 * math.pi / 7.292115e-5
@@ -79,7 +79,7 @@ def orbit_samples(elements: np.ndarray, mu: float, n_nu: int, nodal: bool) -> tu
     a, e, inc, raan, argp = elements[0], elements[1], elements[2], elements[3], elements[4]
     p = a * (1.0 - e * e)
     h = math.sqrt(mu * p)
-    period = 2.0 * math.pi * math.sqrt(a * a * a / mu)
+    period = keplerian_period_s(a, mu)
     dnu = 2.0 * math.pi / n_nu
     ecc_factor = math.sqrt((1.0 - e) / (1.0 + e))
     geo = np.empty((n_nu, 5))

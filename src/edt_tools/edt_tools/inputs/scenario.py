@@ -33,17 +33,18 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from edt_core.guidance.averaged_matrix import MATRIX_VARIANTS
-from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.bounded_text import bounded_repr
 from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
-from edt_core.guidance.planner import (
+from edt_core.guidance.paper.averaged_matrix import MATRIX_VARIANTS
+from edt_core.guidance.request import (
     GUIDANCE_MODES,
     GuidanceOptions,
     GuidanceRequestError,
+    LawKind,
     parse_overdrive,
 )
 from edt_core.guidance.request_checks import segments_problem
-from edt_core.guidance.segments import Target
+from edt_core.guidance.target import Target
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.environment import Environment
@@ -138,7 +139,7 @@ class Scenario:
         navigation): its result carries the realistic figures (EMF, power, mean errors)."""
         return (not self.environment.is_ideal or self.vehicle.power_limit_w < math.inf
                 or bool(self.free) or self.onboard_override is not None or self.navigation is not None
-                or self.options.law == "costate")
+                or self.options.law == LawKind.COSTATE)
 
 
 def _number(value: Any, where: str) -> float:
@@ -296,7 +297,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     try:
         overdrive = parse_overdrive(guid.get("overdrive", 1.0))
         options = GuidanceOptions(matrix=matrix, grid_step_rad=math.radians(step_deg), mode=mode,
-                                  overdrive=overdrive, law=guid.get("law", "eq11"))
+                                  overdrive=overdrive, law=guid.get("law", LawKind.EQ11))
     except GuidanceRequestError as err:
         raise ScenarioError(f"guidance.{err}") from None
     if ("change" in data) == ("target" in data):

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.elements import keplerian_period_s
 
 from edt_tools.bag_io.reader import BagContents
 from edt_tools.report.plot_defaults import DEFAULT_MAX_POINTS
@@ -87,10 +88,6 @@ def plot_elements(bag: BagContents, s: Summary, path: Path, max_points: int) -> 
     fig.savefig(path)
 
 
-def _orbit_period_s(a_km: float) -> float:
-    return 2.0 * math.pi * math.sqrt(a_km**3 / MU_EARTH_KM3_S2)
-
-
 def _limit_lines(ax, s: Summary) -> None:
     if s.current_limit_a is not None:
         for sign in (1, -1):
@@ -105,7 +102,7 @@ def plot_current(bag: BagContents, s: Summary, path: Path, max_points: int) -> N
     if len(t_h):
         tt, yy = envelope(t_h, bag.current_a, max_points)
         ax.plot(tt, yy, color="C0", lw=0.4, label="commanded current")
-        period = _orbit_period_s(s.initial["a_km"])
+        period = keplerian_period_s(s.initial["a_km"], MU_EARTH_KM3_S2)
         window = int(round(period / s.control_period_s)) if s.control_period_s else 1
         covered, mean = running_mean(bag.current_a, window)
         tm, ym = envelope(t_h[covered], mean, max_points)
@@ -121,7 +118,7 @@ def plot_current(bag: BagContents, s: Summary, path: Path, max_points: int) -> N
 
 
 def plot_current_closeup(bag: BagContents, s: Summary, path: Path, orbits: float = 2.0) -> None:
-    period = _orbit_period_s(s.initial["a_km"])
+    period = keplerian_period_s(s.initial["a_km"], MU_EARTH_KM3_S2)
     t = bag.current_t_s - s.t0_s
     keep = (t >= 0.0) & (t <= orbits * period)
     t_min = t[keep] / 60.0

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from edt_core.guidance.onboard_model import PlantModel
-from edt_core.guidance.segments import Target, element_errors
+from edt_core.guidance.target import Target, element_errors
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
 
 from edt_tools.bag_io.reader import BagContents

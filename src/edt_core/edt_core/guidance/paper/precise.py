@@ -1,4 +1,4 @@
-"""Precise guidance (issue 6): whole revolutions, mid-segment exact averages and a final trim.
+"""Precise guidance: whole revolutions, mid-segment exact averages and a final trim.
 
 Why the paper's final errors stay at the size of the short-period terms: the osculating elements
 are a mean part, which the averaged equations (Eq. 14) advance, plus a short-period part that is a
@@ -27,7 +27,7 @@ of the limit (after an overdriven main phase the unclipped trim law is the slowe
 
 Durations are predicted as times: the mean semimajor axis grows at its averaged rate and the
 mean argument of latitude advances at the mean motion plus its averaged drift
-(``clipped_law.latitude_drift_rate``). With a control period (the sampled flight and the graph) a
+(``dipole_average.latitude_drift_rate``). With a control period (the sampled flight and the graph) a
 duration is rounded to a whole number of periods and the law solved for that exact duration, so a
 segment ends exactly at a control step. Everything here is a function of the state and time at a
 segment start: the same code serves ``edt simulate`` and the guidance node through
@@ -39,15 +39,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from edt_core.guidance import clipped_law
-from edt_core.guidance.averaged_matrix import averaged_matrix
-from edt_core.guidance.current_law import max_abs_current_a, true_anomaly_after
-from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError, LawSolution, check_request
+from edt_core.guidance.element_order import from_paper
+from edt_core.guidance.law.current_law import max_abs_current_a, true_anomaly_after
+from edt_core.guidance.paper import clipped_law, dipole_average
+from edt_core.guidance.paper.averaged_matrix import averaged_matrix
+from edt_core.guidance.paper.planner import LawSolution, check_request
+from edt_core.guidance.request import GuidanceOptions, GuidanceRequestError
 from edt_core.physics.constants import MU_EARTH_KM3_S2
-from edt_core.physics.elements import wrap_pi
+from edt_core.physics.elements import keplerian_period_s, wrap_pi
+from edt_core.physics.sim_time import quantize_s
 
-PAPER_TO_ELEMENT: tuple[int, ...] = (0, 1, 4, 2, 3)
-"""Index in ``[a, e, i, Omega, omega]`` of each entry of the paper-ordered Delta."""
 TRIM_FRACTION: float = 0.9
 """Largest part of the limit the trim's law may need in one revolution; beyond it the trim flies
 as many whole revolutions as keep it below [-]."""
@@ -66,16 +67,10 @@ class PrecisePlan:
     revolutions: int
 
 
-def period_s(a_km: float) -> float:
-    """Keplerian period [s]."""
-    return 2.0 * math.pi * math.sqrt(a_km**3 / MU_EARTH_KM3_S2)
-
-
 def advance(elements: np.ndarray, delta: np.ndarray, fraction: float) -> np.ndarray:
     """``elements`` ``[a, e, i, Omega, omega, ...]`` plus ``fraction`` of the paper-ordered delta."""
     out = np.array(elements, dtype=float)
-    for j, k in enumerate(PAPER_TO_ELEMENT):
-        out[k] += fraction * delta[j]
+    out[:5] += from_paper(fraction * np.asarray(delta, dtype=float))
     out[1] = max(out[1], 0.0)
     return out
 
@@ -83,11 +78,8 @@ def advance(elements: np.ndarray, delta: np.ndarray, fraction: float) -> np.ndar
 def short_period_elements(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limit_a: float,
                           mass_kg: float, tether_length_km: float) -> np.ndarray:
     """The law's short-period part at the elements' phase, in element order (6, nu part 0)."""
-    sp = clipped_law.short_period(x_a, elements, overdrive, limit_a, mass_kg, tether_length_km)
-    out = np.zeros(6)
-    for j, k in enumerate(PAPER_TO_ELEMENT):
-        out[k] = sp[j]
-    return out
+    return from_paper(dipole_average.short_period(x_a, elements, overdrive, limit_a, mass_kg,
+                                               tether_length_km), 6)
 
 
 def mean_like(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limit_a: float,
@@ -99,7 +91,7 @@ def mean_like(x_a: np.ndarray, elements: np.ndarray, overdrive: float, limit_a: 
     return out
 
 
-def revolution_time_s(a_mean_km: float, a_rate_km_s: float, drift_rad_s: float,
+def latitude_turns_time_s(a_mean_km: float, a_rate_km_s: float, drift_rad_s: float,
                       revolutions: int) -> float:
     """Time for the mean argument of latitude to advance ``revolutions`` turns when the mean
     semimajor axis grows linearly at ``a_rate_km_s`` and the latitude drifts ``drift_rad_s``
@@ -119,13 +111,6 @@ def revolution_time_s(a_mean_km: float, a_rate_km_s: float, drift_rad_s: float,
         if abs(step) < 1e-9:
             break
     return t
-
-
-def quantize_s(duration_s: float, control_period_s: float | None) -> float:
-    """A duration rounded to a whole number (>= 1) of control periods (None: unchanged)."""
-    if control_period_s is None:
-        return duration_s
-    return max(1, round(duration_s / control_period_s)) * control_period_s
 
 
 class _Vehicle:
@@ -162,7 +147,7 @@ def _law(start: np.ndarray, at: np.ndarray, delta: np.ndarray, keep: list[int], 
                                              v.length_km, warm[0], warm[1], float(start[4]),
                                              float(delta[2]), v.options.grid_step_rad,
                                              start_overdrive=overdrive)
-        except clipped_law.OverdriveSolveError:
+        except clipped_law.ClippedLawError:
             pass  # start again from the unclipped law
     x0, tof0 = _linear_law(start, at, delta, keep, v)
     return clipped_law.solve_clipped(delta, at, keep, overdrive, v.limit_a, v.mass_kg, v.length_km,
@@ -171,11 +156,11 @@ def _law(start: np.ndarray, at: np.ndarray, delta: np.ndarray, keep: list[int], 
 
 
 def _rates(x_a: np.ndarray, at: np.ndarray, overdrive: float, v: _Vehicle) -> np.ndarray:
-    return clipped_law.averaged_rates(x_a, at, overdrive, v.limit_a, v.mass_kg, v.length_km)[0]
+    return dipole_average.averaged_rates(x_a, at, overdrive, v.limit_a, v.mass_kg, v.length_km)[0]
 
 
 def _drift(x_a: np.ndarray, at: np.ndarray, overdrive: float, v: _Vehicle) -> float:
-    return clipped_law.latitude_drift_rate(x_a, at, overdrive, v.limit_a, v.mass_kg, v.length_km)
+    return dipole_average.latitude_drift_rate(x_a, at, overdrive, v.limit_a, v.mass_kg, v.length_km)
 
 
 def _solution(x_a: np.ndarray, tof_s: float, start: np.ndarray, delta: np.ndarray,
@@ -191,7 +176,7 @@ def _timed(x_a: np.ndarray, tof_s: float, elements: np.ndarray, delta: np.ndarra
     ``delta`` in ``tof_s``), and the mid-segment mean elements."""
     start_mean = mean_like(x_a, elements, overdrive, v.limit_a, v.mass_kg, v.length_km)
     a_rate = _rates(x_a, start_mean, overdrive, v)[0]
-    duration = revolution_time_s(start_mean[0], a_rate, _drift(x_a, start_mean, overdrive, v),
+    duration = latitude_turns_time_s(start_mean[0], a_rate, _drift(x_a, start_mean, overdrive, v),
                                  revolutions)
     return duration, advance(start_mean, delta, 0.5 * min(duration / tof_s, 1.0))
 
@@ -211,7 +196,7 @@ def plan_precise(index: int, main_segments: int, elements: np.ndarray, delta: np
     try:
         return _plan_precise(index, main_segments, elements, delta, current_limit_a, mass_kg,
                              tether_length_km, options, strict, control_period_s)
-    except clipped_law.OverdriveSolveError as err:
+    except clipped_law.ClippedLawError as err:
         raise GuidanceRequestError("overdrive", str(err)) from None
 
 
@@ -234,7 +219,8 @@ def _plan_precise(index: int, main_segments: int, elements: np.ndarray, delta: n
         x, tof = _law(elements, advance(elements, delta, 0.5), delta, keep, v, k)
         if index < main_segments - 1:
             share = 1.0 / (main_segments - index)
-            revs = round(tof * share / period_s(elements[0] + 0.5 * share * delta[0]))
+            revs = round(tof * share / keplerian_period_s(elements[0] + 0.5 * share * delta[0],
+                                                      MU_EARTH_KM3_S2))
             if revs >= 1:
                 for _ in range(2):
                     duration, mid = _timed(x, tof, elements, delta, k, revs, v)
@@ -256,7 +242,7 @@ def _last_main(index: int, elements: np.ndarray, delta: np.ndarray, keep: list[i
     k = v.options.overdrive
     mid = advance(mean_like(x, elements, k, v.limit_a, v.mass_kg, v.length_km), delta, 0.5)
     x, tof = _law(elements, mid, delta, keep, v, k, warm=(x, tof) if k != 1.0 else None)
-    revs = math.floor(tof / revolution_time_s(mid[0], 0.0, 0.0, 1))
+    revs = math.floor(tof / latitude_turns_time_s(mid[0], 0.0, 0.0, 1))
     if revs < 1:
         return None
     duration, _ = _timed(x, tof, elements, delta, k, revs, v)
@@ -268,13 +254,13 @@ def _arc_law(elements: np.ndarray, mid: np.ndarray, delta: np.ndarray, keep: lis
              v: _Vehicle, revs: int, whole_s: float, duration_s: float) -> np.ndarray:
     """The unclipped law giving ``delta`` in ``duration_s``, which is ``whole_s`` (``revs`` whole
     revolutions) rounded to the control period: solved with the first-order change over the arc
-    actually flown (``clipped_law.arc_matrix``), so the short-period change of the part of a
+    actually flown (``dipole_average.arc_matrix``), so the short-period change of the part of a
     revolution gained or lost is accounted for."""
     nu0 = float(elements[4] + elements[5] - mid[4])  # the start's argument of latitude kept
     extra = wrap_pi(true_anomaly_after(mid[1], nu0, duration_s - whole_s, mid[0]) - nu0)
-    arc = clipped_law.arc_matrix(mid, nu0, nu0 + 2.0 * math.pi * revs + extra, v.mass_kg,
+    arc = dipole_average.arc_matrix(mid, nu0, nu0 + 2.0 * math.pi * revs + extra, v.mass_kg,
                                  v.length_km)
-    arc_time = revs * period_s(mid[0]) + (duration_s - whole_s)
+    arc_time = revs * keplerian_period_s(mid[0], MU_EARTH_KM3_S2) + (duration_s - whole_s)
     arc *= duration_s / arc_time
     x = np.zeros(5)
     x[keep] = np.linalg.solve(arc[np.ix_(keep, keep)], delta[keep])
@@ -285,14 +271,14 @@ def _trim(index: int, elements: np.ndarray, delta: np.ndarray, keep: list[int], 
           control_period_s: float | None) -> PrecisePlan:
     """The trim: whole revolutions (one unless more are needed) at K = 1, for its exact duration."""
     x_limit, tof = _linear_law(elements, advance(elements, delta, 0.5), delta, keep, v)
-    one = revolution_time_s(elements[0], 0.0, 0.0, 1)
+    one = latitude_turns_time_s(elements[0], 0.0, 0.0, 1)
     revs = max(1, math.ceil(tof / (TRIM_FRACTION * one)))
     duration = revs * one
     x = x_limit * tof / duration
     for _ in range(2):
         start_mean = mean_like(x, elements, 1.0, v.limit_a, v.mass_kg, v.length_km)
         mid = advance(start_mean, delta, 0.5)
-        whole = revolution_time_s(start_mean[0], delta[0] / duration, _drift(x, mid, 1.0, v), revs)
+        whole = latitude_turns_time_s(start_mean[0], delta[0] / duration, _drift(x, mid, 1.0, v), revs)
         duration = quantize_s(whole, control_period_s)
         x = _arc_law(elements, mid, delta, keep, v, revs, whole, duration)
     return PrecisePlan("trim", index, _solution(x, duration, elements, delta, 1.0, v), duration,

@@ -1,6 +1,6 @@
 """A costate trim's law refined by shooting on the guidance's own model of the plant.
 
-The clipped costate law of a trim (``costate_guidance.plan_costate_trim``) is solved on the LP's
+The clipped costate law of a trim (``costate.planner.plan_costate_trim``) is solved on the LP's
 grid, an average over every rotation angle of the Earth; a trim of a few revolutions sees a part of
 a day only, and the field's longitude structure moves its change by tens of percent. As the Eq. 11
 trims are (``trim_shooting``), it is flown on the onboard model, one control period at a time as
@@ -11,9 +11,9 @@ elements are on the target in the kept rows. Units: km, s, A, rad.
 import numpy as np
 from numba import njit
 
-from edt_core.guidance.costate_law import costate_current_a
+from edt_core.guidance.aware.trim_shooting import targeted_difference
+from edt_core.guidance.law.costate_law import costate_current_a
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
-from edt_core.guidance.trim_shooting import targeted_difference
 from edt_core.physics import dop853
 from edt_core.physics.constants import DEFAULT_ATOL, DEFAULT_RTOL
 from edt_core.physics.mean_elements import mean_elements

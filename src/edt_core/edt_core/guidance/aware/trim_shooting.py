@@ -1,13 +1,12 @@
 """The environment-aware trims' law refined by shooting on the guidance's own model of the plant.
 
-After the main segments, short trim segments (two revolutions or more, within 1 / ``trim_margin``
-of the limits) land the remainder: their law is the averaged one refined by **shooting**
-(:func:`shoot_trim`): the guidance's own model of the plant is flown over the trim and X corrected
-by Newton's method until the final current-off mean elements are on the target
-(:func:`targeted_difference`). The orbit average alone leaves the response to the field's daily
-(longitude) structure, which a finite segment does not average out: measured 15 % of a trim's
-e-vector change on Landsat, 0.011 deg of omega at the end. :func:`within_limits` checks that the
-shot law still keeps both limits.
+After the main segments, short trim segments (two revolutions or more, within
+1 / ``aware.schedule.TRIM_MARGIN`` of the limits) land the remainder: their law is the averaged one
+refined by **shooting** (:func:`shoot_trim`): the guidance's own model of the plant is flown over
+the trim and X corrected by Newton's method until the final current-off mean elements are on the
+target (:func:`targeted_difference`). The orbit average alone leaves the response to the field's
+daily (longitude) structure, which a finite segment does not average out. :func:`within_limits`
+checks that the shot law still keeps both limits.
 
 Units: km, s, A, rad.
 """
@@ -16,10 +15,11 @@ import math
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import advance_mean
-from edt_core.guidance.aware_law import scaled_tof_s
-from edt_core.guidance.mean_perigee_law import AwarePlan, law_vector
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
+from edt_core.guidance.aware.drift import advance_mean
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan, law_vector
+from edt_core.guidance.aware.solve import scaled_tof_s
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.physics.elements import wrap_pi
 from edt_core.physics.mean_elements import mean_elements
 
@@ -48,8 +48,8 @@ def shoot_trim(state: np.ndarray, t_s: float, plan: AwarePlan, keep: tuple[int, 
     secular rate only. Over a finite segment the law's periodic response, at the orbit's and at
     the Earth's rotation frequency relative to the orbit plane (the IGRF's longitude structure),
     does not return to its start value, and the mean e-vector of a 1e-3 eccentricity orbit is
-    moved by it (measured: 1e-6 per 0.1 A of sin 2u in a day on Landsat, 15 % of the trim's
-    e-vector change, 0.01 deg of omega). Flown, it is included to the model's accuracy."""
+    moved by it by a part of the trim's e-vector change. Flown, it is included to the model's
+    accuracy."""
     if options.shooting_iterations <= 0:
         return np.asarray(plan.x_a, dtype=float)
     from edt_core.physics import dop853
@@ -101,7 +101,7 @@ def shot_within_gain(x_shot: np.ndarray, x_averaged: np.ndarray, model: PlantMod
 
 def within_limits(x_a: np.ndarray, plan: AwarePlan, t_s: float, model: PlantModel,
                   options: AwareOptions) -> bool:
-    """True if the law X keeps both limits on the enumeration grid of ``aware_law.scaled_tof_s``."""
+    """True if the law X keeps both limits on the enumeration grid of ``aware.solve.scaled_tof_s``."""
     y = np.asarray(x_a, dtype=float) * plan.duration_s
     mid = advance_mean(plan.mean_start, plan.delta, 0.5, 0.5 * plan.duration_s, model)
     if plan.nodal:

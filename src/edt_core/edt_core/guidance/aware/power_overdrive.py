@@ -1,11 +1,10 @@
 """The power-limited overdrive: orbit averages of the law clipped into the current *and* power bounds.
 
-Why. The power-aware TOF (Eq. 16 generalised, ``aware_law.scaled_tof_s``) scales the law X = Y / TOF
+Why. The power-aware TOF (Eq. 16 generalised, ``aware.solve.scaled_tof_s``) scales the law X = Y / TOF
 until it is within both limits at *every* point of the enumeration grid, the Earth's rotation
-included. On Landsat with 5 kW the tightest point is the thrust side over the poles at the peak EMF
-(1.5 kV: at most 2.3 A), while on most of the orbit the power allows 3.4 A against the EMF and the
-full 5 A with it: the law so scaled draws 0.7 kW on average against the 5 kW allowed, and is on the
-power bound on 26 of 186,000 samples (measured). The overdrive flies
+included. The tightest point (the thrust side at the peak EMF) then sets the law everywhere, while
+on most of the orbit the power allows more: the law so scaled draws far less than the supply's
+limit on average and is on the power bound at few points. The overdrive flies
 
     I = clip(law(nu, u), I_lo, I_hi),  [I_lo, I_hi] = {|I| <= I_limit} and {I (I R - V_emf) <= P_max}
 
@@ -32,7 +31,11 @@ import math
 import numpy as np
 from numba import njit
 
+from edt_core.guidance.damped_newton import damped_newton, solve_step
 from edt_core.physics.numerical_average import force_grid, gauss_rates
+
+MIN_LAM: float = 2.0**-13
+"""Least step fraction of the line search [-]."""
 
 
 @njit(cache=True)
@@ -52,20 +55,6 @@ def density_grid(elements: np.ndarray, t_s: float, params: np.ndarray, env: np.n
             for row in range(5):
                 dens[j, k, row] *= weight_k
     return dens, basis, emf
-
-
-def current_bounds(emf_v: np.ndarray, resistance_ohm: float, current_limit_a: float,
-                   power_limit_w: float) -> tuple[np.ndarray, np.ndarray]:
-    """(lo, hi) [A] at each EMF: {|I| <= I_limit} and {I (I R - V) <= P_max} (the roots of
-    R I^2 - V I = P_max, as ``tether_circuit.power_interval_a``, without its rounding margin)."""
-    v = np.asarray(emf_v, dtype=float)
-    if not power_limit_w < math.inf:
-        full = np.full(v.shape, current_limit_a)
-        return -full, full
-    disc = np.sqrt(v * v + 4.0 * resistance_ohm * power_limit_w)
-    hi = (v + disc) / (2.0 * resistance_ohm)
-    lo = (v - disc) / (2.0 * resistance_ohm)
-    return np.maximum(lo, -current_limit_a), np.minimum(hi, current_limit_a)
 
 
 class ClippedAverage:
@@ -99,14 +88,14 @@ class ClippedAverage:
         return float(np.max(ratio))
 
 
-class OverdriveError(ArithmeticError):
+class PowerOverdriveError(ArithmeticError):
     """No clipped law achieves the change in the given time."""
 
 
 def solve_fixed(avg: ClippedAverage, delta: np.ndarray, keep: list[int], tof_s: float,
                 x0_a: np.ndarray, tol: float = 1e-10, max_iter: int = 60) -> np.ndarray:
     """X with ``tof_s * rates(X) = delta`` on the rows ``keep`` (the other terms 0): Newton's method
-    from ``x0_a`` with a backtracking line search. Raises :class:`OverdriveError` if it fails."""
+    from ``x0_a`` with a backtracking line search. Raises :class:`PowerOverdriveError` if it fails."""
     x = np.zeros(5)
     x[keep] = np.asarray(x0_a, dtype=float)[keep]
     scale = np.maximum(np.abs(avg.matrix()[np.ix_(keep, keep)]).max(axis=1) * tof_s, 1e-300)
@@ -116,32 +105,15 @@ def solve_fixed(avg: ClippedAverage, delta: np.ndarray, keep: list[int], tof_s: 
         return ((tof_s * rates[keep] - delta[keep]) / scale,
                 tof_s * jac[np.ix_(keep, keep)] / scale[:, None])
 
-    f, jac = resid(x)
-    norm = float(np.max(np.abs(f)))
-    for _ in range(max_iter):
-        if norm < tol:
-            return x
-        try:
-            step = np.linalg.solve(jac, -f)
-        except np.linalg.LinAlgError:
-            step = np.linalg.lstsq(jac, -f, rcond=None)[0]
-        if not np.all(np.isfinite(step)):
-            break
-        lam = 1.0
-        while lam > 1e-4:
-            trial = x.copy()
-            trial[keep] += lam * step
-            f_try, jac_try = resid(trial)
-            norm_try = float(np.max(np.abs(f_try)))
-            if norm_try < norm:
-                break
-            lam *= 0.5
-        if not norm_try < norm:
-            break
-        x, f, jac, norm = trial, f_try, jac_try, norm_try
+    def trial(xv: np.ndarray, step: np.ndarray, lam: float) -> np.ndarray:
+        out = xv.copy()
+        out[keep] += lam * step
+        return out
+
+    x, norm, _ = damped_newton(resid, x, trial, tol, max_iter, MIN_LAM, solve_step)
     if norm < 1e-7:
         return x
-    raise OverdriveError(f"no clipped law for this change in {tof_s:.6g} s (residual {norm:.3g})")
+    raise PowerOverdriveError(f"no clipped law for this change in {tof_s:.6g} s (residual {norm:.3g})")
 
 
 def solve_overdrive(avg: ClippedAverage, delta: np.ndarray, keep: list[int], overdrive: float,
@@ -155,7 +127,7 @@ def solve_overdrive(avg: ClippedAverage, delta: np.ndarray, keep: list[int], ove
     that overshoots K or has no clipped law at all (below), by the secant method in (log T, log K)
     where both ends are laws and by bisection otherwise; every Newton solve starts from the law at
     the upper end (continuation). The family of clipped laws has a shortest TOF (a fold: the
-    Jacobian of the averages turns singular, measured on Landsat at 5 kW near K = 1.8): if K is not
+    Jacobian of the averages turns singular): if K is not
     reached before it, the TOF is the fold's times (1 + ``fold_margin``), where the law still
     responds to the re-planning. ``guess`` (X, TOF), a solution for a nearby change (the previous
     iteration of the caller's fixed point), is tried first."""
@@ -175,7 +147,7 @@ def solve_overdrive(avg: ClippedAverage, delta: np.ndarray, keep: list[int], ove
         try:
             x = solve_fixed(avg, delta, keep, math.exp(t_try), x0)
             k = math.log(avg.overdrive(x))
-        except OverdriveError:
+        except PowerOverdriveError:
             x, k = None, math.nan
         if x is not None and abs(k - log_target) < rel_tol:
             return x, math.exp(t_try)
@@ -199,7 +171,7 @@ def solve_overdrive(avg: ClippedAverage, delta: np.ndarray, keep: list[int], ove
 def solve_fixed_continued(avg: ClippedAverage, delta: np.ndarray, keep: list[int], tof_s: float,
                           tof_linear_s: float, x_linear_a: np.ndarray, steps: int = 8) -> np.ndarray:
     """:func:`solve_fixed` for ``tof_s`` reached from the linear law at ``tof_linear_s`` in
-    ``steps`` geometric steps of the TOF (continuation); raises :class:`OverdriveError`."""
+    ``steps`` geometric steps of the TOF (continuation); raises :class:`PowerOverdriveError`."""
     x = np.asarray(x_linear_a, dtype=float)
     t_prev = tof_linear_s
     for j in range(1, steps + 1):

@@ -1,7 +1,7 @@
 """The environment-aware law X for the remaining change, solved from the mean elements at a segment start.
 
 1. **Moving target.** The change asked of the tether is the target at the *predicted end* t_f minus
-   where the vehicle's own J2 drift takes it by then (``aware_drift.change_asked``). t_f depends on
+   where the vehicle's own J2 drift takes it by then (``aware.drift.change_asked``). t_f depends on
    the law's TOF and the TOF on the change: fixed-point iteration (:func:`solve_aware`). Elements
    listed in ``free`` (argp, raan) are left where they end up (their rows and the matching law
    coefficients are dropped, :func:`kept_indices`). Near-circular orbits with omega targeted use
@@ -15,7 +15,7 @@
    that on every point of the enumeration grid (nu over [0, 2 pi), omega over the range it sweeps
    until t_f, including its J2 drift) both |I| <= I_limit and the supply power
    P = I (I R - V_emf) <= P_max hold, with V_emf computed from the field model on that grid at the
-   mid-segment elements and at ``power_phases`` Earth rotation angles (the worst one counts). For
+   mid-segment elements and at ``POWER_PHASES`` Earth rotation angles (the worst one counts). For
    each point the largest feasible 1/TOF is the positive root of R Y^2 s^2 - Y V s = P_max; the TOF
    is the largest 1/s over the grid. Where the power limit sets that TOF, the main segments fly the
    **power overdrive** instead (``power_overdrive``): a law ``options.power_overdrive`` (K = 1.5)
@@ -31,12 +31,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from edt_core.guidance import power_overdrive
-from edt_core.guidance.aware_drift import advance_mean, change_asked, own_drift
-from edt_core.guidance.current_law import enumeration_grid, law_current_grid_a
-from edt_core.guidance.onboard_model import FREE_INDEX, AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
+from edt_core.guidance.aware import power_overdrive
+from edt_core.guidance.aware.drift import advance_mean, change_asked, own_drift
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.element_order import free_paper_rows
+from edt_core.guidance.law.current_law import enumeration_grid, law_current_grid_a
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.request import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
 from edt_core.physics.numerical_average import averaged_matrix_numeric, emf_grid_v
+from edt_core.physics.tether_circuit import current_band_on_a
+
+N_PHASE: int = 16
+"""Earth rotation angles the numerical average is taken over [-]."""
+POWER_PHASES: int = 16
+"""Earth rotation angles at which the power limit is enumerated [-]."""
+POWER_GRID_STEP_RAD: float = math.radians(5.0)
+"""Step of the (nu, omega) grid of the power enumeration [rad]."""
+NODAL_BELOW_E: float = 0.005
+"""Mean eccentricities (now and target) below this use the nodal e-vector form [-]."""
 
 
 def kept_indices(mean: np.ndarray, free: tuple[str, ...], delta: np.ndarray, strict: bool) -> list[int]:
@@ -46,7 +58,7 @@ def kept_indices(mean: np.ndarray, free: tuple[str, ...], delta: np.ndarray, str
         for k, reason in dropped.items():
             if delta[k] != 0.0 and CHANGE_NAMES[k] not in ("argp_deg", "raan_deg"):
                 raise GuidanceRequestError(CHANGE_NAMES[k], f"cannot be changed: {reason}")
-    keep = [k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in free}]
+    keep = [k for k in range(5) if k not in dropped and k not in free_paper_rows(free)]
     if not keep:
         raise GuidanceRequestError("change", "nothing the tether can change is requested")
     return keep
@@ -65,9 +77,9 @@ def scaled_tof_s(y_as: np.ndarray, at: np.ndarray, argp_start: float, argp_sweep
     tof_current = float(np.max(np.abs(law_current_grid_a(y_as, nu, argp)))) / model.current_limit_a
     if not model.power_limit_w < math.inf:
         return tof_current, "current"
-    nu_p, argp_p = enumeration_grid(argp_start, argp_sweep, options.power_grid_step_rad)
+    nu_p, argp_p = enumeration_grid(argp_start, argp_sweep, POWER_GRID_STEP_RAD)
     law = law_current_grid_a(y_as, nu_p, argp_p)[None, :, :]
-    step = options.power_grid_step_rad
+    step = POWER_GRID_STEP_RAD
     n_full = max(1, round(2.0 * math.pi / step))
     index = np.round(np.mod(argp_p, 2.0 * math.pi) / (2.0 * math.pi / n_full)).astype(int) % n_full
     # V_emf on the nodes of the whole (omega, nu) torus the grid's omega values fall on, computed
@@ -78,7 +90,7 @@ def scaled_tof_s(y_as: np.ndarray, at: np.ndarray, argp_start: float, argp_sweep
     missing = sorted({int(k) for k in index} - set(nodes))
     if missing:
         values = emf_grid_v(where[0], np.array(missing) * (2.0 * math.pi / n_full), nu_p, where[1],
-                            model.params, model.env, options.power_phases)
+                            model.params, model.env, POWER_PHASES)
         for j, k in enumerate(missing):
             nodes[k] = values[:, j, :]
     emf = model.supply_emf_v(np.stack([nodes[int(k)] for k in index], axis=1))
@@ -110,7 +122,7 @@ class AwareSolution:
 
 def use_nodal(mean: np.ndarray, target: "MovingTarget", options: AwareOptions) -> bool:
     """Near-circular (now and at the target) with omega targeted: the e-vector form."""
-    return (max(float(mean[1]), float(target.elements[1])) < options.nodal_below_e
+    return (max(float(mean[1]), float(target.elements[1])) < NODAL_BELOW_E
             and "argp" not in options.free)
 
 
@@ -140,6 +152,25 @@ def e_vector_propagation(mean: np.ndarray, goal: np.ndarray, tof_s: float,
     return np.array([[c, -sn], [sn, c]]), m
 
 
+def nodal_e_change(mean: np.ndarray, goal: np.ndarray, tof_s: float,
+                   model: PlantModel) -> tuple[np.ndarray, np.ndarray]:
+    """(Delta, M) of the nodal form: Delta the change of the mean e-vector (e cos omega,
+    e sin omega) the tether must make over ``tof_s`` to reach the ``goal``'s, J2's rotation of the
+    vehicle's own e-vector taken out, and M of :func:`e_vector_propagation` (M / tof_s maps the
+    averaged rates of the e-vector rows onto it)."""
+    rot, prop = e_vector_propagation(mean, goal, tof_s, model)
+    e0 = float(mean[1]) * np.array([math.cos(mean[4]), math.sin(mean[4])])
+    e_goal = float(goal[1]) * np.array([math.cos(goal[4]), math.sin(goal[4])])
+    return e_goal - rot @ e0, prop
+
+
+def nodal_kept_rows(mean: np.ndarray, free: tuple[str, ...]) -> list[int]:
+    """The paper-ordered rows the nodal form steers: controllable at the mean inclination and not
+    left free."""
+    dropped = uncontrollable_elements(1.0, float(mean[2]))
+    return [k for k in range(5) if k not in dropped and k not in free_paper_rows(free)]
+
+
 def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
                 options: AwareOptions, segment_fraction: float, strict: bool,
                 fixed_tof_s: float | None = None, tof_guess_s: float | None = None,
@@ -159,8 +190,7 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
     od_guess: tuple[np.ndarray, float] | None = None
     od_history: list[tuple[float, float]] = []
     if nodal:
-        dropped = uncontrollable_elements(1.0, float(mean[2]))
-        keep = [k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in options.free}]
+        keep = nodal_kept_rows(mean, options.free)
     for iteration in range(options.iterations):
         goal = target.at(t_s + tof, model)
         drift = own_drift(mean, goal, tof, model)
@@ -173,12 +203,9 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
         seg = segment_fraction * tof
         mid = advance_mean(mean, delta, 0.5 * segment_fraction, 0.5 * seg, model)
         matrix = averaged_matrix_numeric(mid, t_s + 0.5 * seg, model.params, model.env,
-                                         options.n_nu, options.n_phase, nodal)
+                                         options.n_nu, N_PHASE, nodal)
         if nodal:
-            rot, prop = e_vector_propagation(mean, goal, tof, model)
-            e0 = float(mean[1]) * np.array([math.cos(mean[4]), math.sin(mean[4])])
-            e_goal = float(goal[1]) * np.array([math.cos(goal[4]), math.sin(goal[4])])
-            delta[1:3] = e_goal - rot @ e0
+            delta[1:3], prop = nodal_e_change(mean, goal, tof, model)
             matrix[1:3] = (prop / tof) @ matrix[1:3]
         matrix = np.asarray(model.authority_gains)[:, None] * matrix
         y = np.zeros(5)
@@ -223,8 +250,8 @@ def solve_aware(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
 
 def secant_fixed_point(history: list[tuple[float, float]]) -> float:
     """The next TOF of the fixed point TOF = F(TOF) from its (input, output) pairs: the secant
-    step through the last two (measured on Landsat: F' about +0.3 far from the fixed point, about
-    -0.5 near it, where plain iteration oscillates), else F's."""
+    step through the last two (F' turns negative near the fixed point, where plain iteration
+    oscillates), else F's."""
     t1, f1 = history[-1]
     if len(history) < 2:
         return f1
@@ -243,10 +270,9 @@ def _clipped_average(mid: np.ndarray, t_mid_s: float, nodal: bool, prop: np.ndar
     """The clipped-law average at the mid-segment elements (rows as the solve's matrix)."""
     at = np.array(mid[:5], dtype=float)
     dens, basis, emf = power_overdrive.density_grid(at, t_mid_s, model.params, model.env,
-                                                    options.n_nu, options.n_phase, nodal)
-    lo, hi = power_overdrive.current_bounds(model.supply_emf_v(emf), model.resistance_ohm,
-                                            model.current_limit_a,
-                                            model.power_limit_w)
+                                                    options.n_nu, N_PHASE, nodal)
+    lo, hi = current_band_on_a(model.supply_emf_v(emf), model.resistance_ohm, model.current_limit_a,
+                               model.power_limit_w)
     row_map = np.diag(np.asarray(model.authority_gains, dtype=float))
     if nodal and prop is not None:
         row_map[1:3, 1:3] = row_map[1:3, 1:3] @ (prop / tof_s)
@@ -263,7 +289,7 @@ def _fixed_overdrive(y: np.ndarray, tof_s: float, need_linear_s: float, mid: np.
     try:
         x = power_overdrive.solve_fixed_continued(avg, delta, keep, tof_s, need_linear_s,
                                                   y / need_linear_s)
-    except power_overdrive.OverdriveError:
+    except power_overdrive.PowerOverdriveError:
         return AwareSolution(y / tof_s, tof_s, 2.0 * tof_s, delta, "power", nodal, tuple(keep))
     k = avg.overdrive(x)
     need = tof_s if k <= options.power_overdrive * (1.0 + 1e-9) else tof_s * k / options.power_overdrive

@@ -1,8 +1,8 @@
 """The guidance of the costate law (``costate_law``): costates lambda at each segment boundary.
 
-Each main segment solves, from the measured state, the time-optimal LP of ``time_bound`` for the
+Each main segment solves, from the measured state, the time-optimal LP of ``costate.least_tof`` for the
 whole remaining change as the precise guidance poses it (the target where it is at the end, the
-vehicle's own J2 drift over the TOF: ``time_bound.pose_change``; T by the fixed point there). The
+vehicle's own J2 drift over the TOF: ``costate.least_tof.pose_change``; T by the fixed point there). The
 LP's duals are the costates: at K = inf the controller flies the band's end with the sign of
 s = lambda . b, the bound's optimum. The rows of the LP (nodal: the e-vector rows through the
 apsidal rotation, ``PosedChange.row_map``) are folded into a 5-vector on the rows of
@@ -22,20 +22,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from edt_core.guidance.aware_drift import (
+from edt_core.guidance.aware.drift import (
     draconic_period_s,
+    draconic_turns_time_s,
     measured_offsets,
-    revolution_time_s,
     whole_revolutions,
 )
-from edt_core.guidance.aware_law import use_nodal
-from edt_core.guidance.aware_schedule import AwareSchedule, plan_aware
-from edt_core.guidance.costate_shooting import shoot_costates
-from edt_core.guidance.mean_perigee_law import AwarePlan
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import GuidanceRequestError
-from edt_core.guidance.precise import quantize_s
-from edt_core.guidance.time_bound import (
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan
+from edt_core.guidance.aware.schedule import TRIM_MARGIN, AwareSchedule, plan_aware
+from edt_core.guidance.aware.solve import use_nodal
+from edt_core.guidance.costate.least_tof import (
     DAY_S,
     BoundGrid,
     VariantBound,
@@ -44,10 +41,15 @@ from edt_core.guidance.time_bound import (
     rate_grid,
     targeted_indices,
 )
+from edt_core.guidance.costate.trim_shooting import shoot_costates
+from edt_core.guidance.damped_newton import damped_newton, lstsq_step
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.request import GuidanceRequestError, LawKind
 from edt_core.physics.mean_elements import mean_elements
+from edt_core.physics.sim_time import quantize_s
 
 COSTATE_GRID: BoundGrid = BoundGrid(n_u=96, n_theta=16)
-"""The grid of the segments' LP (``time_bound``'s default)."""
+"""The grid of the segments' LP (``costate.least_tof``'s default)."""
 
 
 @dataclass(frozen=True)
@@ -67,7 +69,7 @@ class CostatePlan:
     revolutions: int
     mean_start: np.ndarray
     kind: str = "main"
-    law: str = "costate"
+    law: LawKind = LawKind.COSTATE
     power_overdrive: float = 1.0
     x_a: np.ndarray = field(default_factory=lambda: np.zeros(5))
     """No Eq. 11 law (zeros; the law record's slot)."""
@@ -96,6 +98,8 @@ class GainSolution:
 
 MAX_LOG_TOF_STEP: float = 0.3
 """Largest change of log T in one Newton step of :func:`solve_finite_gain` [-]."""
+MIN_LAM: float = 2.0**-11
+"""Least step fraction of :func:`solve_finite_gain`'s line search [-]."""
 
 
 def _safe_residual(residual, z: np.ndarray) -> np.ndarray:
@@ -135,29 +139,28 @@ def solve_finite_gain(bound: VariantBound, keep: tuple[int, ...], mean: np.ndarr
         d = delta(tof)
         return np.append(tof * rates[rows] - d, lam @ d - 1.0) / np.append(np.abs(d) + 1e-300, 1.0)
 
-    z = np.append(bound.costates, math.log(bound.tof_s * (1.0 + 1.0 / gain)))
-    f = residual(z)
-    for iteration in range(1, iterations + 1):
+    def jacobian(z: np.ndarray, f: np.ndarray, _unused: None) -> np.ndarray:
+        """Forward differences of the residual at ``z``."""
         jac = np.empty((z.size, z.size))
         for col in range(z.size):
-            step = 1e-6 * max(abs(z[col]), 1e-3 if col == z.size - 1 else float(np.max(np.abs(z[:-1]))))
+            h = 1e-6 * max(abs(z[col]), 1e-3 if col == z.size - 1 else float(np.max(np.abs(z[:-1]))))
             probe = z.copy()
-            probe[col] += step
-            jac[:, col] = (residual(probe) - f) / step
-        step = np.linalg.lstsq(jac, -f, rcond=None)[0]
-        step *= min(1.0, MAX_LOG_TOF_STEP / max(abs(step[-1]), 1e-300))
-        for _ in range(12):  # damped: the residual must fall
-            trial = _safe_residual(residual, z + step)
-            if float(np.max(np.abs(trial))) < float(np.max(np.abs(f))):
-                break
-            step *= 0.5
-        else:
-            break
-        z, f = z + step, trial
-        if float(np.max(np.abs(f))) <= tol:
-            lam = lam5(z[:-1])
-            peak = float(np.max(np.abs(b_unit @ lam)))
-            return GainSolution(lam * (model.current_limit_a / peak), math.exp(z[-1]), iteration)
+            probe[col] += h
+            jac[:, col] = (residual(probe) - f) / h
+        return jac
+
+    def capped_step(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        step = lstsq_step(jac, rhs)
+        return step * min(1.0, MAX_LOG_TOF_STEP / max(abs(step[-1]), 1e-300))
+
+    z = np.append(bound.costates, math.log(bound.tof_s * (1.0 + 1.0 / gain)))
+    z, norm, steps = damped_newton(lambda zv: (_safe_residual(residual, zv), None), z,
+                                   lambda zv, step, lam: zv + step * lam, tol, iterations, MIN_LAM,
+                                   capped_step, jacobian)
+    if norm < tol:
+        lam = lam5(z[:-1])
+        peak = float(np.max(np.abs(b_unit @ lam)))
+        return GainSolution(lam * (model.current_limit_a / peak), math.exp(z[-1]), steps)
     return GainSolution(folded_costates(bound, keep, model.current_limit_a, gain), bound.tof_s, 0)
 
 
@@ -178,9 +181,9 @@ def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
         costates, tof = sol.costates, sol.tof_s
     remaining = main_segments - index
     if remaining > 1:
-        revs = whole_revolutions(tof / remaining, mean, model, options)
+        revs = whole_revolutions(tof / remaining, mean, model)
         a_rate = bound.posed.delta[0] / bound.tof_s
-        duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+        duration = quantize_s(draconic_turns_time_s(mean, a_rate, revs, model), control_period_s)
     else:
         revs = 0
         duration = quantize_s(tof, control_period_s)
@@ -229,25 +232,19 @@ def solve_clipped_costates(mean: np.ndarray, t_s: float, target: MovingTarget, m
         lam = np.linalg.solve(duration_s * m_rows, d)
     except np.linalg.LinAlgError:
         return None
-    f = residual(lam)
-    for _ in range(iterations):
-        if float(np.max(np.abs(f))) <= tol:
-            return lam, mapped
-        jac = np.empty((lam.size, lam.size))
-        for col in range(lam.size):
-            probe = lam.copy()
-            probe[col] += 1e-7 * max(abs(lam[col]), float(np.max(np.abs(lam))), 1e-300)
-            jac[:, col] = (residual(probe) - f) / (probe[col] - lam[col])
-        step = np.linalg.lstsq(jac, -f, rcond=None)[0]
-        for _ in range(20):  # damped: the residual must fall
-            trial = residual(lam + step)
-            if float(np.max(np.abs(trial))) < float(np.max(np.abs(f))):
-                break
-            step *= 0.5
-        else:
-            return None
-        lam, f = lam + step, trial
-    return (lam, mapped) if float(np.max(np.abs(f))) <= tol else None
+
+    def jacobian(lam_k: np.ndarray, f: np.ndarray, _aux) -> np.ndarray:
+        jac = np.empty((lam_k.size, lam_k.size))
+        for col in range(lam_k.size):
+            probe = lam_k.copy()
+            probe[col] += 1e-7 * max(abs(lam_k[col]), float(np.max(np.abs(lam_k))), 1e-300)
+            jac[:, col] = (residual(probe) - f) / (probe[col] - lam_k[col])
+        return jac
+
+    lam, norm, _steps = damped_newton(lambda lam_k: (residual(lam_k), None), lam,
+                                      lambda lam_k, step, share: lam_k + step * share, tol, iterations,
+                                      MIN_LAM, lstsq_step, jacobian)
+    return (lam, mapped) if norm < tol else None
 
 
 def plan_costate_trim(index: int, state: np.ndarray, t_s: float, target: MovingTarget,
@@ -255,9 +252,9 @@ def plan_costate_trim(index: int, state: np.ndarray, t_s: float, target: MovingT
                       control_period_s: float | None = None) -> CostatePlan | None:
     """Trim ``index`` on the clipped costate law from the inertial ``state`` at ``t_s`` (after a
     segment: its current-off mean elements): the least whole revolutions (at least
-    ``trim_revolutions``) that hold the remaining change's least TOF times ``trim_margin``, and
+    ``trim_revolutions``) that hold the remaining change's least TOF times ``aware.schedule.TRIM_MARGIN``, and
     lambda that solves T <clip(lambda . b)> = Delta(T) there (:func:`solve_clipped_costates`),
-    refined by shooting on the model in the flight's control periods (``costate_shooting``).
+    refined by shooting on the model in the flight's control periods (``costate.trim_shooting``).
     None without a power limit, if the remaining change is too small for one
     (``MIN_REVOLUTION_SHARE``) or the law does not reach it within the revolutions tried."""
     if not math.isfinite(model.power_limit_w):
@@ -273,9 +270,9 @@ def plan_costate_trim(index: int, state: np.ndarray, t_s: float, target: MovingT
         return None
     if bound.tof_s < MIN_REVOLUTION_SHARE * period:
         return None
-    first = max(options.trim_revolutions, math.ceil(bound.tof_s * options.trim_margin / period))
+    first = max(options.trim_revolutions, math.ceil(bound.tof_s * TRIM_MARGIN / period))
     for revs in range(first, first + MAX_EXTRA_REVOLUTIONS + 1):
-        duration = quantize_s(revolution_time_s(mean, 0.0, revs, model), control_period_s)
+        duration = quantize_s(draconic_turns_time_s(mean, 0.0, revs, model), control_period_s)
         solved = solve_clipped_costates(mean, t_s, target, model, keep, nodal, duration)
         if solved is not None:
             lam, mapped = solved
@@ -308,13 +305,13 @@ def plan_costate_segment(schedule: AwareSchedule, index: int, state: np.ndarray,
                       schedule.options, schedule.control_period_s, strict=False, previous=last)
 
 
-class CostateSchedule(AwareSchedule):
-    """:class:`AwareSchedule` whose main segments fly the costate law; the trims stay Eq. 11."""
+@dataclass(frozen=True)
+class CostatePlanner:
+    """The segment planner (``aware.schedule.SegmentPlanner``) whose main segments fly the costate
+    law of gain ``gain`` [-] (inf: bang-bang); the trims stay Eq. 11."""
 
-    def __init__(self, target: MovingTarget, segments: int, model: PlantModel, gain: float,
-                 options: AwareOptions, control_period_s: float | None = None) -> None:
-        super().__init__(target, segments, model, options, control_period_s)
-        self.gain = gain
+    gain: float
 
-    def _plan(self, index: int, state: np.ndarray, t_s: float) -> CostatePlan | AwarePlan:
-        return plan_costate_segment(self, index, state, t_s, self.gain)
+    def __call__(self, schedule: AwareSchedule, index: int, state: np.ndarray,
+                 t_s: float) -> CostatePlan | AwarePlan:
+        return plan_costate_segment(schedule, index, state, t_s, self.gain)

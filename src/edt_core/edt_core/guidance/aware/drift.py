@@ -1,16 +1,15 @@
 """The vehicle's own secular J2 drift and the timing of the environment-aware segments.
 
 - The drift: the vehicle's Omega and omega move with its J2 secular rates (first order plus the
-  offsets measured on the orbit itself, :func:`measured_offsets`: the first-order rates miss about
-  1e-3 deg/day of Omega on Landsat, J2^2 terms). Over the TOF they are integrated with Simpson's rule
+  offsets measured on the orbit itself, :func:`measured_offsets`: the first-order rates miss the
+  J2^2 terms). Over the TOF they are integrated with Simpson's rule
   along the straight path in a, e, i from now to the target (:func:`own_drift`), and the change
   asked of the tether is the target at the predicted end minus where that drift takes the vehicle
   (:func:`change_asked`); :func:`advance_mean` gives the mean elements part-way through a segment.
 - The timing: segments last a whole number of draconic revolutions (:func:`draconic_period_s`,
-  :func:`revolution_time_s` while the mean a grows), so the tether's own short-period response
-  (in u) returns to its start value; optionally whole days of the Earth's rotation relative to the
-  orbit plane first (:func:`whole_revolutions`, ``AwareOptions.whole_days``); the schedule then
-  rounds them to whole control periods if the current is sampled (``precise.quantize_s``).
+  :func:`draconic_turns_time_s` while the mean a grows), so the tether's own short-period response
+  (in u) returns to its start value (:func:`whole_revolutions`); the schedule then rounds them to
+  whole control periods if the current is sampled (``sim_time.quantize_s``).
 
 Units: km, s, rad.
 """
@@ -20,7 +19,8 @@ import math
 
 import numpy as np
 
-from edt_core.guidance.onboard_model import PAPER_TO_ELEMENT, AwareOptions, PlantModel
+from edt_core.guidance.element_order import from_paper, to_paper
+from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.elements import wrap_pi
 from edt_core.physics.mean_elements import mean_elements
 
@@ -45,24 +45,12 @@ def own_drift(mean: np.ndarray, target: np.ndarray, tof_s: float,
     return raan * tof_s / 12.0, argp * tof_s / 12.0
 
 
-def relative_day_s(mean: np.ndarray, model: PlantModel) -> float:
-    """Period of the Earth's rotation relative to the orbit plane [s] (inf for a fixed field)."""
-    if model.env.size <= 1 or model.env[2] == 0.0:  # ENV_FIELD: aligned dipole does not rotate
-        return math.inf
-    raan_rate, _, _ = model.j2_rates(mean[0], mean[1], mean[2])
-    return 2.0 * math.pi / (model.env[4] - raan_rate)  # ENV_OMEGA
-
-
-def whole_revolutions(duration_s: float, mean: np.ndarray, model: PlantModel, options: AwareOptions,
+def whole_revolutions(duration_s: float, mean: np.ndarray, model: PlantModel,
                       rounding: str = "nearest") -> int:
-    """Revolutions for a segment of about ``duration_s``: whole days first (rotating field,
-    ``options.whole_days``), then whole draconic revolutions (>= 1)."""
+    """Whole draconic revolutions (>= 1) for a segment of about ``duration_s``, to the nearest or
+    (``rounding`` 'up') the next."""
     period = draconic_period_s(mean, model)
-    day = relative_day_s(mean, model)
     rnd = (lambda v: math.ceil(v - 1e-9)) if rounding == "up" else round
-    if options.whole_days and math.isfinite(day) and duration_s > 0.5 * day:
-        duration_s = max(1, rnd(duration_s / day)) * day
-        return max(1, round(duration_s / period))
     return max(1, rnd(duration_s / period))
 
 
@@ -72,7 +60,7 @@ def draconic_period_s(mean: np.ndarray, model: PlantModel) -> float:
     return 2.0 * math.pi / (m_rate + argp_rate)
 
 
-def revolution_time_s(mean: np.ndarray, a_rate_km_s: float, revolutions: int,
+def draconic_turns_time_s(mean: np.ndarray, a_rate_km_s: float, revolutions: int,
                       model: PlantModel) -> float:
     """Time for ``revolutions`` draconic turns while the mean a grows at ``a_rate_km_s``."""
     target = 2.0 * math.pi * revolutions
@@ -97,9 +85,7 @@ def revolution_time_s(mean: np.ndarray, a_rate_km_s: float, revolutions: int,
 def advance_mean(mean: np.ndarray, delta: np.ndarray, fraction: float, dt_s: float,
                   model: PlantModel) -> np.ndarray:
     """Mean elements after ``fraction`` of the tether's change and dt_s of J2 drift."""
-    out = np.array(mean[:5], dtype=float)
-    for j, k in enumerate(PAPER_TO_ELEMENT):
-        out[k] += fraction * delta[j]
+    out = np.array(mean[:5], dtype=float) + from_paper(fraction * np.asarray(delta, dtype=float))
     out[1] = max(out[1], 1e-9)
     raan_rate, argp_rate, _ = model.j2_rates(out[0], out[1], out[2])
     out[3] += raan_rate * dt_s
@@ -110,8 +96,8 @@ def advance_mean(mean: np.ndarray, delta: np.ndarray, fraction: float, dt_s: flo
 def change_asked(mean: np.ndarray, goal: np.ndarray, drift: tuple[float, float]) -> np.ndarray:
     """The paper-ordered change asked of the tether: ``goal`` minus ``mean`` less the own drift
     (Delta Omega, Delta omega) [rad], angles wrapped."""
-    return np.array([goal[0] - mean[0], goal[1] - mean[1], wrap_pi(goal[4] - mean[4] - drift[1]),
-                     goal[2] - mean[2], wrap_pi(goal[3] - mean[3] - drift[0])])
+    return to_paper([goal[0] - mean[0], goal[1] - mean[1], goal[2] - mean[2],
+                     wrap_pi(goal[3] - mean[3] - drift[0]), wrap_pi(goal[4] - mean[4] - drift[1])])
 
 
 def measured_offsets(state: np.ndarray, t_s: float, model: PlantModel,

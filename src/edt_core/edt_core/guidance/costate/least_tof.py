@@ -11,12 +11,12 @@ the least T is the linear programme
     maximise s  subject to  mean(b I) = Delta_0 s + Delta_1,  I_lo(u, theta) <= I <= I_hi(u, theta),
 
 where Delta(T) = Delta_0 + Delta_1 T is the change the precise guidance asks for (the target's and
-the vehicle's own J2 drift over T make it linear in T: ``aware_drift.own_drift``/``change_asked``), and
-[I_lo, I_hi] is the feasible band of ``tether_circuit.clip_current``: |I| <= I_max and the supply's
+the vehicle's own J2 drift over T make it linear in T: ``aware.drift.own_drift``/``change_asked``), and
+[I_lo, I_hi] is the feasible band ``tether_circuit.current_band_a``: |I| <= I_max and the supply's
 peak power I (I R - V_emf) <= P_max. Free elements (``argp``, ``raan``) are not constrained. For a
 near-circular orbit the e-vector rows take the guidance's form (the apsidal rotation over T,
 ``e_vector_propagation``), and the mid-transfer elements move with T: both are fixed by a secant
-iteration on T (``aware_law.secant_fixed_point``), the LP solved at each step (scipy's HiGHS).
+iteration on T (``aware.solve.secant_fixed_point``), the LP solved at each step (scipy's HiGHS).
 
 Variants: a current depending on u only (the band the intersection over theta, the rates the mean
 over theta) and no power limit (the band [-I_max, I_max]). It is a bound of the averaged problem
@@ -28,16 +28,22 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
-from edt_core.guidance.aware_drift import advance_mean, change_asked, measured_offsets, own_drift
-from edt_core.guidance.aware_law import e_vector_propagation, kept_indices, secant_fixed_point, use_nodal
-from edt_core.guidance.onboard_model import FREE_INDEX, AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import CHANGE_NAMES, GuidanceRequestError, uncontrollable_elements
+from edt_core.guidance.aware.drift import advance_mean, change_asked, measured_offsets, own_drift
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.solve import (
+    kept_indices,
+    nodal_e_change,
+    nodal_kept_rows,
+    secant_fixed_point,
+    use_nodal,
+)
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.request import CHANGE_NAMES, GuidanceRequestError
 from edt_core.physics.environment import ENV_OMEGA, ENV_THETA0
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.numerical_average import emf_grid_v, force_grid, gauss_rates
-from edt_core.physics.tether_circuit import power_interval_a
+from edt_core.physics.tether_circuit import current_band_on_a
 
 DAY_S: float = 86400.0
 NODAL_NAMES: tuple[str, ...] = ("a_km", "e (e-vector x)", "argp_deg (e-vector y)", "i_deg", "raan_deg")
@@ -66,10 +72,8 @@ class BoundGrid:
     settle_tol: float = 1e-5
     """After ``iterations`` without ``tol``: the iterate with the least relative |F(T) - T| is
     taken if that is within this. The LP's optimum can move in steps (a change of vertex), and
-    the iteration then cycles around the step: at re-plans of seed 1, landsat_realistic_campaign
-    run 59 cycled through |F - T| of 0.10-0.17 s at T = 583.39 h (3e-7 of T at most) and
-    landsat_realistic_5kw_campaign run 40 through 6.5-10.6 s at T = 910.50 h (3e-6). 1e-5 of T
-    is 33 s there, three control steps of a plan re-made every 1/40 of the transfer [-]."""
+    the iteration then cycles around the step, within a few 1e-6 of T: 1e-5 of T is a few control
+    steps of a plan re-made every 1/40 of the transfer [-]."""
 
 
 @dataclass(frozen=True)
@@ -186,27 +190,12 @@ def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, n
 def _band_a(emf: np.ndarray, model: PlantModel, power_limited: bool) -> tuple[np.ndarray, np.ndarray]:
     """(lo, hi) [A] of the currents within |I| <= I_max and, if ``power_limited``, P <= P_max."""
     power = model.power_limit_w if power_limited else math.inf
-    lo, hi = _band_grid(np.ascontiguousarray(emf, dtype=float).ravel(), model.resistance_ohm,
-                        power, model.current_limit_a)
-    return lo.reshape(emf.shape), hi.reshape(emf.shape)
-
-
-@njit(cache=True)
-def _band_grid(emf_v: np.ndarray, resistance_ohm: float, power_limit_w: float,
-               current_limit_a: float) -> tuple:
-    """``tether_circuit.power_interval_a`` within +-I_max at every EMF of ``emf_v``."""
-    lo = np.empty(emf_v.size)
-    hi = np.empty(emf_v.size)
-    for k in range(emf_v.size):
-        p_lo, p_hi = power_interval_a(emf_v[k], resistance_ohm, power_limit_w)
-        lo[k] = max(p_lo, -current_limit_a)
-        hi[k] = min(p_hi, current_limit_a)
-    return lo, hi
+    return current_band_on_a(emf, model.resistance_ohm, model.current_limit_a, power)
 
 
 def pose_change(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
                 tof_s: float, keep: tuple[int, ...], nodal: bool) -> PosedChange:
-    """The change over ``tof_s`` as ``aware_law.solve_aware`` poses it for the whole transfer
+    """The change over ``tof_s`` as ``aware.solve.solve_aware`` poses it for the whole transfer
     (segment fraction 1): the target where it is at the end minus the vehicle's own drift."""
     goal = target.at(t_s + tof_s, model)
     delta = change_asked(mean, goal, own_drift(mean, goal, tof_s, model))
@@ -214,10 +203,7 @@ def pose_change(mean: np.ndarray, t_s: float, target: MovingTarget, model: Plant
     mid = advance_mean(mean, delta, 0.5, 0.5 * tof_s, model)
     row_map = np.eye(5)
     if nodal:
-        rot, prop = e_vector_propagation(mean, goal, tof_s, model)
-        e0 = float(mean[1]) * np.array([math.cos(mean[4]), math.sin(mean[4])])
-        e_goal = float(goal[1]) * np.array([math.cos(goal[4]), math.sin(goal[4])])
-        delta[1:3] = e_goal - rot @ e0
+        delta[1:3], prop = nodal_e_change(mean, goal, tof_s, model)
         row_map[1:3, 1:3] = prop / tof_s
     return PosedChange(delta, row_map, mid, t_s + 0.5 * tof_s)
 
@@ -349,8 +335,7 @@ def targeted_indices(mean: np.ndarray, t_s: float, target: MovingTarget, model: 
                      free: tuple[str, ...], nodal: bool) -> tuple[int, ...]:
     """The rows the guidance steers (``solve_aware``): not free and controllable here."""
     if nodal:
-        dropped = uncontrollable_elements(1.0, float(mean[2]))
-        return tuple(k for k in range(5) if k not in dropped and k not in {FREE_INDEX[f] for f in free})
+        return tuple(nodal_kept_rows(mean, free))
     goal = target.at(t_s + DAY_S, model)
     delta = change_asked(mean, goal, own_drift(mean, goal, DAY_S, model))
     return tuple(kept_indices(mean, free, delta, strict=True))

@@ -8,11 +8,11 @@ What it does differently from the paper's scheme, at every segment start (:func:
    osculating ones, which J2 moves by several km in a. After a main segment they are the mean
    under that segment's law, continued.
 2. **Moving target** (``onboard_model.MovingTarget``), **field-aware matrix** and **power-aware
-   TOF** with the power overdrive: the law's solve, ``aware_law``; the vehicle's own J2 drift,
-   ``aware_drift``.
+   TOF** with the power overdrive: the law's solve, ``aware.solve``; the vehicle's own J2 drift,
+   ``aware.drift``.
 3. **Mean perigee**: the law flown against the predicted mean perigee, ``mean_perigee_law``.
 4. **Whole revolutions, shot trims.** Segments last a whole number of draconic revolutions
-   (``aware_drift``). After the N main segments (the paper's split: segment k flies TOF_k / (N - k);
+   (``aware.drift``). After the N main segments (the paper's split: segment k flies TOF_k / (N - k);
    the last one the whole remaining change, rounded up to whole revolutions), ``trims`` short trim
    segments land the remainder, their law refined by shooting (``trim_shooting``).
 
@@ -22,24 +22,29 @@ in-process flight and the guidance node (:class:`AwareSchedule`). Units: km, s, 
 
 import dataclasses
 import math
+from typing import Protocol
 
 import numpy as np
 
-from edt_core.guidance.authority_calibration import AuthorityCalibration
-from edt_core.guidance.aware_drift import (
+from edt_core.guidance.aware.authority_calibration import AuthorityCalibration
+from edt_core.guidance.aware.drift import (
     draconic_period_s,
+    draconic_turns_time_s,
     measured_offsets,
-    revolution_time_s,
     whole_revolutions,
 )
-from edt_core.guidance.aware_law import solve_aware
-from edt_core.guidance.mean_perigee_law import AwarePlan, law_vector, with_perigee
-from edt_core.guidance.onboard_model import AwareOptions, MovingTarget, PlantModel
-from edt_core.guidance.planner import GuidanceRequestError
-from edt_core.guidance.precise import quantize_s
-from edt_core.guidance.trim_shooting import shoot_trim, shot_within_gain, within_limits
+from edt_core.guidance.aware.options import AwareOptions
+from edt_core.guidance.aware.plan import AwarePlan, law_vector, with_perigee
+from edt_core.guidance.aware.solve import solve_aware
+from edt_core.guidance.aware.trim_shooting import shoot_trim, shot_within_gain, within_limits
+from edt_core.guidance.onboard_model import MovingTarget, PlantModel
+from edt_core.guidance.request import GuidanceRequestError
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
-from edt_core.physics.sim_time import NS_PER_S
+from edt_core.physics.sim_time import NS_PER_S, quantize_s
+
+TRIM_MARGIN: float = 1.5
+"""A trim lasts at least this times the least TOF within the limits of its first-guess law, so
+that the shooting's corrections keep it within them [-]."""
 
 
 def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, target: MovingTarget,
@@ -70,15 +75,15 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
         sol = solve_aware(mean, t_s, target, model, options, fraction, strict and index == 0)
         a_rate = sol.delta[0] / sol.tof_s
         if index < main_segments - 1:
-            revs = whole_revolutions(fraction * sol.tof_s, mean, model, options)
-            duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+            revs = whole_revolutions(fraction * sol.tof_s, mean, model)
+            duration = quantize_s(draconic_turns_time_s(mean, a_rate, revs, model), control_period_s)
             return with_perigee(AwarePlan("main", index, sol.x_a, sol.tof_s, duration, revs,
                                            sol.delta, sol.limiting, mean, nodal=sol.nodal,
                                            power_overdrive=sol.overdrive), t_s, model)
         # the last main segment: the whole remaining change in whole revolutions (rounded up)
-        revs = whole_revolutions(sol.tof_s, mean, model, options, "up")
+        revs = whole_revolutions(sol.tof_s, mean, model, "up")
         for _ in range(10):
-            duration = quantize_s(revolution_time_s(mean, a_rate, revs, model), control_period_s)
+            duration = quantize_s(draconic_turns_time_s(mean, a_rate, revs, model), control_period_s)
             fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration)
             if fixed.needed_tof_s <= duration * (1.0 + 1e-9):
                 break
@@ -91,10 +96,10 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
     revs = options.trim_revolutions
     averaged: AwarePlan | None = None
     for _ in range(20):
-        duration = quantize_s(revolution_time_s(mean, 0.0, revs, model), control_period_s)
+        duration = quantize_s(draconic_turns_time_s(mean, 0.0, revs, model), control_period_s)
         fixed = solve_aware(mean, t_s, target, model, options, 1.0, False, fixed_tof_s=duration,
                             overdrive=False)
-        if fixed.needed_tof_s * options.trim_margin <= duration * (1.0 + 1e-9):
+        if fixed.needed_tof_s * TRIM_MARGIN <= duration * (1.0 + 1e-9):
             plan = with_perigee(AwarePlan("trim", index, fixed.x_a, duration, duration, revs,
                                            fixed.delta, "duration", mean, nodal=fixed.nodal), t_s,
                                  model)
@@ -105,10 +110,17 @@ def plan_aware(index: int, main_segments: int, state: np.ndarray, t_s: float, ta
                 return dataclasses.replace(plan, x_a=x_a)
             if revs > 4 * options.trim_revolutions + averaged.revolutions:
                 break  # the shooting keeps leaving the limits or the gain: fly the averaged law
-        revs = max(revs + 1, math.ceil(fixed.needed_tof_s * options.trim_margin / period))
+        revs = max(revs + 1, math.ceil(fixed.needed_tof_s * TRIM_MARGIN / period))
     if averaged is None:
         raise GuidanceRequestError("trim", f"no trim within the limits in {revs} revolutions")
     return averaged
+
+
+class SegmentPlanner(Protocol):
+    """What plans an aware schedule's segment ``index`` from the inertial ``state`` at ``t_s`` (the
+    schedule gives its target, model, options and the plan flown so far)."""
+
+    def __call__(self, schedule: "AwareSchedule", index: int, state: np.ndarray, t_s: float): ...
 
 
 class AwareSchedule:
@@ -116,7 +128,8 @@ class AwareSchedule:
     ``segments.SegmentSchedule``, but fed the inertial state, which the mean elements need)."""
 
     def __init__(self, target: MovingTarget, segments: int, model: PlantModel,
-                 options: AwareOptions = AwareOptions(), control_period_s: float | None = None) -> None:
+                 options: AwareOptions = AwareOptions(), control_period_s: float | None = None,
+                 planner: "SegmentPlanner | None" = None) -> None:
         if segments < 1:
             raise ValueError(f"segments: must be >= 1, got {segments}")
         self.target = target
@@ -124,6 +137,9 @@ class AwareSchedule:
         self.model = model
         self.options = options
         self.control_period_s = control_period_s
+        self.planner: SegmentPlanner = planner or plan_eq11_segment
+        """Plans segment ``index`` (main and trims): Eq. 11 (:func:`plan_eq11_segment`) or the
+        costate law's main segments (``costate.planner.CostatePlanner``)."""
         self.plan: AwarePlan | None = None
         self.authority = AuthorityCalibration()
         self.start_mean: np.ndarray | None = None
@@ -131,6 +147,11 @@ class AwareSchedule:
         self.start_ns = 0
         self.end_ns = 0
         self.finished = False
+
+    @property
+    def count(self) -> int:
+        """Segments planned in all so far (main and trims): every plan's index is below it [-]."""
+        return self.segments + self.options.trims
 
     def update(self, t_ns: int, state: np.ndarray) -> AwarePlan | None:
         """Return the new plan if a segment starts at ``t_ns``, else None; sets ``finished``."""
@@ -142,36 +163,39 @@ class AwareSchedule:
         if index >= self.segments + self.options.trims:
             self.finished = True
             return None
-        self.plan = self._plan(index, np.asarray(state, dtype=float), t_ns / NS_PER_S)
+        self.plan = self.planner(self, index, np.asarray(state, dtype=float), t_ns / NS_PER_S)
         self.start_ns = t_ns
         self.end_ns = t_ns + int(round(self.plan.duration_s * NS_PER_S))
         return self.plan
 
-    def _plan(self, index: int, state: np.ndarray, t_s: float) -> AwarePlan:
-        """Segment ``index`` planned from the inertial ``state`` at ``t_s`` (:func:`plan_aware`),
-        on the model with the authority measured over the main segments flown so far."""
-        if not self.options.calibrate_authority:
-            return plan_aware(index, self.segments, state, t_s, self.target, self.model, self.options,
-                              self.control_period_s, strict=self.plan is None, previous=self.plan)
-        previous = self.plan
-        end_mean = None
-        if previous is not None and previous.kind == "main":
-            end_mean = self._mean_under(previous, state, t_s)
-        # the last main segment is not measured: its law is solved for a fixed duration to land
-        # the whole remainder, and it makes measurably less than that (13 % of a on a 20 km raise
-        # with the model matched), which the trims take up
-        if end_mean is not None and previous.index < self.segments - 1 and self.start_mean is not None:
-            self.authority.observe(previous, self.start_mean, end_mean, self.model)
-        # trims are shot on the model's own dynamics (``trim_shooting``), which the gains do not
-        # scale: their first guess stays on the model too, so that both agree
-        gains = self.authority.gains if index < self.segments else self.model.authority_gains
-        plan = plan_aware(index, self.segments, state, t_s, self.target,
-                          dataclasses.replace(self.model, authority_gains=gains), self.options,
-                          self.control_period_s, strict=previous is None, previous=previous,
-                          mean_under_previous=end_mean)
-        self.start_mean = self._mean_under(plan, state, t_s) if plan.kind == "main" else None
-        return plan
-
-    def _mean_under(self, plan: AwarePlan, state: np.ndarray, t_s: float) -> np.ndarray:
+    def mean_under(self, plan: AwarePlan, state: np.ndarray, t_s: float) -> np.ndarray:
         """The mean elements of ``state`` under ``plan``'s law."""
         return mean_elements_under_law(state, t_s, self.model.params, self.model.env, law_vector(plan))
+
+
+def plan_eq11_segment(schedule: AwareSchedule, index: int, state: np.ndarray, t_s: float) -> AwarePlan:
+    """Segment ``index`` of ``schedule`` on Eq. 11 from the inertial ``state`` at ``t_s``
+    (:func:`plan_aware`); with ``calibrate_authority`` on the model with the authority measured over
+    the main segments flown so far."""
+    if not schedule.options.calibrate_authority:
+        return plan_aware(index, schedule.segments, state, t_s, schedule.target, schedule.model,
+                          schedule.options, schedule.control_period_s, strict=schedule.plan is None,
+                          previous=schedule.plan)
+    previous = schedule.plan
+    end_mean = None
+    if previous is not None and previous.kind == "main":
+        end_mean = schedule.mean_under(previous, state, t_s)
+    # the last main segment is not measured: its law is solved for a fixed duration to land
+    # the whole remainder, and it makes less than that even on a matched model, which the trims
+    # take up
+    if end_mean is not None and previous.index < schedule.segments - 1 and schedule.start_mean is not None:
+        schedule.authority.observe(previous, schedule.start_mean, end_mean, schedule.model)
+    # trims are shot on the model's own dynamics (``trim_shooting``), which the gains do not
+    # scale: their first guess stays on the model too, so that both agree
+    gains = schedule.authority.gains if index < schedule.segments else schedule.model.authority_gains
+    plan = plan_aware(index, schedule.segments, state, t_s, schedule.target,
+                      dataclasses.replace(schedule.model, authority_gains=gains), schedule.options,
+                      schedule.control_period_s, strict=previous is None, previous=previous,
+                      mean_under_previous=end_mean)
+    schedule.start_mean = schedule.mean_under(plan, state, t_s) if plan.kind == "main" else None
+    return plan
