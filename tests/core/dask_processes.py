@@ -69,14 +69,22 @@ class DaskProcesses:
             assert time.monotonic() < deadline, "the scheduler did not listen within 60 s"
             time.sleep(0.1)
         if self.workers:
-            self._start("distributed.cli.dask_worker",
-                        [self.address, "--nthreads", "1", "--nworkers", str(self.workers), "--no-dashboard",
-                         "--host", "127.0.0.1", *self.tls], True, "worker.log")
+            self.start_worker(self.workers)
         return self
 
+    def start_worker(self, nworkers: int = 1, log: str = "worker.log") -> subprocess.Popen:
+        """One more ``dask worker`` process (with its nanny, ``nworkers`` worker processes)."""
+        return self._start("distributed.cli.dask_worker",
+                           [self.address, "--nthreads", "1", "--nworkers", str(nworkers), "--no-dashboard",
+                            "--host", "127.0.0.1", *self.tls], True, log)
+
+    def kill_group(self, proc: subprocess.Popen) -> None:
+        """SIGKILL one of the processes started here with its whole group (a worker and its nanny)."""
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+
     def kill_scheduler(self) -> None:
-        os.killpg(self.scheduler.pid, signal.SIGKILL)
-        self.scheduler.wait(timeout=30)
+        self.kill_group(self.scheduler)
 
     def __exit__(self, *_exc) -> None:
         for proc in self.procs:
