@@ -98,6 +98,16 @@ class Guidance(Protocol):
         at this update, if any (the estimator keeps it)."""
         ...
 
+    @property
+    def next_event_ns(self) -> int:
+        """The first sim time at which :meth:`update` may return a law or finish [ns]; before it,
+        an update only keeps its fix (:meth:`remember`)."""
+        ...
+
+    def remember(self, fix: Fix) -> None:
+        """What an update before :attr:`next_event_ns` does: keep ``fix`` for the estimator."""
+        ...
+
     def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief: ...
 
     def miss(self) -> str:
@@ -155,6 +165,14 @@ def select_guidance(request: GuidanceRequest, model: PlantModel, environment: En
     return SegmentGuidance(schedule, field_polarity(model.params, model.env))
 
 
+def _next_event_ns(schedule: SegmentSchedule | AwareSchedule) -> int:
+    """A schedule acts at its segment's end (``end_ns``), at once before its first plan or once
+    finished; before that its ``update`` returns None and changes nothing."""
+    if schedule.plan is None or schedule.finished:
+        return 0
+    return schedule.end_ns
+
+
 class SegmentGuidance:
     """The paper's scheme (and the precise one on the paper's model): ``SegmentSchedule``'s laws,
     times the field's polarity."""
@@ -169,6 +187,13 @@ class SegmentGuidance:
     @property
     def finished(self) -> bool:
         return self.schedule.finished
+
+    @property
+    def next_event_ns(self) -> int:
+        return _next_event_ns(self.schedule)
+
+    def remember(self, fix: Fix) -> None:
+        return None  # the paper's scheme flies open loop on the elements it is given
 
     def update(self, t_ns: int, state: np.ndarray, elements: np.ndarray,
                fix: Fix | None = None) -> Law | None:
@@ -210,6 +235,10 @@ class AwareGuidance:
     @property
     def finished(self) -> bool:
         return self.schedule.finished
+
+    @property
+    def next_event_ns(self) -> int:
+        return _next_event_ns(self.schedule)
 
     def remember(self, fix: Fix) -> None:
         """Keep ``fix`` for the estimator (once: a step given again adds nothing)."""

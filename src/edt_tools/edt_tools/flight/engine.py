@@ -127,7 +127,12 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
                                  lockstep.flown_power_w)
             guidance.use_supply(controller.resistance_ohm, controller.emf_scale, controller.emf_bias_v)
         try:
-            law = guidance.update(t_ns, state, elements, fix)
+            if t_ns < guidance.next_event_ns:  # between its events it only keeps its fix
+                law = None
+                if fix is not None:
+                    guidance.remember(fix)
+            else:
+                law = guidance.update(t_ns, state, elements, fix)
         except GuidanceRequestError as err:
             if t_ns == 0:  # the first plan: the request itself cannot be flown
                 raise
