@@ -21,6 +21,7 @@ import sys
 import time
 
 import numpy as np
+from bench_campaign import load_average
 from dask.distributed import Client, LocalCluster, as_completed
 from edt_tools.campaign.flying import RUNS_IN_FLIGHT_PER_WORKER
 from edt_tools.campaign.run import run_row
@@ -104,7 +105,7 @@ def main() -> int:
             writer.writerows(samples)
     print(f"\n{args.scenario}, {args.runs} runs, {args.workers} workers, control period "
           f"{args.control_period:g} s, seed {args.seed}: {wall:.0f} s wall, {failed} failed runs, "
-          f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+          f"load average {load_average()}")
     print("| worker pid | runs | RSS before | after 1st run | at mid | last | peak (VmHWM) "
           "| slope, 2nd half |")
     print("|---|---|---|---|---|---|---|---|")

@@ -33,6 +33,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from bench_campaign import load_average
 from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S, control_period_ns
@@ -42,10 +43,6 @@ from edt_tools.inputs.scenario import load_scenario_data
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools")
-
-
-def load_average() -> str:
-    return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 class _Recording(LockstepPlant):
