@@ -61,7 +61,7 @@ def main() -> int:
     args = parser.parse_args()
     data, _ = load_scenario_data(name=args.scenario)
     cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address=None, silence_logs=logging.CRITICAL)
     samples = []  # (run index finished, wall s, worker pid, runs flown by that worker, rss, hwm)
     flown: dict[str, int] = {}
     t0 = time.perf_counter()
@@ -120,7 +120,7 @@ def main() -> int:
             continue
         rss = [by_run[k] for k in runs]
         peak = max(s[5] for s in mine)
-        print(f"| {pid} | {runs[-1]} | {by_run.get(0, mine[0][4]) / MB:.1f} MB | {rss[0] / MB:.1f} MB | "
+        print(f"| {pid} | {runs[-1]} | {mine[0][4] / MB:.1f} MB | {rss[0] / MB:.1f} MB | "
               f"{rss[len(rss) // 2] / MB:.1f} MB | {rss[-1] / MB:.1f} MB | {peak / MB:.1f} MB | "
               f"{slope_mb_per_100(runs, rss):+.1f} MB/100 runs |")
     return 0
