@@ -10,10 +10,9 @@ import math
 
 import numpy as np
 import pytest
+from edt_core.physics import oml_collection as oml
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
-
-from edt_core.physics import oml_collection as oml
 
 
 def _profile(phi_a: float, length: float) -> tuple[float, float, float]:

@@ -8,7 +8,6 @@ import datetime as dt
 
 import numpy as np
 import pytest
-
 from edt_core.physics import plasma_grid as pg
 
 DAY = dt.date(2003, 1, 1)

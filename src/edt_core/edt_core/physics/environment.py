@@ -21,6 +21,13 @@ from numba import njit
 
 from edt_core.physics import geomagnetic_field as gf
 from edt_core.physics.gravity import J2_EARTH, R_EARTH_J2_KM, j2_acceleration_km_s2
+from edt_core.physics.plasma_environment import (
+    ATMOSPHERE_NAMES,
+    IONOSPHERE_NAMES,
+    available_current_a,
+    drag_acceleration_km_s2,
+)
+from edt_core.physics.plasma_grid import SpaceWeather
 from edt_core.physics.tether_circuit import clip_current, motional_emf_v
 
 GRAVITY_NAMES: tuple[str, ...] = ("point", "j2")
@@ -62,8 +69,21 @@ class Environment:
     """Epoch of t = 0 (UTC): Earth rotation angle and IGRF coefficients."""
     plasma: str = "inertial"
     """Frame of the plasma for the motional EMF: ``inertial`` or ``corotating``."""
+    ionosphere: str = "none"
+    """``none`` (the supply delivers what its limits allow) or ``iri`` (the plasma bounds the
+    passive current: ``plasma_environment``)."""
+    atmosphere: str = "none"
+    """``none`` or ``nrlmsis`` (drag)."""
+    space_weather: SpaceWeather = SpaceWeather()
+    """F10.7, its 81-day mean and ap of the ionosphere and the atmosphere."""
 
     def __post_init__(self) -> None:
+        if self.ionosphere not in IONOSPHERE_NAMES:
+            raise ValueError(f"ionosphere: must be one of {', '.join(IONOSPHERE_NAMES)}, "
+                             f"got {self.ionosphere!r}")
+        if self.atmosphere not in ATMOSPHERE_NAMES:
+            raise ValueError(f"atmosphere: must be one of {', '.join(ATMOSPHERE_NAMES)}, "
+                             f"got {self.atmosphere!r}")
         if self.gravity not in GRAVITY_NAMES:
             raise ValueError(f"gravity: must be one of {', '.join(GRAVITY_NAMES)}, got {self.gravity!r}")
         if self.field not in gf.FIELD_NAMES:
@@ -86,7 +106,12 @@ class Environment:
     @property
     def is_ideal(self) -> bool:
         """True for the paper's model (point gravity, inertial aligned dipole, no EMF needed)."""
-        return self.gravity == "point" and self.field == "aligned_dipole"
+        return self.gravity == "point" and self.field == "aligned_dipole" and not self.has_plasma
+
+    @property
+    def has_plasma(self) -> bool:
+        """True with an ionosphere or an atmosphere (the ``plasma_environment`` block)."""
+        return self.ionosphere != "none" or self.atmosphere != "none"
 
     @property
     def epoch(self) -> _dt.datetime:
@@ -207,6 +232,13 @@ def environment_rhs(y: np.ndarray, out: np.ndarray, t_s: float, params: np.ndarr
         ax += jx
         ay += jy
         az += jz
+    if env.size > ENV_SIZE:  # the plasma_environment block: the plasma's current, drag
+        current = available_current_a(current, y, t_s, params, env, ENV_SIZE, env[ENV_THETA0],
+                                      env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz)
+        dx, dy, dz = drag_acceleration_km_s2(y, t_s, env, ENV_SIZE, env[ENV_THETA0], env[ENV_OMEGA])
+        ax += dx
+        ay += dy
+        az += dz
     k = params[2] * current / (params[3] * rn)
     out[0] = y[3]
     out[1] = y[4]

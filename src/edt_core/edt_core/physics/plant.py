@@ -13,9 +13,18 @@ import numpy as np
 
 from edt_core.physics import constants, dop853
 from edt_core.physics.elements import elements_to_cartesian, geomagnetic_rotation, rotated_state_elements
-from edt_core.physics.environment import Environment, emf_and_field, environment_array
+from edt_core.physics.environment import (
+    ENV_OMEGA,
+    ENV_SIZE,
+    ENV_THETA0,
+    Environment,
+    emf_and_field,
+    environment_array,
+    plasma_rate_rad_s,
+)
 from edt_core.physics.model_vectors import plant_params
-from edt_core.physics.tether_circuit import clip_current, default_tether_resistance_ohm
+from edt_core.physics.plasma_environment import BareTether, available_current_a, plasma_block
+from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current, default_tether_resistance_ohm
 
 
 @dataclass(frozen=True)
@@ -29,12 +38,24 @@ class Vehicle:
     """Tether resistance [ohm]; None: from the length (1.5 mm^2 of aluminium, 280 ohm for 15 km)."""
     power_limit_w: float = math.inf
     """Peak supply-power limit P_max [W]; inf: none (the paper)."""
+    tether: BareTether | None = None
+    """The bare tether as a conductor (an ionosphere's OML collection); None: the default tape."""
+    drag_area_m2: float = 0.0
+    """The body's drag area [m^2] (the tether's own is added from its geometry)."""
+    drag_coefficient: float = 2.2
+    """C_D [-] of the body and the tether."""
 
     @property
     def resistance_ohm(self) -> float:
         if self.tether_resistance_ohm is None:
+            if self.tether is not None:
+                return self.tether.resistance_ohm(self.tether_length_km)
             return default_tether_resistance_ohm(self.tether_length_km)
         return self.tether_resistance_ohm
+
+    @property
+    def conductor(self) -> BareTether:
+        return BareTether() if self.tether is None else self.tether
 
 
 _NO_LAW = np.zeros(5)
@@ -70,7 +91,14 @@ class TetherPlant:
         self.state = np.concatenate([self.rotation.T @ r_m, self.rotation.T @ v_m])
         self.environment = Environment() if environment is None else environment
         self.env = environment_array(self.environment, vehicle.resistance_ohm, vehicle.power_limit_w)
-        """Environment vector of the integrator (``np.zeros(1)``: the paper's model)."""
+        """Environment vector of the integrator (``np.zeros(1)``: the paper's model), with the
+        ``plasma_environment`` block after it when the environment has an ionosphere or atmosphere."""
+        env = self.environment
+        if env.has_plasma:
+            self.env = np.concatenate([self.env, plasma_block(
+                self.env.size, env.ionosphere, env.atmosphere, vehicle.conductor, vehicle.drag_area_m2,
+                vehicle.drag_coefficient, vehicle.mass_kg, vehicle.tether_length_km, env.epoch,
+                env.space_weather)])
         self.circuit_env = (self.env if self.env.size > 1 else
                             environment_array(self.environment, vehicle.resistance_ohm,
                                               vehicle.power_limit_w, force_realistic=True))
@@ -101,6 +129,13 @@ class TetherPlant:
         emf = self.emf_v() if self.env.size > 1 else 0.0
         current, bound = clip_current(float(current_a), emf, veh.resistance_ohm, veh.current_limit_a,
                                       veh.power_limit_w)
+        if self.env.size > ENV_SIZE:
+            env = self.env
+            _, bx, by, bz = emf_and_field(self.state, self.t_s, self.params, env)
+            capped = available_current_a(current, self.state, self.t_s, self.params, env, ENV_SIZE,
+                                         env[ENV_THETA0], env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz)
+            if capped != current:
+                current, bound = capped, BOUND_PLASMA
         return float(current), emf, int(bound)
 
     @property

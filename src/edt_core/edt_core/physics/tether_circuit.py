@@ -35,7 +35,9 @@ POWER_MARGIN: float = 1e-12
 BOUND_NONE: int = 0
 BOUND_CURRENT: int = 1
 BOUND_POWER: int = 2
-BOUND_NAMES: tuple[str, ...] = ("none", "current", "power")
+BOUND_PLASMA: int = 3
+"""The plasma's collection (``plasma_environment``) set the current."""
+BOUND_NAMES: tuple[str, ...] = ("none", "current", "power", "plasma")
 
 
 def default_tether_resistance_ohm(tether_length_km: float,

@@ -11,7 +11,13 @@ Format (all optional; without them the paper's ideal model is used, its results 
       igrf_degree: 13             # igrf: highest degree, 1..13 (default 13)
       epoch_utc: 2003-01-01T00:00:00Z   # t = 0: Earth rotation angle and IGRF coefficients
       plasma: corotating          # inertial (default) | corotating: plasma frame of the EMF
+      ionosphere: iri             # none (default) | iri: the plasma bounds the passive current
+      atmosphere: nrlmsis         # none (default) | nrlmsis: drag
+      space_weather: {f107_sfu: 150, f107a_sfu: 150, ap: 15}   # of IRI and NRLMSIS (defaults)
     vehicle: {tether_resistance_ohm: 280, power_limit_W: 5000}   # default: from the length; none
+    vehicle: {tether: {width_mm: 30, thickness_mm: 0.05, conductivity_S_m: 3.57e7,
+                       emitter_drop_V: 30},                       # the bare tape (defaults)
+              drag_area_m2: 2, drag_coefficient: 2.2}             # the body's (the tape's added)
     guidance: {free: [argp, raan]}    # elements the transfer may leave where they end up
 
 Each function raises ValueError whose message starts with the dotted field name; ``scenario``
@@ -27,12 +33,17 @@ from edt_core.guidance.onboard_model import FREE_INDEX
 from edt_core.guidance.request_checks import free_problem
 from edt_core.physics.environment import GRAVITY_NAMES, PLASMA_NAMES, Environment, parse_epoch_utc
 from edt_core.physics.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
+from edt_core.physics.plasma_environment import ATMOSPHERE_NAMES, IONOSPHERE_NAMES, BareTether
+from edt_core.physics.plasma_grid import SpaceWeather
 
 from edt_tools.inputs import limits
 
 ENVIRONMENT_KEYS = {"gravity", "field", "tilt_deg", "longitude_deg", "igrf_degree", "epoch_utc",
-                    "plasma"}
-CIRCUIT_KEYS = {"tether_resistance_ohm", "power_limit_W"}
+                    "plasma", "ionosphere", "atmosphere", "space_weather"}
+CIRCUIT_KEYS = {"tether_resistance_ohm", "power_limit_W", "tether", "drag_area_m2", "drag_coefficient"}
+TETHER_KEYS = {"width_mm": "width_mm", "thickness_mm": "thickness_mm",
+               "conductivity_S_m": "conductivity_s_m", "emitter_drop_V": "emitter_drop_v"}
+WEATHER_KEYS = ("f107_sfu", "f107a_sfu", "ap")
 FREE_NAMES: tuple[str, ...] = tuple(FREE_INDEX)
 
 
@@ -73,8 +84,37 @@ def environment_from_dict(block: Any) -> Environment:
     epoch, when = parse_epoch_value(block.get("epoch_utc", "2003-01-01T00:00:00Z"), "environment.epoch_utc")
     if field == "igrf" and not _dt.datetime(1900, 1, 1) <= when <= _dt.datetime(2030, 1, 1):
         raise ValueError(f"environment.epoch_utc: {epoch} outside IGRF-14 (1900 to 2030)")
+    ionosphere = _choice(block, "ionosphere", IONOSPHERE_NAMES, "none")
+    atmosphere = _choice(block, "atmosphere", ATMOSPHERE_NAMES, "none")
     return Environment(gravity=gravity, field=field, tilt_deg=tilt, longitude_deg=longitude,
-                       igrf_degree=degree, epoch_utc=epoch, plasma=plasma)
+                       igrf_degree=degree, epoch_utc=epoch, plasma=plasma, ionosphere=ionosphere,
+                       atmosphere=atmosphere, space_weather=_space_weather(block.get("space_weather")))
+
+
+def _space_weather(block: Any) -> SpaceWeather:
+    if block is None:
+        return SpaceWeather()
+    if not isinstance(block, dict):
+        raise ValueError(f"environment.space_weather: must be a mapping, got {type(block).__name__}")
+    unknown = sorted(set(block) - set(WEATHER_KEYS), key=str)
+    if unknown:
+        raise ValueError(f"environment.space_weather.{unknown[0]}: unknown key (allowed: "
+                         f"{', '.join(WEATHER_KEYS)})")
+    values = {k: limits.finite_number(block[k], f"environment.space_weather.{k}") for k in block}
+    try:
+        return SpaceWeather(**values)
+    except ValueError as err:
+        raise ValueError(f"environment.{err}") from None
+
+
+def _tether(block: Any) -> BareTether:
+    if not isinstance(block, dict):
+        raise ValueError(f"vehicle.tether: must be a mapping, got {type(block).__name__}")
+    unknown = sorted(set(block) - set(TETHER_KEYS), key=str)
+    if unknown:
+        raise ValueError(f"vehicle.tether.{unknown[0]}: unknown key (allowed: {', '.join(TETHER_KEYS)})")
+    return BareTether(**{TETHER_KEYS[k]: limits.finite_number(v, f"vehicle.tether.{k}")
+                         for k, v in block.items()})
 
 
 def parse_epoch_value(value: Any, where: str) -> tuple[str, _dt.datetime]:
@@ -98,8 +138,9 @@ def epoch_offset_s(value: Any, where: str, environment: Environment) -> tuple[st
 
 
 def circuit_from_dict(vehicle_block: dict) -> dict[str, float | None]:
-    """``tether_resistance_ohm`` (>= 0; None: from the length) and ``power_limit_W`` (> 0; inf)."""
-    out: dict[str, float | None] = {"tether_resistance_ohm": None, "power_limit_w": math.inf}
+    """``tether_resistance_ohm`` (>= 0; None: from the length), ``power_limit_W`` (> 0; inf), the
+    bare ``tether`` and the drag keys (as given)."""
+    out: dict[str, Any] = {"tether_resistance_ohm": None, "power_limit_w": math.inf}
     if "tether_resistance_ohm" in vehicle_block:
         value = limits.finite_number(vehicle_block["tether_resistance_ohm"], "vehicle.tether_resistance_ohm")
         if value < 0.0:
@@ -112,6 +153,14 @@ def circuit_from_dict(vehicle_block: dict) -> dict[str, float | None]:
             raise ValueError(f"vehicle.power_limit_W: must be > 0, got {value}")
         limits.check_range(value, (0.0, limits.MAX_POWER_W), "vehicle.power_limit_W", "W")
         out["power_limit_w"] = value
+    if "tether" in vehicle_block:
+        out["tether"] = _tether(vehicle_block["tether"])
+    for key, low in (("drag_area_m2", 0.0), ("drag_coefficient", 0.0)):
+        if key in vehicle_block:
+            value = limits.finite_number(vehicle_block[key], f"vehicle.{key}")
+            if not low <= value <= 1e4:
+                raise ValueError(f"vehicle.{key}: must be in [0, 1e4], got {value}")
+            out[key] = value
     return out
 
 
