@@ -23,6 +23,7 @@ import math
 import numpy as np
 from numba import njit
 
+from edt_core.guidance.availability import available_band_a
 from edt_core.physics.elements import cartesian_to_elements, orbit_angles
 from edt_core.physics.environment import emf_and_field
 from edt_core.physics.numerical_average import gauss_rates, rsw_axes
@@ -98,5 +99,6 @@ def costate_current_a(costates: np.ndarray, gain: float, y: np.ndarray, t_s: flo
     for k in range(5):
         if costates[k] != 0.0:
             s += costates[k] * rates[k]
-    lo, hi = band_a(emf, resistance_ohm, current_limit_a, power_limit_w)
+    lo, hi = available_band_a(*band_a(emf, resistance_ohm, current_limit_a, power_limit_w), y, t_s,
+                              params, env)
     return command_a(s, gain, lo, hi), s, emf

@@ -119,13 +119,19 @@ class PlantModel:
 
     @staticmethod
     def build(environment, mass_kg: float, tether_length_km: float, current_limit_a: float,
-              resistance_ohm: float, power_limit_w: float) -> "PlantModel":
-        """The model of a plant with these parameters (the guidance node's view of it)."""
+              resistance_ohm: float, power_limit_w: float, vehicle=None) -> "PlantModel":
+        """The model of a plant with these parameters (the guidance node's view of it); with the
+        ``vehicle`` (its tether and drag keys) an environment's ionosphere and atmosphere are
+        modelled too (the ``plasma_environment`` block)."""
         from edt_core.physics.environment import environment_array
         from edt_core.physics.model_vectors import plant_params
 
         params = plant_params(mass_kg, tether_length_km, current_limit_a)
         env = environment_array(environment, resistance_ohm, power_limit_w, force_realistic=True)
+        if vehicle is not None:
+            from edt_core.physics.plasma_environment import with_plasma
+
+            env = with_plasma(env, environment, vehicle)
         return PlantModel(params, env, current_limit_a, resistance_ohm, power_limit_w)
 
     @staticmethod

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from edt_core.guidance.availability import available_band_grid
 from edt_core.guidance.aware_drift import advance_mean, change_asked, measured_offsets, own_drift
 from edt_core.guidance.aware_law import e_vector_propagation, kept_indices, secant_fixed_point, use_nodal
 from edt_core.guidance.onboard_model import FREE_INDEX, AwareOptions, MovingTarget, PlantModel
@@ -173,7 +174,7 @@ def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, n
     rates = gauss_rates(at, model.params[0], geo, force, nodal)
     rates = rates * (weight[None, :, None] / grid.n_theta)
     emf = model.supply_emf_v(emf)
-    lo, hi = _band_a(emf, model, power_limited)
+    lo, hi = available_band_grid(*_band_a(emf, model, power_limited), at, t_grid, model.params, model.env)
     nu = 2.0 * math.pi * np.arange(grid.n_u) / grid.n_u
     fine = emf_grid_v(at, at[4:5], nu, t_grid, model.params, model.env,
                       BAND_THETA_FACTOR * grid.n_theta)[:, 0, :]

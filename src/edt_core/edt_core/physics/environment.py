@@ -21,12 +21,7 @@ from numba import njit
 
 from edt_core.physics import geomagnetic_field as gf
 from edt_core.physics.gravity import J2_EARTH, R_EARTH_J2_KM, j2_acceleration_km_s2
-from edt_core.physics.plasma_environment import (
-    ATMOSPHERE_NAMES,
-    IONOSPHERE_NAMES,
-    available_current_a,
-    drag_acceleration_km_s2,
-)
+from edt_core.physics.plasma_environment import ATMOSPHERE_NAMES, IONOSPHERE_NAMES, plasma_terms
 from edt_core.physics.plasma_grid import SpaceWeather
 from edt_core.physics.tether_circuit import clip_current, motional_emf_v
 
@@ -233,9 +228,8 @@ def environment_rhs(y: np.ndarray, out: np.ndarray, t_s: float, params: np.ndarr
         ay += jy
         az += jz
     if env.size > ENV_SIZE:  # the plasma_environment block: the plasma's current, drag
-        current = available_current_a(current, y, t_s, params, env, ENV_SIZE, env[ENV_THETA0],
-                                      env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz)
-        dx, dy, dz = drag_acceleration_km_s2(y, t_s, env, ENV_SIZE, env[ENV_THETA0], env[ENV_OMEGA])
+        current, dx, dy, dz = plasma_terms(current, y, t_s, params, env, ENV_SIZE, env[ENV_THETA0],
+                                           env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz)
         ax += dx
         ay += dy
         az += dz

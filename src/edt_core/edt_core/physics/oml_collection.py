@@ -24,7 +24,8 @@ the end current i_B with l = lambda(i_B) + eta / (1 - i_B), and the average curr
 which tends to 0.3 l^(3/2) for l << 1 and to 1 (the short circuit) for l >> 1.
 
 The functions of lambda and J are tabulated once on a uniform grid of v = ln(i_B / (1 - i_B)) and
-interpolated in the compiled right-hand side (:func:`passive_average_current`).
+interpolated in the compiled right-hand side (:func:`passive_average_current`); the end current
+is found by Newton's method on v, kept inside a bisection bracket.
 Units: SI (m, V/m, m^-3, S/m, A).
 """
 
@@ -101,18 +102,21 @@ _TJ = ANODIC_TABLE[2].copy()
 
 @njit(cache=True)
 def _anodic(v: float, tl: np.ndarray, tj: np.ndarray) -> tuple:
-    """(i_B, lambda, J) at v = ln(i_B / (1 - i_B)) from the table (asymptotes outside it)."""
+    """(i_B, lambda, J, d lambda / dv) at v = ln(i_B / (1 - i_B)) from the table (asymptotes
+    outside it)."""
     if v >= TABLE_V_MAX:
-        return 1.0, 4.0, 3.0
+        return 1.0, 4.0, 3.0, 0.0
     i_b = 1.0 / (1.0 + math.exp(-v))
     if v <= TABLE_V_MIN:
         lam = (2.0 * i_b) ** (2.0 / 3.0)
-        return i_b, lam, 0.3 * lam ** 2.5
-    s = (v - TABLE_V_MIN) / (TABLE_V_MAX - TABLE_V_MIN) * (TABLE_NODES - 1)
+        return i_b, lam, 0.3 * lam ** 2.5, lam * (2.0 / 3.0) * (1.0 - i_b)
+    step = (TABLE_V_MAX - TABLE_V_MIN) / (TABLE_NODES - 1)
+    s = (v - TABLE_V_MIN) / step
     k = min(int(s), TABLE_NODES - 2)
     f = s - k
-    return (i_b, math.exp(tl[k] + f * (tl[k + 1] - tl[k])),
-            math.exp(tj[k] + f * (tj[k + 1] - tj[k])))
+    slope = (tl[k + 1] - tl[k]) / step
+    lam = math.exp(tl[k] + f * (tl[k + 1] - tl[k]))
+    return i_b, lam, math.exp(tj[k] + f * (tj[k + 1] - tj[k])), lam * slope
 
 
 @njit(cache=True)
@@ -121,19 +125,27 @@ def _passive(length: float, eta: float, tl: np.ndarray, tj: np.ndarray) -> tuple
         return 0.0, 0.0
     if eta <= 0.0 and length >= 4.0:
         return 1.0 - 1.0 / length, 1.0
-    # G(v) = lambda(v) + eta (1 + e^v) - l rises with v: bisection
+    # G(v) = lambda(v) + eta (1 + e^v) - l rises with v: Newton kept inside a bisection bracket
     lo = -60.0
     hi = TABLE_V_MAX
-    for _ in range(64):
-        mid = 0.5 * (lo + hi)
-        _, lam, _ = _anodic(mid, tl, tj)
-        if lam + eta * (1.0 + math.exp(mid)) > length:
-            hi = mid
+    v = math.log(0.5 * length ** 1.5) if length < 1.0 else 0.0
+    v = min(max(v, lo), hi)
+    for _ in range(80):
+        _, lam, _, dlam = _anodic(v, tl, tj)
+        g = lam + eta * (1.0 + math.exp(v)) - length
+        if g > 0.0:
+            hi = v
         else:
-            lo = mid
-        if hi - lo < 1e-10:
+            lo = v
+        dg = dlam + eta * math.exp(v)
+        nxt = v - g / dg if dg > 0.0 else 0.5 * (lo + hi)
+        if not lo < nxt < hi:
+            nxt = 0.5 * (lo + hi)
+        if abs(nxt - v) < 1e-12 or hi - lo < 1e-12:
+            v = nxt
             break
-    i_b, lam, jint = _anodic(0.5 * (lo + hi), tl, tj)
+        v = nxt
+    i_b, lam, jint, _ = _anodic(v, tl, tj)
     return (jint + i_b * (length - lam)) / length, i_b
 
 

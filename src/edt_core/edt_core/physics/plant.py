@@ -23,7 +23,7 @@ from edt_core.physics.environment import (
     plasma_rate_rad_s,
 )
 from edt_core.physics.model_vectors import plant_params
-from edt_core.physics.plasma_environment import BareTether, available_current_a, plasma_block
+from edt_core.physics.plasma_environment import BareTether, available_current_a, with_plasma
 from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current, default_tether_resistance_ohm
 
 
@@ -93,12 +93,7 @@ class TetherPlant:
         self.env = environment_array(self.environment, vehicle.resistance_ohm, vehicle.power_limit_w)
         """Environment vector of the integrator (``np.zeros(1)``: the paper's model), with the
         ``plasma_environment`` block after it when the environment has an ionosphere or atmosphere."""
-        env = self.environment
-        if env.has_plasma:
-            self.env = np.concatenate([self.env, plasma_block(
-                self.env.size, env.ionosphere, env.atmosphere, vehicle.conductor, vehicle.drag_area_m2,
-                vehicle.drag_coefficient, vehicle.mass_kg, vehicle.tether_length_km, env.epoch,
-                env.space_weather)])
+        self.env = with_plasma(self.env, self.environment, vehicle)
         self.circuit_env = (self.env if self.env.size > 1 else
                             environment_array(self.environment, vehicle.resistance_ohm,
                                               vehicle.power_limit_w, force_realistic=True))

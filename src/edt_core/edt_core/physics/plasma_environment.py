@@ -101,6 +101,18 @@ def plasma_block(offset: int, ionosphere: str, atmosphere: str, tether: BareTeth
     return np.concatenate(parts)
 
 
+def with_plasma(env: np.ndarray, environment, vehicle) -> np.ndarray:
+    """``env`` with the block of the ``environment``'s ionosphere and atmosphere for the
+    ``vehicle`` (``plant.Vehicle``: its tether, drag area, mass and length) after it; ``env``
+    itself without them."""
+    if not environment.has_plasma:
+        return env
+    return np.concatenate([env, plasma_block(
+        env.size, environment.ionosphere, environment.atmosphere, vehicle.conductor,
+        vehicle.drag_area_m2, vehicle.drag_coefficient, vehicle.mass_kg, vehicle.tether_length_km,
+        environment.epoch, environment.space_weather)])
+
+
 @njit(cache=True)
 def _where(y: np.ndarray, t_s: float, env: np.ndarray, base: int, theta0: float,
            omega: float) -> tuple:
@@ -121,18 +133,16 @@ def electron_density_m3(y: np.ndarray, t_s: float, env: np.ndarray, base: int, t
 
 
 @njit(cache=True)
-def available_current_a(current_a: float, y: np.ndarray, t_s: float, params: np.ndarray,
-                        env: np.ndarray, base: int, theta0: float, omega: float, plasma_rate: float,
-                        bx: float, by: float, bz: float) -> float:
-    """``current_a`` within what the plasma lets the passive tether carry (drag mode); unchanged
-    against the EMF or without the ionosphere."""
+def _cap(current_a: float, y: np.ndarray, params: np.ndarray, env: np.ndarray, base: int,
+         plasma_rate: float, bx: float, by: float, bz: float, where: tuple) -> float:
     if env[base + PB_IONO] == 0.0 or current_a == 0.0:
         return current_a
     emf = motional_emf_v(y[0], y[1], y[2], y[3], y[4], y[5], bx, by, bz, params[2], plasma_rate)
     if current_a * emf <= 0.0:
         return current_a
     length_m = params[2] * 1e3
-    ne = electron_density_m3(y, t_s, env, base, theta0, omega)
+    ut, alt, lat, lon = where
+    ne = plasma_grid.grid_density(env, int(env[base + PB_IRI]), ut, alt, lat, lon)
     cap = passive_average_current(length_m, env[base + PB_SIGMA], env[base + PB_AREA], env[base + PB_H],
                                   abs(emf) / length_m, ne, env[base + PB_DROP])
     if abs(current_a) <= cap:
@@ -141,14 +151,40 @@ def available_current_a(current_a: float, y: np.ndarray, t_s: float, params: np.
 
 
 @njit(cache=True)
-def drag_acceleration_km_s2(y: np.ndarray, t_s: float, env: np.ndarray, base: int, theta0: float,
-                            omega: float) -> tuple:
-    """(ax, ay, az) [km/s^2] of the atmosphere's drag at the state y (zeros without it)."""
+def available_current_a(current_a: float, y: np.ndarray, t_s: float, params: np.ndarray,
+                        env: np.ndarray, base: int, theta0: float, omega: float, plasma_rate: float,
+                        bx: float, by: float, bz: float) -> float:
+    """``current_a`` within what the plasma lets the passive tether carry (drag mode); unchanged
+    against the EMF or without the ionosphere."""
+    return _cap(current_a, y, params, env, base, plasma_rate, bx, by, bz,
+                _where(y, t_s, env, base, theta0, omega))
+
+
+@njit(cache=True)
+def _drag(y: np.ndarray, env: np.ndarray, base: int, where: tuple) -> tuple:
     if env[base + PB_ATMO] == 0.0:
         return 0.0, 0.0, 0.0
-    ut, alt, lat, lon = _where(y, t_s, env, base, theta0, omega)
+    ut, alt, lat, lon = where
     rho = plasma_grid.grid_density(env, int(env[base + PB_MSIS]), ut, alt, lat, lon)
     w = OMEGA_ATMOSPHERE_RAD_S
     ux, uy, uz = y[3] + w * y[1], y[4] - w * y[0], y[5]
     k = -0.5 * rho * env[base + PB_DRAG] * 1e3 * math.sqrt(ux * ux + uy * uy + uz * uz)
     return k * ux, k * uy, k * uz
+
+
+@njit(cache=True)
+def drag_acceleration_km_s2(y: np.ndarray, t_s: float, env: np.ndarray, base: int, theta0: float,
+                            omega: float) -> tuple:
+    """(ax, ay, az) [km/s^2] of the atmosphere's drag at the state y (zeros without it)."""
+    return _drag(y, env, base, _where(y, t_s, env, base, theta0, omega))
+
+
+@njit(cache=True)
+def plasma_terms(current_a: float, y: np.ndarray, t_s: float, params: np.ndarray, env: np.ndarray,
+                 base: int, theta0: float, omega: float, plasma_rate: float, bx: float, by: float,
+                 bz: float) -> tuple:
+    """(the current the plasma allows [A], the drag acceleration (3) [km/s^2]) at one stage:
+    :func:`available_current_a` and :func:`drag_acceleration_km_s2` from one geodetic position."""
+    where = _where(y, t_s, env, base, theta0, omega)
+    ax, ay, az = _drag(y, env, base, where)
+    return _cap(current_a, y, params, env, base, plasma_rate, bx, by, bz, where), ax, ay, az

@@ -64,7 +64,7 @@ def onboard_model(scenario: Scenario) -> PlantModel:
     onboard = scenario.onboard
     ob = onboard.vehicle
     return PlantModel.build(onboard.environment, ob.mass_kg, ob.tether_length_km, ob.current_limit_a,
-                            ob.resistance_ohm, ob.power_limit_w)
+                            ob.resistance_ohm, ob.power_limit_w, vehicle=ob)
 
 
 def flight_software(scenario: Scenario, segments: int, control_period_s: float | None,
