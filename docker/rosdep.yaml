@@ -37,3 +37,17 @@ python3-pyarrow-pip:        # pyarrow at the requirements.txt version (campaign 
   ubuntu:
     pip:
       packages: [pyarrow]
+python3-pyiri-pip:          # no PyIRI key upstream (IRI electron densities of the ionosphere: iri)
+  debian:
+    pip:
+      packages: [pyiri]
+  ubuntu:
+    pip:
+      packages: [pyiri]
+python3-pymsis-pip:         # no pymsis key upstream (NRLMSIS densities of the atmosphere: nrlmsis)
+  debian:
+    pip:
+      packages: [pymsis]
+  ubuntu:
+    pip:
+      packages: [pymsis]

@@ -12,6 +12,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-numba-pip</exec_depend>
   <exec_depend>python3-ppigrf-pip</exec_depend>
+  <exec_depend>python3-pyiri-pip</exec_depend>
+  <exec_depend>python3-pymsis-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -33,7 +33,8 @@ system_keys:
     debian: [python3-yaml]
     ubuntu: [python3-yaml]
 absent_upstream: [python3-numba-pip, python3-ppigrf, python3-ppigrf-pip, python3-rosbags,
-                  python3-rosbags-pip, python3-distributed-pip, python3-pyarrow-pip]
+                  python3-rosbags-pip, python3-distributed-pip, python3-pyarrow-pip,
+                  python3-pyiri-pip, python3-pymsis-pip]
 ros_packages:
   - action_msgs
   - ament_cmake

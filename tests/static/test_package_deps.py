@@ -23,6 +23,7 @@ IMPORT_KEYS = {
     "numpy": "python3-numpy", "scipy": "python3-scipy", "yaml": "python3-yaml",
     "matplotlib": "python3-matplotlib", "numba": "python3-numba-pip", "rosbags": "python3-rosbags-pip",
     "ppigrf": "python3-ppigrf-pip", "pyarrow": "python3-pyarrow-pip",
+    "PyIRI": "python3-pyiri-pip", "pymsis": "python3-pymsis-pip",
     "dask": "python3-distributed-pip", "distributed": "python3-distributed-pip",
     "pytest": "python3-pytest",
     "rclpy": "rclpy", "rcl_interfaces": "rcl_interfaces", "builtin_interfaces": "builtin_interfaces",
