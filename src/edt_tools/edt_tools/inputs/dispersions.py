@@ -7,6 +7,8 @@ Format (every key optional; unknown keys are rejected)::
                   tether_length_pct: 5, tether_resistance_pct: 5, mass_pct: 0,
                   epoch_h: 0,                # the epoch moved uniformly within +- epoch_h hours
                   onboard_igrf_degree: 3,    # or a list, one drawn per run (onboard field degree)
+                  f107_pct: 30, ap_pct: 50,  # the truth's space weather (F10.7 and its mean alike)
+                  conductivity_pct: 5, emitter_drop_pct: 20,   # the truth's bare tether
                   goals: {argp_deg: 0.05},   # the success goals, over the defaults (GOALS)
                   runs: 200, seed: 1}
 
@@ -35,8 +37,11 @@ from edt_tools.inputs import limits
 
 INITIAL_KEYS = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 PCT_KEYS = ("tether_length_pct", "tether_resistance_pct", "mass_pct")
+PLASMA_PCT_KEYS = ("f107_pct", "ap_pct", "conductivity_pct", "emitter_drop_pct")
+"""Drawn after every other key, and only when one of them is given (a campaign without them draws
+what it drew before they existed)."""
 DISPERSION_KEYS = {"initial", "nu_deg", "epoch_h", "onboard_igrf_degree", "goals", "runs", "seed",
-                   *PCT_KEYS}
+                   *PCT_KEYS, *PLASMA_PCT_KEYS}
 GOALS: dict[str, float] = {"a_km": 0.01, "e": 1.0e-5, "argp_deg": 0.01, "i_deg": 1.0e-4,
                            "raan_deg": 1.0e-4}
 """|true final error| at most this (mean elements against the moving target) is a success."""
@@ -119,7 +124,8 @@ def parse_dispersions(value: Any) -> Dispersions | None:
         for n, x in enumerate(phases):
             limits.check_range(x, (-limits.MAX_ANGLE_DEG, limits.MAX_ANGLE_DEG), f"dispersions.nu_deg[{n}]",
                                "deg")
-    pct = {key: _non_negative(block[key], f"dispersions.{key}", MAX_PCT) for key in PCT_KEYS if key in block}
+    pct = {key: _non_negative(block[key], f"dispersions.{key}", MAX_PCT)
+           for key in (*PCT_KEYS, *PLASMA_PCT_KEYS) if key in block}
     degrees = ()
     if "onboard_igrf_degree" in block:
         degrees = tuple(_integer(x, f"dispersions.onboard_igrf_degree[{n}]", *IGRF_DEGREES)
@@ -192,7 +198,33 @@ def dispersed_data(data: dict, nominal: Any, disp: Dispersions, seed: int, run: 
     navigation_seed = int(rng.integers(2**63 - 1))
     if isinstance(out.get("navigation"), dict):
         out["navigation"] = dict(out["navigation"], seed=navigation_seed)
+    if any(key in disp.pct for key in PLASMA_PCT_KEYS):
+        _disperse_plasma(out, nominal, disp, rng, inputs)
     return out, inputs
+
+
+def _disperse_plasma(out: dict, nominal: Any, disp: Dispersions, rng: np.random.Generator,
+                     inputs: dict) -> None:
+    """The truth's space weather and bare tether within +- their percentages; the onboard model
+    keeps the nominal ones."""
+    factors = {key: 1.0 + rng.uniform(-1.0, 1.0) * disp.pct.get(key, 0.0) / 100.0 for key in PLASMA_PCT_KEYS}
+    weather = nominal.environment.space_weather
+    nominal_weather = {"f107_sfu": weather.f107_sfu, "f107a_sfu": weather.f107a_sfu, "ap": weather.ap}
+    truth_weather = {"f107_sfu": weather.f107_sfu * factors["f107_pct"],
+                     "f107a_sfu": weather.f107a_sfu * factors["f107_pct"], "ap": weather.ap * factors["ap_pct"]}
+    out.setdefault("environment", {})["space_weather"] = truth_weather
+    tether = nominal.vehicle.conductor
+    nominal_tether = {"width_mm": tether.width_mm, "thickness_mm": tether.thickness_mm,
+                      "conductivity_S_m": tether.conductivity_s_m, "emitter_drop_V": tether.emitter_drop_v}
+    out.setdefault("vehicle", {})["tether"] = dict(
+        nominal_tether, conductivity_S_m=tether.conductivity_s_m * factors["conductivity_pct"],
+        emitter_drop_V=tether.emitter_drop_v * factors["emitter_drop_pct"])
+    onboard = out.setdefault("onboard", {})
+    onboard.setdefault("space_weather", nominal_weather)
+    onboard.setdefault("tether", nominal_tether)
+    inputs.update({"f107_sfu": truth_weather["f107_sfu"], "ap": truth_weather["ap"],
+                   "conductivity_S_m": out["vehicle"]["tether"]["conductivity_S_m"],
+                   "emitter_drop_V": out["vehicle"]["tether"]["emitter_drop_V"]})
 
 
 def goal_names(free: tuple[str, ...]) -> tuple[str, ...]:
