@@ -5,7 +5,6 @@ import dataclasses
 import math
 
 import numpy as np
-
 from edt_core.guidance.costate_law import costate_current_a
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.time_bound import BoundGrid, rate_grid

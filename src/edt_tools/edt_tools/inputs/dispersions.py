@@ -211,7 +211,8 @@ def _disperse_plasma(out: dict, nominal: Any, disp: Dispersions, rng: np.random.
     weather = nominal.environment.space_weather
     nominal_weather = {"f107_sfu": weather.f107_sfu, "f107a_sfu": weather.f107a_sfu, "ap": weather.ap}
     truth_weather = {"f107_sfu": weather.f107_sfu * factors["f107_pct"],
-                     "f107a_sfu": weather.f107a_sfu * factors["f107_pct"], "ap": weather.ap * factors["ap_pct"]}
+                     "f107a_sfu": weather.f107a_sfu * factors["f107_pct"],
+                     "ap": weather.ap * factors["ap_pct"]}
     out.setdefault("environment", {})["space_weather"] = truth_weather
     tether = nominal.vehicle.conductor
     nominal_tether = {"width_mm": tether.width_mm, "thickness_mm": tether.thickness_mm,
