@@ -109,7 +109,8 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
         result: FlightResult = RealisticResult(
             scenario=scenario, segments=n_seg, control_period_s=control_period_s,
             guidance=scenario.options.mode, resistance_ohm=veh.resistance_ohm,
-            power_limit_w=veh.power_limit_w, power=PowerStats(limit_w=veh.power_limit_w))
+            power_limit_w=veh.power_limit_w,
+            power=PowerStats(limit_w=veh.power_limit_w, plasma=scenario.environment.ionosphere != "none"))
     else:
         result = FlightResult(scenario=scenario, segments=n_seg, control_period_s=control_period_s)
     lockstep = None if dt_ns is None else LockstepPlant(plant, dt_ns)
@@ -155,6 +156,7 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
         if realistic:  # the supply's figures on the truth, at the period's start
             result.power.add(lockstep.flown_power_w, lockstep.flown_emf_v, lockstep.flown_bound,
                              abs(command.current_a) - abs(flown))
+            result.power.add_currents(command.current_a, flown)
         result.max_abs_current_a = max(result.max_abs_current_a, abs(flown))
         t_ns = lockstep.t_ns
         result.steps += 1

@@ -43,6 +43,12 @@ class PowerStats:
     """Steps flown at the supply limit, P >= (1 - ``AT_LIMIT_TOLERANCE``) P_max."""
     above_limit_steps: int = 0
     """Steps with P > P_max (the truth's supply forbids them: 0 unless the plant is wrong)."""
+    plasma: bool = False
+    """The truth has an ionosphere: the JSON gains the plasma's figures."""
+    plasma_bound_steps: int = 0
+    """Steps whose current the plasma's availability set (``tether_circuit.BOUND_PLASMA``)."""
+    sum_asked_a: float = 0.0
+    sum_delivered_a: float = 0.0
 
     def add(self, power_w: float, emf_v: float, bound: int, shortfall_a: float = math.inf) -> None:
         """One step: the truth's P and V_emf, its bound and how much less than asked it delivered."""
@@ -60,6 +66,13 @@ class PowerStats:
             self.power_bound_steps += 1
         elif BOUND_NAMES[bound] == "current":
             self.current_bound_steps += 1
+        elif BOUND_NAMES[bound] == "plasma":
+            self.plasma_bound_steps += 1
+
+    def add_currents(self, asked_a: float, delivered_a: float) -> None:
+        """One step's commanded and delivered current [A] (their magnitudes are summed)."""
+        self.sum_asked_a += abs(asked_a)
+        self.sum_delivered_a += abs(delivered_a)
 
     def json(self) -> dict[str, float | int]:
         n = max(self.samples, 1)
@@ -71,7 +84,15 @@ class PowerStats:
                 "at_limit_steps": self.at_limit_steps, "at_limit_share": self.at_limit_steps / n,
                 "above_limit_steps": self.above_limit_steps,
                 "max_power_over_limit": (self.max_power_w / self.limit_w
-                                         if 0.0 < self.limit_w < math.inf else None)}
+                                         if 0.0 < self.limit_w < math.inf else None),
+                **(self.plasma_json() if self.plasma else {})}
+
+    def plasma_json(self) -> dict[str, float | int]:
+        """The plasma's steps and the shortfall's share: 1 - sum |I delivered| / sum |I asked|."""
+        return {"plasma_bound_steps": self.plasma_bound_steps,
+                "plasma_bound_share": self.plasma_bound_steps / max(self.samples, 1),
+                "shortfall_share": (1.0 - self.sum_delivered_a / self.sum_asked_a
+                                    if self.sum_asked_a > 0.0 else 0.0)}
 
 
 def supply_figures(powers_w: np.ndarray, limit_w: float) -> dict:
