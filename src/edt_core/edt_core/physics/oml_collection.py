@@ -55,42 +55,42 @@ def characteristic_length_m(conductivity_s_m: float, h_m: float, field_v_m: floa
             / (128.0 * e ** 3 * density_m3 ** 2)) ** (1.0 / 3.0)
 
 
-def _gauss_legendre(a: float, b: float, n: int) -> tuple[np.ndarray, np.ndarray]:
-    x, w = np.polynomial.legendre.leggauss(n)
-    return 0.5 * (b - a) * x + 0.5 * (b + a), 0.5 * (b - a) * w
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
 
 
-def anodic_length_and_integral(i_b: float) -> tuple[float, float]:
-    """(lambda, J) of the anodic segment that ends at the current ``i_b`` in (0, 1].
+def _quadratures(i_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(lambda, J) of the anodic segments that end at the currents ``i_b`` in (0, 1] (array).
 
     With i = i_B (1 - t^3) the quadratures become smooth in t:
     d lambda = 4 i_B^(2/3) t (2 - 2 i_B + i_B t^3)^(-1/3) dt, dJ = i d lambda; the integrand turns
-    at t ~ (2 (1 - i_B) / i_B)^(1/3), where the interval is split.
+    at t ~ (2 (1 - i_B) / i_B)^(1/3), where the interval is split (Gauss-Legendre on each piece).
     """
-    eps = 2.0 * (1.0 - i_b) / i_b
-    knee = min(max(eps, 0.0) ** (1.0 / 3.0), 1.0)
-    lam = 0.0
-    jint = 0.0
+    i_b = np.asarray(i_b, dtype=float)[:, None]
+    knee = np.minimum(np.cbrt(np.maximum(2.0 * (1.0 - i_b) / i_b, 0.0)), 1.0)
+    lam = np.zeros(i_b.shape[0])
+    jint = np.zeros(i_b.shape[0])
     for a, b in ((0.0, knee), (knee, 1.0)):
-        if b <= a:
-            continue
-        t, w = _gauss_legendre(a, b, 48)
-        g = 4.0 * i_b ** (2.0 / 3.0) * t / np.cbrt(2.0 - 2.0 * i_b + i_b * t ** 3)
-        lam += float(np.sum(w * g))
-        jint += float(np.sum(w * g * i_b * (1.0 - t ** 3)))
+        half = 0.5 * (b - a)
+        t = half * _GL_X + 0.5 * (b + a)
+        w = half * _GL_W
+        with np.errstate(invalid="ignore", divide="ignore"):
+            g = 4.0 * np.cbrt(i_b) ** 2 * t / np.cbrt(2.0 - 2.0 * i_b + i_b * t ** 3)
+        g = np.where(w > 0.0, g, 0.0)  # a piece of zero width (i_B = 1: no knee)
+        lam += np.sum(w * g, axis=1)
+        jint += np.sum(w * g * i_b * (1.0 - t ** 3), axis=1)
     return lam, jint
+
+
+def anodic_length_and_integral(i_b: float) -> tuple[float, float]:
+    """(lambda, J) of the anodic segment that ends at the current ``i_b`` in (0, 1]."""
+    lam, jint = _quadratures(np.array([i_b]))
+    return float(lam[0]), float(jint[0])
 
 
 def _build_table() -> np.ndarray:
     v = np.linspace(TABLE_V_MIN, TABLE_V_MAX, TABLE_NODES)
-    table = np.empty((3, TABLE_NODES))
-    table[0] = v
-    for k, vk in enumerate(v):
-        i_b = 1.0 / (1.0 + math.exp(-vk))
-        lam, jint = anodic_length_and_integral(i_b)
-        table[1, k] = math.log(lam)
-        table[2, k] = math.log(jint)
-    return table
+    lam, jint = _quadratures(1.0 / (1.0 + np.exp(-v)))
+    return np.vstack([v, np.log(lam), np.log(jint)])
 
 
 ANODIC_TABLE: np.ndarray = _build_table()
