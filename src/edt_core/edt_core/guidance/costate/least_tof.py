@@ -40,6 +40,7 @@ from edt_core.guidance.aware.solve import (
 )
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.request import CHANGE_NAMES, GuidanceRequestError
+from edt_core.physics.available_band import available_band_grid
 from edt_core.physics.environment import ENV_OMEGA, ENV_THETA0
 from edt_core.physics.mean_elements import mean_elements
 from edt_core.physics.numerical_average import emf_grid_v, force_grid, gauss_rates
@@ -177,7 +178,7 @@ def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, n
     rates = gauss_rates(at, model.params[0], geo, force, nodal)
     rates = rates * (weight[None, :, None] / grid.n_theta)
     emf = model.supply_emf_v(emf)
-    lo, hi = _band_a(emf, model, power_limited)
+    lo, hi = available_band_grid(*_band_a(emf, model, power_limited), at, t_grid, model.params, model.env)
     nu = 2.0 * math.pi * np.arange(grid.n_u) / grid.n_u
     fine = emf_grid_v(at, at[4:5], nu, t_grid, model.params, model.env,
                       BAND_THETA_FACTOR * grid.n_theta)[:, 0, :]
