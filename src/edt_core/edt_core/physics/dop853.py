@@ -19,6 +19,9 @@ model (this module's own force code, unchanged); otherwise J2, the tilted or IGR
 the time of each stage, measured from the environment's epoch) and the supply's power limit, in
 every current mode, are evaluated by ``environment.environment_rhs``.
 ``rotation``: inertial -> geomagnetic axes; the law's angles are geomagnetic.
+A state longer than the orbit's six elements is the librating tether's (``libration``: the orbit and
+the dumbbell's attitude, with the full environment vector); its right-hand side is
+``libration.libration_rhs``.
 """
 
 import importlib.util
@@ -31,6 +34,7 @@ from numba import njit
 
 from edt_core.physics.elements import orbit_angles
 from edt_core.physics.environment import environment_rhs
+from edt_core.physics.libration import libration_rhs
 
 MODE_SAMPLED: int = 0
 MODE_CONTINUOUS: int = 1
@@ -118,6 +122,8 @@ def _rhs(y: np.ndarray, out: np.ndarray, params: np.ndarray, law_x: np.ndarray, 
                                        params[4])
     else:
         current = current_a
+    if y.size > 6:
+        return libration_rhs(y, out, t_s, params, env, current)
     if env[0] != 0.0:
         return environment_rhs(y, out, t_s, params, env, current)
     grav = -mu / (r2 * rn)
@@ -148,7 +154,7 @@ def _initial_step(y0: np.ndarray, f0: np.ndarray, t_span: float, rtol: float, at
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_span)
     y1 = y0 + h0 * f0
-    f1 = np.empty(6)
+    f1 = np.empty(y0.size)
     _rhs(y1, f1, params, law_x, mode, current_a, rotation, gain, t0_s + h0, env)
     d2 = _rms((f1 - f0) / scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
@@ -169,12 +175,13 @@ def integrate(y0: np.ndarray, t0_s: float, t1_s: float, h_s: float, rtol: float,
     [A], integral of I^2 dt [A^2 s]). The returned step lets a caller that advances one control
     period at a time continue with the step-size history intact.
     """
+    n = y0.size
     y = y0.copy()
     t = t0_s
-    k = np.zeros((_N_STAGES + 1, 6))
-    f = np.empty(6)
-    y_stage = np.empty(6)
-    y_new = np.empty(6)
+    k = np.zeros((_N_STAGES + 1, n))
+    f = np.empty(n)
+    y_stage = np.empty(n)
+    y_new = np.empty(n)
     stage_current = np.empty(_N_STAGES + 1)
     current_now = _rhs(y, f, params, law_x, mode, current_a, rotation, gain, t, env)
     max_current = abs(current_now)
@@ -203,7 +210,7 @@ def integrate(y0: np.ndarray, t0_s: float, t1_s: float, h_s: float, rtol: float,
             k[0, :] = f
             stage_current[0] = current_now
             for s in range(1, _N_STAGES):
-                for j in range(6):
+                for j in range(n):
                     acc = 0.0
                     for q in range(s):
                         acc += _A[s, q] * k[q, j]
@@ -211,7 +218,7 @@ def integrate(y0: np.ndarray, t0_s: float, t1_s: float, h_s: float, rtol: float,
                 stage_current[s] = _rhs(y_stage, k[s], params, law_x, mode, current_a, rotation,
                                         gain, t + _C[s] * h, env)
                 max_current = max(max_current, abs(stage_current[s]))
-            for j in range(6):
+            for j in range(n):
                 acc = 0.0
                 for q in range(_N_STAGES):
                     acc += _B[q] * k[q, j]
@@ -222,7 +229,7 @@ def integrate(y0: np.ndarray, t0_s: float, t1_s: float, h_s: float, rtol: float,
             nfev += _N_STAGES
             err5 = 0.0
             err3 = 0.0
-            for j in range(6):
+            for j in range(n):
                 sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
                 e5 = 0.0
                 e3 = 0.0
@@ -234,7 +241,7 @@ def integrate(y0: np.ndarray, t0_s: float, t1_s: float, h_s: float, rtol: float,
             if err5 == 0.0 and err3 == 0.0:
                 error_norm = 0.0
             else:
-                error_norm = abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * 6.0)
+                error_norm = abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * n)
             if error_norm < 1.0:
                 if error_norm == 0.0:
                     factor = _MAX_FACTOR

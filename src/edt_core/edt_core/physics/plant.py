@@ -14,6 +14,7 @@ import numpy as np
 from edt_core.physics import constants, dop853
 from edt_core.physics.elements import elements_to_cartesian, geomagnetic_rotation, rotated_state_elements
 from edt_core.physics.environment import Environment, emf_and_field, environment_array
+from edt_core.physics.libration import Libration, libration_emf_and_field, libration_params
 from edt_core.physics.model_vectors import plant_params
 from edt_core.physics.tether_circuit import clip_current, default_tether_resistance_ohm
 
@@ -58,7 +59,8 @@ class TetherPlant:
     def __init__(self, elements: np.ndarray, vehicle: Vehicle = Vehicle(),
                  dipole_axis: tuple[float, float, float] = constants.DEFAULT_DIPOLE_AXIS,
                  rtol: float = constants.DEFAULT_RTOL, atol: float = constants.DEFAULT_ATOL,
-                 t0_s: float = 0.0, environment: Environment | None = None) -> None:
+                 t0_s: float = 0.0, environment: Environment | None = None,
+                 libration: Libration | None = None) -> None:
         self.vehicle = vehicle
         self.rtol = rtol
         self.atol = atol
@@ -74,6 +76,16 @@ class TetherPlant:
         self.circuit_env = (self.env if self.env.size > 1 else
                             environment_array(self.environment, vehicle.resistance_ohm,
                                               vehicle.power_limit_w, force_realistic=True))
+        self.libration = libration
+        self.attitude: np.ndarray | None = None
+        """With ``libration``: [pitch, roll (rad), their rates (rad/s)], integrated with the orbit."""
+        if libration is not None:
+            if not math.isclose(libration.masses.mass_kg, vehicle.mass_kg, rel_tol=1e-12):
+                raise ValueError(f"libration: the mass distribution's total ({libration.masses.mass_kg} kg) "
+                                 f"is not the vehicle's mass ({vehicle.mass_kg} kg)")
+            self.params = libration_params(self.params, libration.masses)
+            self.env = self.circuit_env
+            self.attitude = libration.initial_attitude
         self.t_s = float(t0_s)
         self._h_s = 0.0
         self.rhs_evaluations = 0
@@ -89,7 +101,16 @@ class TetherPlant:
 
     def emf_v(self) -> float:
         """Motional EMF V_emf = L (v_rel x B) . e_r [V] at the current state and time."""
+        if self.attitude is not None:
+            return float(libration_emf_and_field(self.full_state, self.t_s, self.params, self.env)[0])
         return float(emf_and_field(self.state, self.t_s, self.params, self.circuit_env)[0])
+
+    @property
+    def full_state(self) -> np.ndarray:
+        """The integrator's state: the orbit, and with libration the attitude after it."""
+        if self.attitude is None:
+            return self.state
+        return np.concatenate([self.state, self.attitude])
 
     def supply(self, current_a: float) -> tuple[float, float, int]:
         """What the vehicle's own supply delivers when asked for ``current_a`` now: (the current
@@ -116,7 +137,7 @@ class TetherPlant:
                    gain: float = 1.0) -> tuple:
         """``dop853.integrate`` from the plant's state and time over ``duration_s``; the plant keeps
         nothing of it (:meth:`_advance` does)."""
-        return dop853.integrate(self.state, self.t_s, self.t_s + duration_s, self._h_s, self.rtol,
+        return dop853.integrate(self.full_state, self.t_s, self.t_s + duration_s, self._h_s, self.rtol,
                                 self.atol, self.params, law_x, mode, current_a, self.rotation, gain,
                                 self.env)
 
@@ -125,7 +146,10 @@ class TetherPlant:
         y, self._h_s, nfev, max_current, energy = self._integrate(duration_s, law_x, mode, current_a, gain)
         if mode == dop853.MODE_SAMPLED and not self.vehicle.power_limit_w < math.inf:
             energy = current_a * current_a * duration_s  # held exactly; the quadrature only rounds
-        self.state = y
+        if self.attitude is None:
+            self.state = y
+        else:
+            self.state, self.attitude = y[:6], y[6:]
         self.t_s = self.t_s + duration_s
         self.rhs_evaluations += nfev
         self.ohmic_energy_a2s += energy
