@@ -103,7 +103,7 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
         raise ValueError("navigation: needs the sampled controller (give a control period)")
     realistic = scenario.is_realistic
     veh = scenario.vehicle
-    plant = TetherPlant(scenario.initial, veh, environment=scenario.environment)
+    plant = TetherPlant(scenario.initial, veh, environment=scenario.environment, libration=scenario.libration)
     guidance, controller = flight_software(scenario, n_seg, dt_s, aware_options, terminal)
     if realistic:
         result: FlightResult = RealisticResult(

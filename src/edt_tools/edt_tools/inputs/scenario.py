@@ -16,6 +16,7 @@ Format (every key documented in the README; unknown keys are rejected)::
     onboard: {field: tilted_dipole, tether_resistance_ohm: 250}   # optional: what the flight
                                               # software believes; any vehicle or environment key
     navigation: {position_sigma_m: 10, period_s: 10}   # optional: the sensor, see navigation_config
+    libration: {pitch_limit_deg: 20, roll_limit_deg: 15}  # optional: the envelope, see libration_config
 
 ``vehicle`` and ``environment`` are the truth the plant flies. ``onboard`` describes the model the
 guidance and the controller use instead; a key it leaves out takes the truth's value (a new
@@ -48,17 +49,20 @@ from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.environment import Environment
 from edt_core.physics.gravity import j2_secular_rates
+from edt_core.physics.libration import Libration
 from edt_core.physics.navigation import NavigationConfig
 from edt_core.physics.orbit_checks import OrbitFields, orbit_problem, target_problem
 from edt_core.physics.plant import Vehicle
 
-from edt_tools.inputs import bounded_yaml, environment_config, limits, navigation_config
+from edt_tools.inputs import bounded_yaml, environment_config, libration_config, limits, navigation_config
 from edt_tools.inputs.dispersions import Dispersions, parse_dispersions
+from edt_tools.inputs.libration_config import LibrationEnvelope
 
 ELEMENT_KEYS: tuple[str, ...] = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 TOP_KEYS = {"name", "description", "vehicle", "initial", "change", "target", "guidance",
-            "environment", "onboard", "dispersions", "navigation"}
-VEHICLE_KEYS = {"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
+            "environment", "onboard", "dispersions", "navigation", "libration"}
+VEHICLE_KEYS = ({"mass_kg", "tether_length_km", "current_limit_A"} | environment_config.CIRCUIT_KEYS
+                | libration_config.MASS_KEYS)
 ONBOARD_KEYS = VEHICLE_KEYS | environment_config.ENVIRONMENT_KEYS
 FIELD_SPECIFIC_KEYS = {"tilt_deg", "longitude_deg", "igrf_degree"}
 GUIDANCE_KEYS = {"segments", "matrix", "grid_step_deg", "free", "mode", "overdrive", "law"}
@@ -120,6 +124,10 @@ class Scenario:
     """The ``dispersions:`` block (campaigns, ``simulate --run K``); a flight ignores it."""
     navigation: NavigationConfig | None = None
     """The ``navigation:`` block's sensor; None: the flight software sees the truth's state."""
+    libration: Libration | None = None
+    """``environment.libration``: the truth's librating tether; None: along the vertical."""
+    envelope: LibrationEnvelope | None = None
+    """The top-level ``libration:`` block: the controller's envelope; None: no shaping."""
 
     @property
     def onboard(self) -> Onboard:
@@ -205,6 +213,8 @@ def _vehicle_and_environment(veh: dict, environment_block: Any) -> tuple[Vehicle
             raise ScenarioError(f"vehicle.{key}: must be > 0, got {value}")
         bounds, unit = VEHICLE_BOUNDS[key]
         values[key] = _in_range(value, bounds, f"vehicle.{key}", unit)
+    if isinstance(environment_block, dict):  # the attitude model is the truth's, apart (libration_config)
+        environment_block = {k: v for k, v in environment_block.items() if k != "libration"}
     try:
         circuit = environment_config.circuit_from_dict(veh)
         environment = environment_config.environment_from_dict(environment_block)
@@ -251,6 +261,15 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
     veh = _mapping(data, "vehicle", VEHICLE_KEYS, required=False)
     vehicle, environment = _vehicle_and_environment(veh, data.get("environment"))
     onboard = _onboard(data, veh)
+    try:
+        env_block = data.get("environment")
+        libration = libration_config.libration_from_dict(
+            env_block.get("libration") if isinstance(env_block, dict) else None, veh, vehicle.mass_kg)
+        envelope = libration_config.envelope_from_dict(data.get("libration"))
+    except ValueError as err:
+        raise ScenarioError(str(err)) from None
+    if envelope is not None and libration is None:
+        raise ScenarioError("libration: an envelope needs a librating truth (environment.libration)")
     try:
         disp = parse_dispersions(data.get("dispersions"))
         onboard_field = (onboard or Onboard(vehicle, environment)).environment.field
@@ -329,7 +348,7 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
                     onboard_override=onboard, dispersions=disp, navigation=navigation, options=options,
-                    change_from=change_from)
+                    change_from=change_from, libration=libration, envelope=envelope)
 
 
 MEAN, OSCULATING = "mean", "osculating"
