@@ -90,6 +90,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     data["ohmic_energy_A2s"] = result.ohmic_energy_a2s
     data["wall_s"] = result.wall_s
     data["missed"] = result.missed or None
+    if result.libration is not None:
+        data["libration"] = result.libration
     if hasattr(result, "extra_json"):  # the realistic plant: environment, mean errors, power
         data.update(result.extra_json())
     if args.json:

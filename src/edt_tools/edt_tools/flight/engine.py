@@ -44,6 +44,7 @@ from edt_core.physics.sim_time import NS_PER_S, control_period_ns
 from edt_core.physics.tether_circuit import clip_current, supply_power_w
 
 from edt_tools.flight import truth_errors
+from edt_tools.flight.libration_flight import libration_loop
 from edt_tools.flight.realistic_result import PowerStats, RealisticResult
 from edt_tools.flight.result import FlightResult, LawRecord
 from edt_tools.inputs.scenario import Scenario
@@ -105,6 +106,9 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
     veh = scenario.vehicle
     plant = TetherPlant(scenario.initial, veh, environment=scenario.environment, libration=scenario.libration)
     guidance, controller = flight_software(scenario, n_seg, dt_s, aware_options, terminal)
+    libration = libration_loop(scenario, controller.model.params, controller.model.env)
+    if libration is not None and libration.shaper is not None and dt_s is None:
+        raise ValueError("libration: the envelope needs the sampled controller (give a control period)")
     if realistic:
         result: FlightResult = RealisticResult(
             scenario=scenario, segments=n_seg, control_period_s=control_period_s,
@@ -150,11 +154,13 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
             t_ns = _fly_continuous(plant, controller.law, result, realistic, max_flight_s)
             continue
         command = controller.command(controller.law, t_ns, state, elements, dt_s)
-        lockstep.command(lockstep.step, command.current_a)  # the plant node's step: the truth's supply
+        current = (command.current_a if libration is None else
+                   libration.command_a(command.current_a, t_ns / NS_PER_S, state, plant, dt_s))
+        lockstep.command(lockstep.step, current)  # the plant node's step: the truth's supply
         flown = lockstep.flown_current_a
         if realistic:  # the supply's figures on the truth, at the period's start
             result.power.add(lockstep.flown_power_w, lockstep.flown_emf_v, lockstep.flown_bound,
-                             abs(command.current_a) - abs(flown))
+                             abs(current) - abs(flown))
         result.max_abs_current_a = max(result.max_abs_current_a, abs(flown))
         t_ns = lockstep.t_ns
         result.steps += 1
@@ -169,6 +175,8 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
             fit = controller.supply
             result.supply_estimate = {"resistance_ohm": fit.resistance_ohm, "emf_scale": fit.emf_scale,
                                       "emf_bias_V": fit.emf_bias_v, "observations": fit.observations}
+    if libration is not None:
+        result.libration = libration.figures()
     result.rhs_evaluations = plant.rhs_evaluations
     result.ohmic_energy_a2s = plant.ohmic_energy_a2s
     return result

@@ -44,6 +44,8 @@ class FlightResult:
     judges no goal): a re-plan that failed, a stop (re-entry, time), the terminal phase's cap."""
     steps: int = 0
     rhs_evaluations: int = 0
+    libration: dict | None = None
+    """With a librating truth: ``libration_flight.LibrationLoop.figures``; None: a rigid tether."""
 
 
 LANDING_KINDS = ("trim", "coast")

@@ -8,6 +8,8 @@ Format (all optional; without ``environment.libration`` the tether stays along t
       libration: dumbbell         # or {model: dumbbell, pitch_deg: 5, roll_deg: 2,
                                   #     pitch_rate_deg_s: 0, roll_rate_deg_s: 0}
     libration: {pitch_limit_deg: 20, roll_limit_deg: 15}   # the controller keeps inside this
+    navigation: {libration_angle_sigma_deg: 0.1, libration_rate_sigma_deg_s: 1.0e-4,
+                 libration_period_s: 10, ...}   # the attitude sensor (with the navigation keys)
 
 Each function raises ValueError whose message starts with the dotted field name.
 """
@@ -17,6 +19,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from edt_core.guidance.bounded_text import bounded_repr
+from edt_core.physics.attitude_sensor import AttitudeSensorConfig
 from edt_core.physics.libration import MODELS, Libration, MassDistribution
 
 from edt_tools.inputs import limits
@@ -24,6 +27,8 @@ from edt_tools.inputs import limits
 MASS_KEYS = {"tip_mass_kg", "tether_mass_kg"}
 ATTITUDE_KEYS = {"model", "pitch_deg", "roll_deg", "pitch_rate_deg_s", "roll_rate_deg_s"}
 ENVELOPE_KEYS = {"pitch_limit_deg", "roll_limit_deg"}
+SENSOR_BOUNDS = {"libration_angle_sigma_deg": (0.0, 90.0), "libration_rate_sigma_deg_s": (0.0, 10.0),
+                 "libration_period_s": (1.0e-3, 1.0e5)}
 
 
 @dataclass(frozen=True)
@@ -94,3 +99,21 @@ def envelope_from_dict(value: Any) -> LibrationEnvelope | None:
             raise ValueError(f"libration.{key}: must be in (0, 90), got {deg}")
         limits_rad.append(math.radians(deg))
     return LibrationEnvelope(*limits_rad)
+
+
+def attitude_sensor_from_dict(navigation_block: dict) -> AttitudeSensorConfig | None:
+    """The ``navigation:`` block's ``libration_*`` keys (the seed is the navigation's); None if none."""
+    given = {k: v for k, v in navigation_block.items() if k in SENSOR_BOUNDS}
+    if not given:
+        return None
+    values = {}
+    for key, (low, high) in SENSOR_BOUNDS.items():
+        default = {"libration_angle_sigma_deg": 0.1, "libration_rate_sigma_deg_s": 1.0e-4,
+                   "libration_period_s": 10.0}[key]
+        value = limits.finite_number(given.get(key, default), f"navigation.{key}")
+        if not low <= value <= high:
+            raise ValueError(f"navigation.{key}: must be in [{low:g}, {high:g}], got {value:g}")
+        values[key] = value
+    return AttitudeSensorConfig(math.radians(values["libration_angle_sigma_deg"]),
+                                math.radians(values["libration_rate_sigma_deg_s"]),
+                                values["libration_period_s"])

@@ -48,6 +48,7 @@ from edt_core.guidance.segments import Target
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.environment import Environment
+from edt_core.physics.attitude_sensor import AttitudeSensorConfig
 from edt_core.physics.gravity import j2_secular_rates
 from edt_core.physics.libration import Libration
 from edt_core.physics.navigation import NavigationConfig
@@ -128,6 +129,8 @@ class Scenario:
     """``environment.libration``: the truth's librating tether; None: along the vertical."""
     envelope: LibrationEnvelope | None = None
     """The top-level ``libration:`` block: the controller's envelope; None: no shaping."""
+    attitude_sensor: AttitudeSensorConfig | None = None
+    """The ``navigation:`` block's ``libration_*`` keys; None: the sensor's defaults."""
 
     @property
     def onboard(self) -> Onboard:
@@ -276,8 +279,12 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
         if disp is not None and disp.onboard_igrf_degrees and onboard_field != "igrf":
             raise ValueError(f"dispersions.onboard_igrf_degree: the onboard field is {onboard_field}, "
                              "not igrf (give onboard: {field: igrf} to draw its degree)")
-        navigation = (navigation_config.navigation_from_dict(data["navigation"])
-                      if "navigation" in data else None)
+        nav_block = data.get("navigation")
+        attitude_sensor = None
+        if isinstance(nav_block, dict):  # the attitude sensor's keys apart (libration_config)
+            attitude_sensor = libration_config.attitude_sensor_from_dict(nav_block)
+            nav_block = {k: v for k, v in nav_block.items() if k not in libration_config.SENSOR_BOUNDS}
+        navigation = navigation_config.navigation_from_dict(nav_block) if "navigation" in data else None
     except ValueError as err:
         raise ScenarioError(str(err)) from None
     try:
@@ -348,7 +355,8 @@ def scenario_from_dict(data: Any, default_name: str = "scenario") -> Scenario:
                     initial_deg=(a0, e0, i0, raan0, argp0, nu0), target=Target(target_rad),
                     segments=segments, target_epoch_utc=target_epoch, target_at_epoch=target_at_epoch,
                     onboard_override=onboard, dispersions=disp, navigation=navigation, options=options,
-                    change_from=change_from, libration=libration, envelope=envelope)
+                    change_from=change_from, libration=libration, envelope=envelope,
+                    attitude_sensor=attitude_sensor)
 
 
 MEAN, OSCULATING = "mean", "osculating"

@@ -1,0 +1,94 @@
+"""The libration-safe shaping of the commanded current (docs/libration.md, "Shaping").
+
+The guidance's law gives the nominal current; this shaping withholds part of it, never reverses
+it, when the measured libration nears the envelope and the current pumps it. Per axis, the
+normalised squared amplitude of the linearised motion (Eqs. L5-L6: pitch at sqrt(3) n, roll at 2 n)
+
+    e_p = (a^2 + a'^2 / (3 n^2)) / a_lim^2,   e_r = (b^2 + b'^2 / (4 n^2)) / b_lim^2       (S1)
+
+is 1 at the envelope. The current's share of de/dt is I times
+
+    g_p = 2 a' a''_I / (3 n^2 a_lim^2),   g_r = 2 b' b''_I / (4 n^2 b_lim^2)             (S2)
+
+with a''_I, b''_I the electrodynamic accelerations per ampere, whose sign is that of
+(1/2 - c) [(u x B) . du/dq] (c the centre of mass's place along the tether; its magnitude does not
+enter). Where I g > 0 (the current pumps that axis) and e exceeds ``onset`` the current is scaled
+by (1 - e) / (1 - onset), clipped to [0, 1]; the smallest factor over the axes is applied (an
+on/off switching with a linear ramp, after Zhong and Zhu's amplitude-limited on/off control).
+Where the current damps the axis it flows in full. Units: rad, rad/s, s, A, km, T.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.environment import field_t
+from edt_core.physics.libration import orbit_frame
+
+ONSET: float = 0.36
+"""e at which the shaping starts: a libration at 60 % of the envelope's amplitude [-]."""
+
+
+@njit(cache=True)
+def shaping_factor(current_a: float, state: np.ndarray, attitude: np.ndarray, t_s: float,
+                   params: np.ndarray, env: np.ndarray, pitch_limit_rad: float, roll_limit_rad: float,
+                   moment_sign: float, onset: float) -> float:
+    """The factor in [0, 1] the command is multiplied by (module docstring, S1-S2)."""
+    erx, ery, erz, etx, ety, etz, ehx, ehy, ehz, rn, _, _ = orbit_frame(state)
+    n2 = MU_EARTH_KM3_S2 / (rn * rn * rn)
+    alpha, beta, alpha_dot, beta_dot = attitude[0], attitude[1], attitude[2], attitude[3]
+    e_p = (alpha * alpha + alpha_dot * alpha_dot / (3.0 * n2)) / (pitch_limit_rad * pitch_limit_rad)
+    e_r = (beta * beta + beta_dot * beta_dot / (4.0 * n2)) / (roll_limit_rad * roll_limit_rad)
+    if (e_p <= onset and e_r <= onset) or current_a == 0.0:
+        return 1.0
+    bx, by, bz = field_t(state[0], state[1], state[2], t_s, params, env)
+    b1 = bx * erx + by * ery + bz * erz
+    b2 = bx * etx + by * ety + bz * etz
+    b3 = bx * ehx + by * ehy + bz * ehz
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    cb, sb = math.cos(beta), math.sin(beta)
+    u1, u2, u3 = cb * ca, cb * sa, sb
+    c1, c2, c3 = u2 * b3 - u3 * b2, u3 * b1 - u1 * b3, u1 * b2 - u2 * b1
+    torque_p = moment_sign * (-cb * sa * c1 + cb * ca * c2)
+    torque_r = moment_sign * (-sb * ca * c1 - sb * sa * c2 + cb * c3)
+    factor = 1.0
+    if e_p > onset and current_a * torque_p * alpha_dot > 0.0:
+        factor = min(factor, (1.0 - e_p) / (1.0 - onset))
+    if e_r > onset and current_a * torque_r * beta_dot > 0.0:
+        factor = min(factor, (1.0 - e_r) / (1.0 - onset))
+    return min(1.0, max(0.0, factor))
+
+
+class LibrationShaper:
+    """Shapes each command to the measured libration on the onboard field model."""
+
+    def __init__(self, params: np.ndarray, env: np.ndarray, pitch_limit_rad: float,
+                 roll_limit_rad: float, moment_sign: float = 1.0, onset: float = ONSET) -> None:
+        self.params = params
+        self.env = env
+        self.pitch_limit_rad = pitch_limit_rad
+        self.roll_limit_rad = roll_limit_rad
+        self.moment_sign = moment_sign
+        """Sign of 1/2 - c: +1 for a tether hanging from its heaviest end below the centre."""
+        self.onset = onset
+        self.nominal_a_s = 0.0
+        """Integral of |the nominal command| dt [A s]."""
+        self.withheld_a_s = 0.0
+        """Integral of |the nominal command| - |the shaped one| dt [A s]."""
+
+    def shape(self, current_a: float, state: np.ndarray, attitude: np.ndarray, t_s: float,
+              period_s: float) -> float:
+        """The shaped command of one control period [A] (the nominal ``current_a`` times the factor)."""
+        factor = shaping_factor(current_a, state, attitude, t_s, self.params, self.env,
+                                self.pitch_limit_rad, self.roll_limit_rad, self.moment_sign, self.onset)
+        shaped = current_a * factor
+        self.nominal_a_s += abs(current_a) * period_s
+        self.withheld_a_s += (abs(current_a) - abs(shaped)) * period_s
+        return shaped
+
+    @property
+    def withheld_share(self) -> float:
+        """The share of the nominal current withheld so far [-]."""
+        return self.withheld_a_s / self.nominal_a_s if self.nominal_a_s > 0.0 else 0.0
