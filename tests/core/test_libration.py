@@ -188,3 +188,31 @@ def test_mass_distribution_of_two_end_masses_and_a_bare_tether():
         MassDistribution(1000.0)
     with pytest.raises(ValueError, match="exceed"):
         MassDistribution(100.0, tip_mass_kg=80.0, tether_mass_kg=30.0)
+
+
+def _eccentric_pitch(nu: float, s: np.ndarray, e: float) -> list:
+    """The planar pitch on an eccentric orbit in the true anomaly (' = d/dnu; e.g. Beletsky):
+    (1 + e cos nu) a'' - 2 e sin nu (1 + a') + 3 sin a cos a = 0."""
+    a, ad = s
+    return [ad, (2.0 * e * math.sin(nu) * (1.0 + ad) - 3.0 * math.sin(a) * math.cos(a)) / (1.0 + e * math.cos(nu))]
+
+
+def test_planar_pitch_on_an_eccentric_orbit_follows_the_true_anomaly_equation():
+    e, a_km = 0.1, 7500.0
+    el = elements_from_degrees(a_km, e, 30.0, 0.0, 0.0, 0.0)
+    p_km = a_km * (1.0 - e * e)
+    nu_rate0 = math.sqrt(MU * p_km) / (a_km * (1.0 - e)) ** 2  # h / r^2 at perigee
+    alpha0, dalpha_dnu0 = 0.3, -0.2
+    plant = TetherPlant(el, Vehicle(mass_kg=MASSES.mass_kg),
+                        libration=Libration(MASSES, alpha0, 0.0, dalpha_dnu0 * nu_rate0, 0.0))
+    period = 2.0 * math.pi * math.sqrt(a_km**3 / MU)
+    nus, alphas = [0.0], [alpha0]
+    for _ in range(int(5 * period / 60.0)):
+        plant.step_sampled(60.0, 0.0)
+        nus.append(float(plant.elements[5]))
+        alphas.append(float(plant.attitude[0]))
+    nus = np.unwrap(nus)
+    ref = solve_ivp(_eccentric_pitch, (0.0, nus[-1]), [alpha0, dalpha_dnu0], args=(e,), rtol=1e-12,
+                    atol=1e-12, dense_output=True)
+    assert np.max(np.abs(alphas)) > 0.3
+    np.testing.assert_allclose(alphas, ref.sol(nus)[0], atol=1e-7)
