@@ -194,7 +194,8 @@ def _eccentric_pitch(nu: float, s: np.ndarray, e: float) -> list:
     """The planar pitch on an eccentric orbit in the true anomaly (' = d/dnu; e.g. Beletsky):
     (1 + e cos nu) a'' - 2 e sin nu (1 + a') + 3 sin a cos a = 0."""
     a, ad = s
-    return [ad, (2.0 * e * math.sin(nu) * (1.0 + ad) - 3.0 * math.sin(a) * math.cos(a)) / (1.0 + e * math.cos(nu))]
+    return [ad, (2.0 * e * math.sin(nu) * (1.0 + ad) - 3.0 * math.sin(a) * math.cos(a))
+            / (1.0 + e * math.cos(nu))]
 
 
 def test_planar_pitch_on_an_eccentric_orbit_follows_the_true_anomaly_equation():

@@ -28,7 +28,8 @@ def _max_amplitudes(shaped: bool, current_a: float, orbits: float = 15.0) -> tup
     period = 2.0 * math.pi * math.sqrt(6961.0**3 / 398600.4418)
     peak = np.zeros(2)
     for _ in range(int(orbits * period / 10.0)):
-        command = shaper.shape(current_a, plant.state, plant.attitude, plant.t_s, 10.0) if shaped else current_a
+        command = (shaper.shape(current_a, plant.state, plant.attitude, plant.t_s, 10.0) if shaped
+                   else current_a)
         assert 0.0 <= command / current_a <= 1.0
         plant.step_sampled(10.0, command)
         peak = np.maximum(peak, np.abs(plant.attitude[:2]))

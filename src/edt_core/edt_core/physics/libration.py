@@ -25,8 +25,15 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from edt_core.physics.environment import ENV_GRAVITY, ENV_J2, ENV_J2_RADIUS, ENV_POWER_LIMIT, ENV_RESISTANCE
-from edt_core.physics.environment import field_t, plasma_rate_rad_s
+from edt_core.physics.environment import (
+    ENV_GRAVITY,
+    ENV_J2,
+    ENV_J2_RADIUS,
+    ENV_POWER_LIMIT,
+    ENV_RESISTANCE,
+    field_t,
+    plasma_rate_rad_s,
+)
 from edt_core.physics.gravity import j2_acceleration_km_s2
 from edt_core.physics.tether_circuit import clip_current
 

@@ -21,6 +21,12 @@ from edt_tools.inputs.scenario import Scenario, scenario_from_dict
 
 INPUT_COLUMNS = ("a_km", "e", "i_deg", "raan_deg", "argp_deg", "nu_deg", "tether_length_km",
                  "tether_resistance_ohm", "mass_kg", "epoch_shift_h", "onboard_igrf_degree")
+LIBRATION_INPUT_COLUMNS = ("libration_pitch_deg", "libration_roll_deg", "libration_pitch_rate_deg_s",
+                           "libration_roll_rate_deg_s", "tip_mass_kg", "tether_mass_kg")
+"""The librating truth's drawn initial attitude and masses (NaN for a rigid tether)."""
+LIBRATION_COLUMNS = ("max_abs_pitch_deg", "max_abs_roll_deg", "withheld_share", "inside_envelope")
+"""The librating truth's largest |pitch| and |roll| over the transfer, the share of the law's
+current the shaping withheld, 1 if the libration stayed inside the envelope (NaN: rigid tether)."""
 POWER_COLUMNS = ("max_power_w", "power_at_limit_share", "power_above_limit_steps")
 """The truth's supply figures of a run: its maximum P [W], the share of steps flown at the limit,
 the steps above it (the truth forbids them)."""
@@ -36,6 +42,20 @@ def without_errors(data: dict) -> dict:
     """The scenario mapping flown without errors: the flight software's model is the truth (no
     ``onboard:``) and it sees the true state (no ``navigation:``); no dispersion."""
     return {key: value for key, value in data.items() if key not in (*ERROR_SOURCES, "dispersions")}
+
+
+def rigid(data: dict) -> dict:
+    """The scenario mapping with the rigid tether: no ``environment.libration``, no envelope, no
+    mass distribution; the rest (errors included) as given."""
+    out = {key: value for key, value in data.items() if key not in ("libration", "dispersions")}
+    if isinstance(out.get("environment"), dict):
+        out["environment"] = {k: v for k, v in out["environment"].items() if k != "libration"}
+    if isinstance(out.get("vehicle"), dict):
+        out["vehicle"] = {k: v for k, v in out["vehicle"].items()
+                          if k not in ("tip_mass_kg", "tether_mass_kg")}
+    if isinstance(out.get("navigation"), dict):
+        out["navigation"] = {k: v for k, v in out["navigation"].items() if not k.startswith("libration_")}
+    return out
 
 
 def run_data(data: dict, default_name: str, seed: int, run: int) -> tuple[dict, dict]:
@@ -63,6 +83,8 @@ def empty_row(run: int, seed: int) -> dict:
     """A row with every measured value missing (a run that failed before it flew)."""
     row: dict[str, Any] = {"run": run, "seed": seed}
     row.update(dict.fromkeys(INPUT_COLUMNS, math.nan))
+    row.update(dict.fromkeys(LIBRATION_INPUT_COLUMNS, math.nan))
+    row.update(dict.fromkeys(LIBRATION_COLUMNS, math.nan))
     row["tof_h"] = math.nan
     row["main_segments_h"] = math.nan
     row["landing_h"] = math.nan
@@ -90,7 +112,10 @@ def run_row(data: dict, default_name: str, seed: int, run: int, control_period_s
         row["tof_h"] = result.flight_time_s / 3600.0
         main_s, landing_s = main_and_landing_s(result.laws, result.flight_time_s)
         row["main_segments_h"], row["landing_h"] = main_s / 3600.0, landing_s / 3600.0
-        if any(key in dispersed for key in ERROR_SOURCES):
+        if scenario.libration is not None:  # the reference: the same truth with the rigid tether
+            free = fly(scenario_from_dict(rigid(dispersed), default_name), control_period_s=control_period_s)
+            row["tof_free_h"] = free.flight_time_s / 3600.0
+        elif any(key in dispersed for key in ERROR_SOURCES):
             free = fly(scenario_from_dict(without_errors(dispersed), default_name),
                        control_period_s=control_period_s)
             row["tof_free_h"] = free.flight_time_s / 3600.0
@@ -119,6 +144,12 @@ def run_row(data: dict, default_name: str, seed: int, run: int, control_period_s
         row["error"] = stopped
         goals = scenario.dispersions.goals if scenario.dispersions is not None else GOALS
         row["succeeded"] = bool(not result.missed and within_goals(errors, goals, scenario.free))
+        if result.libration is not None:
+            lib = result.libration
+            row.update({key: lib[key] for key in ("max_abs_pitch_deg", "max_abs_roll_deg", "withheld_share")})
+            if lib["inside_envelope"] is not None:
+                row["inside_envelope"] = float(lib["inside_envelope"])
+                row["succeeded"] = row["succeeded"] and bool(lib["inside_envelope"])
     except Exception as err:  # a failed run is a row of the campaign, never its crash
         row["error"] = printable(f"{type(err).__name__}: {err}")
     row["wall_s"] = time.perf_counter() - wall0

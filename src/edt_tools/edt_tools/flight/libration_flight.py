@@ -72,7 +72,8 @@ class LibrationLoop:
                 "series": self.series}
 
 
-def libration_loop(scenario: Scenario, model_params: np.ndarray, model_env: np.ndarray) -> LibrationLoop | None:
+def libration_loop(scenario: Scenario, model_params: np.ndarray,
+                   model_env: np.ndarray) -> LibrationLoop | None:
     """The loop's libration part for a scenario (None without ``environment.libration``); the
     shaping works on the onboard field model (``model_params``, ``model_env``)."""
     lib = scenario.libration

@@ -8,6 +8,8 @@ Format (every key optional; unknown keys are rejected)::
                   epoch_h: 0,                # the epoch moved uniformly within +- epoch_h hours
                   onboard_igrf_degree: 3,    # or a list, one drawn per run (onboard field degree)
                   goals: {argp_deg: 0.05},   # the success goals, over the defaults (GOALS)
+                  libration: {pitch_deg: 2, roll_deg: 2, pitch_rate_deg_s: 1e-3, roll_rate_deg_s: 1e-3},
+                  tip_mass_pct: 10, tether_mass_pct: 5,   # the librating truth's (docs/libration.md)
                   runs: 200, seed: 1}
 
 ``initial`` holds Gaussian 1-sigma values added to the initial elements (the target stays the
@@ -35,8 +37,12 @@ from edt_tools.inputs import limits
 
 INITIAL_KEYS = ("a_km", "e", "i_deg", "raan_deg", "argp_deg")
 PCT_KEYS = ("tether_length_pct", "tether_resistance_pct", "mass_pct")
+LIBRATION_KEYS = ("pitch_deg", "roll_deg", "pitch_rate_deg_s", "roll_rate_deg_s")
+"""Gaussian 1-sigma values added to the librating truth's initial attitude."""
+MASS_PCT_KEYS = ("tip_mass_pct", "tether_mass_pct")
+"""Uniform +- percentages of the librating truth's tip and tether masses."""
 DISPERSION_KEYS = {"initial", "nu_deg", "epoch_h", "onboard_igrf_degree", "goals", "runs", "seed",
-                   *PCT_KEYS}
+                   "libration", *PCT_KEYS, *MASS_PCT_KEYS}
 GOALS: dict[str, float] = {"a_km": 0.01, "e": 1.0e-5, "argp_deg": 0.01, "i_deg": 1.0e-4,
                            "raan_deg": 1.0e-4}
 """|true final error| at most this (mean elements against the moving target) is a success."""
@@ -59,6 +65,9 @@ class Dispersions:
     goals: dict[str, float] = field(default_factory=lambda: dict(GOALS))
     runs: int = 200
     seed: int = 1
+    libration_sigma: dict[str, float] = field(default_factory=dict)
+    mass_pct: dict[str, float] = field(default_factory=dict)
+    """``tip_mass_pct``, ``tether_mass_pct``."""
 
 
 def _mapping(value: Any, where: str, allowed: set[str] | tuple[str, ...]) -> dict:
@@ -130,7 +139,12 @@ def parse_dispersions(value: Any) -> Dispersions | None:
         goals[key] = limits.finite_number(v, f"dispersions.goals.{key}")
         if goals[key] <= 0.0:
             raise ValueError(f"dispersions.goals.{key}: must be > 0, got {goals[key]:g}")
-    return Dispersions(initial_sigma=sigma, nu_deg=phases, pct=pct,
+    libration_sigma = {key: _non_negative(v, f"dispersions.libration.{key}") for key, v in
+                       _mapping(block.get("libration", {}), "dispersions.libration", LIBRATION_KEYS).items()}
+    mass_pct = {key: _non_negative(block[key], f"dispersions.{key}", MAX_PCT)
+                for key in MASS_PCT_KEYS if key in block}
+    return Dispersions(initial_sigma=sigma, nu_deg=phases, pct=pct, libration_sigma=libration_sigma,
+                       mass_pct=mass_pct,
                        epoch_h=_non_negative(block.get("epoch_h", 0.0), "dispersions.epoch_h", MAX_EPOCH_H),
                        onboard_igrf_degrees=degrees, goals=goals,
                        runs=check_runs(block.get("runs", 200), "dispersions.runs"),
@@ -192,7 +206,28 @@ def dispersed_data(data: dict, nominal: Any, disp: Dispersions, seed: int, run: 
     navigation_seed = int(rng.integers(2**63 - 1))
     if isinstance(out.get("navigation"), dict):
         out["navigation"] = dict(out["navigation"], seed=navigation_seed)
+    if nominal.libration is not None:  # drawn last: the draws before stay those of a rigid tether
+        _disperse_libration(out, nominal, disp, rng, inputs)
     return out, inputs
+
+
+def _disperse_libration(out: dict, nominal: Any, disp: Dispersions, rng: np.random.Generator,
+                        inputs: dict) -> None:
+    """The librating truth's initial attitude (Gaussian) and tip and tether masses (uniform); the
+    body's mass is what the total leaves."""
+    lib = nominal.libration
+    environment = out.setdefault("environment", {})
+    nominal_deg = dict(zip(LIBRATION_KEYS, (math.degrees(x) for x in lib.initial_attitude), strict=True))
+    attitude = {"model": lib.model}
+    for key in LIBRATION_KEYS:
+        attitude[key] = inputs[f"libration_{key}"] = (nominal_deg[key] + rng.standard_normal()
+                                                      * disp.libration_sigma.get(key, 0.0))
+    environment["libration"] = attitude
+    vehicle = out.setdefault("vehicle", {})
+    masses = lib.masses
+    for key, value in (("tip_mass_kg", masses.tip_mass_kg), ("tether_mass_kg", masses.tether_mass_kg)):
+        factor = 1.0 + rng.uniform(-1.0, 1.0) * disp.mass_pct.get(key.replace("_kg", "_pct"), 0.0) / 100.0
+        vehicle[key] = inputs[key] = float(value) * factor
 
 
 def goal_names(free: tuple[str, ...]) -> tuple[str, ...]:

@@ -45,10 +45,10 @@ from edt_core.guidance.planner import (
 )
 from edt_core.guidance.request_checks import segments_problem
 from edt_core.guidance.segments import Target
+from edt_core.physics.attitude_sensor import AttitudeSensorConfig
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_from_degrees
 from edt_core.physics.environment import Environment
-from edt_core.physics.attitude_sensor import AttitudeSensorConfig
 from edt_core.physics.gravity import j2_secular_rates
 from edt_core.physics.libration import Libration
 from edt_core.physics.navigation import NavigationConfig

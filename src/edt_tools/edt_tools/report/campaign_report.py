@@ -66,12 +66,31 @@ def summary_json(rows: dict[str, np.ndarray], scenario: str, free: tuple[str, ..
         counts[text] = counts.get(text, 0) + 1
     failures = [{"error": text, "runs": n} for text, n in sorted(counts.items(), key=lambda c: -c[1])]
     missed = int(sum(bool(m) for m in rows["missed"]))
-    return {"scenario": scenario, "runs": runs, "succeeded": succeeded, "missed": missed,
-            "failed": len(errors_text),
-            "failures": failures[:FAILURE_KINDS],
-            "success_rate": succeeded / runs if runs else 0.0,
-            "success_ci95": list(clopper_pearson(succeeded, runs)) if runs else [0.0, 1.0],
-            "tof_ratio": ratio_json, "tof_h": tof_json, "power": power, "error_true": errors}
+    out = {"scenario": scenario, "runs": runs, "succeeded": succeeded, "missed": missed,
+           "failed": len(errors_text),
+           "failures": failures[:FAILURE_KINDS],
+           "success_rate": succeeded / runs if runs else 0.0,
+           "success_ci95": list(clopper_pearson(succeeded, runs)) if runs else [0.0, 1.0],
+           "tof_ratio": ratio_json, "tof_h": tof_json, "power": power, "error_true": errors}
+    libration = libration_summary(rows)
+    if libration is not None:
+        out["libration"] = libration
+    return out
+
+
+def libration_summary(rows: dict[str, np.ndarray]) -> dict | None:
+    """The envelope statistics of a librating truth's campaign (None: a rigid tether): max |pitch|,
+    p99 of |roll|, the share of runs inside the envelope, the median and largest share withheld."""
+    pitch = np.asarray(rows.get("max_abs_pitch_deg", []), dtype=float)
+    if not np.isfinite(pitch).any():
+        return None
+    roll = np.asarray(rows["max_abs_roll_deg"], dtype=float)
+    inside = np.asarray(rows["inside_envelope"], dtype=float)
+    withheld = np.asarray(rows["withheld_share"], dtype=float)
+    return {"max_abs_pitch_deg": _nanmax(pitch), "roll_p99_deg": _percentiles(roll, (99,))["p99"],
+            "inside_share": float(np.nanmean(inside)) if np.isfinite(inside).any() else None,
+            "withheld_share_p50": _percentiles(withheld, (50,))["p50"],
+            "withheld_share_max": _nanmax(withheld)}
 
 
 def _nanmax(values) -> float | None:
@@ -158,6 +177,14 @@ def summary_markdown(data: dict, worst: list[tuple[int, float]], reproduce: dict
         lines.insert(4, f"The truth's supply: P max {power['max_power_W']:.1f} W, at most "
                         f"{100 * power['at_limit_share_max']:.1f} % of a run's steps at the limit, "
                         f"{power['above_limit_steps']} steps above it")
+    lib = data.get("libration")
+    if lib is not None:  # a librating truth: the reference TOF is the rigid tether's
+        lines[3] = lines[3].replace("without errors", "with the rigid tether")
+        lines.insert(4, f"Libration: max |pitch| {_number(lib['max_abs_pitch_deg'], '.2f')} deg, |roll| p99 "
+                        f"{_number(lib['roll_p99_deg'], '.2f')} deg, "
+                        f"{100 * (lib['inside_share'] or 0.0):.1f} % of runs inside the envelope; current "
+                        f"withheld p50 {_number(lib['withheld_share_p50'], '.3f')}, max "
+                        f"{_number(lib['withheld_share_max'], '.3f')}")
     tof = data["tof_h"]
     lines.append(f"| TOF h | {_number(tof['p50'], '.2f')} | {_number(tof['p95'], '.2f')} | "
                  f"{_number(tof['p99'], '.2f')} | {_number(tof['max'], '.2f')} | |")
