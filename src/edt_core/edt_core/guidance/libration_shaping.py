@@ -13,7 +13,8 @@ is 1 at the envelope. The current's share of de/dt is I times
 with a''_I, b''_I the electrodynamic accelerations per ampere, whose sign is that of
 (1/2 - c) [(u x B) . du/dq] (c the centre of mass's place along the tether; its magnitude does not
 enter). Where I g > 0 (the current pumps that axis) and e exceeds ``onset`` the current is scaled
-by (1 - e) / (1 - onset), clipped to [0, 1]; the smallest factor over the axes is applied (an
+by (stop - e) / (stop - onset), clipped to [0, 1] (``stop`` below 1 leaves a margin for the
+measurement's noise and the control period's delay); the smallest factor over the axes is applied (an
 on/off switching with a linear ramp, after Zhong and Zhu's amplitude-limited on/off control).
 Where the current damps the axis it flows in full. Units: rad, rad/s, s, A, km, T.
 """
@@ -29,12 +30,14 @@ from edt_core.physics.libration import orbit_frame
 
 ONSET: float = 0.36
 """e at which the shaping starts: a libration at 60 % of the envelope's amplitude [-]."""
+STOP: float = 0.81
+"""e at which a pumping current is withheld whole: 90 % of the envelope's amplitude [-]."""
 
 
 @njit(cache=True)
 def shaping_factor(current_a: float, state: np.ndarray, attitude: np.ndarray, t_s: float,
                    params: np.ndarray, env: np.ndarray, pitch_limit_rad: float, roll_limit_rad: float,
-                   moment_sign: float, onset: float) -> float:
+                   moment_sign: float, onset: float, stop: float) -> float:
     """The factor in [0, 1] the command is multiplied by (module docstring, S1-S2)."""
     erx, ery, erz, etx, ety, etz, ehx, ehy, ehz, rn, _, _ = orbit_frame(state)
     n2 = MU_EARTH_KM3_S2 / (rn * rn * rn)
@@ -55,9 +58,9 @@ def shaping_factor(current_a: float, state: np.ndarray, attitude: np.ndarray, t_
     torque_r = moment_sign * (-sb * ca * c1 - sb * sa * c2 + cb * c3)
     factor = 1.0
     if e_p > onset and current_a * torque_p * alpha_dot > 0.0:
-        factor = min(factor, (1.0 - e_p) / (1.0 - onset))
+        factor = min(factor, (stop - e_p) / (stop - onset))
     if e_r > onset and current_a * torque_r * beta_dot > 0.0:
-        factor = min(factor, (1.0 - e_r) / (1.0 - onset))
+        factor = min(factor, (stop - e_r) / (stop - onset))
     return min(1.0, max(0.0, factor))
 
 
@@ -65,7 +68,8 @@ class LibrationShaper:
     """Shapes each command to the measured libration on the onboard field model."""
 
     def __init__(self, params: np.ndarray, env: np.ndarray, pitch_limit_rad: float,
-                 roll_limit_rad: float, moment_sign: float = 1.0, onset: float = ONSET) -> None:
+                 roll_limit_rad: float, moment_sign: float = 1.0, onset: float = ONSET,
+                 stop: float = STOP) -> None:
         self.params = params
         self.env = env
         self.pitch_limit_rad = pitch_limit_rad
@@ -73,6 +77,7 @@ class LibrationShaper:
         self.moment_sign = moment_sign
         """Sign of 1/2 - c: +1 for a tether hanging from its heaviest end below the centre."""
         self.onset = onset
+        self.stop = stop
         self.nominal_a_s = 0.0
         """Integral of |the nominal command| dt [A s]."""
         self.withheld_a_s = 0.0
@@ -82,7 +87,8 @@ class LibrationShaper:
               period_s: float) -> float:
         """The shaped command of one control period [A] (the nominal ``current_a`` times the factor)."""
         factor = shaping_factor(current_a, state, attitude, t_s, self.params, self.env,
-                                self.pitch_limit_rad, self.roll_limit_rad, self.moment_sign, self.onset)
+                                self.pitch_limit_rad, self.roll_limit_rad, self.moment_sign, self.onset,
+                                self.stop)
         shaped = current_a * factor
         self.nominal_a_s += abs(current_a) * period_s
         self.withheld_a_s += (abs(current_a) - abs(shaped)) * period_s
