@@ -100,7 +100,8 @@ class TetherPlant:
         self.elements_of(self.state)
 
     def emf_v(self) -> float:
-        """Motional EMF V_emf = L (v_rel x B) . e_r [V] at the current state and time."""
+        """Motional EMF V_emf = L (v_rel x B) . e_r [V] at the current state and time (along the
+        tether's u with libration)."""
         if self.attitude is not None:
             return float(libration_emf_and_field(self.full_state, self.t_s, self.params, self.env)[0])
         return float(emf_and_field(self.state, self.t_s, self.params, self.circuit_env)[0])
