@@ -36,6 +36,7 @@ setup(
             'composed = edt_tools.graph.composed:main',
             'send_goal = edt_tools.graph.send_goal:main',
             'report = edt_tools.cli.report_command:main',
+            'lifecycle_manager = edt_tools.graph.lifecycle_manager:main',
         ],
     },
 )

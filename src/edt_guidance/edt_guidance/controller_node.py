@@ -25,20 +25,27 @@ Laws are accepted only from the graph's guidance and elements only from its plan
 ``law_publisher`` and ``elements_publisher`` in the controller's namespace, pinned to their writer
 GIDs: ``edt_ros.trusted_publishers``). An active law is flown only if ``core.law_check`` passes
 it: finite, its limit at most the vehicle's ``current_limit_a``, physical (each refusal is logged).
+
+A managed node (``edt_ros.managed_node``): built in ``on_configure``, it answers steps only while
+active (deactivated, it answers none: the plant holds its step at 0 A); ``on_error`` leaves the
+tether at 0 A. Its health is on ``/diagnostics`` (``status_values``; ERROR once the law is lost).
 """
 
 import time
 
 from edt_core.guidance.current_controller import Command, CurrentController
+from edt_core.guidance.law_watchdog import COAST, LOSE, LawWatchdog
 from edt_core.physics.constants import DEFAULT_MASS_KG
 from edt_core.physics.tether_circuit import BOUND_NAMES
 from edt_ros.cdr_fields import CurrentWriter, StepElements, step_elements
+from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN, NodeStatus
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
+from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
-from edt_ros.ros_parameters import ParameterSpec, declare_parameters
+from edt_ros.ros_parameters import ParameterSpec, declare_unchecked
 from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
 from rclpy.clock import Clock, ClockType
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode
 from rclpy.parameter import Parameter
 
 from edt_guidance.law_message import law_of_message
@@ -58,25 +65,70 @@ PARAMETERS = [
                   "refused [A]", 0.001, 1000.0, True),
     publisher_parameter("law_publisher", "guidance", LAW_TOPIC),
     publisher_parameter("elements_publisher", "plant", ELEMENTS_TOPIC),
+    DIAGNOSTICS_PERIOD,
     *ENVIRONMENT_PARAMETERS,
 ]
+RECENT_S = 2.0
+"""The status stays WARN this long (wall time) after a refused law or an ignored input [s]."""
 
 
-class ControllerNode(Node):
+class ControllerNode(LifecycleNode):
     """Evaluates the current law against the current limit and commands the plant."""
 
-    def __init__(self) -> None:
-        super().__init__("current_controller",
-                         parameter_overrides=[Parameter("use_sim_time", value=True)])
-        p = declare_parameters(self, PARAMETERS)
+    def __init__(self, **node_args) -> None:
+        node_args["parameter_overrides"] = [Parameter("use_sim_time", value=True),
+                                            *node_args.get("parameter_overrides", [])]
+        super().__init__("current_controller", **node_args)
+        self.declare_problem = declare_unchecked(self, PARAMETERS)
+        self.active = False
+        self.status = NodeStatus(self, self.status_values)
+        self.entities = Entities(self)
+        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.25, self.status.heartbeat, clock=self.wall)
+
+    # -- lifecycle -------------------------------------------------------------------------------
+    def on_configure(self, state: LifecycleState):
+        return configure(self, self.status, self.entities, PARAMETERS, self.declare_problem, self.build)
+
+    def on_activate(self, state: LifecycleState):
+        self.active = True
+        self.law_watchdog.restart(time.monotonic())
+        if self.pending is not None:
+            self.answer(self.pending)
+        return moved(self.status, "active", "active")
+
+    def on_deactivate(self, state: LifecycleState):
+        self.active = False  # no step is answered: the plant holds its step at 0 A
+        return moved(self.status, "inactive", "paused: no command (the plant holds 0 A)")
+
+    def on_cleanup(self, state: LifecycleState):
+        self.entities.destroy()
+        return moved(self.status, "unconfigured", "cleaned up")
+
+    def on_shutdown(self, state: LifecycleState):
+        self.active = False
+        return moved(self.status, "finalized", "shut down")
+
+    def on_error(self, state: LifecycleState):
+        self.active = False  # nothing more is commanded: the plant holds 0 A
+        self.entities.destroy()
+        moved(self.status, "unconfigured", "error: no command (0 A)", WARN)
+        return SUCCESS
+
+    # -- the flight ------------------------------------------------------------------------------
+    def build(self, p: dict) -> None:
+        """The controller of the checked parameters ``p`` (``on_configure``)."""
+        self.status.period_ns = int(round(p["diagnostics_period_s"] * 1e9))
+        self.stale_inputs = 0
+        self.recent: tuple[str, float] | None = None
+        self.last_command: Command | None = None
+        self.law_watchdog = LawWatchdog()
         self.controller = CurrentController(model_from_parameters(p), p["current_limit_a"])
         self.controller.warm_up()  # the compiled laws loaded before the flight, not on its first step
         self.pending: StepElements | None = None
         """The step waiting for its command, read once from the elements' CDR bytes."""
-        self.pending_since_ns = 0
         self.expected_subscribers = p["expected_subscribers"]
         self.readers_ready = False
-        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.writer = CurrentWriter()  # CDR bytes: no message object per step
         self.current_pub = self.create_publisher(TetherCurrent, CURRENT_TOPIC, STEP_QOS)
         _, self.elements_pin = trusted_subscription(self, OrbitalElements, ELEMENTS_TOPIC, STEP_QOS,
@@ -95,6 +147,8 @@ class ControllerNode(Node):
             # throttled: a rogue or broken publisher must not flood the log (each refusal is counted)
             self.get_logger().error(f"law of segment {msg.segment_index} refused: {problem}",
                                     throttle_duration_sec=1.0)
+            self.recent = (f"law of segment {msg.segment_index} refused: {problem}", time.monotonic())
+            self.assess()
             return
         if self.pending is not None:
             self.answer(self.pending)
@@ -108,22 +162,27 @@ class ControllerNode(Node):
         if not msg.finite:
             self.get_logger().error(f"elements of step {msg.step} with a non-finite field ignored",
                                     throttle_duration_sec=1.0)
+            self.stale_inputs += 1
+            self.recent = (f"elements of step {msg.step} with a non-finite field ignored", time.monotonic())
+            self.assess()
             return
+        self.status.tick(msg.t_ns)
         self.controller.telemetry(msg.step, msg.t_ns, msg.state, msg.current_a, msg.supply_power_w)
         self.pending = msg
-        self.pending_since_ns = time.monotonic_ns()  # self.wall's clock (CLOCK_MONOTONIC), no Time built
+        self.law_watchdog.restart(time.monotonic())
         self.answer(msg)
 
     def answer(self, msg: StepElements, coast: bool = False) -> None:
         """Command the step of ``msg`` if the law in hand covers it, or 0 A if the law is lost and
         ``coast`` (the watchdog's paced call); otherwise keep it pending."""
-        if self.controller.law is None or not self.readers_matched():
+        if not self.active or self.controller.law is None or not self.readers_matched():
             return
         command = self.controller.answer(msg.t_ns, msg.state, msg.elements, msg.control_period_s, coast)
         if command is None:
             return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
         out = self.pack(msg, command)
         self.pending = None
+        self.last_command = command
         try:
             self.current_pub.publish(out)
         except RuntimeError as err:  # rclpy's RCLError: a dead reader filled the keep-all history
@@ -153,26 +212,52 @@ class ControllerNode(Node):
             self.readers_ready = self.current_pub.get_subscription_count() >= self.expected_subscribers
         return self.readers_ready
 
+    def status_values(self) -> dict[str, object]:
+        """The named values of the controller's status."""
+        law, command = self.controller.law, self.last_command
+        return {"law_segment": "none" if law is None else law.index, "law_lost": self.controller.law_lost,
+                "stale_inputs": self.stale_inputs, "refused_laws": self.controller.refused_laws,
+                "current_a": 0.0 if command is None else command.current_a,
+                "power_w": 0.0 if command is None else command.power_w,
+                "bound": "none" if command is None else BOUND_NAMES[command.bound]}
+
+    def assess(self) -> None:
+        """The level and the reason of the controller's status, from its state."""
+        controller = self.controller
+        if controller.law_lost:
+            self.status.set(ERROR, "law lost: no law for the pending step; commanding 0 A")
+        elif self.recent is not None and time.monotonic() - self.recent[1] < RECENT_S:
+            self.status.set(WARN, self.recent[0])
+        elif controller.law is None:
+            self.status.set(OK, "no law: idle")
+        else:
+            self.status.set(OK, f"flying the law of segment {controller.law.index}")
+
     def on_watchdog(self) -> None:
+        if not self.active:
+            return
+        self.assess()
         controller = self.controller
         if self.pending is None or controller.law is None:
             return
+        now_s = time.monotonic()
         if not self.readers_matched():
-            self.pending_since_ns = self.wall.now().nanoseconds  # not the guidance's delay
+            self.law_watchdog.restart(now_s)  # not the guidance's delay
             return
         if not controller.law_lost:
             self.answer(self.pending)  # a step held until the readers matched
             if self.pending is None:
                 return
-        if controller.law_lost:
-            self.answer(self.pending, coast=True)  # 0 A, one step per tick
-            return
-        waited_s = (self.wall.now().nanoseconds - self.pending_since_ns) / 1e9
-        if waited_s > self.get_parameter("law_timeout_s").value:
+        action = self.law_watchdog.tick(now_s, self.get_parameter("law_timeout_s").value,
+                                        controller.law_lost)
+        if action == LOSE:
             controller.lose_law()
-            self.get_logger().error(f"no law for step {self.pending.step} after {waited_s:.1f} s "
+            self.get_logger().error(f"no law for step {self.pending.step} after "
+                                    f"{self.law_watchdog.waited_s(now_s):.1f} s "
                                     f"(segment {controller.law.index} ended): commanding 0 A")
-            self.answer(self.pending, coast=True)
+            self.assess()
+        if action in (LOSE, COAST):
+            self.answer(self.pending, coast=True)  # 0 A, one step per tick
 
 
 def main() -> None:

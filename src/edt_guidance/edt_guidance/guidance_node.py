@@ -34,6 +34,10 @@ the graph's plant and commands only from its controller (``elements_publisher`` 
 rogue ``TetherCurrent`` cannot make the result report a current that was never flown. The
 lockstep loop waits at a segment boundary for the next law, so
 the elements the guidance re-plans from are those of the boundary step whatever the poll phase.
+
+A managed node (``edt_ros.managed_node``): the parameters are checked and the action server made
+in ``on_configure``; it plans and publishes only while active (a goal that arrives while it is
+inactive is answered ``BUSY``). Its health is on ``/diagnostics`` (``status_values``).
 """
 
 import math
@@ -46,6 +50,7 @@ from edt_core.guidance.law import Law
 from edt_core.guidance.law_check import LIMIT_RTOL
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.planner import GuidanceOptions, GuidanceRequestError
+from edt_core.guidance.remaining_time import predicted_remaining_s
 from edt_core.guidance.request_checks import free_problem, options_problem, segments_problem
 from edt_core.guidance.segments import Target, remaining_change
 from edt_core.guidance.supply_estimate import SupplyEstimate
@@ -54,11 +59,13 @@ from edt_core.physics.navigation import Fix
 from edt_core.physics.orbit_checks import target_problem
 from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import command_step_and_current
+from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN, NodeStatus
 from edt_ros.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
     environment_from_parameters,
 )
+from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
 from edt_ros.message_conversions import elements_vector, stamp_ns, state_vector
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
@@ -74,11 +81,12 @@ from edt_ros.ros_common import (
     run_node,
     take_all_with_gid,
 )
-from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_unchecked
 from edt_ros.trusted_publishers import PublisherPin, publisher_parameter
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
+from rclpy.lifecycle import LifecycleNodeMixin
 from rclpy.parameter import Parameter
 
 from edt_guidance.law_message import law_message
@@ -109,6 +117,7 @@ PARAMETERS = [
                   "refused (the controller would refuse its laws) [A]", 0.001, 1000.0),
     publisher_parameter("elements_publisher", "plant", ELEMENTS_TOPIC),
     publisher_parameter("command_publisher", "current_controller", CURRENT_TOPIC),
+    DIAGNOSTICS_PERIOD,
     *ENVIRONMENT_PARAMETERS,
 ]
 
@@ -140,6 +149,8 @@ class TransferRun:
         self.max_abs_current_a = 0.0
         self.last_command_step = start_step - 1
         self.finish_deferred_since_ns: int | None = None
+        self.last_t_ns = start_ns
+        self.scheme = ""
 
 
 GOAL_FIELDS = {"mode": "guidance_mode"}
@@ -165,12 +176,79 @@ def goal_problem(goal: Transfer.Goal) -> str | None:
             or free_problem(list(goal.free_elements)))
 
 
-class GuidanceNode(PollingNode):
+class GuidanceNode(LifecycleNodeMixin, PollingNode):
     """Plans the current law at segment boundaries and serves the ``Transfer`` action."""
 
-    def __init__(self) -> None:
-        super().__init__("guidance", parameter_overrides=[Parameter("use_sim_time", value=True)])
-        self.params = declare_parameters(self, PARAMETERS)
+    def __init__(self, **node_args) -> None:
+        node_args["parameter_overrides"] = [Parameter("use_sim_time", value=True),
+                                            *node_args.get("parameter_overrides", [])]
+        PollingNode.__init__(self, "guidance", **node_args)
+        LifecycleNodeMixin.__init__(self)
+        self.declare_problem = declare_unchecked(self, PARAMETERS)
+        self.active = False
+        self.action = None
+        self.status = NodeStatus(self, self.status_values)
+        self.entities = Entities(self)
+        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.25, self.status.heartbeat, clock=self.wall)
+
+    # -- lifecycle -------------------------------------------------------------------------------
+    def on_configure(self, state: LifecycleState):
+        return configure(self, self.status, self.entities, PARAMETERS, self.declare_problem, self.build)
+
+    def on_activate(self, state: LifecycleState):
+        self.active = True
+        return moved(self.status, "active", self.describe())
+
+    def on_deactivate(self, state: LifecycleState):
+        self.active = False  # no law is planned or published until activated again
+        return moved(self.status, "inactive", "paused: no re-plan")
+
+    def on_cleanup(self, state: LifecycleState):
+        self.drop_entities()
+        return moved(self.status, "unconfigured", "cleaned up")
+
+    def on_shutdown(self, state: LifecycleState):
+        self.active = False
+        return moved(self.status, "finalized", "shut down")
+
+    def on_error(self, state: LifecycleState):
+        self.active = False
+        self.drop_entities()
+        moved(self.status, "unconfigured", "error", WARN)
+        return SUCCESS
+
+    def drop_entities(self) -> None:
+        if self.action is not None:
+            self.action.destroy()
+            self.action = None
+        self.entities.destroy()
+
+    def status_values(self) -> dict[str, object]:
+        """The named values of the guidance's status."""
+        run = self.run
+        if run is None:
+            return {"goal": "none"}
+        law = run.guidance.law
+        t_ns = run.last_t_ns
+        values: dict[str, object] = {"goal": "flying", "scheme": run.scheme, "mode": run.mode}
+        if law is not None:
+            values.update(segment=law.index, segment_count=law.count, trim=law.index >= law.count,
+                          time_to_go_s=predicted_remaining_s(law, t_ns))
+        return values
+
+    def describe(self) -> str:
+        run = self.run
+        if run is None or run.guidance.law is None:
+            return "idle: no goal"
+        law = run.guidance.law
+        return f"flying segment {law.index + 1} of {law.count}"
+
+    # -- the flight ------------------------------------------------------------------------------
+    def build(self, p: dict) -> None:
+        """The guidance of the checked parameters ``p`` (``on_configure``)."""
+        self.params = p
+        self.status.period_ns = int(round(p["diagnostics_period_s"] * NS_PER_S))
         self.environment = environment_from_parameters(self.params)
         self.resistance_ohm, self.power_limit_w = circuit_from_parameters(
             self.params, self.params["tether_length_km"])
@@ -189,7 +267,6 @@ class GuidanceNode(PollingNode):
                                                     STEP_QOS, callback_group=polled, raw=True)
         self.elements_pin = PublisherPin(self, ELEMENTS_TOPIC, self.params["elements_publisher"])
         self.command_pin = PublisherPin(self, CURRENT_TOPIC, self.params["command_publisher"])
-        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.deferred: OrbitalElements | None = None
         self.results: dict[bytes, Transfer.Result] = {}
         self.create_timer(self.params["poll_period_s"], self.on_poll, clock=self.wall)
@@ -219,6 +296,8 @@ class GuidanceNode(PollingNode):
 
     # -- the flight ------------------------------------------------------------------------------
     def on_poll(self) -> None:
+        if not self.active:
+            return
         for data in self.command_pin.filter(take_all_with_gid(self.current_sub)):
             self.on_current(*command_step_and_current(data))
         latest = self.elements_pin.filter(take_all_with_gid(self.elements_sub))
@@ -257,6 +336,8 @@ class GuidanceNode(PollingNode):
         if run is None or run.result is not None:
             return
         t_ns = stamp_ns(msg.header.stamp)
+        run.last_t_ns = t_ns
+        self.status.tick(t_ns)
         if run.goal_handle.is_cancel_requested:
             self.finish(run, Transfer.Result.CANCELED, "canceled", msg)
             return
@@ -269,6 +350,7 @@ class GuidanceNode(PollingNode):
         try:
             law = run.guidance.update(t_ns, state, el, fix)
         except GuidanceRequestError as err:
+            self.status.set(ERROR, f"re-plan failed: {err}")
             self.finish(run, Transfer.Result.UNCONTROLLABLE, f"re-plan failed: {err}", msg)
             return
         if run.guidance.finished:
@@ -283,6 +365,7 @@ class GuidanceNode(PollingNode):
             return
         if law is not None:
             self.publish_law(law, run, t_ns)
+            self.status.set(OK, self.describe())
         if law is not None or msg.step >= run.next_feedback_step:
             self.send_feedback(run, msg, t_ns)
 
@@ -296,10 +379,7 @@ class GuidanceNode(PollingNode):
         (fb.remaining_a_km, fb.remaining_e, fb.remaining_argp_rad, fb.remaining_inclination_rad,
          fb.remaining_raan_rad) = (float(v) for v in rem)
         fb.elapsed_s = (t_ns - run.start_ns) / NS_PER_S
-        # planned remaining: this segment's rest, then the rest of this solution's TOF
-        seg_left = (law.end_ns - t_ns) / NS_PER_S
-        later = 0.0 if law.index == law.count - 1 else law.tof_s - law.duration_s
-        fb.predicted_total_s = fb.elapsed_s + seg_left + later
+        fb.predicted_total_s = fb.elapsed_s + predicted_remaining_s(law, t_ns)
         run.goal_handle.publish_feedback(fb)
 
     def finish(self, run: TransferRun, code: int, message: str, msg: OrbitalElements | None) -> None:
@@ -316,6 +396,8 @@ class GuidanceNode(PollingNode):
         result.max_abs_current_a = run.max_abs_current_a
         run.result = result
         self.run = None
+        level = OK if code == Transfer.Result.SUCCESS else WARN
+        self.status.set(level, f"goal ended: {message}")
         self.conclude(run.goal_handle, result)
 
     # -- the action ------------------------------------------------------------------------------
@@ -385,12 +467,17 @@ class GuidanceNode(PollingNode):
             run.supply = SupplyEstimate(model)
             run.supply.take(latest.step, t_ns / NS_PER_S, state_vector(latest), latest.current_a,
                             latest.supply_power_w)
+        run.last_t_ns = t_ns
+        run.scheme = type(guidance).__name__
         self.run = run
         self.publish_law(law, run, t_ns)
+        self.status.set(OK, self.describe())
         self.send_feedback(run, latest, t_ns)
         return None
 
     def check_goal(self, goal: Transfer.Goal) -> tuple[int, str]:
+        if not self.active:
+            return Transfer.Result.BUSY, "inactive: the guidance is not active (a paused graph)"
         if self.run is not None:
             return Transfer.Result.BUSY, "busy: another transfer is being flown (one goal at a time)"
         problem = goal_problem(goal)

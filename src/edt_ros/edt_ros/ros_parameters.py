@@ -109,16 +109,23 @@ def declare_parameters(node: Node, specs: list[ParameterSpec]) -> dict[str, Any]
     Returns the validated values. Raises :class:`ParameterError` on an invalid start-up value
     (the node must then refuse to start).
     """
+    problem = declare_unchecked(node, specs)
+    if problem is not None:
+        raise ParameterError(problem)
+    return checked_values(node, specs)
+
+
+def declare_unchecked(node: Node, specs: list[ParameterSpec]) -> str | None:
+    """Declare ``specs`` on ``node`` and keep checking later changes; the first value rclpy refused
+    at declaration ('name: reason'), or None. A managed node declares in its constructor and
+    checks the values in ``on_configure`` (:func:`checked_values`)."""
     by_name = {spec.name: spec for spec in specs}
-    values: dict[str, Any] = {}
+    problem = None
     for spec in specs:
         try:
-            param = node.declare_parameter(spec.name, spec.default, spec.descriptor())
+            node.declare_parameter(spec.name, spec.default, spec.descriptor())
         except Exception as err:  # rclpy raises several types for a value out of range
-            raise ParameterError(f"{spec.name}: {err}") from None
-        spec.check_type(param.type_, param.value)  # e.g. a parameter file's `5` for a double
-        spec.check(param.value)
-        values[spec.name] = param.value
+            problem = problem or f"{spec.name}: {err}"
 
     def on_set(params: list[Parameter]) -> SetParametersResult:
         for param in params:
@@ -136,4 +143,19 @@ def declare_parameters(node: Node, specs: list[ParameterSpec]) -> dict[str, Any]
         return SetParametersResult(successful=True)
 
     node.add_on_set_parameters_callback(on_set)
+    return problem
+
+
+def checked_values(node: Node, specs: list[ParameterSpec]) -> dict[str, Any]:
+    """The current values of ``specs`` on ``node``, each checked (type, finite, range, choices);
+    :class:`ParameterError` naming the first invalid one. A parameter that could not be declared
+    is reported as missing."""
+    values: dict[str, Any] = {}
+    for spec in specs:
+        if not node.has_parameter(spec.name):
+            raise ParameterError(f"{spec.name}: not declared (its value was refused at start-up)")
+        param = node.get_parameter(spec.name)
+        spec.check_type(param.type_, param.value)  # e.g. a parameter file's `5` for a double
+        spec.check(param.value)
+        values[spec.name] = param.value
     return values

@@ -23,6 +23,12 @@ the measured state and elements on ``elements`` (``fix`` true at a new fix) and 
 Commands are accepted only from the graph's controller and laws only from its guidance (node
 names ``command_publisher`` and ``law_publisher`` in the plant's namespace, pinned to their writer
 GIDs: ``edt_ros.trusted_publishers``); others are counted, logged once and ignored.
+
+A managed node (``edt_ros.managed_node``): the parameters are checked and the plant built in
+``on_configure``; the lockstep runs only while active. Deactivated, it holds its step (no command
+is flown); activated again, it publishes the pending step again and the flight goes on. Its health
+is on ``/diagnostics`` (``status_values``; WARN while it holds 0 A for a missing command or drops
+a foreign writer's messages).
 """
 
 import math
@@ -46,11 +52,13 @@ from edt_core.physics.orbit_checks import OrbitFields, orbit_problem
 from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import ElementsWriter, command_step_and_current
+from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, OK, WARN, NodeStatus
 from edt_ros.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
     environment_from_parameters,
 )
+from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
 from edt_ros.navigation_parameters import NAVIGATION_PARAMETERS, navigation_from_parameters
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
@@ -61,10 +69,10 @@ from edt_ros.ros_common import (
     STEP_QOS,
     run_node,
 )
-from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_unchecked
 from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
 from rclpy.clock import Clock, ClockType
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode
 from rosgraph_msgs.msg import Clock as ClockMsg
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
@@ -100,17 +108,60 @@ PARAMETERS = [
                   0, 100, True),
     publisher_parameter("command_publisher", "current_controller", CURRENT_TOPIC),
     publisher_parameter("law_publisher", "guidance", LAW_TOPIC),
+    DIAGNOSTICS_PERIOD,
     *ENVIRONMENT_PARAMETERS,
     *NAVIGATION_PARAMETERS,
 ]
+ROGUE_WARN_S = 2.0
+"""The status stays WARN this long (wall time) after a foreign writer's message was dropped [s]."""
 
 
-class PlantNode(Node):
+class PlantNode(LifecycleNode):
     """Simulated plant: the tether vehicle's orbit under the commanded current."""
 
-    def __init__(self) -> None:
-        super().__init__("plant")
-        p = declare_parameters(self, PARAMETERS)
+    def __init__(self, **node_args) -> None:
+        super().__init__("plant", **node_args)
+        self.declare_problem = declare_unchecked(self, PARAMETERS)
+        self.active = False
+        self.status = NodeStatus(self, self.status_values)
+        self.entities = Entities(self)
+        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.25, self.status.heartbeat, clock=self.wall)
+
+    # -- lifecycle -------------------------------------------------------------------------------
+    def on_configure(self, state: LifecycleState):
+        return configure(self, self.status, self.entities, PARAMETERS, self.declare_problem, self.build)
+
+    def on_activate(self, state: LifecycleState):
+        self.active = True
+        self.last_command_wall_ns = time.monotonic_ns()  # the command timeout counts from here
+        if self.started:  # a pause ends: the pending step again, its answer was not flown
+            self.republish("activated")
+        return moved(self.status, "active", "stepping" if self.started else "waiting for readers")
+
+    def on_deactivate(self, state: LifecycleState):
+        self.active = False  # the step is held: no command is flown until activated again
+        return moved(self.status, "inactive", f"paused at step {self.step}")
+
+    def on_cleanup(self, state: LifecycleState):
+        self.entities.destroy()
+        return moved(self.status, "unconfigured", "cleaned up")
+
+    def on_shutdown(self, state: LifecycleState):
+        self.active = False
+        return moved(self.status, "finalized", "shut down")
+
+    def on_error(self, state: LifecycleState):
+        self.active = False
+        if hasattr(self, "lockstep"):
+            self.lockstep.hold()  # 0 A
+        self.entities.destroy()
+        moved(self.status, "unconfigured", "error: holding 0 A", WARN)
+        return SUCCESS
+
+    # -- the flight ------------------------------------------------------------------------------
+    def build(self, p: dict) -> None:
+        """The plant of the checked parameters ``p`` (``on_configure``)."""
         initial = elements_from_degrees(p["initial_a_km"], p["initial_e"], p["initial_inclination_deg"],
                                         p["initial_raan_deg"], p["initial_argp_deg"], p["initial_nu_deg"])
         problem = orbit_problem(*initial[:3], OrbitFields(prefix="initial_", inclination="inclination_deg"))
@@ -128,12 +179,16 @@ class PlantNode(Node):
         self.expected_subscribers = p["expected_subscribers"]
         self.expected_truth_subscribers = p["expected_truth_subscribers"]
         self.clock_period_ns = int(round(p["clock_period_s"] * NS_PER_S))
+        self.status.period_ns = int(round(p["diagnostics_period_s"] * NS_PER_S))
+        self.command_timeouts = 0
+        self.rogue_seen = (0, 0.0)
         self.next_clock_ns = 0
         self.started = False
         self.transfer_active = False
         self.last_command_wall_ns = 0
         self.republished = 0
         self.publish_failed = False
+        self.status.tick(self.t_ns)
         self.writer = ElementsWriter(frame_id="geomagnetic")  # CDR bytes: no message object per step
         self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
         config = navigation_from_parameters(p)
@@ -149,7 +204,6 @@ class PlantNode(Node):
             raw=True)
         _, self.law_pin = trusted_subscription(self, CurrentLaw, LAW_TOPIC, LAW_QOS, p["law_publisher"],
                                                self.on_law)
-        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
 
     @property
@@ -180,6 +234,7 @@ class PlantNode(Node):
             # the writer's keep-all history is full of samples a dead reader never acknowledged
             # (until its lease expires): the watchdog publishes the step again
             self.publish_failed = True
+            self.status.set(WARN, f"step {self.step}: elements not published; retrying")
             self.get_logger().error(f"step {self.step}: elements not published ({err}); retrying",
                                     throttle_duration_sec=1.0)
             return
@@ -203,7 +258,7 @@ class PlantNode(Node):
 
     def on_current(self, step: int, current_a: float) -> None:
         """The command of a step (its step number and current)."""
-        if not self.started:
+        if not self.started or not self.active:
             return
         outcome = self.lockstep.command(step, current_a)
         if outcome == NON_FINITE:
@@ -235,7 +290,34 @@ class PlantNode(Node):
         self.get_logger().warning(f"step {self.step}: re-published ({reason})", throttle_duration_sec=1.0)
         self.publish_step()
 
+    def status_values(self) -> dict[str, object]:
+        """The named values of the plant's status (counts since configure)."""
+        return {"step": self.step, "sim_time_s": self.t_ns / NS_PER_S,
+                "lockstep_waits": self.command_timeouts, "command_timeouts": self.command_timeouts,
+                "republished_steps": self.republished,
+                "rogue_writers_dropped": len(self.command_pin.foreign) + len(self.law_pin.foreign),
+                "rogue_messages_dropped": self.command_pin.rejected + self.law_pin.rejected,
+                "flown_current_a": self.lockstep.flown_current_a}
+
+    def assess(self) -> None:
+        """The level and the reason of the plant's status, from its state."""
+        dropped = self.command_pin.rejected + self.law_pin.rejected
+        now = time.monotonic()
+        if dropped != self.rogue_seen[0]:
+            self.rogue_seen = (dropped, now)
+        if not self.started:
+            self.status.set(OK, "waiting for readers")
+        elif self.watchdog.timed_out:
+            self.status.set(WARN, f"no command for step {self.step}: holding 0 A")
+        elif dropped and now - self.rogue_seen[1] < ROGUE_WARN_S:
+            self.status.set(WARN, f"dropping messages of foreign writers ({dropped} so far)")
+        elif not self.publish_failed:
+            self.status.set(OK, "stepping")
+
     def on_watchdog(self) -> None:
+        if not self.active:
+            return
+        self.assess()
         subscribers = self.elements_pub.get_subscription_count()
         if not self.started:
             truth_ready = self.truth_pub is None or (
@@ -259,7 +341,9 @@ class PlantNode(Node):
             self.republish("a node joined")
             return
         if action == TIMEOUT:
+            self.command_timeouts += 1
             self.lockstep.hold()
+            self.assess()
             self.get_logger().error(f"step {self.step}: no current command for {waited_s:.1f} s; "
                                     "holding 0 A, waiting and re-requesting", throttle_duration_sec=1.0)
         self.republish(f"no command for {waited_s:.2f} s")

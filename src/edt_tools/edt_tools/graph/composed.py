@@ -15,10 +15,15 @@ network, and ``ros2 bag record`` or any other process still subscribes to the gr
 the recorder's and the guidance's polled subscriptions stay out of it (``PollingNode``) and are
 taken by their own wall-clock timers; the recorder's poll runs on a timer the container adds.
 
+The plant, the guidance and the controller are managed nodes and start unconfigured: a manager
+brings them up through their lifecycle services (``edt transfer --compose``, or
+``edt_tools lifecycle_manager``). With ``--autostart`` the process brings them up itself, in the
+manager's order (``lifecycle_manager.BRING_UP_ORDER``), and a node that refuses its parameters
+ends the process with exit 2 and one line naming the node and the parameter.
+
 SIGINT or SIGTERM stops the executor (no step advances after it), then the recorder takes
 what its readers hold until every publisher's readers acknowledged every sample (at most
-``FLUSH_TIMEOUT_S``), so the bag is complete; the bag is closed and the process exits 0. A node
-that refuses its parameters ends the process with exit 2 and one line naming the parameter.
+``FLUSH_TIMEOUT_S``), so the bag is complete; the bag is closed and the process exits 0.
 """
 
 import argparse
@@ -28,6 +33,7 @@ import time
 from collections.abc import Callable
 
 import rclpy
+from edt_ros.managed_node import bring_up
 from edt_ros.ros_common import FLUSH_TIMEOUT_S, fast_executor, spin_until, stop_on_signals
 from edt_ros.ros_parameters import ParameterError
 from rclpy.clock import Clock, ClockType
@@ -38,9 +44,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
 NODE_ORDER = ("plant", "guidance", "current_controller", "recorder")
-"""The nodes of the graph, in the order they are created: the recorder, which creates the bag,
-last, so that a node that refuses its parameters leaves no file behind (nothing is published
-before the executor spins, and the plant waits for its readers before step 0)."""
+"""The nodes of the graph, in the order they are created (the managed ones unconfigured)."""
 
 EXECUTORS: dict[str, Callable[[], rclpy.executors.Executor]] = {
     "events": fast_executor,
@@ -89,6 +93,8 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                         help=f"comma-separated nodes to run (default: {','.join(NODE_ORDER)})")
     parser.add_argument("--executor", choices=tuple(EXECUTORS), default="events",
                         help="executor of all the nodes (default: events)")
+    parser.add_argument("--autostart", action="store_true",
+                        help="configure and activate the managed nodes in process, in the manager's order")
     return parser.parse_args(argv)
 
 
@@ -126,6 +132,15 @@ def run(argv: list[str]) -> int:
             except ParameterError as err:
                 print(f"[FATAL] refusing to start: {name}: parameter {err}", file=sys.stderr)
                 return 2
+        if args.autostart:
+            from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
+
+            for name in (n for n in BRING_UP_ORDER if n in nodes):
+                try:
+                    bring_up(nodes[name])
+                except ParameterError as err:
+                    print(f"[FATAL] refusing to start: {name}: parameter {err}", file=sys.stderr)
+                    return 2
         executor = EXECUTORS[args.executor]()
         for node in nodes.values():
             executor.add_node(node)

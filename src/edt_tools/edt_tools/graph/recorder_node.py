@@ -22,7 +22,9 @@ import time
 from pathlib import Path
 
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from edt_core.physics.sim_time import NS_PER_S
+from edt_ros.diagnostics import DIAGNOSTICS_TOPIC
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
@@ -38,6 +40,7 @@ from edt_ros.ros_common import (
     take_all,
 )
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from lifecycle_msgs.msg import TransitionEvent
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rosbags.rosbag2 import StoragePlugin, Writer
 
@@ -51,6 +54,13 @@ nodes' keep-last-1 history, a law that arrives before the recorder took the one 
 replace it in the reader, and the bag would miss a segment's law."""
 TOPICS = ((ELEMENTS_TOPIC, OrbitalElements, STEP_QOS), (CURRENT_TOPIC, TetherCurrent, STEP_QOS),
           (LAW_TOPIC, CurrentLaw, RECORD_LAW_QOS))
+RECORD_EVENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability)
+"""The statuses and the lifecycle transition events: reliable, volatile, every one kept."""
+MANAGED_NODES = ("plant", "guidance", "current_controller")
+"""The nodes whose lifecycle transition events (``<node>/transition_event``) are recorded."""
+HEALTH_TOPICS = ((DIAGNOSTICS_TOPIC, DiagnosticArray, RECORD_EVENT_QOS),
+                 *((f"{name}/transition_event", TransitionEvent, RECORD_EVENT_QOS) for name in MANAGED_NODES))
+"""The nodes' health: their statuses and their lifecycle transitions."""
 TRUTH_TOPICS = ((ELEMENTS_TRUTH_TOPIC, OrbitalElements, STEP_QOS),)
 """Recorded with ``record_truth``: the truth beside the measured elements (a navigation sensor)."""
 
@@ -70,6 +80,11 @@ def header_stamp_ns(data: bytes) -> int:
     """Header stamp of a CDR message whose first field is a std_msgs/Header [ns]."""
     sec, nanosec = struct.unpack_from("<iI", data, 4)
     return sec * NS_PER_S + nanosec
+
+
+def event_stamp_ns(data: bytes) -> int:
+    """``timestamp`` of a CDR ``lifecycle_msgs/TransitionEvent`` (its first field, uint64) [ns]."""
+    return struct.unpack_from("<Q", data, 4)[0]
 
 
 class RecorderNode(PollingNode):
@@ -95,21 +110,23 @@ class RecorderNode(PollingNode):
         self.counts: dict[str, int] = {}
         self.polled = []
         group = PolledGroup()
-        for topic, msg_type, qos in TOPICS + (TRUTH_TOPICS if values["record_truth"] else ()):
+        for topic, msg_type, qos in TOPICS + HEALTH_TOPICS + (TRUTH_TOPICS if values["record_truth"] else ()):
             name = self.resolve_topic_name(topic)
-            msgtype = f"edt_msgs/msg/{msg_type.__name__}"
+            package = msg_type.__module__.split(".")[0]
+            msgtype = f"{package}/msg/{msg_type.__name__}"
             connection = self.writer.add_connection(name, msgtype, typestore=store)
             self.counts[name] = 0
             sub = self.create_subscription(msg_type, topic, polled_callback, qos, raw=True,
                                            callback_group=group)
-            self.polled.append((sub, connection, name))
+            stamp = event_stamp_ns if msg_type is TransitionEvent else header_stamp_ns
+            self.polled.append((sub, connection, name, stamp))
 
     def poll(self) -> int:
         """Write every message received since the last poll; return how many."""
         written = 0
-        for sub, connection, name in self.polled:
+        for sub, connection, name, stamp in self.polled:
             for data in take_all(sub):
-                self.writer.write(connection, header_stamp_ns(data), data)
+                self.writer.write(connection, stamp(data), data)
                 self.counts[name] += 1
                 written += 1
         self.unflushed += written

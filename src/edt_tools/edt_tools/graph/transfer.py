@@ -32,7 +32,7 @@ from edt_tools.flight import result_format, truth_errors
 from edt_tools.graph import goals, ros_domains
 from edt_tools.graph.dds_network import DISCOVERY_RANGE_ENV, discovery_range, with_discovery_range
 from edt_tools.graph.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
-from edt_tools.graph.processes import Graph, describe_exit, last_error_line, with_fast_dds_profile
+from edt_tools.graph.processes import COMPOSED, Graph, describe_exit, last_error_line, with_fast_dds_profile
 from edt_tools.graph.progress import Progress
 from edt_tools.graph.stop_signals import Stopped, StopSignals
 from edt_tools.inputs.scenario import Scenario
@@ -206,7 +206,9 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
 
     flown_to_the_end = (Transfer.Result.SUCCESS, Transfer.Result.MISSED)  # final elements, a result
     from edt_msgs.msg import CurrentLaw, OrbitalElements
+    from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER, BringUpError, LifecycleManager
     from edt_tools.graph.send_goal import goal_of
+    from edt_tools.graph.stale_monitor import StaleMonitor
 
     run_dir.mkdir(parents=True, exist_ok=True)
     # started in this order: controller, plant, guidance, recorder flew orbit raising separated at about
@@ -240,6 +242,23 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     executor.add_node(node)
     progress = Progress(quiet=quiet)
     codes: dict[str, int] = {}
+    managed = tuple(name for name in BRING_UP_ORDER if name in names)
+    monitor = StaleMonitor(node, namespace, managed)
+    manager = None
+    to_bring_up: list[str] = []
+
+    def quiet_spin(predicate, limit_s: float) -> bool:
+        deadline = time.monotonic() + limit_s
+        while not predicate():
+            if time.monotonic() > deadline:
+                return False
+            executor.spin_once(timeout_sec=0.05)
+        return True
+
+    def alive(name: str) -> bool:
+        process = graph.nodes.get(name) or graph.nodes.get(COMPOSED)
+        return process is not None and process.alive()
+
     try:
         if compose:
             graph.start_composed(names, [files[name] for name in names], log_level)
@@ -276,6 +295,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
                 now = time.monotonic()
                 if n.name not in down_since:
                     down_since[n.name] = now
+                    monitor.exited(n.name, describe_exit(n.process.returncode))
                     print(f"edt transfer: node {n.name} {describe_exit(n.process.returncode)}; "
                           f"restarting it in {sup.restart_delay_s:g} s", file=sys.stderr)
                 elif now - down_since[n.name] >= sup.restart_delay_s:
@@ -284,6 +304,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
                         for topic, gids in server_endpoints().items():
                             known.setdefault(topic, set()).update(gids)
                     graph.restart(n.name)
+                    to_bring_up.append(n.name)
                     view.restarts[n.name] = view.restarts.get(n.name, 0) + 1
                     pending["resend"] = pending["resend"] or n.name == "guidance"
 
@@ -293,6 +314,9 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
             while not predicate():
                 stops.check()
                 supervise()
+                monitor.tick()
+                if to_bring_up and manager is not None and not bringing_up:
+                    bring_up_restarted()
                 if on_progress is not None:
                     on_progress(view)
                 if time.monotonic() > deadline:
@@ -304,6 +328,30 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
 
         def wait(predicate, limit_s: float) -> bool:
             return spin_until(predicate, "", limit_s, must=False)
+
+        bringing_up = False
+
+        def bring_up_restarted() -> None:
+            """A restarted node comes up unconfigured: configure and activate it."""
+            nonlocal bringing_up
+            bringing_up = True
+            try:
+                while to_bring_up:
+                    manager.bring_up((to_bring_up.pop(0),))
+            except BringUpError as err:
+                raise TransferError(f"bring-up stopped: {err}") from None
+            finally:
+                bringing_up = False
+
+        if bag is not None:  # the recorder's readers of the transition events, before the first one
+            ns = "/" + namespace.strip("/")
+            spin_until(lambda: all(node.count_subscribers(f"{ns}/{n}/transition_event") >= 1
+                                   for n in managed), "the recorder", 60.0)
+        manager = LifecycleManager(node, namespace, managed, wait)
+        try:
+            manager.bring_up()
+        except BringUpError as err:
+            raise TransferError(f"bring-up stopped: {err}") from None
 
         def resent(n: int) -> None:
             view.goals_sent += 1
@@ -379,6 +427,11 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
         progress.close()
         raise
     finally:
+        if manager is not None:  # down in reverse through the lifecycle, then the processes
+            manager.spin = quiet_spin
+            manager.limit_s = 5.0
+            for problem in manager.shut_down(alive):
+                print(f"edt transfer: shutdown: {problem}", file=sys.stderr)
         codes = graph.stop_all()
         executor.shutdown()
         node.destroy_node()

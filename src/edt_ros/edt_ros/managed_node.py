@@ -1,0 +1,104 @@
+"""What the graph's managed (lifecycle) nodes share: checked configuration, entities made in
+``on_configure`` and destroyed in ``on_cleanup``, and the lifecycle state on ``/diagnostics``.
+
+A node declares its parameters in its constructor (:func:`edt_ros.ros_parameters.declare_unchecked`)
+and builds its flight state in ``on_configure`` through :func:`configure`: the values are checked
+there, and a bad one fails the transition with one logged line and an ERROR status naming the
+parameter, its type and the reason. A manager (``edt_tools.graph.lifecycle_manager``) drives the
+transitions through the standard ``change_state`` service; :func:`bring_up` does the same in
+process (tests, tools).
+"""
+
+from collections.abc import Callable
+from typing import Any
+
+from rclpy.lifecycle import LifecycleState, TransitionCallbackReturn
+from rclpy.node import Node
+
+from edt_ros.diagnostics import ERROR, OK, NodeStatus, level_byte
+from edt_ros.ros_parameters import ParameterError, ParameterSpec, checked_values
+
+SUCCESS, FAILURE = TransitionCallbackReturn.SUCCESS, TransitionCallbackReturn.FAILURE
+
+
+def parameter_type_name(node: Node, name: str) -> str:
+    """The declared type of parameter ``name`` ('double', 'integer', ...), or '?'."""
+    if not node.has_parameter(name):
+        return "?"
+    return node.get_parameter(name).type_.name.lower()
+
+
+class Entities:
+    """The publishers, subscriptions and timers a node made between :meth:`mark` and :meth:`keep`,
+    destroyed by :meth:`destroy` (``on_cleanup``)."""
+
+    def __init__(self, node: Node) -> None:
+        self.node = node
+        self.before: tuple[set, set, set] = (set(), set(), set())
+        self.made: tuple[list, list, list] = ([], [], [])
+
+    def _now(self) -> tuple[list, list, list]:
+        node = self.node
+        return list(node.publishers), list(Node.subscriptions.fget(node)), list(node.timers)
+
+    def mark(self) -> None:
+        self.before = tuple(set(map(id, group)) for group in self._now())
+
+    def keep(self) -> None:
+        self.made = tuple([e for e in group if id(e) not in before]
+                          for group, before in zip(self._now(), self.before, strict=True))
+
+    def destroy(self) -> None:
+        publishers, subscriptions, timers = self.made
+        for timer in timers:
+            self.node.destroy_timer(timer)
+        for sub in subscriptions:
+            self.node.destroy_subscription(sub)
+        for pub in publishers:
+            self.node.destroy_publisher(pub)
+        self.made = ([], [], [])
+
+
+def configure(node: Node, status: NodeStatus, entities: Entities, specs: list[ParameterSpec],
+              declare_problem: str | None,
+              build: Callable[[dict[str, Any]], None]) -> TransitionCallbackReturn:
+    """``on_configure``: check the parameters, then ``build(values)``; FAILURE (one error line, an
+    ERROR status 'configure failed: parameter <name> (<type>): <reason>') on a bad value."""
+    entities.mark()
+    try:
+        if declare_problem is not None:
+            raise ParameterError(declare_problem)
+        build(checked_values(node, specs))
+    except ParameterError as err:
+        entities.keep()
+        entities.destroy()
+        name, _, why = str(err).partition(":")
+        reason = f"configure failed: parameter {name} ({parameter_type_name(node, name)}):{why}"
+        node.get_logger().error(reason)
+        status.state = "unconfigured"
+        status.set(ERROR, reason)
+        return FAILURE
+    entities.keep()
+    status.state = "inactive"
+    status.set(OK, "configured")
+    return SUCCESS
+
+
+def moved(status: NodeStatus, state: str, message: str, level=OK) -> TransitionCallbackReturn:
+    """A transition done: the status shows the new state (published at once)."""
+    status.state = state
+    status.level, status.message = level_byte(level), message
+    status.publish()
+    return SUCCESS
+
+
+def bring_up(node) -> None:
+    """Configure and activate ``node`` in process; :class:`ParameterError` with the status's reason
+    if it refuses."""
+    if node.trigger_configure() != SUCCESS:
+        raise ParameterError(node.status.message.removeprefix("configure failed: parameter "))
+    if node.trigger_activate() != SUCCESS:
+        raise RuntimeError(f"{node.get_name()}: activation failed: {node.status.message}")
+
+
+__all__ = ["SUCCESS", "FAILURE", "Entities", "LifecycleState", "bring_up", "configure", "moved"]

@@ -1,0 +1,52 @@
+"""STALE on ``/diagnostics`` for a managed node that stopped publishing its status.
+
+A live node publishes its status at least every ``edt_ros.diagnostics.HEARTBEAT_S`` of wall time;
+one whose process exited, or that sent nothing for ``STALE_AFTER_S``, is published STALE under its
+own name by the supervisor (as diagnostic_aggregator does), once each time it goes stale.
+"""
+
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+from edt_ros.diagnostics import DIAGNOSTICS_TOPIC, STALE, STALE_AFTER_S, status_message
+from rclpy.node import Node
+
+
+class StaleMonitor:
+    """Watches the statuses of ``names`` (in ``namespace``) from ``node``."""
+
+    def __init__(self, node: Node, namespace: str, names: tuple[str, ...]) -> None:
+        ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
+        self.fqn = {f"{ns}/{name}": name for name in names}
+        self.last: dict[str, float] = {}
+        self.stamp_ns = 0
+        self.stale: set[str] = set()
+        self.publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
+        node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_status, 50)
+
+    def _on_status(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            if status.name in self.fqn and status.level != STALE:
+                self.last[status.name] = time.monotonic()
+                self.stale.discard(status.name)
+                stamp = msg.header.stamp
+                self.stamp_ns = max(self.stamp_ns, stamp.sec * 1_000_000_000 + stamp.nanosec)
+
+    def exited(self, name: str, how: str) -> None:
+        """The process of node ``name`` ended (``how``: 'was killed by SIGKILL', ...)."""
+        for fqn, short in self.fqn.items():
+            if short == name:
+                self._publish(fqn, f"process {how}: no status")
+
+    def tick(self) -> None:
+        """Publish STALE for every node silent for :data:`STALE_AFTER_S` (wall time)."""
+        now = time.monotonic()
+        for fqn, seen in self.last.items():
+            if fqn not in self.stale and now - seen > STALE_AFTER_S:
+                self._publish(fqn, f"no status for {now - seen:.1f} s")
+
+    def _publish(self, fqn: str, reason: str) -> None:
+        if fqn in self.stale:
+            return
+        self.stale.add(fqn)
+        self.publisher.publish(status_message(fqn, STALE, reason, {}, self.stamp_ns))
