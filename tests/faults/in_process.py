@@ -28,19 +28,14 @@ class InProcess:
         self.nodes: list[Node] = []
 
     def bind(self, node_class, overrides: list[Parameter] | None = None):
-        """A subclass of ``node_class`` created in this context and namespace (the product nodes
-        take no context argument; this slots one into their ``Node.__init__``)."""
-        ctx, ns = self.context, self.namespace
+        """A managed product node created in this context and namespace, configured and activated
+        (``edt_ros.managed_node.bring_up``: ParameterError with the reason if it refuses)."""
+        from edt_ros.managed_node import bring_up
 
-        class _Here(Node):
-            def __init__(self, node_name, **kwargs):
-                kwargs["context"], kwargs["namespace"] = ctx, ns
-                kwargs["parameter_overrides"] = [*kwargs.get("parameter_overrides", []), *(overrides or [])]
-                super().__init__(node_name, **kwargs)
-
-        bound = type(f"InProcess{node_class.__name__}", (node_class, _Here), {})
-        node = bound()
+        node = node_class(context=self.context, namespace=self.namespace,
+                          parameter_overrides=list(overrides or []))
         self.add(node)
+        bring_up(node)
         return node
 
     def add(self, node: Node) -> Node:

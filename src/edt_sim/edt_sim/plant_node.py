@@ -188,7 +188,6 @@ class PlantNode(LifecycleNode):
         self.last_command_wall_ns = 0
         self.republished = 0
         self.publish_failed = False
-        self.status.tick(self.t_ns)
         self.writer = ElementsWriter(frame_id="geomagnetic")  # CDR bytes: no message object per step
         self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
         config = navigation_from_parameters(p)
@@ -239,6 +238,7 @@ class PlantNode(LifecycleNode):
                                     throttle_duration_sec=1.0)
             return
         self.publish_failed = False
+        self.status.tick(self.t_ns)
 
     def measure(self) -> tuple[np.ndarray, bool]:
         """The state the flight software is given for the pending step and whether it is a new

@@ -82,9 +82,7 @@ def header_stamp_ns(data: bytes) -> int:
     return sec * NS_PER_S + nanosec
 
 
-def event_stamp_ns(data: bytes) -> int:
-    """``timestamp`` of a CDR ``lifecycle_msgs/TransitionEvent`` (its first field, uint64) [ns]."""
-    return struct.unpack_from("<Q", data, 4)[0]
+
 
 
 class RecorderNode(PollingNode):
@@ -110,23 +108,53 @@ class RecorderNode(PollingNode):
         self.counts: dict[str, int] = {}
         self.polled = []
         group = PolledGroup()
-        for topic, msg_type, qos in TOPICS + HEALTH_TOPICS + (TRUTH_TOPICS if values["record_truth"] else ()):
+        self.latest_ns = 0
+        """The latest sim time the recorder wrote [ns]: the bag time of a transition event."""
+        for topic, msg_type, qos in TOPICS + (TRUTH_TOPICS if values["record_truth"] else ()):
             name = self.resolve_topic_name(topic)
-            package = msg_type.__module__.split(".")[0]
-            msgtype = f"{package}/msg/{msg_type.__name__}"
-            connection = self.writer.add_connection(name, msgtype, typestore=store)
+            connection = self.writer.add_connection(name, f"edt_msgs/msg/{msg_type.__name__}",
+                                                    typestore=store)
             self.counts[name] = 0
             sub = self.create_subscription(msg_type, topic, polled_callback, qos, raw=True,
                                            callback_group=group)
-            stamp = event_stamp_ns if msg_type is TransitionEvent else header_stamp_ns
-            self.polled.append((sub, connection, name, stamp))
+            self.polled.append((sub, connection, name))
+        # the nodes' health, written as it arrives (a few messages a second), so that the bag holds
+        # the transitions of the graph's nodes in the order they happened
+        for topic, msg_type, qos in HEALTH_TOPICS:
+            name = self.resolve_topic_name(topic)
+            package = msg_type.__module__.split(".")[0]
+            connection = self.writer.add_connection(name, f"{package}/msg/{msg_type.__name__}",
+                                                    typestore=store)
+            self.counts[name] = 0
+            self.create_subscription(msg_type, topic, self._writer_of(connection, name, msg_type), qos,
+                                     raw=True)
+
+    def _writer_of(self, connection, name: str, msg_type):
+        """The callback that writes a health message: a status at its header stamp, a transition
+        event (stamped with the node's own clock, wall or sim) 1 ns after the last one written, at
+        the sim time the bag had reached."""
+        def write(data: bytes) -> None:
+            if self.writer is None:
+                return
+            if msg_type is TransitionEvent:
+                self.latest_ns += 1
+                stamp = self.latest_ns
+            else:
+                stamp = header_stamp_ns(data)
+            self.writer.write(connection, stamp, data)
+            self.counts[name] += 1
+            self.unflushed += 1
+
+        return write
 
     def poll(self) -> int:
         """Write every message received since the last poll; return how many."""
         written = 0
-        for sub, connection, name, stamp in self.polled:
+        for sub, connection, name in self.polled:
             for data in take_all(sub):
-                self.writer.write(connection, stamp(data), data)
+                stamp = header_stamp_ns(data)
+                self.latest_ns = max(self.latest_ns, stamp)
+                self.writer.write(connection, stamp, data)
                 self.counts[name] += 1
                 written += 1
         self.unflushed += written

@@ -30,6 +30,7 @@ from edt_core.guidance.segments import Target, element_errors
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
 
+from edt_tools.bag_io.health import read_health
 from edt_tools.bag_io.reader import BagContents, BagError, read_bag
 from edt_tools.bag_io.recovery import bag_is_complete, scan_mcap
 from edt_tools.bag_io.typestore import edt_typestore
@@ -38,6 +39,7 @@ from edt_tools.flight.result_format import hours_minutes
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.output_paths import check_directory
 from edt_tools.report.bag_files import BagFileError, check_bag_files
+from edt_tools.report.health_timeline import health_markdown, plot_health
 from edt_tools.report.plot_defaults import DEFAULT_MAX_POINTS
 
 ELEMENT_ROWS = (
@@ -525,7 +527,12 @@ def write_report(bag_path: str | Path, out: str | Path | None = None, run_dir: s
         plot_current_closeup(bag, s, files["current_closeup"])
         plot_law(s, files["law"])
         images = [p.name for p in files.values() if p.suffix == ".png"]
-        files["summary"].write_text(summary_markdown(s, images))
+        health = read_health(bag_path)
+        if health.statuses:  # the nodes' /diagnostics: a timeline and every change
+            files["health"] = out / "health.png"
+            plot_health(health, files["health"])
+        files["summary"].write_text(summary_markdown(s, images) + (
+            health_markdown(health, files["health"].name) if health.statuses else ""))
         files["json"].write_text(json.dumps(s.to_json(), indent=2) + "\n")
     except BaseException:
         if created:  # nothing half-written left behind
