@@ -28,6 +28,10 @@ services:
     entrypoint: [/entrypoint.sh, /ws/install/edt_tools/lib/edt_tools/recorder]
     command: [--ros-args, -r, "__ns:=/edt", -p, "bag_path:=/bags/${EDT_BAG_NAME:-bag}"]
 
+  lifecycle_manager:
+    <<: *local
+    entrypoint: [/entrypoint.sh, /ws/install/edt_tools/lib/edt_tools/lifecycle_manager]
+
   goal:
     <<: *local
     entrypoint: [/entrypoint.sh, /ws/install/edt_tools/lib/edt_tools/send_goal]

@@ -75,12 +75,25 @@ services:
       - ${EDT_BAGS:-./recordings}:/bags
     command: [ros2, bag, record, -s, mcap, --use-sim-time,
               --qos-profile-overrides-path, /ws/install/edt_tools/share/edt_tools/config/record_qos.yaml,
-              --topics, /edt/elements, /edt/tether_current, /edt/current_law, /edt/elements_truth]
+              --topics, /edt/elements, /edt/tether_current, /edt/current_law, /edt/elements_truth,
+              /diagnostics, /edt/plant/transition_event, /edt/guidance/transition_event,
+              /edt/current_controller/transition_event]
+
+  lifecycle_manager:
+    <<: *edt
+    # the managed nodes start unconfigured: this brings them up through their lifecycle services
+    # in one order (guidance, current_controller, plant: lifecycle_manager.BRING_UP_ORDER). It
+    # depends on them, so compose stops it first: on SIGINT it deactivates and shuts the nodes
+    # down in the reverse order while they still run, then compose stops them.
+    restart: "no"
+    depends_on: [plant, guidance, current_controller, recorder]
+    entrypoint: [/entrypoint.sh, ros2, run, edt_tools, lifecycle_manager]
+    command: [--ros-args, -r, "__ns:=/edt"]
 
   goal:
     <<: *edt
     restart: "no"
-    depends_on: [plant, guidance, current_controller, recorder]
+    depends_on: [plant, guidance, current_controller, recorder, lifecycle_manager]
     entrypoint: [/entrypoint.sh, ros2, run, edt_tools, send_goal]
     command: [--ros-args, -r, "__ns:=/edt",
               --params-file, /ws/install/edt_tools/share/edt_tools/config/send_goal.yaml]

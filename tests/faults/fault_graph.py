@@ -192,6 +192,14 @@ class Probe:
                 return
             assert time.monotonic() < deadline, f"no answer from {node_name}/set_parameters"
 
+    def manager(self, names: tuple[str, ...]):
+        """A ``LifecycleManager`` of the graph's nodes ``names`` on this probe's node."""
+        from edt_tools.graph.lifecycle_manager import LifecycleManager
+
+        if self.node is None:
+            self._start()
+        return LifecycleManager(self.node, self.namespace, names, self.spin_until)
+
     def close(self) -> None:
         if self.node is None:
             return
@@ -284,6 +292,7 @@ class LiveGraph:
         self.client = ActionClient(self.node, Transfer, TRANSFER_ACTION)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+        self.managers: dict = {}
         self.closed = False
         try:
             for name in names:
@@ -293,8 +302,16 @@ class LiveGraph:
             raise
 
     def start(self, name: str):
-        """Start (or start again) one of the graph's nodes."""
-        return self.graph.start(name, self.files[name], extra_args=self.remaps.get(name))
+        """Start (or start again) one of the graph's nodes; a managed one is configured and
+        activated through its lifecycle services."""
+        from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER, LifecycleManager
+
+        process = self.graph.start(name, self.files[name], extra_args=self.remaps.get(name))
+        if name in BRING_UP_ORDER:
+            if name not in self.managers:
+                self.managers[name] = LifecycleManager(self.node, self.namespace, (name,), self.wait)
+            self.managers[name].bring_up()
+        return process
 
     def start_script(self, name: str, script: Path, parameters: dict, extra_args: list[str] | None = None):
         """Start a helper node (a Python script of the tests) in the graph's namespace."""

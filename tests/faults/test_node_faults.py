@@ -246,11 +246,12 @@ def test_plant_killed_other_nodes_stay_idle(tmp_path: Path) -> None:
         others = ("guidance", "current_controller", "recorder")
 
         def files() -> tuple[int, ...]:
-            return (mcap_file(g.bag_path).stat().st_size,
+            flight = bag_so_far(g.bag_path)  # the live nodes' statuses still come every second
+            return (len(flight.elements_step), len(flight.current_step),
                     *(g.graph.nodes[n].log_path.stat().st_size for n in others))
 
-        # the messages in flight land and the recorder flushes them: wait until the bag and the
-        # logs have not changed for 1 s (4 flush periods of the recorder), at most 30 s
+        # the messages in flight land and the recorder flushes them: wait until the bag's flight
+        # messages and the logs have not changed for 1 s (4 flush periods of the recorder), at most 30 s
         seen, since, deadline = files(), time.monotonic(), time.monotonic() + 30.0
         while time.monotonic() - since < 1.0:
             g.spin_for(0.1)
@@ -259,12 +260,12 @@ def test_plant_killed_other_nodes_stay_idle(tmp_path: Path) -> None:
             assert time.monotonic() < deadline, "the graph did not settle after the plant was killed"
         logs0 = {n: g.graph.nodes[n].log_path.stat().st_size for n in others}
         cpu0 = {n: cpu_seconds(g.pid(n)) for n in others}
-        mcap0 = mcap_file(g.bag_path).stat().st_size
+        flight0 = files()[:2]
         idle_s = 3.0
         g.spin_for(idle_s)
         logs1 = {n: g.graph.nodes[n].log_path.stat().st_size for n in others}
         cpu1 = {n: cpu_seconds(g.pid(n)) for n in others}
-        mcap1 = mcap_file(g.bag_path).stat().st_size
+        flight1 = files()[:2]
         assert all(alive(g.pid(n)) for n in others)
         assert not result.done(), "the guidance waits (the goal stays open) without a plant"
         codes = g.close()
@@ -276,7 +277,7 @@ def test_plant_killed_other_nodes_stay_idle(tmp_path: Path) -> None:
     # the guidance with its goal open too (its single-threaded executor does not resume the
     # waiting execute coroutine on every spin)
     assert all(v <= 0.15 for v in load.values()), f"CPU share while idle: {load}"
-    assert mcap1 == mcap0, "no message recorded while the plant is dead"
+    assert flight1 == flight0, "no elements or command recorded while the plant is dead"
     bag = read_bag(g.bag_path)
     last = int(bag.elements_step.max())
     assert_allclose(bag.elements_step, np.arange(last + 1))
@@ -288,7 +289,7 @@ def test_plant_killed_other_nodes_stay_idle(tmp_path: Path) -> None:
     # elements message with it (not acknowledged by the recorder), not the one before
     assert answered.max() <= last + 1, (answered.max(), last)
     MEASURED["plant_killed_idle"] = {"idle_s": idle_s, "log_bytes": growth, "cpu_share": load,
-                                     "bag_bytes_growth": mcap1 - mcap0, "steps_before_kill": last}
+                                     "steps_before_kill": last}
 
 
 def cli_transfer_interrupted(tmp_path: Path, victim: str,

@@ -12,9 +12,17 @@ closes the bag. Every process gets the Fast DDS profile of ``edt transfer`` (par
 5 s: ``FASTDDS_DEFAULT_PROFILES_FILE`` set to edt_tools' installed ``config/fastdds_profile.xml``,
 unless the environment names a profile already). ``ros2 launch edt_bringup transfer.launch.py
 --show-args`` lists the arguments.
+
+The plant, the guidance and the controller are managed nodes: ``edt_tools lifecycle_manager``
+configures and then activates them in its order (guidance, current_controller, plant:
+``lifecycle_manager.BRING_UP_ORDER``) through their lifecycle services, and brings up again one
+that restarted; a node that refuses its configuration ends the manager with one line naming it and
+the reason, and the launch with it. When the goal sender exits, the manager alone is sent SIGINT:
+it deactivates and shuts the nodes down in the reverse order, and its exit shuts the launch down.
 """
 
 import os
+import signal
 import tempfile
 import time
 
@@ -30,7 +38,8 @@ from launch.actions import (
     SetEnvironmentVariable,
 )
 from launch.event_handlers import OnProcessExit
-from launch.events import Shutdown
+from launch.events import Shutdown, matches_action
+from launch.events.process import SignalProcess
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
@@ -54,6 +63,7 @@ NODES = (
     ("edt_guidance", "current_controller", "current_controller", "current_controller.yaml"),
 )
 GOAL_SENDER = ("edt_tools", "send_goal", "send_goal", "send_goal.yaml")
+MANAGER = ("edt_tools", "lifecycle_manager", "lifecycle_manager")
 
 RECORD_COMMAND = ("ros2", "bag", "record", "-s", "mcap", "--use-sim-time")
 
@@ -72,6 +82,7 @@ def _config(package: str, name: str) -> str:
 
 
 def _setup(context, *args, **kwargs) -> list:
+    from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
     from edt_tools.graph.parameters import launch_overlays, record_qos_overrides, record_topics
     from edt_tools.graph.processes import FAST_DDS_PROFILE_ENV, fast_dds_profile
 
@@ -88,6 +99,17 @@ def _setup(context, *args, **kwargs) -> list:
         actions.append(Node(package=package, executable=executable, name=name, namespace=namespace,
                             parameters=[_config(package, config), overlays[name]],
                             ros_arguments=ros_args, output="screen", emulate_tty=True))
+    package, executable, name = MANAGER
+    manager = Node(package=package, executable=executable, name=name, namespace=namespace,
+                   parameters=[{"node_names": list(BRING_UP_ORDER)}], ros_arguments=ros_args,
+                   output="screen", emulate_tty=True)
+    actions.append(manager)
+
+    def on_manager_exit(event, _context) -> list:
+        reason = f"lifecycle_manager exited with code {event.returncode} (the nodes are down)"
+        return [LogInfo(msg=reason), EmitEvent(event=Shutdown(reason=reason))]
+
+    actions.append(RegisterEventHandler(OnProcessExit(target_action=manager, on_exit=on_manager_exit)))
     if record:
         scenario = os.path.splitext(os.path.basename(arg["scenario_file"]))[0] or arg["scenario"]
         bag = arg["bag"] or f"edt_{scenario}_{time.strftime('%Y%m%d-%H%M%S')}"
@@ -107,8 +129,10 @@ def _setup(context, *args, **kwargs) -> list:
         actions.append(goal)
 
         def on_goal_exit(event, _context) -> list:
-            reason = f"send_goal exited with code {event.returncode} (0: transfer complete)"
-            return [LogInfo(msg=reason), EmitEvent(event=Shutdown(reason=reason))]
+            reason = (f"send_goal exited with code {event.returncode} (0: transfer complete); "
+                      "shutting the nodes down in reverse order")
+            return [LogInfo(msg=reason), EmitEvent(event=SignalProcess(
+                signal_number=signal.SIGINT, process_matcher=matches_action(manager)))]
 
         actions.append(RegisterEventHandler(OnProcessExit(target_action=goal, on_exit=on_goal_exit)))
     return actions

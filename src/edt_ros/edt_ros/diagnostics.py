@@ -6,7 +6,8 @@ publishes at once on a change of level or reason) and gives its named values thr
 The status is also published once per :data:`HEARTBEAT_S` of wall time, so that a monitor tells a
 live node whose sim time stands still (a plant waiting for a command) from a dead one
 (:data:`STALE_AFTER_S`), and on every :meth:`NodeStatus.tick` at least ``period_s`` of sim time after
-the last one. The header stamp is the node's latest sim time [ns].
+the last one. The header stamp is the node's latest sim time [ns]; the value ``wall_time_s`` the
+wall clock (Unix time, s) when it was sent, so that a recorded status says when it showed.
 """
 
 import time
@@ -94,7 +95,7 @@ class NodeStatus:
             values = self.values()
         except AttributeError:  # a node not configured yet has no flight state to show
             values = {}
-        values = {"state": self.state, **values}
+        values = {"state": self.state, **values, "wall_time_s": f"{time.time():.3f}"}
         self.last_wall = time.monotonic()
         if self.period_ns:
             self.next_ns = self.stamp_ns - self.stamp_ns % self.period_ns + self.period_ns

@@ -21,11 +21,10 @@ from edt_ros.ros_parameters import ParameterError, ParameterSpec, checked_values
 SUCCESS, FAILURE = TransitionCallbackReturn.SUCCESS, TransitionCallbackReturn.FAILURE
 
 
-def parameter_type_name(node: Node, name: str) -> str:
+def parameter_type_name(specs: list[ParameterSpec], name: str) -> str:
     """The declared type of parameter ``name`` ('double', 'integer', ...), or '?'."""
-    if not node.has_parameter(name):
-        return "?"
-    return node.get_parameter(name).type_.name.lower()
+    types = {spec.name: spec.type.name.lower() for spec in specs}
+    return types.get(name, "?")
 
 
 class Entities:
@@ -63,7 +62,7 @@ def configure(node: Node, status: NodeStatus, entities: Entities, specs: list[Pa
               declare_problem: str | None,
               build: Callable[[dict[str, Any]], None]) -> TransitionCallbackReturn:
     """``on_configure``: check the parameters, then ``build(values)``; FAILURE (one error line, an
-    ERROR status 'configure failed: parameter <name> (<type>): <reason>') on a bad value."""
+    ERROR status 'parameter <name> (<type>): <reason>') on a bad value."""
     entities.mark()
     try:
         if declare_problem is not None:
@@ -73,8 +72,8 @@ def configure(node: Node, status: NodeStatus, entities: Entities, specs: list[Pa
         entities.keep()
         entities.destroy()
         name, _, why = str(err).partition(":")
-        reason = f"configure failed: parameter {name} ({parameter_type_name(node, name)}):{why}"
-        node.get_logger().error(reason)
+        reason = f"parameter {name} ({parameter_type_name(specs, name)}):{why}"
+        node.get_logger().error(f"configure failed: {reason}")
         status.state = "unconfigured"
         status.set(ERROR, reason)
         return FAILURE
@@ -96,7 +95,7 @@ def bring_up(node) -> None:
     """Configure and activate ``node`` in process; :class:`ParameterError` with the status's reason
     if it refuses."""
     if node.trigger_configure() != SUCCESS:
-        raise ParameterError(node.status.message.removeprefix("configure failed: parameter "))
+        raise ParameterError(node.status.message.removeprefix("parameter "))
     if node.trigger_activate() != SUCCESS:
         raise RuntimeError(f"{node.get_name()}: activation failed: {node.status.message}")
 

@@ -2,7 +2,8 @@
 # namespace /edt (the compose file's): the recorder subscribes with the nodes' own QoS, keep-all
 # and reliable on the per-step topics, so the bag holds every message of every step, and
 # transient-local (and keep-all, so that no law is replaced before it is written) on the latched
-# current law. transfer.launch.py writes the same for its namespace.
+# current law; keep-all and reliable on the nodes' health (/diagnostics, the transition events).
+# transfer.launch.py writes the same for its namespace.
 /edt/elements:
   history: keep_all
   reliability: reliable
@@ -16,6 +17,22 @@
   reliability: reliable
   durability: transient_local
 /edt/elements_truth:
+  history: keep_all
+  reliability: reliable
+  durability: volatile
+/diagnostics:
+  history: keep_all
+  reliability: reliable
+  durability: volatile
+/edt/plant/transition_event:
+  history: keep_all
+  reliability: reliable
+  durability: volatile
+/edt/guidance/transition_event:
+  history: keep_all
+  reliability: reliable
+  durability: volatile
+/edt/current_controller/transition_event:
   history: keep_all
   reliability: reliable
   durability: volatile

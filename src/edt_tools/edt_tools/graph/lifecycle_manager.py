@@ -141,10 +141,26 @@ class LifecycleManager:
         return problems
 
 
+KEEP_UP_S = 1.0
+"""How often the executable asks each node's state, to bring a restarted one up again [s]."""
+
+
+def keep_up(manager: LifecycleManager) -> None:
+    """Bring up again every node found unconfigured (a restarted process); one that does not answer
+    is left for the next round."""
+    for name in manager.names:
+        try:
+            if manager.state(name) == State.PRIMARY_STATE_UNCONFIGURED:
+                manager.bring_up((name,))
+                print(f"[INFO] lifecycle_manager: {name} brought up again", file=sys.stderr, flush=True)
+        except BringUpError as err:
+            print(f"[WARN] lifecycle_manager: {err}", file=sys.stderr, flush=True)
+
+
 def main() -> None:
     """``ros2 run edt_tools lifecycle_manager --ros-args -p node_names:=[...]``: bring the nodes up
-    in order, keep them up until SIGINT or SIGTERM, then shut them down in reverse. Exit 1 with one
-    line if a node refuses its bring-up."""
+    in order, keep them up until SIGINT or SIGTERM (a restarted one, found unconfigured, is brought
+    up again), then shut them down in reverse. Exit 1 with one line if a node refuses its bring-up."""
     import rclpy
     from edt_ros.ros_common import stop_on_signals
     from rclpy.executors import SingleThreadedExecutor
@@ -170,8 +186,10 @@ def main() -> None:
     try:
         manager.bring_up()
         print(f"[INFO] lifecycle_manager: {', '.join(names)} active", file=sys.stderr, flush=True)
+        manager.limit_s = 2.0  # a dead node holds the round up only briefly
         while not stop.is_set():
-            executor.spin_once(timeout_sec=0.1)
+            executor.spin_once(timeout_sec=KEEP_UP_S)
+            keep_up(manager)
         stop.clear()
         for problem in manager.shut_down():
             print(f"[WARN] lifecycle_manager: {problem}", file=sys.stderr, flush=True)

@@ -222,24 +222,31 @@ def write_parameter_file(path: Path, node: str, values: dict[str, Any], comment:
     return path
 
 
+MANAGED_NODES = ("plant", "guidance", "current_controller")
+"""The graph's managed nodes, whose lifecycle transition events are recorded."""
+
+
 def record_topics(namespace: str) -> list[str]:
-    """The fully qualified edt topics ``ros2 bag record`` records under ``namespace``."""
+    """The fully qualified edt topics ``ros2 bag record`` records under ``namespace``: the flight's,
+    then the nodes' health (``/diagnostics`` and each managed node's ``transition_event``)."""
     from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, ELEMENTS_TRUTH_TOPIC, LAW_TOPIC
 
     ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
     # elements_truth carries messages only when the plant has a navigation sensor
-    return [f"{ns}/{topic}" for topic in (ELEMENTS_TOPIC, CURRENT_TOPIC, LAW_TOPIC, ELEMENTS_TRUTH_TOPIC)]
+    return [f"{ns}/{topic}" for topic in (ELEMENTS_TOPIC, CURRENT_TOPIC, LAW_TOPIC, ELEMENTS_TRUTH_TOPIC)] + [
+        "/diagnostics", *(f"{ns}/{name}/transition_event" for name in MANAGED_NODES)]
 
 
 def record_qos_overrides(namespace: str) -> dict[str, dict[str, Any]]:
     """``ros2 bag record --qos-profile-overrides-path`` content: the nodes' own QoS per topic, but
     keep-all for the latched law too (a keep-last-1 reader can lose a law that the next one
-    replaces before the recorder took it; recorder_node.RECORD_LAW_QOS)."""
-    elements, current, law, truth = record_topics(namespace)
+    replaces before the recorder took it; recorder_node.RECORD_LAW_QOS), and keep-all for the
+    nodes' health."""
+    elements, current, law, truth, *health = record_topics(namespace)
     step = {"history": "keep_all", "reliability": "reliable", "durability": "volatile"}
     return {elements: dict(step), current: dict(step),
             law: {"history": "keep_all", "reliability": "reliable", "durability": "transient_local"},
-            truth: dict(step)}
+            truth: dict(step), **{topic: dict(step) for topic in health}}
 
 
 def launch_overlays(scenario_name: str, scenario_file: str, control_period_s: float, segments: int,

@@ -46,6 +46,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 from edt_tools.bag_io.typestore import edt_typestore
+from edt_tools.graph.parameters import MANAGED_NODES
 
 RECORD_LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability,
                             durability=LAW_QOS.durability)
@@ -56,8 +57,6 @@ TOPICS = ((ELEMENTS_TOPIC, OrbitalElements, STEP_QOS), (CURRENT_TOPIC, TetherCur
           (LAW_TOPIC, CurrentLaw, RECORD_LAW_QOS))
 RECORD_EVENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability)
 """The statuses and the lifecycle transition events: reliable, volatile, every one kept."""
-MANAGED_NODES = ("plant", "guidance", "current_controller")
-"""The nodes whose lifecycle transition events (``<node>/transition_event``) are recorded."""
 HEALTH_TOPICS = ((DIAGNOSTICS_TOPIC, DiagnosticArray, RECORD_EVENT_QOS),
                  *((f"{name}/transition_event", TransitionEvent, RECORD_EVENT_QOS) for name in MANAGED_NODES))
 """The nodes' health: their statuses and their lifecycle transitions."""

@@ -49,4 +49,5 @@ class StaleMonitor:
         if fqn in self.stale:
             return
         self.stale.add(fqn)
-        self.publisher.publish(status_message(fqn, STALE, reason, {}, self.stamp_ns))
+        values = {"wall_time_s": f"{time.time():.3f}"}
+        self.publisher.publish(status_message(fqn, STALE, reason, values, self.stamp_ns))

@@ -290,6 +290,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
         def supervise() -> None:
             for n in graph.dead():
                 if n.name not in sup.restart or view.restarts.get(n.name, 0) >= sup.max_restarts:
+                    monitor.exited(n.name, describe_exit(n.process.returncode))
                     raise TransferError(f"node {n.name} {describe_exit(n.process.returncode)}: "
                                         f"{last_error_line(n.log_path)}")
                 now = time.monotonic()
