@@ -527,3 +527,25 @@ def assert_exact_copies(bag: BagContents) -> None:
 def deg(x: float) -> float:
     return math.degrees(x)
 
+
+
+def first_status(bag_path: Path, node: str, level: str, reason: str, after_unix: float = 0.0):
+    """The first recorded status of ``node`` (its name's last part) at ``level`` whose reason
+    starts with ``reason``, sent after ``after_unix`` (its ``wall_time_s``), and how long after
+    that it was sent [s]; (None, None) if there is none."""
+    from edt_tools.bag_io.health import read_health
+
+    for status in read_health(bag_path).statuses:
+        sent = float(status.values.get("wall_time_s", "nan"))
+        if (status.node.rsplit("/", 1)[-1] == node and status.level == level
+                and status.message.startswith(reason) and sent >= after_unix):
+            return status, sent - after_unix
+    return None, None
+
+
+def last_status(bag_path: Path, node: str):
+    """The last recorded status of ``node`` (its name's last part), or None."""
+    from edt_tools.bag_io.health import read_health
+
+    mine = [s for s in read_health(bag_path).statuses if s.node.rsplit("/", 1)[-1] == node]
+    return mine[-1] if mine else None

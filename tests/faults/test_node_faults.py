@@ -38,7 +38,9 @@ from fault_graph import (
     cpu_seconds,
     duplicates,
     errors_printed,
+    first_status,
     fly_faulted,
+    last_status,
     law_window_s,
     reference,
     short_scenario,
@@ -54,6 +56,8 @@ SEGMENTS = 3
 FINE_FEEDBACK = {"guidance": {"feedback_period_steps": 20}}
 MEASURED: dict[str, dict] = {}
 """Figures of each case, written to out/faults/measured.json for docs/faults.md."""
+STALE_SHOWS_S = 1.0
+"""A dead node's STALE status is sent within this long of the supervisor seeing it dead [s]."""
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -83,7 +87,7 @@ def test_controller_killed_plant_holds_zero_amps_then_restarted_transfer_complet
         fb = view.feedback
         if "kill_wall" not in ev and fb is not None and fb.elapsed_s >= 20000.0:
             view.graph.nodes["current_controller"].process.send_signal(sig)
-            ev["kill_wall"], ev["kill_sim"] = time.monotonic(), fb.elapsed_s
+            ev["kill_wall"], ev["kill_sim"], ev["kill_unix"] = time.monotonic(), fb.elapsed_s, time.time()
         if "kill_wall" in ev and "restart_wall" not in ev and view.restarts.get("current_controller"):
             ev["restart_wall"] = time.monotonic()
 
@@ -114,7 +118,18 @@ def test_controller_killed_plant_holds_zero_amps_then_restarted_transfer_complet
     assert_unrecorded_only(bag, starts=(0, step), ends=(step - 1,))
     assert_flown_as_commanded(bag)
     assert bag.law_active.all()
+    # on /diagnostics: the supervisor marks the dead controller STALE, the plant WARNs that it holds
+    # 0 A for the missing command (within its command timeout), and both are OK again at the end
+    stale, stale_s = first_status(run.bag_path, "current_controller", "STALE", "process ",
+                                  run.events["kill_unix"])
+    held, held_s = first_status(run.bag_path, "plant", "WARN", f"no command for step {step}: holding 0 A",
+                                run.events["kill_unix"])
+    assert stale is not None and stale_s <= STALE_SHOWS_S, (stale, stale_s)
+    assert held is not None and held_s <= 1.0 + STALE_SHOWS_S, (held, held_s)
+    assert last_status(run.bag_path, "current_controller").level == "OK"
+    assert last_status(run.bag_path, "plant").level == "OK"
     MEASURED[f"controller_{sig.name}"] = {
+        "stale": [stale.message, stale_s], "plant_warn": [held.message, held_s],
         "held_step": step, "republished": len(currents) - 1, "unrecorded_commands": unrecorded_commands(bag),
         "dead_wall_s": run.events["restart_wall"] - run.events["kill_wall"],
         "final_a_error_km": run.data["error"]["a_km"], "reference_a_error_km": float(ref.errors[0]),
@@ -140,7 +155,7 @@ def test_guidance_killed_mid_segment_controller_flies_to_segment_end_then_zero_a
         if fb.elapsed_s < law_window_s(active[-1])[0] + 20 * PERIOD_S:
             return
         view.graph.nodes["guidance"].process.kill()
-        ev["kill_wall"] = time.monotonic()
+        ev["kill_wall"], ev["kill_unix"] = time.monotonic(), time.time()
         # until now the controller waited (30 s) at a boundary for the next law, however long a
         # re-plan took; from now on the guidance is lost 0.5 s after the segment's end
         ev["probe"].set_parameter("current_controller", "law_timeout_s", 0.5)
@@ -150,7 +165,7 @@ def test_guidance_killed_mid_segment_controller_flies_to_segment_end_then_zero_a
         while (bag := bag_so_far(tmp_path / "bag")) is None or bag.law_active.all():
             assert time.monotonic() < deadline, "the controller did not coast after the segment end"
             time.sleep(0.1)
-        ev["coast_seen_wall"] = time.monotonic()
+        ev["coast_seen_wall"], ev["hook_done_unix"] = time.monotonic(), time.time()
 
     run = fly_faulted(tmp_path, sc, SEGMENTS, hook, Supervision(restart_delay_s=1.0), overrides=FINE_FEEDBACK)
     assert run.error is None, run.error
@@ -184,7 +199,17 @@ def test_guidance_killed_mid_segment_controller_flies_to_segment_end_then_zero_a
     # the transfer completes within the bands of the same transfer without the fault
     ref = reference(sc, SEGMENTS)
     assert band_violations(sc, ref, errors_printed(run.data)) == []
+    # on /diagnostics: the controller ERRORs once it lost the law (at most the coast seen in the bag
+    # later), the guidance is STALE once the supervisor looks again (the hook held it until then)
+    lost, lost_s = first_status(run.bag_path, "current_controller", "ERROR", "law lost",
+                                run.events["kill_unix"])
+    assert lost is not None and lost_s <= run.events["hook_done_unix"] - run.events["kill_unix"] + 1.0, lost_s
+    stale, stale_s = first_status(run.bag_path, "guidance", "STALE", "process was killed by SIGKILL",
+                                  run.events["hook_done_unix"])
+    assert stale is not None and stale_s <= STALE_SHOWS_S, (stale, stale_s)
+    assert last_status(run.bag_path, "current_controller").level == "OK", "a new law: OK again"
     MEASURED["guidance_killed"] = {
+        "controller_error": [lost.message, lost_s], "stale": [stale.message, stale_s],
         "interrupted_segment": int(last.segment_index), "segment_end_s": end, "new_law_start_s": new_start,
         "coast_steps_0A": int(coast.sum()), "steps_flown_with_last_law": int(flown.sum()),
         "final_error": run.data["error"], "reference_error_printed": (ref.errors * TO_PRINTED).tolist(),

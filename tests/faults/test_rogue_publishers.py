@@ -24,6 +24,7 @@ from fault_graph import (
     LiveGraph,
     assert_flown_as_commanded,
     assert_unrecorded_only,
+    first_status,
     reference,
     short_scenario,
 )
@@ -79,6 +80,11 @@ def test_a_rogue_command_and_law_are_never_flown(tmp_path: Path) -> None:
     assert_flown_as_commanded(own)  # every flown current is the controller's (or 0 while holding)
     assert_unrecorded_only(own)
     assert all(law.x_a[0] != ROGUE_LAW["law_x1_a"] for law in own.laws)
+
+    # on /diagnostics: the plant WARNs that it drops a foreign writer's messages
+    dropping, _ = first_status(g.bag_path, "plant", "WARN", "dropping messages of foreign writers")
+    assert dropping is not None and int(dropping.values["rogue_messages_dropped"]) > 0, dropping
+    assert int(dropping.values["rogue_writers_dropped"]) >= 1, dropping.values
 
     fe = result.final_elements
     assert_allclose([fe.a_km, fe.e, fe.inclination_rad, fe.raan_rad, fe.argp_rad],

@@ -1,8 +1,10 @@
 """STALE on ``/diagnostics`` for a managed node that stopped publishing its status.
 
 A live node publishes its status at least every ``edt_ros.diagnostics.HEARTBEAT_S`` of wall time;
-one whose process exited, or that sent nothing for ``STALE_AFTER_S``, is published STALE under its
-own name by the supervisor (as diagnostic_aggregator does), once each time it goes stale.
+one whose process exited, or that, active, sent nothing for ``STALE_AFTER_S``, is published STALE
+under its own name by the supervisor (as diagnostic_aggregator does), once each time it goes stale.
+A node in another state is being driven by its manager (a configuration that loads the compiled
+laws blocks the node for seconds) and is not judged by its silence.
 """
 
 import time
@@ -19,6 +21,7 @@ class StaleMonitor:
         ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
         self.fqn = {f"{ns}/{name}": name for name in names}
         self.last: dict[str, float] = {}
+        """Wall time of the latest status of each active node [s]."""
         self.stamp_ns = 0
         self.stale: set[str] = set()
         self.publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
@@ -27,7 +30,11 @@ class StaleMonitor:
     def _on_status(self, msg: DiagnosticArray) -> None:
         for status in msg.status:
             if status.name in self.fqn and status.level != STALE:
-                self.last[status.name] = time.monotonic()
+                active = any(kv.key == "state" and kv.value == "active" for kv in status.values)
+                if active:
+                    self.last[status.name] = time.monotonic()
+                else:
+                    self.last.pop(status.name, None)
                 self.stale.discard(status.name)
                 stamp = msg.header.stamp
                 self.stamp_ns = max(self.stamp_ns, stamp.sec * 1_000_000_000 + stamp.nanosec)
