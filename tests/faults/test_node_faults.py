@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from edt_ros.diagnostics import STALE_AFTER_S
 from edt_tools.bag_io.reader import read_bag
 from edt_tools.bag_io.recovery import bag_is_complete, mcap_file, reindex_bag
 from edt_tools.graph.dds_network import with_discovery_range
@@ -124,7 +125,9 @@ def test_controller_killed_plant_holds_zero_amps_then_restarted_transfer_complet
                                   run.events["kill_unix"])
     held, held_s = first_status(run.bag_path, "plant", "WARN", f"no command for step {step}: holding 0 A",
                                 run.events["kill_unix"])
-    assert stale is not None and stale_s <= STALE_SHOWS_S, (stale, stale_s)
+    # SIGINT: the node flushes its writers (up to 2 s) before it exits, silent meanwhile
+    shows_s = STALE_SHOWS_S if sig == signal.SIGKILL else STALE_AFTER_S + STALE_SHOWS_S
+    assert stale is not None and stale_s <= shows_s, (stale, stale_s)
     assert held is not None and held_s <= 1.0 + STALE_SHOWS_S, (held, held_s)
     assert last_status(run.bag_path, "current_controller").level == "OK"
     assert last_status(run.bag_path, "plant").level == "OK"

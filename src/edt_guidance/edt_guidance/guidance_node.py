@@ -350,7 +350,6 @@ class GuidanceNode(LifecycleNodeMixin, PollingNode):
         try:
             law = run.guidance.update(t_ns, state, el, fix)
         except GuidanceRequestError as err:
-            self.status.set(ERROR, f"re-plan failed: {err}")
             self.finish(run, Transfer.Result.UNCONTROLLABLE, f"re-plan failed: {err}", msg)
             return
         if run.guidance.finished:
@@ -396,7 +395,7 @@ class GuidanceNode(LifecycleNodeMixin, PollingNode):
         result.max_abs_current_a = run.max_abs_current_a
         run.result = result
         self.run = None
-        level = OK if code == Transfer.Result.SUCCESS else WARN
+        level = {Transfer.Result.SUCCESS: OK, Transfer.Result.UNCONTROLLABLE: ERROR}.get(code, WARN)
         self.status.set(level, f"goal ended: {message}")
         self.conclude(run.goal_handle, result)
 

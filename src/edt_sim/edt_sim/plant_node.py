@@ -172,7 +172,10 @@ class PlantNode(LifecycleNode):
                                power_limit)
         self.plant = TetherPlant(initial, self.vehicle, rtol=p["rtol"], atol=p["atol"],
                                  environment=environment_from_parameters(p))
-        self.lockstep = LockstepPlant(self.plant, int(round(p["control_period_s"] * NS_PER_S)))
+        config = navigation_from_parameters(p)
+        # with nav_enabled the flight software sees only this sensor's measurements
+        sensor = None if config is None else NavigationSensor(config)
+        self.lockstep = LockstepPlant(self.plant, int(round(p["control_period_s"] * NS_PER_S)), sensor)
         self.plant.warm_up()  # the compiled step loaded before the flight, not on its first step
         self.watchdog = CommandWatchdog()
         self.dt_s = self.lockstep.dt_s
@@ -190,12 +193,9 @@ class PlantNode(LifecycleNode):
         self.publish_failed = False
         self.writer = ElementsWriter(frame_id="geomagnetic")  # CDR bytes: no message object per step
         self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
-        config = navigation_from_parameters(p)
-        self.sensor = None if config is None else NavigationSensor(config)
-        """With ``nav_enabled``: the flight software sees only this sensor's measurements."""
-        self.truth_pub = (None if self.sensor is None else
+        self.truth_pub = (None if sensor is None else
                           self.create_publisher(OrbitalElements, ELEMENTS_TRUTH_TOPIC, STEP_QOS))
-        self.measured = self.measure()
+        self.measured = self.lockstep.observe()
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", 10)
         # raw: the plant reads only step and current_a (cdr_fields: no message object per step)
         self.current_sub, self.command_pin = trusted_subscription(
@@ -221,13 +221,13 @@ class PlantNode(LifecycleNode):
             self.clock_pub.publish(ClockMsg(clock=self.stamp()))
             if self.clock_period_ns:
                 self.next_clock_ns = self.t_ns - self.t_ns % self.clock_period_ns + self.clock_period_ns
-        state, fix = self.measured
-        msg = self.pack(state, fix)
+        seen = self.measured
+        msg = self.pack(seen.state, seen.elements, seen.fix is not None)
         # the steady clock of self.wall (CLOCK_MONOTONIC) without building a Time
         self.last_command_wall_ns = time.monotonic_ns()
         try:
             if self.truth_pub is not None:  # the truth first: it is recorded, nobody answers it
-                self.truth_pub.publish(self.pack(self.plant.state, False))
+                self.truth_pub.publish(self.pack(self.plant.state, self.plant.elements, False))
             self.elements_pub.publish(msg)
         except RuntimeError as err:  # rclpy's RCLError: 'cannot publish data'
             # the writer's keep-all history is full of samples a dead reader never acknowledged
@@ -240,18 +240,10 @@ class PlantNode(LifecycleNode):
         self.publish_failed = False
         self.status.tick(self.t_ns)
 
-    def measure(self) -> tuple[np.ndarray, bool]:
-        """The state the flight software is given for the pending step and whether it is a new
-        fix: the truth's without a sensor; measured once per step (a re-published step repeats it)."""
-        if self.sensor is None:
-            return self.plant.state, False
-        state = self.sensor.measure(self.plant.t_s, self.plant.state)
-        return state, self.sensor.fresh is not None
-
-    def pack(self, state: np.ndarray, fix: bool) -> bytes:
-        """The ``OrbitalElements`` of the pending step at ``state``, as CDR bytes."""
-        return self.writer.pack(self.t_ns, self.step, self.dt_s, self.plant.elements_of(state).tolist(),
-                                state, self.lockstep.flown_current_a, fix, self.lockstep.flown_power_w)
+    def pack(self, state: np.ndarray, elements: np.ndarray, fix: bool) -> bytes:
+        """The ``OrbitalElements`` of the pending step at ``state`` (its ``elements``), as CDR bytes."""
+        return self.writer.pack(self.t_ns, self.step, self.dt_s, elements.tolist(), state,
+                                self.lockstep.flown_current_a, fix, self.lockstep.flown_power_w)
 
     def on_current_cdr(self, data: bytes) -> None:
         self.on_current(*command_step_and_current(data))
@@ -268,7 +260,7 @@ class PlantNode(LifecycleNode):
             return  # a duplicate or a late answer to an earlier step, or not a number
         if self.watchdog.resumed():
             self.get_logger().info(f"step {self.step}: commands resumed", throttle_duration_sec=1.0)
-        self.measured = self.measure()
+        self.measured = self.lockstep.observe()  # measured once per step (a re-publish repeats it)
         self.publish_step()
 
     def on_law(self, msg: CurrentLaw) -> None:

@@ -14,9 +14,34 @@ reads clocks. Units: ns and s of sim time, A; wall time in s.
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
+from edt_core.physics.navigation import Fix, NavigationSensor
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_NONE, supply_power_w
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What the flight software is given of the plant at one step."""
+
+    state: np.ndarray
+    """Inertial state [km, km/s]: the truth's, or the sensor's measurement."""
+    elements: np.ndarray
+    """The osculating elements of ``state`` [km, -, rad]."""
+    fix: Fix | None
+    """The sensor's new fix at this step, or None (no sensor, or no new fix)."""
+
+
+def observe(plant: TetherPlant, sensor: NavigationSensor | None) -> Observation:
+    """What the flight software sees of ``plant`` now: the truth without a sensor, else the
+    sensor's measurement (taken once per step: call it once per step)."""
+    if sensor is None:
+        return Observation(plant.state, plant.elements, None)
+    state = sensor.measure(plant.t_s, plant.state)
+    return Observation(state, plant.elements_of(state), sensor.fresh)
+
 
 FLOWN, STALE, NON_FINITE = "flown", "stale", "non-finite"
 """What :meth:`LockstepPlant.command` did with a command."""
@@ -25,8 +50,11 @@ FLOWN, STALE, NON_FINITE = "flown", "stale", "non-finite"
 class LockstepPlant:
     """The truth's plant advanced one control period per answering command."""
 
-    def __init__(self, plant: TetherPlant, control_period_ns: int) -> None:
+    def __init__(self, plant: TetherPlant, control_period_ns: int,
+                 sensor: NavigationSensor | None = None) -> None:
         self.plant = plant
+        self.sensor = sensor
+        """With one, the flight software sees only its measurements (:meth:`observe`)."""
         self.dt_ns = control_period_ns
         self.dt_s = control_period_ns / NS_PER_S
         self.step = 0
@@ -42,6 +70,10 @@ class LockstepPlant:
         """The truth's limit that set the delivered current (``tether_circuit.BOUND_*``)."""
         self.flown_power_w = 0.0
         """The supply's power at that period's start, P = I (I R - V_emf) on the truth [W]."""
+
+    def observe(self) -> Observation:
+        """What the flight software sees of the pending step (:func:`observe`)."""
+        return observe(self.plant, self.sensor)
 
     def command(self, step: int, current_a: float) -> str:
         """Fly ``current_a`` for one period if it answers the pending step (``FLOWN``); otherwise

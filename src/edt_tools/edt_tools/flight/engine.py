@@ -36,7 +36,7 @@ from edt_core.guidance.segments import Target, element_errors
 from edt_core.guidance.terminal import TerminalOptions
 from edt_core.physics import dop853
 from edt_core.physics.elements import orbit_angles
-from edt_core.physics.lockstep import LockstepPlant
+from edt_core.physics.lockstep import LockstepPlant, observe
 from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km
 from edt_core.physics.plant import TetherPlant
@@ -116,12 +116,9 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
     wall0 = time.perf_counter()
     t_ns = 0
     while True:
-        truth_elements = plant.elements
-        if sensor is None:  # the flight software sees the truth
-            state, elements, fix = plant.state, truth_elements, None
-        else:
-            state = sensor.measure(plant.t_s, plant.state)
-            elements, fix = plant.elements_of(state), sensor.fresh
+        seen = observe(plant, sensor)  # the truth, or with a sensor its measurement
+        state, elements, fix = seen.state, seen.elements, seen.fix
+        truth_elements = elements if sensor is None else plant.elements
         if lockstep is not None:  # the supply's report of the period that ended here
             controller.telemetry(lockstep.step, t_ns, state, lockstep.flown_current_a,
                                  lockstep.flown_power_w)

@@ -39,6 +39,13 @@ TOPICS = [
     ("/clock", "rosgraph_msgs/msg/Clock", "plant", "guidance, current_controller (use_sim_time)",
      "reliable, keep-last 10 (absolute name: one clock per ROS domain); every `clock_period_s` of "
      "sim time, and at every re-published step"),
+    ("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", "plant, guidance, current_controller; "
+     "edt transfer (STALE of a dead or silent node)", "recorder, edt transfer",
+     "reliable, keep-last 10 (absolute name); every `diagnostics_period_s` of sim time, at once on a "
+     "change of level or reason, and at least every 1 s of wall time"),
+    ("<node>/transition_event", "lifecycle_msgs/msg/TransitionEvent", "plant, guidance, "
+     "current_controller (rclpy.lifecycle)", "recorder", "reliable, keep-last 10; one per lifecycle "
+     "transition step"),
 ]
 ACTION = ("transfer", "edt_msgs/action/Transfer", "guidance (server)", "send_goal, edt transfer (clients)")
 
