@@ -44,8 +44,7 @@ services:
       - |
         set -e
         [ -f /keystore/public/ca.cert.pem ] || ros2 security create_keystore /keystore
-        for enclave in /edt/plant /edt/guidance /edt/current_controller /edt/rosbag2_recorder /edt/send_goal \
-            /edt/lifecycle_manager; do
+        for enclave in /edt/plant /edt/guidance /edt/current_controller /edt/rosbag2_recorder /edt/send_goal /edt/lifecycle_manager; do
           [ -f "/keystore/enclaves$$enclave/cert.pem" ] || ros2 security create_enclave /keystore "$$enclave"
         done
         chown -R "${EDT_UID:-1000}:${EDT_GID:-1000}" /keystore/enclaves

@@ -11,6 +11,7 @@
        edt_tools (tests/static/test_package_layers.py), so that those can depend on it. -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>edt_msgs</exec_depend>

@@ -7,7 +7,9 @@ profile), and the namespace a per-test one. ``ros2 bag record`` is
 not installable here; the project's own recorder (what ``edt transfer`` uses) stands in for it,
 so the plant still waits for three elements subscribers. A shorter flight than ``docker compose
 up`` (one segment, 60 s control period) keeps the test fast. The goal sender must exit 0 with the
-transfer complete, and the bag must hold every step.
+transfer complete, and the bag must hold every step. The nodes are stopped as compose stops them:
+the lifecycle manager first (it depends on them: it shuts them down in reverse), then the nodes;
+the bag's transition events show the bring-up order and the reverse shutdown.
 """
 
 import os
@@ -17,7 +19,9 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from edt_tools.bag_io.health import read_health
 from edt_tools.bag_io.reader import read_bag
+from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
 from edt_tools.graph.dds_network import with_discovery_range
 from graph_runner import ROOT, unique_domain
 
@@ -46,20 +50,20 @@ def test_compose_services_fly_a_transfer_with_the_shipped_files(tmp_path: Path) 
                 for k, v in services["plant"]["environment"].items() if k != "ROS_DOMAIN_ID"})
     bag = tmp_path / "bag"
     commands = {name: local_command(services[name], namespace) + FAST.get(name, [])
-                for name in ("plant", "guidance", "current_controller", "goal")}
+                for name in ("plant", "guidance", "current_controller", "lifecycle_manager", "goal")}
     commands["recorder"] = [str(INSTALL / "edt_tools" / "lib" / "edt_tools" / "recorder"), "--ros-args",
                             "-r", f"__ns:={namespace}", "-p", f"bag_path:={bag}"]
     procs: dict[str, subprocess.Popen] = {}
     logs = {}
     try:
-        for name in ("recorder", "plant", "guidance", "current_controller", "goal"):
+        for name in ("recorder", "plant", "guidance", "current_controller", "lifecycle_manager", "goal"):
             logs[name] = tmp_path / f"{name}.log"
             with open(logs[name], "wb") as log:
                 procs[name] = subprocess.Popen(commands[name], stdout=log, stderr=subprocess.STDOUT, env=env,
                                                stdin=subprocess.DEVNULL, start_new_session=True)
         code = procs["goal"].wait(timeout=240)
     finally:
-        for name in ("plant", "guidance", "current_controller", "goal", "recorder"):
+        for name in ("lifecycle_manager", "plant", "guidance", "current_controller", "goal", "recorder"):
             proc = procs.get(name)
             if proc is not None and proc.poll() is None:
                 os.killpg(proc.pid, signal.SIGINT)
@@ -72,8 +76,16 @@ def test_compose_services_fly_a_transfer_with_the_shipped_files(tmp_path: Path) 
     plant_log = logs["plant"].read_text()
     assert code == 0, f"send_goal exited {code}:\n{goal_log[-3000:]}\nplant:\n{plant_log[-2000:]}"
     assert "result 0 (transfer complete)" in goal_log, goal_log[-2000:]
-    assert all(procs[n].returncode == 0 for n in ("plant", "guidance", "current_controller", "recorder")), \
+    assert all(procs[n].returncode == 0 for n in ("plant", "guidance", "current_controller", "recorder",
+                                                  "lifecycle_manager")), \
         {n: p.returncode for n, p in procs.items()}
+    done = {"configuring": "configure", "activating": "activate", "deactivating": "deactivate",
+            "shuttingdown": "shutdown"}
+    seen = [(t.node.rsplit("/", 1)[-1], done[t.start]) for t in read_health(bag).transitions
+            if t.start in done and t.goal in ("inactive", "active", "finalized")]
+    order = list(BRING_UP_ORDER)
+    assert seen == ([(n, "configure") for n in order] + [(n, "activate") for n in order]
+                    + [(n, "deactivate") for n in reversed(order)] + [(n, "shutdown") for n in reversed(order)])
     contents = read_bag(bag, raw=False)
     steps = len(contents.current_step)
     assert steps > 3000 and np.array_equal(contents.elements_step, np.arange(steps + 1))

@@ -1,5 +1,5 @@
-"""Issue 4 item 5: a node that fails is reported by ``edt transfer`` with its name and its last
-error (not a Python traceback), and ``--log-level`` reaches the nodes."""
+"""A node that fails is reported by ``edt transfer`` with its name and its error (not a Python
+traceback), and ``--log-level`` reaches the nodes."""
 
 import os
 import subprocess
@@ -27,13 +27,17 @@ def test_a_node_that_refuses_its_parameters_is_named_with_its_error(tmp_path: Pa
     env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(domain)))
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=180, cwd=ROOT)
     assert proc.returncode == 1, proc.stderr
-    assert "edt transfer: error: node plant exited with code 2" in proc.stderr, proc.stderr
-    assert "initial_e" in proc.stderr and "0.6" in proc.stderr, proc.stderr
+    # the plant refuses its configuration: the bring-up stops there, in one line
+    lines = [line for line in proc.stderr.splitlines() if line.startswith("edt transfer: error:")]
+    assert len(lines) == 1 and lines[0].startswith(
+        "edt transfer: error: bring-up stopped: node plant: configure failed: parameter initial_e (double): "), \
+        proc.stderr
+    assert "0.6" in lines[0], proc.stderr
     assert "Traceback" not in proc.stderr, proc.stderr
     assert str(tmp_path / "run") in proc.stderr  # where the logs are
     # --log-level debug reached the node that started (rcl's own debug lines; the others may still
     # be importing when the plant's refusal stops the graph)
     logs = {p.stem: p.read_text() for p in (tmp_path / "run").glob("*.log")}
-    assert "[FATAL]" in logs["plant"] or "refusing" in logs["plant"], logs["plant"][-500:]
+    assert "configure failed: parameter initial_e" in logs["plant"], logs["plant"][-500:]
     assert "[DEBUG] " in logs["plant"] and "[rcl]: Initializing node 'plant'" in logs["plant"], \
         logs["plant"][:500]

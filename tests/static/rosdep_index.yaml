@@ -39,8 +39,10 @@ ros_packages:
   - ament_cmake
   - ament_index_python
   - builtin_interfaces
+  - diagnostic_msgs
   - launch
   - launch_ros
+  - lifecycle_msgs
   - rcl_interfaces
   - rclpy
   - ros2bag

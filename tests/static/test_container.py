@@ -163,8 +163,12 @@ def _ros_args(command: list[str]) -> dict[str, list[str]]:
 
 def test_services_one_per_node_a_recorder_and_a_one_shot_goal(compose: dict) -> None:
     services = compose["services"]
-    assert {"plant", "guidance", "current_controller", "recorder", "goal"} <= set(services)
-    assert set(services["goal"]["depends_on"]) == {"plant", "guidance", "current_controller", "recorder"}
+    assert {"plant", "guidance", "current_controller", "recorder", "lifecycle_manager",
+            "goal"} <= set(services)
+    nodes = {"plant", "guidance", "current_controller", "recorder"}
+    assert set(services["goal"]["depends_on"]) == nodes | {"lifecycle_manager"}
+    # compose stops dependents first: the manager shuts the nodes down in reverse while they run
+    assert set(services["lifecycle_manager"]["depends_on"]) == nodes
     assert services["goal"].get("restart", "no") == "no"
 
 
@@ -268,6 +272,14 @@ def test_local_recorder_is_the_projects_recorder_into_the_mounted_bag_folder(com
     assert compose["services"]["recorder"]["working_dir"] == "/bags"
 
 
+def test_lifecycle_manager_brings_the_nodes_up_with_the_installed_executable(compose: dict) -> None:
+    service = compose["services"]["lifecycle_manager"]
+    assert service["entrypoint"] == ["/entrypoint.sh", "ros2", "run", "edt_tools", "lifecycle_manager"]
+    assert executable("edt_tools", "lifecycle_manager").exists()
+    assert _ros_args(service["command"])["-r"] == ["__ns:=/edt"]
+    assert service["restart"] == "no"
+
+
 def test_controller_restarts_after_a_failure_and_the_goal_runs_once(compose: dict) -> None:
     assert compose["services"]["current_controller"]["restart"] == "on-failure"
     assert compose["services"]["goal"]["restart"] == "no"
@@ -303,7 +315,7 @@ def test_every_service_uses_the_installed_fast_dds_profile(compose: dict) -> Non
 # -- the secure profile (SROS2) -------------------------------------------------------------------
 SECURE_COMPOSE = DOCKER / "compose.secure.yaml"
 DDS_SERVICES = {"plant": "plant", "guidance": "guidance", "current_controller": "current_controller",
-                "goal": "send_goal", "recorder": "rosbag2_recorder"}
+                "goal": "send_goal", "recorder": "rosbag2_recorder", "lifecycle_manager": "lifecycle_manager"}
 """The services that join the DDS graph -> their node's name (ros2 bag record's is rosbag2_recorder)."""
 NODE_SOURCES = {"plant": "edt_sim/edt_sim/plant_node.py",
                 "guidance": "edt_guidance/edt_guidance/guidance_node.py",

@@ -95,6 +95,7 @@ def _stub_modules() -> dict[str, types.ModuleType]:
                            "OpaqueFunction", "RegisterEventHandler", "SetEnvironmentVariable"],
         "launch.event_handlers": ["OnProcessExit"],
         "launch.events": ["Shutdown"],
+        "launch.events.process": ["SignalProcess"],
         "launch.substitutions": [],
         "launch_ros": [],
         "launch_ros.actions": ["Node"],
@@ -106,6 +107,7 @@ def _stub_modules() -> dict[str, types.ModuleType]:
             setattr(mod, cls, type(cls, (_Action,), {}))
         modules[module] = mod
     modules["launch.substitutions"].LaunchConfiguration = _LaunchConfiguration
+    modules["launch.events"].matches_action = lambda action: ("matches_action", action)
     return modules
 
 
@@ -149,7 +151,13 @@ def test_nodes_get_the_shipped_file_and_a_valid_scenario_overlay(launch_module, 
     monkeypatch.chdir(tmp_path)
     actions, _declared = _run(launch_module, record=record)
     nodes = _nodes(actions)
-    assert set(nodes) == {"plant", "guidance", "current_controller", "send_goal"}
+    assert set(nodes) == {"plant", "guidance", "current_controller", "send_goal", "lifecycle_manager"}
+    manager = nodes.pop("lifecycle_manager")
+    assert executable(manager.kwargs["package"], manager.kwargs["executable"]).exists()
+    from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
+
+    assert manager.kwargs["parameters"] == [{"node_names": list(BRING_UP_ORDER)}]
+    assert manager.kwargs["namespace"] == "/edt"
     for name, action in nodes.items():
         package, config = NODE_FILES[name]
         assert action.kwargs["package"] == package
@@ -166,9 +174,17 @@ def test_nodes_get_the_shipped_file_and_a_valid_scenario_overlay(launch_module, 
     for proc in records:
         cmd = proc.kwargs["cmd"]
         Path(cmd[cmd.index("--qos-profile-overrides-path") + 1]).unlink()
-    handlers = [a for a in actions if type(a).__name__ == "RegisterEventHandler"]
-    (handler,) = handlers
-    assert handler.args[0].kwargs["target_action"] is nodes["send_goal"]
+    handlers = {a.args[0].kwargs["target_action"].kwargs["name"]: a.args[0].kwargs["on_exit"]
+                for a in actions if type(a).__name__ == "RegisterEventHandler"}
+    assert set(handlers) == {"send_goal", "lifecycle_manager"}
+    # the goal's exit: SIGINT to the manager alone (it shuts the nodes down in reverse); the
+    # manager's exit: the launch's shutdown
+    _log, signal_event = handlers["send_goal"](types.SimpleNamespace(returncode=0), None)
+    signal_process = signal_event.kwargs["event"]
+    assert type(signal_process).__name__ == "SignalProcess"
+    assert signal_process.kwargs["process_matcher"] == ("matches_action", manager)
+    _log, shutdown = handlers["lifecycle_manager"](types.SimpleNamespace(returncode=0), None)
+    assert type(shutdown.kwargs["event"]).__name__ == "Shutdown"
 
 
 def test_record_command_topics_and_qos(launch_module, tmp_path: Path, monkeypatch) -> None:
@@ -179,8 +195,10 @@ def test_record_command_topics_and_qos(launch_module, tmp_path: Path, monkeypatc
     assert tuple(cmd[:6]) == launch_module.RECORD_COMMAND
     assert cmd[cmd.index("-o") + 1] == str(tmp_path / "b")
     topics = cmd[cmd.index("--topics") + 1:]
-    assert topics == record_topics("/flight7") == ["/flight7/elements", "/flight7/tether_current",
-                                                    "/flight7/current_law", "/flight7/elements_truth"]
+    assert topics == record_topics("/flight7") == [
+        "/flight7/elements", "/flight7/tether_current", "/flight7/current_law", "/flight7/elements_truth",
+        "/diagnostics", "/flight7/plant/transition_event", "/flight7/guidance/transition_event",
+        "/flight7/current_controller/transition_event"]
     qos_file = Path(cmd[cmd.index("--qos-profile-overrides-path") + 1])
     qos = yaml.safe_load(qos_file.read_text())
     qos_file.unlink()
@@ -199,10 +217,11 @@ def test_scenario_and_control_period_arguments_reach_the_nodes(launch_module) ->
     assert nodes["guidance"].kwargs["ros_arguments"] == ["--log-level", "warn"]
 
 
-def test_send_goal_false_starts_the_nodes_only(launch_module) -> None:
+def test_send_goal_false_starts_the_nodes_and_their_manager_only(launch_module) -> None:
     actions, _ = _run(launch_module, send_goal="false")
-    assert set(_nodes(actions)) == {"plant", "guidance", "current_controller"}
-    assert not [a for a in actions if type(a).__name__ == "RegisterEventHandler"]
+    assert set(_nodes(actions)) == {"plant", "guidance", "current_controller", "lifecycle_manager"}
+    handlers = [a for a in actions if type(a).__name__ == "RegisterEventHandler"]
+    assert [h.args[0].kwargs["target_action"].kwargs["name"] for h in handlers] == ["lifecycle_manager"]
 
 
 @pytest.mark.parametrize("record", ["false", "true"])

@@ -27,7 +27,7 @@ IMPORT_KEYS = {
     "pytest": "python3-pytest",
     "rclpy": "rclpy", "rcl_interfaces": "rcl_interfaces", "builtin_interfaces": "builtin_interfaces",
     "rosgraph_msgs": "rosgraph_msgs", "ament_index_python": "ament_index_python",
-    "action_msgs": "action_msgs",
+    "action_msgs": "action_msgs", "diagnostic_msgs": "diagnostic_msgs", "lifecycle_msgs": "lifecycle_msgs",
     "launch": "launch", "launch_ros": "launch_ros", "setuptools": None,
     "edt_core": "edt_core", "edt_msgs": "edt_msgs", "edt_ros": "edt_ros", "edt_sim": "edt_sim",
     "edt_guidance": "edt_guidance", "edt_tools": "edt_tools",

@@ -65,7 +65,7 @@ from edt_ros.environment_parameters import (
     circuit_from_parameters,
     environment_from_parameters,
 )
-from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
+from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, ManagedPollingNode, configure, moved
 from edt_ros.message_conversions import elements_vector, stamp_ns, state_vector
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
@@ -76,7 +76,6 @@ from edt_ros.ros_common import (
     STEP_QOS,
     TRANSFER_ACTION,
     PolledGroup,
-    PollingNode,
     polled_callback,
     run_node,
     take_all_with_gid,
@@ -86,7 +85,6 @@ from edt_ros.trusted_publishers import PublisherPin, publisher_parameter
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.clock import Clock, ClockType
-from rclpy.lifecycle import LifecycleNodeMixin
 from rclpy.parameter import Parameter
 
 from edt_guidance.law_message import law_message
@@ -176,14 +174,13 @@ def goal_problem(goal: Transfer.Goal) -> str | None:
             or free_problem(list(goal.free_elements)))
 
 
-class GuidanceNode(LifecycleNodeMixin, PollingNode):
+class GuidanceNode(ManagedPollingNode):
     """Plans the current law at segment boundaries and serves the ``Transfer`` action."""
 
     def __init__(self, **node_args) -> None:
         node_args["parameter_overrides"] = [Parameter("use_sim_time", value=True),
                                             *node_args.get("parameter_overrides", [])]
-        PollingNode.__init__(self, "guidance", **node_args)
-        LifecycleNodeMixin.__init__(self)
+        super().__init__("guidance", **node_args)
         self.declare_problem = declare_unchecked(self, PARAMETERS)
         self.active = False
         self.action = None

@@ -12,10 +12,11 @@ process (tests, tools).
 from collections.abc import Callable
 from typing import Any
 
-from rclpy.lifecycle import LifecycleState, TransitionCallbackReturn
+from rclpy.lifecycle import LifecycleNodeMixin, LifecycleState, TransitionCallbackReturn
 from rclpy.node import Node
 
 from edt_ros.diagnostics import ERROR, OK, NodeStatus, level_byte
+from edt_ros.ros_common import PollingNode
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, checked_values
 
 SUCCESS, FAILURE = TransitionCallbackReturn.SUCCESS, TransitionCallbackReturn.FAILURE
@@ -25,6 +26,14 @@ def parameter_type_name(specs: list[ParameterSpec], name: str) -> str:
     """The declared type of parameter ``name`` ('double', 'integer', ...), or '?'."""
     types = {spec.name: spec.type.name.lower() for spec in specs}
     return types.get(name, "?")
+
+
+class ManagedPollingNode(LifecycleNodeMixin, PollingNode):
+    """A managed node with polled subscriptions (``ros_common.PollingNode``)."""
+
+    def __init__(self, node_name: str, **node_args) -> None:
+        PollingNode.__init__(self, node_name, **node_args)
+        LifecycleNodeMixin.__init__(self)
 
 
 class Entities:
@@ -100,4 +109,5 @@ def bring_up(node) -> None:
         raise RuntimeError(f"{node.get_name()}: activation failed: {node.status.message}")
 
 
-__all__ = ["SUCCESS", "FAILURE", "Entities", "LifecycleState", "bring_up", "configure", "moved"]
+__all__ = ["SUCCESS", "FAILURE", "Entities", "LifecycleState", "ManagedPollingNode", "bring_up", "configure",
+           "moved"]

@@ -8,8 +8,7 @@ had reached when the recorder got it (1 ns apart, in the order they came).
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from rosbags.highlevel import AnyReader
-
+from edt_tools.bag_io.recovery import open_reader
 from edt_tools.bag_io.typestore import edt_typestore
 
 LEVELS = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
@@ -59,9 +58,11 @@ class Health:
 def read_health(bag_path: str | Path) -> Health:
     """The statuses and transitions of the bag (empty if it recorded none)."""
     health = Health()
-    with AnyReader([Path(bag_path)], default_typestore=edt_typestore()) as reader:
+    with open_reader(Path(bag_path), edt_typestore()) as reader:  # a killed recorder's bag too
         kinds = ("diagnostic_msgs/msg/DiagnosticArray", "lifecycle_msgs/msg/TransitionEvent")
         wanted = [c for c in reader.connections if c.msgtype in kinds]
+        if not wanted:  # rosbags reads every connection when given none
+            return health
         for conn, t_ns, data in reader.messages(connections=wanted):
             msg = reader.deserialize(data, conn.msgtype)
             if conn.msgtype.startswith("lifecycle_msgs"):
