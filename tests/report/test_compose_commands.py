@@ -21,8 +21,8 @@ import numpy as np
 import yaml
 from edt_tools.bag_io.health import read_health
 from edt_tools.bag_io.reader import read_bag
-from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
 from edt_tools.graph.dds_network import with_discovery_range
+from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
 from graph_runner import ROOT, unique_domain
 
 COMPOSE = ROOT / "docker" / "compose.yaml"
@@ -84,8 +84,9 @@ def test_compose_services_fly_a_transfer_with_the_shipped_files(tmp_path: Path) 
     seen = [(t.node.rsplit("/", 1)[-1], done[t.start]) for t in read_health(bag).transitions
             if t.start in done and t.goal in ("inactive", "active", "finalized")]
     order = list(BRING_UP_ORDER)
-    assert seen == ([(n, "configure") for n in order] + [(n, "activate") for n in order]
-                    + [(n, "deactivate") for n in reversed(order)] + [(n, "shutdown") for n in reversed(order)])
+    up = [(n, "configure") for n in order] + [(n, "activate") for n in order]
+    down = [(n, "deactivate") for n in reversed(order)] + [(n, "shutdown") for n in reversed(order)]
+    assert seen == up + down
     contents = read_bag(bag, raw=False)
     steps = len(contents.current_step)
     assert steps > 3000 and np.array_equal(contents.elements_step, np.arange(steps + 1))
