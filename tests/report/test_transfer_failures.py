@@ -29,7 +29,8 @@ def test_a_node_that_refuses_its_parameters_is_named_with_its_error(tmp_path: Pa
     assert proc.returncode == 1, proc.stderr
     # the plant refuses its configuration: the bring-up stops there, in one line
     lines = [line for line in proc.stderr.splitlines() if line.startswith("edt transfer: error:")]
-    refused = "edt transfer: error: bring-up stopped: node plant: configure failed: parameter initial_e (double): "
+    refused = ("edt transfer: error: bring-up stopped: node plant: configure failed: "
+               "parameter initial_e (double): ")
     assert len(lines) == 1 and lines[0].startswith(refused), proc.stderr
     assert "0.6" in lines[0], proc.stderr
     assert "Traceback" not in proc.stderr, proc.stderr
