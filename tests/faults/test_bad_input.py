@@ -351,18 +351,21 @@ def test_wrong_type_through_the_parameter_service_gets_the_same_reason(here) -> 
 
 
 @pytest.mark.parametrize("param, value, reason", [
-    ("initial_e", 1.5, "refusing to start: parameter initial_e: "),
-    ("command_timeout_s", 5, "refusing to start: parameter command_timeout_s: wrong type: must be a double, "
-     "got an integer (5); write 5.0"),
+    ("initial_e", 1.5, "refusing to start: plant: parameter initial_e (double): "),
+    ("command_timeout_s", 5, "refusing to start: plant: parameter command_timeout_s (double): wrong type: "
+     "must be a double, got an integer (5); write 5.0"),
 ], ids=["out-of-range", "wrong-type"])
 def test_node_refuses_to_start_with_an_invalid_parameter_file(tmp_path, param: str, value,
                                                               reason: str) -> None:
+    """Brought up in process (``composed --autostart``): the configuration is refused, exit 2
+    with one line (through the lifecycle services: tests/faults/test_lifecycle.py)."""
     from edt_tools.graph.processes import executable_path
 
     params = tmp_path / "plant.yaml"
     params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {param: value}}}))
     env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain()))
-    cmd = [str(executable_path("edt_sim", "plant")), "--ros-args", "--params-file", str(params)]
+    cmd = [str(executable_path("edt_tools", "composed")), "--nodes", "plant", "--autostart", "--ros-args",
+           "--params-file", str(params)]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=60, env=env)
     assert proc.returncode == 2
     assert reason in proc.stderr and "Traceback" not in proc.stderr, proc.stderr

@@ -36,8 +36,8 @@ lockstep loop waits at a segment boundary for the next law, so
 the elements the guidance re-plans from are those of the boundary step whatever the poll phase.
 
 A managed node (``edt_ros.managed_node``): the parameters are checked and the action server made
-in ``on_configure``; it plans and publishes only while active (a goal that arrives while it is
-inactive is answered ``BUSY``). Its health is on ``/diagnostics`` (``status_values``).
+in ``on_configure``; it takes elements, plans and publishes only while active (a goal that comes
+while it is inactive is answered ``PLANT_LOST``, which the clients ask again after). Its health is on ``/diagnostics`` (``status_values``).
 """
 
 import math
@@ -472,8 +472,8 @@ class GuidanceNode(ManagedPollingNode):
         return None
 
     def check_goal(self, goal: Transfer.Goal) -> tuple[int, str]:
-        if not self.active:
-            return Transfer.Result.BUSY, "inactive: the guidance is not active (a paused graph)"
+        if not self.active:  # not up yet, or paused: takes no elements; clients ask again
+            return Transfer.Result.PLANT_LOST, "inactive: the guidance takes no elements until activated"
         if self.run is not None:
             return Transfer.Result.BUSY, "busy: another transfer is being flown (one goal at a time)"
         problem = goal_problem(goal)
