@@ -37,7 +37,8 @@ the elements the guidance re-plans from are those of the boundary step whatever 
 
 A managed node (``edt_ros.managed_node``): the parameters are checked and the action server made
 in ``on_configure``; it takes elements, plans and publishes only while active (a goal that comes
-while it is inactive is answered ``PLANT_LOST``, which the clients ask again after). Its health is on ``/diagnostics`` (``status_values``).
+while it is inactive is answered ``PLANT_LOST``, which the clients ask again after). Its health
+is on ``/diagnostics`` (``status_values``).
 """
 
 import math
