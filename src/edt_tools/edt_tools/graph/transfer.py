@@ -1,13 +1,17 @@
 """``edt transfer``'s flight: a scenario flown through the ROS 2 node graph, in separate processes (the
 command, its arguments and checks: :mod:`edt_tools.cli.transfer_command`).
 
-Starts the recorder (with ``--bag``), the guidance, the current controller and the plant, sends
-the ``Transfer`` goal, shows progress from the action feedback, and prints and writes the same
+Starts the recorder (with ``--bag``), the guidance, the current controller and the plant, brings
+the managed ones up in order through their lifecycle services (``lifecycle_manager``: a node that
+refuses its configuration stops the bring-up with one line naming it and the reason), sends the
+``Transfer`` goal, shows progress from the action feedback, and prints and writes the same
 result as ``edt simulate`` plus the bag, the number of control steps and steps per second.
 All DDS traffic stays on this machine (:mod:`edt_tools.graph.dds_network`).
 
 Faults (:class:`Supervision`, docs/faults.md): a guidance or controller process that dies is
-started again and, for the guidance, the goal is sent again for the remaining segments; a dead
+marked STALE on ``/diagnostics`` (``stale_monitor``), started again, brought up, and, for the
+guidance, the goal is sent again for the remaining segments; at the end the nodes are shut down
+through their lifecycle in the reverse order before their processes are stopped; a dead
 plant or recorder ends the run with an error that names it. A request the guidance cannot serve
 is refused before any process starts.
 
