@@ -156,7 +156,8 @@ def test_nodes_get_the_shipped_file_and_a_valid_scenario_overlay(launch_module, 
     assert executable(manager.kwargs["package"], manager.kwargs["executable"]).exists()
     from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
 
-    assert manager.kwargs["parameters"] == [{"node_names": list(BRING_UP_ORDER)}]
+    assert manager.kwargs["parameters"] == [{"node_names": list(BRING_UP_ORDER),
+                                             "record_wait_s": 10.0 if record == "true" else 0.0}]
     assert manager.kwargs["namespace"] == "/edt"
     for name, action in nodes.items():
         package, config = NODE_FILES[name]

@@ -101,7 +101,9 @@ def _setup(context, *args, **kwargs) -> list:
                             ros_arguments=ros_args, output="screen", emulate_tty=True))
     package, executable, name = MANAGER
     manager = Node(package=package, executable=executable, name=name, namespace=namespace,
-                   parameters=[{"node_names": list(BRING_UP_ORDER)}], ros_arguments=ros_args,
+                   parameters=[{"node_names": list(BRING_UP_ORDER),
+                                "record_wait_s": 10.0 if record else 0.0}],
+                   ros_arguments=ros_args,
                    output="screen", emulate_tty=True)
     actions.append(manager)
 

@@ -126,21 +126,24 @@ def run(argv: list[str]) -> int:
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     nodes: dict[str, Node] = {}
     try:
-        for name in args.nodes:
+        from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
+
+        # the recorder, which creates the bag, after the managed nodes are up (with --autostart),
+        # so that a node that refuses its parameters leaves no file behind
+        for name in (n for n in args.nodes if n != "recorder"):
+            nodes[name] = node_factory(name)()
+        for name in (n for n in BRING_UP_ORDER if n in nodes and args.autostart):
             try:
-                nodes[name] = node_factory(name)()
+                bring_up(nodes[name])
             except ParameterError as err:
                 print(f"[FATAL] refusing to start: {name}: parameter {err}", file=sys.stderr)
                 return 2
-        if args.autostart:
-            from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
-
-            for name in (n for n in BRING_UP_ORDER if n in nodes):
-                try:
-                    bring_up(nodes[name])
-                except ParameterError as err:
-                    print(f"[FATAL] refusing to start: {name}: parameter {err}", file=sys.stderr)
-                    return 2
+        if "recorder" in args.nodes:
+            try:
+                nodes["recorder"] = node_factory("recorder")()
+            except ParameterError as err:
+                print(f"[FATAL] refusing to start: recorder: parameter {err}", file=sys.stderr)
+                return 2
         executor = EXECUTORS[args.executor]()
         for node in nodes.values():
             executor.add_node(node)

@@ -170,6 +170,9 @@ def main() -> None:
     stop = stop_on_signals()
     node = Node("lifecycle_manager")
     names = tuple(node.declare_parameter("node_names", list(BRING_UP_ORDER)).value)
+    # a recorder's readers of the transition events first (at most this long), so that the bag
+    # holds the whole bring-up; 0: do not wait (no recorder)
+    record_wait_s = float(node.declare_parameter("record_wait_s", 10.0).value)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
 
@@ -184,6 +187,8 @@ def main() -> None:
     manager = LifecycleManager(node, node.get_namespace(), names, spin)
     code = 0
     try:
+        spin(lambda: all(node.count_subscribers(f"{fqn}/transition_event") >= 1
+                         for fqn in manager.fqn.values()), record_wait_s)
         manager.bring_up()
         print(f"[INFO] lifecycle_manager: {', '.join(names)} active", file=sys.stderr, flush=True)
         manager.limit_s = 2.0  # a dead node holds the round up only briefly
