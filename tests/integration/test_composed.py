@@ -130,8 +130,8 @@ def test_composed_refuses_a_bad_parameter_with_one_line_and_no_bag(tmp_path: Pat
     bag = tmp_path / "bag"
     env = with_discovery_range(dict(os.environ, ROS_DOMAIN_ID=str(unique_domain())))
     proc = subprocess.run([str(exe), "--autostart", "--ros-args", "-r", "__ns:=/edt_bad",
-                           "-p", f"bag_path:={bag}", "-p", "command_timeout_s:=-1.0"], env=env, capture_output=True, text=True,
-                          timeout=120)
+                           "-p", f"bag_path:={bag}", "-p", "command_timeout_s:=-1.0"],
+                          env=env, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2, proc.stderr[-2000:]
     lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and "command_timeout_s" in lines[0] and "out of range" in lines[0], lines
