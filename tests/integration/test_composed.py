@@ -134,5 +134,8 @@ def test_composed_refuses_a_bad_parameter_with_one_line_and_no_bag(tmp_path: Pat
                           env=env, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2, proc.stderr[-2000:]
     lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and "command_timeout_s" in lines[0] and "out of range" in lines[0], lines
+    # one line that stops the process, beside the node's own log line of its refused configuration
+    fatal = [ln for ln in lines if "[FATAL]" in ln]
+    assert len(fatal) == 1 and "command_timeout_s" in fatal[0] and "out of range" in fatal[0], lines
+    assert all(ln in fatal or "configure failed: parameter command_timeout_s" in ln for ln in lines), lines
     assert not bag.exists()
