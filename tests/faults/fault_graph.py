@@ -188,6 +188,14 @@ class Probe:
                 return
             assert time.monotonic() < deadline, f"no answer from {node_name}/set_parameters"
 
+    def manager(self, names: tuple[str, ...]):
+        """A ``LifecycleManager`` of the graph's nodes ``names`` on this probe's node."""
+        from edt_tools.graph.lifecycle_manager import LifecycleManager
+
+        if self.node is None:
+            self._start()
+        return LifecycleManager(self.node, self.namespace, names, self.spin_until)
+
     def close(self) -> None:
         if self.node is None:
             return
@@ -280,6 +288,7 @@ class LiveGraph:
         self.client = ActionClient(self.node, Transfer, TRANSFER_ACTION)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+        self.managers: dict = {}
         self.closed = False
         try:
             for name in names:
@@ -289,8 +298,16 @@ class LiveGraph:
             raise
 
     def start(self, name: str):
-        """Start (or start again) one of the graph's nodes."""
-        return self.graph.start(name, self.files[name], extra_args=self.remaps.get(name))
+        """Start (or start again) one of the graph's nodes; a managed one is configured and
+        activated through its lifecycle services."""
+        from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER, LifecycleManager
+
+        process = self.graph.start(name, self.files[name], extra_args=self.remaps.get(name))
+        if name in BRING_UP_ORDER:
+            if name not in self.managers:
+                self.managers[name] = LifecycleManager(self.node, self.namespace, (name,), self.wait)
+            self.managers[name].bring_up()
+        return process
 
     def start_script(self, name: str, script: Path, parameters: dict, extra_args: list[str] | None = None):
         """Start a helper node (a Python script of the tests) in the graph's namespace."""
@@ -506,3 +523,25 @@ def assert_exact_copies(bag: BagContents) -> None:
 def deg(x: float) -> float:
     return math.degrees(x)
 
+
+
+def first_status(bag_path: Path, node: str, level: str, reason: str, after_unix: float = 0.0):
+    """The first recorded status of ``node`` (its name's last part) at ``level`` whose reason
+    starts with ``reason``, sent after ``after_unix`` (its ``wall_time_s``), and how long after
+    that it was sent [s]; (None, None) if there is none."""
+    from edt_tools.bag_io.health import read_health
+
+    for status in read_health(bag_path).statuses:
+        sent = float(status.values.get("wall_time_s", "nan"))
+        if (status.node.rsplit("/", 1)[-1] == node and status.level == level
+                and status.message.startswith(reason) and sent >= after_unix):
+            return status, sent - after_unix
+    return None, None
+
+
+def last_status(bag_path: Path, node: str):
+    """The last recorded status of ``node`` (its name's last part), or None."""
+    from edt_tools.bag_io.health import read_health
+
+    mine = [s for s in read_health(bag_path).statuses if s.node.rsplit("/", 1)[-1] == node]
+    return mine[-1] if mine else None

@@ -22,7 +22,9 @@ import time
 from pathlib import Path
 
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from edt_core.physics.sim_time import NS_PER_S
+from edt_ros.diagnostics import DIAGNOSTICS_TOPIC
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
@@ -38,11 +40,13 @@ from edt_ros.ros_common import (
     take_all,
 )
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
+from lifecycle_msgs.msg import TransitionEvent
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
 from edt_tools.bag_io.typestore import edt_typestore
+from edt_tools.graph.parameters import MANAGED_NODES
 
 RECORD_LAW_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability,
                             durability=LAW_QOS.durability)
@@ -51,6 +55,11 @@ nodes' keep-last-1 history, a law that arrives before the recorder took the one 
 replace it in the reader, and the bag would miss a segment's law."""
 TOPICS = ((ELEMENTS_TOPIC, OrbitalElements, STEP_QOS), (CURRENT_TOPIC, TetherCurrent, STEP_QOS),
           (LAW_TOPIC, CurrentLaw, RECORD_LAW_QOS))
+RECORD_EVENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=LAW_QOS.reliability)
+"""The statuses and the lifecycle transition events: reliable, volatile, every one kept."""
+HEALTH_TOPICS = ((DIAGNOSTICS_TOPIC, DiagnosticArray, RECORD_EVENT_QOS),
+                 *((f"{name}/transition_event", TransitionEvent, RECORD_EVENT_QOS) for name in MANAGED_NODES))
+"""The nodes' health: their statuses and their lifecycle transitions."""
 TRUTH_TOPICS = ((ELEMENTS_TRUTH_TOPIC, OrbitalElements, STEP_QOS),)
 """Recorded with ``record_truth``: the truth beside the measured elements (a navigation sensor)."""
 
@@ -70,6 +79,9 @@ def header_stamp_ns(data: bytes) -> int:
     """Header stamp of a CDR message whose first field is a std_msgs/Header [ns]."""
     sec, nanosec = struct.unpack_from("<iI", data, 4)
     return sec * NS_PER_S + nanosec
+
+
+
 
 
 class RecorderNode(PollingNode):
@@ -95,21 +107,53 @@ class RecorderNode(PollingNode):
         self.counts: dict[str, int] = {}
         self.polled = []
         group = PolledGroup()
+        self.latest_ns = 0
+        """The latest sim time the recorder wrote [ns]: the bag time of a transition event."""
         for topic, msg_type, qos in TOPICS + (TRUTH_TOPICS if values["record_truth"] else ()):
             name = self.resolve_topic_name(topic)
-            msgtype = f"edt_msgs/msg/{msg_type.__name__}"
-            connection = self.writer.add_connection(name, msgtype, typestore=store)
+            connection = self.writer.add_connection(name, f"edt_msgs/msg/{msg_type.__name__}",
+                                                    typestore=store)
             self.counts[name] = 0
             sub = self.create_subscription(msg_type, topic, polled_callback, qos, raw=True,
                                            callback_group=group)
             self.polled.append((sub, connection, name))
+        # the nodes' health, written as it arrives (a few messages a second), so that the bag holds
+        # the transitions of the graph's nodes in the order they happened
+        for topic, msg_type, qos in HEALTH_TOPICS:
+            name = self.resolve_topic_name(topic)
+            package = msg_type.__module__.split(".")[0]
+            connection = self.writer.add_connection(name, f"{package}/msg/{msg_type.__name__}",
+                                                    typestore=store)
+            self.counts[name] = 0
+            self.create_subscription(msg_type, topic, self._writer_of(connection, name, msg_type), qos,
+                                     raw=True)
+
+    def _writer_of(self, connection, name: str, msg_type):
+        """The callback that writes a health message: a status at its header stamp, a transition
+        event (stamped with the node's own clock, wall or sim) 1 ns after the last one written, at
+        the sim time the bag had reached."""
+        def write(data: bytes) -> None:
+            if self.writer is None:
+                return
+            if msg_type is TransitionEvent:
+                self.latest_ns += 1
+                stamp = self.latest_ns
+            else:
+                stamp = header_stamp_ns(data)
+            self.writer.write(connection, stamp, data)
+            self.counts[name] += 1
+            self.unflushed += 1
+
+        return write
 
     def poll(self) -> int:
         """Write every message received since the last poll; return how many."""
         written = 0
         for sub, connection, name in self.polled:
             for data in take_all(sub):
-                self.writer.write(connection, header_stamp_ns(data), data)
+                stamp = header_stamp_ns(data)
+                self.latest_ns = max(self.latest_ns, stamp)
+                self.writer.write(connection, stamp, data)
                 self.counts[name] += 1
                 written += 1
         self.unflushed += written

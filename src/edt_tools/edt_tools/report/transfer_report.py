@@ -23,7 +23,9 @@ import shutil
 from pathlib import Path
 
 from edt_tools.bag_io.complete_bag import IncompleteBagError, read_complete_bag
+from edt_tools.bag_io.health import read_health
 from edt_tools.inputs.output_paths import check_directory
+from edt_tools.report.health_timeline import health_markdown, plot_health
 from edt_tools.report.plot_defaults import DEFAULT_MAX_POINTS
 from edt_tools.report.summary_markdown import errors_table, summary_markdown
 from edt_tools.report.transfer_plots import plot_current, plot_current_closeup, plot_elements, plot_law
@@ -80,7 +82,12 @@ def write_report(bag_path: str | Path, out: str | Path | None = None, run_dir: s
         plot_current_closeup(bag, s, files["current_closeup"])
         plot_law(s, files["law"])
         images = [p.name for p in files.values() if p.suffix == ".png"]
-        files["summary"].write_text(summary_markdown(s, images))
+        health = read_health(bag_path)
+        if health.statuses:  # the nodes' /diagnostics: a timeline and every change
+            files["health"] = out / "health.png"
+            plot_health(health, files["health"])
+        files["summary"].write_text(summary_markdown(s, images) + (
+            health_markdown(health, files["health"].name) if health.statuses else ""))
         files["json"].write_text(json.dumps(s.to_json(), indent=2) + "\n")
     except BaseException:
         if created:  # nothing half-written left behind
