@@ -17,7 +17,8 @@ CORE_DIRS = {"edt_core.physics": ROOT / "src" / "edt_core" / "edt_core" / "physi
              "edt_core.guidance": ROOT / "src" / "edt_core" / "edt_core" / "guidance"}
 FORBIDDEN = ("rclpy", "edt_msgs", "edt_ros", "edt_sim", "edt_guidance", "edt_tools", "rosidl",
              "rcl_interfaces", "builtin_interfaces", "std_msgs")
-THIRD_PARTY_ALLOWED = {"numpy", "scipy", "numba", "ppigrf"}  # ppigrf: IGRF coefficients only
+THIRD_PARTY_ALLOWED = {"numpy", "scipy", "numba", "ppigrf", "PyIRI", "pymsis"}
+"""ppigrf, PyIRI and pymsis: the field, ionosphere and atmosphere models (physics only)."""
 CORE_PACKAGES = (*CORE_DIRS, "edt_core.bounded_text")  # the quoting of user input in messages
 
 

@@ -1,4 +1,4 @@
-"""Navigation noise, onboard estimation and the closed-loop terminal phase (issue 12, items 1-3).
+"""Navigation noise, onboard estimation and the closed-loop terminal phase.
 
 Truths used here, outside the code under test:
 - a sensor adding N(0, sigma^2) per axis and a constant bias: the sample mean of (measured - truth)

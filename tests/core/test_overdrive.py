@@ -1,4 +1,4 @@
-"""The overdrive current law, I = clip(K law, -limit, limit) (issue 6).
+"""The overdrive current law, I = clip(K law, -limit, limit).
 
 Truth for the orbit averages of the clipped current: the full plant (Cartesian DOP853, the tether
 force of Eq. 5) flown for three Keplerian periods from fixed elements. A vehicle 1000 times

@@ -1,4 +1,4 @@
-"""The precise guidance mode (issue 6): whole revolutions, mid-segment exact averages, a trim.
+"""The precise guidance mode: whole revolutions, mid-segment exact averages, a trim.
 
 Goal on the paper's three cases, at the start phases nu0 = 0, 30, ..., 330 deg: final osculating
 errors within 0.01 km in a, 1e-6 in e, 0.01 deg in omega (Landsat, e = 0.001: 0.05 deg) and

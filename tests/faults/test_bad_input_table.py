@@ -1,4 +1,4 @@
-"""Bad input to the ``edt`` command line in a process of its own (issue 15): every case exits 2 with
+"""Bad input to the ``edt`` command line in a process of its own: every case exits 2 with
 one line on stderr that names the field and the reason, before any graph starts, and creates no
 file or directory.
 

@@ -1,4 +1,4 @@
-"""Issue 6 through the node graph: the precise guidance mode and the overdrive current law.
+"""Beyond the paper, through the node graph: the precise guidance mode and the overdrive current law.
 
 ``edt transfer --guidance precise [--overdrive K]`` (separate processes; composed for K = inf;
 the Transfer goal's guidance_mode and overdrive fields) against the in-process sampled flight at

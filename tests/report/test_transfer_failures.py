@@ -1,4 +1,4 @@
-"""Issue 4 item 5: a node that fails is reported by ``edt transfer`` with its name and its last
+"""A node that fails is reported by ``edt transfer`` with its name and its last
 error (not a Python traceback), and ``--log-level`` reaches the nodes."""
 
 import os

@@ -1,4 +1,4 @@
-"""No import circle among the workspace's Python modules (issue 11): every import statement of every
+"""No import circle among the workspace's Python modules: every import statement of every
 file under ``src/``, the lazy ones inside functions included, so no module needs another to be
 half-initialised; and edt_tools' subpackages import one way, from the scenario input up to the
 command line."""
