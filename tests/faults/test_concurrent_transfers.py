@@ -52,8 +52,8 @@ def test_two_transfers_at_once_fly_apart(tmp_path: Path) -> None:
         assert set(bag.topics.values()) == {"/edt/elements", "/edt/tether_current", "/edt/current_law"}, k
         bags.append(bag)
     assert runs[0].result()["final"] == runs[1].result()["final"]
-    for topic, msgs in bags[0].raw.items():  # message for message, the same flight
-        assert msgs == bags[1].raw[topic], topic
+    for topic in bags[0].topics.values():  # message for message, the same flight (the health
+        assert bags[0].raw[topic] == bags[1].raw[topic], topic  # topics carry wall-clock stamps)
 
 
 def refusal(tmp: Path, domain: int, extra: list[str], env_domain: bool = False,

@@ -17,8 +17,10 @@ from pathlib import Path
 import numpy as np
 import process_tree
 import yaml
+from edt_ros.diagnostics import DIAGNOSTICS_TOPIC
 from edt_tools.bag_io.reader import BagContents, read_bag
 from edt_tools.graph.dds_network import with_discovery_range
+from edt_tools.graph.parameters import MANAGED_NODES
 
 ROOT = Path(__file__).resolve().parents[2]
 PERIOD_S = 60.0
@@ -103,14 +105,17 @@ def scenario_file(tmp: Path, content: dict) -> list[str]:
 
 def closed_bag(path: Path) -> BagContents:
     """The bag at ``path``, asserted closed by its recorder and consistent: ``metadata.yaml``
-    with as many messages as the bag holds, the edt topics only, and each step once, in order."""
+    with as many messages as the bag holds, the edt topics and the nodes' health only, and each step
+    once, in order."""
     meta_path = path / "metadata.yaml"
     assert meta_path.is_file(), f"{path}: no metadata.yaml (the recorder did not close the bag)"
     meta = yaml.safe_load(meta_path.read_text())["rosbag2_bagfile_information"]
     bag = read_bag(path)
     counted = sum(len(msgs) for msgs in bag.raw.values())
     assert meta["message_count"] == counted, f"{path}: metadata {meta['message_count']}, bag {counted}"
-    assert set(bag.raw) <= set(bag.topics.values()), f"{path}: foreign topics {sorted(bag.raw)}"
+    namespace = bag.topics["OrbitalElements"].rsplit("/", 1)[0]
+    health = {DIAGNOSTICS_TOPIC, *(f"{namespace}/{node}/transition_event" for node in MANAGED_NODES)}
+    assert set(bag.raw) <= set(bag.topics.values()) | health, f"{path}: foreign topics {sorted(bag.raw)}"
     n = len(bag.elements_step)
     assert np.array_equal(bag.elements_step, np.arange(n)), f"{path}: elements steps not 0..{n - 1} once"
     m = len(bag.current_step)
