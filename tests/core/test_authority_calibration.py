@@ -22,7 +22,7 @@ from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.navigation.terminal import TerminalOptions
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.gravity import J2_EARTH, R_EARTH_J2_KM
-from edt_tools.flight.engine import fly, onboard_model
+from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import scenario_from_dict
 from numpy.testing import assert_allclose
 
@@ -87,7 +87,7 @@ def segment_end(delta: list[float], ratios: tuple[float, float], j2_on: bool) ->
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_gain_is_the_measured_over_the_predicted_change(case: str, gravity: str) -> None:
     delta, ratios, expected = CASES[case]
-    model = onboard_model(scenario(gravity))
+    model = scenario(gravity).onboard.model
     cal = AuthorityCalibration()
     cal.observe(plan(delta), START, segment_end(delta, ratios, model.j2_on), model)
     assert_allclose(cal.gains, expected, rtol=1e-4, atol=0, err_msg=f"{case}, {gravity}")
@@ -97,7 +97,7 @@ def test_a_segment_planned_with_the_gain_measures_it_again() -> None:
     """Planned on gains g, a plan's delta is the calibrated model's: the truth (g times the
     uncalibrated model) makes exactly what it predicted, and the gain stays g."""
     delta, ratios = [20.0, 0.0, 0.0, -1e-3, -0.02], (1.07, 0.96)
-    model = onboard_model(scenario())
+    model = scenario().onboard.model
     cal = AuthorityCalibration()
     cal.observe(plan(delta), START, segment_end(delta, ratios, True), model)
     # the second segment, planned with those gains, is flown by the same truth: the uncalibrated

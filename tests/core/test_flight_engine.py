@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 from edt_core.guidance.aware.schedule import AwareSchedule
 from edt_core.guidance.costate.planner import CostatePlanner
+from edt_core.guidance.flight_software import flight_software
 from edt_core.guidance.guidance import AwareGuidance, GuidanceRequest, SegmentGuidance, select_guidance
 from edt_core.guidance.law import current_law, mean_perigee_law
 from edt_core.guidance.law.current_controller import COAST, CurrentController
@@ -38,7 +39,7 @@ from edt_core.physics.tether_circuit import (
     clip_current,
     supply_power_w,
 )
-from edt_tools.flight.engine import flight_software
+from edt_tools.flight.engine import scenario_request
 from edt_tools.flight.truth_errors import truth_model
 from edt_tools.inputs.scenario import scenario_from_dict
 from numpy.testing import assert_allclose
@@ -242,7 +243,8 @@ def test_the_flight_software_never_holds_the_truth() -> None:
                     "tether_resistance_ohm": 250.0},
         "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
     })
-    guidance, controller = flight_software(scenario, 1, 10.0)
+    guidance, controller = flight_software(scenario.onboard, scenario_request(scenario, 1), 10.0,
+                                           float(scenario.initial[0]), with_emf=scenario.is_realistic)
     plant = TetherPlant(scenario.initial, scenario.vehicle, environment=scenario.environment)
     truth = truth_model(scenario)
     law = guidance.update(0, plant.state, plant.elements)  # one plan from the measured (here: true) state

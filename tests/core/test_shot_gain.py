@@ -17,7 +17,6 @@ from edt_core.guidance.aware.trim_shooting import shot_within_gain
 from edt_core.guidance.navigation.terminal import TerminalOptions, TerminalSchedule, with_terminal
 from edt_core.guidance.onboard_model import MovingTarget
 from edt_core.physics.elements import elements_to_cartesian
-from edt_tools.flight.engine import onboard_model
 from edt_tools.inputs.scenario import scenario_from_dict
 from numpy.testing import assert_array_equal
 from test_navigation import SHORT
@@ -47,7 +46,7 @@ def test_the_gain_rule(trim_inputs, shot, averaged, cap, expected) -> None:
 @pytest.fixture(scope="module")
 def trim_inputs():
     scenario = scenario_from_dict(CASE, "shot_gain_case")
-    model = onboard_model(scenario)
+    model = scenario.onboard.model
     r, v = elements_to_cartesian(np.asarray(scenario.initial, dtype=float), float(model.params[0]))
     target = MovingTarget(np.asarray(scenario.target.elements, dtype=float))
     return np.concatenate([r, v]), target, model, AwareOptions(free=("argp", "raan"))

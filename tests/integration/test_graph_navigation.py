@@ -26,7 +26,7 @@ from edt_core.guidance.law.current_controller import CurrentController
 from edt_core.physics.sim_time import NS_PER_S
 from edt_guidance.law_message import law_of_message
 from edt_tools.bag_io.typestore import edt_typestore
-from edt_tools.flight.engine import fly, onboard_model
+from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario
 from graph_runner import run_transfer
 from numpy.testing import assert_allclose
@@ -110,7 +110,7 @@ def test_every_command_is_computed_from_the_measured_elements_only(flown) -> Non
     by_step = {m.step: m for m in bag["elements"]}
     truth_by_step = {t.step: t for t in bag["elements_truth"]}
     laws = [law for law in map(law_of_message, bag["current_law"]) if law is not None]
-    controller = CurrentController(onboard_model(scenario), scenario.onboard.vehicle.current_limit_a)
+    controller = CurrentController(scenario.onboard.model, scenario.onboard.vehicle.current_limit_a)
     commands = [c for c in bag["tether_current"] if c.law_active]
     assert len(commands) > 100
     spans = [(law.start_ns, law.end_ns) for law in laws]

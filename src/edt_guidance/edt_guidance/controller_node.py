@@ -11,13 +11,14 @@ the tether at 0 A; its health is on ``/diagnostics``.
 
 import time
 
-from edt_core.guidance.law.current_controller import Command, CurrentController
+from edt_core.guidance.flight_software import flight_software
+from edt_core.guidance.law.current_controller import Command
 from edt_core.guidance.law.law_watchdog import COAST, LOSE, LawWatchdog
 from edt_core.physics.constants import DEFAULT_MASS_KG
 from edt_core.physics.tether_circuit import BOUND_NAMES
 from edt_ros.cdr_fields import CurrentWriter, StepElements, step_elements
 from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN, NodeStatus
-from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
+from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, onboard_from_parameters
 from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
 from edt_ros.ros_parameters import ParameterSpec, declare_unchecked
@@ -101,7 +102,7 @@ class ControllerNode(LifecycleNode):
         self.recent: tuple[str, float] | None = None
         self.last_command: Command | None = None
         self.law_watchdog = LawWatchdog()
-        self.controller = CurrentController(model_from_parameters(p), p["current_limit_a"])
+        self.controller = flight_software(onboard_from_parameters(p)).controller
         self.controller.warm_up()  # the compiled laws loaded before the flight, not on its first step
         self.pending: StepElements | None = None
         """The step waiting for its command, read once from the elements' CDR bytes."""

@@ -14,28 +14,24 @@ publishes only while active (a goal meanwhile is answered ``PLANT_LOST``); its h
 
 import math
 
-import numpy as np
-from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
-from edt_core.guidance.guidance import Guidance, GuidanceRequest, select_guidance
+from edt_core.guidance.flight_software import flight_software
+from edt_core.guidance.goal_request import GoalSettings, GoalStart, request_from_goal
+from edt_core.guidance.guidance import Guidance
 from edt_core.guidance.law.law import Law
-from edt_core.guidance.law.law_check import LIMIT_RTOL
 from edt_core.guidance.law.supply_estimate import SupplyEstimate
-from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.paper.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.remaining_time import predicted_remaining_s
-from edt_core.guidance.request import GuidanceOptions, GuidanceRequestError, LawKind
-from edt_core.guidance.request_checks import free_problem, options_problem, segments_problem
-from edt_core.guidance.target import Target, remaining_change
+from edt_core.guidance.request import GuidanceRequestError
+from edt_core.guidance.request_checks import free_problem, goal_problem
+from edt_core.guidance.target import remaining_change
 from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
 from edt_core.physics.navigation import Fix
-from edt_core.physics.orbit_checks import target_problem
 from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import command_step_and_current
 from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN, NodeStatus
 from edt_ros.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
-    circuit_from_parameters,
-    environment_from_parameters,
+    onboard_from_parameters,
 )
 from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, ManagedPollingNode, configure, moved
 from edt_ros.message_conversions import elements_vector, stamp_ns, state_vector
@@ -123,29 +119,6 @@ class TransferRun:
         self.scheme = ""
 
 
-GOAL_FIELDS = {"mode": "guidance_mode"}
-"""The goal's names of the ``GuidanceOptions`` fields."""
-
-
-def goal_problem(goal: Transfer.Goal) -> str | None:
-    """The first invalid field of a goal, as 'field: reason', or None (the request checks a
-    scenario's guidance block gets too: ``request_checks``)."""
-    for name in ("a_km", "e", "inclination_rad", "raan_rad", "argp_rad", "current_limit_a",
-                 "control_period_s"):
-        value = getattr(goal, name)
-        if not math.isfinite(value):
-            return f"{name}: must be finite, got {value}"
-    if goal.current_limit_a <= 0.0:
-        return f"current_limit_a: must be > 0, got {goal.current_limit_a}"
-    if goal.control_period_s < 0.0:
-        return f"control_period_s: must be >= 0, got {goal.control_period_s}"
-    # the goal's empty values mean the defaults: mode paper, overdrive 1, law eq11
-    options = {"mode": goal.guidance_mode or "paper", "overdrive": goal.overdrive or 1.0,
-               "law": goal.law or LawKind.EQ11}
-    return (segments_problem(goal.segments) or options_problem(options, GOAL_FIELDS)
-            or free_problem(list(goal.free_elements)))
-
-
 class GuidanceNode(ManagedPollingNode):
     """Plans the current law at segment boundaries and serves the ``Transfer`` action."""
 
@@ -218,9 +191,7 @@ class GuidanceNode(ManagedPollingNode):
         """The guidance of the checked parameters ``p`` (``on_configure``)."""
         self.params = p
         self.status.period_ns = int(round(p["diagnostics_period_s"] * NS_PER_S))
-        self.environment = environment_from_parameters(self.params)
-        self.resistance_ohm, self.power_limit_w = circuit_from_parameters(
-            self.params, self.params["tether_length_km"])
+        power_limit_w = onboard_from_parameters(p).vehicle.power_limit_w  # checks the environment
         self.free_elements = parse_free_elements(self.params["free_elements"])
         self.latest: OrbitalElements | None = None
         self.run: TransferRun | None = None
@@ -229,7 +200,7 @@ class GuidanceNode(ManagedPollingNode):
         self.navigation = bool(self.params["navigation"])
         # measured elements: every fix counts (the estimator's window) and every period's supply
         # telemetry (the supply fit, under a power limit), so every message is read
-        self.every_step = self.navigation or math.isfinite(self.power_limit_w)
+        self.every_step = self.navigation or math.isfinite(power_limit_w)
         self.elements_sub = self.create_subscription(OrbitalElements, ELEMENTS_TOPIC, polled_callback,
                                                      STEP_QOS if self.every_step else LATEST_QOS,
                                                      callback_group=polled)
@@ -248,12 +219,6 @@ class GuidanceNode(ManagedPollingNode):
                                    handle_accepted_callback=self.on_accepted,
                                    cancel_callback=lambda _goal: CancelResponse.ACCEPT,
                                    result_timeout=RESULT_TIMEOUT_SIM_S)
-
-    def options(self, goal: Transfer.Goal) -> GuidanceOptions:
-        return GuidanceOptions(matrix=self.get_parameter("matrix").value,
-                               grid_step_rad=math.radians(self.get_parameter("grid_step_deg").value),
-                               mode=goal.guidance_mode or "paper", overdrive=goal.overdrive or 1.0,
-                               law=goal.law or LawKind.EQ11)
 
     # -- laws ------------------------------------------------------------------------------------
     def publish_law(self, law: Law | None, run: TransferRun | None, stamp_ns_: int) -> None:
@@ -406,35 +371,19 @@ class GuidanceNode(ManagedPollingNode):
         latest = self.latest
         el = elements_vector(latest)
         t_ns = stamp_ns(latest.header.stamp)
-        options = self.options(goal)
-        mass_kg = self.get_parameter("mass_kg").value
-        tether_length_km = self.get_parameter("tether_length_km").value
-        model = PlantModel.build(self.environment, mass_kg, tether_length_km, goal.current_limit_a,
-                                 self.resistance_ohm, self.power_limit_w)
-        if goal.is_change:
-            change = np.array([goal.a_km, goal.e, goal.inclination_rad, goal.raan_rad, goal.argp_rad])
-            base = el[:5]
-            if changes_mean_elements(self.environment.gravity, options.mode):
-                base = mean_change_base(state_vector(latest), t_ns / NS_PER_S, model.params, model.env, el)
-            target = Target.from_change(base, change)
-        else:
-            target = Target(np.array([goal.a_km, goal.e, goal.inclination_rad,
-                                      goal.raan_rad % (2 * math.pi), goal.argp_rad % (2 * math.pi)]))
-        problem = target_problem(target.elements)
-        if problem is not None:
-            return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=problem)
-        free = tuple(goal.free_elements) or self.free_elements
-        request = GuidanceRequest(target, goal.segments, options, free, navigation=self.navigation,
-                                  epoch_s=t_ns / NS_PER_S)
-        guidance = select_guidance(request, model, self.environment, latest.control_period_s,
-                                   float(el[0]))
+        start = GoalStart(t_ns, state_vector(latest), el, latest.control_period_s)
+        onboard = onboard_from_parameters(self.live_parameters(), goal.current_limit_a)
+        request = request_from_goal(goal, start, self.goal_settings(), onboard.environment, onboard.model)
+        if isinstance(request, str):
+            return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=request)
+        guidance = flight_software(onboard, request, latest.control_period_s, float(el[0])).guidance
         try:
-            law = guidance.update(t_ns, state_vector(latest), el)
+            law = guidance.update(t_ns, start.state, el)
         except GuidanceRequestError as err:
             return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
-        run = TransferRun(goal_handle, guidance, options.mode, t_ns, latest.step)
-        if math.isfinite(model.power_limit_w):
-            run.supply = SupplyEstimate(model)
+        run = TransferRun(goal_handle, guidance, request.options.mode, t_ns, latest.step)
+        if math.isfinite(onboard.vehicle.power_limit_w):
+            run.supply = SupplyEstimate(onboard.model)
             run.supply.take(latest.step, t_ns / NS_PER_S, state_vector(latest), latest.current_a,
                             latest.supply_power_w)
         run.last_t_ns = t_ns
@@ -445,28 +394,28 @@ class GuidanceNode(ManagedPollingNode):
         self.send_feedback(run, latest, t_ns)
         return None
 
+    def live_parameters(self) -> dict:
+        """The parameters a goal is flown with, as they are when it arrives."""
+        return {**self.params, **{name: self.get_parameter(name).value
+                                  for name in ("mass_kg", "tether_length_km", "current_limit_a")}}
+
+    def goal_settings(self) -> GoalSettings:
+        return GoalSettings(self.get_parameter("current_limit_a").value, self.get_parameter("matrix").value,
+                            math.radians(self.get_parameter("grid_step_deg").value), self.navigation,
+                            self.free_elements)
+
     def check_goal(self, goal: Transfer.Goal) -> tuple[int, str]:
+        """The answer to a goal before its elements are read: every rule of ``goal_problem``, the
+        node's state (active, one goal at a time, elements received)."""
         if not self.active:  # not up yet, or paused: takes no elements; clients ask again
             return Transfer.Result.PLANT_LOST, "inactive: the guidance takes no elements until activated"
         if self.run is not None:
             return Transfer.Result.BUSY, "busy: another transfer is being flown (one goal at a time)"
-        problem = goal_problem(goal)
+        problem = goal_problem(goal, self.get_parameter("current_limit_a").value)
         if problem is not None:
             return Transfer.Result.INVALID_GOAL, problem
-        vehicle_limit_a = self.get_parameter("current_limit_a").value
-        if goal.current_limit_a > vehicle_limit_a * (1.0 + LIMIT_RTOL):
-            return (Transfer.Result.INVALID_GOAL, f"current_limit_a: {goal.current_limit_a:g} A exceeds the "
-                    f"vehicle's limit {vehicle_limit_a:g} A")
-        if goal.free_elements and goal.guidance_mode != "precise":
-            return (Transfer.Result.INVALID_GOAL, "free_elements: only a precise goal (the "
-                    "environment-aware guidance) leaves them free")
         if self.latest is None:
             return Transfer.Result.PLANT_LOST, "no elements received from the plant yet"
-        period = self.latest.control_period_s
-        if goal.control_period_s and abs(goal.control_period_s - period) > 1e-9:
-            return (Transfer.Result.INVALID_GOAL,
-                    f"control_period_s: the plant runs at {period:g} s, the goal asks "
-                    f"{goal.control_period_s:g} s")
         return Transfer.Result.SUCCESS, ""
 
 

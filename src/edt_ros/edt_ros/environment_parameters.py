@@ -7,7 +7,7 @@ limit. ``tether_resistance_ohm`` < 0 means "from the length" (1.5 mm^2 of alumin
 
 import math
 
-from edt_core.guidance.onboard_model import PlantModel
+from edt_core.guidance.flight_software import Onboard
 from edt_core.physics.environment import (
     DEFAULT_EPOCH_UTC,
     GRAVITY_NAMES,
@@ -15,6 +15,7 @@ from edt_core.physics.environment import (
     Environment,
 )
 from edt_core.physics.geomagnetic_field import FIELD_NAMES, IGRF_MAX_DEGREE
+from edt_core.physics.plant import Vehicle
 from edt_core.physics.tether_circuit import default_tether_resistance_ohm
 
 from edt_ros.ros_parameters import ParameterError, ParameterSpec
@@ -58,9 +59,12 @@ def circuit_from_parameters(p: dict, tether_length_km: float) -> tuple[float, fl
     return float(resistance), (math.inf if power <= 0.0 else float(power))
 
 
-def model_from_parameters(p: dict) -> PlantModel:
-    """The vehicle model of a node's declared parameters (environment, circuit, mass, tether
-    length, current limit): the controller's onboard model, or the truth of a run's plant."""
+def onboard_from_parameters(p: dict, current_limit_a: float | None = None) -> Onboard:
+    """The vehicle and environment of a node's declared parameters (environment, circuit, mass,
+    tether length, current limit; ``current_limit_a`` in place of the parameter's, e.g. a goal's):
+    the flight software's onboard description, or the truth of a run's plant."""
     resistance_ohm, power_limit_w = circuit_from_parameters(p, p["tether_length_km"])
-    return PlantModel.build(environment_from_parameters(p), p["mass_kg"], p["tether_length_km"],
-                            p["current_limit_a"], resistance_ohm, power_limit_w)
+    limit_a = p["current_limit_a"] if current_limit_a is None else current_limit_a
+    vehicle = Vehicle(mass_kg=p["mass_kg"], tether_length_km=p["tether_length_km"], current_limit_a=limit_a,
+                      tether_resistance_ohm=resistance_ohm, power_limit_w=power_limit_w)
+    return Onboard(vehicle, environment_from_parameters(p))

@@ -5,8 +5,9 @@ ROS-free objects the nodes run:
 
 - the truth: ``TetherPlant`` with the scenario's ``vehicle:`` and ``environment:``, and with
   ``navigation:`` the ``NavigationSensor`` between it and the flight software;
-- the flight software, built only from the onboard description (``Scenario.onboard``): a
-  :class:`~edt_core.guidance.guidance.Guidance` (``select_guidance``) and a
+- the flight software, built only from the onboard description (``Scenario.onboard``) by
+  ``edt_core.guidance.flight_software`` as the nodes build theirs: a
+  :class:`~edt_core.guidance.guidance.Guidance` and a
   :class:`~edt_core.guidance.law.current_controller.CurrentController`.
 
 The graph is the same loop cut at its topics: the plant node steps the plant, the guidance node
@@ -27,12 +28,11 @@ import time
 
 import numpy as np
 from edt_core.guidance.aware.options import AwareOptions
-from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest, select_guidance
-from edt_core.guidance.law.current_controller import CurrentController
+from edt_core.guidance.flight_software import flight_software
+from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest
 from edt_core.guidance.law.current_law import continuous_current_a
 from edt_core.guidance.law.law import Law, LawForm
 from edt_core.guidance.navigation.terminal import TerminalOptions
-from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.request import GuidanceRequestError, LawKind
 from edt_core.guidance.target import Target, element_errors
 from edt_core.physics.lockstep import LockstepPlant, observe
@@ -59,27 +59,12 @@ COSTATE_STEP_S: float = 10.0
 long (the plant has no continuous form of it) [s]."""
 
 
-def onboard_model(scenario: Scenario) -> PlantModel:
-    """The flight software's model, from the onboard description only."""
-    onboard = scenario.onboard
-    ob = onboard.vehicle
-    return PlantModel.build(onboard.environment, ob.mass_kg, ob.tether_length_km, ob.current_limit_a,
-                            ob.resistance_ohm, ob.power_limit_w, vehicle=ob)
-
-
-def flight_software(scenario: Scenario, segments: int, control_period_s: float | None,
-                    aware_options: AwareOptions | None = None,
-                    terminal: TerminalOptions | None = None) -> tuple[Guidance, CurrentController]:
-    """The guidance and the controller of a scenario, built on its onboard model."""
-    onboard = scenario.onboard
-    ob = onboard.vehicle
-    model = onboard_model(scenario)
-    request = GuidanceRequest(scenario.target, segments, scenario.options, scenario.free,
-                              navigation=scenario.navigation is not None, aware_options=aware_options,
-                              terminal=terminal)
-    guidance = select_guidance(request, model, onboard.environment, control_period_s,
-                               float(scenario.initial[0]))
-    return guidance, CurrentController(model, ob.current_limit_a, with_emf=scenario.is_realistic)
+def scenario_request(scenario: Scenario, segments: int, aware_options: AwareOptions | None = None,
+                     terminal: TerminalOptions | None = None) -> GuidanceRequest:
+    """The request the scenario makes of the flight software."""
+    return GuidanceRequest(scenario.target, segments, scenario.options, scenario.free,
+                           navigation=scenario.navigation is not None, aware_options=aware_options,
+                           terminal=terminal)
 
 
 def fly(scenario: Scenario, segments: int | None = None, control_period_s: float | None = None,
@@ -104,7 +89,9 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
     realistic = scenario.is_realistic
     veh = scenario.vehicle
     plant = TetherPlant(scenario.initial, veh, environment=scenario.environment, libration=scenario.libration)
-    guidance, controller = flight_software(scenario, n_seg, dt_s, aware_options, terminal)
+    request = scenario_request(scenario, n_seg, aware_options, terminal)
+    guidance, controller = flight_software(scenario.onboard, request, dt_s, float(scenario.initial[0]),
+                                           with_emf=realistic)
     libration = libration_loop(scenario, controller.model.params, controller.model.env)
     if libration is not None and libration.shaper is not None and dt_s is None:
         raise ValueError("libration: the envelope needs the sampled controller (give a control period)")

@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 from edt_core.bounded_text import bounded_repr
 from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
+from edt_core.guidance.flight_software import Onboard
 from edt_core.guidance.paper.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.request import (
     GUIDANCE_MODES,
@@ -75,14 +76,6 @@ VEHICLE_BOUNDS = {"mass_kg": (limits.MASS_KG, "kg"), "tether_length_km": (limits
 
 class ScenarioError(ValueError):
     """Invalid scenario input; the message starts with the dotted name of the field at fault."""
-
-
-@dataclass(frozen=True)
-class Onboard:
-    """What the flight software (guidance and controller) believes of the vehicle and the Earth."""
-
-    vehicle: Vehicle
-    environment: Environment
 
 
 @dataclass(frozen=True)

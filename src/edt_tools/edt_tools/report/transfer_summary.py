@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.target import Target, element_errors
-from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, model_from_parameters
+from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, onboard_from_parameters
 
 from edt_tools.bag_io.reader import BagContents
 from edt_tools.flight import truth_errors
@@ -105,7 +105,7 @@ def truth_of(node_parameters: dict[str, dict]) -> tuple[PlantModel, bool] | None
     p = node_parameters.get("plant")
     if not p or any(spec.name not in p for spec in ENVIRONMENT_PARAMETERS):
         return None
-    return model_from_parameters(p), p["env_gravity"] == "j2"
+    return onboard_from_parameters(p).model, p["env_gravity"] == "j2"
 
 
 def summarize(bag: BagContents, bag_path: str, title: str = "",
