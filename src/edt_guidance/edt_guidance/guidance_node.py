@@ -20,7 +20,6 @@ from edt_core.guidance.guidance import Guidance
 from edt_core.guidance.law.law import Law
 from edt_core.guidance.law.supply_estimate import SupplyEstimate
 from edt_core.guidance.paper.averaged_matrix import MATRIX_VARIANTS
-from edt_core.guidance.remaining_time import predicted_remaining_s
 from edt_core.guidance.request import GuidanceRequestError
 from edt_core.guidance.request_checks import free_problem, goal_problem
 from edt_core.guidance.target import remaining_change
@@ -176,7 +175,7 @@ class GuidanceNode(ManagedPollingNode):
         values: dict[str, object] = {"goal": "flying", "scheme": run.scheme, "mode": run.mode}
         if law is not None:
             values.update(segment=law.index, segment_count=law.count, trim=law.index >= law.count,
-                          time_to_go_s=predicted_remaining_s(law, t_ns))
+                          time_to_go_s=run.guidance.predicted_remaining_s(t_ns))
         return values
 
     def describe(self) -> str:
@@ -314,7 +313,7 @@ class GuidanceNode(ManagedPollingNode):
         (fb.remaining_a_km, fb.remaining_e, fb.remaining_argp_rad, fb.remaining_inclination_rad,
          fb.remaining_raan_rad) = (float(v) for v in rem)
         fb.elapsed_s = (t_ns - run.start_ns) / NS_PER_S
-        fb.predicted_total_s = fb.elapsed_s + predicted_remaining_s(law, t_ns)
+        fb.predicted_total_s = fb.elapsed_s + run.guidance.predicted_remaining_s(t_ns)
         run.goal_handle.publish_feedback(fb)
 
     def finish(self, run: TransferRun, code: int, message: str, msg: OrbitalElements | None) -> None:

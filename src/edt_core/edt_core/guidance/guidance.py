@@ -128,6 +128,16 @@ class Guidance(Protocol):
         the model's plus ``emf_bias_v`` [V] (the fit to the supply's telemetry, ``supply_estimate``)."""
         ...
 
+    def predicted_remaining_s(self, t_ns: int) -> float:
+        """Sim time left at ``t_ns`` as the law in hand plans it [s]: the rest of its segment, then
+        the rest of its solution's TOF after that segment (nothing after the last one); nan
+        before the first law. What the action's feedback and the status call time to go."""
+        law = self.law
+        if law is None:
+            return math.nan
+        later = 0.0 if law.index == law.count - 1 else law.tof_s - law.duration_s
+        return (law.end_ns - t_ns) / NS_PER_S + later
+
 
 def is_paper_model(environment: Environment, power_limit_w: float) -> bool:
     """True if the flight software's model is the paper's (point gravity, aligned dipole, no power
@@ -178,7 +188,7 @@ def _next_event_ns(schedule: SegmentSchedule | AwareSchedule) -> int:
     return schedule.end_ns
 
 
-class SegmentGuidance:
+class SegmentGuidance(Guidance):
     """The paper's scheme (and the precise one on the paper's model): ``SegmentSchedule``'s laws,
     times the field's polarity."""
 
@@ -222,7 +232,7 @@ class SegmentGuidance:
         return None  # the paper's scheme knows no power limit
 
 
-class AwareGuidance:
+class AwareGuidance(Guidance):
     """The environment-aware scheme (and its costate and terminal variants) on ``schedule``;
     ``estimate``: plan from the mean elements estimated from the fixes kept ``memory_s``."""
 
