@@ -29,11 +29,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-from edt_core.guidance.request import LawKind
-from edt_core.physics.sim_time import NS_PER_S
-
-from edt_tools.flight import result_format, truth_errors
 from edt_tools.graph import goals, ros_domains
 from edt_tools.graph.dds_network import DISCOVERY_RANGE_ENV, discovery_range, with_discovery_range
 from edt_tools.graph.parameters import run_parameters, scenario_overlay, shipped_file, write_parameter_file
@@ -214,6 +209,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER, BringUpError, LifecycleManager
     from edt_tools.graph.send_goal import goal_of
     from edt_tools.graph.stale_monitor import StaleMonitor
+    from edt_tools.graph.transfer_result import transfer_json
 
     run_dir.mkdir(parents=True, exist_ok=True)
     # started in this order: controller, plant, guidance, recorder flew orbit raising separated at about
@@ -366,7 +362,6 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
 
         spin_until(client.server_is_ready, "the guidance's Transfer action server", 60.0)
         goal = goal_of(scenario, segments, control_period_s)
-        state: dict = {}
 
         def on_feedback(msg) -> None:
             fb = msg.feedback
@@ -422,7 +417,6 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
                 raise TransferError(f"the guidance gave no result (goal status {response.status})")
             result = reply
         wall_s = time.perf_counter() - wall0
-        state["result"] = result
         progress.close()
         executor.spin_once(timeout_sec=0.1)
         if scenario.navigation is not None and result.error_code in flown_to_the_end:
@@ -449,50 +443,8 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
         name, code = next(iter(bad.items()))
         raise TransferError(f"node {name} exited with code {code}: "
                             f"{last_error_line(graph.nodes[name].log_path)}")
-    measured = result.final_elements
-    # measured here on the truth (the plant's final elements: with navigation its elements_truth,
-    # the flight software's being the measured ones), not taken from the flight software
-    fe = truth[0] if scenario.navigation is not None else measured
-    final = np.array([fe.a_km, fe.e, fe.inclination_rad, fe.raan_rad, fe.argp_rad, fe.true_anomaly_rad])
-    kind, errors = truth_errors.final_errors(scenario, final, np.array([*fe.position_km, *fe.velocity_km_s]),
-                                             fe.header.stamp.sec + fe.header.stamp.nanosec * 1e-9)
-    data = result_format.base_json(scenario, segments, control_period_s)
-    data.update(result_format.guidance_json(scenario.options))
-    active = [law for law in laws if law.active]
-    data["laws"] = [{"t_start_s": law.segment_start.sec + law.segment_start.nanosec * 1e-9,
-                     "duration_s": law.segment_duration_s, "tof_s": law.tof_s, "X_A": list(law.x_a),
-                     "law": law.law_kind or LawKind.EQ11, "costates": list(law.costates)}
-                    for law in active]
-    data["X_A"] = list(active[0].x_a) if active else []
-    data["tof_s"] = result.flight_time_s
-    if view.restarts.get("guidance") and active:  # from the first goal's start, not the resent one's
-        end = fe.header.stamp
-        start = active[0].segment_start
-        data["tof_s"] = ((end.sec - start.sec) * NS_PER_S + end.nanosec - start.nanosec) / NS_PER_S
-    data["final"] = result_format.elements_json(final)
-    data["error"] = result_format.errors_json(errors)
-    data["error_kind"] = kind
-    if scenario.navigation is not None:  # what the flight software believed (its estimate)
-        data["estimated_error"] = result_format.errors_json(
-            np.array([result.error_a_km, result.error_e, result.error_inclination_rad, result.error_raan_rad,
-                      result.error_argp_rad]))
-    data["max_abs_current_A"] = result.max_abs_current_a
-    data["missed"] = (result.message.removeprefix("missed: ")
-                      if result.error_code == Transfer.Result.MISSED else None)
-    data["wall_s"] = wall_s
-    steps = int(round(data["tof_s"] / control_period_s))
-    data["restarts"] = dict(view.restarts)
-    data["bag"] = str(bag) if bag is not None else None
-    data["power"] = None if bag is None else _supply_json(bag, scenario)
-    data["steps"] = steps
-    data["steps_per_s"] = steps / wall_s if wall_s > 0 else None
-    return data
+    # measured on the truth: with navigation the plant's elements_truth, not the flight software's
+    fe = truth[0] if scenario.navigation is not None else result.final_elements
+    return transfer_json(scenario, segments, control_period_s, result, laws, fe, Transfer.Result.MISSED,
+                         view.restarts, wall_s, bag)
 
-
-def _supply_json(bag: Path, scenario: Scenario) -> dict | None:
-    """The truth's supply figures of the recorded flight (None if the bag has no such field)."""
-    from edt_tools.bag_io.reader import read_bag
-    from edt_tools.flight.realistic_result import supply_figures
-
-    powers = read_bag(bag, raw=False).supply_power_w
-    return supply_figures(powers, scenario.vehicle.power_limit_w) if powers.size else None
