@@ -1,9 +1,10 @@
 """The guidance node: the ``Transfer`` action server around the core's guidance.
 
-On a goal it builds the flight software on its onboard model (``guidance.select_guidance``, as
-``edt simulate`` does), publishes each segment's ``CurrentLaw`` (latched) at the first elements at
-or after the last one's end, and returns the result after the last segment. One goal at a time
-(``BUSY`` otherwise); a bad goal is aborted with ``INVALID_GOAL`` or ``UNCONTROLLABLE`` naming the
+On a goal (``guidance.goal_request.request_from_goal``) it builds the flight software on its
+onboard model (``guidance.flight_software``, as ``edt simulate`` does), publishes each segment's
+``CurrentLaw`` (latched) at the first elements at or after the last one's end, and returns the
+result after the last segment. One goal at a time (``BUSY`` otherwise); a bad goal is aborted with
+``INVALID_GOAL`` or ``UNCONTROLLABLE`` naming the
 field. Elements and commands are polled every ``poll_period_s`` and taken only from the graph's
 plant and controller (``edt_ros.trusted_publishers``); every elements message is read with
 navigation (its fixes) or a power limit (the supply fit's telemetry).
@@ -372,7 +373,7 @@ class GuidanceNode(ManagedPollingNode):
         t_ns = stamp_ns(latest.header.stamp)
         start = GoalStart(t_ns, state_vector(latest), el, latest.control_period_s)
         onboard = onboard_from_parameters(self.live_parameters(), goal.current_limit_a)
-        request = request_from_goal(goal, start, self.goal_settings(), onboard.environment, onboard.model)
+        request = request_from_goal(goal, start, self.goal_settings(), onboard)
         if isinstance(request, str):
             return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=request)
         guidance = flight_software(onboard, request, latest.control_period_s, float(el[0])).guidance
