@@ -26,7 +26,8 @@ def _goal(**fields) -> SimpleNamespace:
 def _answer(goal, vehicle_limit_a: float = 5.0):
     elements = np.array([6878.0, 0.02, math.radians(30.0), 0.0, math.radians(30.0), 0.0])
     start = GoalStart(0, np.concatenate(elements_to_cartesian(elements, MU_KM3_S2)), elements, 10.0)
-    return request_from_goal(goal, start, GoalSettings(vehicle_limit_a), Onboard(Vehicle(), Environment()))
+    onboard = Onboard(Vehicle(), Environment())
+    return request_from_goal(goal, start, GoalSettings(vehicle_limit_a), onboard.environment, onboard.model)
 
 
 def test_an_empty_field_is_the_default_and_a_change_is_added_to_the_start() -> None:

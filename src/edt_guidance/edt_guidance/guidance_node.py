@@ -373,7 +373,7 @@ class GuidanceNode(ManagedPollingNode):
         t_ns = stamp_ns(latest.header.stamp)
         start = GoalStart(t_ns, state_vector(latest), el, latest.control_period_s)
         onboard = onboard_from_parameters(self.live_parameters(), goal.current_limit_a)
-        request = request_from_goal(goal, start, self.goal_settings(), onboard)
+        request = request_from_goal(goal, start, self.goal_settings(), onboard.environment, onboard.model)
         if isinstance(request, str):
             return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=request)
         guidance = flight_software(onboard, request, latest.control_period_s, float(el[0])).guidance

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
-from edt_core.guidance.flight_software import Onboard
 from edt_core.guidance.guidance import GuidanceRequest
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.request import GuidanceOptions, MatrixVariant
@@ -73,9 +72,9 @@ def goal_target(goal: TransferGoal, start: GoalStart, mode: str, environment: En
 
 
 def request_from_goal(goal: TransferGoal, start: GoalStart, settings: GoalSettings,
-                      onboard: Onboard) -> GuidanceRequest | str:
-    """The request of ``goal`` flown from ``start`` with the flight software's ``onboard``
-    description, or its first problem as 'field: reason'."""
+                      environment: Environment, model: PlantModel) -> GuidanceRequest | str:
+    """The request of ``goal`` flown from ``start`` on the flight software's ``environment`` and
+    ``model`` (``flight_software.Onboard``), or its first problem as 'field: reason'."""
     problem = goal_problem(goal, settings.vehicle_limit_a)
     if problem is not None:
         return problem
@@ -83,7 +82,7 @@ def request_from_goal(goal: TransferGoal, start: GoalStart, settings: GoalSettin
     if goal.control_period_s and abs(goal.control_period_s - period) > CONTROL_PERIOD_ATOL_S:
         return f"control_period_s: the plant runs at {period:g} s, the goal asks {goal.control_period_s:g} s"
     options = goal_options(goal, settings)
-    target = goal_target(goal, start, options.mode, onboard.environment, onboard.model)
+    target = goal_target(goal, start, options.mode, environment, model)
     problem = target_problem(target.elements)
     if problem is not None:
         return problem
