@@ -173,7 +173,8 @@ class TerminalSchedule:
         index = self.segments + self.options.trims + self.terminal_trims - 1
         aim = self._ahead_of_the_coast(state, t_s)
         plan = None
-        if self.landing_trim is not None:
+        if self.landing_trim is not None and self.terminal_trims <= self.terminal.max_trims // 2:
+            # the other half of the cap is kept for the precise Eq. 11 trims
             plan = self.landing_trim(index, state, t_s, aim, model, self.options, self.control_period_s)
         if plan is None:
             plan = plan_aware(index, self.segments, state, t_s, aim, model, self.options,
