@@ -2,6 +2,7 @@
 distributed.cli.dask_scheduler`` / ``dask_worker``), each in its own session, for the tests of
 ``edt campaign --scheduler``."""
 
+import json
 import os
 import signal
 import socket
@@ -13,12 +14,6 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
 PROJECT_PATHS = [str(SRC / name) for name in ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools")]
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def _env(with_project: bool) -> dict:
@@ -47,9 +42,15 @@ class DaskProcesses:
         self.workers = workers
         self.tls = tls or []
         self.scheduler_has_project = scheduler_has_project
-        self.port = free_port()
-        self.address = f"{'tls' if tls else 'tcp'}://127.0.0.1:{self.port}"
+        self.scheduler_file = log_dir / "scheduler.json"
+        self.address = ""
+        """The scheduler's own address, from its scheduler file (a port it chose, so that no other
+        test's scheduler can hold it)."""
         self.procs: list[subprocess.Popen] = []
+
+    @property
+    def port(self) -> int:
+        return int(self.address.rsplit(":", 1)[1])
 
     def _start(self, module: str, args: list[str], with_project: bool, log: str) -> subprocess.Popen:
         out = (self.log_dir / log).open("w")
@@ -59,14 +60,21 @@ class DaskProcesses:
         return proc
 
     def __enter__(self) -> "DaskProcesses":
+        self.scheduler_file.unlink(missing_ok=True)
         self.scheduler = self._start("distributed.cli.dask_scheduler",
-                                     ["--host", "127.0.0.1", "--port", str(self.port), "--no-dashboard",
+                                     ["--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                      "--scheduler-file", str(self.scheduler_file),
                                       *(["--protocol", "tls", *self.tls] if self.tls else [])],
                                      self.scheduler_has_project, "scheduler.log")
         deadline = time.monotonic() + 60.0
-        while not _accepts(self.port):
+        while not (self.address and _accepts(self.port)):
             assert self.scheduler.poll() is None, (self.log_dir / "scheduler.log").read_text()
             assert time.monotonic() < deadline, "the scheduler did not listen within 60 s"
+            if not self.address and self.scheduler_file.is_file():
+                try:
+                    self.address = json.loads(self.scheduler_file.read_text())["address"]
+                except (ValueError, KeyError):
+                    pass  # being written
             time.sleep(0.1)
         if self.workers:
             self.start_worker(self.workers)

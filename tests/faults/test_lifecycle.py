@@ -132,6 +132,8 @@ def test_a_pause_mid_transfer_gives_the_uninterrupted_flight(tmp_path: Path, uni
         if "resumed" in ev or fb is None or fb.elapsed_s < 15000.0:
             return
         manager = ev["probe"].manager((name, "plant"))
+        # its /diagnostics reader matched before the pause: the plant says the hold once
+        assert ev["probe"].spin_until(lambda: "plant" in manager.reasons, 60.0)
         manager.pause(name)
         ev["paused_at_s"] = fb.elapsed_s
         assert manager.state(name) == State.PRIMARY_STATE_INACTIVE
