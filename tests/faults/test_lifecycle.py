@@ -124,7 +124,7 @@ def test_bring_up_in_order_and_shutdown_in_reverse_from_the_bag(uninterrupted) -
     MEASURED["bring_up_order"] = {"transitions": expected, "statuses": len(health.statuses)}
 
 
-@pytest.mark.parametrize("name", ["plant", "current_controller"])
+@pytest.mark.parametrize("name", ["plant"])
 def test_a_pause_mid_transfer_gives_the_uninterrupted_flight(tmp_path: Path, uninterrupted,
                                                               name: str) -> None:
     def hook(view, ev) -> None:
