@@ -1,4 +1,5 @@
-"""The numerical cores (edt_core.physics, edt_core.guidance) import neither ROS, the messages nor edt_ros.
+"""The numerical cores (edt_core.physics, edt_core.guidance, edt_core.onboard) import neither ROS,
+the messages nor edt_ros.
 
 Two checks: every core module is imported in a fresh interpreter with rclpy, edt_msgs and edt_ros
 blocked (an attempt to import them fails the import) and sys.modules inspected afterwards; and a
@@ -14,7 +15,8 @@ from support.python_imports import import_with_blocked, imported_modules, packag
 ROOT = Path(__file__).resolve().parents[1]
 SRC_DIRS = [ROOT / "src" / "edt_core"]
 CORE_DIRS = {"edt_core.physics": ROOT / "src" / "edt_core" / "edt_core" / "physics",
-             "edt_core.guidance": ROOT / "src" / "edt_core" / "edt_core" / "guidance"}
+             "edt_core.guidance": ROOT / "src" / "edt_core" / "edt_core" / "guidance",
+             "edt_core.onboard": ROOT / "src" / "edt_core" / "edt_core" / "onboard"}
 FORBIDDEN = ("rclpy", "edt_msgs", "edt_ros", "edt_sim", "edt_guidance", "edt_tools", "rosidl",
              "rcl_interfaces", "builtin_interfaces", "std_msgs")
 THIRD_PARTY_ALLOWED = {"numpy", "scipy", "numba", "ppigrf", "PyIRI", "pymsis"}
@@ -29,6 +31,7 @@ def _core_files() -> list[tuple[str, Path]]:
 def test_core_dirs_found() -> None:
     names = [name for name, _ in _core_files()]
     assert "edt_core.physics.plant" in names and "edt_core.guidance.paper.planner" in names, names
+    assert "edt_core.onboard.flight_software" in names, names
 
 
 def test_importing_core_loads_no_ros() -> None:

@@ -19,7 +19,6 @@ import numpy as np
 import pytest
 from edt_core.guidance.aware.schedule import AwareSchedule
 from edt_core.guidance.costate.planner import CostatePlanner
-from edt_core.guidance.flight_software import flight_software
 from edt_core.guidance.guidance import AwareGuidance, GuidanceRequest, SegmentGuidance, select_guidance
 from edt_core.guidance.law import current_law, mean_perigee_law
 from edt_core.guidance.law.current_controller import COAST, CurrentController
@@ -28,6 +27,7 @@ from edt_core.guidance.navigation.terminal import TerminalSchedule
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.guidance.request import GuidanceOptions, LawKind
 from edt_core.guidance.target import Target
+from edt_core.onboard.flight_software import flight_software
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.environment import Environment, emf_and_field
 from edt_core.physics.plant import TetherPlant

@@ -4,10 +4,10 @@ import math
 from types import SimpleNamespace
 
 import numpy as np
-from edt_core.guidance.flight_software import Onboard
-from edt_core.guidance.goal_request import GoalSettings, GoalStart, request_from_goal
 from edt_core.guidance.guidance import GuidanceRequest
 from edt_core.guidance.request import LawKind
+from edt_core.onboard.flight_software import Onboard
+from edt_core.onboard.goal_request import GoalSettings, GoalStart, request_from_goal
 from edt_core.physics.elements import elements_to_cartesian
 from edt_core.physics.environment import Environment
 from edt_core.physics.plant import Vehicle

@@ -2,7 +2,7 @@
 
 import math
 
-from edt_core.guidance.flight_software import flight_software
+from edt_core.onboard.flight_software import flight_software
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S
 from edt_tools.flight.engine import scenario_request

@@ -3,8 +3,8 @@
     edt_msgs <- edt_ros <- edt_sim <- edt_guidance <- edt_tools
 
 edt_ros (the ROS plumbing every node shares) imports no edt_sim, edt_guidance or edt_tools, so the
-nodes of all three can use it; the numerical cores (edt_core.physics, edt_core.guidance) import no ROS
-at all (tests/test_core_is_ros_free.py also runs them with ROS blocked). Checked three ways: the
+nodes of all three can use it; the numerical cores (edt_core.physics, edt_core.guidance,
+edt_core.onboard) import no ROS at all (tests/test_core_is_ros_free.py also runs them with ROS blocked). Checked three ways: the
 import statements of every file, the edt_* dependencies of every package.xml (colcon must be able
 to order them: a cycle stops the build), and the edt_ros modules imported with the upper layers
 blocked.
@@ -27,6 +27,7 @@ LAYERS = {
     "edt_core": (),
     "edt_core.physics": (),
     "edt_core.guidance": ("edt_core.physics", "edt_core.bounded_text"),
+    "edt_core.onboard": ("edt_core.physics", "edt_core.guidance", "edt_core.bounded_text"),
     "edt_ros": ("edt_msgs", "edt_core"),
     "edt_sim": ("edt_msgs", "edt_core", "edt_ros"),
     "edt_guidance": ("edt_msgs", "edt_core", "edt_ros"),
@@ -68,6 +69,7 @@ def test_every_module_has_its_layer() -> None:
     assert "edt_sim.plant_node" in dict(_modules_of("edt_sim"))
     assert "edt_core.physics.plant" in dict(_modules_of("edt_core.physics"))
     assert "edt_core.guidance.paper.planner" in dict(_modules_of("edt_core.guidance"))
+    assert "edt_core.onboard.flight_software" in dict(_modules_of("edt_core.onboard"))
     assert "edt_tools.graph.recorder_node" in dict(_modules_of("edt_tools"))
 
 

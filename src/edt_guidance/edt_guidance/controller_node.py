@@ -11,9 +11,9 @@ the tether at 0 A; its health is on ``/diagnostics``.
 
 import time
 
-from edt_core.guidance.flight_software import flight_software
 from edt_core.guidance.law.current_controller import Command
 from edt_core.guidance.law.law_watchdog import COAST, LOSE, LawWatchdog
+from edt_core.onboard.flight_software import flight_software
 from edt_core.physics.constants import DEFAULT_MASS_KG
 from edt_core.physics.tether_circuit import BOUND_NAMES
 from edt_ros.cdr_fields import CurrentWriter, StepElements, step_elements

@@ -1,7 +1,7 @@
 """The guidance node: the ``Transfer`` action server around the core's guidance.
 
-On a goal (``guidance.goal_request.request_from_goal``) it builds the flight software on its
-onboard model (``guidance.flight_software``, as ``edt simulate`` does), publishes each segment's
+On a goal (``onboard.goal_request.request_from_goal``) it builds the flight software on its
+onboard model (``onboard.flight_software``, as ``edt simulate`` does), publishes each segment's
 ``CurrentLaw`` (latched) at the first elements at or after the last one's end, and returns the
 result after the last segment. One goal at a time (``BUSY`` otherwise); a bad goal is aborted with
 ``INVALID_GOAL`` or ``UNCONTROLLABLE`` naming the
@@ -15,8 +15,6 @@ publishes only while active (a goal meanwhile is answered ``PLANT_LOST``); its h
 
 import math
 
-from edt_core.guidance.flight_software import flight_software
-from edt_core.guidance.goal_request import GoalSettings, GoalStart, request_from_goal
 from edt_core.guidance.guidance import Guidance
 from edt_core.guidance.law.law import Law
 from edt_core.guidance.law.supply_estimate import SupplyEstimate
@@ -24,6 +22,8 @@ from edt_core.guidance.paper.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.request import GuidanceRequestError
 from edt_core.guidance.request_checks import free_problem, goal_problem
 from edt_core.guidance.target import remaining_change
+from edt_core.onboard.flight_software import flight_software
+from edt_core.onboard.goal_request import GoalSettings, GoalStart, request_from_goal
 from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
 from edt_core.physics.navigation import Fix
 from edt_core.physics.sim_time import NS_PER_S

@@ -7,7 +7,7 @@ limit. ``tether_resistance_ohm`` < 0 means "from the length" (1.5 mm^2 of alumin
 
 import math
 
-from edt_core.guidance.flight_software import Onboard
+from edt_core.onboard.flight_software import Onboard
 from edt_core.physics.environment import (
     DEFAULT_EPOCH_UTC,
     GRAVITY_NAMES,

@@ -6,7 +6,7 @@ ROS-free objects the nodes run:
 - the truth: ``TetherPlant`` with the scenario's ``vehicle:`` and ``environment:``, and with
   ``navigation:`` the ``NavigationSensor`` between it and the flight software;
 - the flight software, built only from the onboard description (``Scenario.onboard``) by
-  ``edt_core.guidance.flight_software`` as the nodes build theirs: a
+  ``edt_core.onboard.flight_software`` as the nodes build theirs: a
   :class:`~edt_core.guidance.guidance.Guidance` and a
   :class:`~edt_core.guidance.law.current_controller.CurrentController`.
 
@@ -28,13 +28,13 @@ import time
 
 import numpy as np
 from edt_core.guidance.aware.options import AwareOptions
-from edt_core.guidance.flight_software import flight_software
 from edt_core.guidance.guidance import AwareGuidance, Guidance, GuidanceRequest
 from edt_core.guidance.law.current_law import continuous_current_a
 from edt_core.guidance.law.law import Law, LawForm
 from edt_core.guidance.navigation.terminal import TerminalOptions
 from edt_core.guidance.request import GuidanceRequestError, LawKind
 from edt_core.guidance.target import Target, element_errors
+from edt_core.onboard.flight_software import flight_software
 from edt_core.physics.lockstep import LockstepPlant, observe
 from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km

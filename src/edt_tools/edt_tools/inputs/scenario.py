@@ -36,7 +36,6 @@ from typing import Any
 import numpy as np
 from edt_core.bounded_text import bounded_repr
 from edt_core.guidance.change_base import changes_mean_elements, mean_change_base
-from edt_core.guidance.flight_software import Onboard
 from edt_core.guidance.paper.averaged_matrix import MATRIX_VARIANTS
 from edt_core.guidance.request import (
     GUIDANCE_MODES,
@@ -47,6 +46,7 @@ from edt_core.guidance.request import (
 )
 from edt_core.guidance.request_checks import segments_problem
 from edt_core.guidance.target import Target
+from edt_core.onboard.flight_software import Onboard
 from edt_core.physics.attitude_sensor import AttitudeSensorConfig
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_from_degrees
