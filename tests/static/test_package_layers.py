@@ -5,9 +5,9 @@
 edt_ros (the ROS plumbing every node shares) imports no edt_sim, edt_guidance or edt_tools, so the
 nodes of all three can use it; the numerical cores (edt_core.physics, edt_core.guidance,
 edt_core.onboard) import no ROS at all (tests/test_core_is_ros_free.py also runs them with ROS
-blocked). Checked three ways: the import statements of every file, the edt_* dependencies of every package.xml (colcon must be able
-to order them: a cycle stops the build), and the edt_ros modules imported with the upper layers
-blocked.
+blocked). Checked three ways: the import statements of every file, the edt_* dependencies of
+every package.xml (colcon must be able to order them: a cycle stops the build), and the edt_ros
+modules imported with the upper layers blocked.
 """
 
 import os
