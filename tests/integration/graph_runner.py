@@ -7,6 +7,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 from edt_tools.bag_io.typestore import edt_typestore
 from edt_tools.graph.dds_network import with_discovery_range
 from rosbags.highlevel import AnyReader
@@ -60,3 +61,22 @@ def tether_currents(bag_path: Path) -> list:
         conns = [c for c in reader.connections if c.msgtype == "edt_msgs/msg/TetherCurrent"]
         return [reader.deserialize(data, conn.msgtype)
                 for conn, _t, data in reader.messages(connections=conns)]
+
+
+def step_commands(bag_path: Path) -> list:
+    """The ``TetherCurrent`` of each step, in step order. A step the plant re-published (its
+    command timeout: a stalled process) is answered again; the answer must be the same command."""
+    by_step: dict[int, list] = {}
+    for msg in tether_currents(bag_path):
+        by_step.setdefault(int(msg.step), []).append(msg)
+    for step, answers in by_step.items():
+        assert all(m.current_a == answers[0].current_a and m.power_w == answers[0].power_w
+                   for m in answers), f"step {step} answered with different commands"
+    return [by_step[step][0] for step in sorted(by_step)]
+
+
+def first_of_each_step(steps: np.ndarray) -> np.ndarray:
+    """Indices of each step's first message: a re-published step's elements carry the 0 A the
+    plant holds while it waits, not the current of the period that ended there."""
+    _, first = np.unique(steps, return_index=True)
+    return first

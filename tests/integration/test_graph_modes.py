@@ -35,7 +35,7 @@ from edt_tools.bag_io.reader import read_bag
 from edt_tools.cli.costate_plan import first_costate_plan
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario, scenario_from_dict
-from graph_runner import run_transfer, tether_currents
+from graph_runner import first_of_each_step, run_transfer, step_commands
 from numpy.testing import assert_allclose
 
 PERIOD_S = 10.0
@@ -74,11 +74,6 @@ CURRENT_LIMIT_A = 5.0
 SHORT_PERIOD_KM = 1.5
 """Half-amplitude bound of the short-period oscillation of osculating a here (J2 and the
 tether; about 1 km in the paper's orbit raising) [km]."""
-
-
-def tether_step_currents(bag_path: Path) -> list:
-    """(step, commanded current) of every ``TetherCurrent`` of the bag."""
-    return [(m.step, m.current_a) for m in tether_currents(bag_path)]
 
 
 def case_data(case: str) -> dict:
@@ -139,7 +134,7 @@ def test_every_bag_sample_is_within_both_limits(flown) -> None:
     """|I| <= the limit on every command of the bag; with a power limit, P <= P_max too, and P
     is I (I R - V_emf) of the message's own fields."""
     case, run, ref = flown
-    commands = tether_currents(run.bag)
+    commands = step_commands(run.bag)
     assert len(commands) == run.result["steps"] == ref.steps, case
     current = np.array([m.current_a for m in commands])
     assert np.max(np.abs(current)) <= CURRENT_LIMIT_A, case
@@ -177,15 +172,16 @@ def test_the_plant_nodes_supply_holds_its_own_limit(flown) -> None:
     assert bag.supply_power_w.size == bag.elements_step.size > 0, case
     assert np.max(bag.supply_power_w) <= limit, case
     # each step's delivered current and its supply power, on the truth's own circuit
-    delivered = bag.elements_current_a[1:]
-    commanded = {int(s): c for s, c in tether_step_currents(run.bag)}
-    asked = np.array([commanded[int(s) - 1] for s in bag.elements_step[1:]])
+    first = first_of_each_step(bag.elements_step)[1:]
+    delivered = bag.elements_current_a[first]
+    commanded = {int(m.step): m.current_a for m in step_commands(run.bag)}
+    asked = np.array([commanded[int(s) - 1] for s in bag.elements_step[first]])
     assert np.all(np.abs(delivered) <= np.abs(asked) + 1e-12), case
     cut = np.abs(delivered) < np.abs(asked) - 1e-6  # more than the rounding of a fitted band
     believes_more = "low" in case
     assert bool(cut.any()) == believes_more, case
     if believes_more:  # cut exactly to the limit: P = I (I R - V) = P_max with the truth's R, V
-        assert_allclose(bag.supply_power_w[1:][cut], limit, rtol=1e-9, err_msg=case)
+        assert_allclose(bag.supply_power_w[first][cut], limit, rtol=1e-9, err_msg=case)
     figures = run.result["power"]
     assert figures["above_limit_steps"] == 0, case
     assert_allclose(figures["max_power_W"], np.max(bag.supply_power_w), rtol=0, atol=0, err_msg=case)

@@ -15,10 +15,9 @@ import math
 
 import numpy as np
 import pytest
-from edt_tools.bag_io.reader import read_bag
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario
-from graph_runner import run_transfer, tether_currents
+from graph_runner import run_transfer, step_commands
 from numpy.testing import assert_allclose
 
 SCENARIO = "orbit_raising_realistic_2kw"
@@ -55,9 +54,7 @@ def test_graph_meets_the_goals_in_mean_elements(flown) -> None:
 
 def test_every_bag_sample_is_within_both_limits(flown) -> None:
     run, ref = flown
-    bag = read_bag(run.bag, raw=False)
-    assert len(bag.current_a) == run.result["steps"]
-    msgs = tether_currents(run.bag)
+    msgs = step_commands(run.bag)
     assert len(msgs) == run.result["steps"]
     current = np.array([m.current_a for m in msgs])
     emf = np.array([m.emf_v for m in msgs])
