@@ -1,5 +1,6 @@
 """``edt transfer``'s result: the graph's answer (the ``Transfer`` result, the laws and the truth's
-final elements) as the JSON ``edt simulate`` writes, plus the graph's own figures.
+final elements) as the JSON ``edt simulate`` writes, plus the graph's own figures; and whether
+the flight ended as a transfer that has a result (:func:`check_flown`).
 
 The accuracy is measured on the truth: the plant's final elements (with navigation its
 ``elements_truth``, the flight software's being the measured ones), never the flight software's.
@@ -12,8 +13,30 @@ from edt_core.guidance.request import LawKind
 from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.message_conversions import elements_vector, stamp_ns, state_vector
 
+from edt_msgs.action import Transfer
 from edt_tools.flight import result_format, truth_errors
+from edt_tools.graph.processes import Graph, last_error_line
+from edt_tools.graph.transfer_errors import TransferError
 from edt_tools.inputs.scenario import Scenario
+
+FLOWN_TO_THE_END = (Transfer.Result.SUCCESS, Transfer.Result.MISSED)
+"""The result codes of a transfer flown to its end: it has final elements and a result."""
+
+
+def flown(result: Transfer.Result) -> bool:
+    return result.error_code in FLOWN_TO_THE_END
+
+
+def check_flown(result: Transfer.Result, codes: dict[str, int], graph: Graph) -> None:
+    """A :class:`TransferError` unless ``result`` is of a transfer flown to its end and every
+    node process exited with code 0 (``codes``), naming the first one that did not."""
+    if not flown(result):
+        raise TransferError(f"transfer failed (error code {result.error_code}): {result.message}")
+    bad = {n: c for n, c in codes.items() if c != 0}
+    if bad:
+        name, code = next(iter(bad.items()))
+        raise TransferError(f"node {name} exited with code {code}: "
+                            f"{last_error_line(graph.nodes[name].log_path)}")
 
 
 def laws_json(active: list) -> list[dict]:
@@ -24,12 +47,10 @@ def laws_json(active: list) -> list[dict]:
 
 
 def transfer_json(scenario: Scenario, segments: int, control_period_s: float, result, laws: list,
-                  truth_final, missed_code: int, restarts: dict[str, int], wall_s: float,
-                  bag: Path | None) -> dict:
+                  truth_final, restarts: dict[str, int], wall_s: float, bag: Path | None) -> dict:
     """The JSON of a flown transfer: ``result`` (a ``Transfer.Result`` flown to its end), every
     ``CurrentLaw`` received (``laws``), the truth's final ``OrbitalElements`` (``truth_final``),
-    the guidance's ``restarts`` and the wall time of the flight [s]; ``missed_code`` is
-    ``Transfer.Result.MISSED``."""
+    the guidance's ``restarts`` and the wall time of the flight [s]."""
     fe = truth_final
     final = elements_vector(fe)
     kind, errors = truth_errors.final_errors(scenario, final, state_vector(fe),
@@ -50,7 +71,8 @@ def transfer_json(scenario: Scenario, segments: int, control_period_s: float, re
             np.array([result.error_a_km, result.error_e, result.error_inclination_rad, result.error_raan_rad,
                       result.error_argp_rad]))
     data["max_abs_current_A"] = result.max_abs_current_a
-    data["missed"] = result.message.removeprefix("missed: ") if result.error_code == missed_code else None
+    missed = result.error_code == Transfer.Result.MISSED
+    data["missed"] = result.message.removeprefix("missed: ") if missed else None
     data["wall_s"] = wall_s
     steps = int(round(data["tof_s"] / control_period_s))
     data["restarts"] = dict(restarts)
