@@ -14,18 +14,17 @@ Exit status: the result's ``error_code`` (0 success, 1 invalid goal, 2 uncontrol
 import math
 import signal
 import sys
-import time
 
 import rclpy
 from edt_core.guidance.request import LawKind
 from edt_ros.ros_common import TRANSFER_ACTION
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
-from rclpy.action import ActionClient
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
 from edt_msgs.action import Transfer
-from edt_tools.graph import goals
+from edt_tools.graph.spinning import spin_until
+from edt_tools.graph.transfer_client import GoalRejectedError, NoResultError, NoServerError, TransferClient
 from edt_tools.inputs.scenario import Scenario, ScenarioError, load_scenario
 
 EXIT_NO_SERVER = 10
@@ -34,7 +33,7 @@ EXIT_NO_SERVER = 10
 EXIT_REJECTED = 11
 """The guidance rejected the goal."""
 EXIT_TIMEOUT = 12
-"""No result within ``timeout_s``."""
+"""No result within ``timeout_s`` (or none at all for the goal)."""
 EXIT_BAD_PARAMETER = 13
 """An invalid parameter or scenario; nothing was sent."""
 EXIT_INTERRUPTED = 130
@@ -101,22 +100,15 @@ class GoalSender(Node):
         except ScenarioError as err:
             raise ParameterError(f"scenario: {err}") from None
         self.goal = goal_of(self.scenario, p["segments"], p["control_period_s"])
-        self.client = ActionClient(self, Transfer, TRANSFER_ACTION)
         self.executor_ = SingleThreadedExecutor(context=self.context)
         self.executor_.add_node(self)
-        self.goal_handle = None
+        self.client = TransferClient(self, self.spin_until, self.get_logger(), on_feedback=self.on_feedback)
 
-    def spin_until(self, predicate, limit_s: float | None) -> bool:
-        """Spin until ``predicate()`` (True) or for ``limit_s`` (False; None: no limit)."""
-        deadline = None if limit_s is None else time.monotonic() + limit_s
-        while not predicate():
-            if deadline is not None and time.monotonic() > deadline:
-                return False
-            self.executor_.spin_once(timeout_sec=0.05)
-        return True
+    def spin_until(self, predicate, limit_s: float) -> bool:
+        """Spin until ``predicate()`` (True) or for ``limit_s`` (False)."""
+        return spin_until(self.executor_, predicate, limit_s)
 
-    def on_feedback(self, msg) -> None:
-        fb = msg.feedback
+    def on_feedback(self, fb: Transfer.Feedback) -> None:
         total = fb.predicted_total_s
         pct = 100.0 * fb.elapsed_s / total if total > 0 else 0.0
         self.get_logger().info(
@@ -126,51 +118,32 @@ class GoalSender(Node):
 
     def run(self) -> int:
         log = self.get_logger()
-        name = self.scenario.name
+        p = self.params
         server = self.resolve_service_name(TRANSFER_ACTION)
-        log.info(f"waiting for the action server {server} (scenario {name})")
-        if not self.spin_until(self.client.server_is_ready, self.params["server_timeout_s"]):
-            log.error(f"no Transfer action server after {self.params['server_timeout_s']:g} s")
-            return EXIT_NO_SERVER
-        deadline = time.monotonic() + self.params["plant_wait_s"]
-        limit = self.params["timeout_s"] or math.inf
-        while True:
-            try:  # a goal whose reply is lost is sent again (edt_tools.graph.goals)
-                self.goal_handle = goals.send_goal(
-                    self.client, self.goal, self.spin_until, self.params["server_timeout_s"],
-                    feedback=self.on_feedback,
-                    on_resend=lambda n: log.warning(f"no answer to the goal: sending it again (request {n})"))
-            except goals.NoAnswerError as err:
-                log.error(f"the action server {server} does not answer: {err}")
-                return EXIT_NO_SERVER
-            if not self.goal_handle.accepted:
-                log.error("the guidance rejected the goal")
-                return EXIT_REJECTED
-            log.info(f"goal accepted: {name}, {self.goal.segments} segment(s), "
+        log.info(f"waiting for the action server {server} (scenario {self.scenario.name})")
+        try:
+            self.client.wait_for_server(p["server_timeout_s"])
+            log.info(f"sending the goal: {self.scenario.name}, {self.goal.segments} segment(s), "
                      f"limit {self.goal.current_limit_a:g} A")
-            try:
-                response = goals.get_result(self.goal_handle, self.spin_until, limit)
-            except goals.NoAnswerError:
-                log.error(f"no result within {self.params['timeout_s']:g} s: canceling the goal")
-                self.cancel()
-                return EXIT_TIMEOUT
-            result: Transfer.Result = response.result
-            if result.error_code != Transfer.Result.PLANT_LOST or time.monotonic() > deadline:
-                break
-            log.info("the guidance has no elements from the plant yet: re-sending in 0.5 s")
-            time.sleep(0.5)
-        self.goal_handle = None
+            result = self.client.fly(self.goal, p["timeout_s"] or math.inf,
+                                     answer_limit_s=p["server_timeout_s"], retry_s=p["plant_wait_s"])
+        except NoServerError as err:
+            log.error(f"{err} ({server})")
+            return EXIT_NO_SERVER
+        except GoalRejectedError as err:
+            log.error(str(err))
+            return EXIT_REJECTED
+        except NoResultError as err:
+            log.error(f"{err}: canceling the goal")
+            self.cancel()
+            return EXIT_TIMEOUT
         level = log.info if result.error_code == Transfer.Result.SUCCESS else log.error
         for line in result_lines(result):
             level(line)
         return int(result.error_code)
 
     def cancel(self) -> None:
-        if self.goal_handle is None:
-            return
-        future = self.goal_handle.cancel_goal_async()
-        self.spin_until(future.done, 5.0)
-        self.goal_handle = None
+        self.client.cancel()
 
 
 def _interrupt(_signum: int, _frame) -> None:
