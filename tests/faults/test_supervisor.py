@@ -51,7 +51,8 @@ def failing_node(graph: Graph, name: str, tmp: Path) -> None:
     """Start ``name`` as a process that writes one error line and exits with code 3."""
     params = tmp / f"{name}.params.yaml"
     params.write_text("{}\n")
-    graph.start(name, params, command=[sys.executable, "-c", f"print('ERROR {name} broke'); raise SystemExit(3)"])
+    script = f"print('ERROR {name} broke'); raise SystemExit(3)"
+    graph.start(name, params, command=[sys.executable, "-c", script])
 
 
 def supervisor_of(ros_node, tmp: Path, supervision: Supervision) -> tuple[Supervisor, Notices]:
@@ -66,7 +67,8 @@ def test_a_dead_node_is_restarted_up_to_its_budget_then_ends_the_flight_naming_i
     supervisor, notices = supervisor_of(ros_node, tmp_path, Supervision(restart=("guidance",),
                                                                          restart_delay_s=0.0, max_restarts=2))
     restarting = []
-    supervisor.before_restart["guidance"] = lambda: restarting.append(supervisor.graph.nodes["guidance"].starts)
+    guidance = supervisor.graph.nodes
+    supervisor.before_restart["guidance"] = lambda: restarting.append(guidance["guidance"].starts)
     try:
         failing_node(supervisor.graph, "guidance", tmp_path)
         with pytest.raises(TransferError) as err:
