@@ -16,7 +16,6 @@ import signal
 import sys
 
 import rclpy
-from edt_core.guidance.request import LawKind
 from edt_ros.ros_common import TRANSFER_ACTION
 from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_parameters
 from rclpy.executors import SingleThreadedExecutor
@@ -25,7 +24,8 @@ from rclpy.node import Node
 from edt_msgs.action import Transfer
 from edt_tools.graph.spinning import spin_until
 from edt_tools.graph.transfer_client import GoalRejectedError, NoResultError, NoServerError, TransferClient
-from edt_tools.inputs.scenario import Scenario, ScenarioError, load_scenario
+from edt_tools.graph.transfer_goal import goal_of
+from edt_tools.inputs.scenario import ScenarioError, load_scenario
 
 EXIT_NO_SERVER = 10
 """The guidance's action server did not appear, or answered no goal request, within
@@ -53,22 +53,6 @@ PARAMETERS = [
                   0.0, 86400.0, True),
     ParameterSpec("timeout_s", 0.0, "Wall-time limit of the flight; 0: none [s]", 0.0, 1e7, True),
 ]
-
-
-def goal_of(scenario: Scenario, segments: int = 0, control_period_s: float = 0.0) -> Transfer.Goal:
-    """The ``Transfer`` goal that flies ``scenario`` (segments 0: the scenario's): the same goal
-    ``edt transfer`` sends."""
-    goal = Transfer.Goal(is_change=False, segments=int(segments or scenario.segments),
-                         current_limit_a=float(scenario.onboard.vehicle.current_limit_a),
-                         control_period_s=float(control_period_s))
-    (goal.a_km, goal.e, goal.inclination_rad, goal.raan_rad, goal.argp_rad) = (
-        float(v) for v in scenario.target.elements)
-    # the scenario's guidance options, as `edt transfer` sends them
-    goal.guidance_mode = str(scenario.options.mode)
-    goal.overdrive = float(scenario.options.overdrive)
-    goal.law = str(getattr(scenario.options, "law", LawKind.EQ11))
-    goal.free_elements = list(getattr(scenario, "free", ()))
-    return goal
 
 
 def result_lines(result: Transfer.Result) -> list[str]:

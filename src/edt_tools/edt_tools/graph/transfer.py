@@ -216,7 +216,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
 
     from edt_msgs.msg import OrbitalElements
     from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER
-    from edt_tools.graph.send_goal import goal_of
+    from edt_tools.graph.transfer_goal import goal_of
     from edt_tools.graph.transfer_result import check_flown, flown, transfer_json
 
     run_dir.mkdir(parents=True, exist_ok=True)
