@@ -202,6 +202,24 @@ def stop_summary(stop: Stopped, bag: Path | None, run_dir: Path) -> str:
     return f"{stop}: every node stopped; {where}; logs in {run_dir}"
 
 
+def run_graph(scenario: Scenario, control_period_s: float, bag: Path | None, run_dir: Path,
+              namespace: str, overrides: dict[str, dict] | None,
+              domain_id: int) -> tuple[Graph, list[str], dict[str, Path]]:
+    """The graph of this run (no process started yet), the names of its nodes in the order they
+    start, and their parameter files, written to ``run_dir``."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    # the plant last, the recorder first: a writer sends to its readers in the order they matched
+    # (docs/performance.md)
+    names = (["recorder"] if bag is not None else []) + ["guidance", "current_controller", "plant"]
+    params = node_parameters(scenario, control_period_s, bag, expected_subscribers=len(names) - 1)
+    for name, values in (overrides or {}).items():
+        params.setdefault(name, {}).update(values)
+    files = write_parameter_files(params, run_dir)
+    env = graph_environment()
+    env["ROS_DOMAIN_ID"] = str(domain_id)
+    return Graph(log_dir=run_dir, namespace=namespace, env=env), names, files
+
+
 def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: Path | None,
                run_dir: Path, namespace: str, quiet: bool, log_level: str, timeout_s: float,
                supervision: Supervision | None, on_progress: Callable[[FlightView], None] | None,
@@ -219,17 +237,7 @@ def _fly_graph(scenario: Scenario, segments: int, control_period_s: float, bag: 
     from edt_tools.graph.transfer_goal import goal_of
     from edt_tools.graph.transfer_result import check_flown, flown, transfer_json
 
-    run_dir.mkdir(parents=True, exist_ok=True)
-    # started in this order: controller, plant, guidance, recorder flew orbit raising separated at about
-    # 870 steps/s instead of 1,400 (a writer sends to its readers in the order they matched)
-    names = (["recorder"] if bag is not None else []) + ["guidance", "current_controller", "plant"]
-    params = node_parameters(scenario, control_period_s, bag, expected_subscribers=len(names) - 1)
-    for name, values in (overrides or {}).items():
-        params.setdefault(name, {}).update(values)
-    files = write_parameter_files(params, run_dir)
-    env = graph_environment()
-    env["ROS_DOMAIN_ID"] = str(domain_id)
-    graph = Graph(log_dir=run_dir, namespace=namespace, env=env)
+    graph, names, files = run_graph(scenario, control_period_s, bag, run_dir, namespace, overrides, domain_id)
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = Node("edt_transfer", namespace=namespace, context=context)
