@@ -5,7 +5,7 @@
   ros__parameters:
     use_sim_time: true               # sim time from the plant's /clock
     law_timeout_s: 30.0              # [s] wall time to wait for the next segment's law before 0 A
-    diagnostics_period_s: 600.0      # [s] sim time between /diagnostics statuses (and on a change)
+    diagnostics_period_s: 1.0        # [s] sim time between /diagnostics statuses (at most one a step; and on a change)
     expected_subscribers: 2          # [-] command readers before the first answer (plant, guidance; +1 per recorder)
     current_limit_a: 5.0             # [A] the vehicle's limit: a law above it is refused (vehicle.current_limit_A)
     law_publisher: guidance          # current_law accepted only from this node (its writer GID)

@@ -10,7 +10,7 @@
     matrix: corrected                # averaged matrix A: corrected, paper or exact (guidance.matrix)
     grid_step_deg: 1.0               # [deg] step of the I_max enumeration grid (guidance.grid_step_deg)
     feedback_period_steps: 500       # [-] control steps between Transfer feedback messages
-    diagnostics_period_s: 600.0      # [s] sim time between /diagnostics statuses (and on a change)
+    diagnostics_period_s: 1.0        # [s] sim time between /diagnostics statuses (at most one a step; and on a change)
     poll_period_s: 0.02              # [s] wall time between takes of the elements and commands
     free_elements: ""                # realistic plant, precise goals: argp, raan left free (guidance.free)
     navigation: false                # the elements are measured (scenario navigation:): estimate, terminal phase

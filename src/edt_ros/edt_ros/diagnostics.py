@@ -1,22 +1,25 @@
 """A node's health on ``/diagnostics``: one ``DiagnosticStatus`` (level, message, named values).
 
-Built from ``diagnostic_msgs`` directly (no diagnostic_updater). A node keeps one
-:class:`NodeStatus`; it sets the level and the reason as they change (:meth:`NodeStatus.set`, which
-publishes at once on a change of level or reason) and gives its named values through a callback.
-The status is also published once per :data:`HEARTBEAT_S` of wall time, so that a monitor tells a
-live node whose sim time stands still (a plant waiting for a command) from a dead one
-(:data:`STALE_AFTER_S`), and on every :meth:`NodeStatus.tick` at least ``period_s`` of sim time after
-the last one. The header stamp is the node's latest sim time [ns]; the value ``wall_time_s`` the
-wall clock (Unix time, s) when it was sent, so that a recorded status says when it showed.
+Built from ``diagnostic_msgs`` directly (no diagnostic_updater) and published as CDR bytes
+(``edt_ros.diagnostics_cdr``). A node keeps one :class:`NodeStatus`; it sets the level and the
+reason as they change (:meth:`NodeStatus.set`, which publishes at once on a change of level or
+reason) and gives its named values through a callback. The status is also published once per
+:data:`HEARTBEAT_S` of wall time, so that a monitor tells a live node whose sim time stands still
+(a plant waiting for a command) from a dead one (:data:`STALE_AFTER_S`), and on every
+:meth:`NodeStatus.tick` at least ``period_s`` of sim time after the last one. A node ticks once per
+lockstep step, so a step longer than ``period_s`` gives one periodic status, not one per
+``period_s`` it spans. The header stamp is the node's latest sim time [ns]; the value
+``wall_time_s`` the wall clock (Unix time, s) when it was sent, so that a recorded status says when
+it showed.
 """
 
 import time
 from collections.abc import Callable
 
-from builtin_interfaces.msg import Time
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 
+from edt_ros.diagnostics_cdr import status_cdr
 from edt_ros.ros_parameters import ParameterSpec
 
 DIAGNOSTICS_TOPIC = "/diagnostics"
@@ -29,8 +32,9 @@ STALE_AFTER_S = 3.0
 """A node without a status for this long (wall time) is STALE to a monitor [s]."""
 HARDWARE_ID = "edt"
 DIAGNOSTICS_PERIOD = ParameterSpec(
-    "diagnostics_period_s", 600.0, "Sim time between two statuses on /diagnostics besides those on a "
-    "change of level and the wall-time heartbeat; 0: every step [s]", 0.0, 86400.0, True)
+    "diagnostics_period_s", 1.0, "Sim time between two statuses on /diagnostics besides those on a "
+    "change of level and the wall-time heartbeat (at most one a step); 0: every step [s]", 0.0, 86400.0,
+    True)
 
 
 def level_byte(level) -> bytes:
@@ -38,14 +42,11 @@ def level_byte(level) -> bytes:
     return level if isinstance(level, bytes) else bytes([int(level)])
 
 
-def status_message(name: str, level, message: str, values: dict[str, object],
-                   stamp_ns: int) -> DiagnosticArray:
-    """One ``DiagnosticArray`` holding the status of ``name`` (values shown with ``str``)."""
-    status = DiagnosticStatus(level=level_byte(level), name=name, message=message, hardware_id=HARDWARE_ID,
-                              values=[KeyValue(key=k, value=_text(v)) for k, v in values.items()])
-    array = DiagnosticArray(status=[status])
-    array.header.stamp = Time(sec=stamp_ns // 1_000_000_000, nanosec=stamp_ns % 1_000_000_000)
-    return array
+def status_message(name: str, level, message: str, values: dict[str, object], stamp_ns: int) -> bytes:
+    """The CDR bytes of one ``DiagnosticArray`` holding the status of ``name`` (values shown with
+    ``str``; ``edt_ros.diagnostics_cdr``)."""
+    return status_cdr(name, level_byte(level)[0], message, HARDWARE_ID,
+                      {k: _text(v) for k, v in values.items()}, stamp_ns)
 
 
 def _text(value: object) -> str:

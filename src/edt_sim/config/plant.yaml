@@ -19,7 +19,7 @@
     atol: 1.0e-10                    # [km, km/s] integrator absolute tolerance
     command_timeout_s: 5.0           # [s] wall time without a command before holding 0 A
     clock_period_s: 600.0            # [s] sim time between /clock messages (0: every step)
-    diagnostics_period_s: 600.0      # [s] sim time between /diagnostics statuses (and on a change)
+    diagnostics_period_s: 1.0        # [s] sim time between /diagnostics statuses (at most one a step; and on a change)
     expected_subscribers: 2          # [-] elements subscribers before step 0 (guidance, controller; +1 per recorder)
     expected_truth_subscribers: 0    # [-] with nav_enabled: elements_truth readers (recorders) before step 0
     command_publisher: current_controller   # tether_current accepted only from this node (its writer GID)

@@ -1,7 +1,7 @@
 """The nodes' health in a bag: their ``/diagnostics`` statuses and their lifecycle transitions.
 
-A few messages per second of wall time, so they are read with rosbags' deserialiser. Times are
-bag times [ns]: a status's header stamp (the node's sim time), a transition the sim time the bag
+Each node gives a status a step (tens of thousands in a flight), read with rosbags' deserialiser.
+Times are bag times [ns]: a status's header stamp (the node's sim time), a transition the sim time the bag
 had reached when the recorder got it (1 ns apart, in the order they came).
 """
 

@@ -15,6 +15,8 @@ import time
 from collections.abc import Callable
 
 from diagnostic_msgs.msg import DiagnosticArray
+from edt_ros.diagnostics import DIAGNOSTICS_TOPIC
+from edt_ros.diagnostics_cdr import read_statuses
 from lifecycle_msgs.msg import State, Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 from rclpy.node import Node
@@ -58,10 +60,10 @@ class LifecycleManager:
         self.reasons: dict[str, str] = {}
         self.limit_s = ANSWER_WAIT_S
         """How long one answer is waited for [s] (a shutdown waits less for a hung node)."""
-        node.create_subscription(DiagnosticArray, "/diagnostics", self._on_status, 50)
+        node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_status, 50, raw=True)
 
-    def _on_status(self, msg: DiagnosticArray) -> None:
-        for status in msg.status:
+    def _on_status(self, data: bytes) -> None:
+        for status in read_statuses(data)[1]:
             for name, fqn in self.fqn.items():
                 if status.name == fqn:
                     self.reasons[name] = status.message

@@ -11,6 +11,7 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from edt_ros.diagnostics import DIAGNOSTICS_TOPIC, STALE, STALE_AFTER_S, status_message
+from edt_ros.diagnostics_cdr import read_statuses
 from rclpy.node import Node
 
 
@@ -25,19 +26,19 @@ class StaleMonitor:
         self.stamp_ns = 0
         self.stale: set[str] = set()
         self.publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
-        node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_status, 50)
+        # raw: a status a step from each node, read from its bytes (edt_ros.diagnostics_cdr)
+        node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_status, 50, raw=True)
 
-    def _on_status(self, msg: DiagnosticArray) -> None:
-        for status in msg.status:
+    def _on_status(self, data: bytes) -> None:
+        stamp_ns, statuses = read_statuses(data)
+        for status in statuses:
             if status.name in self.fqn and status.level != STALE:
-                active = any(kv.key == "state" and kv.value == "active" for kv in status.values)
-                if active:
+                if status.values.get("state") == "active":
                     self.last[status.name] = time.monotonic()
                 else:
                     self.last.pop(status.name, None)
                 self.stale.discard(status.name)
-                stamp = msg.header.stamp
-                self.stamp_ns = max(self.stamp_ns, stamp.sec * 1_000_000_000 + stamp.nanosec)
+                self.stamp_ns = max(self.stamp_ns, stamp_ns)
 
     def exited(self, name: str, how: str) -> None:
         """The process of node ``name`` ended (``how``: 'was killed by SIGKILL', ...)."""

@@ -3,27 +3,40 @@ its reason (``edt report``; the statuses from ``edt_tools.bag_io.health``)."""
 
 from pathlib import Path
 
-from edt_tools.bag_io.health import Health
+from edt_tools.bag_io.health import Health, Status
 
 COLOURS = {"OK": "tab:green", "WARN": "gold", "ERROR": "tab:red", "STALE": "tab:gray"}
 NS_PER_H = 3600e9
 
 
+def level_spans(statuses: list[Status]) -> list[tuple[int, int, str]]:
+    """(start, stop [ns], level) of each run of one node's ``statuses`` at the same level: a status
+    a step gives tens of thousands of statuses, a handful of runs. The last run stops at the last
+    status."""
+    spans: list[tuple[int, int, str]] = []
+    for status in statuses:
+        if spans and spans[-1][2] == status.level:
+            spans[-1] = (spans[-1][0], status.t_ns, status.level)
+        else:
+            if spans:
+                spans[-1] = (spans[-1][0], status.t_ns, spans[-1][2])
+            spans.append((status.t_ns, status.t_ns, status.level))
+    return spans
+
+
 def plot_health(health: Health, path: Path) -> None:
-    """One lane per node, coloured by its level from each status to the next (bag time, hours)."""
+    """One lane per node, coloured by its level from each change to the next (bag time, hours)."""
     import matplotlib.pyplot as plt
 
     nodes = health.nodes()
     end_h = max((s.t_ns for s in health.statuses), default=0) / NS_PER_H
-    width_h = max(end_h, 1e-3) * 0.01  # the last status's own mark
+    width_h = max(end_h, 1e-3) * 0.01  # the shortest run's mark
     fig, ax = plt.subplots(figsize=(10, 0.6 * len(nodes) + 1.4))
     for row, node in enumerate(nodes):
-        statuses = [s for s in health.statuses if s.node == node]
-        for k, status in enumerate(statuses):
-            start_h = status.t_ns / NS_PER_H
-            stop_h = statuses[k + 1].t_ns / NS_PER_H if k + 1 < len(statuses) else start_h + width_h
-            ax.broken_barh([(start_h, max(stop_h - start_h, width_h))], (row - 0.35, 0.7),
-                           color=COLOURS.get(status.level, "black"))
+        for start_ns, stop_ns, level in level_spans([s for s in health.statuses if s.node == node]):
+            start_h = start_ns / NS_PER_H
+            ax.broken_barh([(start_h, max(stop_ns / NS_PER_H - start_h, width_h))], (row - 0.35, 0.7),
+                           color=COLOURS.get(level, "black"))
     ax.set_yticks(range(len(nodes)), nodes)
     ax.set_xlabel("bag time [h]")
     ax.set_title("Node health on /diagnostics")
