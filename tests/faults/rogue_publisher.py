@@ -4,10 +4,12 @@ Run in the graph's namespace and domain (its own process). It answers every elem
 once with a ``TetherCurrent`` of ``current_a`` for that very step (the command the plant waits
 for), and publishes an active ``CurrentLaw`` of ``law_x1_a`` (X2..X5 zero) with a limit of
 ``law_limit_a`` starting at the elements' stamp, latched, again every ``law_every_steps`` steps.
-On SIGINT it writes how many of each it sent to ``stats_path`` (JSON).
+On SIGINT it writes how many of each it sent, and the Unix time of its first command, to
+``stats_path`` (JSON).
 """
 
 import json
+import time
 from pathlib import Path
 
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS
@@ -35,6 +37,7 @@ class RoguePublisher(Node):
                                 law_active=True)
         command.header.stamp = msg.header.stamp
         self.current_pub.publish(command)
+        self.stats.setdefault("first_unix", time.time())
         self.stats["commands"] += 1
         if msg.step % self.law_every == 0:
             law = CurrentLaw(active=True, segment_index=0, segment_count=1, segment_duration_s=1e9,

@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 import yaml
 from edt_ros.diagnostics import STALE_AFTER_S
+from edt_tools.bag_io.health import read_health
 from edt_tools.bag_io.reader import read_bag
 from edt_tools.bag_io.recovery import bag_is_complete, mcap_file, reindex_bag
 from edt_tools.graph.dds_network import with_discovery_range
@@ -57,6 +58,8 @@ SEGMENTS = 3
 FINE_FEEDBACK = {"guidance": {"feedback_period_steps": 20}}
 MEASURED: dict[str, dict] = {}
 """Figures of each case, written to out/faults/measured.json for docs/faults.md."""
+LOSSY_TIMEOUT_S = 0.1
+"""The plant's command timeout behind the lossy link [s]."""
 STALE_SHOWS_S = 1.0
 """A dead node's STALE status is sent within this long of the supervisor seeing it dead [s]."""
 
@@ -211,8 +214,13 @@ def test_guidance_killed_mid_segment_controller_flies_to_segment_end_then_zero_a
                                   run.events["hook_done_unix"])
     assert stale is not None and stale_s <= STALE_SHOWS_S, (stale, stale_s)
     assert last_status(run.bag_path, "current_controller").level == "OK", "a new law: OK again"
+    # the restarted guidance: OK and flying once it has the resent goal
+    back, back_s = first_status(run.bag_path, "guidance", "OK", "flying segment",
+                                float(stale.values["wall_time_s"]))
+    assert back is not None, "the restarted guidance flies the resent goal"
     MEASURED["guidance_killed"] = {
-        "controller_error": [lost.message, lost_s], "stale": [stale.message, stale_s],
+        "guidance_ok_again": [back.message, back_s], "controller_error": [lost.message, lost_s],
+        "stale": [stale.message, stale_s],
         "interrupted_segment": int(last.segment_index), "segment_end_s": end, "new_law_start_s": new_start,
         "coast_steps_0A": int(coast.sum()), "steps_flown_with_last_law": int(flown.sum()),
         "final_error": run.data["error"], "reference_error_printed": (ref.errors * TO_PRINTED).tolist(),
@@ -321,9 +329,10 @@ def test_plant_killed_other_nodes_stay_idle(tmp_path: Path) -> None:
 
 
 def cli_transfer_interrupted(tmp_path: Path, victim: str,
-                             sig: int) -> tuple[subprocess.Popen, str, dict, float]:
+                             sig: int) -> tuple[subprocess.Popen, str, dict, float, float]:
     """``edt transfer`` in a subprocess; once under way (the recorder has flushed steps to the
-    bag), ``sig`` to ``victim`` (a node, or ``edt`` itself); wait for the exit."""
+    bag), ``sig`` to ``victim`` (a node, or ``edt`` itself); wait for the exit. Returns the process,
+    its stderr, the node pids, the seconds to its exit and the Unix time of the signal."""
     config = tmp_path / "short.yaml"
     config.write_text(yaml.safe_dump({
         "initial": {"a_km": 6878, "e": 0.02, "i_deg": 30, "raan_deg": 0, "argp_deg": 30},
@@ -341,6 +350,7 @@ def cli_transfer_interrupted(tmp_path: Path, victim: str,
             assert proc.poll() is None and time.monotonic() < deadline, "the flight did not start"
             time.sleep(0.05)
         pids = {p.stem: int(p.read_text()) for p in run_dir.glob("*.pid")}
+        kill_unix = time.time()
         os.kill(proc.pid if victim == "edt" else pids[victim], sig)
         t_kill = time.monotonic()
         _, err = proc.communicate(timeout=60.0)
@@ -349,11 +359,11 @@ def cli_transfer_interrupted(tmp_path: Path, victim: str,
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
-    return proc, err, pids, exit_s
+    return proc, err, pids, exit_s, kill_unix
 
 
 def test_ctrl_c_mid_transfer_stops_every_node_and_closes_the_bag(tmp_path: Path) -> None:
-    proc, err, pids, exit_s = cli_transfer_interrupted(tmp_path, "edt", signal.SIGINT)
+    proc, err, pids, exit_s, _ = cli_transfer_interrupted(tmp_path, "edt", signal.SIGINT)
     assert proc.returncode == 130, err
     assert err.strip().splitlines()[-1].startswith(
         f"edt transfer: stopped by SIGINT: every node stopped; bag {tmp_path / 'bag'} closed") and \
@@ -371,14 +381,18 @@ def test_ctrl_c_mid_transfer_stops_every_node_and_closes_the_bag(tmp_path: Path)
 
 
 def test_plant_killed_edt_transfer_exits_nonzero_naming_it(tmp_path: Path) -> None:
-    proc, err, pids, exit_s = cli_transfer_interrupted(tmp_path, "plant", signal.SIGKILL)
+    proc, err, pids, exit_s, kill_unix = cli_transfer_interrupted(tmp_path, "plant", signal.SIGKILL)
     assert proc.returncode == 1, err
     lines = [line for line in err.splitlines() if line.strip()]
     assert lines[-1].startswith("edt transfer: error: node plant was killed by SIGKILL"), err
     assert "Traceback" not in err
     assert not any(alive(pid) for pid in pids.values()), "every node process is stopped"
+    # on /diagnostics, recorded before the recorder was stopped: the supervisor's STALE of the plant
+    stale, stale_s = first_status(tmp_path / "bag", "plant", "STALE",
+                                  "process was killed by SIGKILL: no status", kill_unix)
+    assert stale is not None and stale_s <= STALE_SHOWS_S, (stale, stale_s)
     MEASURED["plant_killed_cli"] = {"exit_code": proc.returncode, "message": lines[-1][:120],
-                                    "exit_after_kill_s": exit_s}
+                                    "exit_after_kill_s": exit_s, "stale": [stale.message, stale_s]}
 
 
 def test_lossy_link_no_step_flown_with_a_stale_or_invented_current(tmp_path: Path) -> None:
@@ -388,7 +402,8 @@ def test_lossy_link_no_step_flown_with_a_stale_or_invented_current(tmp_path: Pat
               "current_controller": ["-r", "elements:=elements_lossy"]}
     with LiveGraph(tmp_path, sc, names=("recorder", "guidance", "current_controller"), remaps=remaps,
                    expected_subscribers=3,  # recorder, guidance, relay
-                   overrides={"plant": {"command_timeout_s": 0.1, "command_publisher": "lossy_relay"},
+                   overrides={"plant": {"command_timeout_s": LOSSY_TIMEOUT_S,
+                                        "command_publisher": "lossy_relay"},
                               "current_controller": {"elements_publisher": "lossy_relay"}}) as g:
         result, wall = g.fly_behind_helper("lossy_relay", HERE / "lossy_relay.py", {
             "inputs": ["elements", "tether_current"], "outputs": ["elements_lossy", "tether_current_lossy"],
@@ -404,9 +419,33 @@ def test_lossy_link_no_step_flown_with_a_stale_or_invented_current(tmp_path: Pat
     assert_allclose(np.unique(bag.elements_step), np.arange(ref.steps + 1))
     assert_unrecorded_only(bag)
     assert_flown_as_commanded(bag)
-    republished = sum(c - 1 for c in duplicates(bag.elements_step).values())
+    held = duplicates(bag.elements_step)
+    republished = sum(c - 1 for c in held.values())
     dropped = stats["elements"]["dropped"] + stats["tether_current"]["dropped"]
     assert republished >= 1
+    # on /diagnostics: every step the plant held shows WARN with its number, sent within the command
+    # timeout of the step's own status (the plant's status when it published the step)
+    shows = held_step_warnings(read_health(g.bag_path), "/plant")
+    assert set(held) <= set(shows), sorted(set(held) - set(shows))
+    worst_s = max(shows[k] for k in held)
+    assert worst_s <= LOSSY_TIMEOUT_S + STALE_SHOWS_S, worst_s
     MEASURED["lossy_link"] = {"relay": stats, "dropped_total": dropped, "steps": ref.steps,
                               "republished_steps": republished, "wall_s": wall,
-                              "final_a_minus_fault_free_km": fe.a_km - float(ref.final[0])}
+                              "final_a_minus_fault_free_km": fe.a_km - float(ref.final[0]),
+                              "plant_warn": ["no command for step k: holding 0 A",
+                                             [min(shows[k] for k in held), worst_s]], "held_steps": len(held)}
+
+
+def held_step_warnings(health, node_suffix: str) -> dict[int, float]:
+    """Step -> seconds from the first status of the node named ``*node_suffix`` that names the step
+    to the node's first WARN 'no command for step <step>: holding 0 A' (the statuses' wall times)."""
+    first: dict[int, float] = {}
+    shows: dict[int, float] = {}
+    for status in health.statuses:
+        if not status.node.endswith(node_suffix) or "step" not in status.values:
+            continue
+        step, sent = int(status.values["step"]), float(status.values["wall_time_s"])
+        first.setdefault(step, sent)
+        if status.level == "WARN" and status.message == f"no command for step {step}: holding 0 A":
+            shows.setdefault(step, sent - first[step])
+    return shows

@@ -35,6 +35,9 @@ from edt_msgs.msg import CurrentLaw
 
 ROGUE_CURRENT_A = -1000.0
 ROGUE_LAW = {"law_x1_a": -1e6, "law_limit_a": 1e6}
+ROGUE_SHOWS_S = 1.0
+"""The plant's WARN of a foreign writer is sent within this long of its first message [s] (the
+plant's watchdog looks every 50 ms)."""
 MEASURED: dict[str, dict] = {}
 
 
@@ -82,9 +85,12 @@ def test_a_rogue_command_and_law_are_never_flown(tmp_path: Path) -> None:
     assert all(law.x_a[0] != ROGUE_LAW["law_x1_a"] for law in own.laws)
 
     # on /diagnostics: the plant WARNs that it drops a foreign writer's messages
-    dropping, _ = first_status(g.bag_path, "plant", "WARN", "dropping messages of foreign writers")
+    # within 1 s of the rogue's first command
+    dropping, dropping_s = first_status(g.bag_path, "plant", "WARN", "dropping messages of foreign writers",
+                                        stats["first_unix"])
     assert dropping is not None and int(dropping.values["rogue_messages_dropped"]) > 0, dropping
     assert int(dropping.values["rogue_writers_dropped"]) >= 1, dropping.values
+    assert dropping_s <= ROGUE_SHOWS_S, dropping_s
 
     fe = result.final_elements
     assert_allclose([fe.a_km, fe.e, fe.inclination_rad, fe.raan_rad, fe.argp_rad],
@@ -97,7 +103,8 @@ def test_a_rogue_command_and_law_are_never_flown(tmp_path: Path) -> None:
         "rogue_commands_in_bag": rogue_commands, "rogue_laws_in_bag": rogue_laws,
         "max_abs_flown_a": float(np.max(np.abs(bag.elements_current_a))),
         "result_max_abs_current_a": result.max_abs_current_a, "flight_time_s": result.flight_time_s,
-        "final_a_minus_rogue_free_km": fe.a_km - float(ref.final[0]), "wall_s": wall}
+        "final_a_minus_rogue_free_km": fe.a_km - float(ref.final[0]), "wall_s": wall,
+        "plant_warn": [dropping.message, dropping_s]}
 
 
 GOOD_X = [1.655629139072844, -0.041390728476834414, -0.01433816893683258, -3.3112582781456887, 0.0]

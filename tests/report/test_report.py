@@ -113,6 +113,49 @@ def test_edt_report_cli_gives_the_same_summary(flight, tmp_path: Path) -> None:
     assert re.search(r"a_km\s+6878\.0000\s+7078\.0000", proc.stdout), proc.stdout
 
 
+def bag_level_changes(bag: Path) -> tuple[int, dict[str, list[tuple[str, str]]]]:
+    """(statuses, each node's changes of (level, reason) in bag order) of the bag's /diagnostics,
+    read from the raw CDR (not the report's reader)."""
+    from edt_ros.diagnostics_cdr import read_statuses
+    from edt_tools.bag_io.recovery import open_reader
+
+    names = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
+    changes: dict[str, list[tuple[str, str]]] = {}
+    count = 0
+    with open_reader(bag) as reader:
+        wanted = [c for c in reader.connections if c.topic == "/diagnostics"]
+        for _, _, data in reader.messages(connections=wanted):
+            for status in read_statuses(bytes(data))[1]:
+                count += 1
+                mine = changes.setdefault(status.name, [])
+                if not mine or mine[-1] != (names[status.level], status.message):
+                    mine.append((names[status.level], status.message))
+    return count, changes
+
+
+def test_the_report_draws_each_nodes_levels_and_lists_their_changes(flight) -> None:
+    run, report = flight
+    text = (report / "summary.md").read_text()
+    assert "## Node health (/diagnostics)" in text and "](health.png)" in text
+    assert (report / "health.png").read_bytes().startswith(PNG)
+    rows: dict[str, list[tuple[str, str]]] = {}
+    for line in text.split("## Node health (/diagnostics)", 1)[1].split("\n## ", 1)[0].splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 4 and cells[1].startswith("/"):
+            rows.setdefault(cells[1], []).append((cells[2].rsplit(" -> ", 1)[-1], cells[3]))
+    count, changes = bag_level_changes(run.bag)
+    managed = {name for name in changes if name.rsplit("/", 1)[-1] in
+               ("plant", "guidance", "current_controller")}
+    assert len(managed) == 3, sorted(changes)
+    assert rows == changes, (rows, changes)
+    # a status a step (about 3,500 steps) from the plant and the controller, one a step it reads from
+    # the guidance; the table lists the changes only
+    assert count >= 2 * run.result["steps"] and sum(map(len, rows.values())) < count / 100
+    for name in managed:
+        assert rows[name][-1] == ("OK", "shut down"), rows[name]
+        assert {level for level, _ in rows[name]} == {"OK"}, rows[name]
+
+
 def test_node_logs_honour_the_default_log_level(flight) -> None:
     run, _ = flight
     for log in run.run_dir.glob("*.log"):

@@ -101,6 +101,10 @@ class ControllerNode(LifecycleNode):
         self.stale_inputs = 0
         self.recent: tuple[str, float] | None = None
         self.last_command: Command | None = None
+        self.last_command_step = -1
+        self.delivered: tuple[int, float, float] | None = None
+        """(step, commanded, delivered current [A]) of the last step the plant reported flown: the
+        first elements of the next step (a re-publish carries the 0 A the plant holds)."""
         self.law_watchdog = LawWatchdog()
         self.controller = flight_software(onboard_from_parameters(p)).controller
         self.controller.warm_up()  # the compiled laws loaded before the flight, not on its first step
@@ -145,6 +149,9 @@ class ControllerNode(LifecycleNode):
             self.recent = (f"elements of step {msg.step} with a non-finite field ignored", time.monotonic())
             self.assess()
             return
+        if (self.last_command is not None and msg.step == self.last_command_step + 1
+                and (self.delivered is None or self.delivered[0] != self.last_command_step)):
+            self.delivered = (self.last_command_step, self.last_command.current_a, msg.current_a)
         self.status.tick(msg.t_ns)
         self.controller.telemetry(msg.step, msg.t_ns, msg.state, msg.current_a, msg.supply_power_w)
         self.pending = msg
@@ -161,7 +168,7 @@ class ControllerNode(LifecycleNode):
             return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
         out = self.pack(msg, command)
         self.pending = None
-        self.last_command = command
+        self.last_command, self.last_command_step = command, msg.step
         try:
             self.current_pub.publish(out)
         except RuntimeError as err:  # rclpy's RCLError: a dead reader filled the keep-all history
@@ -192,13 +199,18 @@ class ControllerNode(LifecycleNode):
         return self.readers_ready
 
     def status_values(self) -> dict[str, object]:
-        """The named values of the controller's status."""
+        """The named values of the controller's status: the last command, and of the last step the
+        plant reported flown the current commanded, the current delivered (the truth's supply) and
+        the shortfall |commanded| - |delivered|."""
         law, command = self.controller.law, self.last_command
+        step, commanded_a, delivered_a = (-1, 0.0, 0.0) if self.delivered is None else self.delivered
         return {"law_segment": "none" if law is None else law.index, "law_lost": self.controller.law_lost,
                 "stale_inputs": self.stale_inputs, "refused_laws": self.controller.refused_laws,
                 "current_a": 0.0 if command is None else command.current_a,
                 "power_w": 0.0 if command is None else command.power_w,
-                "bound": "none" if command is None else BOUND_NAMES[command.bound]}
+                "bound": "none" if command is None else BOUND_NAMES[command.bound],
+                "delivered_step": step, "commanded_current_a": commanded_a, "delivered_current_a": delivered_a,
+                "current_shortfall_a": abs(commanded_a) - abs(delivered_a)}
 
     def assess(self) -> None:
         """The level and the reason of the controller's status, from its state."""
