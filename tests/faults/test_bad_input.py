@@ -17,8 +17,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.elements import elements_to_cartesian
+from edt_ros.diagnostics import DIAGNOSTICS_TOPIC
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, TRANSFER_ACTION
 from edt_tools.cli.main import main as edt_main
 from in_process import InProcess, trusting
@@ -392,6 +394,8 @@ def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here)
     el_pub = rogue.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
     currents: list[TetherCurrent] = []
     rogue.create_subscription(TetherCurrent, CURRENT_TOPIC, currents.append, STEP_QOS)
+    statuses: list[DiagnosticArray] = []
+    rogue.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, statuses.append, 50)
     here.spin_until(lambda: el_pub.get_subscription_count() >= 1 and law_pub.get_subscription_count() >= 1,
                     10.0, "the controller's subscriptions")
     good_law = [2.0, 0.5, -0.5, 1.0, 0.0]
@@ -402,7 +406,7 @@ def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here)
     reference_current = currents[0].current_a
     here.spin_for(0.3)
     # a burst of NaN elements and NaN laws over 2.5 s: nothing answered, the law kept
-    n_burst, t0 = 50, time.monotonic()
+    n_burst, t0, first_unix = 50, time.monotonic(), time.time()
     for k in range(n_burst):
         el_pub.publish(elements_msg(a_km=float("nan"), step=1 + k))
         law_pub.publish(law_msg([float("nan")] * 5))
@@ -411,6 +415,13 @@ def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here)
     here.spin_for(0.3)
     assert len(currents) == 1, "no command for a non-finite elements message"
     assert list(controller.controller.law.x_a) == good_law, "a non-finite law is ignored; the valid one stays"
+    # a stale input on /diagnostics: WARN naming the step, counted in stale_inputs, sent at once
+    stale = [(st, {kv.key: kv.value for kv in st.values}) for m in statuses for st in m.status
+             if st.name.endswith("/current_controller") and st.level == DiagnosticStatus.WARN
+             and st.message == "elements of step 1 with a non-finite field ignored"]
+    assert stale, [st.message for m in statuses for st in m.status]
+    shows_s = float(stale[0][1]["wall_time_s"]) - first_unix
+    assert int(stale[0][1]["stale_inputs"]) >= 1 and shows_s <= 1.0, (stale[0][1], shows_s)
     el_pub.publish(elements_msg(step=0))  # the same valid step again: the same answer (old law)
     here.spin_until(lambda: len(currents) == 2, 5.0, "the answer after the burst")
     assert currents[1].current_a == reference_current
@@ -421,7 +432,7 @@ def test_rogue_nan_messages_are_ignored_and_logged_at_most_once_per_second(here)
     assert len(errors) >= 2, "each kind logged"
     MEASURED["rogue"].append({"node": "current_controller", "rogue_messages": 2 * n_burst, "burst_s": burst_s,
                               "error_records": len(errors), "commands_for_rogue": len(currents) - 2,
-                              "per_call_site": per_message})
+                              "per_call_site": per_message, "stale_input_warn_s": shows_s})
 
 
 def test_rogue_nan_command_and_law_do_not_move_the_plant(here) -> None:
