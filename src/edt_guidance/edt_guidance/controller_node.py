@@ -209,7 +209,8 @@ class ControllerNode(LifecycleNode):
                 "current_a": 0.0 if command is None else command.current_a,
                 "power_w": 0.0 if command is None else command.power_w,
                 "bound": "none" if command is None else BOUND_NAMES[command.bound],
-                "delivered_step": step, "commanded_current_a": commanded_a, "delivered_current_a": delivered_a,
+                "delivered_step": step, "commanded_current_a": commanded_a,
+                "delivered_current_a": delivered_a,
                 "current_shortfall_a": abs(commanded_a) - abs(delivered_a)}
 
     def assess(self) -> None:

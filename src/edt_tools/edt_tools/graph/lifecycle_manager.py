@@ -17,9 +17,12 @@ from collections.abc import Callable
 from diagnostic_msgs.msg import DiagnosticArray
 from edt_ros.diagnostics import DIAGNOSTICS_TOPIC
 from edt_ros.diagnostics_cdr import read_statuses
+from edt_ros.ros_common import PolledGroup, polled_callback, take_all
 from lifecycle_msgs.msg import State, Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 from rclpy.node import Node
+
+from edt_tools.graph.stale_monitor import STATUS_DEPTH
 
 BRING_UP_ORDER = ("guidance", "current_controller", "plant")
 """The order of configuration and activation (shutdown: the reverse). The plant is last: once it is
@@ -57,16 +60,23 @@ class LifecycleManager:
         self.get = {name: node.create_client(GetState, f"{self.fqn[name]}/get_state") for name in names}
         self.change = {name: node.create_client(ChangeState, f"{self.fqn[name]}/change_state")
                        for name in names}
-        self.reasons: dict[str, str] = {}
+        self._reasons: dict[str, str] = {}
         self.limit_s = ANSWER_WAIT_S
         """How long one answer is waited for [s] (a shutdown waits less for a hung node)."""
-        node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_status, 50, raw=True)
+        # polled: the statuses are taken when a reason is asked for (a status a step would otherwise
+        # wake the caller's executor for every message)
+        self.subscription = node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, polled_callback,
+                                                     STATUS_DEPTH, raw=True, callback_group=PolledGroup())
 
-    def _on_status(self, data: bytes) -> None:
-        for status in read_statuses(data)[1]:
-            for name, fqn in self.fqn.items():
-                if status.name == fqn:
-                    self.reasons[name] = status.message
+    @property
+    def reasons(self) -> dict[str, str]:
+        """The latest reason on /diagnostics of each node, from the statuses received so far."""
+        for data in take_all(self.subscription):
+            for status in read_statuses(data)[1]:
+                for name, fqn in self.fqn.items():
+                    if status.name == fqn:
+                        self._reasons[name] = status.message
+        return self._reasons
 
     def _call(self, client, request, what: str):
         """The answer to ``request``, sent again every :data:`RESEND_S` while none comes (a request

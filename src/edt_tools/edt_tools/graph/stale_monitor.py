@@ -12,7 +12,12 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray
 from edt_ros.diagnostics import DIAGNOSTICS_TOPIC, STALE, STALE_AFTER_S, status_message
 from edt_ros.diagnostics_cdr import read_statuses
+from edt_ros.ros_common import PolledGroup, polled_callback, take_all
 from rclpy.node import Node
+
+STATUS_DEPTH = 2000
+"""Statuses kept between two takes: every node's status of every step taken in 50 ms at
+thousands of steps a second, so that a slow one's status is not pushed out by the others'."""
 
 
 class StaleMonitor:
@@ -26,8 +31,10 @@ class StaleMonitor:
         self.stamp_ns = 0
         self.stale: set[str] = set()
         self.publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
-        # raw: a status a step from each node, read from its bytes (edt_ros.diagnostics_cdr)
-        node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_status, 50, raw=True)
+        # a status a step from each node: polled at each tick (no executor wake-up per message) and
+        # read from its bytes (edt_ros.diagnostics_cdr)
+        self.subscription = node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, polled_callback,
+                                                     STATUS_DEPTH, raw=True, callback_group=PolledGroup())
 
     def _on_status(self, data: bytes) -> None:
         stamp_ns, statuses = read_statuses(data)
@@ -47,7 +54,10 @@ class StaleMonitor:
                 self._publish(fqn, f"process {how}: no status")
 
     def tick(self) -> None:
-        """Publish STALE for every node silent for :data:`STALE_AFTER_S` (wall time)."""
+        """Take the statuses received, then publish STALE for every node silent for
+        :data:`STALE_AFTER_S` (wall time)."""
+        for data in take_all(self.subscription):
+            self._on_status(data)
         now = time.monotonic()
         for fqn, seen in self.last.items():
             if fqn not in self.stale and now - seen > STALE_AFTER_S:
