@@ -35,6 +35,9 @@ def law_message(law: Law | None, target_elements: np.ndarray | None = None, guid
     else:
         msg.costates = [float(v) for v in law.costates]
         msg.costate_nodal = law.costate_nodal
+        msg.mean_perigee = law.costate_mean_perigee
+        msg.argp_ref_rad = law.argp_ref_rad
+        msg.argp_rate_rad_s = law.argp_rate_rad_s
     if target_elements is not None:
         (msg.target_a_km, msg.target_e, msg.target_inclination_rad, msg.target_raan_rad,
          msg.target_argp_rad) = (float(v) for v in target_elements[:5])
@@ -52,7 +55,8 @@ def law_of_message(msg: CurrentLaw) -> Law | None:
                np.asarray(msg.x_a, dtype=float), msg.current_limit_a, msg.overdrive or 1.0,
                form=_form(msg.law_kind or LawKind.EQ11, msg.mean_perigee),
                argp_ref_rad=msg.argp_ref_rad, argp_rate_rad_s=msg.argp_rate_rad_s,
-               costates=np.asarray(msg.costates, dtype=float), costate_nodal=msg.costate_nodal)
+               costates=np.asarray(msg.costates, dtype=float), costate_nodal=msg.costate_nodal,
+               costate_mean_perigee=msg.law_kind == LawKind.COSTATE and msg.mean_perigee)
 
 
 def _form(law_kind: str, mean_perigee: bool) -> str:

@@ -18,7 +18,8 @@ float64 target_argp_rad         # [rad] target argument of periapsis
 float64 overdrive               # [-] K of the flown current clip(K law, -limit, limit); inf: sign law; 0 means 1
 string guidance_mode            # [-] paper | precise
 # Environment-aware guidance (realistic plant): nu measured from the predicted mean perigee,
-# omega_m(t) = argp_ref_rad + argp_rate_rad_s * (t - segment_start), nu = u - omega_m (u osculating).
+# omega_m(t) = argp_ref_rad + argp_rate_rad_s * (t - segment_start), nu = u - omega_m (u osculating);
+# for Eq. 11 and for the costate law's rows (law_kind costate).
 bool mean_perigee               # [-] true: use omega_m(t) above instead of the osculating perigee
 float64 argp_ref_rad            # [rad] omega_m at segment_start
 float64 argp_rate_rad_s         # [rad/s] rate of omega_m

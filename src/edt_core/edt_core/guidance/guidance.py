@@ -288,7 +288,9 @@ class AwareGuidance(Guidance):
             return Law(plan.index, self.schedule.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit,
                        float(plan.gain), plan.kind, LawForm.COSTATE,
                        costates=np.asarray(plan.costates, dtype=float),
-                       costate_nodal=bool(plan.nodal), power_overdrive=float(plan.power_overdrive))
+                       costate_nodal=bool(plan.nodal), power_overdrive=float(plan.power_overdrive),
+                       argp_ref_rad=float(plan.argp_ref_rad), argp_rate_rad_s=float(plan.argp_rate_rad_s),
+                       costate_mean_perigee=plan.mean_perigee)
         return Law(plan.index, self.schedule.count, t_ns, plan.duration_s, plan.tof_s, plan.x_a, limit, 1.0,
                    plan.kind, LawForm.MEAN_PERIGEE, argp_ref_rad=float(plan.argp_ref_rad),
                    argp_rate_rad_s=float(plan.argp_rate_rad_s), power_overdrive=float(plan.power_overdrive))

@@ -45,13 +45,21 @@ class AwarePlan:
     """K of a power-overdriven law (``power_overdrive``; 1: within both limits everywhere)."""
 
 
+def mean_perigee_rate_rad_s(mean_start: np.ndarray, delta: np.ndarray, duration_s: float,
+                            tof_s: float, model: PlantModel) -> float:
+    """The rate of the predicted mean perigee over a segment of ``duration_s`` of a solution that
+    changes the elements by ``delta`` (paper order) in ``tof_s``: the J2 rate at the segment's
+    middle plus the tether's [rad/s]."""
+    mid = advance_mean(mean_start, delta, 0.5 * duration_s / tof_s, 0.0, model)
+    _, argp_rate, _ = model.j2_rates(mid[0], mid[1], mid[2])
+    return argp_rate + delta[2] / tof_s
+
+
 def with_perigee(plan: AwarePlan, t_s: float, model: PlantModel) -> AwarePlan:
-    """The plan with its mean-perigee model: J2 rate at the segment's middle plus the tether's."""
+    """The plan with its mean-perigee model (:func:`mean_perigee_rate_rad_s`)."""
     if plan.nodal:
         return dataclasses.replace(plan, t_ref_s=t_s, argp_ref_rad=0.0, argp_rate_rad_s=0.0)
-    mid = advance_mean(plan.mean_start, plan.delta, 0.5 * plan.duration_s / plan.tof_s, 0.0, model)
-    _, argp_rate, _ = model.j2_rates(mid[0], mid[1], mid[2])
-    rate = argp_rate + plan.delta[2] / plan.tof_s
+    rate = mean_perigee_rate_rad_s(plan.mean_start, plan.delta, plan.duration_s, plan.tof_s, model)
     return dataclasses.replace(plan, t_ref_s=t_s, argp_ref_rad=float(plan.mean_start[4]),
                                argp_rate_rad_s=rate)
 

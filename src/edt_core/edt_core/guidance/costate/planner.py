@@ -29,7 +29,7 @@ from edt_core.guidance.aware.drift import (
     whole_revolutions,
 )
 from edt_core.guidance.aware.options import AwareOptions
-from edt_core.guidance.aware.plan import AwarePlan
+from edt_core.guidance.aware.plan import AwarePlan, mean_perigee_rate_rad_s
 from edt_core.guidance.aware.schedule import TRIM_MARGIN, AwareSchedule, plan_aware
 from edt_core.guidance.aware.solve import use_nodal
 from edt_core.guidance.costate.least_tof import (
@@ -43,6 +43,7 @@ from edt_core.guidance.costate.least_tof import (
 )
 from edt_core.guidance.costate.trim_shooting import shoot_costates
 from edt_core.guidance.damped_newton import damped_newton, lstsq_step
+from edt_core.guidance.law.costate_law import OSCULATING_PERIGEE
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.request import GuidanceRequestError, LawKind
 from edt_core.physics.mean_elements import mean_elements
@@ -73,6 +74,24 @@ class CostatePlan:
     power_overdrive: float = 1.0
     x_a: np.ndarray = field(default_factory=lambda: np.zeros(5))
     """No Eq. 11 law (zeros; the law record's slot)."""
+    argp_ref_rad: float = 0.0
+    """Not nodal: the law's nu is u - omega_m(t), omega_m = argp_ref + argp_rate (t - segment
+    start) the predicted mean perigee (``aware.plan.mean_perigee_rate_rad_s``) [rad]."""
+    argp_rate_rad_s: float = 0.0
+
+    @property
+    def mean_perigee(self) -> bool:
+        """The law measures nu from the mean perigee (the e row's form); the nodal rows depend on u."""
+        return not self.nodal
+
+
+def perigee_model(mean: np.ndarray, delta: np.ndarray, duration_s: float, tof_s: float,
+                  model: PlantModel, nodal: bool) -> tuple[float, float]:
+    """(omega_m at the segment start [rad], its rate [rad/s]) of a segment at the mean elements
+    ``mean`` of a solution changing them by ``delta`` (paper order) in ``tof_s``; nodal: (0, 0)."""
+    if nodal:
+        return 0.0, 0.0
+    return float(mean[4]), mean_perigee_rate_rad_s(mean, delta, duration_s, tof_s, model)
 
 
 def folded_costates(bound: VariantBound, keep: tuple[int, ...], current_limit_a: float,
@@ -187,7 +206,9 @@ def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
     else:
         revs = 0
         duration = quantize_s(tof, control_period_s)
-    return CostatePlan(index, costates, gain, nodal, tof, duration, revs, mean)
+    perigee = perigee_model(mean, bound.posed.delta, duration, bound.tof_s, model, nodal)
+    return CostatePlan(index, costates, gain, nodal, tof, duration, revs, mean, argp_ref_rad=perigee[0],
+                       argp_rate_rad_s=perigee[1])
 
 
 # A landing trim on the costate law. An Eq. 11 trim must stay inside the current band unclipped
@@ -276,10 +297,13 @@ def plan_costate_trim(index: int, state: np.ndarray, t_s: float, target: MovingT
         solved = solve_clipped_costates(mean, t_s, target, model, keep, nodal, duration)
         if solved is not None:
             lam, mapped = solved
+            delta = pose_change(mean, t_s, target, model, duration, keep, nodal).delta
+            perigee = perigee_model(mean, delta, duration, duration, model, nodal)
             costates = (mapped.T @ lam if control_period_s is None else
                         shoot_costates(state, t_s, lam, mapped, keep, nodal, duration, control_period_s,
-                                       target, model))
-            return CostatePlan(index, costates, 1.0, nodal, duration, duration, revs, mean, kind="trim")
+                                       target, model, perigee if not nodal else (OSCULATING_PERIGEE, 0.0)))
+            return CostatePlan(index, costates, 1.0, nodal, duration, duration, revs, mean, kind="trim",
+                               argp_ref_rad=perigee[0], argp_rate_rad_s=perigee[1])
     return None
 
 

@@ -3,7 +3,12 @@
 At the state y and time t the rates of the elements per ampere are b(y, t) = Gauss's equations of
 the force per ampere (L / m) e_r x B(r, t), B on the ONBOARD field model (``field_t``), on the
 osculating elements of y (rows as ``numerical_average.gauss_rates``: the paper's order
-(a, e, omega, i, Omega), or ``nodal`` (a, e cos omega, e sin omega, i, Omega)). With the costates
+(a, e, omega, i, Omega), or ``nodal`` (a, e cos omega, e sin omega, i, Omega)), with nu measured
+from a given perigee omega_m if one is given: u - omega_m, u the osculating argument of latitude.
+With e ~ 1e-3 J2's short-period terms move the osculating perigee all around the orbit, so the e
+row's cos nu taken from it no longer acts on the mean eccentricity the guidance steers (the
+environment-aware plans give the predicted mean perigee, as their Eq. 11 laws fly it:
+``mean_perigee_law``); the nodal rows depend on u alone, to order e. With the costates
 lambda (one per row; zero on rows not steered) the switching function is s = lambda . b and the
 command is
 
@@ -29,17 +34,25 @@ from edt_core.physics.environment import emf_and_field
 from edt_core.physics.numerical_average import gauss_rates, rsw_axes
 from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_NONE, BOUND_POWER, current_band_a
 
+OSCULATING_PERIGEE: float = math.nan
+"""The ``perigee_rad`` of :func:`instant_rates` that measures nu from the osculating perigee."""
+
 
 @njit(cache=True)
 def instant_rates(y: np.ndarray, t_s: float, params: np.ndarray, env: np.ndarray,
-                  nodal: bool) -> tuple:
+                  nodal: bool, perigee_rad: float = OSCULATING_PERIGEE) -> tuple:
     """(b, V_emf): b[5] the instantaneous element rates per ampere [element/s per A] at the
     inertial state ``y`` [km, km/s] and time ``t_s``, V_emf [V] there, both on the model
-    ``params``, ``env``."""
+    ``params``, ``env``; nu (and omega) measured from ``perigee_rad`` [rad] unless it is
+    ``OSCULATING_PERIGEE`` (NaN)."""
     mu = params[0]
     el = cartesian_to_elements(y[:3], y[3:], mu)
     elements = np.array([el[0], el[1], el[2], el[3], el[4]])
     cos_nu, sin_nu, cos_u, sin_u = orbit_angles(y[0], y[1], y[2], y[3], y[4], y[5], mu)
+    if not math.isnan(perigee_rad):
+        elements[4] = perigee_rad
+        cw, sw = math.cos(perigee_rad), math.sin(perigee_rad)
+        cos_nu, sin_nu = cos_u * cw + sin_u * sw, sin_u * cw - cos_u * sw
     rn = math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
     erx, ery, erz, esx, esy, esz, ewx, ewy, ewz = rsw_axes(y)
     emf, bx, by, bz = emf_and_field(y, t_s, params, env)
@@ -82,11 +95,13 @@ def command_a(switching: float, gain: float, lo_a: float, hi_a: float) -> float:
 def costate_current_a(costates: np.ndarray, gain: float, y: np.ndarray, t_s: float,
                       params: np.ndarray, env: np.ndarray, resistance_ohm: float,
                       current_limit_a: float, power_limit_w: float, nodal: bool,
-                      emf_scale: float = 1.0, emf_bias_v: float = 0.0) -> tuple:
-    """(I [A], s, V_emf [V]) of the costate law with ``costates`` (5, rows as :func:`instant_rates`)
-    and K = ``gain`` at the state ``y``, all on the model (``params``, ``env``, the limits), the
-    band taken at the model's V_emf times ``emf_scale`` plus ``emf_bias_v`` (``supply_estimate``)."""
-    rates, emf = instant_rates(y, t_s, params, env, nodal)
+                      emf_scale: float = 1.0, emf_bias_v: float = 0.0,
+                      perigee_rad: float = OSCULATING_PERIGEE) -> tuple:
+    """(I [A], s, V_emf [V]) of the costate law with ``costates`` (5, rows as :func:`instant_rates`,
+    nu from ``perigee_rad``) and K = ``gain`` at the state ``y``, all on the model (``params``,
+    ``env``, the limits), the band taken at the model's V_emf times ``emf_scale`` plus
+    ``emf_bias_v`` (``supply_estimate``)."""
+    rates, emf = instant_rates(y, t_s, params, env, nodal, perigee_rad)
     emf = emf_scale * emf + emf_bias_v
     s = 0.0
     for k in range(5):

@@ -168,7 +168,7 @@ class CurrentController:
         if law.form == LawForm.COSTATE:
             unclipped, _s, emf = costate_current_a(law.costates, law.gain, state, t_s, model.params,
                                                    model.env, r_ohm, limit, p_max, law.costate_nodal,
-                                                   scale, bias)
+                                                   scale, bias, law.perigee_rad(t_s))
             current, _ = clip_current(unclipped, emf, r_ohm, limit, p_max)
             bound = band_bound(current, emf, r_ohm, limit, p_max)
             return Command(float(current), float(unclipped), float(emf),

@@ -11,6 +11,7 @@ from enum import StrEnum
 
 import numpy as np
 
+from edt_core.guidance.law.costate_law import OSCULATING_PERIGEE
 from edt_core.guidance.request import LawKind
 from edt_core.physics.sim_time import NS_PER_S
 
@@ -55,6 +56,8 @@ class Law:
     costates: np.ndarray = field(default_factory=lambda: np.zeros(5))
     """lambda on the rows of ``costate_law.instant_rates`` (costate laws) [-]."""
     costate_nodal: bool = False
+    costate_mean_perigee: bool = False
+    """A costate law's rows take nu = u - omega_m(t) (:meth:`perigee_rad`), not the osculating nu."""
     planned_max_abs_current_a: float = 0.0
     """I_max of the law on the enumeration grid (Eq. 16; before the overdrive; 0 if not computed) [A]."""
     power_overdrive: float = 1.0
@@ -79,3 +82,10 @@ class Law:
     @property
     def t_start_s(self) -> float:
         return self.start_ns / NS_PER_S
+
+    def perigee_rad(self, t_s: float) -> float:
+        """The perigee a costate law measures nu from at ``t_s`` [rad]: omega_m(t) with
+        ``costate_mean_perigee``, else ``costate_law.OSCULATING_PERIGEE`` (the osculating one)."""
+        if not self.costate_mean_perigee:
+            return OSCULATING_PERIGEE
+        return self.argp_ref_rad + self.argp_rate_rad_s * (t_s - self.t_start_s)
