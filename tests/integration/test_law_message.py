@@ -23,9 +23,13 @@ LAWS = {
                         1.0, form=LawForm.MEAN_PERIGEE, argp_ref_rad=1.25, argp_rate_rad_s=-3e-7),
     "costate": Law(0, 3, 0, 86400.0, 3e5, np.zeros(5), 5.0, 12.5, form=LawForm.COSTATE,
                    costates=np.array([1e3, -2e2, 0.0, 5.0, 1e-2]), costate_nodal=True),
+    "costate on the mean perigee": Law(3, 40, 7_200_000_000_000, 5900.0, 3.5e5, np.zeros(5), 5.0,
+                                       math.inf, form=LawForm.COSTATE,
+                                       costates=np.array([1e-2, -17.5, 0.0, 140.0, 0.0]), argp_ref_rad=1.5,
+                                       argp_rate_rad_s=1.3e-6, costate_mean_perigee=True),
 }
 SENT_FIELDS = ("index", "count", "start_ns", "duration_s", "tof_s", "current_limit_a", "gain", "form",
-               "argp_ref_rad", "argp_rate_rad_s", "costate_nodal")
+               "argp_ref_rad", "argp_rate_rad_s", "costate_nodal", "costate_mean_perigee")
 
 
 @pytest.mark.parametrize("name", LAWS)

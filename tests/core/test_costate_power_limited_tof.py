@@ -1,0 +1,45 @@
+"""An error-free power-limited costate raise flies its main segments in about the least time any
+current within the limits allows: the golden is ``edt bound``'s LP (``costate.least_tof``, the
+averaged problem solved as a linear programme on a grid in u and the Earth's rotation), a
+computation independent of the flown law, its re-plans and the truth's integration.
+
+At e ~ 1e-3 on a J2 plant the osculating perigee runs all around the orbit within a revolution;
+a law whose e row takes its nu from it does not act on the mean eccentricity the LP steers, and
+the re-plans then spend the transfer undoing what it did to e and i.
+"""
+
+from edt_core.guidance.costate.least_tof import BoundGrid
+from edt_core.guidance.target import GOALS
+from edt_tools.cli.bound_command import scenario_bound
+from edt_tools.flight.engine import fly
+from edt_tools.flight.result import main_and_landing_s
+from edt_tools.inputs.scenario import scenario_from_dict
+
+RAISE = {
+    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5,
+                "tether_resistance_ohm": 280, "power_limit_W": 2000},
+    "initial": {"a_km": 7078, "e": 0.001, "i_deg": 40, "raan_deg": 10, "argp_deg": 90, "nu_deg": 0},
+    "change": {"a_km": 25, "e": 0, "i_deg": 0},
+    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
+                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
+    "guidance": {"segments": 10, "mode": "precise", "law": "costate", "overdrive": "inf",
+                 "free": ["argp", "raan"]},
+}
+MAIN_OVER_BOUND = 1.05
+"""The main segments' time on the truth over the LP's least TOF, at most, and its inverse at least
+[-]: the LP bounds the averaged problem at the mid-transfer elements, so a flight may come a
+little under or over it; the main segments ending early would leave the change to the landing."""
+KEPT = (0, 1, 2)
+"""a, e, i: the elements judged (the node and perigee are free)."""
+
+
+def test_main_segments_of_an_error_free_power_limited_raise_fly_near_the_bound() -> None:
+    scenario = scenario_from_dict(RAISE, "i40_2kw_raise")
+    bound_s = scenario_bound(scenario, BoundGrid()).variants["bound"].tof_s
+    result = fly(scenario, control_period_s=30.0)
+    assert not result.missed
+    for k in KEPT:
+        assert abs(result.mean_errors[k]) <= GOALS[k], (k, result.mean_errors)
+    main_s, _landing_s = main_and_landing_s(result.laws, result.flight_time_s)
+    assert bound_s / MAIN_OVER_BOUND <= main_s <= MAIN_OVER_BOUND * bound_s, (main_s / 3600.0,
+                                                                             bound_s / 3600.0)
