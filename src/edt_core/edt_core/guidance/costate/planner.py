@@ -6,8 +6,9 @@ vehicle's own J2 drift over the TOF: ``costate.least_tof.pose_change``; T by the
 LP's duals are the costates: at K = inf the controller flies the band's end with the sign of
 s = lambda . b, the bound's optimum. The rows of the LP (nodal: the e-vector rows through the
 apsidal rotation, ``PosedChange.row_map``) are folded into a 5-vector on the rows of
-``costate_law.instant_rates``. For K finite lambda is scaled so that K = 1 is the linear law that
-peaks at I_max on the grid (K s in A).
+``costate_law.instant_rates``; not in the nodal form the law's nu is measured from the predicted
+mean perigee (:func:`perigee_model`), the perigee of the mean elements the LP steers. For K
+finite lambda is scaled so that K = 1 is the linear law that peaks at I_max on the grid (K s in A).
 
 Main segments last whole revolutions of 1/(segments left) of the remaining bound; the last main
 one lasts the remaining bound itself; then the landing: first, while the remaining change's least
@@ -299,9 +300,10 @@ def plan_costate_trim(index: int, state: np.ndarray, t_s: float, target: MovingT
             lam, mapped = solved
             delta = pose_change(mean, t_s, target, model, duration, keep, nodal).delta
             perigee = perigee_model(mean, delta, duration, duration, model, nodal)
+            flown = (OSCULATING_PERIGEE, 0.0) if nodal else perigee
             costates = (mapped.T @ lam if control_period_s is None else
                         shoot_costates(state, t_s, lam, mapped, keep, nodal, duration, control_period_s,
-                                       target, model, perigee if not nodal else (OSCULATING_PERIGEE, 0.0)))
+                                       target, model, flown))
             return CostatePlan(index, costates, 1.0, nodal, duration, duration, revs, mean, kind="trim",
                                argp_ref_rad=perigee[0], argp_rate_rad_s=perigee[1])
     return None
