@@ -5,9 +5,11 @@ computation independent of the flown law, its re-plans and the truth's integrati
 
 At e ~ 1e-3 on a J2 plant the osculating perigee runs all around the orbit within a revolution;
 a law whose e row takes its nu from it does not act on the mean eccentricity the LP steers, and
-the re-plans then spend the transfer undoing what it did to e and i.
+the re-plans then spend the transfer undoing what it did to e and i. And a main segment lasts
+whole revolutions: once less than one of the bound is left, one more would overshoot the change.
 """
 
+import pytest
 from edt_core.guidance.costate.least_tof import BoundGrid
 from edt_core.guidance.target import GOALS
 from edt_tools.cli.bound_command import scenario_bound
@@ -33,8 +35,12 @@ KEPT = (0, 1, 2)
 """a, e, i: the elements judged (the node and perigee are free)."""
 
 
-def test_main_segments_of_an_error_free_power_limited_raise_fly_near_the_bound() -> None:
-    scenario = scenario_from_dict(RAISE, "i40_2kw_raise")
+@pytest.mark.parametrize("segments", [10, 30], ids=["10 segments", "30 segments of one revolution"])
+def test_main_segments_of_an_error_free_power_limited_raise_fly_near_the_bound(segments: int) -> None:
+    """With 30 segments the bound runs out before they do (about 15 revolutions): the segment within
+    whose revolution the bound ends is the last main one, not one more revolution re-planned."""
+    scenario = scenario_from_dict(dict(RAISE, guidance=dict(RAISE["guidance"], segments=segments)),
+                                  "i40_2kw_raise")
     bound_s = scenario_bound(scenario, BoundGrid()).variants["bound"].tof_s
     result = fly(scenario, control_period_s=30.0)
     assert not result.missed

@@ -11,7 +11,9 @@ mean perigee (:func:`perigee_model`), the perigee of the mean elements the LP st
 finite lambda is scaled so that K = 1 is the linear law that peaks at I_max on the grid (K s in A).
 
 Main segments last whole revolutions of 1/(segments left) of the remaining bound; the last main
-one lasts the remaining bound itself; then the landing: first, while the remaining change's least
+one lasts the remaining bound itself, and so does one whose revolutions would outlast it (it is
+then the last: with many segments the remaining bound falls below a revolution before they are
+flown); then the landing: first, while the remaining change's least
 TOF is a fair share of a revolution, trims on the costate law clipped into the band
 (:func:`plan_costate_trim`), then the precise mode's trims (``plan_aware``: Eq. 11 laws shot on the
 onboard model, whole revolutions). Replanning each segment from the state corrects
@@ -200,12 +202,13 @@ def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
         sol = solve_finite_gain(bound, keep, mean, t_s, target, model, nodal, gain)
         costates, tof = sol.costates, sol.tof_s
     remaining = main_segments - index
+    duration = math.inf
     if remaining > 1:
         revs = whole_revolutions(tof / remaining, mean, model)
         a_rate = bound.posed.delta[0] / bound.tof_s
         duration = quantize_s(draconic_turns_time_s(mean, a_rate, revs, model), control_period_s)
-    else:
-        revs = 0
+    if duration >= tof:  # the last main segment, or the remaining bound is within this one's revolutions
+        index, revs = main_segments - 1, 0
         duration = quantize_s(tof, control_period_s)
     perigee = perigee_model(mean, bound.posed.delta, duration, bound.tof_s, model, nodal)
     return CostatePlan(index, costates, gain, nodal, tof, duration, revs, mean, argp_ref_rad=perigee[0],
