@@ -6,11 +6,14 @@ vehicle's own J2 drift over the TOF: ``costate.least_tof.pose_change``; T by the
 LP's duals are the costates: at K = inf the controller flies the band's end with the sign of
 s = lambda . b, the bound's optimum. The rows of the LP (nodal: the e-vector rows through the
 apsidal rotation, ``PosedChange.row_map``) are folded into a 5-vector on the rows of
-``costate_law.instant_rates``. For K finite lambda is scaled so that K = 1 is the linear law that
-peaks at I_max on the grid (K s in A).
+``costate_law.instant_rates``; not in the nodal form the law's nu is measured from the predicted
+mean perigee (:func:`perigee_model`), the perigee of the mean elements the LP steers. For K
+finite lambda is scaled so that K = 1 is the linear law that peaks at I_max on the grid (K s in A).
 
 Main segments last whole revolutions of 1/(segments left) of the remaining bound; the last main
-one lasts the remaining bound itself; then the landing: first, while the remaining change's least
+one lasts the remaining bound itself, and so does one whose revolutions would outlast it (it is
+then the last: with many segments the remaining bound falls below a revolution before they are
+flown); then the landing: first, while the remaining change's least
 TOF is a fair share of a revolution, trims on the costate law clipped into the band
 (:func:`plan_costate_trim`), then the precise mode's trims (``plan_aware``: Eq. 11 laws shot on the
 onboard model, whole revolutions). Replanning each segment from the state corrects
@@ -29,7 +32,7 @@ from edt_core.guidance.aware.drift import (
     whole_revolutions,
 )
 from edt_core.guidance.aware.options import AwareOptions
-from edt_core.guidance.aware.plan import AwarePlan
+from edt_core.guidance.aware.plan import AwarePlan, mean_perigee_rate_rad_s
 from edt_core.guidance.aware.schedule import TRIM_MARGIN, AwareSchedule, plan_aware
 from edt_core.guidance.aware.solve import use_nodal
 from edt_core.guidance.costate.least_tof import (
@@ -43,6 +46,7 @@ from edt_core.guidance.costate.least_tof import (
 )
 from edt_core.guidance.costate.trim_shooting import shoot_costates
 from edt_core.guidance.damped_newton import damped_newton, lstsq_step
+from edt_core.guidance.law.costate_law import OSCULATING_PERIGEE
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.request import GuidanceRequestError, LawKind
 from edt_core.physics.mean_elements import mean_elements
@@ -73,6 +77,24 @@ class CostatePlan:
     power_overdrive: float = 1.0
     x_a: np.ndarray = field(default_factory=lambda: np.zeros(5))
     """No Eq. 11 law (zeros; the law record's slot)."""
+    argp_ref_rad: float = 0.0
+    """Not nodal: the law's nu is u - omega_m(t), omega_m = argp_ref + argp_rate (t - segment
+    start) the predicted mean perigee (``aware.plan.mean_perigee_rate_rad_s``) [rad]."""
+    argp_rate_rad_s: float = 0.0
+
+    @property
+    def mean_perigee(self) -> bool:
+        """The law measures nu from the mean perigee (the e row's form); the nodal rows depend on u."""
+        return not self.nodal
+
+
+def perigee_model(mean: np.ndarray, delta: np.ndarray, duration_s: float, tof_s: float,
+                  model: PlantModel, nodal: bool) -> tuple[float, float]:
+    """(omega_m at the segment start [rad], its rate [rad/s]) of a segment at the mean elements
+    ``mean`` of a solution changing them by ``delta`` (paper order) in ``tof_s``; nodal: (0, 0)."""
+    if nodal:
+        return 0.0, 0.0
+    return float(mean[4]), mean_perigee_rate_rad_s(mean, delta, duration_s, tof_s, model)
 
 
 def folded_costates(bound: VariantBound, keep: tuple[int, ...], current_limit_a: float,
@@ -180,14 +202,17 @@ def plan_costate(index: int, main_segments: int, state: np.ndarray, t_s: float,
         sol = solve_finite_gain(bound, keep, mean, t_s, target, model, nodal, gain)
         costates, tof = sol.costates, sol.tof_s
     remaining = main_segments - index
+    duration = math.inf
     if remaining > 1:
         revs = whole_revolutions(tof / remaining, mean, model)
         a_rate = bound.posed.delta[0] / bound.tof_s
         duration = quantize_s(draconic_turns_time_s(mean, a_rate, revs, model), control_period_s)
-    else:
-        revs = 0
+    if duration >= tof:  # the last main segment, or the remaining bound is within this one's revolutions
+        index, revs = main_segments - 1, 0
         duration = quantize_s(tof, control_period_s)
-    return CostatePlan(index, costates, gain, nodal, tof, duration, revs, mean)
+    perigee = perigee_model(mean, bound.posed.delta, duration, bound.tof_s, model, nodal)
+    return CostatePlan(index, costates, gain, nodal, tof, duration, revs, mean, argp_ref_rad=perigee[0],
+                       argp_rate_rad_s=perigee[1])
 
 
 # A landing trim on the costate law. An Eq. 11 trim must stay inside the current band unclipped
@@ -276,10 +301,14 @@ def plan_costate_trim(index: int, state: np.ndarray, t_s: float, target: MovingT
         solved = solve_clipped_costates(mean, t_s, target, model, keep, nodal, duration)
         if solved is not None:
             lam, mapped = solved
+            delta = pose_change(mean, t_s, target, model, duration, keep, nodal).delta
+            perigee = perigee_model(mean, delta, duration, duration, model, nodal)
+            flown = (OSCULATING_PERIGEE, 0.0) if nodal else perigee
             costates = (mapped.T @ lam if control_period_s is None else
                         shoot_costates(state, t_s, lam, mapped, keep, nodal, duration, control_period_s,
-                                       target, model))
-            return CostatePlan(index, costates, 1.0, nodal, duration, duration, revs, mean, kind="trim")
+                                       target, model, flown))
+            return CostatePlan(index, costates, 1.0, nodal, duration, duration, revs, mean, kind="trim",
+                               argp_ref_rad=perigee[0], argp_rate_rad_s=perigee[1])
     return None
 
 
