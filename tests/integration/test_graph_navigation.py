@@ -159,3 +159,20 @@ def test_the_report_of_the_bag_gives_the_truths_final_elements(flown, tmp_path: 
     final_truth = bag["elements_truth"][-1]
     assert summary["final"]["a_km"] == final_truth.a_km
     assert summary["final"]["a_km"] != bag["elements"][-1].a_km, "the measurement is not the final"
+
+
+def test_the_guidance_reports_its_estimated_errors_on_diagnostics(flown) -> None:
+    """The guidance's last status carries the terminal phase's estimate at its last judgement: the
+    transfer's estimated errors (the belief at the end, from the same fixes) to a thousandth of
+    each goal, and the truth's errors within the goals."""
+    _, run, bag, _, law_name = flown
+    statuses = [s for array in bag["diagnostics"] for s in array.status if s.name.endswith("guidance")]
+    judged = [{kv.key: kv.value for kv in s.values} for s in statuses
+              if any(kv.key == "estimated_error_a_km" for kv in s.values)]
+    assert judged, f"{law_name}: no guidance status with an estimated error"
+    last = judged[-1]
+    result = run.result
+    for key, goal in (("a_km", 0.01), ("e", 1e-5), ("i_deg", 1e-4)):
+        assert_allclose(float(last[f"estimated_error_{key}"]), result["estimated_error"][key], rtol=0,
+                        atol=1e-3 * goal, err_msg=f"{law_name}: {key}")
+        assert abs(float(last[f"estimated_error_{key}"]) - result["error"][key]) < goal, (law_name, key)

@@ -173,10 +173,16 @@ class GuidanceNode(ManagedPollingNode):
             return {"goal": "none"}
         law = run.guidance.law
         t_ns = run.last_t_ns
-        values: dict[str, object] = {"goal": "flying", "scheme": run.scheme, "mode": run.mode}
+        values: dict[str, object] = {"goal": "flying" if run.result is None else "ended",
+                                     "scheme": run.scheme, "mode": run.mode}
         if law is not None:
             values.update(segment=law.index, segment_count=law.count, trim=law.index >= law.count,
                           time_to_go_s=run.guidance.predicted_remaining_s(t_ns))
+        errors = run.guidance.estimated_errors()
+        if errors is not None:
+            values.update(estimated_error_a_km=float(errors[0]), estimated_error_e=float(errors[1]),
+                          **{f"estimated_error_{name}_deg": math.degrees(errors[k])
+                             for k, name in ((2, "i"), (3, "raan"), (4, "argp"))})
         return values
 
     def describe(self) -> str:
@@ -330,9 +336,9 @@ class GuidanceNode(ManagedPollingNode):
             result.flight_time_s = (t_ns - run.start_ns) / NS_PER_S
         result.max_abs_current_a = run.max_abs_current_a
         run.result = result
-        self.run = None
         level = {Transfer.Result.SUCCESS: OK, Transfer.Result.UNCONTROLLABLE: ERROR}.get(code, WARN)
-        self.status.set(level, f"goal ended: {message}")
+        self.status.set(level, f"goal ended: {message}")  # with the ended goal's values
+        self.run = None
         self.conclude(run.goal_handle, result)
 
     # -- the action ------------------------------------------------------------------------------

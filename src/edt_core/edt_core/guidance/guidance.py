@@ -128,6 +128,11 @@ class Guidance(Protocol):
         the model's plus ``emf_bias_v`` [V] (the fit to the supply's telemetry, ``supply_estimate``)."""
         ...
 
+    def estimated_errors(self) -> np.ndarray | None:
+        """The terminal phase's estimate at its last judgement: mean elements minus the target
+        [a km, e, i, Omega, omega rad] (None before one, or without the phase)."""
+        return None
+
     def predicted_remaining_s(self, t_ns: int) -> float:
         """Sim time left at ``t_ns`` as the law in hand plans it [s]: the rest of its segment, then
         the rest of its solution's TOF after that segment (nothing after the last one); nan
@@ -307,6 +312,10 @@ class AwareGuidance(Guidance):
     def miss(self) -> str:
         sch = self.schedule
         return sch.miss() if isinstance(sch, TerminalSchedule) else ""
+
+    def estimated_errors(self) -> np.ndarray | None:
+        sch = self.schedule
+        return sch.estimated_errors if isinstance(sch, TerminalSchedule) else None
 
     def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief:
         """Its (estimated) mean elements minus the target where it has drifted to at ``t_ns``."""
