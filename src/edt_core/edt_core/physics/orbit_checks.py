@@ -10,6 +10,8 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from numba import njit
+
 from edt_core.physics.constants import R_EARTH_KM
 
 MIN_PERIGEE_ALTITUDE_KM: float = 100.0
@@ -35,6 +37,7 @@ class OrbitFields:
     inclination: str = "i_deg"
 
 
+@njit(cache=True)
 def perigee_altitude_km(a_km: float, e: float) -> float:
     """Perigee altitude a (1 - e) - R_E above the Earth's equatorial radius [km]."""
     return a_km * (1.0 - e) - R_EARTH_KM

@@ -46,6 +46,7 @@ from edt_tools.flight import truth_errors
 from edt_tools.flight.libration_flight import libration_loop
 from edt_tools.flight.realistic_result import PowerStats, RealisticResult
 from edt_tools.flight.result import FlightResult, LawRecord
+from edt_tools.flight.stretch import StepsFactory, compiled_or_python
 from edt_tools.inputs.scenario import Scenario
 
 __all__ = ["FlightResult", "LawRecord", "fly"]
@@ -69,13 +70,14 @@ def scenario_request(scenario: Scenario, segments: int, aware_options: AwareOpti
 
 def fly(scenario: Scenario, segments: int | None = None, control_period_s: float | None = None,
         aware_options: AwareOptions | None = None, max_flight_s: float = MAX_FLIGHT_S,
-        terminal: TerminalOptions | None = None) -> FlightResult:
+        terminal: TerminalOptions | None = None, steps: StepsFactory = compiled_or_python) -> FlightResult:
     """Fly the scenario's transfer; ``control_period_s`` None means continuous current.
 
     A realistic scenario (``Scenario.is_realistic``) gives a :class:`RealisticResult`; a flight
     still going after ``max_flight_s`` or whose perigee falls below 100 km altitude is stopped
     (``stopped`` says so). With ``navigation:`` (sampled current only) the flight software sees
-    only the sensor's measured state."""
+    only the sensor's measured state. ``steps`` makes the stepper that flies the control steps
+    between the guidance's events (``flight.stretch``: compiled where it covers the flight)."""
     n_seg = scenario.segments if segments is None else segments
     if n_seg < 1:
         raise ValueError(f"segments: must be >= 1, got {n_seg}")
@@ -104,9 +106,11 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
     else:
         result = FlightResult(scenario=scenario, segments=n_seg, control_period_s=control_period_s)
     lockstep = None if dt_ns is None else LockstepPlant(plant, dt_ns)
+    stepper = steps(plant, lockstep, sensor, controller, libration, result)
     wall0 = time.perf_counter()
     t_ns = 0
     while True:
+        t_ns = stepper.fly(t_ns, guidance, max_flight_s)  # the steps before the guidance's next event
         seen = observe(plant, sensor)  # the truth, or with a sensor its measurement
         state, elements, fix = seen.state, seen.elements, seen.fix
         truth_elements = elements if sensor is None else plant.elements

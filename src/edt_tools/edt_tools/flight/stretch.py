@@ -1,0 +1,215 @@
+"""How the engine flies the control steps between the flight software's events.
+
+The engine (``edt_tools.flight.engine.fly``) is given a factory of steppers (``steps``): at the top
+of each pass of its loop it asks the stepper to fly what it can before the guidance's next event
+(``Guidance.next_event_ns``), then flies one pass in Python (the event, a stop, a step the stepper
+leaves to it). Two steppers:
+
+- :class:`PythonSteps` flies nothing: every step is the engine's Python pass;
+- :class:`CompiledSteps` flies the stretch in one compiled call
+  (``stretch_kernel.fly_stretch``) on the state of the very objects the loop flies (the truth's
+  plant, the lockstep, the sensor and its Generator, the controller and its supply fit, the
+  result's figures), read before the call and written back after it; the guidance is handed every
+  fix taken (``Guidance.remember``) and every fitted supply (``Guidance.use_supply``) in order.
+  The flight is bit-identical to the Python passes (``tests/core/test_compiled_stretch.py``).
+
+:func:`compiled_or_python` (the engine's default) gives :class:`CompiledSteps` where the kernel
+covers the configuration: sampled current, no libration, no ionosphere or atmosphere in the truth
+(``TetherPlant.supply``'s plasma cap), and a sensor whose lost fixes are held or never happen
+(a fix propagated between fixes on Kepler's orbit is flown in Python, step by step).
+"""
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+from edt_core.guidance.guidance import Guidance
+from edt_core.guidance.law import supply_estimate
+from edt_core.guidance.law.current_controller import CurrentController
+from edt_core.guidance.law.law import LawForm
+from edt_core.physics.constants import MU_EARTH_KM3_S2
+from edt_core.physics.environment import ENV_SIZE
+from edt_core.physics.lockstep import LockstepPlant
+from edt_core.physics.navigation import Fix, NavigationSensor
+from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM
+from edt_core.physics.plant import TetherPlant
+
+from edt_tools.flight import stretch_kernel as k
+from edt_tools.flight.realistic_result import AT_LIMIT_TOLERANCE, CUT_TOLERANCE_A, RealisticResult
+from edt_tools.flight.result import FlightResult
+
+BUFFER_STEPS: int = 65_536
+"""Steps one compiled call flies at most (the size of its per-step buffers) [-]."""
+_FORMS = {LawForm.EQ11: k.FORM_EQ11, LawForm.MEAN_PERIGEE: k.FORM_MEAN_PERIGEE, LawForm.COSTATE: k.FORM_COSTATE}
+
+
+class PythonSteps:
+    """Every control step flown by the engine's Python pass."""
+
+    def fly(self, t_ns: int, guidance: Guidance, max_flight_s: float) -> int:
+        """Nothing flown: the sim time stays ``t_ns`` [ns]."""
+        return t_ns
+
+
+class CompiledSteps:
+    """The control steps before the guidance's next event, flown by ``stretch_kernel.fly_stretch``.
+
+    ``commands``: a list that gets every command the stretch flies [A] (a benchmark's record)."""
+
+    def __init__(self, plant: TetherPlant, lockstep: LockstepPlant, sensor: NavigationSensor | None,
+                 controller: CurrentController, result: FlightResult, commands: list | None = None) -> None:
+        self.plant, self.lockstep, self.sensor = plant, lockstep, sensor
+        self.controller, self.result = controller, result
+        self.commands = commands
+        self.realistic = isinstance(result, RealisticResult)
+        self.fix_t_s = np.zeros(BUFFER_STEPS)
+        self.fix_states = np.zeros((BUFFER_STEPS, 6))
+        self.fitted = np.zeros((BUFFER_STEPS, 3))
+        self.flown = np.zeros(BUFFER_STEPS)
+        self._no_law = np.zeros(5)
+        self._idle_rng = np.random.default_rng(0)
+        supply = controller.supply
+        self.fit_constants = np.array([supply_estimate.FORGETTING, supply_estimate.MIN_CURRENT_A,
+                                       *supply_estimate.LIMITS[0], *supply_estimate.LIMITS[1],
+                                       supply_estimate.LIMITS[2], supply_estimate.MIN_OBSERVATIONS])
+        self.prior_rhs = (np.zeros(3) if supply is None else supply.prior_information @ supply.prior)
+
+    def fly(self, t_ns: int, guidance: Guidance, max_flight_s: float) -> int:
+        """Fly the steps from ``t_ns`` the stretch may fly before ``guidance.next_event_ns``; the
+        sim time reached [ns] (``t_ns`` if none)."""
+        law = self.controller.law
+        if law is None or guidance.finished or t_ns >= guidance.next_event_ns:
+            return t_ns
+        while True:
+            why = self._call(guidance, law, max_flight_s)
+            if why != k.FULL:
+                return self.lockstep.t_ns
+
+    def _call(self, guidance: Guidance, law, max_flight_s: float) -> int:
+        plant, lockstep, sensor, controller = self.plant, self.lockstep, self.sensor, self.controller
+        veh, model, supply, result = plant.vehicle, controller.model, controller.supply, self.result
+        state = plant.state.copy()
+        plant_f = np.array([plant.t_s, plant._h_s, plant.ohmic_energy_a2s])
+        plant_i = np.array([plant.rhs_evaluations], dtype=np.int64)
+        flown_f = np.array([lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w])
+        flown_i = np.array([lockstep.step, lockstep.t_ns, lockstep.flown_bound], dtype=np.int64)
+        sensing = sensor is not None
+        last_fix = np.zeros(6) if not sensing or sensor.last is None else sensor.last.state.copy()
+        sensor_f = np.array([-math.inf, 0.0] if not sensing else
+                            [sensor.next_fix_s, 0.0 if sensor.last is None else sensor.last.t_s])
+        sensor_i = np.array([0, 0, 0] if not sensing else
+                            [sensor.fixes, sensor.dropouts, int(sensor.last is not None)], dtype=np.int64)
+        fitting = supply is not None
+        if fitting:
+            last = supply._last
+            information, weighted = supply.information.copy(), supply.weighted.copy()
+            prior_information = supply.prior_information
+            fit_f = np.array([0.0 if last is None else last[1]])
+            fit_i = np.array([supply.observations, -1 if last is None else last[0], int(last is not None), 0],
+                             dtype=np.int64)
+            fit_state = np.zeros(6) if last is None else last[2].copy()
+        else:
+            information, prior_information = np.zeros((3, 3)), np.zeros((3, 3))
+            weighted, fit_f, fit_state = np.zeros(3), np.zeros(1), np.zeros(6)
+            fit_i = np.zeros(4, dtype=np.int64)
+        power = result.power if self.realistic else None
+        power_f = np.array([power.max_power_w, power.min_power_w, power.sum_power_w, power.max_abs_emf_v,
+                            power.sum_abs_emf_v, power.sum_asked_a, power.sum_delivered_a,
+                            result.max_abs_current_a] if power is not None else
+                           [0.0] * 7 + [result.max_abs_current_a])
+        power_i = np.array([power.samples, power.at_limit_steps, power.above_limit_steps,
+                            power.power_bound_steps, power.current_bound_steps, power.plasma_bound_steps,
+                            result.steps] if power is not None else [0] * 6 + [result.steps], dtype=np.int64)
+        config = None if not sensing else sensor.config
+        n, n_fix, why = k.fly_stretch(
+            guidance.next_event_ns, max_flight_s, MIN_PERIGEE_ALTITUDE_KM, MU_EARTH_KM3_S2,
+            lockstep.dt_ns, lockstep.dt_s,
+            state, plant_f, plant_i, plant.params, plant.env, plant.circuit_env, plant.rotation, plant.rtol,
+            plant.atol, self._no_law, veh.resistance_ohm, veh.current_limit_a, veh.power_limit_w,
+            flown_f, flown_i,
+            sensing, self._idle_rng if not sensing else sensor.rng,
+            np.zeros(6) if not sensing else sensor.sigma, np.zeros(6) if not sensing else sensor.bias,
+            last_fix, sensor_f, sensor_i, 0.0 if not sensing else config.period_s,
+            0.0 if not sensing else config.dropout_probability,
+            sensing and config.propagation == "hold",
+            _FORMS[law.form], np.asarray(law.x_a, dtype=float), float(law.gain), float(law.current_limit_a),
+            float(law.argp_ref_rad), float(law.argp_rate_rad_s), law.t_start_s,
+            np.asarray(law.costates, dtype=float), bool(law.costate_nodal),
+            model.params, model.env, controller.with_emf, controller.power_limit_w,
+            float(model.resistance_ohm),
+            fitting, information, weighted, prior_information, self.prior_rhs, fit_f, fit_i, fit_state,
+            self.fit_constants,
+            self.realistic, power_f, power_i, veh.power_limit_w, AT_LIMIT_TOLERANCE, CUT_TOLERANCE_A,
+            self.fix_t_s, self.fix_states, self.fitted, self.flown)
+        plant.state = state
+        plant.t_s, plant._h_s, plant.ohmic_energy_a2s = float(plant_f[0]), float(plant_f[1]), float(plant_f[2])
+        plant.rhs_evaluations = int(plant_i[0])
+        lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w = map(float, flown_f)
+        lockstep.step, lockstep.t_ns, lockstep.flown_bound = map(int, flown_i)
+        if sensing:
+            sensor.next_fix_s = float(sensor_f[k.S_NEXT_FIX])
+            sensor.fixes, sensor.dropouts = int(sensor_i[k.S_FIXES]), int(sensor_i[k.S_DROPOUTS])
+            fixes = [Fix(float(self.fix_t_s[j]), self.fix_states[j].copy()) for j in range(n_fix)]
+            if fixes:
+                sensor.last = fixes[-1]
+            if n:
+                sensor.fresh = None
+            for fix in fixes:
+                guidance.remember(fix)
+        if fitting:
+            supply.information, supply.weighted = information, weighted
+            supply.observations = int(fit_i[k.F_OBSERVATIONS])
+            if fit_i[k.F_UPDATED]:
+                supply._theta = None
+            if fit_i[k.F_HAS_LAST]:
+                supply._last = (int(fit_i[k.F_LAST_STEP]), float(fit_f[k.F_LAST_T]), fit_state.copy())
+        self._hand_supply(guidance, n)
+        if power is not None:
+            (power.max_power_w, power.min_power_w, power.sum_power_w, power.max_abs_emf_v, power.sum_abs_emf_v,
+             power.sum_asked_a, power.sum_delivered_a) = map(float, power_f[:7])
+            (power.samples, power.at_limit_steps, power.above_limit_steps, power.power_bound_steps,
+             power.current_bound_steps, power.plasma_bound_steps) = map(int, power_i[:6])
+        result.max_abs_current_a = float(power_f[k.W_MAX_I])
+        result.steps = int(power_i[k.W_STEPS])
+        if self.commands is not None:
+            self.commands.extend(map(float, self.flown[:n]))
+        return why
+
+    def _hand_supply(self, guidance: Guidance, n: int) -> None:
+        """``guidance.use_supply`` with each step's fitted values, as the engine's passes call it
+        (a value repeated is handed once: the call is idempotent)."""
+        previous = None
+        for row in range(n):
+            values = tuple(map(float, self.fitted[row]))
+            if values != previous:
+                guidance.use_supply(*values)
+                previous = values
+
+
+StepsFactory = Callable[..., "PythonSteps | CompiledSteps"]
+"""What the engine is given: (plant, lockstep, sensor, controller, libration, result) to a stepper."""
+
+
+def python_steps(plant: TetherPlant, lockstep: LockstepPlant | None, sensor: NavigationSensor | None,
+                 controller: CurrentController, libration, result: FlightResult) -> PythonSteps:
+    """Every step in the engine's Python pass."""
+    return PythonSteps()
+
+
+def compiled_covers(plant: TetherPlant, lockstep: LockstepPlant | None, sensor: NavigationSensor | None,
+                    libration) -> bool:
+    """The compiled stretch flies this configuration (the module's docstring says which)."""
+    if lockstep is None or libration is not None or plant.attitude is not None or plant.env.size > ENV_SIZE:
+        return False
+    if sensor is None:
+        return True
+    config = sensor.config
+    return config.propagation == "hold" or config.dropout_probability == 0.0
+
+
+def compiled_or_python(plant: TetherPlant, lockstep: LockstepPlant | None, sensor: NavigationSensor | None,
+                       controller: CurrentController, libration, result: FlightResult) -> PythonSteps | CompiledSteps:
+    """:class:`CompiledSteps` where :func:`compiled_covers` says so, else :class:`PythonSteps`."""
+    if compiled_covers(plant, lockstep, sensor, libration):
+        return CompiledSteps(plant, lockstep, sensor, controller, result)
+    return PythonSteps()

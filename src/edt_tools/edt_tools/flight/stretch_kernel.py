@@ -1,0 +1,248 @@
+"""The engine's control steps between two flight-software events, in one compiled call.
+
+:func:`fly_stretch` runs, step after step, what one pass of the engine's loop does when the
+guidance has nothing to do (``edt_tools.flight.engine``), on the same compiled primitives the
+Python objects call:
+
+- the sensor's measurement (``physics.navigation.NavigationSensor.measure``: the truth plus the
+  bias plus ``Generator.standard_normal(6)`` times the sigmas, then ``Generator.random()`` for the
+  dropout, drawn from the sensor's own numpy Generator) and its elements
+  (``elements.rotated_state_elements``);
+- the supply's telemetry into the fit of (R, k, b) (``guidance.law.supply_estimate``: the
+  forgetting sums, the regularised solve) and the fitted values the controller clips with;
+- the controller's command of the law in hand (``CurrentController.command``: Eq. 11 sampled, its
+  mean-perigee form, or the costate law, clipped into the band of ``tether_circuit.clip_current``);
+- the truth's step (``TetherPlant.supply`` and ``step_sampled``: the clip of the truth's supply and
+  the DOP853 ``integrate``), and the figures the engine keeps of it (``PowerStats``).
+
+The arithmetic is that of the Python objects, operation for operation (CPython's ``min``/``max``
+as :func:`py_min`/:func:`py_max`), so the flight is bit-identical to the loop in Python. The
+stretch ends before the first step it must not fly: the guidance's next event, a stop (time out,
+re-entry), a step whose measurement is a propagation between fixes (Python flies it), a full
+buffer. Units: ns and s of sim time, km, km/s, A, V, W, ohm.
+"""
+
+import math
+
+import numpy as np
+from edt_core.guidance.law.costate_law import costate_current_a
+from edt_core.guidance.law.current_controller import circuit_command
+from edt_core.guidance.law.current_law import sampled_current_a
+from edt_core.guidance.law.mean_perigee_law import sampled_mean_perigee_law_a
+from edt_core.physics import dop853
+from edt_core.physics.elements import rotated_state_elements
+from edt_core.physics.environment import emf_and_field
+from edt_core.physics.orbit_checks import perigee_altitude_km
+from edt_core.physics.sim_time import NS_PER_S
+from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_PLASMA, BOUND_POWER, clip_current, supply_power_w
+from numba import njit
+
+FORM_EQ11, FORM_MEAN_PERIGEE, FORM_COSTATE = 0, 1, 2
+"""The law's form (``law.LawForm``) as the kernel reads it."""
+AT_EVENT, STOPPED, PYTHON_STEP, FULL = 0, 1, 2, 3
+"""Why :func:`fly_stretch` returned: the guidance's next event is due; the next step stops the
+flight; the next step's measurement propagates the last fix; the buffers are full."""
+
+# indices of the small state arrays (read and written back by ``stretch.CompiledSteps``)
+P_T_S, P_H_S, P_OHMIC = 0, 1, 2          # plant floats: time [s], next step [s], I^2 dt [A^2 s]
+P_RHS = 0                                 # plant ints: right-hand-side evaluations
+L_CURRENT, L_EMF, L_POWER = 0, 1, 2       # lockstep floats: the flown current, V_emf, power
+L_STEP, L_T_NS, L_BOUND = 0, 1, 2         # lockstep ints: pending step, its time [ns], bound
+S_NEXT_FIX, S_LAST_T = 0, 1               # sensor floats: next fix [s], last fix's time [s]
+S_FIXES, S_DROPOUTS, S_HAS_LAST = 0, 1, 2  # sensor ints
+F_LAST_T = 0                              # supply fit floats: the last step's time [s]
+F_OBSERVATIONS, F_LAST_STEP, F_HAS_LAST, F_UPDATED = 0, 1, 2, 3  # supply fit ints
+C_FORGETTING, C_MIN_CURRENT, C_R_LO, C_R_HI, C_K_LO, C_K_HI, C_B_BOUND = 0, 1, 2, 3, 4, 5, 6
+C_MIN_OBSERVATIONS = 7                    # the fit's constants (``supply_estimate``)
+W_MAX_P, W_MIN_P, W_SUM_P, W_MAX_EMF, W_SUM_EMF, W_SUM_ASKED, W_SUM_DELIVERED, W_MAX_I = range(8)
+W_SAMPLES, W_AT_LIMIT, W_ABOVE, W_POWER_BOUND, W_CURRENT_BOUND, W_PLASMA_BOUND, W_STEPS = range(7)
+
+
+@njit(cache=True)
+def py_max(a: float, b: float) -> float:
+    """CPython's ``max(a, b)``: ``a`` unless ``b > a``."""
+    return b if b > a else a
+
+
+@njit(cache=True)
+def py_min(a: float, b: float) -> float:
+    """CPython's ``min(a, b)``: ``a`` unless ``b < a``."""
+    return b if b < a else a
+
+
+@njit(cache=True)
+def _fitted(fitting: bool, information: np.ndarray, weighted: np.ndarray, prior_information: np.ndarray,
+            prior_rhs: np.ndarray, observations: int, model_resistance_ohm: float,
+            constants: np.ndarray) -> tuple:
+    """``SupplyEstimate``'s (resistance_ohm, emf_scale, emf_bias_v), or the model's without a fit."""
+    r0 = model_resistance_ohm
+    if not fitting or observations < constants[C_MIN_OBSERVATIONS]:
+        return r0, 1.0, 0.0
+    theta = np.linalg.solve(information + prior_information, weighted + prior_rhs)
+    bound = constants[C_B_BOUND]
+    return (py_min(py_max(theta[0], constants[C_R_LO] * r0), constants[C_R_HI] * r0),
+            py_min(py_max(theta[1], constants[C_K_LO]), constants[C_K_HI]),
+            py_min(py_max(theta[2], -bound), bound))
+
+
+@njit(cache=True)
+def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: float, mu: float,
+                dt_ns: int, dt_s: float,
+                state: np.ndarray, plant_f: np.ndarray, plant_i: np.ndarray, params: np.ndarray,
+                env: np.ndarray, circuit_env: np.ndarray, rotation: np.ndarray, rtol: float, atol: float,
+                no_law: np.ndarray, truth_resistance_ohm: float, truth_limit_a: float,
+                truth_power_limit_w: float,
+                flown_f: np.ndarray, flown_i: np.ndarray,
+                sensing: bool, rng: np.random.Generator, sigma: np.ndarray, bias: np.ndarray,
+                last_fix: np.ndarray, sensor_f: np.ndarray, sensor_i: np.ndarray, fix_period_s: float,
+                dropout_probability: float, hold: bool,
+                form: int, x_a: np.ndarray, gain: float, limit_a: float, argp_ref_rad: float,
+                argp_rate_rad_s: float, t_start_s: float, costates: np.ndarray, nodal: bool,
+                model_params: np.ndarray, model_env: np.ndarray, with_emf: bool,
+                model_power_limit_w: float, model_resistance_ohm: float,
+                fitting: bool, information: np.ndarray, weighted: np.ndarray,
+                prior_information: np.ndarray, prior_rhs: np.ndarray, fit_f: np.ndarray,
+                fit_i: np.ndarray, fit_state: np.ndarray, fit_constants: np.ndarray,
+                realistic: bool, power_f: np.ndarray, power_i: np.ndarray, power_limit_w: float,
+                at_limit_tolerance: float, cut_tolerance_a: float,
+                fix_t_s: np.ndarray, fix_states: np.ndarray, fitted: np.ndarray,
+                commands: np.ndarray) -> tuple:
+    """Fly control steps from the pending one until the first the stretch must not fly; every
+    array argument is the objects' state, updated in place. Returns (steps flown, fixes taken,
+    why it returned: ``AT_EVENT``, ``STOPPED``, ``PYTHON_STEP``, ``FULL``).
+
+    Per step ``k``: ``fix_t_s``/``fix_states`` get the fix taken (in order, ``fixes`` of them),
+    ``fitted[k]`` the (R, k, b) the controller clipped with, ``commands[k]`` its command [A]."""
+    n = 0
+    n_fix = 0
+    while True:
+        t_ns = flown_i[L_T_NS]
+        if t_ns >= until_ns:
+            return n, n_fix, AT_EVENT
+        t_plant = plant_f[P_T_S]
+        truth_elements = rotated_state_elements(rotation, state, mu)
+        if t_ns / NS_PER_S > max_flight_s or t_plant > max_flight_s:
+            return n, n_fix, STOPPED
+        if perigee_altitude_km(truth_elements[0], truth_elements[1]) < min_perigee_altitude_km:
+            return n, n_fix, STOPPED
+        if n >= commands.size:
+            return n, n_fix, FULL
+        t_s = t_ns / NS_PER_S
+        due = sensing and t_s >= sensor_f[S_NEXT_FIX] - 1e-9
+        if sensing and not due and not hold:
+            return n, n_fix, PYTHON_STEP
+        step = flown_i[L_STEP]
+        # what the flight software sees (``lockstep.observe``)
+        if sensing:
+            fresh = False
+            if due:
+                noise = rng.standard_normal(6) * sigma
+                lost = rng.random() < dropout_probability
+                if lost and sensor_i[S_HAS_LAST] == 1:
+                    sensor_i[S_DROPOUTS] += 1
+                else:
+                    last_fix[:] = state + bias + noise
+                    sensor_f[S_LAST_T] = t_s
+                    sensor_i[S_FIXES] += 1
+                    sensor_i[S_HAS_LAST] = 1
+                    fresh = True
+                start = t_s if sensor_f[S_NEXT_FIX] == -math.inf else sensor_f[S_NEXT_FIX]
+                sensor_f[S_NEXT_FIX] = start + fix_period_s
+            if not (hold or fresh):
+                raise RuntimeError("fly_stretch: a lost fix needs the Kepler propagation (not compiled)")
+            seen = last_fix.copy()
+            elements = rotated_state_elements(rotation, seen, mu)
+            if fresh:
+                fix_t_s[n_fix] = t_s
+                fix_states[n_fix, :] = seen
+                n_fix += 1
+        else:
+            seen = state.copy()
+            elements = truth_elements
+        # the supply's telemetry of the period that ended here (``SupplyEstimate.take``)
+        if fitting:
+            if fit_i[F_HAS_LAST] == 1 and step == fit_i[F_LAST_STEP] + 1:
+                current_a, power_w = flown_f[L_CURRENT], flown_f[L_POWER]
+                if abs(current_a) >= fit_constants[C_MIN_CURRENT] and math.isfinite(power_w):
+                    emf_model = emf_and_field(fit_state, fit_f[F_LAST_T], model_params, model_env)[0]
+                    forget = fit_constants[C_FORGETTING]
+                    regressor = np.array([current_a, -emf_model, -1.0])
+                    y_v = power_w / current_a
+                    for row in range(3):
+                        for col in range(3):
+                            information[row, col] = (forget * information[row, col]
+                                                     + regressor[row] * regressor[col])
+                    for row in range(3):
+                        weighted[row] = forget * weighted[row] + regressor[row] * y_v
+                    fit_i[F_OBSERVATIONS] += 1
+                    fit_i[F_UPDATED] = 1
+            fit_i[F_LAST_STEP] = step
+            fit_i[F_HAS_LAST] = 1
+            fit_f[F_LAST_T] = t_s
+            fit_state[:] = seen
+        r_ohm, scale, bias_v = _fitted(fitting, information, weighted, prior_information, prior_rhs,
+                                       fit_i[F_OBSERVATIONS], model_resistance_ohm, fit_constants)
+        fitted[n, 0] = r_ohm
+        fitted[n, 1] = scale
+        fitted[n, 2] = bias_v
+        # the controller's command (``CurrentController.command``)
+        if form == FORM_COSTATE:
+            unclipped, _s, emf = costate_current_a(costates, gain, seen, t_s, model_params, model_env, r_ohm,
+                                                   limit_a, model_power_limit_w, nodal, scale, bias_v)
+            current = clip_current(unclipped, emf, r_ohm, limit_a, model_power_limit_w)[0]
+        else:
+            if form == FORM_MEAN_PERIGEE:
+                law_a, unclipped = sampled_mean_perigee_law_a(x_a, elements, t_s, dt_s, limit_a, argp_ref_rad,
+                                                              argp_rate_rad_s, t_start_s)
+            else:
+                law_a, unclipped = sampled_current_a(x_a, elements, dt_s, limit_a, gain)
+            current = circuit_command(law_a, unclipped, seen, t_s, model_params, model_env, with_emf, r_ohm,
+                                      limit_a, model_power_limit_w, scale, bias_v)[0]
+        if not math.isfinite(current):
+            raise RuntimeError("fly_stretch: the controller commanded a non-finite current")
+        commands[n] = current
+        # the truth's supply and step (``TetherPlant.supply``, ``step_sampled``)
+        emf_truth = emf_and_field(state, t_plant, params, circuit_env)[0] if env.size > 1 else 0.0
+        flown, bound = clip_current(current, emf_truth, truth_resistance_ohm, truth_limit_a,
+                                    truth_power_limit_w)
+        held = py_min(py_max(current, -truth_limit_a), truth_limit_a)
+        y, h_s, nfev, _max_current, energy = dop853.integrate(state, t_plant, t_plant + dt_s, plant_f[P_H_S],
+                                                              rtol, atol, params, no_law, dop853.MODE_SAMPLED,
+                                                              held, rotation, 1.0, env)
+        if not truth_power_limit_w < math.inf:
+            energy = held * held * dt_s
+        state[:] = y
+        plant_f[P_T_S] = t_plant + dt_s
+        plant_f[P_H_S] = h_s
+        plant_i[P_RHS] += nfev
+        plant_f[P_OHMIC] += energy
+        power = supply_power_w(flown, emf_truth, truth_resistance_ohm)
+        flown_f[L_CURRENT] = flown
+        flown_f[L_EMF] = emf_truth
+        flown_f[L_POWER] = power
+        flown_i[L_BOUND] = bound
+        flown_i[L_STEP] = step + 1
+        flown_i[L_T_NS] = t_ns + dt_ns
+        # the engine's figures of the step (``PowerStats.add``, ``add_currents``)
+        if realistic:
+            power_i[W_SAMPLES] += 1
+            if power >= (1.0 - at_limit_tolerance) * power_limit_w:
+                power_i[W_AT_LIMIT] += 1
+            if power > power_limit_w:
+                power_i[W_ABOVE] += 1
+            power_f[W_MAX_P] = py_max(power_f[W_MAX_P], power)
+            power_f[W_MIN_P] = py_min(power_f[W_MIN_P], power)
+            power_f[W_SUM_P] += power
+            power_f[W_MAX_EMF] = py_max(power_f[W_MAX_EMF], abs(emf_truth))
+            power_f[W_SUM_EMF] += abs(emf_truth)
+            if bound == BOUND_POWER and abs(current) - abs(flown) > cut_tolerance_a:
+                power_i[W_POWER_BOUND] += 1
+            elif bound == BOUND_CURRENT:
+                power_i[W_CURRENT_BOUND] += 1
+            elif bound == BOUND_PLASMA:
+                power_i[W_PLASMA_BOUND] += 1
+            power_f[W_SUM_ASKED] += abs(current)
+            power_f[W_SUM_DELIVERED] += abs(flown)
+        power_f[W_MAX_I] = py_max(power_f[W_MAX_I], abs(flown))
+        power_i[W_STEPS] += 1
+        n += 1
