@@ -39,6 +39,7 @@ from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S, control_period_ns
 from edt_tools.campaign.run import run_scenario
 from edt_tools.flight import engine
+from edt_tools.flight.stretch import recording
 from edt_tools.inputs.scenario import load_scenario_data
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -65,7 +66,7 @@ def fly_recording(scenario, control_period_s: float):
     original = engine.LockstepPlant
     engine.LockstepPlant = lockstep
     try:
-        result = engine.fly(scenario, control_period_s=control_period_s)
+        result = engine.fly(scenario, control_period_s=control_period_s, steps=recording(commands))
     finally:
         engine.LockstepPlant = original
     return result, commands

@@ -4,7 +4,7 @@ calls ``Guidance.update`` at every step, as the graph's guidance node does: the 
 same commanded currents step for step, the same laws and the same final state.
 
 The reference is the same engine with a guidance whose ``next_event_ns`` is always 0 (every step
-an update), on shipped scenarios: the paper's ideal plant, the realistic one, a campaign run with
+an update, so every step a pass in Python; the flight between events is the compiled stretch), on shipped scenarios: the paper's ideal plant, the realistic one, a campaign run with
 navigation noise and the terminal phase, and that run on the costate law."""
 
 import numpy as np
@@ -12,6 +12,7 @@ import pytest
 from edt_core.physics.lockstep import LockstepPlant
 from edt_tools.campaign.run import run_scenario
 from edt_tools.flight import engine
+from edt_tools.flight.stretch import recording
 from edt_tools.inputs.scenario import load_scenario_data, scenario_from_dict
 
 
@@ -53,7 +54,7 @@ def _fly(monkeypatch: pytest.MonkeyPatch, scenario, control_period_s: float | No
     with monkeypatch.context() as patch:
         patch.setattr(engine, "flight_software", flight_software)
         patch.setattr(engine, "LockstepPlant", lockstep)
-        result = engine.fly(scenario, control_period_s=control_period_s)
+        result = engine.fly(scenario, control_period_s=control_period_s, steps=recording(commands))
     return result, commands
 
 

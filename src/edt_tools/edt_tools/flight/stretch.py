@@ -208,8 +208,18 @@ def compiled_covers(plant: TetherPlant, lockstep: LockstepPlant | None, sensor: 
 
 
 def compiled_or_python(plant: TetherPlant, lockstep: LockstepPlant | None, sensor: NavigationSensor | None,
-                       controller: CurrentController, libration, result: FlightResult) -> PythonSteps | CompiledSteps:
-    """:class:`CompiledSteps` where :func:`compiled_covers` says so, else :class:`PythonSteps`."""
+                       controller: CurrentController, libration, result: FlightResult,
+                       commands: list | None = None) -> PythonSteps | CompiledSteps:
+    """:class:`CompiledSteps` where :func:`compiled_covers` says so, else :class:`PythonSteps`
+    (``commands``: as :class:`CompiledSteps`)."""
     if compiled_covers(plant, lockstep, sensor, libration):
-        return CompiledSteps(plant, lockstep, sensor, controller, result)
+        return CompiledSteps(plant, lockstep, sensor, controller, result, commands)
     return PythonSteps()
+
+
+def recording(commands: list) -> StepsFactory:
+    """:func:`compiled_or_python` whose compiled stretches add every command they fly to
+    ``commands`` [A] (the engine's Python passes fly theirs through ``LockstepPlant.command``)."""
+    def steps(*objects) -> PythonSteps | CompiledSteps:
+        return compiled_or_python(*objects, commands=commands)
+    return steps
