@@ -116,6 +116,12 @@ class Guidance(Protocol):
         """What an update before :attr:`next_event_ns` does: keep ``fix`` for the estimator."""
         ...
 
+    @property
+    def fix_memory_s(self) -> float:
+        """How long before its latest fix :meth:`remember` keeps the fixes [s]: an older one is
+        forgotten, so a caller holding many fixes needs to hand only the newer ones."""
+        ...
+
     def believed(self, t_ns: int, state: np.ndarray, elements: np.ndarray) -> Belief: ...
 
     def miss(self) -> str:
@@ -210,6 +216,10 @@ class SegmentGuidance(Guidance):
     def remember(self, fix: Fix) -> None:
         return None  # the paper's scheme flies open loop on the elements it is given
 
+    @property
+    def fix_memory_s(self) -> float:
+        return 0.0
+
     def update(self, t_ns: int, state: np.ndarray, elements: np.ndarray,
                fix: Fix | None = None) -> Law | None:
         plan = self.schedule.update(t_ns, elements)
@@ -254,6 +264,10 @@ class AwareGuidance(Guidance):
     @property
     def next_event_ns(self) -> int:
         return _next_event_ns(self.schedule)
+
+    @property
+    def fix_memory_s(self) -> float:
+        return self.memory_s
 
     def remember(self, fix: Fix) -> None:
         """Keep ``fix`` for the estimator (once: a step given again adds nothing)."""

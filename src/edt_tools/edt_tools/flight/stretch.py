@@ -149,13 +149,10 @@ class CompiledSteps:
         if sensing:
             sensor.next_fix_s = float(sensor_f[k.S_NEXT_FIX])
             sensor.fixes, sensor.dropouts = int(sensor_i[k.S_FIXES]), int(sensor_i[k.S_DROPOUTS])
-            fixes = [Fix(float(self.fix_t_s[j]), self.fix_states[j].copy()) for j in range(n_fix)]
-            if fixes:
-                sensor.last = fixes[-1]
             if n:
                 sensor.fresh = None
-            for fix in fixes:
-                guidance.remember(fix)
+            if n_fix:
+                sensor.last = self._hand_fixes(guidance, n_fix)
         if fitting:
             supply.information, supply.weighted = information, weighted
             supply.observations = int(fit_i[k.F_OBSERVATIONS])
@@ -175,15 +172,27 @@ class CompiledSteps:
             self.commands.extend(map(float, self.flown[:n]))
         return why
 
+    def _hand_fixes(self, guidance: Guidance, n_fix: int) -> Fix:
+        """``guidance.remember`` of the fixes taken, in order, from the first it keeps
+        (``Guidance.fix_memory_s`` before the last); the last fix."""
+        times = self.fix_t_s[:n_fix]
+        first = int(np.searchsorted(times, times[-1] - guidance.fix_memory_s, side="left"))
+        states = self.fix_states[first:n_fix].copy()
+        fix = None
+        for t_s, state in zip(times[first:].tolist(), states):
+            fix = Fix(t_s, state)
+            guidance.remember(fix)
+        return fix
+
     def _hand_supply(self, guidance: Guidance, n: int) -> None:
         """``guidance.use_supply`` with each step's fitted values, as the engine's passes call it
         (a value repeated is handed once: the call is idempotent)."""
-        previous = None
-        for row in range(n):
-            values = tuple(map(float, self.fitted[row]))
-            if values != previous:
-                guidance.use_supply(*values)
-                previous = values
+        if n == 0:
+            return
+        fitted = self.fitted[:n]
+        changed = np.flatnonzero(np.any(fitted[1:] != fitted[:-1], axis=1)) + 1
+        for row in [0, *changed.tolist()]:
+            guidance.use_supply(*fitted[row].tolist())
 
 
 StepsFactory = Callable[..., "PythonSteps | CompiledSteps"]
