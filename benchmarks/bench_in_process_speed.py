@@ -54,22 +54,43 @@ class _Recording(LockstepPlant):
         return super().command(step, current_a)
 
 
+def _timed_updates(guidance, spent: list[float]):
+    """``guidance`` with the wall time of each of its updates (the events) added to ``spent``."""
+    update = guidance.update
+
+    def timed(*args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return update(*args, **kwargs)
+        finally:
+            spent.append(time.perf_counter() - t0)
+
+    guidance.update = timed
+    return guidance
+
+
 def fly_recording(scenario, control_period_s: float):
-    """(the engine's result, the currents it commanded step by step)."""
+    """(the engine's result, the currents it commanded step by step, the wall time of the
+    guidance's updates [s])."""
     commands: list[float] = []
+    spent: list[float] = []
 
     def lockstep(plant, dt_ns):
         made = _Recording(plant, dt_ns)
         made.commands = commands
         return made
 
-    original = engine.LockstepPlant
-    engine.LockstepPlant = lockstep
+    def flight_software(*args, **kwargs):
+        guidance, controller = made_software(*args, **kwargs)
+        return _timed_updates(guidance, spent), controller
+
+    original, made_software = engine.LockstepPlant, engine.flight_software
+    engine.LockstepPlant, engine.flight_software = lockstep, flight_software
     try:
         result = engine.fly(scenario, control_period_s=control_period_s, steps=recording(commands))
     finally:
-        engine.LockstepPlant = original
-    return result, commands
+        engine.LockstepPlant, engine.flight_software = original, made_software
+    return result, commands, sum(spent)
 
 
 def replay(scenario, control_period_s: float, commands: list[float]) -> tuple[float, np.ndarray]:
@@ -86,9 +107,9 @@ def replay(scenario, control_period_s: float, commands: list[float]) -> tuple[fl
 def measure_replay(args) -> float:
     data, _ = load_scenario_data(name=args.scenario)
     scenario, _ = run_scenario(data, args.scenario, args.seed, args.run)
-    result, commands = fly_recording(scenario, args.control_period)  # also fills the caches
+    result, commands, _ = fly_recording(scenario, args.control_period)  # also fills the caches
     replay(scenario, args.control_period, commands[:100])
-    result, commands = fly_recording(scenario, args.control_period)
+    result, commands, events_s = fly_recording(scenario, args.control_period)
     replay_s, final = replay(scenario, args.control_period, commands)
     same = bool(np.array_equal(final, result.final))
     ratio = result.wall_s / replay_s
@@ -96,6 +117,9 @@ def measure_replay(args) -> float:
           f"{result.steps} steps; in-process {result.wall_s:.2f} s, integration alone {replay_s:.2f} s "
           f"({replay_s / result.steps * 1e6:.1f} us/step, final state "
           f"{'identical' if same else 'DIFFERENT'}); ratio {ratio:.2f}x  [load {load_average()}]", flush=True)
+    steps_s = result.wall_s - events_s
+    print(f"1. of the in-process loop: the guidance's updates (re-plans, estimation) {events_s:.2f} s, the "
+          f"steps between them {steps_s:.2f} s ({steps_s / replay_s:.2f}x the integration alone)", flush=True)
     return ratio
 
 

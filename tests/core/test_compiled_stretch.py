@@ -73,10 +73,10 @@ CASES = [  # (case id, scenario factory, control period [s], flight cut after [s
     ("Eq. 11 sampled, paper's plant", lambda: _shipped("orbit_raising"), 60.0, 3.0e7),
     ("mean perigee, realistic, no navigation", lambda: _shipped("orbit_raising_realistic"), 10.0, 3.0e5),
     ("navigation, terminal phase", lambda: _campaign_run(CAMPAIGN, 2, segments=8), 10.0, 2.0e5),
-    ("navigation, costate law", lambda: _campaign_run(CAMPAIGN, 1, law="costate", overdrive="inf", segments=8),
-     10.0, 2.0e5),
-    ("power limit, supply fit", lambda: _campaign_run(CAMPAIGN, 0, vehicle={"power_limit_W": 1500}, segments=40),
-     10.0, 2.0e5),
+    ("navigation, costate law",
+     lambda: _campaign_run(CAMPAIGN, 1, law="costate", overdrive="inf", segments=8), 10.0, 2.0e5),
+    ("power limit, supply fit",
+     lambda: _campaign_run(CAMPAIGN, 0, vehicle={"power_limit_W": 1500}, segments=40), 10.0, 2.0e5),
     ("navigation every 30 s, Kepler between fixes", lambda: _campaign_run(CAMPAIGN, 0, {"period_s": 30},
                                                                           segments=8), 10.0, 1.0e5),
     ("navigation, dropouts held", lambda: _campaign_run(CAMPAIGN, 0, {"dropout_probability": 0.2,
@@ -85,7 +85,8 @@ CASES = [  # (case id, scenario factory, control period [s], flight cut after [s
 ]
 
 
-@pytest.mark.parametrize("make, control_period_s, max_flight_s", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+@pytest.mark.parametrize("make, control_period_s, max_flight_s", [c[1:] for c in CASES],
+                         ids=[c[0] for c in CASES])
 def test_the_compiled_stretch_flies_the_bits_of_the_python_loop(monkeypatch: pytest.MonkeyPatch, make,
                                                                 control_period_s, max_flight_s) -> None:
     scenario = make()

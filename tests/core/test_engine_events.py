@@ -4,7 +4,8 @@ calls ``Guidance.update`` at every step, as the graph's guidance node does: the 
 same commanded currents step for step, the same laws and the same final state.
 
 The reference is the same engine with a guidance whose ``next_event_ns`` is always 0 (every step
-an update, so every step a pass in Python; the flight between events is the compiled stretch), on shipped scenarios: the paper's ideal plant, the realistic one, a campaign run with
+an update, so every step a pass in Python; between the events the flight is the compiled
+stretch), on shipped scenarios: the paper's ideal plant, the realistic one, a campaign run with
 navigation noise and the terminal phase, and that run on the costate law."""
 
 import numpy as np

@@ -40,7 +40,8 @@ from edt_tools.flight.result import FlightResult
 
 BUFFER_STEPS: int = 65_536
 """Steps one compiled call flies at most (the size of its per-step buffers) [-]."""
-_FORMS = {LawForm.EQ11: k.FORM_EQ11, LawForm.MEAN_PERIGEE: k.FORM_MEAN_PERIGEE, LawForm.COSTATE: k.FORM_COSTATE}
+_FORMS = {LawForm.EQ11: k.FORM_EQ11, LawForm.MEAN_PERIGEE: k.FORM_MEAN_PERIGEE,
+          LawForm.COSTATE: k.FORM_COSTATE}
 
 
 class PythonSteps:
@@ -142,7 +143,7 @@ class CompiledSteps:
             self.realistic, power_f, power_i, veh.power_limit_w, AT_LIMIT_TOLERANCE, CUT_TOLERANCE_A,
             self.fix_t_s, self.fix_states, self.fitted, self.flown)
         plant.state = state
-        plant.t_s, plant._h_s, plant.ohmic_energy_a2s = float(plant_f[0]), float(plant_f[1]), float(plant_f[2])
+        plant.t_s, plant._h_s, plant.ohmic_energy_a2s = map(float, plant_f)
         plant.rhs_evaluations = int(plant_i[0])
         lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w = map(float, flown_f)
         lockstep.step, lockstep.t_ns, lockstep.flown_bound = map(int, flown_i)
@@ -162,8 +163,8 @@ class CompiledSteps:
                 supply._last = (int(fit_i[k.F_LAST_STEP]), float(fit_f[k.F_LAST_T]), fit_state.copy())
         self._hand_supply(guidance, n)
         if power is not None:
-            (power.max_power_w, power.min_power_w, power.sum_power_w, power.max_abs_emf_v, power.sum_abs_emf_v,
-             power.sum_asked_a, power.sum_delivered_a) = map(float, power_f[:7])
+            (power.max_power_w, power.min_power_w, power.sum_power_w, power.max_abs_emf_v,
+             power.sum_abs_emf_v, power.sum_asked_a, power.sum_delivered_a) = map(float, power_f[:7])
             (power.samples, power.at_limit_steps, power.above_limit_steps, power.power_bound_steps,
              power.current_bound_steps, power.plasma_bound_steps) = map(int, power_i[:6])
         result.max_abs_current_a = float(power_f[k.W_MAX_I])
@@ -179,7 +180,7 @@ class CompiledSteps:
         first = int(np.searchsorted(times, times[-1] - guidance.fix_memory_s, side="left"))
         states = self.fix_states[first:n_fix].copy()
         fix = None
-        for t_s, state in zip(times[first:].tolist(), states):
+        for t_s, state in zip(times[first:].tolist(), states, strict=True):
             fix = Fix(t_s, state)
             guidance.remember(fix)
         return fix

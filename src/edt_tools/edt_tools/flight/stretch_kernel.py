@@ -34,7 +34,13 @@ from edt_core.physics.elements import rotated_state_elements
 from edt_core.physics.environment import emf_and_field
 from edt_core.physics.orbit_checks import perigee_altitude_km
 from edt_core.physics.sim_time import NS_PER_S
-from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_PLASMA, BOUND_POWER, clip_current, supply_power_w
+from edt_core.physics.tether_circuit import (
+    BOUND_CURRENT,
+    BOUND_PLASMA,
+    BOUND_POWER,
+    clip_current,
+    supply_power_w,
+)
 from numba import njit
 
 FORM_EQ11, FORM_MEAN_PERIGEE, FORM_COSTATE = 0, 1, 2
