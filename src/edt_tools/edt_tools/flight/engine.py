@@ -18,7 +18,9 @@ Sampled current (a control period given): the state is advanced one control peri
 integer-nanosecond time, flying the controller's command as the plant node does
 (``physics.lockstep.LockstepPlant``: as the truth's own supply delivers it, within the truth's
 current and power limits); a segment changes at
-the first step at or after its planned end. Continuous current (no control period): each law is flown for its
+the first step at or after its planned end. The steps before the guidance's next event are
+handed to a stepper (``flight.stretch``): compiled where it covers the flight, the same bits as
+this loop's own passes. Continuous current (no control period): each law is flown for its
 planned duration with the law evaluated at every right-hand-side evaluation (the paper); the
 plant's right-hand side applies the clip into both limits, and on a realistic plant the power
 figures are sampled every ``CONTINUOUS_SAMPLE_S``.
