@@ -7,13 +7,14 @@ The reference is the same engine flying every step in Python, on shipped scenari
 (``max_flight_s``) after at least one of the guidance's events: Eq. 11 sampled on the paper's plant,
 its mean-perigee form on the realistic one, a campaign run with navigation noise (the terminal
 phase, and the costate law), a supply power limit (the fit of R, k, b), a sensor slower than the
-control period (its Kepler propagation between fixes flown in Python) and one that holds lost fixes."""
+control period (its Kepler propagation between fixes flown in Python) and one that holds lost fixes,
+with buffers shorter than the segments (a stretch resumes where its buffers filled)."""
 
 import numpy as np
 import pytest
 from edt_core.physics.lockstep import LockstepPlant
 from edt_tools.campaign.run import run_scenario
-from edt_tools.flight import engine
+from edt_tools.flight import engine, stretch
 from edt_tools.flight.stretch import CompiledSteps, python_steps, recording
 from edt_tools.inputs.scenario import load_scenario_data, scenario_from_dict
 
@@ -45,6 +46,7 @@ def _fly(monkeypatch: pytest.MonkeyPatch, scenario, control_period_s: float, com
 
     with monkeypatch.context() as patch:
         patch.setattr(engine, "LockstepPlant", lockstep)
+        patch.setattr(stretch, "BUFFER_STEPS", 1000)  # stretches longer than the buffers resume
         result = engine.fly(scenario, control_period_s=control_period_s, max_flight_s=max_flight_s,
                             steps=steps)
     return result, commands, stretches[0]
