@@ -9,8 +9,9 @@ leaves to it). Two steppers:
 - :class:`CompiledSteps` flies the stretch in one compiled call
   (``stretch_kernel.fly_stretch``) on the state of the very objects the loop flies (the truth's
   plant, the lockstep, the sensor and its Generator, the controller and its supply fit, the
-  result's figures), read before the call and written back after it; the guidance is handed every
-  fix taken (``Guidance.remember``) and every fitted supply (``Guidance.use_supply``) in order.
+  result's figures), read before the call and written back after it; the guidance is handed, in
+  order, the fixes it keeps (``Guidance.remember``, ``Guidance.fix_memory_s``) and each fitted
+  supply that changed (``Guidance.use_supply``).
   The flight is bit-identical to the Python passes (``tests/core/test_compiled_stretch.py``).
 
 :func:`compiled_or_python` (the engine's default) gives :class:`CompiledSteps` where the kernel
