@@ -255,12 +255,14 @@ def launch_overlays(scenario_name: str, scenario_file: str, control_period_s: fl
 
     ``scenario_file`` (a path) wins over ``scenario_name``; ``segments`` 0 keeps the scenario's.
     """
+    from edt_tools.graph.graph_truth import check_graph_scenario
     from edt_tools.inputs.scenario import load_scenario
 
     if scenario_file:
         scenario = load_scenario(path=scenario_file)
     else:
         scenario = load_scenario(name=scenario_name)
+    check_graph_scenario(scenario, control_period_s)  # ScenarioError: the launch fails naming the key
     out = scenario_overlay(scenario, control_period_s)
     # guidance and controller subscribe to the elements; with record, ros2 bag record does too
     out["plant"]["expected_subscribers"] = 3 if record else 2
