@@ -33,7 +33,7 @@ ELEMENT_CASES = [("", 0, 10.0), ("g", 2**40, 1e-3), ("geomagnetic", 3, 60.0), ("
                          ids=[f"frame{len(c[0])}" for c in ELEMENT_CASES])
 def test_step_elements(frame_id: str, step: int, period_s: float) -> None:
     rng = np.random.default_rng(step)
-    values = rng.normal(size=14) * 1e3
+    values = rng.normal(size=15) * 1e3
     msg = OrbitalElements(step=step, control_period_s=period_s, a_km=values[0], e=values[1],
                           inclination_rad=values[2], raan_rad=values[3], argp_rad=values[4],
                           true_anomaly_rad=values[5], position_km=values[6:9], velocity_km_s=values[9:12],
@@ -84,16 +84,17 @@ def assert_rclpys_serialisation(packed: bytes, msg, case: str) -> None:
 @pytest.mark.parametrize("fix", [False, True])
 def test_elements_writer_is_rclpys_serialisation(frame_id: str, fix: bool) -> None:
     rng = np.random.default_rng(len(frame_id))
-    values = rng.normal(size=14) * 1e3
+    values = rng.normal(size=15) * 1e3
     t_ns, step = 123_456_789_012_345, 2**33 + 5
     msg = OrbitalElements(step=step, control_period_s=10.0, a_km=values[0], e=values[1],
                           inclination_rad=values[2], raan_rad=values[3], argp_rad=values[4],
                           true_anomaly_rad=values[5], position_km=values[6:9], velocity_km_s=values[9:12],
-                          current_a=values[12], fix=fix, supply_power_w=values[13])
+                          current_a=values[12], fix=fix, supply_power_w=values[13],
+                          electron_density_m3=values[14])
     msg.header.frame_id = frame_id
     msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(t_ns, 10**9)
     packed = ElementsWriter(frame_id).pack(t_ns, step, 10.0, values[:6].tolist(), values[6:12],
-                                           values[12], fix, values[13])
+                                           values[12], fix, values[13], values[14])
     assert_rclpys_serialisation(packed, msg, f"frame_id {frame_id!r}")
 
 

@@ -1,18 +1,37 @@
 """The graph never flies a truth weaker than the scenario's.
 
-A scenario with a truth key the plant node cannot model is refused by ``edt transfer`` (both the
-separate processes and ``--compose``) and by the launch file's parameters before any process
-starts: exit 2, one line naming the key, no bag, no node log.
+- A scenario with a truth key the plant node cannot model is refused by ``edt transfer`` (both the
+  separate processes and ``--compose``) and by the launch file's parameters before any process
+  starts: exit 2, one line naming the key, no bag, no node log.
+- The plasma (``landsat_plasma``'s IRI ionosphere, NRLMSIS drag and bare tape, lowering a by
+  0.6 km at a 60 s control period, composed) flies through the graph as in process: the same
+  steps and final elements; in the bag the plant delivered less than the controller commanded
+  where the plasma did not allow more, and the truth moved as the delivered current predicts
+  (replayed on a plant without the ionosphere, so without the cap), not as the commanded one.
 """
 
+import math
 from pathlib import Path
 
+import numpy as np
 import pytest
+import yaml
+from edt_core.physics.lockstep import LockstepPlant
+from edt_core.physics.plant import TetherPlant
+from edt_core.physics.sim_time import control_period_ns
+from edt_tools.bag_io.reader import read_bag
+from edt_tools.flight.engine import fly
 from edt_tools.graph.parameters import launch_overlays
-from edt_tools.inputs.scenario import ScenarioError
-from graph_runner import run_transfer
+from edt_tools.inputs.scenario import ScenarioError, load_scenario
+from graph_runner import ROOT, first_of_each_step, run_transfer, step_commands
+from numpy.testing import assert_allclose
 
 BAD_INPUT_EXIT = 2
+PLASMA_PERIOD_S = 60.0
+PLASMA_CHANGE_KM = -0.6
+NIGHT_DENSITY_M3 = 4e10
+"""The top of the night's electron density at 400-1000 km (issue text: 1e9-4e10 m^-3)."""
+DAY_DENSITY_M3 = 1e11
 
 
 def _error_lines(stderr: str) -> list[str]:
@@ -33,3 +52,76 @@ def test_transfer_refuses_the_librating_truth(tmp_path: Path, extra: list[str]) 
 def test_launch_parameters_refuse_the_librating_truth() -> None:
     with pytest.raises(ScenarioError, match=r"^environment\.libration: "):
         launch_overlays("landsat_libration", "", 10.0, 0, record=False)
+
+
+@pytest.fixture(scope="module")
+def plasma_flight(tmp_path_factory: pytest.TempPathFactory):
+    tmp = tmp_path_factory.mktemp("plasma")
+    data = yaml.safe_load((ROOT / "src/edt_tools/edt_tools/inputs/scenarios/landsat_plasma.yaml").read_text())
+    data |= {"name": "plasma_short", "change": {"a_km": PLASMA_CHANGE_KM},
+             "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]}}
+    config = tmp / "plasma_short.yaml"
+    config.write_text(yaml.safe_dump(data))
+    run = run_transfer(tmp / "graph", config, 1, PLASMA_PERIOD_S, extra=["--compose"], timeout_s=600.0)
+    assert run.returncode == 0, run.stderr[-3000:]
+    scenario = load_scenario(path=config)
+    return run, scenario, fly(scenario, control_period_s=PLASMA_PERIOD_S)
+
+
+def test_the_plasma_graph_equals_the_in_process_flight(plasma_flight) -> None:
+    run, _scenario, ref = plasma_flight
+    assert run.result["steps"] == ref.steps
+    final = run.result["final"]
+    assert_allclose(final["a_km"], ref.final[0], rtol=0, atol=1e-6)
+    assert_allclose(final["e"], ref.final[1], rtol=0, atol=1e-9)
+    for index, key in enumerate(("i_deg", "raan_deg", "argp_deg", "nu_deg"), start=2):
+        assert_allclose(math.radians(final[key]), ref.final[index], rtol=0, atol=1e-9, err_msg=key)
+
+
+def _steps(run):
+    """Per flown step k: (the command of step k, the current delivered over it, the density at its
+    start, the truth's state at step k + 1) from the bag."""
+    bag = read_bag(run.bag)
+    commands = np.array([c.current_a for c in step_commands(run.bag)])
+    first = first_of_each_step(bag.elements_step)
+    delivered = bag.elements_current_a[first][1:]
+    density = bag.electron_density_m3[first][1:]
+    n = min(len(commands), len(delivered))
+    return commands[:n], delivered[:n], density[:n], bag
+
+
+def test_the_plant_delivers_what_the_plasma_allows_on_night_steps(plasma_flight) -> None:
+    run, _scenario, ref = plasma_flight
+    commanded, delivered, density, _bag = _steps(run)
+    assert len(commanded) == ref.steps
+    assert np.all(density > 0.0)  # the ionosphere was on at every step
+    assert np.all(np.abs(delivered) <= np.abs(commanded) + 1e-12)
+    assert np.all(delivered * commanded >= 0.0)
+    short = np.abs(delivered) < np.abs(commanded) - 1e-6
+    night = density < NIGHT_DENSITY_M3
+    day = density > DAY_DENSITY_M3
+    assert short.sum() >= 20 and night.sum() >= 10 and day.sum() >= 10
+    # the plasma cuts the current where it is thin: more often by night than by day
+    assert short[night].mean() > 2.0 * short[day].mean()
+
+
+def _replay(scenario, currents: np.ndarray) -> np.ndarray:
+    """The truth's elements after flying ``currents`` step by step on the scenario's plant without
+    its ionosphere (the drag kept): nothing caps what it is asked."""
+    environment = scenario.environment.__class__(**{**scenario.environment.__dict__, "ionosphere": "none"})
+    plant = TetherPlant(scenario.initial, scenario.vehicle, environment=environment)
+    lockstep = LockstepPlant(plant, control_period_ns(PLASMA_PERIOD_S))
+    for step, current in enumerate(currents):
+        lockstep.command(step, float(current))
+    return plant.elements
+
+
+def test_the_truth_moves_as_the_delivered_current_predicts(plasma_flight) -> None:
+    run, scenario, _ref = plasma_flight
+    commanded, delivered, _density, bag = _steps(run)
+    final_a = bag.elements[-1][0]
+    by_delivered = _replay(scenario, delivered)[0]
+    by_commanded = _replay(scenario, commanded)[0]
+    lowered = scenario.initial[0] - final_a
+    assert abs(final_a - by_delivered) < 0.05 * lowered, (final_a, by_delivered)
+    assert abs(final_a - by_commanded) > 4.0 * abs(final_a - by_delivered), (final_a, by_commanded)

@@ -26,3 +26,14 @@
     env_plasma: inertial             # environment.plasma: inertial | corotating
     tether_resistance_ohm: -1.0      # [ohm] vehicle.tether_resistance_ohm; < 0: from the length
     power_limit_w: 0.0               # [W] vehicle.power_limit_W; 0: no power limit
+    env_ionosphere: none             # environment.ionosphere: none | iri (the plasma bounds the collected current)
+    env_atmosphere: none             # environment.atmosphere: none | nrlmsis (drag)
+    env_f107_sfu: 150.0              # [sfu] environment.space_weather.f107_sfu
+    env_f107a_sfu: 150.0             # [sfu] environment.space_weather.f107a_sfu (81-day mean)
+    env_ap: 15.0                     # [-] environment.space_weather.ap
+    tether_width_mm: 0.0             # [mm] vehicle.tether.width_mm; 0: the default tape
+    tether_thickness_mm: 0.05        # [mm] vehicle.tether.thickness_mm
+    tether_conductivity_s_m: 35714285.71428572   # [S/m] vehicle.tether.conductivity_S_m (aluminium)
+    emitter_drop_v: 30.0             # [V] vehicle.tether.emitter_drop_V
+    drag_area_m2: 0.0                # [m^2] vehicle.drag_area_m2 (the tape's added)
+    drag_coefficient: 2.2            # [-] vehicle.drag_coefficient

@@ -18,3 +18,5 @@ float64 current_a               # [A] current the supply delivered at the start 
 bool fix                        # [-] true: a new navigation fix was taken at this step
 # The vehicle's supply (appended): what its power system measured over the same period.
 float64 supply_power_w          # [W] supply power at that period's start, I (I R - V_emf) on the truth; > 0 delivered
+# The plasma (appended): what bounded the current delivered over the same period.
+float64 electron_density_m3     # [m^-3] the truth's electron density at that period's start (0 without an ionosphere)

@@ -27,9 +27,9 @@ CDR_LE = b"\x00\x01"
 _STEP_CURRENT = struct.Struct("<Qd")
 _FRAME_LEN = struct.Struct("<I")
 _STAMP = struct.Struct("<iI")
-_ELEMENTS_BODY = struct.Struct("<Qd6d3d3dd?7xd")
+_ELEMENTS_BODY = struct.Struct("<Qd6d3d3dd?7xdd")
 """step, control_period_s, the six elements, position_km, velocity_km_s, current_a, fix,
-supply_power_w."""
+supply_power_w, electron_density_m3."""
 _CURRENT_BODY = struct.Struct("<Qdd??xxIddddI")
 """step, current_a, unclipped_current_a, saturated, law_active, segment_index, emf_v,
 supply_voltage_v, power_w, power_limit_w, then the length of limit_bound (with its NUL)."""
@@ -101,11 +101,13 @@ class ElementsWriter:
         self._tail = _header_tail(frame_id)
 
     def pack(self, t_ns: int, step: int, control_period_s: float, elements: list[float],
-             state: np.ndarray, current_a: float, fix: bool, supply_power_w: float) -> bytes:
+             state: np.ndarray, current_a: float, fix: bool, supply_power_w: float,
+             electron_density_m3: float = 0.0) -> bytes:
         """``elements`` [a_km, e, i, Omega, omega, nu] (rad), ``state`` inertial [km, km/s]."""
         sec, nanosec = divmod(t_ns, NS_PER_S)
         return b"".join((_ENCAPSULATION, _STAMP.pack(sec, nanosec), self._tail, _ELEMENTS_BODY.pack(
-            step, control_period_s, *elements, *state.tolist(), current_a, fix, supply_power_w)))
+            step, control_period_s, *elements, *state.tolist(), current_a, fix, supply_power_w,
+            electron_density_m3)))
 
 
 class CurrentWriter:

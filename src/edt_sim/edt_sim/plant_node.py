@@ -49,15 +49,11 @@ from edt_core.physics.lockstep import (
 )
 from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import OrbitFields, orbit_problem
-from edt_core.physics.plant import TetherPlant, Vehicle
+from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import ElementsWriter, command_step_and_current
 from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, OK, WARN, NodeStatus
-from edt_ros.environment_parameters import (
-    ENVIRONMENT_PARAMETERS,
-    circuit_from_parameters,
-    environment_from_parameters,
-)
+from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, onboard_from_parameters
 from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
 from edt_ros.navigation_parameters import NAVIGATION_PARAMETERS, navigation_from_parameters
 from edt_ros.ros_common import (
@@ -167,11 +163,10 @@ class PlantNode(LifecycleNode):
         problem = orbit_problem(*initial[:3], OrbitFields(prefix="initial_", inclination="inclination_deg"))
         if problem is not None:
             raise ParameterError(problem)
-        resistance, power_limit = circuit_from_parameters(p, p["tether_length_km"])
-        self.vehicle = Vehicle(p["mass_kg"], p["tether_length_km"], p["current_limit_a"], resistance,
-                               power_limit)
+        truth = onboard_from_parameters(p)  # the truth's vehicle and environment, plasma included
+        self.vehicle = truth.vehicle
         self.plant = TetherPlant(initial, self.vehicle, rtol=p["rtol"], atol=p["atol"],
-                                 environment=environment_from_parameters(p))
+                                 environment=truth.environment)
         config = navigation_from_parameters(p)
         # with nav_enabled the flight software sees only this sensor's measurements
         sensor = None if config is None else NavigationSensor(config)
@@ -242,8 +237,9 @@ class PlantNode(LifecycleNode):
 
     def pack(self, state: np.ndarray, elements: np.ndarray, fix: bool) -> bytes:
         """The ``OrbitalElements`` of the pending step at ``state`` (its ``elements``), as CDR bytes."""
+        flown = self.lockstep
         return self.writer.pack(self.t_ns, self.step, self.dt_s, elements.tolist(), state,
-                                self.lockstep.flown_current_a, fix, self.lockstep.flown_power_w)
+                                flown.flown_current_a, fix, flown.flown_power_w, flown.flown_density_m3)
 
     def on_current_cdr(self, data: bytes) -> None:
         self.on_current(*command_step_and_current(data))

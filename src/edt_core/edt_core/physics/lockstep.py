@@ -70,6 +70,9 @@ class LockstepPlant:
         """The truth's limit that set the delivered current (``tether_circuit.BOUND_*``)."""
         self.flown_power_w = 0.0
         """The supply's power at that period's start, P = I (I R - V_emf) on the truth [W]."""
+        self.flown_density_m3 = 0.0
+        """The truth's electron density at that period's start, that bounded the delivered current
+        (0 without an ionosphere) [m^-3]."""
 
     def observe(self) -> Observation:
         """What the flight software sees of the pending step (:func:`observe`)."""
@@ -83,6 +86,7 @@ class LockstepPlant:
         if not math.isfinite(current_a):
             return NON_FINITE
         current, self.flown_emf_v, self.flown_bound = self.plant.supply(current_a)
+        self.flown_density_m3 = self.plant.electron_density_m3()
         limit = self.plant.vehicle.current_limit_a
         # the supply tracks the command within the power limit over the whole period (the
         # right-hand side clips at every stage); ``current`` is what it delivers at the start

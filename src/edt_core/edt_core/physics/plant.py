@@ -24,7 +24,12 @@ from edt_core.physics.environment import (
 )
 from edt_core.physics.libration import Libration, libration_emf_and_field, libration_params
 from edt_core.physics.model_vectors import plant_params
-from edt_core.physics.plasma_environment import BareTether, available_current_a, with_plasma
+from edt_core.physics.plasma_environment import (
+    BareTether,
+    available_current_a,
+    electron_density_m3,
+    with_plasma,
+)
 from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current, default_tether_resistance_ohm
 
 
@@ -154,6 +159,15 @@ class TetherPlant:
             if capped != current:
                 current, bound = capped, BOUND_PLASMA
         return float(current), emf, int(bound)
+
+    def electron_density_m3(self) -> float:
+        """N_e [m^-3] of the truth's ionosphere at the state now (the density :meth:`supply` caps
+        the current with); 0 without an ionosphere."""
+        if self.env.size <= ENV_SIZE:
+            return 0.0
+        env = self.env
+        return float(electron_density_m3(self.state, self.t_s, env, ENV_SIZE, env[ENV_THETA0],
+                                         env[ENV_OMEGA]))
 
     @property
     def elements(self) -> np.ndarray:

@@ -60,6 +60,9 @@ class BagContents:
     supply_power_w: np.ndarray = field(default_factory=lambda: np.zeros(0))
     """The truth's supply power of each step (``OrbitalElements.supply_power_w``: with a sensor
     from ``elements_truth``) [W]; empty for a bag recorded before the field existed."""
+    electron_density_m3: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    """The truth's electron density of each step (``OrbitalElements.electron_density_m3``, from the
+    same messages as ``supply_power_w``) [m^-3]; empty for a bag recorded before the field existed."""
 
 
 class BagError(ValueError):
@@ -136,23 +139,23 @@ def _decode_fast(kind: str, messages: list[bytes]) -> np.ndarray | None:
     return arr
 
 
-SUPPLY_POWER_OFFSET = 128
-"""Payload offset of ``OrbitalElements.supply_power_w`` after the uint64 ``step`` (the 8-byte
-fields, ``fix`` and its padding before it) [bytes]."""
+APPENDED_OFFSETS = {"supply_power_w": 128, "electron_density_m3": 136}
+"""Payload offsets of the float64 fields appended to ``OrbitalElements`` after the uint64 ``step``
+(the 8-byte fields, ``fix`` and its padding before them) [bytes]."""
 
 
-def _supply_power_w(messages: list[bytes], deserialize) -> np.ndarray:
-    """``supply_power_w`` of every ``OrbitalElements`` (empty if a message lacks the field)."""
+def _appended_field(messages: list[bytes], deserialize, name: str) -> np.ndarray:
+    """The appended float64 field ``name`` of every ``OrbitalElements`` (empty if a message lacks it)."""
     if not messages:
         return np.zeros(0)
     first = messages[0]
     if first[:2] != b"\x00\x01" or len(first) < 16:
         msgs = [deserialize(m) for m in messages]
-        if not all(hasattr(m, "supply_power_w") for m in msgs):
+        if not all(hasattr(m, name) for m in msgs):
             return np.zeros(0)
-        return np.array([m.supply_power_w for m in msgs], dtype=np.float64)
+        return np.array([getattr(m, name) for m in msgs], dtype=np.float64)
     frame_len = int(np.frombuffer(first, dtype="<u4", count=4, offset=0)[3])
-    offset = 4 + _align(12 + frame_len, 8) + SUPPLY_POWER_OFFSET
+    offset = 4 + _align(12 + frame_len, 8) + APPENDED_OFFSETS[name]
     if any(len(m) < offset + 8 for m in messages):
         return np.zeros(0)
     return np.array([np.frombuffer(m, dtype="<f8", count=1, offset=offset)[0] for m in messages])
@@ -253,8 +256,9 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
                                deserializer("OrbitalElements"))
         cur, _ = _decode("TetherCurrent", step_msgs["TetherCurrent"], deserializer("TetherCurrent"))
         truth, _ = _decode("OrbitalElements", step_msgs[TRUTH], deserializer("OrbitalElements"))
-        supply = _supply_power_w(step_msgs[TRUTH] or step_msgs["OrbitalElements"],
-                                 deserializer("OrbitalElements"))
+        supply, density = (_appended_field(step_msgs[TRUTH] or step_msgs["OrbitalElements"],
+                                           deserializer("OrbitalElements"), name)
+                           for name in APPENDED_OFFSETS)
     elements = np.column_stack([el[name] for name in ELEMENT_FIELDS]) if len(el) else np.zeros((0, 6))
     truth_elements = (np.column_stack([truth[name] for name in ELEMENT_FIELDS]) if len(truth)
                       else np.zeros((0, 6)))
@@ -274,4 +278,4 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
         laws=laws, raw=raw_out, topics=topics, control_period_s=el["control_period_s"].astype(np.float64),
         frame_id=frame_id, elements_state=states(el), truth_step=truth["step"].astype(np.int64),
         truth_elements=np.ascontiguousarray(truth_elements, dtype=np.float64), truth_state=states(truth),
-        supply_power_w=supply)
+        supply_power_w=supply, electron_density_m3=density)

@@ -22,7 +22,6 @@ from edt_tools.cli.single_run import note_nominal
 from edt_tools.flight import result_format
 from edt_tools.graph import ros_domains
 from edt_tools.graph.dds_network import NETWORKS, enter_private_network
-from edt_tools.graph.graph_truth import check_graph_scenario
 from edt_tools.inputs.limits import printable
 from edt_tools.inputs.output_paths import check_directory
 from edt_tools.inputs.scenario import ScenarioError
@@ -95,6 +94,7 @@ def check_namespace(namespace: str) -> None:
 
 
 def cmd_transfer(args: argparse.Namespace) -> int:
+    from edt_tools.graph.parameters import graph_overlay
     from edt_tools.graph.transfer import TransferError, fly_graph
 
     scenario = scenario_of(args)
@@ -105,7 +105,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     check_namespace(args.namespace)
     bag, run_dir = check_transfer_outputs(args)
     check_flight(scenario, segments, period)
-    check_graph_scenario(scenario, period)  # a truth the nodes cannot model is never flown weaker
+    graph_overlay(scenario, period)  # a truth the nodes cannot model is refused, never flown weaker
     enter_private_network(sys.argv[1:], args.network)
     note_nominal(scenario, "transfer")
     run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))

@@ -2,10 +2,11 @@
 process starts, when the truth (or the flight software's onboard model) that its nodes would build
 from their parameters is not the scenario's.
 
-The check is a round trip: the scenario's node parameters (``parameters.scenario_overlay`` on the
-shipped files) are turned back into the vehicle and the environment the nodes build
-(``edt_ros.environment_parameters.onboard_from_parameters``, the plant's truth and the guidance's
-onboard model), and every scenario key that matters to the flight is compared with the scenario's.
+The check is a round trip (``parameters.graph_overlay``): the scenario's node parameters
+(``parameters.scenario_overlay`` on the shipped files) are turned back into the vehicle and the
+environment the nodes build (``edt_ros.environment_parameters.onboard_from_parameters``: the plant's
+truth, the guidance's and the controller's onboard model), and every scenario key that matters to
+the flight is compared with the scenario's.
 A key the parameters do not carry comes back as its default and is named; so is an option the
 nodes do not fly at all (the librating tether and its envelope).
 """
@@ -17,7 +18,6 @@ from edt_core.physics.environment import Environment
 from edt_core.physics.plant import Vehicle
 from edt_ros.environment_parameters import onboard_from_parameters
 
-from edt_tools.graph.parameters import run_parameters, scenario_overlay
 from edt_tools.inputs.scenario import Scenario, ScenarioError
 
 
@@ -53,16 +53,16 @@ def _first_difference(wanted: Onboard, built: Onboard, prefix: str) -> str | Non
     return None
 
 
-def graph_problem(scenario: Scenario, control_period_s: float) -> str | None:
-    """Why the graph cannot fly ``scenario`` as the in-process engine does (one line naming the
-    key), or None. The truth first, then the flight software's onboard model."""
+def graph_problem(scenario: Scenario, params: dict[str, dict[str, Any]]) -> str | None:
+    """Why the graph cannot fly ``scenario`` as the in-process engine does with the node parameters
+    ``params`` (node -> its values, the shipped ones included), one line naming the key, or None.
+    The truth first, then the flight software's onboard model."""
     if scenario.libration is not None:
         return ("environment.libration: the graph's plant node does not integrate the librating "
                 "tether (fly it in process: edt simulate)")
     if scenario.envelope is not None:
         return ("libration: the graph's current controller does not shape the current to the "
                 "envelope (fly it in process: edt simulate)")
-    params = run_parameters(scenario_overlay(scenario, control_period_s))
     truth = onboard_from_parameters(params["plant"])
     problem = _first_difference(Onboard(scenario.vehicle, scenario.environment), truth, "")
     if problem is not None:
@@ -75,8 +75,8 @@ def graph_problem(scenario: Scenario, control_period_s: float) -> str | None:
     return None
 
 
-def check_graph_scenario(scenario: Scenario, control_period_s: float) -> None:
+def check_graph_scenario(scenario: Scenario, params: dict[str, dict[str, Any]]) -> None:
     """ScenarioError (exit 2) when the graph cannot fly ``scenario`` as it is (:func:`graph_problem`)."""
-    problem = graph_problem(scenario, control_period_s)
+    problem = graph_problem(scenario, params)
     if problem is not None:
         raise ScenarioError(problem)

@@ -17,8 +17,10 @@ from typing import Any
 import yaml
 from edt_core.physics.environment import Environment
 from edt_core.physics.plant import Vehicle
+from edt_ros.environment_parameters import tether_values
 from edt_ros.navigation_parameters import navigation_parameters
 
+from edt_tools.graph.graph_truth import check_graph_scenario
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.scenario import Scenario
 
@@ -61,6 +63,17 @@ SCENARIO_MAPPING: list[tuple[str, str, str, str]] = [
     ("environment.plasma", "*", "env_plasma", "-"),
     ("vehicle.tether_resistance_ohm (absent: -1, from the length)", "*", "tether_resistance_ohm", "ohm"),
     ("vehicle.power_limit_W (absent: 0, none)", "*", "power_limit_w", "W"),
+    ("environment.ionosphere", "*", "env_ionosphere", "-"),
+    ("environment.atmosphere", "*", "env_atmosphere", "-"),
+    ("environment.space_weather.f107_sfu", "*", "env_f107_sfu", "sfu"),
+    ("environment.space_weather.f107a_sfu", "*", "env_f107a_sfu", "sfu"),
+    ("environment.space_weather.ap", "*", "env_ap", "-"),
+    ("vehicle.tether.width_mm (absent: 0, the default tape)", "*", "tether_width_mm", "mm"),
+    ("vehicle.tether.thickness_mm", "*", "tether_thickness_mm", "mm"),
+    ("vehicle.tether.conductivity_S_m", "*", "tether_conductivity_s_m", "S/m"),
+    ("vehicle.tether.emitter_drop_V", "*", "emitter_drop_v", "V"),
+    ("vehicle.drag_area_m2", "*", "drag_area_m2", "m^2"),
+    ("vehicle.drag_coefficient", "*", "drag_coefficient", "-"),
     ("vehicle.mass_kg, vehicle.tether_length_km", "*", "mass_kg, tether_length_km", "kg, km"),
     ("target / change, guidance.segments, vehicle.current_limit_A", "send_goal", "scenario", "-"),
 ]
@@ -72,7 +85,9 @@ the ``Transfer`` goal."""
 
 SHARED_KEYS = ("mass_kg", "tether_length_km", "env_gravity", "env_field", "env_tilt_deg",
                "env_longitude_deg", "env_igrf_degree", "env_epoch_utc", "env_plasma",
-               "tether_resistance_ohm", "power_limit_w")
+               "tether_resistance_ohm", "power_limit_w", "env_ionosphere", "env_atmosphere",
+               "env_f107_sfu", "env_f107a_sfu", "env_ap", "tether_width_mm", "tether_thickness_mm",
+               "tether_conductivity_s_m", "emitter_drop_v", "drag_area_m2", "drag_coefficient")
 """Scenario values that go to every node declaring them (the plant's model and what the
 controller and guidance assume of it)."""
 
@@ -158,6 +173,11 @@ def shared_values(vehicle: Vehicle, environment: Environment) -> dict[str, Any]:
     out["tether_resistance_ohm"] = -1.0 if resistance is None else float(resistance)
     power = vehicle.power_limit_w
     out["power_limit_w"] = 0.0 if not math.isfinite(power) else float(power)
+    weather = environment.space_weather
+    out |= {"env_ionosphere": environment.ionosphere, "env_atmosphere": environment.atmosphere,
+            "env_f107_sfu": float(weather.f107_sfu), "env_f107a_sfu": float(weather.f107a_sfu),
+            "env_ap": float(weather.ap), "drag_area_m2": float(vehicle.drag_area_m2),
+            "drag_coefficient": float(vehicle.drag_coefficient), **tether_values(vehicle.tether)}
     return out
 
 
@@ -203,6 +223,14 @@ def scenario_overlay(scenario: Scenario, control_period_s: float) -> dict[str, d
     if nav is not None:  # the plant measures (the truth side); the guidance knows it is measured
         out["plant"].update(navigation_parameters(nav))
         out["guidance"]["navigation"] = True
+    return out
+
+
+def graph_overlay(scenario: Scenario, control_period_s: float) -> dict[str, dict[str, Any]]:
+    """:func:`scenario_overlay`, refused (ScenarioError naming the key) when the nodes would build
+    from it a truth or an onboard model other than the scenario's (``graph_truth``)."""
+    out = scenario_overlay(scenario, control_period_s)
+    check_graph_scenario(scenario, run_parameters(out))
     return out
 
 
@@ -255,15 +283,13 @@ def launch_overlays(scenario_name: str, scenario_file: str, control_period_s: fl
 
     ``scenario_file`` (a path) wins over ``scenario_name``; ``segments`` 0 keeps the scenario's.
     """
-    from edt_tools.graph.graph_truth import check_graph_scenario
     from edt_tools.inputs.scenario import load_scenario
 
     if scenario_file:
         scenario = load_scenario(path=scenario_file)
     else:
         scenario = load_scenario(name=scenario_name)
-    check_graph_scenario(scenario, control_period_s)  # ScenarioError: the launch fails naming the key
-    out = scenario_overlay(scenario, control_period_s)
+    out = graph_overlay(scenario, control_period_s)  # ScenarioError: the launch fails naming the key
     # guidance and controller subscribe to the elements; with record, ros2 bag record does too
     out["plant"]["expected_subscribers"] = 3 if record else 2
     if record and scenario.navigation is not None:  # ros2 bag record reads the truth too
