@@ -237,9 +237,9 @@ class PlantNode(LifecycleNode):
 
     def pack(self, state: np.ndarray, elements: np.ndarray, fix: bool) -> bytes:
         """The ``OrbitalElements`` of the pending step at ``state`` (its ``elements``), as CDR bytes."""
-        flown = self.lockstep
+        period = self.lockstep  # what the supply delivered over the period that ended here
         return self.writer.pack(self.t_ns, self.step, self.dt_s, elements.tolist(), state,
-                                flown.flown_current_a, fix, flown.flown_power_w, flown.flown_density_m3)
+                                period.flown_current_a, fix, period.flown_power_w, period.flown_density_m3)
 
     def on_current_cdr(self, data: bytes) -> None:
         self.on_current(*command_step_and_current(data))
