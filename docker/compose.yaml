@@ -76,7 +76,7 @@ services:
     command: [ros2, bag, record, -s, mcap, --use-sim-time,
               --qos-profile-overrides-path, /ws/install/edt_tools/share/edt_tools/config/record_qos.yaml,
               --topics, /edt/elements, /edt/tether_current, /edt/current_law, /edt/elements_truth,
-              /diagnostics, /edt/plant/transition_event, /edt/guidance/transition_event,
+              /edt/libration, /diagnostics, /edt/plant/transition_event, /edt/guidance/transition_event,
               /edt/current_controller/transition_event]
 
   lifecycle_manager:

@@ -11,6 +11,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/OrbitalElements.msg"
   "msg/CurrentLaw.msg"
   "msg/TetherCurrent.msg"
+  "msg/LibrationState.msg"
   "action/Transfer.action"
   DEPENDENCIES builtin_interfaces std_msgs action_msgs
 )

@@ -1,8 +1,8 @@
 """The graph never flies a truth weaker than the scenario's.
 
-- A scenario with a truth key the plant node cannot model is refused by ``edt transfer`` (both the
-  separate processes and ``--compose``) and by the launch file's parameters before any process
-  starts: exit 2, one line naming the key, no bag, no node log.
+- A scenario with a truth key the plant node's parameters do not carry (here: parameters that
+  lose the ionosphere) is refused by ``edt transfer`` and by the launch file's parameters before
+  any process starts: exit 2, one line naming the key, no bag, no run directory.
 - The plasma (``landsat_plasma``'s IRI ionosphere, NRLMSIS drag and bare tape, lowering a by
   0.6 km at a 60 s control period, composed) flies through the graph as in process: the same
   steps and final elements, with the flight software's model the truth's and with an onboard
@@ -22,7 +22,9 @@ from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import control_period_ns
 from edt_tools.bag_io.reader import read_bag
+from edt_tools.cli.main import main
 from edt_tools.flight.engine import fly
+from edt_tools.graph import parameters
 from edt_tools.graph.parameters import launch_overlays
 from edt_tools.inputs.scenario import ScenarioError, load_scenario
 from graph_runner import ROOT, first_of_each_step, run_transfer, step_commands
@@ -39,20 +41,33 @@ def _error_lines(stderr: str) -> list[str]:
     return [line for line in stderr.splitlines() if line.startswith("edt transfer: error: ")]
 
 
-@pytest.mark.parametrize("extra", [[], ["--compose"]], ids=["processes", "composed"])
-def test_transfer_refuses_the_librating_truth(tmp_path: Path, extra: list[str]) -> None:
-    run = run_transfer(tmp_path, "landsat_libration", 1, 10.0, extra=extra, timeout_s=300.0)
-    assert run.returncode == BAD_INPUT_EXIT, run.stderr[-2000:]
-    lines = _error_lines(run.stderr)
-    assert len(lines) == 1, run.stderr[-2000:]
-    assert lines[0].startswith("edt transfer: error: environment.libration: "), lines[0]
-    assert run.result is None and not run.bag.exists()
-    assert not run.run_dir.exists() or not any(run.run_dir.iterdir())  # no process started
+def _losing_the_ionosphere(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The plant's parameters lose the ionosphere (as a key the nodes do not carry would)."""
+    original = parameters.scenario_overlay
+
+    def lossy(scenario, control_period_s):
+        out = original(scenario, control_period_s)
+        out["plant"]["env_ionosphere"] = "none"
+        return out
+    monkeypatch.setattr(parameters, "scenario_overlay", lossy)
 
 
-def test_launch_parameters_refuse_the_librating_truth() -> None:
-    with pytest.raises(ScenarioError, match=r"^environment\.libration: "):
-        launch_overlays("landsat_libration", "", 10.0, 0, record=False)
+def test_transfer_refuses_a_truth_its_parameters_lose(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                      capsys: pytest.CaptureFixture) -> None:
+    _losing_the_ionosphere(monkeypatch)
+    run_dir, bag = tmp_path / "run", tmp_path / "bag"
+    code = main(["transfer", "--scenario", "landsat_plasma", "--compose", "--quiet", "--run-dir",
+                 str(run_dir), "--bag", str(bag)])
+    assert code == BAD_INPUT_EXIT
+    lines = _error_lines(capsys.readouterr().err)
+    assert len(lines) == 1 and lines[0].startswith("edt transfer: error: environment.ionosphere: "), lines
+    assert not bag.exists() and not run_dir.exists()  # nothing started, nothing written
+
+
+def test_launch_parameters_refuse_a_truth_their_parameters_lose(monkeypatch: pytest.MonkeyPatch) -> None:
+    _losing_the_ionosphere(monkeypatch)
+    with pytest.raises(ScenarioError, match=r"^environment\.ionosphere: "):
+        launch_overlays("landsat_plasma", "", 10.0, 0, record=False)
 
 
 NOMINAL_WEATHER = {"f107_sfu": 150, "f107a_sfu": 150, "ap": 15}

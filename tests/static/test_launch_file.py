@@ -198,6 +198,7 @@ def test_record_command_topics_and_qos(launch_module, tmp_path: Path, monkeypatc
     topics = cmd[cmd.index("--topics") + 1:]
     assert topics == record_topics("/flight7") == [
         "/flight7/elements", "/flight7/tether_current", "/flight7/current_law", "/flight7/elements_truth",
+        "/flight7/libration",
         "/diagnostics", "/flight7/plant/transition_event", "/flight7/guidance/transition_event",
         "/flight7/current_controller/transition_event"]
     qos_file = Path(cmd[cmd.index("--qos-profile-overrides-path") + 1])

@@ -32,3 +32,6 @@
     emitter_drop_v: 30.0             # [V] vehicle.tether.emitter_drop_V
     drag_area_m2: 0.0                # [m^2] vehicle.drag_area_m2 (the tape's added)
     drag_coefficient: 2.2            # [-] vehicle.drag_coefficient
+    envelope_pitch_limit_rad: 0.0    # [rad] libration.pitch_limit_deg; 0: no shaping
+    envelope_roll_limit_rad: 0.0     # [rad] libration.roll_limit_deg
+    libration_moment_sign: 1.0       # [-] sign of the current's first moment (from vehicle's masses)

@@ -11,16 +11,27 @@ the tether at 0 A; its health is on ``/diagnostics``.
 
 import time
 
+import numpy as np
 from edt_core.guidance.law.current_controller import Command
 from edt_core.guidance.law.law_watchdog import COAST, LOSE, LawWatchdog
 from edt_core.onboard.flight_software import flight_software
 from edt_core.physics.constants import DEFAULT_MASS_KG
+from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_NAMES
 from edt_ros.cdr_fields import CurrentWriter, StepElements, step_elements
 from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN, NodeStatus
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, onboard_from_parameters
+from edt_ros.libration_parameters import CONTROLLER_LIBRATION_PARAMETERS, shaper_from_parameters
 from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
-from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
+from edt_ros.ros_common import (
+    CURRENT_TOPIC,
+    ELEMENTS_TOPIC,
+    LAW_QOS,
+    LAW_TOPIC,
+    LIBRATION_TOPIC,
+    STEP_QOS,
+    run_node,
+)
 from edt_ros.ros_parameters import ParameterSpec, declare_unchecked
 from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
 from rclpy.clock import Clock, ClockType
@@ -28,7 +39,7 @@ from rclpy.lifecycle import LifecycleNode
 from rclpy.parameter import Parameter
 
 from edt_guidance.law_message import law_of_message
-from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
+from edt_msgs.msg import CurrentLaw, LibrationState, OrbitalElements, TetherCurrent
 
 PARAMETERS = [
     ParameterSpec("law_timeout_s", 30.0,
@@ -46,6 +57,7 @@ PARAMETERS = [
     publisher_parameter("elements_publisher", "plant", ELEMENTS_TOPIC),
     DIAGNOSTICS_PERIOD,
     *ENVIRONMENT_PARAMETERS,
+    *CONTROLLER_LIBRATION_PARAMETERS,
 ]
 RECENT_S = 2.0
 """The status stays WARN this long (wall time) after a refused law or an ignored input [s]."""
@@ -114,7 +126,21 @@ class ControllerNode(LifecycleNode):
                                                     p["elements_publisher"], self.on_elements_cdr, raw=True)
         _, self.law_pin = trusted_subscription(self, CurrentLaw, LAW_TOPIC, LAW_QOS, p["law_publisher"],
                                                self.on_law)
+        self.shaper = shaper_from_parameters(p, self.controller.model)
+        """With an envelope: each command shaped to the measured libration of its step."""
+        self.attitudes: dict[int, np.ndarray] = {}
+        if self.shaper is not None:
+            trusted_subscription(self, LibrationState, LIBRATION_TOPIC, STEP_QOS, p["elements_publisher"],
+                                 self.on_libration)
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
+
+    def on_libration(self, msg: LibrationState) -> None:
+        """A step's measured libration: kept until its step is answered (it may come after the
+        step's elements)."""
+        self.attitudes[int(msg.step)] = np.array([msg.pitch_rad, msg.roll_rad, msg.pitch_rate_rad_s,
+                                                  msg.roll_rate_rad_s])
+        if self.pending is not None and self.pending.step == msg.step:
+            self.answer(self.pending)
 
     @property
     def refused_laws(self) -> int:
@@ -156,9 +182,17 @@ class ControllerNode(LifecycleNode):
         ``coast`` (the watchdog's paced call); otherwise keep it pending."""
         if not self.active or self.controller.law is None or not self.readers_matched():
             return
+        attitude = None if self.shaper is None else self.attitudes.get(msg.step)
+        if self.shaper is not None and attitude is None:
+            return  # the step's libration has not come yet: on_libration answers
         command = self.controller.answer(msg.t_ns, msg.state, msg.elements, msg.control_period_s, coast)
         if command is None:
             return  # wait for the next segment's law (guidance lost: for the watchdog's tick)
+        if attitude is not None:  # the envelope's shaping of the law's command
+            command = command._replace(current_a=self.shaper.shape(
+                command.current_a, msg.state, attitude, msg.t_ns / NS_PER_S, msg.control_period_s))
+            for step in [s for s in self.attitudes if s <= msg.step]:
+                del self.attitudes[step]
         out = self.pack(msg, command)
         self.pending = None
         self.last_command = command

@@ -23,6 +23,8 @@ ELEMENTS_TOPIC = "elements"
 ELEMENTS_TRUTH_TOPIC = "elements_truth"
 """The truth's elements, published beside the measured ones when the plant has a navigation sensor."""
 CURRENT_TOPIC = "tether_current"
+LIBRATION_TOPIC = "libration"
+"""The measured libration of each step (``LibrationState``), when the plant's tether librates."""
 LAW_TOPIC = "current_law"
 TRANSFER_ACTION = "transfer"
 

@@ -22,6 +22,7 @@
     diagnostics_period_s: 600.0      # [s] sim time between /diagnostics statuses (and on a change)
     expected_subscribers: 2          # [-] elements subscribers before step 0 (guidance, controller; +1 per recorder)
     expected_truth_subscribers: 0    # [-] with nav_enabled: elements_truth readers (recorders) before step 0
+    expected_libration_subscribers: 0   # [-] with libration_enabled: libration readers (controller, recorders) before step 0
     command_publisher: current_controller   # tether_current accepted only from this node (its writer GID)
     law_publisher: guidance          # current_law accepted only from this node (its writer GID)
     env_gravity: point               # environment.gravity: point | j2
@@ -52,3 +53,13 @@
     nav_dropout_probability: 0.0     # [-] navigation.dropout_probability of a lost fix
     nav_seed: 1                      # [-] navigation.seed of the sensor's draws
     nav_propagation: kepler          # navigation.propagation between fixes: kepler | hold
+    libration_enabled: false         # environment.libration: the tether librates (dumbbell)
+    tip_mass_kg: 0.0                 # [kg] vehicle.tip_mass_kg
+    tether_mass_kg: 0.0              # [kg] vehicle.tether_mass_kg
+    libration_pitch_rad: 0.0         # [rad] environment.libration.pitch_deg
+    libration_roll_rad: 0.0          # [rad] environment.libration.roll_deg
+    libration_pitch_rate_rad_s: 0.0  # [rad/s] environment.libration.pitch_rate_deg_s
+    libration_roll_rate_rad_s: 0.0   # [rad/s] environment.libration.roll_rate_deg_s
+    libration_angle_sigma_rad: 0.0017453292519943296   # [rad] navigation.libration_angle_sigma_deg
+    libration_rate_sigma_rad_s: 1.7453292519943296e-06   # [rad/s] navigation.libration_rate_sigma_deg_s
+    libration_period_s: 10.0         # [s] navigation.libration_period_s

@@ -54,6 +54,11 @@ from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import ElementsWriter, command_step_and_current
 from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, OK, WARN, NodeStatus
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, onboard_from_parameters
+from edt_ros.libration_parameters import (
+    PLANT_LIBRATION_PARAMETERS,
+    attitude_sensor_from_parameters,
+    libration_from_parameters,
+)
 from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
 from edt_ros.navigation_parameters import NAVIGATION_PARAMETERS, navigation_from_parameters
 from edt_ros.ros_common import (
@@ -62,6 +67,7 @@ from edt_ros.ros_common import (
     ELEMENTS_TRUTH_TOPIC,
     LAW_QOS,
     LAW_TOPIC,
+    LIBRATION_TOPIC,
     STEP_QOS,
     run_node,
 )
@@ -71,7 +77,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode
 from rosgraph_msgs.msg import Clock as ClockMsg
 
-from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
+from edt_msgs.msg import CurrentLaw, LibrationState, OrbitalElements, TetherCurrent
 
 PARAMETERS = [
     ParameterSpec("initial_a_km", 6878.0, "Initial semimajor axis [km]", 6478.0, 50000.0, True),
@@ -102,12 +108,18 @@ PARAMETERS = [
     ParameterSpec("expected_truth_subscribers", 0,
                   "With nav_enabled: elements_truth subscribers (recorders) to wait for before step 0 [-]",
                   0, 100, True),
+    ParameterSpec("expected_libration_subscribers", 0,
+                  "With libration_enabled: libration subscribers (controller, recorders) to wait for "
+                  "before step 0 [-]", 0, 100, True),
     publisher_parameter("command_publisher", "current_controller", CURRENT_TOPIC),
     publisher_parameter("law_publisher", "guidance", LAW_TOPIC),
     DIAGNOSTICS_PERIOD,
     *ENVIRONMENT_PARAMETERS,
     *NAVIGATION_PARAMETERS,
+    *PLANT_LIBRATION_PARAMETERS,
 ]
+ATTITUDE_FIELDS = ("pitch_rad", "roll_rad", "pitch_rate_rad_s", "roll_rate_rad_s")
+"""The ``LibrationState`` fields of the core's attitude vector, in its order."""
 ROGUE_WARN_S = 2.0
 """The status stays WARN this long (wall time) after a foreign writer's message was dropped [s]."""
 
@@ -166,7 +178,8 @@ class PlantNode(LifecycleNode):
         truth = onboard_from_parameters(p)  # the truth's vehicle and environment, plasma included
         self.vehicle = truth.vehicle
         self.plant = TetherPlant(initial, self.vehicle, rtol=p["rtol"], atol=p["atol"],
-                                 environment=truth.environment)
+                                 environment=truth.environment, libration=libration_from_parameters(p))
+        self.attitude_sensor = attitude_sensor_from_parameters(p)
         config = navigation_from_parameters(p)
         # with nav_enabled the flight software sees only this sensor's measurements
         sensor = None if config is None else NavigationSensor(config)
@@ -176,6 +189,7 @@ class PlantNode(LifecycleNode):
         self.dt_s = self.lockstep.dt_s
         self.expected_subscribers = p["expected_subscribers"]
         self.expected_truth_subscribers = p["expected_truth_subscribers"]
+        self.expected_libration_subscribers = p["expected_libration_subscribers"]
         self.clock_period_ns = int(round(p["clock_period_s"] * NS_PER_S))
         self.status.period_ns = int(round(p["diagnostics_period_s"] * NS_PER_S))
         self.command_timeouts = 0
@@ -190,7 +204,10 @@ class PlantNode(LifecycleNode):
         self.elements_pub = self.create_publisher(OrbitalElements, ELEMENTS_TOPIC, STEP_QOS)
         self.truth_pub = (None if sensor is None else
                           self.create_publisher(OrbitalElements, ELEMENTS_TRUTH_TOPIC, STEP_QOS))
+        self.libration_pub = (None if self.plant.attitude is None else
+                              self.create_publisher(LibrationState, LIBRATION_TOPIC, STEP_QOS))
         self.measured = self.lockstep.observe()
+        self.attitude_seen = self.observe_attitude()
         self.clock_pub = self.create_publisher(ClockMsg, "/clock", 10)
         # raw: the plant reads only step and current_a (cdr_fields: no message object per step)
         self.current_sub, self.command_pin = trusted_subscription(
@@ -223,6 +240,11 @@ class PlantNode(LifecycleNode):
         try:
             if self.truth_pub is not None:  # the truth first: it is recorded, nobody answers it
                 self.truth_pub.publish(self.pack(self.plant.state, self.plant.elements, False))
+            if self.libration_pub is not None:  # before the elements it belongs to
+                attitude = LibrationState(step=self.step,
+                                          **dict(zip(ATTITUDE_FIELDS, self.attitude_seen, strict=True)))
+                attitude.header.stamp = self.stamp()
+                self.libration_pub.publish(attitude)
             self.elements_pub.publish(msg)
         except RuntimeError as err:  # rclpy's RCLError: 'cannot publish data'
             # the writer's keep-all history is full of samples a dead reader never acknowledged
@@ -241,6 +263,16 @@ class PlantNode(LifecycleNode):
         return self.writer.pack(self.t_ns, self.step, self.dt_s, elements.tolist(), state,
                                 period.flown_current_a, fix, period.flown_power_w, period.flown_density_m3)
 
+    def observe_attitude(self) -> tuple[float, ...]:
+        """The libration the flight software sees of the pending step: the attitude sensor's
+        measurement, the truth's attitude without one; () for a rigid tether."""
+        attitude = self.plant.attitude
+        if attitude is None:
+            return ()
+        if self.attitude_sensor is not None:
+            attitude = self.attitude_sensor.measure(self.t_ns / NS_PER_S, attitude)
+        return tuple(float(v) for v in attitude)
+
     def on_current_cdr(self, data: bytes) -> None:
         self.on_current(*command_step_and_current(data))
 
@@ -257,6 +289,7 @@ class PlantNode(LifecycleNode):
         if self.watchdog.resumed():
             self.get_logger().info(f"step {self.step}: commands resumed", throttle_duration_sec=1.0)
         self.measured = self.lockstep.observe()  # measured once per step (a re-publish repeats it)
+        self.attitude_seen = self.observe_attitude()
         self.publish_step()
 
     def on_law(self, msg: CurrentLaw) -> None:
@@ -310,6 +343,8 @@ class PlantNode(LifecycleNode):
         if not self.started:
             truth_ready = self.truth_pub is None or (
                 self.truth_pub.get_subscription_count() >= self.expected_truth_subscribers)
+            truth_ready = truth_ready and (self.libration_pub is None or (
+                self.libration_pub.get_subscription_count() >= self.expected_libration_subscribers))
             if subscribers >= self.expected_subscribers and truth_ready:
                 self.started = True
                 self.watchdog.known_subscribers = subscribers

@@ -20,6 +20,10 @@
   history: keep_all
   reliability: reliable
   durability: volatile
+/edt/libration:
+  history: keep_all
+  reliability: reliable
+  durability: volatile
 /diagnostics:
   history: keep_all
   reliability: reliable

@@ -7,4 +7,5 @@
     bag_path: ""                     # directory of the bag to create; must not exist
     flush_period_s: 0.25             # [s] wall time between flushes to the file (what a kill loses)
     poll_period_s: 0.01              # [s] wall time between takes of the received messages
+    record_libration: false          # also record libration (the plant's tether librates)
     record_truth: false              # also record elements_truth (the plant has a navigation sensor)

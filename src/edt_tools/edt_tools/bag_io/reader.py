@@ -18,7 +18,7 @@ from edt_tools.bag_io.recovery import open_reader
 from edt_tools.bag_io.typestore import edt_typestore
 
 ELEMENT_FIELDS = ("a_km", "e", "inclination_rad", "raan_rad", "argp_rad", "true_anomaly_rad")
-KINDS = ("OrbitalElements", "TetherCurrent", "CurrentLaw")
+KINDS = ("OrbitalElements", "TetherCurrent", "CurrentLaw", "LibrationState")
 TRUTH = "truth"
 """The kind of the ``elements_truth`` topic (OrbitalElements of the truth, with a navigation sensor)."""
 ELEMENTS_TRUTH_TOPIC = "elements_truth"
@@ -63,6 +63,10 @@ class BagContents:
     electron_density_m3: np.ndarray = field(default_factory=lambda: np.zeros(0))
     """The truth's electron density of each step (``OrbitalElements.electron_density_m3``, from the
     same messages as ``supply_power_w``) [m^-3]; empty for a bag recorded before the field existed."""
+    libration_step: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    libration: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    """With a librating tether: the measured libration of each ``LibrationState`` (``libration``
+    topic), (n, 4) pitch, roll [rad], their rates [rad/s]; empty otherwise."""
 
 
 class BagError(ValueError):
@@ -238,6 +242,7 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
         by_topic = {topic: kind for kind, topic in topics.items()}
         step_msgs: dict[str, list[bytes]] = {"OrbitalElements": [], "TetherCurrent": [], TRUTH: []}
         laws = []
+        attitudes = []
         wanted = reader.connections if raw else [c for c in reader.connections if c.topic in by_topic]
         for conn, _timestamp, data in reader.messages(connections=wanted):
             data = bytes(data)
@@ -246,6 +251,8 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
             kind = by_topic.get(conn.topic)
             if kind == "CurrentLaw":
                 laws.append(reader.deserialize(data, conn.msgtype))
+            elif kind == "LibrationState":
+                attitudes.append(reader.deserialize(data, conn.msgtype))
             elif kind is not None:
                 step_msgs[kind].append(data)
 
@@ -278,4 +285,7 @@ def read_bag(path: str | Path, raw: bool = True, namespace: str | None = None) -
         laws=laws, raw=raw_out, topics=topics, control_period_s=el["control_period_s"].astype(np.float64),
         frame_id=frame_id, elements_state=states(el), truth_step=truth["step"].astype(np.int64),
         truth_elements=np.ascontiguousarray(truth_elements, dtype=np.float64), truth_state=states(truth),
-        supply_power_w=supply, electron_density_m3=density)
+        supply_power_w=supply, electron_density_m3=density,
+        libration_step=np.array([m.step for m in attitudes], dtype=np.int64),
+        libration=np.array([[m.pitch_rad, m.roll_rad, m.pitch_rate_rad_s, m.roll_rate_rad_s]
+                            for m in attitudes], dtype=np.float64).reshape(-1, 4))

@@ -11,7 +11,7 @@ from pathlib import Path
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
-EDT_TYPES = ("OrbitalElements", "CurrentLaw", "TetherCurrent")
+EDT_TYPES = ("OrbitalElements", "CurrentLaw", "TetherCurrent", "LibrationState")
 
 
 def _msg_dir() -> Path:

@@ -7,16 +7,18 @@ The check is a round trip (``parameters.graph_overlay``): the scenario's node pa
 environment the nodes build (``edt_ros.environment_parameters.onboard_from_parameters``: the plant's
 truth, the guidance's and the controller's onboard model), and every scenario key that matters to
 the flight is compared with the scenario's.
-A key the parameters do not carry comes back as its default and is named; so is an option the
-nodes do not fly at all (the librating tether and its envelope).
+A key the parameters do not carry comes back as its default and is named; so do the librating
+tether, its attitude sensor and the controller's envelope.
 """
 
 from typing import Any
 
 from edt_core.onboard.flight_software import Onboard
+from edt_core.physics.attitude_sensor import AttitudeSensorConfig
 from edt_core.physics.environment import Environment
 from edt_core.physics.plant import Vehicle
 from edt_ros.environment_parameters import onboard_from_parameters
+from edt_ros.libration_parameters import libration_from_parameters
 
 from edt_tools.inputs.scenario import Scenario, ScenarioError
 
@@ -53,18 +55,34 @@ def _first_difference(wanted: Onboard, built: Onboard, prefix: str) -> str | Non
     return None
 
 
+def _libration_difference(scenario: Scenario, params: dict[str, dict[str, Any]]) -> str | None:
+    """The librating tether, its attitude sensor and the controller's envelope, as the nodes would
+    build them, against the scenario's."""
+    plant, controller = params["plant"], params["current_controller"]
+    built = libration_from_parameters(plant)
+    if built != scenario.libration:
+        return f"environment.libration: {scenario.libration!r}, but the graph's plant would fly {built!r}"
+    if scenario.libration is not None and scenario.navigation is not None:
+        wanted = scenario.attitude_sensor or AttitudeSensorConfig()
+        got = AttitudeSensorConfig(plant["libration_angle_sigma_rad"], plant["libration_rate_sigma_rad_s"],
+                                   plant["libration_period_s"], wanted.seed)
+        if got != wanted:
+            return f"navigation.libration_*: {wanted!r}, but the graph's plant would measure with {got!r}"
+    envelope = scenario.envelope
+    wanted_limits = (0.0,) if envelope is None else (envelope.pitch_limit_rad, envelope.roll_limit_rad)
+    got_limits = tuple(controller[k] for k in ("envelope_pitch_limit_rad", "envelope_roll_limit_rad"))
+    if got_limits[:len(wanted_limits)] != wanted_limits:
+        return f"libration: {wanted_limits!r} rad, but the graph's controller would keep {got_limits!r}"
+    return None
+
+
 def graph_problem(scenario: Scenario, params: dict[str, dict[str, Any]]) -> str | None:
     """Why the graph cannot fly ``scenario`` as the in-process engine does with the node parameters
     ``params`` (node -> its values, the shipped ones included), one line naming the key, or None.
     The truth first, then the flight software's onboard model."""
-    if scenario.libration is not None:
-        return ("environment.libration: the graph's plant node does not integrate the librating "
-                "tether (fly it in process: edt simulate)")
-    if scenario.envelope is not None:
-        return ("libration: the graph's current controller does not shape the current to the "
-                "envelope (fly it in process: edt simulate)")
     truth = onboard_from_parameters(params["plant"])
-    problem = _first_difference(Onboard(scenario.vehicle, scenario.environment), truth, "")
+    problem = (_first_difference(Onboard(scenario.vehicle, scenario.environment), truth, "")
+               or _libration_difference(scenario, params))
     if problem is not None:
         return f"{problem} (the plant's truth would be weaker than the scenario's)"
     for node in ("guidance", "current_controller"):

@@ -18,6 +18,7 @@ import yaml
 from edt_core.physics.environment import Environment
 from edt_core.physics.plant import Vehicle
 from edt_ros.environment_parameters import tether_values
+from edt_ros.libration_parameters import envelope_values, libration_values
 from edt_ros.navigation_parameters import navigation_parameters
 
 from edt_tools.graph.graph_truth import check_graph_scenario
@@ -75,6 +76,21 @@ SCENARIO_MAPPING: list[tuple[str, str, str, str]] = [
     ("vehicle.drag_area_m2", "*", "drag_area_m2", "m^2"),
     ("vehicle.drag_coefficient", "*", "drag_coefficient", "-"),
     ("vehicle.mass_kg, vehicle.tether_length_km", "*", "mass_kg, tether_length_km", "kg, km"),
+    ("environment.libration (absent: false)", "plant", "libration_enabled", "-"),
+    ("vehicle.tip_mass_kg", "plant", "tip_mass_kg", "kg"),
+    ("vehicle.tether_mass_kg", "plant", "tether_mass_kg", "kg"),
+    ("environment.libration.pitch_deg", "plant", "libration_pitch_rad", "rad"),
+    ("environment.libration.roll_deg", "plant", "libration_roll_rad", "rad"),
+    ("environment.libration.pitch_rate_deg_s", "plant", "libration_pitch_rate_rad_s", "rad/s"),
+    ("environment.libration.roll_rate_deg_s", "plant", "libration_roll_rate_rad_s", "rad/s"),
+    ("navigation.libration_angle_sigma_deg", "plant", "libration_angle_sigma_rad", "rad"),
+    ("navigation.libration_rate_sigma_deg_s", "plant", "libration_rate_sigma_rad_s", "rad/s"),
+    ("navigation.libration_period_s", "plant", "libration_period_s", "s"),
+    ("libration.pitch_limit_deg (absent: 0, no shaping)", "current_controller", "envelope_pitch_limit_rad",
+     "rad"),
+    ("libration.roll_limit_deg", "current_controller", "envelope_roll_limit_rad", "rad"),
+    ("vehicle.tip_mass_kg, vehicle.tether_mass_kg (the first moment's sign)", "current_controller",
+     "libration_moment_sign", "-"),
     ("target / change, guidance.segments, vehicle.current_limit_A", "send_goal", "scenario", "-"),
 ]
 """(scenario key, node, parameter, unit): where each scenario value goes; node ``*``: every node
@@ -219,6 +235,8 @@ def scenario_overlay(scenario: Scenario, control_period_s: float) -> dict[str, d
         declared = _declares(node)
         shared = models[node]
         values.update({key: shared[key] for key in SHARED_KEYS if key in shared and key in declared})
+    out["plant"].update(libration_values(scenario.libration, scenario.attitude_sensor))
+    out["current_controller"].update(envelope_values(scenario.envelope, scenario.libration))
     nav = scenario.navigation
     if nav is not None:  # the plant measures (the truth side); the guidance knows it is measured
         out["plant"].update(navigation_parameters(nav))
@@ -257,11 +275,19 @@ MANAGED_NODES = ("plant", "guidance", "current_controller")
 def record_topics(namespace: str) -> list[str]:
     """The fully qualified edt topics ``ros2 bag record`` records under ``namespace``: the flight's,
     then the nodes' health (``/diagnostics`` and each managed node's ``transition_event``)."""
-    from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, ELEMENTS_TRUTH_TOPIC, LAW_TOPIC
+    from edt_ros.ros_common import (
+        CURRENT_TOPIC,
+        ELEMENTS_TOPIC,
+        ELEMENTS_TRUTH_TOPIC,
+        LAW_TOPIC,
+        LIBRATION_TOPIC,
+    )
 
     ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
-    # elements_truth carries messages only when the plant has a navigation sensor
-    return [f"{ns}/{topic}" for topic in (ELEMENTS_TOPIC, CURRENT_TOPIC, LAW_TOPIC, ELEMENTS_TRUTH_TOPIC)] + [
+    # elements_truth carries messages only when the plant has a navigation sensor, libration only
+    # when its tether librates
+    return [f"{ns}/{topic}" for topic in (ELEMENTS_TOPIC, CURRENT_TOPIC, LAW_TOPIC, ELEMENTS_TRUTH_TOPIC,
+                                          LIBRATION_TOPIC)] + [
         "/diagnostics", *(f"{ns}/{name}/transition_event" for name in MANAGED_NODES)]
 
 
@@ -270,9 +296,9 @@ def record_qos_overrides(namespace: str) -> dict[str, dict[str, Any]]:
     keep-all for the latched law too (a keep-last-1 reader can lose a law that the next one
     replaces before the recorder took it; recorder_node.RECORD_LAW_QOS), and keep-all for the
     nodes' health."""
-    elements, current, law, truth, *health = record_topics(namespace)
+    elements, current, law, truth, libration, *health = record_topics(namespace)
     step = {"history": "keep_all", "reliability": "reliable", "durability": "volatile"}
-    return {elements: dict(step), current: dict(step),
+    return {elements: dict(step), current: dict(step), libration: dict(step),
             law: {"history": "keep_all", "reliability": "reliable", "durability": "transient_local"},
             truth: dict(step), **{topic: dict(step) for topic in health}}
 
@@ -295,6 +321,8 @@ def launch_overlays(scenario_name: str, scenario_file: str, control_period_s: fl
     if record and scenario.navigation is not None:  # ros2 bag record reads the truth too
         out["plant"]["expected_truth_subscribers"] = 1
     out["current_controller"]["expected_subscribers"] = 3 if record else 2
+    if scenario.libration is not None:  # the controller reads it, and ros2 bag record with record
+        out["plant"]["expected_libration_subscribers"] = 2 if record else 1
     if record:  # ros2 bag record --use-sim-time stamps what it receives with /clock
         out["plant"]["clock_period_s"] = 0.0
     out["send_goal"] = {"scenario": "" if scenario_file else scenario_name,

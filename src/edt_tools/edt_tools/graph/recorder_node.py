@@ -31,6 +31,7 @@ from edt_ros.ros_common import (
     ELEMENTS_TRUTH_TOPIC,
     LAW_QOS,
     LAW_TOPIC,
+    LIBRATION_TOPIC,
     STEP_QOS,
     PolledGroup,
     PollingNode,
@@ -44,7 +45,7 @@ from lifecycle_msgs.msg import TransitionEvent
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
+from edt_msgs.msg import CurrentLaw, LibrationState, OrbitalElements, TetherCurrent
 from edt_tools.bag_io.typestore import edt_typestore
 from edt_tools.graph.parameters import MANAGED_NODES
 
@@ -62,6 +63,8 @@ HEALTH_TOPICS = ((DIAGNOSTICS_TOPIC, DiagnosticArray, RECORD_EVENT_QOS),
 """The nodes' health: their statuses and their lifecycle transitions."""
 TRUTH_TOPICS = ((ELEMENTS_TRUTH_TOPIC, OrbitalElements, STEP_QOS),)
 """Recorded with ``record_truth``: the truth beside the measured elements (a navigation sensor)."""
+LIBRATION_TOPICS = ((LIBRATION_TOPIC, LibrationState, STEP_QOS),)
+"""Recorded with ``record_libration``: the measured libration (a librating tether)."""
 
 PARAMETERS = [
     ParameterSpec("bag_path", "", "Directory of the bag to create (must not exist)", read_only=True),
@@ -70,6 +73,8 @@ PARAMETERS = [
                   0.01, 60.0),
     ParameterSpec("poll_period_s", 0.01, "Wall time between takes of the received messages [s]",
                   0.001, 1.0, True),
+    ParameterSpec("record_libration", False, "Also record libration (the plant's tether librates) [-]",
+                  read_only=True),
     ParameterSpec("record_truth", False, "Also record elements_truth (the plant's navigation sensor "
                   "gives the flight software measured elements) [-]", read_only=True),
 ]
@@ -109,7 +114,8 @@ class RecorderNode(PollingNode):
         group = PolledGroup()
         self.latest_ns = 0
         """The latest sim time the recorder wrote [ns]: the bag time of a transition event."""
-        for topic, msg_type, qos in TOPICS + (TRUTH_TOPICS if values["record_truth"] else ()):
+        for topic, msg_type, qos in (TOPICS + (TRUTH_TOPICS if values["record_truth"] else ())
+                                     + (LIBRATION_TOPICS if values["record_libration"] else ())):
             name = self.resolve_topic_name(topic)
             connection = self.writer.add_connection(name, f"edt_msgs/msg/{msg_type.__name__}",
                                                     typestore=store)

@@ -112,6 +112,10 @@ def node_parameters(scenario: Scenario, control_period_s: float, bag: Path | Non
         overlays["plant"]["expected_truth_subscribers"] = 1 + (bag is not None)
         if bag is not None:
             overlays["recorder"]["record_truth"] = True
+    if scenario.libration is not None:  # the libration's readers: the controller and the recorder
+        overlays["plant"]["expected_libration_subscribers"] = 1 + (bag is not None)
+        if bag is not None:
+            overlays["recorder"]["record_libration"] = True
     return run_parameters(overlays)
 
 
