@@ -5,6 +5,9 @@ law in hand within both limits (its V_emf, power and bound published with it); p
 it waits for the next law, and after ``law_timeout_s`` of wall time without one it commands 0 A
 (``law.law_watchdog.LawWatchdog``). Laws come only from the graph's guidance and elements only from
 its plant (``edt_ros.trusted_publishers``); a law the controller refuses is logged and not flown.
+With a libration envelope (``envelope_pitch_limit_rad`` > 0) it answers a step once it holds both
+its elements and its measured libration (``libration``, in either order) and shapes the law's
+command with the core's ``law.libration_shaping.LibrationShaper`` (docs/libration.md).
 A managed node (``edt_ros.managed_node``): it answers steps only while active; ``on_error`` leaves
 the tether at 0 A; its health is on ``/diagnostics``.
 """
@@ -129,9 +132,9 @@ class ControllerNode(LifecycleNode):
         self.shaper = shaper_from_parameters(p, self.controller.model)
         """With an envelope: each command shaped to the measured libration of its step."""
         self.attitudes: dict[int, np.ndarray] = {}
-        if self.shaper is not None:
-            trusted_subscription(self, LibrationState, LIBRATION_TOPIC, STEP_QOS, p["elements_publisher"],
-                                 self.on_libration)
+        if self.shaper is not None:  # the plant publishes the libration beside the elements
+            self.libration_sub, self.libration_pin = trusted_subscription(
+                self, LibrationState, LIBRATION_TOPIC, STEP_QOS, p["elements_publisher"], self.on_libration)
         self.create_timer(0.05, self.on_watchdog, clock=self.wall)
 
     def on_libration(self, msg: LibrationState) -> None:

@@ -20,6 +20,12 @@ step with ``NavigationSensor`` (seeded: the same inputs give the same measuremen
 the measured state and elements on ``elements`` (``fix`` true at a new fix) and the truth on
 ``elements_truth``, which only the recorder reads: the flight software never sees the truth.
 
+The truth is the scenario's (``onboard_from_parameters``: with its ionosphere each elements message
+carries the electron density that bounded the delivered current). With ``libration_enabled`` the
+tether librates (``libration_parameters``) and the libration the flight software sees (the attitude
+sensor's measurement with ``nav_enabled``, else the truth's attitude) goes on ``libration`` before
+each step's elements.
+
 Commands are accepted only from the graph's controller and laws only from its guidance (node
 names ``command_publisher`` and ``law_publisher`` in the plant's namespace, pinned to their writer
 GIDs: ``edt_ros.trusted_publishers``); others are counted, logged once and ignored.
