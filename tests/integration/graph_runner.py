@@ -1,6 +1,7 @@
 """Running ``edt transfer`` as a user does, each run in its own ROS domain and namespace."""
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -80,3 +81,14 @@ def first_of_each_step(steps: np.ndarray) -> np.ndarray:
     plant holds while it waits, not the current of the period that ended there."""
     _, first = np.unique(steps, return_index=True)
     return first
+
+
+def assert_flies_as_in_process(result: dict, reference) -> None:
+    """A graph run's result (``edt transfer --json``) against the in-process ``FlightResult``: the
+    same steps, the final elements to 1e-6 km in a and 1e-9 in e and the angles (rad)."""
+    assert result["steps"] == reference.steps
+    final = result["final"]
+    assert abs(final["a_km"] - reference.final[0]) <= 1e-6, (final["a_km"], reference.final[0])
+    assert abs(final["e"] - reference.final[1]) <= 1e-9, (final["e"], reference.final[1])
+    for index, key in enumerate(("i_deg", "raan_deg", "argp_deg", "nu_deg"), start=2):
+        assert abs(math.radians(final[key]) - reference.final[index]) <= 1e-9, key

@@ -14,7 +14,6 @@ Cases (``landsat_libration``'s truth, lowered by 0.6 km at a 60 s control period
 """
 
 import copy
-import math
 
 import numpy as np
 import pytest
@@ -22,7 +21,7 @@ import yaml
 from edt_tools.bag_io.reader import read_bag
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario
-from graph_runner import ROOT, run_transfer
+from graph_runner import ROOT, assert_flies_as_in_process, run_transfer
 from numpy.testing import assert_allclose
 
 PERIOD_S = 60.0
@@ -78,12 +77,7 @@ def _step_attitudes(bag) -> np.ndarray:
 def test_the_graph_flies_the_librating_truth_as_in_process(shaped) -> None:
     run, _bag, ref = shaped
     assert ref.libration["withheld_share"] > 0.1  # the shaping works on this flight
-    assert run.result["steps"] == ref.steps
-    final = run.result["final"]
-    assert_allclose(final["a_km"], ref.final[0], rtol=0, atol=1e-6)
-    assert_allclose(final["e"], ref.final[1], rtol=0, atol=1e-9)
-    for index, key in enumerate(("i_deg", "raan_deg", "argp_deg", "nu_deg"), start=2):
-        assert_allclose(math.radians(final[key]), ref.final[index], rtol=0, atol=1e-9, err_msg=key)
+    assert_flies_as_in_process(run.result, ref)
 
 
 def test_the_bag_holds_the_truths_attitude_inside_the_envelope(shaped) -> None:

@@ -12,7 +12,6 @@
   without the ionosphere, so without the cap), not as the commanded one.
 """
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -27,8 +26,7 @@ from edt_tools.flight.engine import fly
 from edt_tools.graph import parameters
 from edt_tools.graph.parameters import launch_overlays
 from edt_tools.inputs.scenario import ScenarioError, load_scenario
-from graph_runner import ROOT, first_of_each_step, run_transfer, step_commands
-from numpy.testing import assert_allclose
+from graph_runner import ROOT, assert_flies_as_in_process, first_of_each_step, run_transfer, step_commands
 
 BAD_INPUT_EXIT = 2
 PLASMA_PERIOD_S = 60.0
@@ -99,12 +97,7 @@ def plasma_flight(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempP
 
 def test_the_plasma_graph_equals_the_in_process_flight(plasma_flight) -> None:
     run, _scenario, ref = plasma_flight
-    assert run.result["steps"] == ref.steps
-    final = run.result["final"]
-    assert_allclose(final["a_km"], ref.final[0], rtol=0, atol=1e-6)
-    assert_allclose(final["e"], ref.final[1], rtol=0, atol=1e-9)
-    for index, key in enumerate(("i_deg", "raan_deg", "argp_deg", "nu_deg"), start=2):
-        assert_allclose(math.radians(final[key]), ref.final[index], rtol=0, atol=1e-9, err_msg=key)
+    assert_flies_as_in_process(run.result, ref)
 
 
 def _steps(run):
