@@ -94,6 +94,7 @@ def check_namespace(namespace: str) -> None:
 
 
 def cmd_transfer(args: argparse.Namespace) -> int:
+    from edt_tools.graph.parameters import graph_overlay
     from edt_tools.graph.transfer import TransferError, fly_graph
 
     scenario = scenario_of(args)
@@ -104,6 +105,7 @@ def cmd_transfer(args: argparse.Namespace) -> int:
     check_namespace(args.namespace)
     bag, run_dir = check_transfer_outputs(args)
     check_flight(scenario, segments, period)
+    graph_overlay(scenario, period)  # a truth the nodes cannot model is refused, never flown weaker
     enter_private_network(sys.argv[1:], args.network)
     note_nominal(scenario, "transfer")
     run_dir = run_dir or Path(tempfile.mkdtemp(prefix="edt_transfer_"))

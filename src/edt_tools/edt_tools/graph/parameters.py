@@ -17,8 +17,11 @@ from typing import Any
 import yaml
 from edt_core.physics.environment import Environment
 from edt_core.physics.plant import Vehicle
+from edt_ros.environment_parameters import tether_values
+from edt_ros.libration_parameters import envelope_values, libration_values
 from edt_ros.navigation_parameters import navigation_parameters
 
+from edt_tools.graph.graph_truth import check_graph_scenario
 from edt_tools.inputs import bounded_yaml
 from edt_tools.inputs.scenario import Scenario
 
@@ -61,7 +64,33 @@ SCENARIO_MAPPING: list[tuple[str, str, str, str]] = [
     ("environment.plasma", "*", "env_plasma", "-"),
     ("vehicle.tether_resistance_ohm (absent: -1, from the length)", "*", "tether_resistance_ohm", "ohm"),
     ("vehicle.power_limit_W (absent: 0, none)", "*", "power_limit_w", "W"),
+    ("environment.ionosphere", "*", "env_ionosphere", "-"),
+    ("environment.atmosphere", "*", "env_atmosphere", "-"),
+    ("environment.space_weather.f107_sfu", "*", "env_f107_sfu", "sfu"),
+    ("environment.space_weather.f107a_sfu", "*", "env_f107a_sfu", "sfu"),
+    ("environment.space_weather.ap", "*", "env_ap", "-"),
+    ("vehicle.tether.width_mm (absent: 0, the default tape)", "*", "tether_width_mm", "mm"),
+    ("vehicle.tether.thickness_mm", "*", "tether_thickness_mm", "mm"),
+    ("vehicle.tether.conductivity_S_m", "*", "tether_conductivity_s_m", "S/m"),
+    ("vehicle.tether.emitter_drop_V", "*", "emitter_drop_v", "V"),
+    ("vehicle.drag_area_m2", "*", "drag_area_m2", "m^2"),
+    ("vehicle.drag_coefficient", "*", "drag_coefficient", "-"),
     ("vehicle.mass_kg, vehicle.tether_length_km", "*", "mass_kg, tether_length_km", "kg, km"),
+    ("environment.libration (absent: false)", "plant", "libration_enabled", "-"),
+    ("vehicle.tip_mass_kg", "plant", "tip_mass_kg", "kg"),
+    ("vehicle.tether_mass_kg", "plant", "tether_mass_kg", "kg"),
+    ("environment.libration.pitch_deg", "plant", "libration_pitch_rad", "rad"),
+    ("environment.libration.roll_deg", "plant", "libration_roll_rad", "rad"),
+    ("environment.libration.pitch_rate_deg_s", "plant", "libration_pitch_rate_rad_s", "rad/s"),
+    ("environment.libration.roll_rate_deg_s", "plant", "libration_roll_rate_rad_s", "rad/s"),
+    ("navigation.libration_angle_sigma_deg", "plant", "libration_angle_sigma_rad", "rad"),
+    ("navigation.libration_rate_sigma_deg_s", "plant", "libration_rate_sigma_rad_s", "rad/s"),
+    ("navigation.libration_period_s", "plant", "libration_period_s", "s"),
+    ("libration.pitch_limit_deg (absent: 0, no shaping)", "current_controller", "envelope_pitch_limit_rad",
+     "rad"),
+    ("libration.roll_limit_deg", "current_controller", "envelope_roll_limit_rad", "rad"),
+    ("vehicle.tip_mass_kg, vehicle.tether_mass_kg (the first moment's sign)", "current_controller",
+     "libration_moment_sign", "-"),
     ("target / change, guidance.segments, vehicle.current_limit_A", "send_goal", "scenario", "-"),
 ]
 """(scenario key, node, parameter, unit): where each scenario value goes; node ``*``: every node
@@ -72,7 +101,9 @@ the ``Transfer`` goal."""
 
 SHARED_KEYS = ("mass_kg", "tether_length_km", "env_gravity", "env_field", "env_tilt_deg",
                "env_longitude_deg", "env_igrf_degree", "env_epoch_utc", "env_plasma",
-               "tether_resistance_ohm", "power_limit_w")
+               "tether_resistance_ohm", "power_limit_w", "env_ionosphere", "env_atmosphere",
+               "env_f107_sfu", "env_f107a_sfu", "env_ap", "tether_width_mm", "tether_thickness_mm",
+               "tether_conductivity_s_m", "emitter_drop_v", "drag_area_m2", "drag_coefficient")
 """Scenario values that go to every node declaring them (the plant's model and what the
 controller and guidance assume of it)."""
 
@@ -158,6 +189,11 @@ def shared_values(vehicle: Vehicle, environment: Environment) -> dict[str, Any]:
     out["tether_resistance_ohm"] = -1.0 if resistance is None else float(resistance)
     power = vehicle.power_limit_w
     out["power_limit_w"] = 0.0 if not math.isfinite(power) else float(power)
+    weather = environment.space_weather
+    out |= {"env_ionosphere": environment.ionosphere, "env_atmosphere": environment.atmosphere,
+            "env_f107_sfu": float(weather.f107_sfu), "env_f107a_sfu": float(weather.f107a_sfu),
+            "env_ap": float(weather.ap), "drag_area_m2": float(vehicle.drag_area_m2),
+            "drag_coefficient": float(vehicle.drag_coefficient), **tether_values(vehicle.tether)}
     return out
 
 
@@ -199,10 +235,20 @@ def scenario_overlay(scenario: Scenario, control_period_s: float) -> dict[str, d
         declared = _declares(node)
         shared = models[node]
         values.update({key: shared[key] for key in SHARED_KEYS if key in shared and key in declared})
+    out["plant"].update(libration_values(scenario.libration, scenario.attitude_sensor))
+    out["current_controller"].update(envelope_values(scenario.envelope, scenario.libration))
     nav = scenario.navigation
     if nav is not None:  # the plant measures (the truth side); the guidance knows it is measured
         out["plant"].update(navigation_parameters(nav))
         out["guidance"]["navigation"] = True
+    return out
+
+
+def graph_overlay(scenario: Scenario, control_period_s: float) -> dict[str, dict[str, Any]]:
+    """:func:`scenario_overlay`, refused (ScenarioError naming the key) when the nodes would build
+    from it a truth or an onboard model other than the scenario's (``graph_truth``)."""
+    out = scenario_overlay(scenario, control_period_s)
+    check_graph_scenario(scenario, run_parameters(out))
     return out
 
 
@@ -229,11 +275,19 @@ MANAGED_NODES = ("plant", "guidance", "current_controller")
 def record_topics(namespace: str) -> list[str]:
     """The fully qualified edt topics ``ros2 bag record`` records under ``namespace``: the flight's,
     then the nodes' health (``/diagnostics`` and each managed node's ``transition_event``)."""
-    from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, ELEMENTS_TRUTH_TOPIC, LAW_TOPIC
+    from edt_ros.ros_common import (
+        CURRENT_TOPIC,
+        ELEMENTS_TOPIC,
+        ELEMENTS_TRUTH_TOPIC,
+        LAW_TOPIC,
+        LIBRATION_TOPIC,
+    )
 
     ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
-    # elements_truth carries messages only when the plant has a navigation sensor
-    return [f"{ns}/{topic}" for topic in (ELEMENTS_TOPIC, CURRENT_TOPIC, LAW_TOPIC, ELEMENTS_TRUTH_TOPIC)] + [
+    # elements_truth carries messages only when the plant has a navigation sensor, libration only
+    # when its tether librates
+    return [f"{ns}/{topic}" for topic in (ELEMENTS_TOPIC, CURRENT_TOPIC, LAW_TOPIC, ELEMENTS_TRUTH_TOPIC,
+                                          LIBRATION_TOPIC)] + [
         "/diagnostics", *(f"{ns}/{name}/transition_event" for name in MANAGED_NODES)]
 
 
@@ -242,9 +296,9 @@ def record_qos_overrides(namespace: str) -> dict[str, dict[str, Any]]:
     keep-all for the latched law too (a keep-last-1 reader can lose a law that the next one
     replaces before the recorder took it; recorder_node.RECORD_LAW_QOS), and keep-all for the
     nodes' health."""
-    elements, current, law, truth, *health = record_topics(namespace)
+    elements, current, law, truth, libration, *health = record_topics(namespace)
     step = {"history": "keep_all", "reliability": "reliable", "durability": "volatile"}
-    return {elements: dict(step), current: dict(step),
+    return {elements: dict(step), current: dict(step), libration: dict(step),
             law: {"history": "keep_all", "reliability": "reliable", "durability": "transient_local"},
             truth: dict(step), **{topic: dict(step) for topic in health}}
 
@@ -261,12 +315,14 @@ def launch_overlays(scenario_name: str, scenario_file: str, control_period_s: fl
         scenario = load_scenario(path=scenario_file)
     else:
         scenario = load_scenario(name=scenario_name)
-    out = scenario_overlay(scenario, control_period_s)
+    out = graph_overlay(scenario, control_period_s)  # ScenarioError: the launch fails naming the key
     # guidance and controller subscribe to the elements; with record, ros2 bag record does too
     out["plant"]["expected_subscribers"] = 3 if record else 2
     if record and scenario.navigation is not None:  # ros2 bag record reads the truth too
         out["plant"]["expected_truth_subscribers"] = 1
     out["current_controller"]["expected_subscribers"] = 3 if record else 2
+    if scenario.libration is not None:  # the controller reads it, and ros2 bag record with record
+        out["plant"]["expected_libration_subscribers"] = 2 if record else 1
     if record:  # ros2 bag record --use-sim-time stamps what it receives with /clock
         out["plant"]["clock_period_s"] = 0.0
     out["send_goal"] = {"scenario": "" if scenario_file else scenario_name,
