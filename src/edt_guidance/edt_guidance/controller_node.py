@@ -17,15 +17,13 @@ from edt_core.onboard.flight_software import flight_software
 from edt_core.physics.constants import DEFAULT_MASS_KG
 from edt_core.physics.tether_circuit import BOUND_NAMES
 from edt_ros.cdr_fields import CurrentWriter, StepElements, step_elements
-from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN, NodeStatus
+from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, onboard_from_parameters
-from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
+from edt_ros.managed_node import SUCCESS, LifecycleState, ManagedFrame, moved
 from edt_ros.ros_common import CURRENT_TOPIC, ELEMENTS_TOPIC, LAW_QOS, LAW_TOPIC, STEP_QOS, run_node
-from edt_ros.ros_parameters import ParameterSpec, declare_unchecked
+from edt_ros.ros_parameters import ParameterSpec
 from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
-from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode
-from rclpy.parameter import Parameter
 
 from edt_guidance.law_message import law_of_message
 from edt_msgs.msg import CurrentLaw, OrbitalElements, TetherCurrent
@@ -51,24 +49,15 @@ RECENT_S = 2.0
 """The status stays WARN this long (wall time) after a refused law or an ignored input [s]."""
 
 
-class ControllerNode(LifecycleNode):
+class ControllerNode(ManagedFrame, LifecycleNode):
     """Evaluates the current law against the current limit and commands the plant."""
 
+    PARAMETERS = PARAMETERS
+
     def __init__(self, **node_args) -> None:
-        node_args["parameter_overrides"] = [Parameter("use_sim_time", value=True),
-                                            *node_args.get("parameter_overrides", [])]
-        super().__init__("current_controller", **node_args)
-        self.declare_problem = declare_unchecked(self, PARAMETERS)
-        self.active = False
-        self.status = NodeStatus(self, self.status_values)
-        self.entities = Entities(self)
-        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(0.25, self.status.heartbeat, clock=self.wall)
+        super().__init__("current_controller", sim_time=True, **node_args)
 
     # -- lifecycle -------------------------------------------------------------------------------
-    def on_configure(self, state: LifecycleState):
-        return configure(self, self.status, self.entities, PARAMETERS, self.declare_problem, self.build)
-
     def on_activate(self, state: LifecycleState):
         self.active = True
         self.law_watchdog.restart(time.monotonic())
@@ -83,10 +72,6 @@ class ControllerNode(LifecycleNode):
     def on_cleanup(self, state: LifecycleState):
         self.entities.destroy()
         return moved(self.status, "unconfigured", "cleaned up")
-
-    def on_shutdown(self, state: LifecycleState):
-        self.active = False
-        return moved(self.status, "finalized", "shut down")
 
     def on_error(self, state: LifecycleState):
         self.active = False  # nothing more is commanded: the plant holds 0 A

@@ -28,12 +28,12 @@ from edt_core.physics.constants import DEFAULT_MASS_KG, DEFAULT_TETHER_LENGTH_KM
 from edt_core.physics.navigation import Fix
 from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import command_step_and_current
-from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN, NodeStatus
+from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN
 from edt_ros.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     onboard_from_parameters,
 )
-from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, ManagedPollingNode, configure, moved
+from edt_ros.managed_node import SUCCESS, LifecycleState, ManagedFrame, ManagedPollingNode, moved
 from edt_ros.message_conversions import elements_vector, stamp_ns, state_vector
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
@@ -48,12 +48,10 @@ from edt_ros.ros_common import (
     run_node,
     take_all_with_gid,
 )
-from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_unchecked
+from edt_ros.ros_parameters import ParameterError, ParameterSpec
 from edt_ros.trusted_publishers import PublisherPin, publisher_parameter
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
-from rclpy.clock import Clock, ClockType
-from rclpy.parameter import Parameter
 
 from edt_guidance.law_message import law_message
 from edt_msgs.action import Transfer
@@ -119,25 +117,16 @@ class TransferRun:
         self.scheme = ""
 
 
-class GuidanceNode(ManagedPollingNode):
+class GuidanceNode(ManagedFrame, ManagedPollingNode):
     """Plans the current law at segment boundaries and serves the ``Transfer`` action."""
 
+    PARAMETERS = PARAMETERS
+
     def __init__(self, **node_args) -> None:
-        node_args["parameter_overrides"] = [Parameter("use_sim_time", value=True),
-                                            *node_args.get("parameter_overrides", [])]
-        super().__init__("guidance", **node_args)
-        self.declare_problem = declare_unchecked(self, PARAMETERS)
-        self.active = False
+        super().__init__("guidance", sim_time=True, **node_args)
         self.action = None
-        self.status = NodeStatus(self, self.status_values)
-        self.entities = Entities(self)
-        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(0.25, self.status.heartbeat, clock=self.wall)
 
     # -- lifecycle -------------------------------------------------------------------------------
-    def on_configure(self, state: LifecycleState):
-        return configure(self, self.status, self.entities, PARAMETERS, self.declare_problem, self.build)
-
     def on_activate(self, state: LifecycleState):
         self.active = True
         return moved(self.status, "active", self.describe())
@@ -149,10 +138,6 @@ class GuidanceNode(ManagedPollingNode):
     def on_cleanup(self, state: LifecycleState):
         self.drop_entities()
         return moved(self.status, "unconfigured", "cleaned up")
-
-    def on_shutdown(self, state: LifecycleState):
-        self.active = False
-        return moved(self.status, "finalized", "shut down")
 
     def on_error(self, state: LifecycleState):
         self.active = False

@@ -52,13 +52,13 @@ from edt_core.physics.orbit_checks import OrbitFields, orbit_problem
 from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_core.physics.sim_time import NS_PER_S
 from edt_ros.cdr_fields import ElementsWriter, command_step_and_current
-from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, OK, WARN, NodeStatus
+from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, OK, WARN
 from edt_ros.environment_parameters import (
     ENVIRONMENT_PARAMETERS,
     circuit_from_parameters,
     environment_from_parameters,
 )
-from edt_ros.managed_node import SUCCESS, Entities, LifecycleState, configure, moved
+from edt_ros.managed_node import SUCCESS, LifecycleState, ManagedFrame, moved
 from edt_ros.navigation_parameters import NAVIGATION_PARAMETERS, navigation_from_parameters
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
@@ -69,9 +69,8 @@ from edt_ros.ros_common import (
     STEP_QOS,
     run_node,
 )
-from edt_ros.ros_parameters import ParameterError, ParameterSpec, declare_unchecked
+from edt_ros.ros_parameters import ParameterError, ParameterSpec
 from edt_ros.trusted_publishers import publisher_parameter, trusted_subscription
-from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode
 from rosgraph_msgs.msg import Clock as ClockMsg
 
@@ -116,22 +115,15 @@ ROGUE_WARN_S = 2.0
 """The status stays WARN this long (wall time) after a foreign writer's message was dropped [s]."""
 
 
-class PlantNode(LifecycleNode):
+class PlantNode(ManagedFrame, LifecycleNode):
     """Simulated plant: the tether vehicle's orbit under the commanded current."""
+
+    PARAMETERS = PARAMETERS
 
     def __init__(self, **node_args) -> None:
         super().__init__("plant", **node_args)
-        self.declare_problem = declare_unchecked(self, PARAMETERS)
-        self.active = False
-        self.status = NodeStatus(self, self.status_values)
-        self.entities = Entities(self)
-        self.wall = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(0.25, self.status.heartbeat, clock=self.wall)
 
     # -- lifecycle -------------------------------------------------------------------------------
-    def on_configure(self, state: LifecycleState):
-        return configure(self, self.status, self.entities, PARAMETERS, self.declare_problem, self.build)
-
     def on_activate(self, state: LifecycleState):
         self.active = True
         self.last_command_wall_ns = time.monotonic_ns()  # the command timeout counts from here
@@ -146,10 +138,6 @@ class PlantNode(LifecycleNode):
     def on_cleanup(self, state: LifecycleState):
         self.entities.destroy()
         return moved(self.status, "unconfigured", "cleaned up")
-
-    def on_shutdown(self, state: LifecycleState):
-        self.active = False
-        return moved(self.status, "finalized", "shut down")
 
     def on_error(self, state: LifecycleState):
         self.active = False
