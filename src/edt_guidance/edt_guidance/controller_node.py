@@ -25,6 +25,7 @@ from edt_ros.cdr_fields import CurrentWriter, StepElements, step_elements
 from edt_ros.diagnostics import DIAGNOSTICS_PERIOD, ERROR, OK, WARN
 from edt_ros.environment_parameters import ENVIRONMENT_PARAMETERS, onboard_from_parameters
 from edt_ros.libration_parameters import CONTROLLER_LIBRATION_PARAMETERS, shaper_from_parameters
+from edt_ros.managed_node import SUCCESS, LifecycleState, ManagedFrame, moved
 from edt_ros.ros_common import (
     CURRENT_TOPIC,
     ELEMENTS_TOPIC,
