@@ -115,7 +115,8 @@ class TetherPlant:
             self.env = self.circuit_env
             self.attitude = libration.initial_attitude
         self.t_s = float(t0_s)
-        self._h_s = 0.0
+        self.step_size_s = 0.0
+        """The integrator's step size carried to the next call (0: its own first guess) [s]."""
         self.rhs_evaluations = 0
         self.ohmic_energy_a2s = 0.0
         """Integral of I^2 dt since the start [A^2 s]."""
@@ -182,13 +183,14 @@ class TetherPlant:
                    gain: float = 1.0) -> tuple:
         """``dop853.integrate`` from the plant's state and time over ``duration_s``; the plant keeps
         nothing of it (:meth:`_advance` does)."""
-        return dop853.integrate(self.full_state, self.t_s, self.t_s + duration_s, self._h_s, self.rtol,
+        return dop853.integrate(self.full_state, self.t_s, self.t_s + duration_s, self.step_size_s, self.rtol,
                                 self.atol, self.params, law_x, mode, current_a, self.rotation, gain,
                                 self.env)
 
     def _advance(self, duration_s: float, law_x: np.ndarray, mode: int, current_a: float,
                  gain: float = 1.0) -> StepStats:
-        y, self._h_s, nfev, max_current, energy = self._integrate(duration_s, law_x, mode, current_a, gain)
+        y, self.step_size_s, nfev, max_current, energy = self._integrate(duration_s, law_x, mode,
+                                                                         current_a, gain)
         if mode == dop853.MODE_SAMPLED and not self.vehicle.power_limit_w < math.inf:
             energy = current_a * current_a * duration_s  # held exactly; the quadrature only rounds
         if self.attitude is None:
@@ -215,7 +217,7 @@ class TetherPlant:
         law = np.concatenate([np.asarray(law_x_a, dtype=float)[:5],
                               [argp_ref_rad - argp_rate_rad_s * t_ref_s, argp_rate_rad_s]])
         if fresh:
-            self._h_s = 0.0
+            self.step_size_s = 0.0
         return self._advance(duration_s, law, dop853.MODE_MEAN_PERIGEE, 0.0)
 
     def fly_law(self, duration_s: float, law_x_a: np.ndarray, overdrive: float = 1.0,
@@ -231,6 +233,6 @@ class TetherPlant:
         if not gain >= 1.0:
             raise ValueError(f"overdrive: must be >= 1 (inf for the sign law), got {overdrive}")
         if fresh:
-            self._h_s = 0.0
+            self.step_size_s = 0.0
         return self._advance(duration_s, np.asarray(law_x_a, dtype=float),
                              dop853.MODE_CONTINUOUS, 0.0, gain)

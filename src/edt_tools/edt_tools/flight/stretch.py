@@ -91,7 +91,7 @@ class CompiledSteps:
         plant, lockstep, sensor, controller = self.plant, self.lockstep, self.sensor, self.controller
         veh, model, supply, result = plant.vehicle, controller.model, controller.supply, self.result
         state = plant.state.copy()
-        plant_f = np.array([plant.t_s, plant._h_s, plant.ohmic_energy_a2s])
+        plant_f = np.array([plant.t_s, plant.step_size_s, plant.ohmic_energy_a2s])
         plant_i = np.array([plant.rhs_evaluations], dtype=np.int64)
         flown_f = np.array([lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w])
         flown_i = np.array([lockstep.step, lockstep.t_ns, lockstep.flown_bound], dtype=np.int64)
@@ -103,7 +103,7 @@ class CompiledSteps:
                             [sensor.fixes, sensor.dropouts, int(sensor.last is not None)], dtype=np.int64)
         fitting = supply is not None
         if fitting:
-            last = supply._last
+            last = supply.last_taken
             information, weighted = supply.information.copy(), supply.weighted.copy()
             prior_information = supply.prior_information
             fit_f = np.array([0.0 if last is None else last[1]])
@@ -144,7 +144,7 @@ class CompiledSteps:
             self.realistic, power_f, power_i, veh.power_limit_w, AT_LIMIT_TOLERANCE, CUT_TOLERANCE_A,
             self.fix_t_s, self.fix_states, self.fitted, self.flown)
         plant.state = state
-        plant.t_s, plant._h_s, plant.ohmic_energy_a2s = map(float, plant_f)
+        plant.t_s, plant.step_size_s, plant.ohmic_energy_a2s = map(float, plant_f)
         plant.rhs_evaluations = int(plant_i[0])
         lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w = map(float, flown_f)
         lockstep.step, lockstep.t_ns, lockstep.flown_bound = map(int, flown_i)
@@ -156,12 +156,10 @@ class CompiledSteps:
             if n_fix:
                 sensor.last = self._hand_fixes(guidance, n_fix)
         if fitting:
-            supply.information, supply.weighted = information, weighted
-            supply.observations = int(fit_i[k.F_OBSERVATIONS])
-            if fit_i[k.F_UPDATED]:
-                supply._theta = None
-            if fit_i[k.F_HAS_LAST]:
-                supply._last = (int(fit_i[k.F_LAST_STEP]), float(fit_f[k.F_LAST_T]), fit_state.copy())
+            last_taken = ((int(fit_i[k.F_LAST_STEP]), float(fit_f[k.F_LAST_T]), fit_state.copy())
+                          if fit_i[k.F_HAS_LAST] else supply.last_taken)
+            supply.adopt(information, weighted, int(fit_i[k.F_OBSERVATIONS]), last_taken,
+                         bool(fit_i[k.F_UPDATED]))
         self._hand_supply(guidance, n)
         if power is not None:
             (power.max_power_w, power.min_power_w, power.sum_power_w, power.max_abs_emf_v,

@@ -50,7 +50,7 @@ class SupplyEstimate:
         self._theta: np.ndarray | None = self.prior.copy()
         """The fit (R, k, b), solved when read after an update (None: not solved yet)."""
         self.observations = 0
-        self._last: tuple | None = None
+        self.last_taken: tuple | None = None
         """(step, t_s, state) of the last step taken: the start of the period reported next."""
 
     @property
@@ -93,12 +93,21 @@ class SupplyEstimate:
     def take(self, step: int, t_s: float, state: np.ndarray, current_a: float, power_w: float) -> None:
         """The measured ``state`` of control step ``step`` at ``t_s`` and the telemetry that came
         with it (the period that ended there); a step given again adds nothing."""
-        last = self._last
+        last = self.last_taken
         if last is not None and step == last[0]:
             return
         if last is not None and step == last[0] + 1:
             self.observe(last[2], last[1], current_a, power_w)
-        self._last = (step, t_s, np.array(state, dtype=float))
+        self.last_taken = (step, t_s, np.array(state, dtype=float))
+
+    def adopt(self, information: np.ndarray, weighted: np.ndarray, observations: int,
+              last_taken: tuple | None, updated: bool) -> None:
+        """The sums as the same :meth:`take` calls made elsewhere left them (a compiled stretch of
+        steps); ``updated``: they changed, so the fit is solved again when read."""
+        self.information, self.weighted, self.observations = information, weighted, observations
+        self.last_taken = last_taken
+        if updated:
+            self._theta = None
 
     def observe(self, state: np.ndarray, t_s: float, current_a: float, power_w: float) -> None:
         """One period's telemetry: ``current_a`` delivered and ``power_w`` drawn from the start of
