@@ -151,7 +151,7 @@ def _local(workers: int | None, dashboard: str | None):
     try:
         cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, host="127.0.0.1",
                                security=Security.temporary(), dashboard_address=dashboard,
-                               scheduler_kwargs=_http_address(dashboard), silence_logs=logging.ERROR)
+                               scheduler_kwargs=_http_address(dashboard), silence_logs=logging.CRITICAL)
     finally:
         signal.signal(signal.SIGINT, previous)
     client = Client(cluster)
