@@ -18,6 +18,7 @@ import copy
 import numpy as np
 import pytest
 import yaml
+from edt_tools.bag_io.health import read_health
 from edt_tools.bag_io.reader import read_bag
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario
@@ -100,3 +101,19 @@ def test_the_bag_holds_the_attitude_sensors_measurements(measured) -> None:
     sigma = SENSOR["libration_angle_sigma_deg"]
     assert 0.7 * sigma < np.std(noise) < 1.3 * sigma, np.std(noise)
     assert abs(np.mean(noise)) < 0.3 * sigma
+
+
+def test_the_controllers_status_reports_the_envelope_and_the_current_withheld(shaped) -> None:
+    """The controller's statuses on /diagnostics carry the measured pitch and roll of the step it
+    shaped (inside the envelope here), the envelope's limits and the share of the law's current
+    withheld, which at the end is the in-process flight's."""
+    run, _bag, ref = shaped
+    values = [s.values for s in read_health(run.bag).statuses if s.node.endswith("current_controller")]
+    envelope = [v for v in values if "withheld_share" in v]
+    assert envelope, "no controller status with the envelope's values"
+    for v in envelope:
+        assert float(v["pitch_limit_deg"]) == pytest.approx(ENVELOPE_DEG, rel=1e-9)
+        assert float(v["roll_limit_deg"]) == pytest.approx(ENVELOPE_DEG, rel=1e-9)
+        assert abs(float(v["pitch_deg"])) <= ENVELOPE_DEG and abs(float(v["roll_deg"])) <= ENVELOPE_DEG
+    shares = [float(v["withheld_share"]) for v in envelope]
+    assert max(shares) == pytest.approx(ref.libration["withheld_share"], rel=1e-6)

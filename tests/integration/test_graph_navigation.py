@@ -176,3 +176,32 @@ def test_the_guidance_reports_its_estimated_errors_on_diagnostics(flown) -> None
         assert_allclose(float(last[f"estimated_error_{key}"]), result["estimated_error"][key], rtol=0,
                         atol=1e-3 * goal, err_msg=f"{law_name}: {key}")
         assert abs(float(last[f"estimated_error_{key}"]) - result["error"][key]) < goal, (law_name, key)
+
+
+SSO_ONE_REVOLUTION = {
+    "name": "navigation_sso_60s",
+    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5, "tether_resistance_ohm": 280},
+    "initial": {"a_km": 6961, "e": 0.001, "i_deg": 98.2, "raan_deg": 90.4, "argp_deg": 4.7, "nu_deg": 0},
+    "change": {"a_km": -0.6},
+    "environment": SCENARIO["environment"],
+    "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]},
+    "navigation": {"position_sigma_m": 10, "velocity_sigma_m_s": 0.05, "period_s": 60, "seed": 1},
+}
+"""A main segment of exactly one revolution of 60 s fixes: the first trim's estimate takes every
+fix of that revolution, the start's included."""
+
+
+def test_the_graph_keeps_the_fix_of_the_goals_start(tmp_path: Path) -> None:
+    """The first trim is estimated from the fixes of the main segment's revolution, the one taken at
+    the goal's start included: the graph flies the in-process flight's laws and final elements."""
+    config = tmp_path / "scenario.yaml"
+    config.write_text(yaml.safe_dump(SSO_ONE_REVOLUTION))
+    run = run_transfer(tmp_path / "graph", config, 1, 60.0, bag=False, extra=["--compose"], timeout_s=600.0)
+    assert run.returncode == 0, run.stderr[-2000:]
+    ref = fly(load_scenario(path=config), control_period_s=60.0)
+    laws = run.result["laws"]
+    assert len(laws) == len(ref.laws) >= 2
+    for flown, planned in zip(laws, ref.laws, strict=True):
+        assert_allclose(flown["X_A"], planned.x_a, rtol=0, atol=1e-12, err_msg=flown["kind"])
+    assert_allclose(run.result["final"]["a_km"], ref.final[0], rtol=0, atol=1e-9)
+    assert_allclose(np.radians(run.result["final"]["argp_deg"]), ref.final[4], rtol=0, atol=1e-9)

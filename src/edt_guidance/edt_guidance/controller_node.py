@@ -12,6 +12,7 @@ A managed node (``edt_ros.managed_node``): it answers steps only while active; `
 the tether at 0 A; its health is on ``/diagnostics``.
 """
 
+import math
 import time
 
 import numpy as np
@@ -121,6 +122,8 @@ class ControllerNode(ManagedFrame, LifecycleNode):
         self.shaper = shaper_from_parameters(p, self.controller.model)
         """With an envelope: each command shaped to the measured libration of its step."""
         self.attitudes: dict[int, np.ndarray] = {}
+        self.last_attitude: np.ndarray | None = None
+        """The measured libration of the last shaped step (pitch, roll [rad], their rates)."""
         if self.shaper is not None:  # the plant publishes the libration beside the elements
             self.libration_sub, self.libration_pin = trusted_subscription(
                 self, LibrationState, LIBRATION_TOPIC, STEP_QOS, p["elements_publisher"], self.on_libration)
@@ -186,6 +189,7 @@ class ControllerNode(ManagedFrame, LifecycleNode):
         if attitude is not None:  # the envelope's shaping of the law's command
             command = command._replace(current_a=self.shaper.shape(
                 command.current_a, msg.state, attitude, msg.t_ns / NS_PER_S, msg.control_period_s))
+            self.last_attitude = attitude
             for step in [s for s in self.attitudes if s <= msg.step]:
                 del self.attitudes[step]
         out = self.pack(msg, command)
@@ -233,7 +237,19 @@ class ControllerNode(ManagedFrame, LifecycleNode):
                 "bound": "none" if command is None else BOUND_NAMES[command.bound],
                 "delivered_step": step, "commanded_current_a": commanded_a,
                 "delivered_current_a": delivered_a,
-                "current_shortfall_a": abs(commanded_a) - abs(delivered_a)}
+                "current_shortfall_a": abs(commanded_a) - abs(delivered_a)} | self.envelope_values()
+
+    def envelope_values(self) -> dict[str, object]:
+        """With a libration envelope: the last shaped step's measured pitch and roll, the limits and
+        the share of the law's current withheld so far."""
+        shaper = self.shaper
+        if shaper is None:
+            return {}
+        pitch, roll = (0.0, 0.0) if self.last_attitude is None else self.last_attitude[:2]
+        return {"pitch_deg": math.degrees(pitch), "roll_deg": math.degrees(roll),
+                "pitch_limit_deg": math.degrees(shaper.pitch_limit_rad),
+                "roll_limit_deg": math.degrees(shaper.roll_limit_rad),
+                "withheld_share": shaper.withheld_share}
 
     def assess(self) -> None:
         """The level and the reason of the controller's status, from its state."""
@@ -242,10 +258,18 @@ class ControllerNode(ManagedFrame, LifecycleNode):
             self.status.set(ERROR, "law lost: no law for the pending step; commanding 0 A")
         elif self.recent is not None and time.monotonic() - self.recent[1] < RECENT_S:
             self.status.set(WARN, self.recent[0])
+        elif self.outside_envelope():
+            self.status.set(WARN, "libration outside the envelope: the current is withheld")
         elif controller.law is None:
             self.status.set(OK, "no law: idle")
         else:
             self.status.set(OK, f"flying the law of segment {controller.law.index}")
+
+    def outside_envelope(self) -> bool:
+        """The last shaped step's measured libration beyond a limit of the envelope."""
+        shaper, attitude = self.shaper, self.last_attitude
+        return (shaper is not None and attitude is not None
+                and (abs(attitude[0]) > shaper.pitch_limit_rad or abs(attitude[1]) > shaper.roll_limit_rad))
 
     def on_watchdog(self) -> None:
         if not self.active:

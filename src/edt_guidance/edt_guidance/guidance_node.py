@@ -368,8 +368,9 @@ class GuidanceNode(ManagedFrame, ManagedPollingNode):
         if isinstance(request, str):
             return Transfer.Result(error_code=Transfer.Result.INVALID_GOAL, message=request)
         guidance = flight_software(onboard, request, latest.control_period_s, float(el[0])).guidance
-        try:
-            law = guidance.update(t_ns, start.state, el)
+        try:  # the start's fix too: the estimator's window may reach back to it
+            law = guidance.update(t_ns, start.state, el,
+                                  Fix(t_ns / NS_PER_S, start.state) if latest.fix else None)
         except GuidanceRequestError as err:
             return Transfer.Result(error_code=Transfer.Result.UNCONTROLLABLE, message=str(err))
         run = TransferRun(goal_handle, guidance, request.options.mode, t_ns, latest.step)

@@ -137,6 +137,7 @@ class CompiledSteps:
             _FORMS[law.form], np.asarray(law.x_a, dtype=float), float(law.gain), float(law.current_limit_a),
             float(law.argp_ref_rad), float(law.argp_rate_rad_s), law.t_start_s,
             np.asarray(law.costates, dtype=float), bool(law.costate_nodal),
+            bool(law.costate_mean_perigee),
             model.params, model.env, controller.with_emf, controller.power_limit_w,
             float(model.resistance_ohm),
             fitting, information, weighted, prior_information, self.prior_rhs, fit_f, fit_i, fit_state,

@@ -25,7 +25,7 @@ buffer. Units: ns and s of sim time, km, km/s, A, V, W, ohm.
 import math
 
 import numpy as np
-from edt_core.guidance.law.costate_law import costate_current_a
+from edt_core.guidance.law.costate_law import OSCULATING_PERIGEE, costate_current_a
 from edt_core.guidance.law.current_controller import circuit_command
 from edt_core.guidance.law.current_law import sampled_current_a
 from edt_core.guidance.law.mean_perigee_law import sampled_mean_perigee_law_a
@@ -104,6 +104,7 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
                 dropout_probability: float, hold: bool,
                 form: int, x_a: np.ndarray, gain: float, limit_a: float, argp_ref_rad: float,
                 argp_rate_rad_s: float, t_start_s: float, costates: np.ndarray, nodal: bool,
+                costate_mean_perigee: bool,
                 model_params: np.ndarray, model_env: np.ndarray, with_emf: bool,
                 model_power_limit_w: float, model_resistance_ohm: float,
                 fitting: bool, information: np.ndarray, weighted: np.ndarray,
@@ -193,8 +194,11 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
         fitted[n, 2] = bias_v
         # the controller's command (``CurrentController.command``)
         if form == FORM_COSTATE:
+            perigee_rad = (argp_ref_rad + argp_rate_rad_s * (t_s - t_start_s) if costate_mean_perigee
+                           else OSCULATING_PERIGEE)  # ``Law.perigee_rad``
             unclipped, _s, emf = costate_current_a(costates, gain, seen, t_s, model_params, model_env, r_ohm,
-                                                   limit_a, model_power_limit_w, nodal, scale, bias_v)
+                                                   limit_a, model_power_limit_w, nodal, scale, bias_v,
+                                                   perigee_rad)
             current = clip_current(unclipped, emf, r_ohm, limit_a, model_power_limit_w)[0]
         else:
             if form == FORM_MEAN_PERIGEE:
