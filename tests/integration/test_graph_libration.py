@@ -115,5 +115,4 @@ def test_the_controllers_status_reports_the_envelope_and_the_current_withheld(sh
         assert float(v["pitch_limit_deg"]) == pytest.approx(ENVELOPE_DEG, rel=1e-9)
         assert float(v["roll_limit_deg"]) == pytest.approx(ENVELOPE_DEG, rel=1e-9)
         assert abs(float(v["pitch_deg"])) <= ENVELOPE_DEG and abs(float(v["roll_deg"])) <= ENVELOPE_DEG
-    shares = [float(v["withheld_share"]) for v in envelope]
-    assert max(shares) == pytest.approx(ref.libration["withheld_share"], rel=1e-6)
+    assert float(envelope[-1]["withheld_share"]) == pytest.approx(ref.libration["withheld_share"], rel=1e-6)

@@ -201,7 +201,7 @@ def test_the_graph_keeps_the_fix_of_the_goals_start(tmp_path: Path) -> None:
     ref = fly(load_scenario(path=config), control_period_s=60.0)
     laws = run.result["laws"]
     assert len(laws) == len(ref.laws) >= 2
-    for flown, planned in zip(laws, ref.laws, strict=True):
-        assert_allclose(flown["X_A"], planned.x_a, rtol=0, atol=1e-12, err_msg=flown["kind"])
+    for k, (flown, planned) in enumerate(zip(laws, ref.laws, strict=True)):
+        assert_allclose(flown["X_A"], planned.x_a, rtol=0, atol=1e-12, err_msg=f"law {k}")
     assert_allclose(run.result["final"]["a_km"], ref.final[0], rtol=0, atol=1e-9)
     assert_allclose(np.radians(run.result["final"]["argp_deg"]), ref.final[4], rtol=0, atol=1e-9)
