@@ -12,17 +12,9 @@ from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_tools.flight.engine import fly
 from edt_tools.flight.result import main_and_landing_s
 from edt_tools.inputs.scenario import scenario_from_dict
+from support.scenarios import costate_power_limited_raise
 
-BASE = {
-    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5,
-                "tether_resistance_ohm": 280, "power_limit_W": 2000},
-    "initial": {"a_km": 7078, "e": 0.001, "i_deg": 97.9, "raan_deg": 10, "argp_deg": 90, "nu_deg": 0},
-    "change": {"a_km": 8, "e": 0, "i_deg": 0},
-    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
-                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
-    "guidance": {"segments": 4, "mode": "precise", "law": "costate", "overdrive": "inf",
-                 "free": ["argp", "raan"]},
-}
+BASE = costate_power_limited_raise(8, 97.9, 4)
 ERRORS = {"onboard": {"field": "igrf", "igrf_degree": 3},
           "navigation": {"position_sigma_m": 10, "velocity_sigma_m_s": 0.05, "period_s": 10, "seed": 1}}
 KEPT = (0, 1, 2)

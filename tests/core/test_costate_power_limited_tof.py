@@ -16,17 +16,9 @@ from edt_tools.cli.bound_command import scenario_bound
 from edt_tools.flight.engine import fly
 from edt_tools.flight.result import main_and_landing_s
 from edt_tools.inputs.scenario import scenario_from_dict
+from support.scenarios import costate_power_limited_raise
 
-RAISE = {
-    "vehicle": {"mass_kg": 1000, "tether_length_km": 15, "current_limit_A": 5,
-                "tether_resistance_ohm": 280, "power_limit_W": 2000},
-    "initial": {"a_km": 7078, "e": 0.001, "i_deg": 40, "raan_deg": 10, "argp_deg": 90, "nu_deg": 0},
-    "change": {"a_km": 25, "e": 0, "i_deg": 0},
-    "environment": {"gravity": "j2", "field": "igrf", "igrf_degree": 13,
-                    "epoch_utc": "2003-01-01T00:00:00Z", "plasma": "corotating"},
-    "guidance": {"segments": 10, "mode": "precise", "law": "costate", "overdrive": "inf",
-                 "free": ["argp", "raan"]},
-}
+RAISE = costate_power_limited_raise(25, 40, 10)
 MAIN_OVER_BOUND = 1.05
 """The main segments' time on the truth over the LP's least TOF, at most, and its inverse at least
 [-]: the LP bounds the averaged problem at the mid-transfer elements, so a flight may come a
