@@ -21,9 +21,10 @@ brings them up through their lifecycle services (``edt transfer --compose``, or
 manager's order (``lifecycle_manager.BRING_UP_ORDER``), and a node that refuses its parameters
 ends the process with exit 2 and one line naming the node and the parameter.
 
-SIGINT or SIGTERM stops the executor (no step advances after it), then the recorder takes
-what its readers hold until every publisher's readers acknowledged every sample (at most
-``FLUSH_TIMEOUT_S``), so the bag is complete; the bag is closed and the process exits 0.
+SIGINT or SIGTERM takes the other nodes off the executor (no step advances after it), then the
+recorder takes what its readers hold (its polled topics and its health topics' callbacks) until
+every publisher's readers acknowledged every sample (at most ``FLUSH_TIMEOUT_S``), so the bag is
+complete; the bag is closed and the process exits 0.
 """
 
 import argparse
@@ -106,15 +107,24 @@ def all_acked(publishers: list) -> bool:
     return acked
 
 
-def drain(nodes: dict[str, Node], timeout_s: float = FLUSH_TIMEOUT_S) -> None:
-    """After the spin: the recorder takes what its readers hold until the readers of every
-    publisher (the recorder's among them) acknowledged every sample, within ``timeout_s``."""
+def drain(executor: rclpy.executors.Executor, nodes: dict[str, Node],
+          timeout_s: float = FLUSH_TIMEOUT_S) -> None:
+    """After the spin: the recorder alone stays on ``executor`` (no step advances) and takes what
+    its readers hold, the polled topics and the health topics' callbacks, until the readers of
+    every publisher (the recorder's among them) acknowledged every sample and nothing more came,
+    within ``timeout_s``."""
     recorder = nodes.get("recorder")
+    for name, node in nodes.items():
+        if name != "recorder":
+            executor.remove_node(node)
     publishers = [pub for name, node in nodes.items() if name != "recorder" for pub in node.publishers]
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
-        taken = recorder.poll() if recorder is not None else 0
-        if all_acked(publishers) and not taken:
+        before = recorder.written if recorder is not None else 0
+        if recorder is not None:
+            executor.spin_once(timeout_sec=0.0)
+            recorder.poll()
+        if all_acked(publishers) and (recorder is None or recorder.written == before):
             break
     if recorder is not None:
         recorder.poll()
@@ -155,7 +165,7 @@ def run(argv: list[str]) -> int:
         # shut the context down at once
         stop = stop_on_signals()
         spin_until(executor, stop)
-        drain(nodes)
+        drain(executor, nodes)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -185,6 +185,11 @@ class RecorderNode(PollingNode):
             storage.close_chunk()
         storage.bio.flush()
 
+    @property
+    def written(self) -> int:
+        """How many messages the bag holds so far (every topic, the health topics too)."""
+        return sum(self.counts.values())
+
     def close(self) -> None:
         if self.writer is not None:
             self.writer.close()
@@ -212,11 +217,14 @@ def main() -> None:
         while not stop.is_set():
             executor.spin_once(timeout_sec=node.poll_period_s)  # services; otherwise a sleep
             node.poll_and_flush()
-        # drain what DDS already delivered: stop when nothing arrives for 0.3 s
+        # drain what DDS already delivered (the polled topics and the health topics' callbacks):
+        # stop when nothing arrives for 0.3 s
         idle_since = time.monotonic()
         while time.monotonic() - idle_since < 0.3:
+            before = node.written
             executor.spin_once(timeout_sec=node.poll_period_s)
-            if node.poll():
+            node.poll()
+            if node.written > before:
                 idle_since = time.monotonic()
     finally:
         node.close_and_report()
