@@ -18,7 +18,7 @@ from edt_tools.bag_io.health import read_health
 from edt_tools.graph.lifecycle_manager import BRING_UP_ORDER, BringUpError
 from edt_tools.graph.processes import Graph
 from edt_tools.graph.transfer import graph_environment
-from fault_graph import Probe, fly_faulted, short_scenario, unique_domain
+from fault_graph import PERIOD_S, Probe, fly_faulted, short_scenario, unique_domain
 from lifecycle_msgs.msg import State, Transition
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -96,11 +96,18 @@ def test_edt_transfer_stops_the_bring_up_at_the_node_that_refuses(tmp_path: Path
     MEASURED["bring_up_stopped"] = {"message": text, "transitions": done}
 
 
+PAUSE_RAISE_KM = 200.0
+"""The raise of the pause cases: about 3,600 steps, seconds of wall time, so that a pause sent at
+a third of the transfer lands well before its end."""
+PAUSE_AFTER_S = 70_000.0
+"""The pauses come after this much of the transfer's sim time (about a third) [s]."""
+
+
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory) -> object:
     """The fault-free flight of the pause cases, with its bag."""
     tmp = tmp_path_factory.mktemp("uninterrupted")
-    run = fly_faulted(tmp, short_scenario(), 3, lambda view, ev: None)
+    run = fly_faulted(tmp, short_scenario(PAUSE_RAISE_KM), 3, lambda view, ev: None)
     assert run.error is None, run.error
     return run
 
@@ -124,36 +131,48 @@ def test_bring_up_in_order_and_shutdown_in_reverse_from_the_bag(uninterrupted) -
     MEASURED["bring_up_order"] = {"transitions": expected, "statuses": len(health.statuses)}
 
 
-@pytest.mark.parametrize("name", ["plant"])
+def held_steps(bag_path: Path, reason: str) -> list[int]:
+    """The steps at which the plant's statuses in the bag give a reason starting with ``reason``."""
+    return sorted({int(s.values["step"]) for s in read_health(bag_path).statuses
+                   if s.node.endswith("/plant") and s.message.startswith(reason)})
+
+
+@pytest.mark.parametrize("name", ["plant", "current_controller"])
 def test_a_pause_mid_transfer_gives_the_uninterrupted_flight(tmp_path: Path, uninterrupted,
                                                               name: str) -> None:
+    """The pause comes at the first feedback (every 100 steps) past a third of the transfer, hundreds
+    of steps before its end; the bag says at which step the plant held."""
+    held_reason = "no command for step" if name == "current_controller" else "paused at step"
+
     def hook(view, ev) -> None:
-        fb = view.feedback
-        if "resumed" in ev or fb is None or fb.elapsed_s < 15000.0:
+        if "resumed" in ev:
             return
-        manager = ev["probe"].manager((name, "plant"))
-        # its /diagnostics reader matched before the pause: the plant says the hold once
-        assert ev["probe"].spin_until(lambda: "plant" in manager.reasons, 60.0)
+        if "manager" not in ev:  # before the goal: its /diagnostics reader matched, the plant's status in
+            ev["manager"] = ev["probe"].manager((name, "plant"))
+            assert ev["probe"].spin_until(lambda: "plant" in ev["manager"].reasons, 60.0)
+        manager = ev["manager"]
+        if view.feedback is None or view.feedback.elapsed_s < PAUSE_AFTER_S:
+            return
         manager.pause(name)
-        ev["paused_at_s"] = fb.elapsed_s
         assert manager.state(name) == State.PRIMARY_STATE_INACTIVE
-        if name == "current_controller":  # held until the plant says it holds its step at 0 A
-            assert ev["probe"].spin_until(
-                lambda: manager.reasons.get("plant", "").startswith("no command for step"), 60.0)
-        else:  # held until its paused status came back
-            assert ev["probe"].spin_until(lambda: manager.reasons.get("plant", "").startswith("paused"), 60.0)
+        # held until the plant says it holds its step (for the controller: at 0 A, no command)
+        assert ev["probe"].spin_until(lambda: manager.reasons.get("plant", "").startswith(held_reason), 60.0)
         ev["reason_during_pause"] = manager.reasons.get("plant")
         manager.resume(name)
         ev["resumed"] = True
 
-    run = fly_faulted(tmp_path, short_scenario(), 3, hook, overrides={"plant": {"command_timeout_s": 0.5}})
+    run = fly_faulted(tmp_path, short_scenario(PAUSE_RAISE_KM), 3, hook, overrides={
+        "plant": {"command_timeout_s": 0.5}, "guidance": {"feedback_period_steps": 100}})
     assert run.error is None, run.error
-    assert run.events.get("resumed"), "paused and resumed mid-flight"
+    assert run.events.get("resumed"), "paused and resumed"
+    held = held_steps(run.bag_path, held_reason)  # the plant's own pause: its shutdown's too, at the end
+    first = PAUSE_AFTER_S / PERIOD_S
+    assert held and first <= held[0] < run.data["steps"] - 300, f"held at steps {held} of {run.data['steps']}"
     assert run.data["final"] == uninterrupted.data["final"], "the same final elements, to the bit"
     assert run.data["steps"] == uninterrupted.data["steps"]
     assert run.data["tof_s"] == uninterrupted.data["tof_s"]
     done = completed(run.bag_path)
     assert done.count((name, "activate")) == 2 and done.count((name, "deactivate")) == 2, done
-    MEASURED[f"pause_{name}"] = {"paused_at_sim_s": run.events["paused_at_s"],
+    MEASURED[f"pause_{name}"] = {"held_at_steps": held, "steps": run.data["steps"],
                                  "plant_during_pause": run.events["reason_during_pause"],
                                  "final": run.data["final"]}
