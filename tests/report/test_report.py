@@ -162,6 +162,45 @@ def test_node_logs_honour_the_default_log_level(flight) -> None:
         assert "[DEBUG]" not in log.read_text(), log.name
 
 
+def _todays_report(bag: Path, summary, health_image: bool) -> tuple[set[str], str]:
+    """The files and the summary.md of the report without a plasma or a libration: the errors
+    report's own sections and, with /diagnostics, the health section (nothing else)."""
+    from edt_tools.bag_io.health import read_health
+    from edt_tools.report.health_timeline import health_markdown
+    from edt_tools.report.summary_markdown import summary_markdown
+
+    text = summary_markdown(summary, list(IMAGES))
+    if health_image:
+        text += health_markdown(read_health(bag), "health.png")
+    return {*IMAGES, *(["health.png"] if health_image else []), "summary.md", "summary.json"}, text
+
+
+@pytest.mark.parametrize("source", ["graph bag (density 0, /diagnostics)", "synthetic bag"])
+def test_a_bag_without_plasma_or_libration_gives_todays_report(source: str, flight, tmp_path: Path) -> None:
+    """No plasma.png or libration.png, no new section, no new key in summary.json."""
+    from dataclasses import fields
+
+    from edt_tools.report.transfer_summary import Summary
+
+    if source.startswith("graph"):
+        run, report = flight
+        bag = run.bag
+        assert not np.any(read_bag(bag).electron_density_m3)  # the field is there, all 0
+        summary, files = write_report(bag, tmp_path / "again", run_dir=run.run_dir)
+    else:
+        bag = tmp_path / "bag"
+        write_synthetic_bag(bag, 2000)
+        summary, files = write_report(bag, tmp_path / "report")
+    names, text = _todays_report(bag, summary, health_image=source.startswith("graph"))
+    out = files["summary"].parent
+    assert {p.name for p in out.iterdir()} == names
+    assert set(files) == {name.removesuffix(".png") for name in names if name.endswith(".png")} | {"summary", "json"}
+    assert files["summary"].read_text() == text
+    data = json.loads(files["json"].read_text())
+    assert set(data) == {f.name for f in fields(Summary)}
+    assert data == json.loads(json.dumps(summary.to_json()))
+
+
 def test_report_of_a_missing_bag_is_an_error(tmp_path: Path) -> None:
     proc = subprocess.run([sys.executable, "-m", "edt_tools", "report", str(tmp_path / "nope")],
                           capture_output=True, text=True, cwd=ROOT, timeout=60)

@@ -1,46 +1,86 @@
 """``python -m edt_tools.report.libration_plot RESULT_JSON [OUT_PNG]``: the librating tether of a flight.
 
-Reads the ``libration`` block of a result written by ``edt simulate --json`` (a librating truth,
-``docs/libration.md``) and draws, against time, the truth's pitch and roll with the envelope as
-dashed lines, and the law's current against the shaped one with the share withheld in the title.
+The one drawing of a librating tether (docs/libration.md): against time, pitch and roll with the
+envelope as dashed lines, the currents, and where it is known the share of the law's current
+withheld so far. ``edt report`` draws a graph's bag with it (``libration_figures``); the command
+line draws the ``libration`` block of a result written by ``edt simulate --json`` (the truth's
+pitch and roll, the law's current against the shaped one).
 """
 
 import json
 import sys
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 
-def plot_libration(figures: dict, path: Path) -> None:
-    """Pitch and roll against the envelope, and the nominal and shaped current, into ``path``."""
-    import matplotlib
+@dataclass
+class LibrationDrawing:
+    """What :func:`draw_libration` draws; times in hours, angles in degrees."""
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    t_h: np.ndarray
+    pitch_deg: np.ndarray
+    roll_deg: np.ndarray
+    envelope_deg: tuple[float, float] | None
+    """(pitch, roll) limits [deg]; None: no envelope drawn."""
+    title: str
+    currents: list[tuple[str, np.ndarray, np.ndarray, str]] = field(default_factory=list)
+    """(label, t [h], current [A], colour) of each current drawn."""
+    withheld: tuple[np.ndarray, np.ndarray] | None = None
+    """(t [h], share of the law's current withheld so far [-]); None: no panel."""
+    attitude_label: str = ""
+    """What the pitch and roll are (the truth's, a measurement), in the angles' axis labels."""
 
-    series = figures["series"]
-    t_h = np.asarray(series["t_s"], dtype=float) / 3600.0
-    fig, axes = plt.subplots(3, 1, figsize=(8.0, 7.0), sharex=True)
-    envelope = figures.get("envelope_deg")
-    for ax, key, label, limit in ((axes[0], "pitch_deg", "pitch [deg]", envelope and envelope[0]),
-                                  (axes[1], "roll_deg", "roll [deg]", envelope and envelope[1])):
-        ax.plot(t_h, series[key], lw=0.6)
+
+def draw_libration(d: LibrationDrawing, path: Path) -> None:
+    """Pitch and roll against the envelope, the currents and the share withheld, into ``path``."""
+    from matplotlib.figure import Figure
+
+    rows = 4 if d.withheld is not None else 3
+    fig = Figure(figsize=(8.0, 2.0 + 1.7 * rows), dpi=90, layout="constrained")
+    axes = fig.subplots(rows, 1, sharex=True)
+    suffix = f" ({d.attitude_label})" if d.attitude_label else ""
+    limits = d.envelope_deg or (None, None)
+    for ax, values, label, limit in ((axes[0], d.pitch_deg, "pitch [deg]", limits[0]),
+                                     (axes[1], d.roll_deg, "roll [deg]", limits[1])):
+        ax.plot(d.t_h, values, lw=0.6, label=label.split()[0] + suffix)
         if limit:
             for sign in (-1, 1):
-                ax.axhline(sign * limit, color="tab:red", linestyle="--", lw=0.8)
+                ax.axhline(sign * limit, color="tab:red", linestyle="--", lw=0.8,
+                           label="envelope" if sign > 0 else None)
         ax.set_ylabel(label)
-    axes[2].plot(t_h, series["nominal_A"], lw=0.5, color="0.6", label="law (nominal)")
-    axes[2].plot(t_h, series["shaped_A"], lw=0.5, color="tab:blue", label="shaped (flown)")
+        ax.legend(loc="upper right", fontsize=7)
+    for label, t_h, current_a, colour in d.currents:
+        axes[2].plot(t_h, current_a, lw=0.5, color=colour, label=label)
     axes[2].set_ylabel("current [A]")
-    axes[2].set_xlabel("time [h]")
     axes[2].legend(loc="upper right", fontsize=8)
-    axes[0].set_title(f"max |pitch| {figures['max_abs_pitch_deg']:.2f} deg, max |roll| "
-                      f"{figures['max_abs_roll_deg']:.2f} deg; current withheld "
-                      f"{100.0 * figures['withheld_share']:.1f} %", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    if d.withheld is not None:
+        axes[3].plot(d.withheld[0], 100.0 * np.asarray(d.withheld[1]), lw=0.8, color="tab:orange")
+        axes[3].set_ylabel("withheld so far [%]")
+    axes[-1].set_xlabel("time [h]")
+    axes[0].set_title(d.title, fontsize=9)
+    fig.savefig(path)
+
+
+def result_drawing(figures: dict) -> LibrationDrawing:
+    """The drawing of the ``libration`` block of ``edt simulate --json``."""
+    series = figures["series"]
+    t_h = np.asarray(series["t_s"], dtype=float) / 3600.0
+    envelope = figures.get("envelope_deg")
+    return LibrationDrawing(
+        t_h=t_h, pitch_deg=np.asarray(series["pitch_deg"]), roll_deg=np.asarray(series["roll_deg"]),
+        envelope_deg=tuple(envelope) if envelope else None, attitude_label="truth",
+        title=(f"max |pitch| {figures['max_abs_pitch_deg']:.2f} deg, max |roll| "
+               f"{figures['max_abs_roll_deg']:.2f} deg; current withheld "
+               f"{100.0 * figures['withheld_share']:.1f} %"),
+        currents=[("law (nominal)", t_h, np.asarray(series["nominal_A"]), "0.6"),
+                  ("shaped (flown)", t_h, np.asarray(series["shaped_A"]), "tab:blue")])
+
+
+def plot_libration(figures: dict, path: Path) -> None:
+    """The ``libration`` block of ``edt simulate --json`` drawn into ``path``."""
+    draw_libration(result_drawing(figures), path)
 
 
 def main(argv: list[str] | None = None) -> int:

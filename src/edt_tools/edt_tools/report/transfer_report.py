@@ -12,7 +12,12 @@ topics, same messages) and writes to the output folder:
 - ``law.png``: the current-law coefficients X1..X5 of every segment (Eq. 11);
 - ``summary.md`` (and ``summary.json``): the final errors table (the bag's last elements minus
   the target of the laws), the run's parameters read from the law and elements messages, the laws,
-  and the node parameter files of the run when they are found.
+  and the node parameter files of the run when they are found;
+- with a plasma in the bag (electron densities above 0): ``plasma.png``, the commanded and the
+  delivered current over a day and the density, and the shortfall's shares (``plasma_shortfall``);
+- with a ``LibrationState`` topic: ``libration.png``, pitch and roll against the envelope and the
+  current withheld, and their figures (``libration_figures``);
+- with ``/diagnostics``: ``health.png`` and every change of a node's level.
 
 Plots are decimated for drawing only (min/max envelope per pixel-sized bin, which keeps every
 short-period extreme); every number in the summary comes from the full-resolution messages.
@@ -26,6 +31,10 @@ from edt_tools.bag_io.complete_bag import IncompleteBagError, read_complete_bag
 from edt_tools.bag_io.health import read_health
 from edt_tools.inputs.output_paths import check_directory
 from edt_tools.report.health_timeline import health_markdown, plot_health
+from edt_tools.report.libration_figures import libration_drawing, libration_figures, libration_markdown
+from edt_tools.report.libration_plot import draw_libration
+from edt_tools.report.plasma_plot import plot_plasma
+from edt_tools.report.plasma_shortfall import plasma_figures, plasma_markdown, plasma_steps
 from edt_tools.report.plot_defaults import DEFAULT_MAX_POINTS
 from edt_tools.report.summary_markdown import errors_table, summary_markdown
 from edt_tools.report.transfer_plots import plot_current, plot_current_closeup, plot_elements, plot_law
@@ -83,12 +92,26 @@ def write_report(bag_path: str | Path, out: str | Path | None = None, run_dir: s
         plot_law(s, files["law"])
         images = [p.name for p in files.values() if p.suffix == ".png"]
         health = read_health(bag_path)
+        text, data = summary_markdown(s, images), s.to_json()
+        plasma = plasma_steps(bag)
+        if plasma is not None:  # the commanded and the delivered current, the density
+            files["plasma"] = out / "plasma.png"
+            figures = plasma_figures(plasma, s.t0_s)
+            plot_plasma(plasma, figures, s.t0_s, files["plasma"], s.title, max_points)
+            text += plasma_markdown(figures, files["plasma"].name)
+            data["plasma"] = figures.to_json()
+        libration = libration_figures(bag, health, s.node_parameters)
+        if libration is not None:  # pitch and roll against the envelope, the current withheld
+            files["libration"] = out / "libration.png"
+            draw_libration(libration_drawing(bag, health, libration, s.t0_s), files["libration"])
+            text += libration_markdown(libration, files["libration"].name)
+            data["libration"] = libration.to_json()
         if health.statuses:  # the nodes' /diagnostics: a timeline and every change
             files["health"] = out / "health.png"
             plot_health(health, files["health"])
-        files["summary"].write_text(summary_markdown(s, images) + (
-            health_markdown(health, files["health"].name) if health.statuses else ""))
-        files["json"].write_text(json.dumps(s.to_json(), indent=2) + "\n")
+            text += health_markdown(health, files["health"].name)
+        files["summary"].write_text(text)
+        files["json"].write_text(json.dumps(data, indent=2) + "\n")
     except BaseException:
         if created:  # nothing half-written left behind
             shutil.rmtree(out, ignore_errors=True)
