@@ -11,19 +11,26 @@ Cases (``landsat_libration``'s truth, lowered by 0.6 km at a 60 s control period
 - measured: with ``navigation:``'s attitude sensor (0.1 deg and 1e-4 deg/s of noise, a
   measurement every 120 s): the bag's attitudes are held for two 60 s steps and differ from the
   in-process truth's attitude by the sensor's noise.
+
+``edt report`` of either bag draws pitch and roll against the envelope and gives the largest
+|pitch| and |roll| read from the bag's LibrationState messages, their p99 and the share withheld.
 """
 
 import copy
+import json
 
 import numpy as np
 import pytest
 import yaml
 from edt_tools.bag_io.health import read_health
 from edt_tools.bag_io.reader import read_bag
+from edt_tools.bag_io.typestore import edt_typestore
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario
+from edt_tools.report.transfer_report import write_report
 from graph_runner import ROOT, assert_flies_as_in_process, run_transfer
 from numpy.testing import assert_allclose
+from rosbags.highlevel import AnyReader
 
 PERIOD_S = 60.0
 ENVELOPE_DEG = 3.0
@@ -116,3 +123,38 @@ def test_the_controllers_status_reports_the_envelope_and_the_current_withheld(sh
         assert float(v["roll_limit_deg"]) == pytest.approx(ENVELOPE_DEG, rel=1e-9)
         assert abs(float(v["pitch_deg"])) <= ENVELOPE_DEG and abs(float(v["roll_deg"])) <= ENVELOPE_DEG
     assert float(envelope[-1]["withheld_share"]) == pytest.approx(ref.libration["withheld_share"], rel=1e-6)
+
+
+def _bag_angles_deg(bag_path) -> np.ndarray:
+    """|pitch|, |roll| of each step's first LibrationState, deserialised by rosbags [deg]."""
+    first: dict[int, tuple[float, float]] = {}
+    with AnyReader([bag_path], default_typestore=edt_typestore()) as reader:
+        conns = [c for c in reader.connections if c.msgtype == "edt_msgs/msg/LibrationState"]
+        for conn, _t, data in reader.messages(connections=conns):
+            msg = reader.deserialize(data, conn.msgtype)
+            first.setdefault(int(msg.step), (msg.pitch_rad, msg.roll_rad))
+    return np.abs(np.degrees(np.array([first[k] for k in sorted(first)])))
+
+
+@pytest.mark.parametrize("case", ["shaped", "measured"])
+def test_the_report_draws_the_libration_against_the_envelope(case: str, request: pytest.FixtureRequest,
+                                                             tmp_path) -> None:
+    """libration.png and a Libration section; the largest |pitch| and |roll| and their p99 are the
+    bag's, the envelope and the share withheld the controller's (the in-process flight's share)."""
+    run, _bag, ref = request.getfixturevalue(case)
+    _summary, files = write_report(run.bag, tmp_path / "report", run_dir=run.run_dir)
+    image = files["libration"]
+    assert image.read_bytes().startswith(b"\x89PNG") and image.stat().st_size > 20_000
+    text = files["summary"].read_text()
+    assert "## Libration" in text and "](libration.png)" in text
+    lib = json.loads(files["json"].read_text())["libration"]
+    angles = _bag_angles_deg(run.bag)
+    assert lib["max_abs_pitch_deg"] == np.max(angles[:, 0])
+    assert lib["max_abs_roll_deg"] == np.max(angles[:, 1])
+    assert lib["p99_abs_pitch_deg"] == pytest.approx(np.percentile(angles[:, 0], 99), rel=1e-12)
+    assert lib["p99_abs_roll_deg"] == pytest.approx(np.percentile(angles[:, 1], 99), rel=1e-12)
+    assert lib["steps"] == len(angles)
+    assert lib["attitude"] == ("measured" if case == "measured" else "truth")
+    assert lib["envelope_deg"] == [ENVELOPE_DEG, ENVELOPE_DEG] and lib["envelope_from"] == "/diagnostics"
+    assert lib["withheld_share"] == pytest.approx(ref.libration["withheld_share"], rel=1e-6)
+    assert "plasma" not in json.loads(files["json"].read_text())  # no ionosphere on this truth

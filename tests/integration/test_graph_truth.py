@@ -9,9 +9,12 @@
   space weather of its own (the truth at F10.7 200, the flight software at 150); in the bag the
   plant never delivered more than the controller commanded and less on night steps (density
   below 4e10 m^-3), and the truth moved as the delivered current predicts (replayed on a plant
-  without the ionosphere, so without the cap), not as the commanded one.
+  without the ionosphere, so without the cap), not as the commanded one; ``edt report`` of the bag
+  draws the commanded and the delivered current, and its shortfall's shares are the count of the
+  bag's messages.
 """
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -21,12 +24,15 @@ from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import control_period_ns
 from edt_tools.bag_io.reader import read_bag
+from edt_tools.bag_io.typestore import edt_typestore
 from edt_tools.cli.main import main
 from edt_tools.flight.engine import fly
 from edt_tools.graph import parameters
 from edt_tools.graph.parameters import launch_overlays
 from edt_tools.inputs.scenario import ScenarioError, load_scenario
+from edt_tools.report.transfer_report import write_report
 from graph_runner import ROOT, assert_flies_as_in_process, first_of_each_step, run_transfer, step_commands
+from rosbags.highlevel import AnyReader
 
 BAD_INPUT_EXIT = 2
 PLASMA_PERIOD_S = 60.0
@@ -144,3 +150,40 @@ def test_the_truth_moves_as_the_delivered_current_predicts(plasma_flight) -> Non
     lowered = scenario.initial[0] - final_a
     assert abs(final_a - by_delivered) < 0.05 * lowered, (final_a, by_delivered)
     assert abs(final_a - by_commanded) > 4.0 * abs(final_a - by_delivered), (final_a, by_commanded)
+
+
+def _first_per_step(bag_path: Path, msgtype: str, topic_end: str) -> dict[int, object]:
+    """The first message of each step on the topic ending in ``topic_end``, deserialised by rosbags."""
+    out: dict[int, object] = {}
+    with AnyReader([bag_path], default_typestore=edt_typestore()) as reader:
+        conns = [c for c in reader.connections if c.msgtype == msgtype and c.topic.endswith(topic_end)]
+        for conn, _t, data in reader.messages(connections=conns):
+            msg = reader.deserialize(data, conn.msgtype)
+            out.setdefault(int(msg.step), msg)
+    return out
+
+
+def test_the_report_draws_the_delivered_current_and_counts_the_shortfall(plasma_flight,
+                                                                        tmp_path: Path) -> None:
+    """plasma.png and a Plasma section; the share of the steps short and of the commanded charge not
+    delivered are those counted on the bag's messages: step k's command against the current the
+    elements of step k + 1 say was delivered."""
+    run, _scenario, _ref = plasma_flight
+    _summary, files = write_report(run.bag, tmp_path / "report", run_dir=run.run_dir)
+    assert files["plasma"].read_bytes().startswith(b"\x89PNG") and files["plasma"].stat().st_size > 20_000
+    assert "## Plasma: the current commanded and delivered" in files["summary"].read_text()
+    assert "](plasma.png)" in files["summary"].read_text()
+    plasma = json.loads(files["json"].read_text())["plasma"]
+    commands = _first_per_step(run.bag, "edt_msgs/msg/TetherCurrent", "/tether_current")
+    elements = _first_per_step(run.bag, "edt_msgs/msg/OrbitalElements", "/elements")
+    pairs = [(commands[k].current_a, elements[k + 1].current_a, elements[k + 1].control_period_s)
+             for k in sorted(commands) if k + 1 in elements]
+    short = sum(1 for asked, given, _dt in pairs if abs(given) < abs(asked) - 1e-9)
+    asked = sum(abs(a) * dt for a, _g, dt in pairs)
+    given = sum(abs(g) * dt for _a, g, dt in pairs)
+    assert (plasma["steps"], plasma["short_steps"]) == (len(pairs), short)
+    assert short >= 10  # the night's cap shows
+    assert plasma["short_share"] == pytest.approx(short / len(pairs), rel=1e-12)
+    assert plasma["undelivered_share"] == pytest.approx(1.0 - given / asked, rel=1e-9)
+    densities = [elements[k + 1].electron_density_m3 for k in sorted(commands) if k + 1 in elements]
+    assert plasma["density_min_m3"] == min(densities) and plasma["density_max_m3"] == max(densities)

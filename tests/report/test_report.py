@@ -194,7 +194,8 @@ def test_a_bag_without_plasma_or_libration_gives_todays_report(source: str, flig
     names, text = _todays_report(bag, summary, health_image=source.startswith("graph"))
     out = files["summary"].parent
     assert {p.name for p in out.iterdir()} == names
-    assert set(files) == {name.removesuffix(".png") for name in names if name.endswith(".png")} | {"summary", "json"}
+    images = {name.removesuffix(".png") for name in names if name.endswith(".png")}
+    assert set(files) == images | {"summary", "json"}
     assert files["summary"].read_text() == text
     data = json.loads(files["json"].read_text())
     assert set(data) == {f.name for f in fields(Summary)}

@@ -81,19 +81,22 @@ def libration_figures(bag: BagContents, health: Health | None,
         p99_abs_pitch_deg=float(np.percentile(angles[:, 0], PERCENTILE)),
         p99_abs_roll_deg=float(np.percentile(angles[:, 1], PERCENTILE)),
         envelope_deg=envelope, envelope_from=where,
-        inside_envelope=None if envelope is None else bool(max_pitch <= envelope[0] and max_roll <= envelope[1]),
+        inside_envelope=(None if envelope is None
+                         else bool(max_pitch <= envelope[0] and max_roll <= envelope[1])),
         withheld_share=withheld)
 
 
 ATTITUDE_LABELS = {"measured": "measured by the attitude sensor", "truth": "the truth's attitude"}
 
 
-def libration_drawing(bag: BagContents, health: Health | None, f: LibrationFigures, t0_s: float) -> LibrationDrawing:
+def libration_drawing(bag: BagContents, health: Health | None, f: LibrationFigures,
+                      t0_s: float) -> LibrationDrawing:
     """The bag's libration as the report draws it (``libration_plot.draw_libration``)."""
     first = first_of_each_step(bag.libration_step)
     steps = bag.libration_step[first]
     el_first = first_of_each_step(bag.elements_step)
-    t_of_step = dict(zip(bag.elements_step[el_first].tolist(), bag.elements_t_s[el_first].tolist(), strict=True))
+    t_of_step = dict(zip(bag.elements_step[el_first].tolist(), bag.elements_t_s[el_first].tolist(),
+                         strict=True))
     t_h = (np.array([t_of_step.get(int(k), np.nan) for k in steps]) - t0_s) / 3600.0
     pitch, roll = np.degrees(bag.libration[first, 0]), np.degrees(bag.libration[first, 1])
     cmd = first_of_each_step(bag.current_step)
