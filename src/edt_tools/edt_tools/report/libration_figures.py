@@ -49,9 +49,12 @@ class LibrationFigures:
         return out
 
 
-def _envelope_statuses(health: Health | None) -> list:
+def _envelope_statuses(bag: BagContents, health: Health | None) -> list:
+    """The statuses with the envelope's values of the controller of the bag's graph (the namespace
+    of its LibrationState topic)."""
+    node = bag.topics["LibrationState"].rsplit("/", 1)[0] + "/" + CONTROLLER
     statuses = [] if health is None else health.statuses
-    return [s for s in statuses if s.node.rsplit("/", 1)[-1] == CONTROLLER and "withheld_share" in s.values]
+    return [s for s in statuses if s.node == node and "withheld_share" in s.values]
 
 
 def _envelope_of_parameters(node_parameters: dict[str, dict]) -> tuple[float, float] | None:
@@ -66,7 +69,7 @@ def libration_figures(bag: BagContents, health: Health | None,
     if "LibrationState" not in bag.topics or not len(bag.libration_step):
         return None
     angles = np.abs(np.degrees(bag.libration[first_of_each_step(bag.libration_step), :2]))
-    statuses = _envelope_statuses(health)
+    statuses = _envelope_statuses(bag, health)
     if statuses:
         last = statuses[-1].values
         envelope = (float(last["pitch_limit_deg"]), float(last["roll_limit_deg"]))
@@ -100,7 +103,7 @@ def libration_drawing(bag: BagContents, health: Health | None, f: LibrationFigur
     t_h = (np.array([t_of_step.get(int(k), np.nan) for k in steps]) - t0_s) / 3600.0
     pitch, roll = np.degrees(bag.libration[first, 0]), np.degrees(bag.libration[first, 1])
     cmd = first_of_each_step(bag.current_step)
-    statuses = _envelope_statuses(health)
+    statuses = _envelope_statuses(bag, health)
     withheld = None
     if statuses:
         withheld = (np.array([s.t_ns * 1e-9 for s in statuses]) - t0_s) / 3600.0, \

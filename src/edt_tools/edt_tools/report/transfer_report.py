@@ -28,7 +28,8 @@ import shutil
 from pathlib import Path
 
 from edt_tools.bag_io.complete_bag import IncompleteBagError, read_complete_bag
-from edt_tools.bag_io.health import read_health
+from edt_tools.bag_io.health import Health, read_health
+from edt_tools.bag_io.reader import BagContents
 from edt_tools.inputs.output_paths import check_directory
 from edt_tools.report.health_timeline import health_markdown, plot_health
 from edt_tools.report.libration_figures import libration_drawing, libration_figures, libration_markdown
@@ -57,6 +58,27 @@ def find_run_parameters(run_dir: Path | None) -> dict[str, dict]:
         except (ValueError, OSError):
             continue
     return out
+
+
+def plasma_section(bag: BagContents, _health: Health, s: Summary, image: Path,
+                   max_points: int) -> tuple[str, dict] | None:
+    """With a plasma in the bag: ``image`` drawn, the section of summary.md and the json block."""
+    steps = plasma_steps(bag)
+    if steps is None:
+        return None
+    figures = plasma_figures(steps, s.t0_s)
+    plot_plasma(steps, figures, s.t0_s, image, s.title, max_points)
+    return plasma_markdown(figures, image.name), figures.to_json()
+
+
+def libration_section(bag: BagContents, health: Health, s: Summary, image: Path,
+                      _max_points: int) -> tuple[str, dict] | None:
+    """With a LibrationState topic: ``image`` drawn, the section of summary.md and the json block."""
+    figures = libration_figures(bag, health, s.node_parameters)
+    if figures is None:
+        return None
+    draw_libration(libration_drawing(bag, health, figures, s.t0_s), image)
+    return libration_markdown(figures, image.name), figures.to_json()
 
 
 def default_out(bag_path: Path) -> Path:
@@ -93,19 +115,12 @@ def write_report(bag_path: str | Path, out: str | Path | None = None, run_dir: s
         images = [p.name for p in files.values() if p.suffix == ".png"]
         health = read_health(bag_path)
         text, data = summary_markdown(s, images), s.to_json()
-        plasma = plasma_steps(bag)
-        if plasma is not None:  # the commanded and the delivered current, the density
-            files["plasma"] = out / "plasma.png"
-            figures = plasma_figures(plasma, s.t0_s)
-            plot_plasma(plasma, figures, s.t0_s, files["plasma"], s.title, max_points)
-            text += plasma_markdown(figures, files["plasma"].name)
-            data["plasma"] = figures.to_json()
-        libration = libration_figures(bag, health, s.node_parameters)
-        if libration is not None:  # pitch and roll against the envelope, the current withheld
-            files["libration"] = out / "libration.png"
-            draw_libration(libration_drawing(bag, health, libration, s.t0_s), files["libration"])
-            text += libration_markdown(libration, files["libration"].name)
-            data["libration"] = libration.to_json()
+        for key, section in (("plasma", plasma_section), ("libration", libration_section)):
+            found = section(bag, health, s, out / f"{key}.png", max_points)
+            if found is not None:
+                files[key] = out / f"{key}.png"
+                text += found[0]
+                data[key] = found[1]
         if health.statuses:  # the nodes' /diagnostics: a timeline and every change
             files["health"] = out / "health.png"
             plot_health(health, files["health"])
