@@ -8,7 +8,6 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 from edt_tools.bag_io.typestore import edt_typestore
 from edt_tools.graph.dds_network import with_discovery_range
 from rosbags.highlevel import AnyReader
@@ -74,13 +73,6 @@ def step_commands(bag_path: Path) -> list:
         assert all(m.current_a == answers[0].current_a and m.power_w == answers[0].power_w
                    for m in answers), f"step {step} answered with different commands"
     return [by_step[step][0] for step in sorted(by_step)]
-
-
-def first_of_each_step(steps: np.ndarray) -> np.ndarray:
-    """Indices of each step's first message: a re-published step's elements carry the 0 A the
-    plant holds while it waits, not the current of the period that ended there."""
-    _, first = np.unique(steps, return_index=True)
-    return first
 
 
 def assert_flies_as_in_process(result: dict, reference) -> None:

@@ -32,10 +32,11 @@ import pytest
 import yaml
 from edt_core.guidance.paper.segments import SegmentSchedule
 from edt_tools.bag_io.reader import read_bag
+from edt_tools.bag_io.steps import first_of_each_step
 from edt_tools.cli.costate_plan import first_costate_plan
 from edt_tools.flight.engine import fly
 from edt_tools.inputs.scenario import load_scenario, scenario_from_dict
-from graph_runner import first_of_each_step, run_transfer, step_commands
+from graph_runner import run_transfer, step_commands
 from numpy.testing import assert_allclose
 
 PERIOD_S = 10.0

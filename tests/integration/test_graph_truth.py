@@ -24,6 +24,7 @@ from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import control_period_ns
 from edt_tools.bag_io.reader import read_bag
+from edt_tools.bag_io.steps import first_of_each_step
 from edt_tools.bag_io.typestore import edt_typestore
 from edt_tools.cli.main import main
 from edt_tools.flight.engine import fly
@@ -31,7 +32,7 @@ from edt_tools.graph import parameters
 from edt_tools.graph.parameters import launch_overlays
 from edt_tools.inputs.scenario import ScenarioError, load_scenario
 from edt_tools.report.transfer_report import write_report
-from graph_runner import ROOT, assert_flies_as_in_process, first_of_each_step, run_transfer, step_commands
+from graph_runner import ROOT, assert_flies_as_in_process, run_transfer, step_commands
 from rosbags.highlevel import AnyReader
 
 BAD_INPUT_EXIT = 2
