@@ -10,7 +10,9 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from edt_core.physics.tether_circuit import BOUND_NAMES, BOUND_POWER
+from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_PLASMA, BOUND_POWER
+from edt_core.python_min_max import py_max, py_min
+from numba import njit
 
 from edt_tools.flight.result import FlightResult
 
@@ -21,11 +23,13 @@ CUT_TOLERANCE_A: float = 1e-6
 truth's to rounding is not a cut) [A]."""
 
 
+@njit(cache=True)
 def at_limit(power_w, limit_w: float):
     """Flown at the supply limit: P >= (1 - ``AT_LIMIT_TOLERANCE``) P_max (a float or an array)."""
     return power_w >= (1.0 - AT_LIMIT_TOLERANCE) * limit_w
 
 
+@njit(cache=True)
 def above_limit(power_w, limit_w: float):
     """Above the supply limit, P > P_max (the truth's supply forbids it; a float or an array)."""
     return power_w > limit_w
@@ -36,58 +40,96 @@ def power_over_limit(max_power_w: float, limit_w: float) -> float | None:
     return max_power_w / limit_w if 0.0 < limit_w < math.inf else None
 
 
+MAX_POWER, MIN_POWER, SUM_POWER, MAX_ABS_EMF, SUM_ABS_EMF, SUM_ASKED, SUM_DELIVERED = range(7)
+"""Indices of ``PowerStats.sums``: P max, P min, sum P [W], |V_emf| max, sum |V_emf| [V], sum |I|
+asked, sum |I| delivered [A]."""
+SAMPLES, AT_LIMIT_STEPS, ABOVE_LIMIT_STEPS = 0, 1, 2
+POWER_BOUND_STEPS, CURRENT_BOUND_STEPS, PLASMA_BOUND_STEPS = 3, 4, 5
+"""Indices of ``PowerStats.counts`` (the properties of the same names say what they count)."""
+
+
+@njit(cache=True)
+def add_power_step(sums: np.ndarray, counts: np.ndarray, limit_w: float, power_w: float, emf_v: float,
+                   bound: int, shortfall_a: float) -> None:
+    """One step into :class:`PowerStats`' arrays: the truth's P [W] and V_emf [V] under the supply
+    limit ``limit_w`` [W], its bound and how much less than asked it delivered [A]."""
+    counts[SAMPLES] += 1
+    if at_limit(power_w, limit_w):
+        counts[AT_LIMIT_STEPS] += 1
+    if above_limit(power_w, limit_w):
+        counts[ABOVE_LIMIT_STEPS] += 1
+    sums[MAX_POWER] = py_max(sums[MAX_POWER], power_w)
+    sums[MIN_POWER] = py_min(sums[MIN_POWER], power_w)
+    sums[SUM_POWER] += power_w
+    sums[MAX_ABS_EMF] = py_max(sums[MAX_ABS_EMF], abs(emf_v))
+    sums[SUM_ABS_EMF] += abs(emf_v)
+    if bound == BOUND_POWER and shortfall_a > CUT_TOLERANCE_A:
+        counts[POWER_BOUND_STEPS] += 1
+    elif bound == BOUND_CURRENT:
+        counts[CURRENT_BOUND_STEPS] += 1
+    elif bound == BOUND_PLASMA:
+        counts[PLASMA_BOUND_STEPS] += 1
+
+
+@njit(cache=True)
+def add_step_currents(sums: np.ndarray, asked_a: float, delivered_a: float) -> None:
+    """One step's commanded and delivered current [A] into :class:`PowerStats`' sums."""
+    sums[SUM_ASKED] += abs(asked_a)
+    sums[SUM_DELIVERED] += abs(delivered_a)
+
+
+def _sum(index: int, doc: str) -> property:
+    return property(lambda self: float(self.sums[index]), doc=doc)
+
+
+def _count(index: int, doc: str) -> property:
+    return property(lambda self: int(self.counts[index]), doc=doc)
+
+
 @dataclass
 class PowerStats:
     """The truth's EMF and supply power over the recorded steps (P > 0 delivered, < 0 harvested).
 
     ``bound`` of each step is the truth's: the limit of the vehicle's supply that set the current
     (``power_bound_steps``: the power limit, and the supply delivered at least
-    ``CUT_TOLERANCE_A`` less than the flight software asked)."""
+    ``CUT_TOLERANCE_A`` less than the flight software asked). The figures are kept in two arrays
+    (``sums``, ``counts``) that :func:`add_power_step` adds to, here and in the engine's compiled
+    stretch of steps."""
 
     limit_w: float = math.inf
     """The truth's supply limit P_max [W] (inf: none)."""
-    samples: int = 0
-    max_power_w: float = -math.inf
-    min_power_w: float = math.inf
-    sum_power_w: float = 0.0
-    max_abs_emf_v: float = 0.0
-    sum_abs_emf_v: float = 0.0
-    power_bound_steps: int = 0
-    current_bound_steps: int = 0
-    at_limit_steps: int = 0
-    """Steps flown at the supply limit, P >= (1 - ``AT_LIMIT_TOLERANCE``) P_max."""
-    above_limit_steps: int = 0
-    """Steps with P > P_max (the truth's supply forbids them: 0 unless the plant is wrong)."""
     plasma: bool = False
     """The truth has an ionosphere: the JSON gains the plasma's figures."""
-    plasma_bound_steps: int = 0
-    """Steps whose current the plasma's availability set (``tether_circuit.BOUND_PLASMA``)."""
-    sum_asked_a: float = 0.0
-    sum_delivered_a: float = 0.0
+    sums: np.ndarray = field(default_factory=lambda: np.array([-math.inf, math.inf, 0.0, 0.0, 0.0, 0.0, 0.0]))
+    """The figures of floats (indices ``MAX_POWER`` ...)."""
+    counts: np.ndarray = field(default_factory=lambda: np.zeros(6, dtype=np.int64))
+    """The steps counted (indices ``SAMPLES`` ...)."""
+
+    max_power_w = _sum(MAX_POWER, "The largest supply power [W].")
+    min_power_w = _sum(MIN_POWER, "The smallest supply power [W].")
+    sum_power_w = _sum(SUM_POWER, "The sum of the supply power [W].")
+    max_abs_emf_v = _sum(MAX_ABS_EMF, "The largest |V_emf| [V].")
+    sum_abs_emf_v = _sum(SUM_ABS_EMF, "The sum of |V_emf| [V].")
+    sum_asked_a = _sum(SUM_ASKED, "The sum of |I| commanded [A].")
+    sum_delivered_a = _sum(SUM_DELIVERED, "The sum of |I| delivered [A].")
+    samples = _count(SAMPLES, "Steps recorded.")
+    at_limit_steps = _count(AT_LIMIT_STEPS, "Steps flown at the supply limit, P >= (1 - "
+                                            "``AT_LIMIT_TOLERANCE``) P_max.")
+    above_limit_steps = _count(ABOVE_LIMIT_STEPS, "Steps with P > P_max (the truth's supply forbids "
+                                                  "them: 0 unless the plant is wrong).")
+    power_bound_steps = _count(POWER_BOUND_STEPS, "Steps whose command the supply's power limit cut.")
+    current_bound_steps = _count(CURRENT_BOUND_STEPS, "Steps whose current the current limit set.")
+    plasma_bound_steps = _count(PLASMA_BOUND_STEPS, "Steps whose current the plasma's availability "
+                                                    "set (``tether_circuit.BOUND_PLASMA``).")
 
     def add(self, power_w: float, emf_v: float, bound: int, shortfall_a: float = math.inf) -> None:
         """One step: the truth's P and V_emf, its bound and how much less than asked it delivered."""
-        self.samples += 1
-        if at_limit(power_w, self.limit_w):
-            self.at_limit_steps += 1
-        if above_limit(power_w, self.limit_w):
-            self.above_limit_steps += 1
-        self.max_power_w = max(self.max_power_w, power_w)
-        self.min_power_w = min(self.min_power_w, power_w)
-        self.sum_power_w += power_w
-        self.max_abs_emf_v = max(self.max_abs_emf_v, abs(emf_v))
-        self.sum_abs_emf_v += abs(emf_v)
-        if bound == BOUND_POWER and shortfall_a > CUT_TOLERANCE_A:
-            self.power_bound_steps += 1
-        elif BOUND_NAMES[bound] == "current":
-            self.current_bound_steps += 1
-        elif BOUND_NAMES[bound] == "plasma":
-            self.plasma_bound_steps += 1
+        add_power_step(self.sums, self.counts, float(self.limit_w), float(power_w), float(emf_v), int(bound),
+                       float(shortfall_a))
 
     def add_currents(self, asked_a: float, delivered_a: float) -> None:
         """One step's commanded and delivered current [A] (their magnitudes are summed)."""
-        self.sum_asked_a += abs(asked_a)
-        self.sum_delivered_a += abs(delivered_a)
+        add_step_currents(self.sums, float(asked_a), float(delivered_a))
 
     def json(self) -> dict[str, float | int]:
         n = max(self.samples, 1)

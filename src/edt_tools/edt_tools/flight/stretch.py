@@ -8,8 +8,9 @@ leaves to it). Two steppers:
 - :class:`PythonSteps` flies nothing: every step is the engine's Python pass;
 - :class:`CompiledSteps` flies the stretch in one compiled call
   (``stretch_kernel.fly_stretch``) on the state of the very objects the loop flies (the truth's
-  plant, the lockstep, the sensor and its Generator, the controller and its supply fit, the
-  result's figures), read before the call and written back after it; the guidance is handed, in
+  plant, the lockstep, the sensor and its Generator, the controller, the result's counts), read
+  before the call and written back after it, and the arrays of the controller's supply fit and
+  of the result's power figures, updated in place; the guidance is handed, in
   order, the fixes it keeps (``Guidance.remember``, ``Guidance.fix_memory_s``) and each fitted
   supply that changed (``Guidance.use_supply``).
   The flight is bit-identical to the Python passes (``tests/core/test_compiled_stretch.py``).
@@ -25,9 +26,9 @@ from collections.abc import Callable
 
 import numpy as np
 from edt_core.guidance.guidance import Guidance
-from edt_core.guidance.law import supply_estimate
 from edt_core.guidance.law.current_controller import CurrentController
 from edt_core.guidance.law.law import LawForm
+from edt_core.guidance.law.supply_estimate import SupplyEstimate
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.environment import ENV_SIZE
 from edt_core.physics.lockstep import LockstepPlant
@@ -36,7 +37,7 @@ from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM
 from edt_core.physics.plant import TetherPlant
 
 from edt_tools.flight import stretch_kernel as k
-from edt_tools.flight.realistic_result import AT_LIMIT_TOLERANCE, CUT_TOLERANCE_A, RealisticResult
+from edt_tools.flight.realistic_result import PowerStats, RealisticResult
 from edt_tools.flight.result import FlightResult
 
 BUFFER_STEPS: int = 65_536
@@ -70,11 +71,11 @@ class CompiledSteps:
         self.flown = np.zeros(BUFFER_STEPS)
         self._no_law = np.zeros(5)
         self._idle_rng = np.random.default_rng(0)
-        supply = controller.supply
-        self.fit_constants = np.array([supply_estimate.FORGETTING, supply_estimate.MIN_CURRENT_A,
-                                       *supply_estimate.LIMITS[0], *supply_estimate.LIMITS[1],
-                                       supply_estimate.LIMITS[2], supply_estimate.MIN_OBSERVATIONS])
-        self.prior_rhs = (np.zeros(3) if supply is None else supply.prior_information @ supply.prior)
+        self._no_power = PowerStats()
+        """A stand-in for the figures of a flight that keeps none (the kernel does not touch it)."""
+        self._fit = controller.supply if controller.supply is not None else SupplyEstimate(controller.model)
+        """The controller's supply fit, whose arrays the kernel updates in place (without a power
+        limit a stand-in it does not touch)."""
 
     def fly(self, t_ns: int, guidance: Guidance, max_flight_s: float) -> int:
         """Fly the steps from ``t_ns`` the stretch may fly before ``guidance.next_event_ns``; the
@@ -102,26 +103,10 @@ class CompiledSteps:
         sensor_i = np.array([0, 0, 0] if not sensing else
                             [sensor.fixes, sensor.dropouts, int(sensor.last is not None)], dtype=np.int64)
         fitting = supply is not None
-        if fitting:
-            last = supply.last_taken
-            information, weighted = supply.information.copy(), supply.weighted.copy()
-            prior_information = supply.prior_information
-            fit_f = np.array([0.0 if last is None else last[1]])
-            fit_i = np.array([supply.observations, -1 if last is None else last[0], int(last is not None), 0],
-                             dtype=np.int64)
-            fit_state = np.zeros(6) if last is None else last[2].copy()
-        else:
-            information, prior_information = np.zeros((3, 3)), np.zeros((3, 3))
-            weighted, fit_f, fit_state = np.zeros(3), np.zeros(1), np.zeros(6)
-            fit_i = np.zeros(4, dtype=np.int64)
-        power = result.power if self.realistic else None
-        power_f = np.array([power.max_power_w, power.min_power_w, power.sum_power_w, power.max_abs_emf_v,
-                            power.sum_abs_emf_v, power.sum_asked_a, power.sum_delivered_a,
-                            result.max_abs_current_a] if power is not None else
-                           [0.0] * 7 + [result.max_abs_current_a])
-        power_i = np.array([power.samples, power.at_limit_steps, power.above_limit_steps,
-                            power.power_bound_steps, power.current_bound_steps, power.plasma_bound_steps,
-                            result.steps] if power is not None else [0] * 6 + [result.steps], dtype=np.int64)
+        fit = self._fit
+        power = result.power if self.realistic else self._no_power
+        result_f = np.array([result.max_abs_current_a])
+        result_i = np.array([result.steps], dtype=np.int64)
         config = None if not sensing else sensor.config
         n, n_fix, why = k.fly_stretch(
             guidance.next_event_ns, max_flight_s, MIN_PERIGEE_ALTITUDE_KM, MU_EARTH_KM3_S2,
@@ -140,9 +125,9 @@ class CompiledSteps:
             bool(law.costate_mean_perigee),
             model.params, model.env, controller.with_emf, controller.power_limit_w,
             float(model.resistance_ohm),
-            fitting, information, weighted, prior_information, self.prior_rhs, fit_f, fit_i, fit_state,
-            self.fit_constants,
-            self.realistic, power_f, power_i, veh.power_limit_w, AT_LIMIT_TOLERANCE, CUT_TOLERANCE_A,
+            fitting, fit.information, fit.weighted, fit.counts, fit.last_t_s, fit.last_state,
+            fit.prior_information, fit.prior_rhs,
+            self.realistic, power.sums, power.counts, veh.power_limit_w, result_f, result_i,
             self.fix_t_s, self.fix_states, self.fitted, self.flown)
         plant.state = state
         plant.t_s, plant.step_size_s, plant.ohmic_energy_a2s = map(float, plant_f)
@@ -156,19 +141,9 @@ class CompiledSteps:
                 sensor.fresh = None
             if n_fix:
                 sensor.last = self._hand_fixes(guidance, n_fix)
-        if fitting:
-            last_taken = ((int(fit_i[k.F_LAST_STEP]), float(fit_f[k.F_LAST_T]), fit_state.copy())
-                          if fit_i[k.F_HAS_LAST] else supply.last_taken)
-            supply.adopt(information, weighted, int(fit_i[k.F_OBSERVATIONS]), last_taken,
-                         bool(fit_i[k.F_UPDATED]))
         self._hand_supply(guidance, n)
-        if power is not None:
-            (power.max_power_w, power.min_power_w, power.sum_power_w, power.max_abs_emf_v,
-             power.sum_abs_emf_v, power.sum_asked_a, power.sum_delivered_a) = map(float, power_f[:7])
-            (power.samples, power.at_limit_steps, power.above_limit_steps, power.power_bound_steps,
-             power.current_bound_steps, power.plasma_bound_steps) = map(int, power_i[:6])
-        result.max_abs_current_a = float(power_f[k.W_MAX_I])
-        result.steps = int(power_i[k.W_STEPS])
+        result.max_abs_current_a = float(result_f[k.R_MAX_CURRENT])
+        result.steps = int(result_i[k.R_STEPS])
         if self.commands is not None:
             self.commands.extend(map(float, self.flown[:n]))
         return why

@@ -8,15 +8,17 @@ Python objects call:
   bias plus ``Generator.standard_normal(6)`` times the sigmas, then ``Generator.random()`` for the
   dropout, drawn from the sensor's own numpy Generator) and its elements
   (``elements.rotated_state_elements``);
-- the supply's telemetry into the fit of (R, k, b) (``guidance.law.supply_estimate``: the
-  forgetting sums, the regularised solve) and the fitted values the controller clips with;
+- the supply's telemetry into the fit of (R, k, b) and the fitted values the controller clips
+  with (``guidance.law.supply_estimate``'s ``take_telemetry``, ``solve_fit``, ``clamped_fit``, on
+  the ``SupplyEstimate``'s own arrays);
 - the controller's command of the law in hand (``CurrentController.command``: Eq. 11 sampled, its
   mean-perigee form, or the costate law, clipped into the band of ``tether_circuit.clip_current``);
 - the truth's step (``TetherPlant.supply`` and ``step_sampled``: the clip of the truth's supply and
-  the DOP853 ``integrate``), and the figures the engine keeps of it (``PowerStats``).
+  the DOP853 ``integrate``), and the figures the engine keeps of it (``realistic_result``'s
+  ``add_power_step`` and ``add_step_currents`` on the ``PowerStats``' own arrays).
 
 The arithmetic is that of the Python objects, operation for operation (CPython's ``min``/``max``
-as :func:`py_min`/:func:`py_max`), so the flight is bit-identical to the loop in Python. The
+as ``python_min_max``'s), so the flight is bit-identical to the loop in Python. The
 stretch ends before the first step it must not fly: the guidance's next event, a stop (time out,
 re-entry), a step whose measurement is a propagation between fixes (Python flies it), a full
 buffer. Units: ns and s of sim time, km, km/s, A, V, W, ohm.
@@ -25,23 +27,22 @@ buffer. Units: ns and s of sim time, km, km/s, A, V, W, ohm.
 import math
 
 import numpy as np
-from edt_core.guidance.law.costate_law import OSCULATING_PERIGEE, costate_current_a
+from edt_core.guidance.law.costate_law import costate_current_a
 from edt_core.guidance.law.current_controller import circuit_command
 from edt_core.guidance.law.current_law import sampled_current_a
+from edt_core.guidance.law.law import costate_perigee_rad
 from edt_core.guidance.law.mean_perigee_law import sampled_mean_perigee_law_a
+from edt_core.guidance.law.supply_estimate import clamped_fit, is_ready, solve_fit, take_telemetry
 from edt_core.physics import dop853
 from edt_core.physics.elements import rotated_state_elements
 from edt_core.physics.environment import emf_and_field
 from edt_core.physics.orbit_checks import perigee_altitude_km
 from edt_core.physics.sim_time import NS_PER_S
-from edt_core.physics.tether_circuit import (
-    BOUND_CURRENT,
-    BOUND_PLASMA,
-    BOUND_POWER,
-    clip_current,
-    supply_power_w,
-)
+from edt_core.physics.tether_circuit import clip_current, supply_power_w
+from edt_core.python_min_max import py_max, py_min
 from numba import njit
+
+from edt_tools.flight.realistic_result import add_power_step, add_step_currents
 
 FORM_EQ11, FORM_MEAN_PERIGEE, FORM_COSTATE = 0, 1, 2
 """The law's form (``law.LawForm``) as the kernel reads it."""
@@ -56,39 +57,8 @@ L_CURRENT, L_EMF, L_POWER = 0, 1, 2       # lockstep floats: the flown current, 
 L_STEP, L_T_NS, L_BOUND = 0, 1, 2         # lockstep ints: pending step, its time [ns], bound
 S_NEXT_FIX, S_LAST_T = 0, 1               # sensor floats: next fix [s], last fix's time [s]
 S_FIXES, S_DROPOUTS, S_HAS_LAST = 0, 1, 2  # sensor ints
-F_LAST_T = 0                              # supply fit floats: the last step's time [s]
-F_OBSERVATIONS, F_LAST_STEP, F_HAS_LAST, F_UPDATED = 0, 1, 2, 3  # supply fit ints
-C_FORGETTING, C_MIN_CURRENT, C_R_LO, C_R_HI, C_K_LO, C_K_HI, C_B_BOUND = 0, 1, 2, 3, 4, 5, 6
-C_MIN_OBSERVATIONS = 7                    # the fit's constants (``supply_estimate``)
-W_MAX_P, W_MIN_P, W_SUM_P, W_MAX_EMF, W_SUM_EMF, W_SUM_ASKED, W_SUM_DELIVERED, W_MAX_I = range(8)
-W_SAMPLES, W_AT_LIMIT, W_ABOVE, W_POWER_BOUND, W_CURRENT_BOUND, W_PLASMA_BOUND, W_STEPS = range(7)
-
-
-@njit(cache=True)
-def py_max(a: float, b: float) -> float:
-    """CPython's ``max(a, b)``: ``a`` unless ``b > a``."""
-    return b if b > a else a
-
-
-@njit(cache=True)
-def py_min(a: float, b: float) -> float:
-    """CPython's ``min(a, b)``: ``a`` unless ``b < a``."""
-    return b if b < a else a
-
-
-@njit(cache=True)
-def _fitted(fitting: bool, information: np.ndarray, weighted: np.ndarray, prior_information: np.ndarray,
-            prior_rhs: np.ndarray, observations: int, model_resistance_ohm: float,
-            constants: np.ndarray) -> tuple:
-    """``SupplyEstimate``'s (resistance_ohm, emf_scale, emf_bias_v), or the model's without a fit."""
-    r0 = model_resistance_ohm
-    if not fitting or observations < constants[C_MIN_OBSERVATIONS]:
-        return r0, 1.0, 0.0
-    theta = np.linalg.solve(information + prior_information, weighted + prior_rhs)
-    bound = constants[C_B_BOUND]
-    return (py_min(py_max(theta[0], constants[C_R_LO] * r0), constants[C_R_HI] * r0),
-            py_min(py_max(theta[1], constants[C_K_LO]), constants[C_K_HI]),
-            py_min(py_max(theta[2], -bound), bound))
+R_MAX_CURRENT = 0                         # result floats: the largest |I| flown [A]
+R_STEPS = 0                               # result ints: the steps flown
 
 
 @njit(cache=True)
@@ -107,11 +77,11 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
                 costate_mean_perigee: bool,
                 model_params: np.ndarray, model_env: np.ndarray, with_emf: bool,
                 model_power_limit_w: float, model_resistance_ohm: float,
-                fitting: bool, information: np.ndarray, weighted: np.ndarray,
-                prior_information: np.ndarray, prior_rhs: np.ndarray, fit_f: np.ndarray,
-                fit_i: np.ndarray, fit_state: np.ndarray, fit_constants: np.ndarray,
-                realistic: bool, power_f: np.ndarray, power_i: np.ndarray, power_limit_w: float,
-                at_limit_tolerance: float, cut_tolerance_a: float,
+                fitting: bool, information: np.ndarray, weighted: np.ndarray, fit_counts: np.ndarray,
+                fit_last_t_s: np.ndarray, fit_last_state: np.ndarray, prior_information: np.ndarray,
+                prior_rhs: np.ndarray,
+                realistic: bool, power_sums: np.ndarray, power_counts: np.ndarray, power_limit_w: float,
+                result_f: np.ndarray, result_i: np.ndarray,
                 fix_t_s: np.ndarray, fix_states: np.ndarray, fitted: np.ndarray,
                 commands: np.ndarray) -> tuple:
     """Fly control steps from the pending one until the first the stretch must not fly; every
@@ -168,34 +138,20 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
             elements = truth_elements
         # the supply's telemetry of the period that ended here (``SupplyEstimate.take``)
         if fitting:
-            if fit_i[F_HAS_LAST] == 1 and step == fit_i[F_LAST_STEP] + 1:
-                current_a, power_w = flown_f[L_CURRENT], flown_f[L_POWER]
-                if abs(current_a) >= fit_constants[C_MIN_CURRENT] and math.isfinite(power_w):
-                    emf_model = emf_and_field(fit_state, fit_f[F_LAST_T], model_params, model_env)[0]
-                    forget = fit_constants[C_FORGETTING]
-                    regressor = np.array([current_a, -emf_model, -1.0])
-                    y_v = power_w / current_a
-                    for row in range(3):
-                        for col in range(3):
-                            information[row, col] = (forget * information[row, col]
-                                                     + regressor[row] * regressor[col])
-                    for row in range(3):
-                        weighted[row] = forget * weighted[row] + regressor[row] * y_v
-                    fit_i[F_OBSERVATIONS] += 1
-                    fit_i[F_UPDATED] = 1
-            fit_i[F_LAST_STEP] = step
-            fit_i[F_HAS_LAST] = 1
-            fit_f[F_LAST_T] = t_s
-            fit_state[:] = seen
-        r_ohm, scale, bias_v = _fitted(fitting, information, weighted, prior_information, prior_rhs,
-                                       fit_i[F_OBSERVATIONS], model_resistance_ohm, fit_constants)
+            take_telemetry(information, weighted, fit_counts, fit_last_t_s, fit_last_state, step, t_s,
+                           seen, flown_f[L_CURRENT], flown_f[L_POWER], model_params, model_env)
+        if fitting and is_ready(fit_counts):
+            r_ohm, scale, bias_v = clamped_fit(solve_fit(information, weighted, prior_information, prior_rhs),
+                                               model_resistance_ohm)
+        else:
+            r_ohm, scale, bias_v = model_resistance_ohm, 1.0, 0.0
         fitted[n, 0] = r_ohm
         fitted[n, 1] = scale
         fitted[n, 2] = bias_v
         # the controller's command (``CurrentController.command``)
         if form == FORM_COSTATE:
-            perigee_rad = (argp_ref_rad + argp_rate_rad_s * (t_s - t_start_s) if costate_mean_perigee
-                           else OSCULATING_PERIGEE)  # ``Law.perigee_rad``
+            perigee_rad = costate_perigee_rad(costate_mean_perigee, argp_ref_rad, argp_rate_rad_s, t_start_s,
+                                              t_s)  # ``Law.perigee_rad``
             unclipped, _s, emf = costate_current_a(costates, gain, seen, t_s, model_params, model_env, r_ohm,
                                                    limit_a, model_power_limit_w, nodal, scale, bias_v,
                                                    perigee_rad)
@@ -235,24 +191,9 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
         flown_i[L_T_NS] = t_ns + dt_ns
         # the engine's figures of the step (``PowerStats.add``, ``add_currents``)
         if realistic:
-            power_i[W_SAMPLES] += 1
-            if power >= (1.0 - at_limit_tolerance) * power_limit_w:
-                power_i[W_AT_LIMIT] += 1
-            if power > power_limit_w:
-                power_i[W_ABOVE] += 1
-            power_f[W_MAX_P] = py_max(power_f[W_MAX_P], power)
-            power_f[W_MIN_P] = py_min(power_f[W_MIN_P], power)
-            power_f[W_SUM_P] += power
-            power_f[W_MAX_EMF] = py_max(power_f[W_MAX_EMF], abs(emf_truth))
-            power_f[W_SUM_EMF] += abs(emf_truth)
-            if bound == BOUND_POWER and abs(current) - abs(flown) > cut_tolerance_a:
-                power_i[W_POWER_BOUND] += 1
-            elif bound == BOUND_CURRENT:
-                power_i[W_CURRENT_BOUND] += 1
-            elif bound == BOUND_PLASMA:
-                power_i[W_PLASMA_BOUND] += 1
-            power_f[W_SUM_ASKED] += abs(current)
-            power_f[W_SUM_DELIVERED] += abs(flown)
-        power_f[W_MAX_I] = py_max(power_f[W_MAX_I], abs(flown))
-        power_i[W_STEPS] += 1
+            add_power_step(power_sums, power_counts, power_limit_w, power, emf_truth, bound,
+                           abs(current) - abs(flown))
+            add_step_currents(power_sums, current, flown)
+        result_f[R_MAX_CURRENT] = py_max(result_f[R_MAX_CURRENT], abs(flown))
+        result_i[R_STEPS] += 1
         n += 1

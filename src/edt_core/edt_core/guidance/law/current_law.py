@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit
 
-from edt_core.guidance.law.law import Law, LawForm
+from edt_core.guidance.law.law import Law, LawForm, mean_perigee_rad
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.dop853 import law_current_a, overdriven_current_a
 from edt_core.physics.elements import orbit_angles
@@ -169,7 +169,7 @@ def continuous_current_a(law: Law, state: np.ndarray, t_s: float, mu: float) -> 
     0), with nu from the mean perigee for a mean-perigee law [A]."""
     cos_nu, sin_nu, cos_u, sin_u = orbit_angles(*state, mu)
     if law.form == LawForm.MEAN_PERIGEE:
-        argp_m = law.argp_ref_rad + law.argp_rate_rad_s * (t_s - law.t_start_s)
+        argp_m = mean_perigee_rad(law.argp_ref_rad, law.argp_rate_rad_s, law.t_start_s, t_s)
         cw, sw = math.cos(argp_m), math.sin(argp_m)
         cos_nu, sin_nu = cos_u * cw + sin_u * sw, sin_u * cw - cos_u * sw
     value = law_current_a(np.asarray(law.x_a, dtype=float), cos_nu, sin_nu, cos_u, sin_u)

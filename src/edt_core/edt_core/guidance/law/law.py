@@ -10,10 +10,26 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 
 import numpy as np
+from numba import njit
 
 from edt_core.guidance.law.costate_law import OSCULATING_PERIGEE
 from edt_core.guidance.request import LawKind
 from edt_core.physics.sim_time import NS_PER_S
+
+
+@njit(cache=True)
+def mean_perigee_rad(argp_ref_rad: float, argp_rate_rad_s: float, t_ref_s: float, t_s: float) -> float:
+    """The predicted mean perigee omega_m(t) = argp_ref + argp_rate (t - t_ref) at ``t_s`` [rad]."""
+    return argp_ref_rad + argp_rate_rad_s * (t_s - t_ref_s)
+
+
+@njit(cache=True)
+def costate_perigee_rad(mean_perigee: bool, argp_ref_rad: float, argp_rate_rad_s: float, t_start_s: float,
+                        t_s: float) -> float:
+    """The perigee a costate law measures nu from at ``t_s`` (:meth:`Law.perigee_rad`) [rad]."""
+    if not mean_perigee:
+        return OSCULATING_PERIGEE
+    return mean_perigee_rad(argp_ref_rad, argp_rate_rad_s, t_start_s, t_s)
 
 
 class LawForm(StrEnum):
@@ -86,6 +102,5 @@ class Law:
     def perigee_rad(self, t_s: float) -> float:
         """The perigee a costate law measures nu from at ``t_s`` [rad]: omega_m(t) with
         ``costate_mean_perigee``, else ``costate_law.OSCULATING_PERIGEE`` (the osculating one)."""
-        if not self.costate_mean_perigee:
-            return OSCULATING_PERIGEE
-        return self.argp_ref_rad + self.argp_rate_rad_s * (t_s - self.t_start_s)
+        return costate_perigee_rad(self.costate_mean_perigee, self.argp_ref_rad, self.argp_rate_rad_s,
+                                   self.t_start_s, t_s)

@@ -15,6 +15,7 @@ import numpy as np
 from numba import njit
 
 from edt_core.guidance.law.current_law import Elements, eq11_a, hold_gains, true_anomaly_after
+from edt_core.guidance.law.law import mean_perigee_rad
 
 
 @njit(cache=True)
@@ -32,6 +33,6 @@ def sampled_mean_perigee_law_a(x_a: np.ndarray, elements: Elements, t_s: float,
     nu_mid = true_anomaly_after(e, nu, 0.5 * control_period_s, a_km)
     gain_1, gain_2 = hold_gains(a_km, e, nu_mid, control_period_s)
     u_mid = argp + nu_mid
-    argp_m = argp_ref_rad + argp_rate_rad_s * (t_s + 0.5 * control_period_s - t_ref_s)
+    argp_m = mean_perigee_rad(argp_ref_rad, argp_rate_rad_s, t_ref_s, t_s + 0.5 * control_period_s)
     law = eq11_a(x_a, u_mid - argp_m, 2.0 * u_mid, gain_1, gain_2)
     return min(max(law, -current_limit_a), current_limit_a), law

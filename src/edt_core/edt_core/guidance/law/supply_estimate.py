@@ -11,14 +11,20 @@ period's outer product, which stays positive however long the data leave a direc
 as the bang-bang current at the power limit, a function of V_emf alone, does for long stretches),
 regularised by the prior (the onboard resistance, k = 1, no bias), to which an unexcited direction
 returns. The values given out are held within ``LIMITS`` of the prior. The controller clips with
-the fitted values, and the guidance plans its band with them. Units: A, W, V, ohm.
+the fitted values, and the guidance plans its band with them.
+
+The fit's arithmetic is compiled (:func:`take_telemetry`, :func:`solve_fit`, :func:`clamped_fit`)
+on the arrays :class:`SupplyEstimate` keeps, so that the engine's compiled stretch of steps
+(``edt_tools.flight.stretch_kernel``) runs the same on them. Units: A, W, V, ohm.
 """
 
 import math
 
 import numpy as np
+from numba import njit
 
 from edt_core.physics.environment import emf_and_field
+from edt_core.python_min_max import py_max, py_min
 
 FORGETTING: float = 0.9995
 """Weight kept per control period by the older observations (a memory of about 2,000 periods) [-]."""
@@ -34,6 +40,84 @@ LIMITS: tuple[tuple[float, float], tuple[float, float], float] = ((0.5, 2.0), (0
 scale [0.5, 2], |EMF bias| 1000 V (a fit beyond them is no model of this supply)."""
 
 
+N_OBSERVATIONS, N_LAST_STEP, N_HAS_LAST, N_STALE = 0, 1, 2, 3
+"""Indices of ``SupplyEstimate.counts``: the periods fitted, the control step last taken, whether
+one was (1) or not (0), whether the sums changed since the fit was solved (1) [-]."""
+
+
+@njit(cache=True)
+def add_observation(information: np.ndarray, weighted: np.ndarray, counts: np.ndarray,
+                    regressor: np.ndarray, y_v: float) -> None:
+    """One period's V_s = regressor . (R, k, b), weighted as one volt of noise, into the forgetting
+    sums (in place; ``counts`` as ``SupplyEstimate.counts``)."""
+    for row in range(3):
+        for col in range(3):
+            information[row, col] = FORGETTING * information[row, col] + regressor[row] * regressor[col]
+    for row in range(3):
+        weighted[row] = FORGETTING * weighted[row] + regressor[row] * y_v
+    counts[N_OBSERVATIONS] += 1
+    counts[N_STALE] = 1
+
+
+@njit(cache=True)
+def observe_telemetry(information: np.ndarray, weighted: np.ndarray, counts: np.ndarray,
+                      state: np.ndarray, t_s: float, current_a: float, power_w: float,
+                      params: np.ndarray, env: np.ndarray) -> None:
+    """One period's telemetry: ``current_a`` delivered and ``power_w`` drawn from the start of the
+    period whose measured inertial ``state`` [km, km/s] and time ``t_s`` are given, with the EMF of
+    the onboard model (``params``, ``env``); a period of too little current or no finite power adds
+    nothing."""
+    if not (abs(current_a) >= MIN_CURRENT_A and math.isfinite(power_w)):
+        return
+    emf_model = emf_and_field(state, t_s, params, env)[0]
+    add_observation(information, weighted, counts, np.array([current_a, -emf_model, -1.0]),
+                    power_w / current_a)
+
+
+@njit(cache=True)
+def take_telemetry(information: np.ndarray, weighted: np.ndarray, counts: np.ndarray,
+                   last_t_s: np.ndarray, last_state: np.ndarray, step: int, t_s: float,
+                   state: np.ndarray, current_a: float, power_w: float, params: np.ndarray,
+                   env: np.ndarray) -> None:
+    """The measured ``state`` of control step ``step`` at ``t_s`` and the telemetry that came with
+    it (the period that ended there, fitted if the step follows the last one taken, whose time and
+    state ``last_t_s[0]``, ``last_state`` hold); a step given again adds nothing."""
+    taken = counts[N_HAS_LAST] == 1
+    if taken and step == counts[N_LAST_STEP]:
+        return
+    if taken and step == counts[N_LAST_STEP] + 1:
+        observe_telemetry(information, weighted, counts, last_state, last_t_s[0], current_a, power_w,
+                          params, env)
+    counts[N_LAST_STEP] = step
+    counts[N_HAS_LAST] = 1
+    last_t_s[0] = t_s
+    last_state[:] = state
+
+
+@njit(cache=True)
+def is_ready(counts: np.ndarray) -> bool:
+    """Enough periods fitted (``MIN_OBSERVATIONS``) for the fit to be used."""
+    return counts[N_OBSERVATIONS] >= MIN_OBSERVATIONS
+
+
+@njit(cache=True)
+def solve_fit(information: np.ndarray, weighted: np.ndarray, prior_information: np.ndarray,
+              prior_rhs: np.ndarray) -> np.ndarray:
+    """The regularised least-squares fit (R [ohm], k [-], b [V]) of the sums and the prior
+    (``prior_rhs``: the prior's information times the prior)."""
+    return np.linalg.solve(information + prior_information, weighted + prior_rhs)
+
+
+@njit(cache=True)
+def clamped_fit(theta: np.ndarray, model_resistance_ohm: float) -> tuple[float, float, float]:
+    """The fit ``theta`` held within ``LIMITS`` of the prior (the onboard resistance
+    ``model_resistance_ohm``): (resistance [ohm], EMF scale [-], EMF bias [V])."""
+    r0 = model_resistance_ohm
+    (r_lo, r_hi), (k_lo, k_hi), bound = LIMITS
+    return (py_min(py_max(theta[0], r_lo * r0), r_hi * r0), py_min(py_max(theta[1], k_lo), k_hi),
+            py_min(py_max(theta[2], -bound), bound))
+
+
 class SupplyEstimate:
     """The recursive fit of (R, k, b) from the supply's telemetry, on the onboard ``model``."""
 
@@ -43,48 +127,54 @@ class SupplyEstimate:
         self.prior = np.array([r0, 1.0, 0.0])
         sigma = np.array([PRIOR_SIGMA[0] * max(r0, 1.0), PRIOR_SIGMA[1], PRIOR_SIGMA[2]])
         self.prior_information = np.diag(1.0 / (sigma * sigma))
+        self.prior_rhs = self.prior_information @ self.prior
+        """The prior's information times the prior [per unit]."""
         self.information = np.zeros((3, 3))
         """The forgetting sum of regressor outer products over the data's variance [per unit^2]."""
         self.weighted = np.zeros(3)
         """The forgetting sum of regressor times observation [per unit]."""
-        self._theta: np.ndarray | None = self.prior.copy()
-        """The fit (R, k, b), solved when read after an update (None: not solved yet)."""
-        self.observations = 0
-        self.last_taken: tuple | None = None
-        """(step, t_s, state) of the last step taken: the start of the period reported next."""
+        self.counts = np.zeros(4, dtype=np.int64)
+        """The periods fitted, the step last taken and the flags (indices ``N_*``) [-]."""
+        self.last_t_s = np.zeros(1)
+        """The time of the last step taken: the start of the period reported next [s]."""
+        self.last_state = np.zeros(6)
+        """The measured state of the last step taken [km, km/s]."""
+        self._theta = self.prior.copy()
+        """The fit (R, k, b) as last solved."""
+
+    @property
+    def observations(self) -> int:
+        """The periods fitted [-]."""
+        return int(self.counts[N_OBSERVATIONS])
 
     @property
     def theta(self) -> np.ndarray:
         """The regularised least-squares fit (R [ohm], k [-], b [V])."""
-        if self._theta is None:
-            self._theta = np.linalg.solve(self.information + self.prior_information,
-                                          self.weighted + self.prior_information @ self.prior)
+        if self.counts[N_STALE] == 1:
+            self._theta = solve_fit(self.information, self.weighted, self.prior_information,
+                                    self.prior_rhs)
+            self.counts[N_STALE] = 0
         return self._theta
 
     @property
     def ready(self) -> bool:
-        return self.observations >= MIN_OBSERVATIONS
+        return is_ready(self.counts)
 
     @property
     def resistance_ohm(self) -> float:
         """The fitted resistance (the onboard value until :attr:`ready`), at least 0 [ohm]."""
         r0 = float(self.model.resistance_ohm)
-        if not self.ready:
-            return r0
-        lo, hi = LIMITS[0]
-        return min(max(float(self.theta[0]), lo * r0), hi * r0)
+        return clamped_fit(self.theta, r0)[0] if self.ready else r0
 
     @property
     def emf_scale(self) -> float:
         """The fitted truth-over-model EMF scale k (1 until :attr:`ready`) [-]."""
-        lo, hi = LIMITS[1]
-        return min(max(float(self.theta[1]), lo), hi) if self.ready else 1.0
+        return clamped_fit(self.theta, float(self.model.resistance_ohm))[1] if self.ready else 1.0
 
     @property
     def emf_bias_v(self) -> float:
         """The fitted EMF bias b (0 until :attr:`ready`) [V]."""
-        bound = LIMITS[2]
-        return min(max(float(self.theta[2]), -bound), bound) if self.ready else 0.0
+        return clamped_fit(self.theta, float(self.model.resistance_ohm))[2] if self.ready else 0.0
 
     def emf_v(self, model_emf_v: float) -> float:
         """The truth's V_emf as fitted, k V_o + b, of the model's ``model_emf_v`` [V]."""
@@ -92,34 +182,18 @@ class SupplyEstimate:
 
     def take(self, step: int, t_s: float, state: np.ndarray, current_a: float, power_w: float) -> None:
         """The measured ``state`` of control step ``step`` at ``t_s`` and the telemetry that came
-        with it (the period that ended there); a step given again adds nothing."""
-        last = self.last_taken
-        if last is not None and step == last[0]:
-            return
-        if last is not None and step == last[0] + 1:
-            self.observe(last[2], last[1], current_a, power_w)
-        self.last_taken = (step, t_s, np.array(state, dtype=float))
-
-    def adopt(self, information: np.ndarray, weighted: np.ndarray, observations: int,
-              last_taken: tuple | None, updated: bool) -> None:
-        """The sums as the same :meth:`take` calls made elsewhere left them (a compiled stretch of
-        steps); ``updated``: they changed, so the fit is solved again when read."""
-        self.information, self.weighted, self.observations = information, weighted, observations
-        self.last_taken = last_taken
-        if updated:
-            self._theta = None
+        with it (:func:`take_telemetry`)."""
+        take_telemetry(self.information, self.weighted, self.counts, self.last_t_s, self.last_state,
+                       int(step), float(t_s), np.asarray(state, dtype=float), float(current_a),
+                       float(power_w), self.model.params, self.model.env)
 
     def observe(self, state: np.ndarray, t_s: float, current_a: float, power_w: float) -> None:
-        """One period's telemetry: ``current_a`` delivered and ``power_w`` drawn from the start of
-        the period whose measured inertial ``state`` [km, km/s] and time ``t_s`` are given."""
-        if not (abs(current_a) >= MIN_CURRENT_A and math.isfinite(power_w)):
-            return
-        emf_model = float(emf_and_field(state, t_s, self.model.params, self.model.env)[0])
-        self.update(np.array([current_a, -emf_model, -1.0]), power_w / current_a)
+        """One period's telemetry (:func:`observe_telemetry`)."""
+        observe_telemetry(self.information, self.weighted, self.counts, np.asarray(state, dtype=float),
+                          float(t_s), float(current_a), float(power_w), self.model.params,
+                          self.model.env)
 
     def update(self, regressor: np.ndarray, y_v: float) -> None:
         """One period's V_s = regressor . (R, k, b), weighted as one volt of noise."""
-        self.information = FORGETTING * self.information + np.outer(regressor, regressor)
-        self.weighted = FORGETTING * self.weighted + regressor * y_v
-        self._theta = None
-        self.observations += 1
+        add_observation(self.information, self.weighted, self.counts, np.asarray(regressor, dtype=float),
+                        float(y_v))
