@@ -126,7 +126,7 @@ class CompiledSteps:
             model.params, model.env, controller.with_emf, controller.power_limit_w,
             float(model.resistance_ohm),
             fitting, fit.information, fit.weighted, fit.counts, fit.last_t_s, fit.last_state,
-            fit.prior_information, fit.prior_rhs,
+            fit.prior_information, fit.prior_rhs, fit.solved,
             self.realistic, power.sums, power.counts, veh.power_limit_w, result_f, result_i,
             self.fix_t_s, self.fix_states, self.fitted, self.flown)
         plant.state = state

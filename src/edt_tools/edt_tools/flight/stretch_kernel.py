@@ -9,8 +9,8 @@ Python objects call:
   dropout, drawn from the sensor's own numpy Generator) and its elements
   (``elements.rotated_state_elements``);
 - the supply's telemetry into the fit of (R, k, b) and the fitted values the controller clips
-  with (``guidance.law.supply_estimate``'s ``take_telemetry``, ``solve_fit``, ``clamped_fit``, on
-  the ``SupplyEstimate``'s own arrays);
+  with (``guidance.law.supply_estimate``'s ``take_telemetry``, ``fitted_supply``: solved again
+  only when the telemetry changed the sums, on the ``SupplyEstimate``'s own arrays);
 - the controller's command of the law in hand (``CurrentController.command``: Eq. 11 sampled, its
   mean-perigee form, or the costate law, clipped into the band of ``tether_circuit.clip_current``);
 - the truth's step (``TetherPlant.supply`` and ``step_sampled``: the clip of the truth's supply and
@@ -32,7 +32,7 @@ from edt_core.guidance.law.current_controller import circuit_command
 from edt_core.guidance.law.current_law import sampled_current_a
 from edt_core.guidance.law.law import costate_perigee_rad
 from edt_core.guidance.law.mean_perigee_law import sampled_mean_perigee_law_a
-from edt_core.guidance.law.supply_estimate import clamped_fit, is_ready, solve_fit, take_telemetry
+from edt_core.guidance.law.supply_estimate import fitted_supply, take_telemetry
 from edt_core.physics import dop853
 from edt_core.physics.elements import rotated_state_elements
 from edt_core.physics.environment import emf_and_field
@@ -79,7 +79,7 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
                 model_power_limit_w: float, model_resistance_ohm: float,
                 fitting: bool, information: np.ndarray, weighted: np.ndarray, fit_counts: np.ndarray,
                 fit_last_t_s: np.ndarray, fit_last_state: np.ndarray, prior_information: np.ndarray,
-                prior_rhs: np.ndarray,
+                prior_rhs: np.ndarray, fit_solved: np.ndarray,
                 realistic: bool, power_sums: np.ndarray, power_counts: np.ndarray, power_limit_w: float,
                 result_f: np.ndarray, result_i: np.ndarray,
                 fix_t_s: np.ndarray, fix_states: np.ndarray, fitted: np.ndarray,
@@ -140,9 +140,9 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
         if fitting:
             take_telemetry(information, weighted, fit_counts, fit_last_t_s, fit_last_state, step, t_s,
                            seen, flown_f[L_CURRENT], flown_f[L_POWER], model_params, model_env)
-        if fitting and is_ready(fit_counts):
-            r_ohm, scale, bias_v = clamped_fit(solve_fit(information, weighted, prior_information, prior_rhs),
-                                               model_resistance_ohm)
+        if fitting:
+            r_ohm, scale, bias_v = fitted_supply(information, weighted, fit_counts, prior_information,
+                                                 prior_rhs, fit_solved, model_resistance_ohm)
         else:
             r_ohm, scale, bias_v = model_resistance_ohm, 1.0, 0.0
         fitted[n, 0] = r_ohm

@@ -13,9 +13,9 @@ regularised by the prior (the onboard resistance, k = 1, no bias), to which an u
 returns. The values given out are held within ``LIMITS`` of the prior. The controller clips with
 the fitted values, and the guidance plans its band with them.
 
-The fit's arithmetic is compiled (:func:`take_telemetry`, :func:`solve_fit`, :func:`clamped_fit`)
-on the arrays :class:`SupplyEstimate` keeps, so that the engine's compiled stretch of steps
-(``edt_tools.flight.stretch_kernel``) runs the same on them. Units: A, W, V, ohm.
+The fit's arithmetic is compiled (:func:`take_telemetry`, :func:`fitted_supply`: solved only when
+the sums changed) on the arrays :class:`SupplyEstimate` keeps, so that the engine's compiled
+stretch of steps (``edt_tools.flight.stretch_kernel``) runs the same on them. Units: A, W, V, ohm.
 """
 
 import math
@@ -109,6 +109,17 @@ def solve_fit(information: np.ndarray, weighted: np.ndarray, prior_information: 
 
 
 @njit(cache=True)
+def solved_fit(information: np.ndarray, weighted: np.ndarray, counts: np.ndarray,
+               prior_information: np.ndarray, prior_rhs: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """``theta``, the fit (:func:`solve_fit`) as last solved, solved again in place if the sums
+    changed since (``counts[N_STALE]``)."""
+    if counts[N_STALE] == 1:
+        theta[:] = solve_fit(information, weighted, prior_information, prior_rhs)
+        counts[N_STALE] = 0
+    return theta
+
+
+@njit(cache=True)
 def clamped_fit(theta: np.ndarray, model_resistance_ohm: float) -> tuple[float, float, float]:
     """The fit ``theta`` held within ``LIMITS`` of the prior (the onboard resistance
     ``model_resistance_ohm``): (resistance [ohm], EMF scale [-], EMF bias [V])."""
@@ -116,6 +127,18 @@ def clamped_fit(theta: np.ndarray, model_resistance_ohm: float) -> tuple[float, 
     (r_lo, r_hi), (k_lo, k_hi), bound = LIMITS
     return (py_min(py_max(theta[0], r_lo * r0), r_hi * r0), py_min(py_max(theta[1], k_lo), k_hi),
             py_min(py_max(theta[2], -bound), bound))
+
+
+@njit(cache=True)
+def fitted_supply(information: np.ndarray, weighted: np.ndarray, counts: np.ndarray,
+                  prior_information: np.ndarray, prior_rhs: np.ndarray, theta: np.ndarray,
+                  model_resistance_ohm: float) -> tuple[float, float, float]:
+    """The values given out: the fit held within ``LIMITS`` (:func:`solved_fit`,
+    :func:`clamped_fit`), or the prior's (the onboard resistance, 1, 0) until :func:`is_ready`."""
+    if not is_ready(counts):
+        return model_resistance_ohm, 1.0, 0.0
+    return clamped_fit(solved_fit(information, weighted, counts, prior_information, prior_rhs, theta),
+                       model_resistance_ohm)
 
 
 class SupplyEstimate:
@@ -139,8 +162,8 @@ class SupplyEstimate:
         """The time of the last step taken: the start of the period reported next [s]."""
         self.last_state = np.zeros(6)
         """The measured state of the last step taken [km, km/s]."""
-        self._theta = self.prior.copy()
-        """The fit (R, k, b) as last solved."""
+        self.solved = self.prior.copy()
+        """The fit (R, k, b) as last solved (:func:`solved_fit`)."""
 
     @property
     def observations(self) -> int:
@@ -150,31 +173,32 @@ class SupplyEstimate:
     @property
     def theta(self) -> np.ndarray:
         """The regularised least-squares fit (R [ohm], k [-], b [V])."""
-        if self.counts[N_STALE] == 1:
-            self._theta = solve_fit(self.information, self.weighted, self.prior_information,
-                                    self.prior_rhs)
-            self.counts[N_STALE] = 0
-        return self._theta
+        return solved_fit(self.information, self.weighted, self.counts, self.prior_information,
+                          self.prior_rhs, self.solved)
 
     @property
     def ready(self) -> bool:
         return is_ready(self.counts)
 
+    def fitted(self) -> tuple[float, float, float]:
+        """(resistance [ohm], EMF scale [-], EMF bias [V]) as given out (:func:`fitted_supply`)."""
+        return fitted_supply(self.information, self.weighted, self.counts, self.prior_information,
+                             self.prior_rhs, self.solved, float(self.model.resistance_ohm))
+
     @property
     def resistance_ohm(self) -> float:
-        """The fitted resistance (the onboard value until :attr:`ready`), at least 0 [ohm]."""
-        r0 = float(self.model.resistance_ohm)
-        return clamped_fit(self.theta, r0)[0] if self.ready else r0
+        """The fitted resistance (the onboard value until :attr:`ready`) [ohm]."""
+        return self.fitted()[0]
 
     @property
     def emf_scale(self) -> float:
         """The fitted truth-over-model EMF scale k (1 until :attr:`ready`) [-]."""
-        return clamped_fit(self.theta, float(self.model.resistance_ohm))[1] if self.ready else 1.0
+        return self.fitted()[1]
 
     @property
     def emf_bias_v(self) -> float:
         """The fitted EMF bias b (0 until :attr:`ready`) [V]."""
-        return clamped_fit(self.theta, float(self.model.resistance_ohm))[2] if self.ready else 0.0
+        return self.fitted()[2]
 
     def emf_v(self, model_emf_v: float) -> float:
         """The truth's V_emf as fitted, k V_o + b, of the model's ``model_emf_v`` [V]."""
