@@ -19,6 +19,7 @@ from edt_core.guidance.aware.drift import advance_mean
 from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.aware.plan import AwarePlan, law_vector
 from edt_core.guidance.aware.solve import scaled_tof_s
+from edt_core.guidance.forward_difference import forward_difference_jacobian
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.physics.elements import wrap_pi
 from edt_core.physics.mean_elements import mean_elements
@@ -72,11 +73,8 @@ def shoot_trim(state: np.ndarray, t_s: float, plan: AwarePlan, keep: tuple[int, 
     x = np.array(plan.x_a, dtype=float)
     h = 0.02 * model.current_limit_a if step_a is None else step_a
     f = residual(x)
-    jac = np.empty((len(keep), len(keep)))
-    for col, k in enumerate(keep):
-        probe = x.copy()
-        probe[k] += h
-        jac[:, col] = (residual(probe) - f) / h
+    increments = [h] * len(keep)
+    jac = forward_difference_jacobian(residual, x, f, increments, indices=keep, spans=increments)
     for iteration in range(options.shooting_iterations):
         step = np.linalg.lstsq(jac, -f, rcond=None)[0]  # solve, also if a row has no authority
         x[list(keep)] += step

@@ -46,6 +46,7 @@ from edt_core.guidance.costate.least_tof import (
 )
 from edt_core.guidance.costate.trim_shooting import shoot_costates
 from edt_core.guidance.damped_newton import damped_newton, lstsq_step
+from edt_core.guidance.forward_difference import forward_difference_jacobian
 from edt_core.guidance.law.costate_law import OSCULATING_PERIGEE
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.request import GuidanceRequestError, LawKind
@@ -163,13 +164,9 @@ def solve_finite_gain(bound: VariantBound, keep: tuple[int, ...], mean: np.ndarr
 
     def jacobian(z: np.ndarray, f: np.ndarray, _unused: None) -> np.ndarray:
         """Forward differences of the residual at ``z``."""
-        jac = np.empty((z.size, z.size))
-        for col in range(z.size):
-            h = 1e-6 * max(abs(z[col]), 1e-3 if col == z.size - 1 else float(np.max(np.abs(z[:-1]))))
-            probe = z.copy()
-            probe[col] += h
-            jac[:, col] = (residual(probe) - f) / h
-        return jac
+        increments = [1e-6 * max(abs(z[col]), 1e-3 if col == z.size - 1 else float(np.max(np.abs(z[:-1]))))
+                      for col in range(z.size)]
+        return forward_difference_jacobian(residual, z, f, increments, spans=increments)
 
     def capped_step(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         step = lstsq_step(jac, rhs)
@@ -259,12 +256,9 @@ def solve_clipped_costates(mean: np.ndarray, t_s: float, target: MovingTarget, m
         return None
 
     def jacobian(lam_k: np.ndarray, f: np.ndarray, _aux) -> np.ndarray:
-        jac = np.empty((lam_k.size, lam_k.size))
-        for col in range(lam_k.size):
-            probe = lam_k.copy()
-            probe[col] += 1e-7 * max(abs(lam_k[col]), float(np.max(np.abs(lam_k))), 1e-300)
-            jac[:, col] = (residual(probe) - f) / (probe[col] - lam_k[col])
-        return jac
+        increments = [1e-7 * max(abs(lam_k[col]), float(np.max(np.abs(lam_k))), 1e-300)
+                      for col in range(lam_k.size)]
+        return forward_difference_jacobian(residual, lam_k, f, increments)
 
     lam, norm, _steps = damped_newton(lambda lam_k: (residual(lam_k), None), lam,
                                       lambda lam_k, step, share: lam_k + step * share, tol, iterations,

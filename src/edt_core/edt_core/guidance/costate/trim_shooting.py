@@ -12,6 +12,7 @@ import numpy as np
 from numba import njit
 
 from edt_core.guidance.aware.trim_shooting import targeted_difference
+from edt_core.guidance.forward_difference import forward_difference_jacobian
 from edt_core.guidance.law.costate_law import OSCULATING_PERIGEE, costate_current_a
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.physics import dop853
@@ -77,11 +78,9 @@ def shoot_costates(state: np.ndarray, t_s: float, lam: np.ndarray, mapped: np.nd
     lam = np.array(lam, dtype=float)
     f = residual(lam)
     scale = np.where(np.abs(f) > 0.0, np.abs(f), 1.0)
-    jac = np.empty((lam.size, lam.size))
-    for col in range(lam.size):
-        probe = lam.copy()
-        probe[col] += PROBE * (abs(lam[col]) if lam[col] != 0.0 else float(np.max(np.abs(lam))))
-        jac[:, col] = (residual(probe) - f) / (probe[col] - lam[col])
+    increments = [PROBE * (abs(lam[col]) if lam[col] != 0.0 else float(np.max(np.abs(lam))))
+                  for col in range(lam.size)]
+    jac = forward_difference_jacobian(residual, lam, f, increments)
     best, best_miss = lam, 1.0  # the grid's solution unless a step lands closer, row by row relative
     for _ in range(SHOOTING_ITERATIONS):
         step = np.linalg.lstsq(jac, -f, rcond=None)[0]
