@@ -136,11 +136,11 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
         else:
             seen = state.copy()
             elements = truth_elements
-        # the supply's telemetry of the period that ended here (``SupplyEstimate.take``)
+        # the supply's telemetry of the period that ended here and the fit the controller clips
+        # with (``SupplyEstimate.take``, ``fitted``)
         if fitting:
             take_telemetry(information, weighted, fit_counts, fit_last_t_s, fit_last_state, step, t_s,
                            seen, flown_f[L_CURRENT], flown_f[L_POWER], model_params, model_env)
-        if fitting:
             r_ohm, scale, bias_v = fitted_supply(information, weighted, fit_counts, prior_information,
                                                  prior_rhs, fit_solved, model_resistance_ohm)
         else:
