@@ -30,7 +30,8 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 import yaml
-from dask.distributed import Client, LocalCluster, wait
+from dask.distributed import Client, wait
+from edt_tools.campaign.cluster import local_cluster
 from edt_tools.campaign.parts import part_path
 from edt_tools.campaign.run import run_row, without_errors
 from edt_tools.inputs.dispersions import dispersed_data
@@ -59,8 +60,7 @@ def speedup_case(change_km: float | None) -> dict:
 
 def engine_wall_s(data: dict, runs: int, workers: int) -> float:
     """Wall time of ``runs`` runs on a warm LocalCluster of ``workers`` processes."""
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    cluster = local_cluster(workers, dashboard_address=None, silence_logs=logging.ERROR)
     with cluster, Client(cluster) as client:
         names = list(client.scheduler_info()["workers"])
         wait([client.submit(run_row, data, "bench", 99, w, CONTROL_PERIOD_S, workers=[name], pure=False)
@@ -128,8 +128,7 @@ def tof_ratios(name: str, runs: int, control_period_s: float,
     free_data = [without_errors(dispersed_data(data, nominal, nominal.dispersions, 1, k)[0])
                  for k in range(runs)]
     stored = None if rows_from is None else stored_tofs_h(rows_from, runs)  # before any cluster starts
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    cluster = local_cluster(2, dashboard_address=None, silence_logs=logging.ERROR)
     with cluster, Client(cluster) as client:
         rows = [] if stored is not None else [
             client.submit(run_row, data, name, 1, k, control_period_s, pure=False) for k in range(runs)]

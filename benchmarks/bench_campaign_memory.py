@@ -22,7 +22,8 @@ import time
 
 import numpy as np
 from bench_campaign import load_average
-from dask.distributed import Client, LocalCluster, as_completed
+from dask.distributed import Client, as_completed
+from edt_tools.campaign.cluster import local_cluster
 from edt_tools.campaign.flying import RUNS_IN_FLIGHT_PER_WORKER
 from edt_tools.campaign.run import run_row
 from edt_tools.inputs.scenario import load_scenario_data
@@ -60,8 +61,7 @@ def main() -> int:
     parser.add_argument("--csv", default=None)
     args = parser.parse_args()
     data, _ = load_scenario_data(name=args.scenario)
-    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, silence_logs=logging.CRITICAL)
+    cluster = local_cluster(args.workers, dashboard_address=None, silence_logs=logging.CRITICAL)
     samples = []  # (run index finished, wall s, worker pid, runs flown by that worker, rss, hwm)
     flown: dict[str, int] = {}
     t0 = time.perf_counter()

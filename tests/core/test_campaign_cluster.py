@@ -150,3 +150,18 @@ def test_a_refused_rerun_keeps_the_finished_runs(two_workers, tmp_path: Path) ->
         assert proc.returncode == 2, (extra, proc.stderr)
         assert proc.stderr.count("\n") == 1 and field in proc.stderr, (extra, proc.stderr)
     assert sorted((p.name, p.stat().st_mtime_ns) for p in (out / "parts").iterdir()) == before
+
+
+def test_the_campaigns_workers_run_no_statistical_profiler() -> None:
+    """The embedded cluster's workers keep no call-tree history (their memory stays the runs')."""
+    from edt_tools.campaign.cluster import close_client, open_client
+
+    def profiling(dask_worker) -> tuple[bool, int]:
+        return "profile" in dask_worker.periodic_callbacks, len(dask_worker.profile_history)
+
+    client, count = open_client(None, 1)
+    try:
+        assert count == 1
+        assert list(client.run(profiling).values()) == [(False, 0)]
+    finally:
+        close_client(client)

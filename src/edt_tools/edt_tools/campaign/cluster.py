@@ -23,6 +23,12 @@ CONNECT_TIMEOUT_S = 5.0
 WORKER_TIMEOUT_S = 20.0
 SCHEMES = ("tcp://", "tls://")
 LOOPBACK_HOSTS = ("127.0.0.1", "localhost")
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
+"""The Dask configuration of a campaign's workers: no statistical profiler. It samples each worker
+thread every 10 ms and keeps up to ``distributed.admin.low-level-log-length`` one-second call
+trees, which a worker flying runs for tens of minutes carries as resident memory. A cluster
+started apart from edt sets it in its workers' environment
+(``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False``, docs/campaigns.md)."""
 
 
 def _quiet_distributed() -> None:
@@ -140,8 +146,19 @@ def _http_address(dashboard: str | None) -> dict:
     return {} if dashboard is not None else {"dashboard_address": "127.0.0.1:0"}
 
 
+def local_cluster(workers: int, **kwargs):
+    """A LocalCluster of ``workers`` campaign worker processes on 127.0.0.1, one thread each, with
+    :data:`WORKER_CONFIG` (the nanny hands its configuration to each worker process)."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    with dask.config.set(WORKER_CONFIG):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                            **kwargs)
+
+
 def _local(workers: int | None, dashboard: str | None):
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
     from distributed.security import Security
 
     count = check_worker_count(workers)
@@ -149,9 +166,8 @@ def _local(workers: int | None, dashboard: str | None):
     # process group stops the campaign through its client alone, with no worker traceback
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               security=Security.temporary(), dashboard_address=dashboard,
-                               scheduler_kwargs=_http_address(dashboard), silence_logs=logging.CRITICAL)
+        cluster = local_cluster(count, security=Security.temporary(), dashboard_address=dashboard,
+                                scheduler_kwargs=_http_address(dashboard), silence_logs=logging.CRITICAL)
     finally:
         signal.signal(signal.SIGINT, previous)
     client = Client(cluster)
