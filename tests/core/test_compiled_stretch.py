@@ -8,7 +8,9 @@ The reference is the same engine flying every step in Python, on shipped scenari
 its mean-perigee form on the realistic one, a campaign run with navigation noise (the terminal
 phase, and the costate law), a supply power limit (the fit of R, k, b), a sensor slower than the
 control period (its Kepler propagation between fixes flown in Python) and one that holds lost fixes,
-with buffers shorter than the segments (a stretch resumes where its buffers filled)."""
+the truth's ionosphere and atmosphere (the plasma's cap on the delivered current, the drag: the
+Landsat plasma scenario and a run of its campaign), with buffers shorter than the segments (a
+stretch resumes where its buffers filled)."""
 
 import numpy as np
 import pytest
@@ -33,10 +35,12 @@ def _fly(monkeypatch: pytest.MonkeyPatch, scenario, control_period_s: float, com
          max_flight_s: float):
     commands: list[float] = []
     stretches: list[CompiledSteps] = []
+    locksteps: list[RecordingLockstep] = []
 
     def lockstep(plant, dt_ns):
         plant_step = RecordingLockstep(plant, dt_ns)
         plant_step.commands = commands
+        locksteps.append(plant_step)
         return plant_step
 
     def steps(*objects):
@@ -49,7 +53,7 @@ def _fly(monkeypatch: pytest.MonkeyPatch, scenario, control_period_s: float, com
         patch.setattr(stretch, "BUFFER_STEPS", 1000)  # stretches longer than the buffers resume
         result = engine.fly(scenario, control_period_s=control_period_s, max_flight_s=max_flight_s,
                             steps=steps)
-    return result, commands, stretches[0]
+    return result, commands, stretches[0], locksteps[0]
 
 
 def _shipped(name: str, **changes) -> object:
@@ -70,7 +74,14 @@ def _campaign_run(name: str, run: int, navigation: dict | None = None, vehicle: 
     return scenario
 
 
+def _plasma_scenario(segments: int) -> object:
+    data, _ = load_scenario_data(name=PLASMA)
+    data["guidance"] = dict(data["guidance"], segments=segments)
+    return scenario_from_dict(data, PLASMA)
+
+
 CAMPAIGN = "orbit_raising_realistic_campaign"
+PLASMA = "landsat_plasma"
 CASES = [  # (case id, scenario factory, control period [s], flight cut after [s])
     ("Eq. 11 sampled, paper's plant", lambda: _shipped("orbit_raising"), 60.0, 3.0e7),
     ("mean perigee, realistic, no navigation", lambda: _shipped("orbit_raising_realistic"), 10.0, 3.0e5),
@@ -84,7 +95,12 @@ CASES = [  # (case id, scenario factory, control period [s], flight cut after [s
     ("navigation, dropouts held", lambda: _campaign_run(CAMPAIGN, 0, {"dropout_probability": 0.2,
                                                                       "propagation": "hold"}, segments=8),
      10.0, 1.0e5),
+    ("ionosphere and atmosphere, mean perigee", lambda: _plasma_scenario(100), 10.0, 5.0e4),
+    ("ionosphere and atmosphere, navigation, costate law",
+     lambda: _campaign_run(f"{PLASMA}_campaign", 0, segments=200), 10.0, 3.0e4),
 ]
+LOCKSTEP_STATE = ("step", "t_ns", "flown_current_a", "flown_emf_v", "flown_bound", "flown_power_w",
+                  "flown_density_m3")
 
 
 @pytest.mark.parametrize("make, control_period_s, max_flight_s", [c[1:] for c in CASES],
@@ -92,9 +108,14 @@ CASES = [  # (case id, scenario factory, control period [s], flight cut after [s
 def test_the_compiled_stretch_flies_the_bits_of_the_python_loop(monkeypatch: pytest.MonkeyPatch, make,
                                                                 control_period_s, max_flight_s) -> None:
     scenario = make()
-    compiled, commands, stepper = _fly(monkeypatch, scenario, control_period_s, True, max_flight_s)
-    python, python_commands, _ = _fly(monkeypatch, scenario, control_period_s, False, max_flight_s)
+    compiled, commands, stepper, lockstep = _fly(monkeypatch, scenario, control_period_s, True, max_flight_s)
+    python, python_commands, _, python_lockstep = _fly(monkeypatch, scenario, control_period_s, False,
+                                                       max_flight_s)
     assert isinstance(stepper, CompiledSteps)  # the case is one the stretch covers
+    if scenario.environment.ionosphere != "none":  # the plasma's cap acts in the case
+        assert compiled.power.plasma_bound_steps > 0 and lockstep.flown_density_m3 > 0.0
+    assert [getattr(lockstep, name) for name in LOCKSTEP_STATE] == [
+        getattr(python_lockstep, name) for name in LOCKSTEP_STATE]
     assert len(compiled.laws) >= 2  # at least one event after the first plan
     assert compiled.steps == python.steps == len(commands) > 0
     assert commands == python_commands  # float equality: the same bits, step for step

@@ -16,9 +16,11 @@ leaves to it). Two steppers:
   The flight is bit-identical to the Python passes (``tests/core/test_compiled_stretch.py``).
 
 :func:`compiled_or_python` (the engine's default) gives :class:`CompiledSteps` where the kernel
-covers the configuration: sampled current, no libration, no ionosphere or atmosphere in the truth
-(``TetherPlant.supply``'s plasma cap), and a sensor whose lost fixes are held or never happen
-(a fix propagated between fixes on Kepler's orbit is flown in Python, step by step).
+covers the configuration: sampled current, no libration, and a sensor whose lost fixes are held
+or never happen (a fix propagated between fixes on Kepler's orbit is flown in Python, step by
+step). A truth with an ionosphere or an atmosphere is covered: the kernel caps the supply's current
+with the plasma's as ``TetherPlant.supply`` does, and its integrator drags and caps on the plant's
+own ``env`` (the IRI and NRLMSIS grids).
 """
 
 import math
@@ -30,7 +32,6 @@ from edt_core.guidance.law.current_controller import CurrentController
 from edt_core.guidance.law.law import LawForm
 from edt_core.guidance.law.supply_estimate import SupplyEstimate
 from edt_core.physics.constants import MU_EARTH_KM3_S2
-from edt_core.physics.environment import ENV_SIZE
 from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.navigation import Fix, NavigationSensor
 from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM
@@ -94,7 +95,8 @@ class CompiledSteps:
         state = plant.state.copy()
         plant_f = np.array([plant.t_s, plant.step_size_s, plant.ohmic_energy_a2s])
         plant_i = np.array([plant.rhs_evaluations], dtype=np.int64)
-        flown_f = np.array([lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w])
+        flown_f = np.array([lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w,
+                            lockstep.flown_density_m3])
         flown_i = np.array([lockstep.step, lockstep.t_ns, lockstep.flown_bound], dtype=np.int64)
         sensing = sensor is not None
         last_fix = np.zeros(6) if not sensing or sensor.last is None else sensor.last.state.copy()
@@ -132,7 +134,8 @@ class CompiledSteps:
         plant.state = state
         plant.t_s, plant.step_size_s, plant.ohmic_energy_a2s = map(float, plant_f)
         plant.rhs_evaluations = int(plant_i[0])
-        lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w = map(float, flown_f)
+        (lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w,
+         lockstep.flown_density_m3) = map(float, flown_f)
         lockstep.step, lockstep.t_ns, lockstep.flown_bound = map(int, flown_i)
         if sensing:
             sensor.next_fix_s = float(sensor_f[k.S_NEXT_FIX])
@@ -184,7 +187,7 @@ def python_steps(plant: TetherPlant, lockstep: LockstepPlant | None, sensor: Nav
 def compiled_covers(plant: TetherPlant, lockstep: LockstepPlant | None, sensor: NavigationSensor | None,
                     libration) -> bool:
     """The compiled stretch flies this configuration (the module's docstring says which)."""
-    if lockstep is None or libration is not None or plant.attitude is not None or plant.env.size > ENV_SIZE:
+    if lockstep is None or libration is not None or plant.attitude is not None:
         return False
     if sensor is None:
         return True

@@ -13,8 +13,11 @@ Python objects call:
   only when the telemetry changed the sums, on the ``SupplyEstimate``'s own arrays);
 - the controller's command of the law in hand (``CurrentController.command``: Eq. 11 sampled, its
   mean-perigee form, or the costate law, clipped into the band of ``tether_circuit.clip_current``);
-- the truth's step (``TetherPlant.supply`` and ``step_sampled``: the clip of the truth's supply and
-  the DOP853 ``integrate``), and the figures the engine keeps of it (``realistic_result``'s
+- the truth's step (``TetherPlant.supply`` and ``step_sampled``: the clip of the truth's supply,
+  with an ionosphere the plasma's cap on the passive current and the electron density it was
+  capped at (``plasma_environment.available_current_a``, ``electron_density_m3`` on the plant's
+  IRI grid), and the DOP853 ``integrate``, whose right-hand side caps and drags on the same
+  ``env``), and the figures the engine keeps of it (``realistic_result``'s
   ``add_power_step`` and ``add_step_currents`` on the ``PowerStats``' own arrays).
 
 The arithmetic is that of the Python objects, operation for operation (CPython's ``min``/``max``
@@ -35,10 +38,11 @@ from edt_core.guidance.law.mean_perigee_law import sampled_mean_perigee_law_a
 from edt_core.guidance.law.supply_estimate import fitted_supply, take_telemetry
 from edt_core.physics import dop853
 from edt_core.physics.elements import rotated_state_elements
-from edt_core.physics.environment import emf_and_field
+from edt_core.physics.environment import ENV_OMEGA, ENV_SIZE, ENV_THETA0, emf_and_field, plasma_rate_rad_s
 from edt_core.physics.orbit_checks import perigee_altitude_km
+from edt_core.physics.plasma_environment import available_current_a, electron_density_m3
 from edt_core.physics.sim_time import NS_PER_S
-from edt_core.physics.tether_circuit import clip_current, supply_power_w
+from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current, supply_power_w
 from edt_core.python_min_max import py_max, py_min
 from numba import njit
 
@@ -53,7 +57,7 @@ flight; the next step's measurement propagates the last fix; the buffers are ful
 # indices of the small state arrays (read and written back by ``stretch.CompiledSteps``)
 P_T_S, P_H_S, P_OHMIC = 0, 1, 2          # plant floats: time [s], next step [s], I^2 dt [A^2 s]
 P_RHS = 0                                 # plant ints: right-hand-side evaluations
-L_CURRENT, L_EMF, L_POWER = 0, 1, 2       # lockstep floats: the flown current, V_emf, power
+L_CURRENT, L_EMF, L_POWER, L_DENSITY = 0, 1, 2, 3  # lockstep floats: the flown current, V_emf, power, N_e
 L_STEP, L_T_NS, L_BOUND = 0, 1, 2         # lockstep ints: pending step, its time [ns], bound
 S_NEXT_FIX, S_LAST_T = 0, 1               # sensor floats: next fix [s], last fix's time [s]
 S_FIXES, S_DROPOUTS, S_HAS_LAST = 0, 1, 2  # sensor ints
@@ -168,9 +172,19 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
             raise RuntimeError("fly_stretch: the controller commanded a non-finite current")
         commands[n] = current
         # the truth's supply and step (``TetherPlant.supply``, ``step_sampled``)
-        emf_truth = emf_and_field(state, t_plant, params, circuit_env)[0] if env.size > 1 else 0.0
+        if env.size > 1:
+            emf_truth, bx, by, bz = emf_and_field(state, t_plant, params, circuit_env)
+        else:
+            emf_truth, bx, by, bz = 0.0, 0.0, 0.0, 0.0
         flown, bound = clip_current(current, emf_truth, truth_resistance_ohm, truth_limit_a,
                                     truth_power_limit_w)
+        if env.size > ENV_SIZE:  # the plasma's cap on the passive current (``circuit_env`` is ``env``)
+            capped = available_current_a(flown, state, t_plant, params, env, ENV_SIZE, env[ENV_THETA0],
+                                         env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz)
+            if capped != flown:
+                flown, bound = capped, BOUND_PLASMA
+            flown_f[L_DENSITY] = electron_density_m3(state, t_plant, env, ENV_SIZE, env[ENV_THETA0],
+                                                     env[ENV_OMEGA])
         held = py_min(py_max(current, -truth_limit_a), truth_limit_a)
         y, h_s, nfev, _max_current, energy = dop853.integrate(state, t_plant, t_plant + dt_s, plant_f[P_H_S],
                                                               rtol, atol, params, no_law, dop853.MODE_SAMPLED,
