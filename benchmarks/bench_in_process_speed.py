@@ -15,12 +15,15 @@ Three ratios, measured in one run of this script:
 3. **1 -> 2 workers**: ``edt campaign`` of ``--speedup-runs`` runs in this checkout on 1 and on 2
    workers (the command's ``runs_per_s``, cluster start included).
 
-``--skip N`` (repeatable: ``replay``, ``baseline``, ``speedup``) leaves a measurement out. The
+``--skip N`` (repeatable: ``replay``, ``baseline``, ``speedup``) leaves a measurement out.
+``--max-flight-s S`` cuts the flight of ratio 1 after S of sim time (a flight that does not end,
+such as ``landsat_plasma_campaign``'s); ``--python-loop`` flies it with every step in the
+engine's Python pass (``stretch.python_steps``, what the compiled stretch is measured against). The
 load average is printed with each figure: other jobs on the machine take cores from the flights.
 
 Run: ``python benchmarks/bench_in_process_speed.py [--scenario NAME] [--run K] [--seed S]
-[--control-period S] [--baseline DIR] [--campaign-runs N] [--workers W] [--speedup-runs N]
-[--skip WHAT ...]``.
+[--control-period S] [--max-flight-s S] [--python-loop] [--baseline DIR] [--campaign-runs N]
+[--workers W] [--speedup-runs N] [--skip WHAT ...]``.
 """
 
 import argparse
@@ -39,7 +42,7 @@ from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S, control_period_ns
 from edt_tools.campaign.run import run_scenario
 from edt_tools.flight import engine
-from edt_tools.flight.stretch import recording
+from edt_tools.flight.stretch import python_steps, recording
 from edt_tools.inputs.scenario import load_scenario_data
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -69,9 +72,10 @@ def _timed_updates(guidance, spent: list[float]):
     return guidance
 
 
-def fly_recording(scenario, control_period_s: float):
+def fly_recording(scenario, control_period_s: float, max_flight_s: float = engine.MAX_FLIGHT_S,
+                  python_loop: bool = False):
     """(the engine's result, the currents it commanded step by step, the wall time of the
-    guidance's updates [s])."""
+    guidance's updates [s]); ``python_loop``: every step in the engine's Python pass."""
     commands: list[float] = []
     spent: list[float] = []
 
@@ -87,7 +91,8 @@ def fly_recording(scenario, control_period_s: float):
     original, made_software = engine.LockstepPlant, engine.flight_software
     engine.LockstepPlant, engine.flight_software = lockstep, flight_software
     try:
-        result = engine.fly(scenario, control_period_s=control_period_s, steps=recording(commands))
+        result = engine.fly(scenario, control_period_s=control_period_s, max_flight_s=max_flight_s,
+                            steps=python_steps if python_loop else recording(commands))
     finally:
         engine.LockstepPlant, engine.flight_software = original, made_software
     return result, commands, sum(spent)
@@ -107,13 +112,15 @@ def replay(scenario, control_period_s: float, commands: list[float]) -> tuple[fl
 def measure_replay(args) -> float:
     data, _ = load_scenario_data(name=args.scenario)
     scenario, _ = run_scenario(data, args.scenario, args.seed, args.run)
-    result, commands, _ = fly_recording(scenario, args.control_period)  # also fills the caches
+    flight = (scenario, args.control_period, args.max_flight_s, args.python_loop)
+    result, commands, _ = fly_recording(*flight)  # also fills the caches
     replay(scenario, args.control_period, commands[:100])
-    result, commands, events_s = fly_recording(scenario, args.control_period)
+    result, commands, events_s = fly_recording(*flight)
     replay_s, final = replay(scenario, args.control_period, commands)
     same = bool(np.array_equal(final, result.final))
     ratio = result.wall_s / replay_s
-    print(f"1. {args.scenario} run {args.run} seed {args.seed} at {args.control_period:g} s: "
+    loop = "every step in Python" if args.python_loop else "compiled stretch"
+    print(f"1. {args.scenario} run {args.run} seed {args.seed} at {args.control_period:g} s ({loop}): "
           f"{result.steps} steps; in-process {result.wall_s:.2f} s, integration alone {replay_s:.2f} s "
           f"({replay_s / result.steps * 1e6:.1f} us/step, final state "
           f"{'identical' if same else 'DIFFERENT'}); ratio {ratio:.2f}x  [load {load_average()}]", flush=True)
@@ -175,6 +182,8 @@ def main() -> int:
     parser.add_argument("--run", type=int, default=0)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--control-period", type=float, default=10.0)
+    parser.add_argument("--max-flight-s", type=float, default=engine.MAX_FLIGHT_S)
+    parser.add_argument("--python-loop", action="store_true")
     parser.add_argument("--baseline", default=None, help="another checkout (e.g. at c3133cb)")
     parser.add_argument("--campaign-runs", type=int, default=200)
     parser.add_argument("--workers", type=int, default=2)
