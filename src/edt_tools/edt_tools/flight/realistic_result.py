@@ -10,8 +10,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from edt_core.physics.python_min_max import py_max, py_min
 from edt_core.physics.tether_circuit import BOUND_CURRENT, BOUND_PLASMA, BOUND_POWER
-from edt_core.python_min_max import py_max, py_min
 from numba import njit
 
 from edt_tools.flight.result import FlightResult

@@ -41,9 +41,9 @@ from edt_core.physics.elements import rotated_state_elements
 from edt_core.physics.environment import ENV_OMEGA, ENV_SIZE, ENV_THETA0, emf_and_field, plasma_rate_rad_s
 from edt_core.physics.orbit_checks import perigee_altitude_km
 from edt_core.physics.plasma_environment import available_current_a, electron_density_m3
+from edt_core.physics.python_min_max import py_max, py_min
 from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current, supply_power_w
-from edt_core.python_min_max import py_max, py_min
 from numba import njit
 
 from edt_tools.flight.realistic_result import add_power_step, add_step_currents

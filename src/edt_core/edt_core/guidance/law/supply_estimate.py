@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 
 from edt_core.physics.environment import emf_and_field
-from edt_core.python_min_max import py_max, py_min
+from edt_core.physics.python_min_max import py_max, py_min
 
 FORGETTING: float = 0.9995
 """Weight kept per control period by the older observations (a memory of about 2,000 periods) [-]."""
