@@ -229,7 +229,8 @@ def environment_rhs(y: np.ndarray, out: np.ndarray, t_s: float, params: np.ndarr
         az += jz
     if env.size > ENV_SIZE:  # the plasma_environment block: the plasma's current, drag
         current, dx, dy, dz = plasma_terms(current, y, t_s, params, env, ENV_SIZE, env[ENV_THETA0],
-                                           env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz)
+                                           env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz,
+                                           env[ENV_POWER_LIMIT])
         ax += dx
         ay += dy
         az += dz

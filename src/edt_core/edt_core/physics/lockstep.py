@@ -19,7 +19,7 @@ import numpy as np
 from edt_core.physics.navigation import Fix, NavigationSensor
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S
-from edt_core.physics.tether_circuit import BOUND_NONE, supply_power_w
+from edt_core.physics.tether_circuit import BOUND_NONE
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ class LockstepPlant:
         self.flown_bound = BOUND_NONE
         """The truth's limit that set the delivered current (``tether_circuit.BOUND_*``)."""
         self.flown_power_w = 0.0
-        """The supply's power at that period's start, P = I (I R - V_emf) on the truth [W]."""
+        """The supply's power at that period's start on the truth (``TetherPlant.supply_power_w``) [W]."""
         self.flown_density_m3 = 0.0
         """The truth's electron density at that period's start, that bounded the delivered current
         (0 without an ionosphere) [m^-3]."""
@@ -87,12 +87,13 @@ class LockstepPlant:
             return NON_FINITE
         current, self.flown_emf_v, self.flown_bound = self.plant.supply(current_a)
         self.flown_density_m3 = self.plant.electron_density_m3()
+        power = self.plant.supply_power_w(current, self.flown_emf_v)
         limit = self.plant.vehicle.current_limit_a
         # the supply tracks the command within the power limit over the whole period (the
         # right-hand side clips at every stage); ``current`` is what it delivers at the start
         self.plant.step_sampled(self.dt_s, min(max(current_a, -limit), limit))
         self.flown_current_a = current
-        self.flown_power_w = supply_power_w(current, self.flown_emf_v, self.plant.vehicle.resistance_ohm)
+        self.flown_power_w = power
         self.step += 1
         self.t_ns += self.dt_ns
         return FLOWN

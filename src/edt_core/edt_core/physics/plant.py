@@ -28,9 +28,15 @@ from edt_core.physics.plasma_environment import (
     BareTether,
     available_current_a,
     electron_density_m3,
+    supply_power_on_plasma_w,
     with_plasma,
 )
-from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current, default_tether_resistance_ohm
+from edt_core.physics.tether_circuit import (
+    BOUND_PLASMA,
+    clip_current,
+    default_tether_resistance_ohm,
+    supply_power_w,
+)
 
 
 @dataclass(frozen=True)
@@ -147,7 +153,8 @@ class TetherPlant:
         within the truth's current and power limits at the truth's V_emf and resistance [A],
         that V_emf [V] (0 on the paper's plant), the limit that set it, ``tether_circuit.BOUND_*``).
 
-        The same clip the right-hand side applies at every stage, evaluated at the state now."""
+        The same clip the right-hand side applies at every stage, evaluated at the state now (with
+        the ionosphere, the plasma's cap along the EMF, the supply aiding within its power limit)."""
         veh = self.vehicle
         emf = self.emf_v() if self.env.size > 1 else 0.0
         current, bound = clip_current(float(current_a), emf, veh.resistance_ohm, veh.current_limit_a,
@@ -156,10 +163,24 @@ class TetherPlant:
             env = self.env
             _, bx, by, bz = emf_and_field(self.state, self.t_s, self.params, env)
             capped = available_current_a(current, self.state, self.t_s, self.params, env, ENV_SIZE,
-                                         env[ENV_THETA0], env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz)
+                                         env[ENV_THETA0], env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz,
+                                         veh.power_limit_w)
             if capped != current:
                 current, bound = capped, BOUND_PLASMA
         return float(current), emf, int(bound)
+
+    def supply_power_w(self, current_a: float, emf_v: float) -> float:
+        """The power [W] the supply spends delivering ``current_a`` (:meth:`supply`'s) at the state
+        now with the truth's V_emf ``emf_v``: P = I (I R - V_emf), or with the ionosphere I_end V_s
+        where the supply aids the EMF (``plasma_environment.supply_power_on_plasma_w``)."""
+        veh = self.vehicle
+        if self.env.size <= ENV_SIZE:
+            return float(supply_power_w(current_a, emf_v, veh.resistance_ohm))
+        env = self.env
+        _, bx, by, bz = emf_and_field(self.state, self.t_s, self.params, env)
+        return float(supply_power_on_plasma_w(current_a, emf_v, veh.resistance_ohm, self.state, self.t_s,
+                                              self.params, env, ENV_SIZE, env[ENV_THETA0], env[ENV_OMEGA],
+                                              plasma_rate_rad_s(env), bx, by, bz))
 
     def electron_density_m3(self) -> float:
         """N_e [m^-3] of the truth's ionosphere at the state now (the density :meth:`supply` caps

@@ -3,11 +3,13 @@
 A plant whose environment has ``ionosphere: iri`` or ``atmosphere: nrlmsis`` carries, after the
 ``environment`` vector (``env[:ENV_SIZE]``), a block read by :func:`plasma_terms`:
 
-- **Current** (``ionosphere``): where the current flows with the motional EMF (the passive, drag
-  mode, I V_emf > 0) it is at most the average current the bare tether collects from the local
-  electron density (``oml_collection.passive_average_current``, the emitter's drop included); the
-  supply only loads the tether in that mode. Against the EMF (thrust) the supply drives the current
-  within its own current and power limits.
+- **Current** (``ionosphere``): where the current flows with the motional EMF (the drag mode,
+  I V_emf > 0) it is at most the average current the bare tether collects from the local electron
+  density with its supply aiding the EMF within the supply's power limit
+  (``oml_aided.aided_average_current``, the emitter's drop included; a current within the passive
+  tether's, ``oml_collection.passive_average_current``, needs no aid: the supply loads the tether).
+  The supply then spends P = I_end V_s (:func:`supply_power_on_plasma_w`). Against the EMF
+  (thrust) the supply drives the current within its own current and power limits.
 - **Drag** (``atmosphere``): a = -(1/2) rho (C_D A / m) |v_rel| v_rel, v_rel relative to the
   co-rotating atmosphere, rho from the NRLMSIS grid.
 
@@ -25,8 +27,9 @@ import numpy as np
 from numba import njit
 
 from edt_core.physics import plasma_grid
+from edt_core.physics.oml_aided import aided_average_current, aided_supply_power_w
 from edt_core.physics.oml_collection import ALUMINIUM_CONDUCTIVITY_S_M, passive_average_current
-from edt_core.physics.tether_circuit import motional_emf_v
+from edt_core.physics.tether_circuit import motional_emf_v, supply_power_w
 
 IONOSPHERE_NAMES: tuple[str, ...] = ("none", "iri")
 ATMOSPHERE_NAMES: tuple[str, ...] = ("none", "nrlmsis")
@@ -35,6 +38,9 @@ PB_IONO, PB_ATMO, PB_SIGMA, PB_AREA, PB_H, PB_DROP, PB_DRAG, PB_UT0, PB_IRI, PB_
 PB_HEADER = 10
 OMEGA_ATMOSPHERE_RAD_S = 7.292115e-5
 """The atmosphere co-rotates with the Earth [rad/s]."""
+AIDED_POWER_MARGIN = 1e-9
+"""Relative shrink of the power the aided cap allows the supply (the cap and the power figure solve
+for the supply's voltage apart; rounding must never put the figure above P_max) [-]."""
 
 
 @dataclass(frozen=True)
@@ -133,18 +139,34 @@ def electron_density_m3(y: np.ndarray, t_s: float, env: np.ndarray, base: int, t
 
 
 @njit(cache=True)
-def _cap(current_a: float, y: np.ndarray, params: np.ndarray, env: np.ndarray, base: int,
-         plasma_rate: float, bx: float, by: float, bz: float, where: tuple) -> float:
+def _passive_mode(current_a: float, y: np.ndarray, params: np.ndarray, env: np.ndarray, base: int,
+                  plasma_rate: float, bx: float, by: float, bz: float, where: tuple) -> tuple:
+    """(|E_m| [V/m], N_e [m^-3], the passive tether's average current [A]) where ``current_a``
+    flows with the EMF on a model with the ionosphere; (0, 0, -1) elsewhere."""
     if env[base + PB_IONO] == 0.0 or current_a == 0.0:
-        return current_a
+        return 0.0, 0.0, -1.0
     emf = motional_emf_v(y[0], y[1], y[2], y[3], y[4], y[5], bx, by, bz, params[2], plasma_rate)
     if current_a * emf <= 0.0:
-        return current_a
+        return 0.0, 0.0, -1.0
     length_m = params[2] * 1e3
     ut, alt, lat, lon = where
     ne = plasma_grid.grid_density(env, int(env[base + PB_IRI]), ut, alt, lat, lon)
-    cap = passive_average_current(length_m, env[base + PB_SIGMA], env[base + PB_AREA], env[base + PB_H],
-                                  abs(emf) / length_m, ne, env[base + PB_DROP])
+    field = abs(emf) / length_m
+    return field, ne, passive_average_current(length_m, env[base + PB_SIGMA], env[base + PB_AREA],
+                                              env[base + PB_H], field, ne, env[base + PB_DROP])
+
+
+@njit(cache=True)
+def _cap(current_a: float, y: np.ndarray, params: np.ndarray, env: np.ndarray, base: int,
+         plasma_rate: float, bx: float, by: float, bz: float, where: tuple, power_limit_w: float) -> float:
+    field, ne, passive = _passive_mode(current_a, y, params, env, base, plasma_rate, bx, by, bz, where)
+    if abs(current_a) <= passive or passive < 0.0:
+        return current_a
+    cap = passive
+    if power_limit_w > 0.0:
+        cap = aided_average_current(params[2] * 1e3, env[base + PB_SIGMA], env[base + PB_AREA],
+                                    env[base + PB_H], field, ne, env[base + PB_DROP],
+                                    power_limit_w * (1.0 - AIDED_POWER_MARGIN))
     if abs(current_a) <= cap:
         return current_a
     return cap if current_a > 0.0 else -cap
@@ -153,11 +175,32 @@ def _cap(current_a: float, y: np.ndarray, params: np.ndarray, env: np.ndarray, b
 @njit(cache=True)
 def available_current_a(current_a: float, y: np.ndarray, t_s: float, params: np.ndarray,
                         env: np.ndarray, base: int, theta0: float, omega: float, plasma_rate: float,
-                        bx: float, by: float, bz: float) -> float:
-    """``current_a`` within what the plasma lets the passive tether carry (drag mode); unchanged
-    against the EMF or without the ionosphere."""
+                        bx: float, by: float, bz: float, power_limit_w: float) -> float:
+    """``current_a`` within what the plasma lets the tether carry along the EMF (drag mode) with
+    its supply aiding the EMF within ``power_limit_w`` [W] (inf: no bound beyond the current
+    limit's, which ``current_a`` is already within; 0: the passive tether); unchanged against
+    the EMF or without the ionosphere."""
     return _cap(current_a, y, params, env, base, plasma_rate, bx, by, bz,
-                _where(y, t_s, env, base, theta0, omega))
+                _where(y, t_s, env, base, theta0, omega), power_limit_w)
+
+
+@njit(cache=True)
+def supply_power_on_plasma_w(current_a: float, emf_v: float, resistance_ohm: float, y: np.ndarray,
+                             t_s: float, params: np.ndarray, env: np.ndarray, base: int, theta0: float,
+                             omega: float, plasma_rate: float, bx: float, by: float, bz: float) -> float:
+    """The supply's power [W] for the delivered ``current_a``: P = I (I R - V_emf)
+    (``tether_circuit.supply_power_w``), except along the EMF beyond the passive tether's current
+    on a model with the ionosphere, where the supply aids the EMF and spends P = I_end V_s of the
+    OML profile (``oml_aided.aided_supply_power_w``)."""
+    power = supply_power_w(current_a, emf_v, resistance_ohm)
+    if env.size <= base:
+        return power
+    field, ne, passive = _passive_mode(current_a, y, params, env, base, plasma_rate, bx, by, bz,
+                                       _where(y, t_s, env, base, theta0, omega))
+    if abs(current_a) <= passive or passive < 0.0:
+        return power
+    return aided_supply_power_w(current_a, params[2] * 1e3, env[base + PB_SIGMA], env[base + PB_AREA],
+                                env[base + PB_H], field, ne, env[base + PB_DROP])
 
 
 @njit(cache=True)
@@ -182,9 +225,9 @@ def drag_acceleration_km_s2(y: np.ndarray, t_s: float, env: np.ndarray, base: in
 @njit(cache=True)
 def plasma_terms(current_a: float, y: np.ndarray, t_s: float, params: np.ndarray, env: np.ndarray,
                  base: int, theta0: float, omega: float, plasma_rate: float, bx: float, by: float,
-                 bz: float) -> tuple:
+                 bz: float, power_limit_w: float) -> tuple:
     """(the current the plasma allows [A], the drag acceleration (3) [km/s^2]) at one stage:
     :func:`available_current_a` and :func:`drag_acceleration_km_s2` from one geodetic position."""
     where = _where(y, t_s, env, base, theta0, omega)
     ax, ay, az = _drag(y, env, base, where)
-    return _cap(current_a, y, params, env, base, plasma_rate, bx, by, bz, where), ax, ay, az
+    return _cap(current_a, y, params, env, base, plasma_rate, bx, by, bz, where, power_limit_w), ax, ay, az

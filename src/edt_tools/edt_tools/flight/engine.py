@@ -42,7 +42,7 @@ from edt_core.physics.navigation import NavigationSensor
 from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM, perigee_altitude_km
 from edt_core.physics.plant import TetherPlant
 from edt_core.physics.sim_time import NS_PER_S, control_period_ns
-from edt_core.physics.tether_circuit import clip_current, supply_power_w
+from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current
 
 from edt_tools.flight import truth_errors
 from edt_tools.flight.libration_flight import libration_loop
@@ -222,7 +222,10 @@ def _fly_continuous(plant: TetherPlant, law: Law, result: FlightResult, realisti
             law_now = continuous_current_a(law, plant.state, plant.t_s, plant.params[0])
             current, bound = clip_current(law_now, emf, veh.resistance_ohm, law.current_limit_a,
                                           veh.power_limit_w)
-            result.power.add(supply_power_w(current, emf, veh.resistance_ohm), emf, bound)
+            capped, _, plasma_bound = plant.supply(current)  # the ionosphere's cap (none without it)
+            if plasma_bound == BOUND_PLASMA:
+                current, bound = capped, plasma_bound
+            result.power.add(plant.supply_power_w(current, emf), emf, bound)
         if law.form == LawForm.MEAN_PERIGEE:
             stats = plant.fly_law_mean_perigee(chunk, x_a, law.argp_ref_rad, law.argp_rate_rad_s,
                                                law.t_start_s, fresh)

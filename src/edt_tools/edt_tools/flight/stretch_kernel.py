@@ -13,12 +13,13 @@ Python objects call:
   only when the telemetry changed the sums, on the ``SupplyEstimate``'s own arrays);
 - the controller's command of the law in hand (``CurrentController.command``: Eq. 11 sampled, its
   mean-perigee form, or the costate law, clipped into the band of ``tether_circuit.clip_current``);
-- the truth's step (``TetherPlant.supply`` and ``step_sampled``: the clip of the truth's supply,
-  with an ionosphere the plasma's cap on the passive current and the electron density it was
-  capped at (``plasma_environment.available_current_a``, ``electron_density_m3`` on the plant's
-  IRI grid), and the DOP853 ``integrate``, whose right-hand side caps and drags on the same
-  ``env``), and the figures the engine keeps of it (``realistic_result``'s
-  ``add_power_step`` and ``add_step_currents`` on the ``PowerStats``' own arrays).
+- the truth's step (``TetherPlant.supply``, ``supply_power_w`` and ``step_sampled``: the clip of
+  the truth's supply, with an ionosphere the plasma's cap along the EMF (the supply aiding within
+  its power limit), the power the supply spends and the electron density it was capped at
+  (``plasma_environment.available_current_a``, ``supply_power_on_plasma_w``,
+  ``electron_density_m3`` on the plant's IRI grid), and the DOP853 ``integrate``, whose
+  right-hand side caps and drags on the same ``env``), and the figures the engine keeps of it
+  (``realistic_result``'s ``add_power_step`` and ``add_step_currents`` on the ``PowerStats``' own arrays).
 
 The arithmetic is that of the Python objects, operation for operation (CPython's ``min``/``max``
 as ``python_min_max``'s), so the flight is bit-identical to the loop in Python. The
@@ -40,7 +41,11 @@ from edt_core.physics import dop853
 from edt_core.physics.elements import rotated_state_elements
 from edt_core.physics.environment import ENV_OMEGA, ENV_SIZE, ENV_THETA0, emf_and_field, plasma_rate_rad_s
 from edt_core.physics.orbit_checks import perigee_altitude_km
-from edt_core.physics.plasma_environment import available_current_a, electron_density_m3
+from edt_core.physics.plasma_environment import (
+    available_current_a,
+    electron_density_m3,
+    supply_power_on_plasma_w,
+)
 from edt_core.physics.python_min_max import py_max, py_min
 from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current, supply_power_w
@@ -180,11 +185,17 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
                                     truth_power_limit_w)
         if env.size > ENV_SIZE:  # the plasma's cap on the passive current (``circuit_env`` is ``env``)
             capped = available_current_a(flown, state, t_plant, params, env, ENV_SIZE, env[ENV_THETA0],
-                                         env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz)
+                                         env[ENV_OMEGA], plasma_rate_rad_s(env), bx, by, bz,
+                                         truth_power_limit_w)
             if capped != flown:
                 flown, bound = capped, BOUND_PLASMA
             flown_f[L_DENSITY] = electron_density_m3(state, t_plant, env, ENV_SIZE, env[ENV_THETA0],
                                                      env[ENV_OMEGA])
+            power = supply_power_on_plasma_w(flown, emf_truth, truth_resistance_ohm, state, t_plant, params,
+                                             env, ENV_SIZE, env[ENV_THETA0], env[ENV_OMEGA],
+                                             plasma_rate_rad_s(env), bx, by, bz)
+        else:
+            power = supply_power_w(flown, emf_truth, truth_resistance_ohm)
         held = py_min(py_max(current, -truth_limit_a), truth_limit_a)
         y, h_s, nfev, _max_current, energy = dop853.integrate(state, t_plant, t_plant + dt_s, plant_f[P_H_S],
                                                               rtol, atol, params, no_law, dop853.MODE_SAMPLED,
@@ -196,7 +207,6 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
         plant_f[P_H_S] = h_s
         plant_i[P_RHS] += nfev
         plant_f[P_OHMIC] += energy
-        power = supply_power_w(flown, emf_truth, truth_resistance_ohm)
         flown_f[L_CURRENT] = flown
         flown_f[L_EMF] = emf_truth
         flown_f[L_POWER] = power

@@ -178,7 +178,9 @@ def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, n
     rates = gauss_rates(at, model.params[0], geo, force, nodal)
     rates = rates * (weight[None, :, None] / grid.n_theta)
     emf = model.supply_emf_v(emf)
-    lo, hi = available_band_grid(*_band_a(emf, model, power_limited), at, t_grid, model.params, model.env)
+    power = model.power_limit_w if power_limited else math.inf
+    lo, hi = available_band_grid(*_band_a(emf, model, power_limited), at, t_grid, model.params, model.env,
+                                 power)
     nu = 2.0 * math.pi * np.arange(grid.n_u) / grid.n_u
     fine = emf_grid_v(at, at[4:5], nu, t_grid, model.params, model.env,
                       BAND_THETA_FACTOR * grid.n_theta)[:, 0, :]

@@ -108,5 +108,5 @@ def costate_current_a(costates: np.ndarray, gain: float, y: np.ndarray, t_s: flo
         if costates[k] != 0.0:
             s += costates[k] * rates[k]
     lo, hi = available_band_a(*current_band_a(emf, resistance_ohm, current_limit_a, power_limit_w), y, t_s,
-                              params, env)
+                              params, env, power_limit_w)
     return command_a(s, gain, lo, hi), s, emf
