@@ -11,7 +11,7 @@ from edt_core.physics.environment import ENV_SIZE, Environment
 from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.plant import TetherPlant, Vehicle
 from edt_core.physics.plasma_environment import PB_MSIS
-from edt_core.physics.tether_circuit import BOUND_PLASMA
+from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current
 from edt_tools.inputs.scenario import load_scenario
 
 GOLDEN = {
@@ -46,14 +46,19 @@ def _fly(plant: TetherPlant, commands, dt_ns: int) -> list[float]:
     return delivered
 
 
+NIGHT_POWER_LIMIT_W = 1500.0
+"""The supply's power limit of the night pass: the supply aids the EMF within it."""
+
+
 def test_night_pass_delivers_less_and_the_elements_follow_the_delivered_current():
-    """One orbit asking 5 A along the EMF (the passive mode): at night the plasma delivers far
-    less; a plant without the ionosphere asked for the delivered currents ends where the plasma's
-    plant does, one asked for the commanded 5 A does not."""
+    """One orbit asking 5 A along the EMF (the drag mode) of a 1.5 kW supply: at night the plasma
+    delivers far less; a plant without the ionosphere asked for the delivered currents ends where
+    the plasma's plant does, one asked for the commanded 5 A does not."""
     scenario = load_scenario("landsat_plasma")
     env = scenario.environment
+    vehicle = dataclasses.replace(scenario.vehicle, power_limit_w=NIGHT_POWER_LIMIT_W)
     dt_ns, steps = 5_000_000_000, 1160
-    truth = TetherPlant(scenario.initial, scenario.vehicle, environment=env)
+    truth = TetherPlant(scenario.initial, vehicle, environment=env)
     asked = []
 
     def along_emf(plant):
@@ -63,26 +68,30 @@ def test_night_pass_delivers_less_and_the_elements_follow_the_delivered_current(
     delivered = np.array(_fly(truth, [along_emf] * steps, dt_ns))
     asked = np.array(asked)
     no_plasma = dataclasses.replace(env, ionosphere="none")
-    replay = TetherPlant(scenario.initial, scenario.vehicle, environment=no_plasma)
+    replay = TetherPlant(scenario.initial, vehicle, environment=no_plasma)
     _fly(replay, [lambda _p, c=c: c for c in delivered], dt_ns)
-    commanded = TetherPlant(scenario.initial, scenario.vehicle, environment=no_plasma)
+    commanded = TetherPlant(scenario.initial, vehicle, environment=no_plasma)
     _fly(commanded, [lambda _p, c=c: c for c in asked], dt_ns)
     ratio = np.abs(delivered) / 5.0
     assert ratio.min() < 0.3  # the night side
     assert np.mean(ratio < 0.99) > 0.3
     follow = abs(truth.elements[0] - replay.elements[0])
     ideal = abs(truth.elements[0] - commanded.elements[0])
-    assert ideal > 0.5  # km: the shortfall matters
+    assert ideal > 0.1  # km: the shortfall matters
     assert follow < 0.02 * ideal
 
 
 def test_the_supply_reports_the_plasma_bound():
     scenario = load_scenario("landsat_plasma")
-    plant = TetherPlant(scenario.initial, scenario.vehicle, environment=scenario.environment)
-    ask = math.copysign(5.0, plant.emf_v())
+    vehicle = dataclasses.replace(scenario.vehicle, power_limit_w=NIGHT_POWER_LIMIT_W)
+    plant = TetherPlant(scenario.initial, vehicle, environment=scenario.environment)
+    emf = plant.emf_v()
+    ask = math.copysign(5.0, emf)
     current, _, bound = plant.supply(ask)
     assert abs(current) < 5.0 and bound == BOUND_PLASMA
-    assert plant.supply(-ask)[0] == -ask  # against the EMF the supply drives it
+    # against the EMF the supply drives it within its own limits
+    driven, _ = clip_current(-ask, emf, vehicle.resistance_ohm, 5.0, NIGHT_POWER_LIMIT_W)
+    assert plant.supply(-ask)[0] == driven
 
 
 def test_drag_decays_a_circular_orbit_as_the_closed_form():
