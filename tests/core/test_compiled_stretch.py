@@ -77,11 +77,14 @@ def _campaign_run(name: str, run: int, navigation: dict | None = None, vehicle: 
 def _plasma_scenario(segments: int) -> object:
     data, _ = load_scenario_data(name=PLASMA)
     data["guidance"] = dict(data["guidance"], segments=segments)
+    data["vehicle"] = dict(data["vehicle"], power_limit_W=PLASMA_POWER_LIMIT_W)
     return scenario_from_dict(data, PLASMA)
 
 
 CAMPAIGN = "orbit_raising_realistic_campaign"
 PLASMA = "landsat_plasma"
+PLASMA_POWER_LIMIT_W = 5000.0
+"""The supply's power limit of the plasma cases: the aided cap binds along the EMF [W]."""
 CASES = [  # (case id, scenario factory, control period [s], flight cut after [s])
     ("Eq. 11 sampled, paper's plant", lambda: _shipped("orbit_raising"), 60.0, 3.0e7),
     ("mean perigee, realistic, no navigation", lambda: _shipped("orbit_raising_realistic"), 10.0, 3.0e5),
@@ -95,9 +98,10 @@ CASES = [  # (case id, scenario factory, control period [s], flight cut after [s
     ("navigation, dropouts held", lambda: _campaign_run(CAMPAIGN, 0, {"dropout_probability": 0.2,
                                                                       "propagation": "hold"}, segments=8),
      10.0, 1.0e5),
-    ("ionosphere and atmosphere, mean perigee", lambda: _plasma_scenario(100), 10.0, 5.0e4),
+    ("ionosphere and atmosphere, mean perigee", lambda: _plasma_scenario(300), 10.0, 5.0e4),
     ("ionosphere and atmosphere, navigation, costate law",
-     lambda: _campaign_run(f"{PLASMA}_campaign", 0, segments=200), 10.0, 3.0e4),
+     lambda: _campaign_run(f"{PLASMA}_campaign", 0, vehicle={"power_limit_W": PLASMA_POWER_LIMIT_W},
+                           segments=200), 10.0, 3.0e4),
 ]
 LOCKSTEP_STATE = ("step", "t_ns", "flown_current_a", "flown_emf_v", "flown_bound", "flown_power_w",
                   "flown_density_m3")
