@@ -47,8 +47,10 @@ def _shooting(length: float, eta: float, v_s: float) -> tuple[float, float]:
     return average, i_end
 
 
-CASES = [  # (l, eta, v_s): a cathodic segment left (v_s < eta), the end just anodic, well above
-    (0.5, 0.05, 0.03), (0.5, 0.2, 20.0), (1.0, 0.05, 0.5), (1.0, 0.0, 3.0), (2.0, 0.05, 0.03),
+CASES = [  # (l, eta, v_s): a cathodic segment left (v_s < eta), the end just anodic (the profile
+    # would cross phi = 0 below i = 1 further on: C < 0), well above
+    (0.5, 0.05, 0.03), (0.5, 0.05, 0.1), (1.0, 0.05, 0.1), (2.0, 0.0, 0.05),
+    (0.5, 0.2, 20.0), (1.0, 0.05, 0.5), (1.0, 0.0, 3.0), (2.0, 0.05, 0.03),
     (2.0, 0.05, 0.5), (2.0, 0.2, 20.0), (4.0, 0.0, 3.0), (4.0, 0.05, 0.5), (10.0, 0.2, 20.0),
     (10.0, 0.05, 0.5), (10.0, 0.0, 3.0), (20.0, 0.1, 1.0),  # the last three hold i = 1 for a stretch
 ]

@@ -3,8 +3,8 @@
 - A scenario with a truth key the plant node's parameters do not carry (here: parameters that
   lose the ionosphere) is refused by ``edt transfer`` and by the launch file's parameters before
   any process starts: exit 2, one line naming the key, no bag, no run directory.
-- The plasma (``landsat_plasma``'s IRI ionosphere, NRLMSIS drag and bare tape, lowering a by
-  0.6 km at a 60 s control period, composed) flies through the graph as in process: the same
+- The plasma (``landsat_plasma``'s IRI ionosphere, NRLMSIS drag and bare tape with a 1.5 kW
+  supply that aids the EMF within it, lowering a by 0.6 km at a 60 s control period, composed) flies through the graph as in process: the same
   steps and final elements, with the flight software's model the truth's and with an onboard
   space weather of its own (the truth at F10.7 200, the flight software at 150); in the bag the
   plant never delivered more than the controller commanded and less on night steps (density
@@ -38,6 +38,8 @@ from rosbags.highlevel import AnyReader
 BAD_INPUT_EXIT = 2
 PLASMA_PERIOD_S = 60.0
 PLASMA_CHANGE_KM = -0.6
+PLASMA_POWER_LIMIT_W = 1500.0
+"""The supply's power limit [W]: within it the supply aids the EMF, the night's cap binds."""
 NIGHT_DENSITY_M3 = 4e10
 """The top of the night's electron density at 400-1000 km (issue text: 1e9-4e10 m^-3)."""
 
@@ -89,6 +91,7 @@ def plasma_flight(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempP
     data = yaml.safe_load((ROOT / "src/edt_tools/edt_tools/inputs/scenarios/landsat_plasma.yaml").read_text())
     data |= {"name": "plasma_short", "change": {"a_km": PLASMA_CHANGE_KM},
              "guidance": {"segments": 1, "mode": "precise", "free": ["argp", "raan"]}}
+    data["vehicle"]["power_limit_W"] = PLASMA_POWER_LIMIT_W
     case = PLASMA_CASES[request.param]
     if "truth_weather" in case:
         data["environment"]["space_weather"] = case["truth_weather"]
