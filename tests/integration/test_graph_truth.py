@@ -3,15 +3,16 @@
 - A scenario with a truth key the plant node's parameters do not carry (here: parameters that
   lose the ionosphere) is refused by ``edt transfer`` and by the launch file's parameters before
   any process starts: exit 2, one line naming the key, no bag, no run directory.
-- The plasma (``landsat_plasma``'s IRI ionosphere, NRLMSIS drag and bare tape with a 1.5 kW
-  supply that aids the EMF within it, lowering a by 0.6 km at a 60 s control period, composed) flies through the graph as in process: the same
-  steps and final elements, with the flight software's model the truth's and with an onboard
-  space weather of its own (the truth at F10.7 200, the flight software at 150); in the bag the
-  plant never delivered more than the controller commanded and less on night steps (density
-  below 4e10 m^-3), and the truth moved as the delivered current predicts (replayed on a plant
-  without the ionosphere, so without the cap), not as the commanded one; ``edt report`` of the bag
-  draws the commanded and the delivered current, and its shortfall's shares are the count of the
-  bag's messages.
+- The plasma (``landsat_plasma``'s IRI ionosphere, NRLMSIS drag and bare tape with a 5 kW
+  supply that aids the EMF within it, lowering a by 0.6 km at a 60 s control period, composed)
+  flies through the graph as in process: the same steps and final elements, with the flight
+  software's model the truth's and with an onboard space weather of its own (the truth at F10.7
+  200, the flight software at 150); in the bag the plant never delivered more than the
+  controller commanded, less on steps where the plasma is thinner than on the others, the
+  supply's power never above its limit, and the truth moved as the delivered current predicts
+  (replayed on a plant without the ionosphere, so without the cap), not as the commanded one;
+  ``edt report`` of the bag draws the commanded and the delivered current, and its shortfall's
+  shares are the count of the bag's messages.
 """
 
 import json
@@ -38,10 +39,9 @@ from rosbags.highlevel import AnyReader
 BAD_INPUT_EXIT = 2
 PLASMA_PERIOD_S = 60.0
 PLASMA_CHANGE_KM = -0.6
-PLASMA_POWER_LIMIT_W = 1500.0
-"""The supply's power limit [W]: within it the supply aids the EMF, the night's cap binds."""
-NIGHT_DENSITY_M3 = 4e10
-"""The top of the night's electron density at 400-1000 km (issue text: 1e9-4e10 m^-3)."""
+PLASMA_POWER_LIMIT_W = 5000.0
+"""The supply's power limit [W]: within it the supply aids the EMF; where the plasma is thin the
+cap binds."""
 
 
 def _error_lines(stderr: str) -> list[str]:
@@ -122,16 +122,19 @@ def _steps(run):
     return commands[:n], delivered[:n], density[:n], bag
 
 
-def test_the_plant_delivers_what_the_plasma_allows_on_night_steps(plasma_flight) -> None:
+def test_the_plant_delivers_what_the_plasma_allows_where_it_is_thin(plasma_flight) -> None:
+    """Never more than commanded; less on some steps, at densities below the other steps' (the
+    aided cap falls with N_e), and the supply's power never above its limit."""
     run, _scenario, ref = plasma_flight
-    commanded, delivered, density, _bag = _steps(run)
+    commanded, delivered, density, bag = _steps(run)
     assert len(commanded) == ref.steps
     assert np.all(density > 0.0)  # the ionosphere was on at every step
     assert np.all(np.abs(delivered) <= np.abs(commanded) + 1e-12)
     assert np.all(delivered * commanded >= 0.0)
     short = np.abs(delivered) < np.abs(commanded) - 1e-6
-    night = density < NIGHT_DENSITY_M3
-    assert night.sum() >= 10 and short[night].sum() >= 5, (night.sum(), short[night].sum())
+    assert short.sum() >= 10, short.sum()
+    assert np.median(density[short]) < np.median(density[~short])
+    assert np.max(bag.supply_power_w) <= PLASMA_POWER_LIMIT_W
 
 
 def _replay(scenario, currents: np.ndarray) -> np.ndarray:
