@@ -183,42 +183,68 @@ def aided_dimensionless(length: float, eta: float, v_s: float) -> tuple:
     return _aided(length, eta, v_s, _TL, _TJ)
 
 
+POWER, AVERAGE = 0, 1
+"""What :func:`_supply_voltage` solves for: the supply's power i_end v_s, or the average i_av."""
+
+
 @njit(cache=True)
-def _power_limited(length: float, eta: float, p: float, tl: np.ndarray, tj: np.ndarray) -> tuple:
-    """(i_av, i_end, v_s) at the largest v_s >= 0 with i_end v_s <= p (i_end v_s rises with v_s)."""
-    i_av, i_end = _aided(length, eta, 0.0, tl, tj)
-    if not p > 0.0 or length <= 0.0:
-        return i_av, i_end, 0.0
-    hi = p / i_end if i_end > 0.0 else eta + 1.0
-    for _ in range(200):
-        i_av, i_end = _aided(length, eta, hi, tl, tj)
-        if i_end * hi >= p:
-            break
-        hi *= 2.0
+def _rise(length: float, eta: float, v_s: float, kind: int, tl: np.ndarray, tj: np.ndarray) -> tuple:
+    """(the quantity ``kind`` at v_s, i_av, i_end); both kinds rise with v_s."""
+    i_av, i_end = _aided(length, eta, v_s, tl, tj)
+    return (i_end * v_s if kind == POWER else i_av), i_av, i_end
+
+
+@njit(cache=True)
+def _supply_voltage(length: float, eta: float, target: float, kind: int, tl: np.ndarray,
+                    tj: np.ndarray) -> tuple:
+    """(v_lo, v_hi, i_av, i_end at v_lo): the bracket v_lo <= v_s <= v_hi, from v_s = 0 up, of the
+    supply voltage at which the quantity ``kind`` reaches ``target`` (above its value at 0);
+    regula falsi (Illinois) kept inside the bracket, which doubling first finds."""
     lo = 0.0
-    g_lo, g_hi = -p, i_end * hi - p
-    v = hi
+    g_lo, i_av, i_end = _rise(length, eta, 0.0, kind, tl, tj)
+    lo_av, lo_end = i_av, i_end
+    g_lo -= target
+    hi = target / i_end if kind == POWER and i_end > 0.0 else eta + 1.0
+    for _ in range(200):
+        g_hi, i_av, i_end = _rise(length, eta, hi, kind, tl, tj)
+        g_hi -= target
+        if g_hi >= 0.0:
+            break
+        lo, g_lo, lo_av, lo_end = hi, g_hi, i_av, i_end
+        hi *= 2.0
     side = 0
     for _ in range(200):
+        if hi - lo <= 1e-13 * hi:
+            break
         v = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
         if not lo < v < hi:
             v = 0.5 * (lo + hi)
-        i_av, i_end = _aided(length, eta, v, tl, tj)
-        g = i_end * v - p
-        if g > 0.0:
+        g, i_av, i_end = _rise(length, eta, v, kind, tl, tj)
+        g -= target
+        if g >= 0.0:
             hi, g_hi = v, g
             if side == 1:
                 g_lo *= 0.5
             side = 1
         else:
-            lo, g_lo = v, g
+            lo, g_lo, lo_av, lo_end = v, g, i_av, i_end
             if side == -1:
                 g_hi *= 0.5
             side = -1
-        if hi - lo < 1e-13 * hi or g == 0.0:
+        if g == 0.0:
+            lo, lo_av, lo_end = v, i_av, i_end
             break
-    # the feasible side: the power at the returned voltage never above the limit
-    i_av, i_end = _aided(length, eta, lo, tl, tj)
+    return lo, hi, lo_av, lo_end
+
+
+@njit(cache=True)
+def _power_limited(length: float, eta: float, p: float, tl: np.ndarray, tj: np.ndarray) -> tuple:
+    """(i_av, i_end, v_s) at the largest v_s >= 0 with i_end v_s <= p (the bracket's lower end:
+    the power there never above p)."""
+    if not p > 0.0 or length <= 0.0:
+        i_av, i_end = _aided(length, eta, 0.0, tl, tj)
+        return i_av, i_end, 0.0
+    lo, _, i_av, i_end = _supply_voltage(length, eta, p, POWER, tl, tj)
     return i_av, i_end, lo
 
 
@@ -231,24 +257,9 @@ def power_limited_dimensionless(length: float, eta: float, p: float) -> tuple:
 
 @njit(cache=True)
 def _voltage_for(length: float, eta: float, i_av: float, tl: np.ndarray, tj: np.ndarray) -> tuple:
-    """(v_s, i_end) with the aided average current i_av (> the passive tether's), by bisection on
-    the rising i_av(v_s)."""
-    lo, hi = 0.0, eta + 1.0
-    for _ in range(200):
-        got, _ = _aided(length, eta, hi, tl, tj)
-        if got >= i_av:
-            break
-        lo = hi
-        hi *= 2.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        got, _ = _aided(length, eta, mid, tl, tj)
-        if got >= i_av:
-            hi = mid
-        else:
-            lo = mid
-        if hi - lo < 1e-13 * hi:
-            break
+    """(v_s, i_end) with the aided average current i_av (> the passive tether's): the bracket's
+    upper end (the average there at least i_av)."""
+    _, hi, _, _ = _supply_voltage(length, eta, i_av, AVERAGE, tl, tj)
     _, i_end = _aided(length, eta, hi, tl, tj)
     return hi, i_end
 
