@@ -16,8 +16,10 @@ import numpy as np
 import pytest
 from edt_core.physics import oml_aided as aided
 from edt_core.physics import oml_collection as oml
+from edt_core.physics.environment import ENV_SIZE
 from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.plant import TetherPlant
+from edt_core.physics.plasma_environment import PB_AREA, PB_DROP, PB_H, PB_SIGMA
 from edt_core.physics.tether_circuit import BOUND_PLASMA
 from edt_tools.inputs.scenario import load_scenario
 from scipy.integrate import solve_ivp
@@ -120,8 +122,6 @@ def test_the_truth_aids_within_its_power_limit_and_never_spends_more():
     limit = 3000.0
     plant, lockstep = _plant(limit)
     env = plant.env
-    from edt_core.physics.environment import ENV_SIZE
-    from edt_core.physics.plasma_environment import PB_AREA, PB_DROP, PB_H, PB_SIGMA
     b = ENV_SIZE
     powers, aided_steps = [], 0
     for _ in range(600):
