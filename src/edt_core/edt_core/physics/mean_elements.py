@@ -18,6 +18,7 @@ Returned order: [a_km, e, i, Omega, omega, u] (rad), u the mean argument of lati
 import math
 
 import numpy as np
+from numba import njit
 
 from edt_core.physics import dop853
 from edt_core.physics.elements import cartesian_to_elements, wrap_2pi, wrap_pi
@@ -27,27 +28,51 @@ from edt_core.physics.gravity import j2_secular_rates
 DEFAULT_SAMPLES: int = 180
 
 
-def _window_average(y0: np.ndarray, t0: float, period: float, samples: int, params: np.ndarray,
-                    env: np.ndarray, law: np.ndarray, mode: int, rtol: float, atol: float,
-                    ref: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, float]:
-    """Average of (a, e cos w, e sin w, i, Omega, u) over one window; returns (avg, y_end, t_end)."""
+@njit(cache=True)
+def _window_samples(y0: np.ndarray, t0: float, period: float, samples: int, params: np.ndarray,
+                    env: np.ndarray, law: np.ndarray, mode: int, rtol: float,
+                    atol: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """(a, e cos w, e sin w, i, Omega, u) at ``samples`` times over one window, one row each, with
+    the state and time at the window's end."""
     mu = params[0]
     dt = period / samples
-    y = np.array(y0, dtype=float)
-    t = float(t0)
+    y = y0.astype(np.float64)
+    t = t0
     h = 0.0
     rotation = np.eye(3)
     rows = np.empty((samples, 6))
     for k in range(samples):
         el = cartesian_to_elements(y[:3], y[3:], mu)
-        rows[k] = (el[0], el[1] * math.cos(el[4]), el[1] * math.sin(el[4]), el[2], el[3],
-                   el[4] + el[5])
+        rows[k, 0] = el[0]
+        rows[k, 1] = el[1] * math.cos(el[4])
+        rows[k, 2] = el[1] * math.sin(el[4])
+        rows[k, 3] = el[2]
+        rows[k, 4] = el[3]
+        rows[k, 5] = el[4] + el[5]
         y, h, _, _, _ = dop853.integrate(y, t, t + dt, h, rtol, atol, params, law, mode, 0.0,
                                          rotation, 1.0, env)
         t += dt
+    return rows, y, t
+
+
+@njit(cache=True)
+def _wrapped_about(values: np.ndarray, base: float) -> np.ndarray:
+    """wrap_pi(v - base) of each value [rad]."""
+    out = np.empty(values.size)
+    for k in range(values.size):
+        out[k] = wrap_pi(values[k] - base)
+    return out
+
+
+def _window_average(y0: np.ndarray, t0: float, period: float, samples: int, params: np.ndarray,
+                    env: np.ndarray, law: np.ndarray, mode: int, rtol: float, atol: float,
+                    ref: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, float]:
+    """Average of (a, e cos w, e sin w, i, Omega, u) over one window; returns (avg, y_end, t_end)."""
+    rows, y, t = _window_samples(np.asarray(y0, dtype=float), float(t0), float(period), samples,
+                                 params, env, law, mode, rtol, atol)
     for col in (4, 5):
         base = rows[0, col] if ref is None else ref[col]
-        rows[:, col] = base + np.unwrap(np.array([wrap_pi(v - base) for v in rows[:, col]]))
+        rows[:, col] = base + np.unwrap(_wrapped_about(rows[:, col], float(base)))
     return rows.mean(axis=0), y, t
 
 

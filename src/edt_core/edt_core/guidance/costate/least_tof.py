@@ -86,9 +86,10 @@ class RateGrid:
     lo_a: np.ndarray
     """(n_theta, n_u) lower end of the band [A]."""
     hi_a: np.ndarray
-    band_u_lo_a: np.ndarray
-    """(n_u,) the band of a current depending on u only: the intersection over theta [A]."""
-    band_u_hi_a: np.ndarray
+    band_u_lo_a: np.ndarray | None
+    """(n_u,) the band of a current depending on u only: the intersection over theta [A]; None
+    for a grid made without it (``rate_grid(..., u_band=False)``)."""
+    band_u_hi_a: np.ndarray | None
     emf_v: np.ndarray
     """(n_theta, n_u) the motional EMF [V]."""
     share: np.ndarray
@@ -166,11 +167,12 @@ def grid_time_s(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid)
 
 
 def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, nodal: bool,
-              power_limited: bool) -> RateGrid:
+              power_limited: bool, u_band: bool = True) -> RateGrid:
     """b(u, theta) weighted by time, and the band of currents within the limits, at ``mid``.
 
-    The band of the u-only variant (``band_u_*``) is the intersection over ``BAND_THETA_FACTOR``
-    times more Earth rotation angles: a minimum over a coarse sample overstates it."""
+    The band of the u-only variant (``band_u_*``, made only if ``u_band``) is the intersection
+    over ``BAND_THETA_FACTOR`` times more Earth rotation angles: a minimum over a coarse sample
+    overstates it."""
     at = np.asarray(mid[:5], dtype=float)
     t_grid = grid_time_s(at, t_s, model, grid)
     geo, weight, _, force, emf = force_grid(at, t_grid, model.params, model.env, grid.n_u,
@@ -179,13 +181,15 @@ def rate_grid(mid: np.ndarray, t_s: float, model: PlantModel, grid: BoundGrid, n
     rates = rates * (weight[None, :, None] / grid.n_theta)
     emf = model.supply_emf_v(emf)
     lo, hi = available_band_grid(*_band_a(emf, model, power_limited), at, t_grid, model.params, model.env)
+    share = np.broadcast_to(weight[None, :] / grid.n_theta, emf.shape)
+    if not u_band:
+        return RateGrid(rates, lo, hi, None, None, emf, share)
     nu = 2.0 * math.pi * np.arange(grid.n_u) / grid.n_u
     fine = emf_grid_v(at, at[4:5], nu, t_grid, model.params, model.env,
                       BAND_THETA_FACTOR * grid.n_theta)[:, 0, :]
     lo_u, hi_u = _band_a(model.supply_emf_v(fine), model, power_limited)
     return RateGrid(rates, lo, hi, np.maximum(lo_u.max(axis=0), lo.max(axis=0)),
-                    np.minimum(hi_u.min(axis=0), hi.min(axis=0)), emf,
-                    np.broadcast_to(weight[None, :] / grid.n_theta, emf.shape))
+                    np.minimum(hi_u.min(axis=0), hi.min(axis=0)), emf, share)
 
 
 def _band_a(emf: np.ndarray, model: PlantModel, power_limited: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -284,7 +288,8 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
         if np.all(np.abs(d0k) <= size) and np.all(np.abs(d1k) * tof <= size):
             raise GuidanceRequestError("change", "empty request: every targeted change is zero "
                                        "(to round-off)")
-        rates = rate_grid(posed.mid, posed.t_mid_s, model, grid, nodal, power_limited)
+        rates = rate_grid(posed.mid, posed.t_mid_s, model, grid, nodal, power_limited,
+                          u_band=not follow_theta)
         rows = _lp_rows(rates, posed, keep, follow_theta)
         sol = _lp_max_rate_scale(*rows[:1], d0k, d1k, *rows[1:])
         if sol is None or sol.s <= 0.0:

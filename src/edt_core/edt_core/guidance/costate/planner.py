@@ -235,7 +235,7 @@ def solve_clipped_costates(mean: np.ndarray, t_s: float, target: MovingTarget, m
     trims that follow take up what the averaged grid leaves."""
     rows = list(keep)
     posed = pose_change(mean, t_s, target, model, duration_s, keep, nodal)
-    grid = rate_grid(posed.mid, posed.t_mid_s, model, COSTATE_GRID, nodal, True)
+    grid = rate_grid(posed.mid, posed.t_mid_s, model, COSTATE_GRID, nodal, True, u_band=False)
     b_unit = grid.rates / grid.share[..., None]
     mapped = posed.row_map[rows]
     d = posed.delta[rows]

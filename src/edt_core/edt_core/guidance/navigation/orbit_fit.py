@@ -27,6 +27,7 @@ closed form in ``tests/core/test_orbit_fit.py``. Units: km, km/s, s.
 from collections.abc import Sequence
 
 import numpy as np
+from numba import njit
 
 from edt_core.physics import dop853
 from edt_core.physics.navigation import Fix
@@ -41,6 +42,7 @@ STEP: tuple[float, float] = (1.0e-3, 1.0e-6)
 MIN_FIXES: int = 8
 
 
+@njit(cache=True)
 def coast_trajectory(x0: np.ndarray, t0_s: float, times_s: np.ndarray, params: np.ndarray,
                      env: np.ndarray) -> np.ndarray:
     """The states [km, km/s] at ``times_s`` (ascending, >= ``t0_s``) of the orbit through ``x0`` at
@@ -48,14 +50,15 @@ def coast_trajectory(x0: np.ndarray, t0_s: float, times_s: np.ndarray, params: n
     law = np.zeros(5)
     rotation = np.eye(3)
     out = np.empty((times_s.size, 6))
-    y = np.array(x0, dtype=float)
+    y = x0.astype(np.float64)
     t = t0_s
     h = 0.0
-    for k, t_next in enumerate(times_s):
+    for k in range(times_s.size):
+        t_next = times_s[k]
         if t_next > t:
-            y, h, _, _, _ = dop853.integrate(y, t, float(t_next), h, RTOL, ATOL, params, law,
+            y, h, _, _, _ = dop853.integrate(y, t, t_next, h, RTOL, ATOL, params, law,
                                              dop853.MODE_SAMPLED, 0.0, rotation, 1.0, env)
-            t = float(t_next)
+            t = t_next
         out[k] = y
     return out
 
