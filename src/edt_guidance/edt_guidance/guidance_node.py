@@ -272,8 +272,7 @@ class GuidanceNode(ManagedFrame, ManagedPollingNode):
         fix = Fix(t_ns / NS_PER_S, state) if msg.fix else None
         if run.supply is not None:
             run.supply.take(msg.step, t_ns / NS_PER_S, state, msg.current_a, msg.supply_power_w)
-            fit = run.supply
-            run.guidance.use_supply(fit.resistance_ohm, fit.emf_scale, fit.emf_bias_v)
+            run.guidance.use_supply(*run.supply.fitted())
         try:
             law = run.guidance.update(t_ns, state, el, fix)
         except GuidanceRequestError as err:

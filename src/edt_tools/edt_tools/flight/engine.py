@@ -119,7 +119,7 @@ def fly(scenario: Scenario, segments: int | None = None, control_period_s: float
         if lockstep is not None:  # the supply's report of the period that ended here
             controller.telemetry(lockstep.step, t_ns, state, lockstep.flown_current_a,
                                  lockstep.flown_power_w)
-            guidance.use_supply(controller.resistance_ohm, controller.emf_scale, controller.emf_bias_v)
+            guidance.use_supply(*controller.fitted_supply())
         try:
             if t_ns < guidance.next_event_ns:  # between its events it only keeps its fix
                 law = None

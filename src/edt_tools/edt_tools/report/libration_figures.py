@@ -49,12 +49,25 @@ class LibrationFigures:
         return out
 
 
-def _envelope_statuses(bag: BagContents, health: Health | None) -> list:
-    """The statuses with the envelope's values of the controller of the bag's graph (the namespace
-    of its LibrationState topic)."""
+@dataclass(frozen=True)
+class LibrationRows:
+    """What the figures and the drawing read of the bag's libration (:func:`libration_rows`)."""
+
+    first: np.ndarray
+    """Index of each step's first LibrationState (a re-published step counted once)."""
+    statuses: list
+    """The statuses with the envelope's values of the controller of the bag's graph (the
+    namespace of its LibrationState topic), in the order recorded."""
+
+
+def libration_rows(bag: BagContents, health: Health | None) -> LibrationRows | None:
+    """The bag's libration steps and envelope statuses (None without a LibrationState topic)."""
+    if "LibrationState" not in bag.topics or not len(bag.libration_step):
+        return None
     node = bag.topics["LibrationState"].rsplit("/", 1)[0] + "/" + CONTROLLER
     statuses = [] if health is None else health.statuses
-    return [s for s in statuses if s.node == node and "withheld_share" in s.values]
+    return LibrationRows(first_of_each_step(bag.libration_step),
+                         [s for s in statuses if s.node == node and "withheld_share" in s.values])
 
 
 def _envelope_of_parameters(node_parameters: dict[str, dict]) -> tuple[float, float] | None:
@@ -63,13 +76,11 @@ def _envelope_of_parameters(node_parameters: dict[str, dict]) -> tuple[float, fl
     return (math.degrees(pitch), math.degrees(roll)) if pitch and roll else None
 
 
-def libration_figures(bag: BagContents, health: Health | None,
-                      node_parameters: dict[str, dict]) -> LibrationFigures | None:
-    """The figures of the bag's libration (None without a LibrationState topic)."""
-    if "LibrationState" not in bag.topics or not len(bag.libration_step):
-        return None
-    angles = np.abs(np.degrees(bag.libration[first_of_each_step(bag.libration_step), :2]))
-    statuses = _envelope_statuses(bag, health)
+def libration_figures(bag: BagContents, rows: LibrationRows,
+                      node_parameters: dict[str, dict]) -> LibrationFigures:
+    """The figures of the bag's libration."""
+    angles = np.abs(np.degrees(bag.libration[rows.first, :2]))
+    statuses = rows.statuses
     if statuses:
         last = statuses[-1].values
         envelope = (float(last["pitch_limit_deg"]), float(last["roll_limit_deg"]))
@@ -92,10 +103,10 @@ def libration_figures(bag: BagContents, health: Health | None,
 ATTITUDE_LABELS = {"measured": "measured by the attitude sensor", "truth": "the truth's attitude"}
 
 
-def libration_drawing(bag: BagContents, health: Health | None, f: LibrationFigures,
+def libration_drawing(bag: BagContents, rows: LibrationRows, f: LibrationFigures,
                       t0_s: float) -> LibrationDrawing:
     """The bag's libration as the report draws it (``libration_plot.draw_libration``)."""
-    first = first_of_each_step(bag.libration_step)
+    first = rows.first
     steps = bag.libration_step[first]
     el_first = first_of_each_step(bag.elements_step)
     t_of_step = dict(zip(bag.elements_step[el_first].tolist(), bag.elements_t_s[el_first].tolist(),
@@ -103,7 +114,7 @@ def libration_drawing(bag: BagContents, health: Health | None, f: LibrationFigur
     t_h = (np.array([t_of_step.get(int(k), np.nan) for k in steps]) - t0_s) / 3600.0
     pitch, roll = np.degrees(bag.libration[first, 0]), np.degrees(bag.libration[first, 1])
     cmd = first_of_each_step(bag.current_step)
-    statuses = _envelope_statuses(bag, health)
+    statuses = rows.statuses
     withheld = None
     if statuses:
         withheld = (np.array([s.t_ns * 1e-9 for s in statuses]) - t0_s) / 3600.0, \

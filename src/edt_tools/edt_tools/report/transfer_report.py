@@ -32,7 +32,12 @@ from edt_tools.bag_io.health import Health, read_health
 from edt_tools.bag_io.reader import BagContents
 from edt_tools.inputs.output_paths import check_directory
 from edt_tools.report.health_timeline import health_markdown, plot_health
-from edt_tools.report.libration_figures import libration_drawing, libration_figures, libration_markdown
+from edt_tools.report.libration_figures import (
+    libration_drawing,
+    libration_figures,
+    libration_markdown,
+    libration_rows,
+)
 from edt_tools.report.libration_plot import draw_libration
 from edt_tools.report.plasma_plot import plot_plasma
 from edt_tools.report.plasma_shortfall import plasma_figures, plasma_markdown, plasma_steps
@@ -74,10 +79,11 @@ def plasma_section(bag: BagContents, _health: Health, s: Summary, image: Path,
 def libration_section(bag: BagContents, health: Health, s: Summary, image: Path,
                       _max_points: int) -> tuple[str, dict] | None:
     """With a LibrationState topic: ``image`` drawn, the section of summary.md and the json block."""
-    figures = libration_figures(bag, health, s.node_parameters)
-    if figures is None:
+    rows = libration_rows(bag, health)
+    if rows is None:
         return None
-    draw_libration(libration_drawing(bag, health, figures, s.t0_s), image)
+    figures = libration_figures(bag, rows, s.node_parameters)
+    draw_libration(libration_drawing(bag, rows, figures, s.t0_s), image)
     return libration_markdown(figures, image.name), figures.to_json()
 
 

@@ -95,6 +95,11 @@ class CurrentController:
         for form in forms:
             self.command(dataclasses.replace(eq11, **form), 0, state, elements, 1.0)
 
+    def fitted_supply(self) -> tuple[float, float, float]:
+        """(resistance [ohm], V_emf scale [-], V_emf bias [V]) the controller clips with: the
+        supply's fit (``SupplyEstimate.fitted``), or the model's (R, 1, 0) without a power limit."""
+        return (self.model.resistance_ohm, 1.0, 0.0) if self.supply is None else self.supply.fitted()
+
     @property
     def resistance_ohm(self) -> float:
         """The resistance the controller clips with: the supply's fitted one, or the model's [ohm]."""
@@ -162,7 +167,7 @@ class CurrentController:
         inertial ``state`` [km, km/s] and osculating ``elements``."""
         t_s = t_ns / NS_PER_S
         limit = law.current_limit_a
-        r_ohm, scale, bias = self.resistance_ohm, self.emf_scale, self.emf_bias_v
+        r_ohm, scale, bias = self.fitted_supply()
         p_max = self.power_limit_w
         model = self.model
         if law.form == LawForm.COSTATE:
