@@ -16,11 +16,29 @@ import numpy as np
 from edt_core.guidance.law.libration_shaping import LibrationShaper
 from edt_core.physics.attitude_sensor import AttitudeSensor, AttitudeSensorConfig
 from edt_core.physics.plant import TetherPlant
+from edt_core.physics.python_min_max import py_max
+from numba import njit
 
 from edt_tools.inputs.scenario import Scenario
 
 SERIES_PERIOD_S: float = 60.0
 """Sampling interval of the recorded pitch, roll and currents [s]."""
+F_PITCH, F_ROLL, F_NEXT_SAMPLE = 0, 1, 2
+"""Indices of the loop's figures (:func:`record_attitude`'s ``figures``): the largest |pitch|,
+|roll| [rad], the next sample's time [s]."""
+
+
+@njit(cache=True)
+def record_attitude(figures: np.ndarray, t_s: float, pitch_rad: float, roll_rad: float,
+                    series_period_s: float) -> bool:
+    """The truth's attitude at a control step into ``figures`` (in place); True if the step is
+    sampled for the series (the first at or after the next sample's time, within 1 ns)."""
+    figures[F_PITCH] = py_max(figures[F_PITCH], abs(pitch_rad))
+    figures[F_ROLL] = py_max(figures[F_ROLL], abs(roll_rad))
+    if t_s >= figures[F_NEXT_SAMPLE] - 1e-9:
+        figures[F_NEXT_SAMPLE] = t_s + series_period_s
+        return True
+    return False
 
 
 @dataclass
@@ -30,11 +48,18 @@ class LibrationLoop:
     sensor: AttitudeSensor | None
     shaper: LibrationShaper | None
     envelope_deg: tuple[float, float] | None
-    max_abs_pitch_rad: float = 0.0
-    max_abs_roll_rad: float = 0.0
+    figures_now: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    """The largest |pitch| and |roll| so far [rad], the series' next sample [s] (``F_*``)."""
     series: dict[str, list[float]] = field(default_factory=lambda: {
         "t_s": [], "pitch_deg": [], "roll_deg": [], "nominal_A": [], "shaped_A": []})
-    _next_sample_s: float = 0.0
+
+    @property
+    def max_abs_pitch_rad(self) -> float:
+        return float(self.figures_now[F_PITCH])
+
+    @property
+    def max_abs_roll_rad(self) -> float:
+        return float(self.figures_now[F_ROLL])
 
     def measured(self, t_s: float, plant: TetherPlant) -> np.ndarray:
         """The attitude the flight software holds at ``t_s``."""
@@ -50,15 +75,17 @@ class LibrationLoop:
         shaped = (current_a if self.shaper is None else
                   self.shaper.shape(current_a, state, attitude, t_s, period_s))
         truth = plant.attitude
-        self.max_abs_pitch_rad = max(self.max_abs_pitch_rad, abs(truth[0]))
-        self.max_abs_roll_rad = max(self.max_abs_roll_rad, abs(truth[1]))
-        if t_s >= self._next_sample_s - 1e-9:
-            self._next_sample_s = t_s + SERIES_PERIOD_S
-            for key, value in (("t_s", t_s), ("pitch_deg", math.degrees(truth[0])),
-                               ("roll_deg", math.degrees(truth[1])), ("nominal_A", current_a),
-                               ("shaped_A", shaped)):
-                self.series[key].append(float(value))
+        if record_attitude(self.figures_now, t_s, float(truth[0]), float(truth[1]), SERIES_PERIOD_S):
+            self.sample(t_s, float(truth[0]), float(truth[1]), current_a, shaped)
         return shaped
+
+    def sample(self, t_s: float, pitch_rad: float, roll_rad: float, nominal_a: float,
+               shaped_a: float) -> None:
+        """One sample of the series: the truth's attitude, the nominal and the shaped command."""
+        for key, value in (("t_s", t_s), ("pitch_deg", math.degrees(pitch_rad)),
+                           ("roll_deg", math.degrees(roll_rad)), ("nominal_A", nominal_a),
+                           ("shaped_A", shaped_a)):
+            self.series[key].append(float(value))
 
     def figures(self) -> dict:
         """The flight's libration figures (JSON-ready)."""

@@ -30,7 +30,9 @@ import numpy as np
 from edt_core.guidance.guidance import Guidance
 from edt_core.guidance.law.current_controller import CurrentController
 from edt_core.guidance.law.law import LawForm
+from edt_core.guidance.law.libration_shaping import LibrationShaper
 from edt_core.guidance.law.supply_estimate import SupplyEstimate
+from edt_core.physics.attitude_sensor import AttitudeSensor, AttitudeSensorConfig
 from edt_core.physics.constants import MU_EARTH_KM3_S2
 from edt_core.physics.lockstep import LockstepPlant
 from edt_core.physics.navigation import Fix, NavigationSensor
@@ -38,6 +40,7 @@ from edt_core.physics.orbit_checks import MIN_PERIGEE_ALTITUDE_KM
 from edt_core.physics.plant import TetherPlant
 
 from edt_tools.flight import stretch_kernel as k
+from edt_tools.flight.libration_flight import SERIES_PERIOD_S, LibrationLoop
 from edt_tools.flight.realistic_result import PowerStats, RealisticResult
 from edt_tools.flight.result import FlightResult
 
@@ -61,9 +64,11 @@ class CompiledSteps:
     ``commands``: a list that gets every command the stretch flies [A] (a benchmark's record)."""
 
     def __init__(self, plant: TetherPlant, lockstep: LockstepPlant, sensor: NavigationSensor | None,
-                 controller: CurrentController, result: FlightResult, commands: list | None = None) -> None:
+                 controller: CurrentController, result: FlightResult, commands: list | None = None,
+                 libration: LibrationLoop | None = None) -> None:
         self.plant, self.lockstep, self.sensor = plant, lockstep, sensor
         self.controller, self.result = controller, result
+        self.libration = libration
         self.commands = commands
         self.realistic = isinstance(result, RealisticResult)
         self.fix_t_s = np.zeros(BUFFER_STEPS)
@@ -77,6 +82,17 @@ class CompiledSteps:
         self._fit = controller.supply if controller.supply is not None else SupplyEstimate(controller.model)
         """The controller's supply fit, whose arrays the kernel updates in place (without a power
         limit a stand-in it does not touch)."""
+        self.full_state = np.zeros(10)
+        self.series = np.zeros((BUFFER_STEPS, 5))
+        loop = libration
+        self._attitude_sensor = (AttitudeSensor(AttitudeSensorConfig()) if loop is None or loop.sensor is None
+                                 else loop.sensor)
+        """The loop's attitude sensor, whose arrays and Generator the kernel updates in place (without
+        one a stand-in it does not touch)."""
+        self._shaper = (LibrationShaper(np.zeros(1), np.zeros(1), 1.0, 1.0)
+                        if loop is None or loop.shaper is None else loop.shaper)
+        """The loop's shaper, whose sums the kernel updates in place (without one a stand-in)."""
+        self._libration_figures = np.zeros(3) if loop is None else loop.figures_now
 
     def fly(self, t_ns: int, guidance: Guidance, max_flight_s: float) -> int:
         """Fly the steps from ``t_ns`` the stretch may fly before ``guidance.next_event_ns``; the
@@ -110,7 +126,10 @@ class CompiledSteps:
         result_f = np.array([result.max_abs_current_a])
         result_i = np.array([result.steps], dtype=np.int64)
         config = None if not sensing else sensor.config
-        n, n_fix, why = k.fly_stretch(
+        loop, librating = self.libration, plant.attitude is not None
+        attitude = plant.attitude.copy() if librating else np.zeros(4)
+        attitude_sensor, shaper = self._attitude_sensor, self._shaper
+        n, n_fix, n_series, why = k.fly_stretch(
             guidance.next_event_ns, max_flight_s, MIN_PERIGEE_ALTITUDE_KM, MU_EARTH_KM3_S2,
             lockstep.dt_ns, lockstep.dt_s,
             state, plant_f, plant_i, plant.params, plant.env, plant.circuit_env, plant.rotation, plant.rtol,
@@ -130,8 +149,18 @@ class CompiledSteps:
             fitting, fit.information, fit.weighted, fit.counts, fit.last_t_s, fit.last_state,
             fit.prior_information, fit.prior_rhs, fit.solved,
             self.realistic, power.sums, power.counts, veh.power_limit_w, result_f, result_i,
+            librating, attitude, self.full_state,
+            librating and loop.sensor is not None, attitude_sensor.rng, attitude_sensor.sigma,
+            float(attitude_sensor.config.period_s), attitude_sensor.held, attitude_sensor.times,
+            librating and loop.shaper is not None, shaper.params, shaper.env, shaper.pitch_limit_rad,
+            shaper.roll_limit_rad, shaper.moment_sign, shaper.onset, shaper.stop, shaper.sums,
+            self._libration_figures, SERIES_PERIOD_S, self.series,
             self.fix_t_s, self.fix_states, self.fitted, self.flown)
         plant.state = state
+        if librating:
+            plant.attitude = attitude
+            for row in self.series[:n_series].tolist():
+                loop.sample(*row)
         plant.t_s, plant.step_size_s, plant.ohmic_energy_a2s = map(float, plant_f)
         plant.rhs_evaluations = int(plant_i[0])
         (lockstep.flown_current_a, lockstep.flown_emf_v, lockstep.flown_power_w,
@@ -187,7 +216,7 @@ def python_steps(plant: TetherPlant, lockstep: LockstepPlant | None, sensor: Nav
 def compiled_covers(plant: TetherPlant, lockstep: LockstepPlant | None, sensor: NavigationSensor | None,
                     libration) -> bool:
     """The compiled stretch flies this configuration (the module's docstring says which)."""
-    if lockstep is None or libration is not None or plant.attitude is not None:
+    if lockstep is None or (libration is None) != (plant.attitude is None):
         return False
     if sensor is None:
         return True
@@ -201,7 +230,7 @@ def compiled_or_python(plant: TetherPlant, lockstep: LockstepPlant | None, senso
     """:class:`CompiledSteps` where :func:`compiled_covers` says so, else :class:`PythonSteps`
     (``commands``: as :class:`CompiledSteps`)."""
     if compiled_covers(plant, lockstep, sensor, libration):
-        return CompiledSteps(plant, lockstep, sensor, controller, result, commands)
+        return CompiledSteps(plant, lockstep, sensor, controller, result, commands, libration)
     return PythonSteps()
 
 

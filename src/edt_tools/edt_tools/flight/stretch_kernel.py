@@ -34,11 +34,14 @@ from edt_core.guidance.law.costate_law import costate_current_a
 from edt_core.guidance.law.current_controller import circuit_command
 from edt_core.guidance.law.current_law import sampled_current_a
 from edt_core.guidance.law.law import costate_perigee_rad
+from edt_core.guidance.law.libration_shaping import shape_current_a
 from edt_core.guidance.law.mean_perigee_law import sampled_mean_perigee_law_a
 from edt_core.guidance.law.supply_estimate import fitted_supply, take_telemetry
 from edt_core.physics import dop853
+from edt_core.physics.attitude_sensor import take_attitude
 from edt_core.physics.elements import rotated_state_elements
 from edt_core.physics.environment import ENV_OMEGA, ENV_SIZE, ENV_THETA0, emf_and_field, plasma_rate_rad_s
+from edt_core.physics.libration import libration_emf_and_field
 from edt_core.physics.orbit_checks import perigee_altitude_km
 from edt_core.physics.plasma_environment import available_current_a, electron_density_m3
 from edt_core.physics.python_min_max import py_max, py_min
@@ -46,6 +49,7 @@ from edt_core.physics.sim_time import NS_PER_S
 from edt_core.physics.tether_circuit import BOUND_PLASMA, clip_current, supply_power_w
 from numba import njit
 
+from edt_tools.flight.libration_flight import record_attitude
 from edt_tools.flight.realistic_result import add_power_step, add_step_currents
 
 FORM_EQ11, FORM_MEAN_PERIGEE, FORM_COSTATE = 0, 1, 2
@@ -86,32 +90,44 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
                 prior_rhs: np.ndarray, fit_solved: np.ndarray,
                 realistic: bool, power_sums: np.ndarray, power_counts: np.ndarray, power_limit_w: float,
                 result_f: np.ndarray, result_i: np.ndarray,
+                librating: bool, attitude: np.ndarray, full_state: np.ndarray,
+                attitude_sensing: bool, attitude_rng: np.random.Generator, attitude_sigma: np.ndarray,
+                attitude_period_s: float, attitude_held: np.ndarray, attitude_times: np.ndarray,
+                shaping: bool, shaper_params: np.ndarray, shaper_env: np.ndarray, pitch_limit_rad: float,
+                roll_limit_rad: float, moment_sign: float, onset: float, stop: float,
+                shaper_sums: np.ndarray, libration_figures: np.ndarray, series_period_s: float,
+                series: np.ndarray,
                 fix_t_s: np.ndarray, fix_states: np.ndarray, fitted: np.ndarray,
                 commands: np.ndarray) -> tuple:
     """Fly control steps from the pending one until the first the stretch must not fly; every
     array argument is the objects' state, updated in place. Returns (steps flown, fixes taken,
-    why it returned: ``AT_EVENT``, ``STOPPED``, ``PYTHON_STEP``, ``FULL``).
+    series samples taken, why it returned: ``AT_EVENT``, ``STOPPED``, ``PYTHON_STEP``, ``FULL``).
 
     Per step ``k``: ``fix_t_s``/``fix_states`` get the fix taken (in order, ``fixes`` of them),
-    ``fitted[k]`` the (R, k, b) the controller clipped with, ``commands[k]`` its command [A]."""
+    ``fitted[k]`` the (R, k, b) the controller clipped with, ``commands[k]`` its command [A] (the
+    shaped one with an envelope); a librating step sampled for the series adds a row
+    (t [s], the truth's pitch and roll [rad], the nominal and the shaped command [A]) to
+    ``series``. ``librating``: ``state`` is the orbit, ``attitude`` the truth's [pitch, roll, their
+    rates] and ``full_state`` the integrator's 10 floats (a work array)."""
     n = 0
     n_fix = 0
+    n_series = 0
     while True:
         t_ns = flown_i[L_T_NS]
         if t_ns >= until_ns:
-            return n, n_fix, AT_EVENT
+            return n, n_fix, n_series, AT_EVENT
         t_plant = plant_f[P_T_S]
         truth_elements = rotated_state_elements(rotation, state, mu)
         if t_ns / NS_PER_S > max_flight_s or t_plant > max_flight_s:
-            return n, n_fix, STOPPED
+            return n, n_fix, n_series, STOPPED
         if perigee_altitude_km(truth_elements[0], truth_elements[1]) < min_perigee_altitude_km:
-            return n, n_fix, STOPPED
+            return n, n_fix, n_series, STOPPED
         if n >= commands.size:
-            return n, n_fix, FULL
+            return n, n_fix, n_series, FULL
         t_s = t_ns / NS_PER_S
         due = sensing and t_s >= sensor_f[S_NEXT_FIX] - 1e-9
         if sensing and not due and not hold:
-            return n, n_fix, PYTHON_STEP
+            return n, n_fix, n_series, PYTHON_STEP
         step = flown_i[L_STEP]
         # what the flight software sees (``lockstep.observe``)
         if sensing:
@@ -168,11 +184,36 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
                 law_a, unclipped = sampled_current_a(x_a, elements, dt_s, limit_a, gain)
             current = circuit_command(law_a, unclipped, seen, t_s, model_params, model_env, with_emf, r_ohm,
                                       limit_a, model_power_limit_w, scale, bias_v)[0]
+        # the librating truth's part (``libration_flight.LibrationLoop.command_a``): the attitude
+        # the flight software holds, the command shaped with it, the truth's attitude recorded
+        if librating:
+            if attitude_sensing:
+                take_attitude(t_s, attitude, attitude_rng, attitude_sigma, attitude_period_s, attitude_held,
+                              attitude_times)
+                measured = attitude_held.copy()
+            else:
+                measured = attitude.copy()
+            nominal = current
+            if shaping:
+                current = shape_current_a(nominal, seen, measured, t_s, dt_s, shaper_params, shaper_env,
+                                          pitch_limit_rad, roll_limit_rad, moment_sign, onset, stop,
+                                          shaper_sums)
+            if record_attitude(libration_figures, t_s, attitude[0], attitude[1], series_period_s):
+                series[n_series, 0] = t_s
+                series[n_series, 1] = attitude[0]
+                series[n_series, 2] = attitude[1]
+                series[n_series, 3] = nominal
+                series[n_series, 4] = current
+                n_series += 1
         if not math.isfinite(current):
             raise RuntimeError("fly_stretch: the controller commanded a non-finite current")
         commands[n] = current
         # the truth's supply and step (``TetherPlant.supply``, ``step_sampled``)
-        if env.size > 1:
+        if librating:
+            full_state[:6] = state
+            full_state[6:] = attitude
+            emf_truth, bx, by, bz = libration_emf_and_field(full_state, t_plant, params, env)
+        elif env.size > 1:
             emf_truth, bx, by, bz = emf_and_field(state, t_plant, params, circuit_env)
         else:
             emf_truth, bx, by, bz = 0.0, 0.0, 0.0, 0.0
@@ -186,12 +227,17 @@ def fly_stretch(until_ns: int, max_flight_s: float, min_perigee_altitude_km: flo
             flown_f[L_DENSITY] = electron_density_m3(state, t_plant, env, ENV_SIZE, env[ENV_THETA0],
                                                      env[ENV_OMEGA])
         held = py_min(py_max(current, -truth_limit_a), truth_limit_a)
-        y, h_s, nfev, _max_current, energy = dop853.integrate(state, t_plant, t_plant + dt_s, plant_f[P_H_S],
-                                                              rtol, atol, params, no_law, dop853.MODE_SAMPLED,
-                                                              held, rotation, 1.0, env)
+        y, h_s, nfev, _max_current, energy = dop853.integrate(full_state if librating else state, t_plant,
+                                                              t_plant + dt_s, plant_f[P_H_S], rtol, atol,
+                                                              params, no_law, dop853.MODE_SAMPLED, held,
+                                                              rotation, 1.0, env)
         if not truth_power_limit_w < math.inf:
             energy = held * held * dt_s
-        state[:] = y
+        if librating:
+            state[:] = y[:6]
+            attitude[:] = y[6:]
+        else:
+            state[:] = y
         plant_f[P_T_S] = t_plant + dt_s
         plant_f[P_H_S] = h_s
         plant_i[P_RHS] += nfev

@@ -64,6 +64,25 @@ def shaping_factor(current_a: float, state: np.ndarray, attitude: np.ndarray, t_
     return min(1.0, max(0.0, factor))
 
 
+N_NOMINAL, N_WITHHELD = 0, 1
+"""Indices of the shaper's sums (:func:`shape_current_a`'s ``sums``) [A s]."""
+
+
+@njit(cache=True)
+def shape_current_a(current_a: float, state: np.ndarray, attitude: np.ndarray, t_s: float,
+                    period_s: float, params: np.ndarray, env: np.ndarray, pitch_limit_rad: float,
+                    roll_limit_rad: float, moment_sign: float, onset: float, stop: float,
+                    sums: np.ndarray) -> float:
+    """The shaped command of one control period [A]: ``current_a`` times :func:`shaping_factor`;
+    ``sums`` gets |the nominal| dt and |the nominal| - |the shaped| dt [A s]."""
+    factor = shaping_factor(current_a, state, attitude, t_s, params, env, pitch_limit_rad, roll_limit_rad,
+                            moment_sign, onset, stop)
+    shaped = current_a * factor
+    sums[N_NOMINAL] += abs(current_a) * period_s
+    sums[N_WITHHELD] += (abs(current_a) - abs(shaped)) * period_s
+    return shaped
+
+
 class LibrationShaper:
     """Shapes each command to the measured libration on the onboard field model."""
 
@@ -78,21 +97,24 @@ class LibrationShaper:
         """Sign of 1/2 - c: +1 for a tether hanging from its heaviest end below the centre."""
         self.onset = onset
         self.stop = stop
-        self.nominal_a_s = 0.0
-        """Integral of |the nominal command| dt [A s]."""
-        self.withheld_a_s = 0.0
-        """Integral of |the nominal command| - |the shaped one| dt [A s]."""
+        self.sums = np.zeros(2)
+        """The integrals of |the nominal command| dt and of |the nominal| - |the shaped| dt [A s]
+        (``N_NOMINAL``, ``N_WITHHELD``)."""
+
+    @property
+    def nominal_a_s(self) -> float:
+        return float(self.sums[N_NOMINAL])
+
+    @property
+    def withheld_a_s(self) -> float:
+        return float(self.sums[N_WITHHELD])
 
     def shape(self, current_a: float, state: np.ndarray, attitude: np.ndarray, t_s: float,
               period_s: float) -> float:
         """The shaped command of one control period [A] (the nominal ``current_a`` times the factor)."""
-        factor = shaping_factor(current_a, state, attitude, t_s, self.params, self.env,
-                                self.pitch_limit_rad, self.roll_limit_rad, self.moment_sign, self.onset,
-                                self.stop)
-        shaped = current_a * factor
-        self.nominal_a_s += abs(current_a) * period_s
-        self.withheld_a_s += (abs(current_a) - abs(shaped)) * period_s
-        return shaped
+        return shape_current_a(float(current_a), state, attitude, float(t_s), float(period_s), self.params,
+                               self.env, self.pitch_limit_rad, self.roll_limit_rad, self.moment_sign,
+                               self.onset, self.stop, self.sums)
 
     @property
     def withheld_share(self) -> float:
