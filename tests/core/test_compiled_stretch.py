@@ -80,8 +80,24 @@ def _plasma_scenario(segments: int) -> object:
     return scenario_from_dict(data, PLASMA)
 
 
+def _libration_scenario(segments: int, envelope: bool = True, plasma: bool = False) -> object:
+    """landsat_libration (its envelope binds within hours: the shaper withholds current), without the
+    envelope, or with landsat_plasma's ionosphere, atmosphere and conductor."""
+    data, _ = load_scenario_data(name=LIBRATION)
+    data["guidance"] = dict(data["guidance"], segments=segments)
+    if not envelope:
+        del data["libration"]
+    if plasma:
+        plasma_data, _ = load_scenario_data(name=PLASMA)
+        data["environment"] = dict(plasma_data["environment"], libration=data["environment"]["libration"])
+        data["vehicle"] = dict(plasma_data["vehicle"], **{key: data["vehicle"][key]
+                                                          for key in ("tip_mass_kg", "tether_mass_kg")})
+    return scenario_from_dict(data, LIBRATION)
+
+
 CAMPAIGN = "orbit_raising_realistic_campaign"
 PLASMA = "landsat_plasma"
+LIBRATION = "landsat_libration"
 CASES = [  # (case id, scenario factory, control period [s], flight cut after [s])
     ("Eq. 11 sampled, paper's plant", lambda: _shipped("orbit_raising"), 60.0, 3.0e7),
     ("mean perigee, realistic, no navigation", lambda: _shipped("orbit_raising_realistic"), 10.0, 3.0e5),
@@ -98,6 +114,11 @@ CASES = [  # (case id, scenario factory, control period [s], flight cut after [s
     ("ionosphere and atmosphere, mean perigee", lambda: _plasma_scenario(100), 10.0, 5.0e4),
     ("ionosphere and atmosphere, navigation, costate law",
      lambda: _campaign_run(f"{PLASMA}_campaign", 0, segments=200), 10.0, 3.0e4),
+    ("libration, envelope, no navigation", lambda: _libration_scenario(200), 10.0, 3.0e4),
+    ("libration, no envelope", lambda: _libration_scenario(200, envelope=False), 10.0, 3.0e4),
+    ("libration, navigation and attitude sensor, costate law",
+     lambda: _campaign_run(f"{LIBRATION}_campaign", 0, segments=200), 10.0, 2.0e4),
+    ("libration, ionosphere and atmosphere", lambda: _libration_scenario(200, plasma=True), 10.0, 3.0e4),
 ]
 LOCKSTEP_STATE = ("step", "t_ns", "flown_current_a", "flown_emf_v", "flown_bound", "flown_power_w",
                   "flown_density_m3")
@@ -114,6 +135,8 @@ def test_the_compiled_stretch_flies_the_bits_of_the_python_loop(monkeypatch: pyt
     assert isinstance(stepper, CompiledSteps)  # the case is one the stretch covers
     if scenario.environment.ionosphere != "none":  # the plasma's cap acts in the case
         assert compiled.power.plasma_bound_steps > 0 and lockstep.flown_density_m3 > 0.0
+    if scenario.envelope is not None:  # the envelope binds: the shaper withholds current
+        assert compiled.libration["withheld_share"] > 0.0
     assert [getattr(lockstep, name) for name in LOCKSTEP_STATE] == [
         getattr(python_lockstep, name) for name in LOCKSTEP_STATE]
     assert len(compiled.laws) >= 2  # at least one event after the first plan
@@ -125,8 +148,13 @@ def test_the_compiled_stretch_flies_the_bits_of_the_python_loop(monkeypatch: pyt
     assert compiled.rhs_evaluations == python.rhs_evaluations
     assert compiled.ohmic_energy_a2s == python.ohmic_energy_a2s
     assert compiled.max_abs_current_a == python.max_abs_current_a
-    for name in ("power", "navigation", "supply_estimate", "estimated_errors", "mean_final"):
+    for name in ("power", "navigation", "supply_estimate", "estimated_errors", "mean_final", "libration"):
         assert _same(getattr(compiled, name, None), getattr(python, name, None)), name
+    assert _same(_without_wall(compiled), _without_wall(python))  # every figure of the result
+
+
+def _without_wall(result) -> dict:
+    return {name: value for name, value in vars(result).items() if name != "wall_s"}
 
 
 def _same(mine, theirs) -> bool:
