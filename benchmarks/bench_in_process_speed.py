@@ -6,7 +6,8 @@ Three ratios, measured in one run of this script:
    ``--control-period``) flown by the engine (``edt_tools.flight.engine.fly``, the loop's own
    ``wall_s``), over the same steps with the same currents replayed through the truth's
    integrator alone (``TetherPlant.step_sampled`` with each flown command clipped as the supply
-   clips it). The replay is checked to end on the engine's final state to the bit.
+   clips it; on a librating truth the shaped command, the attitude integrated with the orbit).
+   The replay is checked to end on the engine's final state to the bit.
 2. **runs/s against a baseline checkout**: ``edt campaign`` of ``--campaign-runs`` runs on
    ``--workers`` workers in this checkout and in ``--baseline DIR`` (another checkout, e.g.
    ``git worktree add /tmp/baseline c3133cb``), one after the other, each with this venv's
@@ -100,7 +101,8 @@ def fly_recording(scenario, control_period_s: float, max_flight_s: float = engin
 
 def replay(scenario, control_period_s: float, commands: list[float]) -> tuple[float, np.ndarray]:
     """(wall s, final elements) of the commands flown through the integrator alone."""
-    plant = TetherPlant(scenario.initial, scenario.vehicle, environment=scenario.environment)
+    plant = TetherPlant(scenario.initial, scenario.vehicle, environment=scenario.environment,
+                        libration=scenario.libration)
     dt_s = control_period_ns(control_period_s) / NS_PER_S
     limit = scenario.vehicle.current_limit_a
     t0 = time.perf_counter()

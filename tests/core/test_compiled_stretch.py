@@ -9,8 +9,11 @@ its mean-perigee form on the realistic one, a campaign run with navigation noise
 phase, and the costate law), a supply power limit (the fit of R, k, b), a sensor slower than the
 control period (its Kepler propagation between fixes flown in Python) and one that holds lost fixes,
 the truth's ionosphere and atmosphere (the plasma's cap on the delivered current, the drag: the
-Landsat plasma scenario and a run of its campaign), with buffers shorter than the segments (a
-stretch resumes where its buffers filled)."""
+Landsat plasma scenario and a run of its campaign), a librating truth (landsat_libration with its
+envelope binding, so that the shaper withholds current; without the envelope; a run of its campaign
+with the navigation and the attitude sensor; with the plasma's ionosphere and atmosphere), with
+buffers shorter than the segments (a stretch resumes where its buffers filled). Every figure of the
+result but the wall time is compared (the libration block with its series included)."""
 
 import numpy as np
 import pytest
@@ -134,9 +137,9 @@ def test_the_compiled_stretch_flies_the_bits_of_the_python_loop(monkeypatch: pyt
                                                        max_flight_s)
     assert isinstance(stepper, CompiledSteps)  # the case is one the stretch covers
     if scenario.environment.ionosphere != "none":  # the plasma's cap acts in the case
-        assert compiled.power.plasma_bound_steps > 0 and lockstep.flown_density_m3 > 0.0
+        assert python.power.plasma_bound_steps > 0 and python_lockstep.flown_density_m3 > 0.0
     if scenario.envelope is not None:  # the envelope binds: the shaper withholds current
-        assert compiled.libration["withheld_share"] > 0.0
+        assert python.libration["withheld_share"] > 0.0
     assert [getattr(lockstep, name) for name in LOCKSTEP_STATE] == [
         getattr(python_lockstep, name) for name in LOCKSTEP_STATE]
     assert len(compiled.laws) >= 2  # at least one event after the first plan

@@ -8,19 +8,25 @@ leaves to it). Two steppers:
 - :class:`PythonSteps` flies nothing: every step is the engine's Python pass;
 - :class:`CompiledSteps` flies the stretch in one compiled call
   (``stretch_kernel.fly_stretch``) on the state of the very objects the loop flies (the truth's
-  plant, the lockstep, the sensor and its Generator, the controller, the result's counts), read
-  before the call and written back after it, and the arrays of the controller's supply fit and
-  of the result's power figures, updated in place; the guidance is handed, in
-  order, the fixes it keeps (``Guidance.remember``, ``Guidance.fix_memory_s``) and each fitted
-  supply that changed (``Guidance.use_supply``).
+  plant with its attitude, the lockstep, the sensor and its Generator, the controller, the result's
+  counts), read before the call and written back after it, and the arrays of the controller's
+  supply fit, of the result's power figures and of the libration loop (its attitude sensor's held
+  measurement and times, drawn from that sensor's own Generator; its shaper's sums; its largest
+  angles and next sample), updated in place; the guidance is handed, in order, the fixes it keeps
+  (``Guidance.remember``, ``Guidance.fix_memory_s``) and each fitted supply that changed
+  (``Guidance.use_supply``), and the libration loop the series' samples the stretch took
+  (``LibrationLoop.sample``).
   The flight is bit-identical to the Python passes (``tests/core/test_compiled_stretch.py``).
 
 :func:`compiled_or_python` (the engine's default) gives :class:`CompiledSteps` where the kernel
-covers the configuration: sampled current, no libration, and a sensor whose lost fixes are held
-or never happen (a fix propagated between fixes on Kepler's orbit is flown in Python, step by
-step). A truth with an ionosphere or an atmosphere is covered: the kernel caps the supply's current
-with the plasma's as ``TetherPlant.supply`` does, and its integrator drags and caps on the plant's
-own ``env`` (the IRI and NRLMSIS grids).
+covers the configuration: sampled current and a sensor whose lost fixes are held or never happen
+(a fix propagated between fixes on Kepler's orbit is flown in Python, step by step). A truth with
+an ionosphere or an atmosphere is covered: the kernel caps the supply's current with the plasma's
+as ``TetherPlant.supply`` does, and its integrator drags and caps on the plant's own ``env`` (the
+IRI and NRLMSIS grids). A librating truth is covered: the kernel integrates the orbit with the
+dumbbell's attitude (the plant's 10-float state), takes the truth's EMF along the tether and runs
+the loop's libration part (``libration_flight.LibrationLoop.command_a``: the attitude measured,
+the command shaped to it within the envelope, the truth's attitude recorded).
 """
 
 import math

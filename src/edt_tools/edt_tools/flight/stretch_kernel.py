@@ -13,11 +13,19 @@ Python objects call:
   only when the telemetry changed the sums, on the ``SupplyEstimate``'s own arrays);
 - the controller's command of the law in hand (``CurrentController.command``: Eq. 11 sampled, its
   mean-perigee form, or the costate law, clipped into the band of ``tether_circuit.clip_current``);
+- with a librating truth, the loop's libration part (``libration_flight.LibrationLoop.command_a``):
+  the attitude the flight software holds (the truth's, or the attitude sensor's measurement,
+  ``attitude_sensor.take_attitude``: the truth plus ``Generator.standard_normal(4)`` times the
+  sigmas every period, held between, from the sensor's own Generator), the command shaped to it
+  within the envelope with the withheld current summed (``libration_shaping.shape_current_a``),
+  and the truth's attitude recorded (``libration_flight.record_attitude``: the largest angles,
+  the series' samples);
 - the truth's step (``TetherPlant.supply`` and ``step_sampled``: the clip of the truth's supply,
   with an ionosphere the plasma's cap on the passive current and the electron density it was
   capped at (``plasma_environment.available_current_a``, ``electron_density_m3`` on the plant's
   IRI grid), and the DOP853 ``integrate``, whose right-hand side caps and drags on the same
-  ``env``), and the figures the engine keeps of it (``realistic_result``'s
+  ``env``; a librating truth's EMF along the tether, ``libration.libration_emf_and_field``, and its
+  10-float state of orbit and attitude), and the figures the engine keeps of it (``realistic_result``'s
   ``add_power_step`` and ``add_step_currents`` on the ``PowerStats``' own arrays).
 
 The arithmetic is that of the Python objects, operation for operation (CPython's ``min``/``max``
