@@ -3,10 +3,11 @@
 Three ratios, measured in one run of this script:
 
 1. **in-process / integration**: one campaign run (``--scenario``, run ``--run`` of ``--seed``,
-   ``--control-period``) flown by the engine (``edt_tools.flight.engine.fly``, the loop's own
-   ``wall_s``), over the same steps with the same currents replayed through the truth's
-   integrator alone (``TetherPlant.step_sampled`` with each flown command clipped as the supply
-   clips it; on a librating truth the shaped command, the attitude integrated with the orbit).
+   ``--control-period``; a scenario without ``dispersions:`` flies its nominal) flown by the
+   engine (``edt_tools.flight.engine.fly``, the loop's own ``wall_s``), over the same steps with
+   the same currents replayed through the truth's integrator alone (``TetherPlant.step_sampled``
+   with each flown command clipped as the supply clips it; on a librating truth the shaped
+   command, the attitude integrated with the orbit).
    The replay is checked to end on the engine's final state to the bit.
 2. **runs/s against a baseline checkout**: ``edt campaign`` of ``--campaign-runs`` runs on
    ``--workers`` workers in this checkout and in ``--baseline DIR`` (another checkout, e.g.
@@ -44,7 +45,7 @@ from edt_core.physics.sim_time import NS_PER_S, control_period_ns
 from edt_tools.campaign.run import run_scenario
 from edt_tools.flight import engine
 from edt_tools.flight.stretch import python_steps, recording
-from edt_tools.inputs.scenario import load_scenario_data
+from edt_tools.inputs.scenario import load_scenario_data, scenario_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("edt_core", "edt_ros", "edt_sim", "edt_guidance", "edt_tools")
@@ -113,7 +114,8 @@ def replay(scenario, control_period_s: float, commands: list[float]) -> tuple[fl
 
 def measure_replay(args) -> float:
     data, _ = load_scenario_data(name=args.scenario)
-    scenario, _ = run_scenario(data, args.scenario, args.seed, args.run)
+    scenario = (run_scenario(data, args.scenario, args.seed, args.run)[0] if "dispersions" in data else
+                scenario_from_dict(data, args.scenario))
     flight = (scenario, args.control_period, args.max_flight_s, args.python_loop)
     result, commands, _ = fly_recording(*flight)  # also fills the caches
     replay(scenario, args.control_period, commands[:100])
