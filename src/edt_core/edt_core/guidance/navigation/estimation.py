@@ -99,27 +99,32 @@ def estimated_state(latest: np.ndarray, estimate: np.ndarray, mu: float,
 
 
 def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: PlantModel,
-                   previous: AwarePlan | None) -> np.ndarray:
-    """The state the planner is given at a segment start at ``t_s``. After a coast: the coast's
-    orbit fitted to all its fixes (``orbit_fit.fitted_state``). After a law: ``latest`` (the
-    measured state now) carrying the mean elements fitted (:func:`window_mean`) to the fixes of the
-    last revolution, with the J2 drift removed and the law's secular change fitted. Too few fixes
-    (the first segment): ``latest`` as it is."""
+                   previous) -> np.ndarray:
+    """The state the planner is given at a segment start at ``t_s`` after ``previous`` (the plan
+    flown before: an ``AwarePlan``, a costate plan, or None). After a coast: the coast's orbit
+    fitted to all its fixes (``orbit_fit.fitted_state``). After a law (Eq. 11's or the costate
+    law's, main or trim): ``latest`` (the measured state now) carrying the mean elements fitted
+    (:func:`window_mean`) to the fixes of the last revolution, with the J2 drift removed and the
+    law's secular change fitted (the mean at ``t_s``, not the window's average, which lags by half
+    its change); the mean under an Eq. 11 law, the current-off mean after the costate law's. Too
+    few fixes (the first segment): ``latest`` as it is."""
     mu = float(model.params[0])
     osc = cartesian_to_elements(np.asarray(latest[:3], dtype=float), np.asarray(latest[3:], dtype=float), mu)
     period_s = draconic_period_s(osc, model)
-    previous = previous if isinstance(previous, AwarePlan) else None
-    window_s = previous.duration_s if previous is not None and previous.kind == "coast" else period_s
+    kind = getattr(previous, "kind", None)
+    window_s = previous.duration_s if kind == "coast" else period_s
     window = [f for f in fixes if t_s - window_s - 1e-9 <= f.t_s <= t_s + 1e-9]
     if len(window) < 2 * HARMONICS + 2:
         return np.array(latest, dtype=float)
-    if previous is not None and previous.kind == "coast":  # one trajectory: fit it, not each fix
+    if kind == "coast":  # one trajectory: fit it, not each fix
         return fitted_state(window, t_s, model.params, model.env)
-    flown = previous is not None and previous.kind in ("main", "trim")
-    if flown:  # the fit under a law is the mean under it (its short-period response included)
+    # a law was flown (Eq. 11 or the costate law): its secular change over the window is fitted
+    flown = kind in ("main", "trim")
+    if flown and isinstance(previous, AwarePlan):
+        # the fit under an Eq. 11 law is the mean under it (its short-period response included)
         def mean_of(state: np.ndarray) -> np.ndarray:
             return mean_elements_under_law(state, t_s, model.params, model.env, law_vector(previous))
-    else:
+    else:  # the current-off mean, which the costate law's planner steers
         def mean_of(state: np.ndarray) -> np.ndarray:
             return mean_elements(state, t_s, model.params, model.env)
     # the drift is removed with the rates at the mean elements (the osculating a is km off) and,
