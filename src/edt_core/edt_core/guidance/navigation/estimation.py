@@ -98,6 +98,17 @@ def estimated_state(latest: np.ndarray, estimate: np.ndarray, mu: float,
     return np.concatenate([r, v])
 
 
+def fits_secular_change(previous, model: PlantModel) -> bool:
+    """True if the fit after ``previous`` (the plan flown before) fits a straight line in time
+    besides the mean (:func:`window_mean`'s ``trend``): after an Eq. 11 law, and after the costate
+    law's segments where the supply's power limit is finite. The costate law's bang-bang raises a
+    by its full rate over the window, whose average lags the mean now by half of it; without a
+    power limit its flights keep the average (docs/results_campaign.md measures both)."""
+    if getattr(previous, "kind", None) not in ("main", "trim"):
+        return False
+    return isinstance(previous, AwarePlan) or math.isfinite(model.power_limit_w)
+
+
 def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: PlantModel,
                    previous) -> np.ndarray:
     """The state the planner is given at a segment start at ``t_s`` after ``previous`` (the plan
@@ -105,9 +116,9 @@ def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: 
     fitted to all its fixes (``orbit_fit.fitted_state``). After a law (Eq. 11's or the costate
     law's, main or trim): ``latest`` (the measured state now) carrying the mean elements fitted
     (:func:`window_mean`) to the fixes of the last revolution, with the J2 drift removed and the
-    law's secular change fitted (the mean at ``t_s``, not the window's average, which lags by half
-    its change); the mean under an Eq. 11 law, the current-off mean after the costate law's. Too
-    few fixes (the first segment): ``latest`` as it is."""
+    law's secular change fitted as :func:`fits_secular_change` says; the mean under an Eq. 11 law,
+    the current-off mean (which the costate law's planner steers) otherwise. Too few fixes (the
+    first segment): ``latest`` as it is."""
     mu = float(model.params[0])
     osc = cartesian_to_elements(np.asarray(latest[:3], dtype=float), np.asarray(latest[3:], dtype=float), mu)
     period_s = draconic_period_s(osc, model)
@@ -118,13 +129,12 @@ def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: 
         return np.array(latest, dtype=float)
     if kind == "coast":  # one trajectory: fit it, not each fix
         return fitted_state(window, t_s, model.params, model.env)
-    # a law was flown (Eq. 11 or the costate law): its secular change over the window is fitted
-    flown = kind in ("main", "trim")
+    flown = fits_secular_change(previous, model)
     if flown and isinstance(previous, AwarePlan):
         # the fit under an Eq. 11 law is the mean under it (its short-period response included)
         def mean_of(state: np.ndarray) -> np.ndarray:
             return mean_elements_under_law(state, t_s, model.params, model.env, law_vector(previous))
-    else:  # the current-off mean, which the costate law's planner steers
+    else:
         def mean_of(state: np.ndarray) -> np.ndarray:
             return mean_elements(state, t_s, model.params, model.env)
     # the drift is removed with the rates at the mean elements (the osculating a is km off) and,
