@@ -185,6 +185,13 @@ def available_current_a(current_a: float, y: np.ndarray, t_s: float, params: np.
 
 
 @njit(cache=True)
+def carries_ionosphere(env: np.ndarray, base: int) -> bool:
+    """Whether the model ``env`` (its plasma block at ``base``) bounds the current along the EMF by
+    the ionosphere's collection (``ionosphere: iri``)."""
+    return env.size > base and env[base + PB_IONO] != 0.0
+
+
+@njit(cache=True)
 def supply_power_on_plasma_w(current_a: float, emf_v: float, resistance_ohm: float, y: np.ndarray,
                              t_s: float, params: np.ndarray, env: np.ndarray, base: int, theta0: float,
                              omega: float, plasma_rate: float, bx: float, by: float, bz: float) -> float:

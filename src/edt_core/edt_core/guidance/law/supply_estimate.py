@@ -10,8 +10,11 @@ a least-squares fit with exponential forgetting, kept in information form (the s
 period's outer product, which stays positive however long the data leave a direction unexcited,
 as the bang-bang current at the power limit, a function of V_emf alone, does for long stretches),
 regularised by the prior (the onboard resistance, k = 1, no bias), to which an unexcited direction
-returns. The values given out are held within ``LIMITS`` of the prior. The controller clips with
-the fitted values, and the guidance plans its band with them.
+returns. On a model that carries the ionosphere only the periods against the modelled EMF (thrust)
+are fitted: along it the truth's supply voltage is that of the OML profile
+(``plasma_environment.supply_power_on_plasma_w``), not the circuit's. The values given out are
+held within ``LIMITS`` of the prior. The controller clips with the fitted values, and the guidance
+plans its band with them.
 
 The fit's arithmetic is compiled (:func:`take_telemetry`, :func:`fitted_supply`: solved only when
 the sums changed) on the arrays :class:`SupplyEstimate` keeps, so that the engine's compiled
@@ -23,7 +26,8 @@ import math
 import numpy as np
 from numba import njit
 
-from edt_core.physics.environment import emf_and_field
+from edt_core.physics.environment import ENV_SIZE, emf_and_field
+from edt_core.physics.plasma_environment import carries_ionosphere
 from edt_core.physics.python_min_max import py_max, py_min
 
 FORGETTING: float = 0.9995
@@ -33,6 +37,11 @@ PRIOR_SIGMA: tuple[float, float, float] = (0.2, 0.2, 300.0)
 bias [V]."""
 MIN_CURRENT_A: float = 0.05
 """Periods with a smaller |I| are not fitted (V_s = P / I is not defined at 0 A) [A]."""
+MODE_MARGIN_V: float = 100.0
+"""On a model with the ionosphere, a period is fitted only if its current flows against the
+modelled EMF by more than this: along the EMF (the drag mode) the supply's voltage is the OML
+profile's, which V_s = I R - V_emf does not describe, and within it of 0 V the truth's EMF may
+have the other sign [V]."""
 MIN_OBSERVATIONS: int = 30
 """Observations before the fit is used [-]."""
 LIMITS: tuple[tuple[float, float], tuple[float, float], float] = ((0.5, 2.0), (0.5, 2.0), 1000.0)
@@ -66,10 +75,14 @@ def observe_telemetry(information: np.ndarray, weighted: np.ndarray, counts: np.
     """One period's telemetry: ``current_a`` delivered and ``power_w`` drawn from the start of the
     period whose measured inertial ``state`` [km, km/s] and time ``t_s`` are given, with the EMF of
     the onboard model (``params``, ``env``); a period of too little current or no finite power adds
-    nothing."""
+    nothing, nor, where the model carries the ionosphere, one whose current does not flow against
+    the modelled EMF by ``MODE_MARGIN_V`` (the model expects the OML profile to set the supply's
+    voltage there)."""
     if not (abs(current_a) >= MIN_CURRENT_A and math.isfinite(power_w)):
         return
     emf_model = emf_and_field(state, t_s, params, env)[0]
+    if carries_ionosphere(env, ENV_SIZE) and current_a * emf_model > -MODE_MARGIN_V * abs(current_a):
+        return
     add_observation(information, weighted, counts, np.array([current_a, -emf_model, -1.0]),
                     power_w / current_a)
 
