@@ -149,3 +149,51 @@ def test_without_a_power_limit_the_supply_drives_the_commanded_current_along_the
         lockstep.command(lockstep.step, ask)
         assert lockstep.flown_current_a == ask
     assert np.isfinite(lockstep.flown_power_w) and lockstep.flown_power_w > 0.0
+
+
+@pytest.mark.parametrize("length, eta, v_s", [(0.5, 0.05, -0.1), (2.0, 0.05, -0.5), (10.0, 0.2, -3.0),
+                                              (4.0, 0.0, -1.0)])
+def test_within_the_passive_current_the_supply_loads_the_tether_and_harvests(length, eta, v_s):
+    """A current below the passive tether's: the power figure is I_end V_s of the profile whose
+    supply loads it (V_s < 0), as the shooting gives it for that V_s."""
+    sigma, h, area, field, ne = 3.57e7, 5e-5, 1.5e-6, 0.15, 3e10
+    lstar = oml.characteristic_length_m(sigma, h, field, ne)
+    short, volt = sigma * field * area, field * lstar
+    i_av, i_end = _shooting(length, eta, v_s)
+    power = aided.aided_supply_power_w(short * i_av, length * lstar, sigma, area, h, field, ne,
+                                       eta * volt)
+    assert power == pytest.approx(short * i_end * volt * v_s, rel=2e-3)
+    assert power < 0.0
+
+
+def test_the_power_figure_is_continuous_at_the_passive_current():
+    """At the passive tether's current V_s = 0 from both sides: the loaded figure below and the
+    aided one above both tend to 0, and the figure rises with the current through it."""
+    sigma, h, area, field, ne, length, drop = 3.57e7, 5e-5, 1.5e-6, 0.15, 3e10, 15e3, 30.0
+    passive = oml.passive_average_current(length, sigma, area, h, field, ne, drop)
+    currents = passive * (1.0 + np.array([-1e-2, -1e-4, -1e-7, 1e-7, 1e-4, 1e-2]))
+    powers = [aided.aided_supply_power_w(c, length, sigma, area, h, field, ne, drop) for c in currents]
+    assert np.all(np.diff(powers) > 0.0)
+    scale = abs(powers[0])  # the figure 1 % below the passive current
+    assert abs(powers[2]) < 1e-3 * scale and abs(powers[3]) < 1e-3 * scale
+    assert powers[2] <= 0.0 <= powers[3]
+
+
+def test_the_truth_harvests_less_than_the_circuit_within_the_passive_current():
+    """Asked a tenth of the passive tether's current along the EMF, the truth's supply loads the
+    tether: it harvests (the figure < 0), less than the circuit's I (I R - V_emf) would, since the
+    emitter and the anodic end take their biases out of the EMF."""
+    plant, lockstep = _plant(3000.0)
+    env, b = plant.env, ENV_SIZE
+    length_m = plant.vehicle.tether_length_km * 1e3
+    for _ in range(100):
+        emf = plant.emf_v()
+        ne = plant.electron_density_m3()
+        passive = oml.passive_average_current(length_m, env[b + PB_SIGMA], env[b + PB_AREA], env[b + PB_H],
+                                              abs(emf) / length_m, ne, env[b + PB_DROP])
+        ask = math.copysign(0.1 * passive, emf)
+        circuit = ask * (ask * plant.vehicle.resistance_ohm - emf)
+        lockstep.command(lockstep.step, ask)
+        assert lockstep.flown_current_a == ask
+        if abs(ask) > 1e-3:
+            assert circuit < lockstep.flown_power_w < 0.0

@@ -256,9 +256,28 @@ def power_limited_dimensionless(length: float, eta: float, p: float) -> tuple:
 
 
 @njit(cache=True)
+def _loaded_voltage(length: float, eta: float, i_av: float, tl: np.ndarray, tj: np.ndarray) -> tuple:
+    """(v_s, i_end) with the average current i_av at most the passive tether's: the supply loads
+    the tether, v_s in [eta - l, 0] (at eta - l the emitter and the supply take the whole EMF and
+    nothing flows); bisection on the rising i_av(v_s), the bracket's upper end."""
+    lo, hi = eta - length, 0.0
+    for _ in range(200):
+        if hi - lo <= 1e-13 * (length - eta):
+            break
+        v = 0.5 * (lo + hi)
+        if _aided(length, eta, v, tl, tj)[0] >= i_av:
+            hi = v
+        else:
+            lo = v
+    return hi, _aided(length, eta, hi, tl, tj)[1]
+
+
+@njit(cache=True)
 def _voltage_for(length: float, eta: float, i_av: float, tl: np.ndarray, tj: np.ndarray) -> tuple:
-    """(v_s, i_end) with the aided average current i_av (> the passive tether's): the bracket's
-    upper end (the average there at least i_av)."""
+    """(v_s, i_end) with the average current i_av: the bracket's upper end (the average there at
+    least i_av); v_s <= 0 (:func:`_loaded_voltage`) for a current within the passive tether's."""
+    if i_av <= _aided(length, eta, 0.0, tl, tj)[0]:
+        return _loaded_voltage(length, eta, i_av, tl, tj)
     _, hi, _, _ = _supply_voltage(length, eta, i_av, AVERAGE, tl, tj)
     _, i_end = _aided(length, eta, hi, tl, tj)
     return hi, i_end
@@ -287,7 +306,8 @@ def aided_supply_power_w(current_a: float, length_m: float, conductivity_s_m: fl
                          h_m: float, field_v_m: float, density_m3: float,
                          emitter_drop_v: float) -> float:
     """P = I_end V_s [W] the supply spends to make the tether carry the average current
-    |``current_a``| along the EMF, for a current above the passive tether's."""
+    |``current_a``| along the EMF: > 0 above the passive tether's current (the supply aids the
+    EMF), <= 0 within it (the supply loads the tether and harvests; 0 at the passive current)."""
     lstar = characteristic_length_m(conductivity_s_m, h_m, field_v_m, density_m3)
     short = conductivity_s_m * field_v_m * area_m2
     v_s, i_end = _voltage_for(length_m / lstar, emitter_drop_v / (field_v_m * lstar),

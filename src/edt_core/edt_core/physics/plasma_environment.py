@@ -196,15 +196,15 @@ def supply_power_on_plasma_w(current_a: float, emf_v: float, resistance_ohm: flo
                              t_s: float, params: np.ndarray, env: np.ndarray, base: int, theta0: float,
                              omega: float, plasma_rate: float, bx: float, by: float, bz: float) -> float:
     """The supply's power [W] for the delivered ``current_a``: P = I (I R - V_emf)
-    (``tether_circuit.supply_power_w``), except along the EMF beyond the passive tether's current
-    on a model with the ionosphere, where the supply aids the EMF and spends P = I_end V_s of the
-    OML profile (``oml_aided.aided_supply_power_w``)."""
+    (``tether_circuit.supply_power_w``), except along the EMF on a model with the ionosphere, where
+    P = I_end V_s of the OML profile (``oml_aided.aided_supply_power_w``): the supply aids the EMF
+    beyond the passive tether's current and loads the tether (V_s <= 0, harvesting) within it."""
     power = supply_power_w(current_a, emf_v, resistance_ohm)
     if env.size <= base:
         return power
     field, ne, passive = _passive_mode(current_a, y, params, env, base, plasma_rate, bx, by, bz,
                                        _where(y, t_s, env, base, theta0, omega))
-    if abs(current_a) <= passive or passive < 0.0:
+    if passive < 0.0:
         return power
     return aided_supply_power_w(current_a, params[2] * 1e3, env[base + PB_SIGMA], env[base + PB_AREA],
                                 env[base + PB_H], field, ne, env[base + PB_DROP])
