@@ -275,3 +275,33 @@ def test_the_optimum_is_bang_bang_on_the_costates_and_within_both_limits(name: s
         assert np.all(power <= limit * (1.0 + 1e-9)), f"{variant}: {power.max()}"
         np.testing.assert_allclose(v.peak_power_w, power.max(), err_msg=variant)
         assert v.at_band_end_share > 0.9, variant
+
+
+def test_the_u_only_bound_of_a_power_limited_plasma_truth_is_the_least_feasible_tof() -> None:
+    """landsat_plasma at 5 kW: F(T), the LP's least TOF posed at T, jumps across T = F(T) (a
+    cell's modelled EMF changes sign and its band, capped on the drag side only, flips), so the
+    u-only iteration has no fixed point. The bound is then taken at the jump: no T a little below
+    it reaches the change within T, and a T a little above does."""
+    from edt_core.guidance.aware.drift import measured_offsets
+    from edt_core.guidance.costate.least_tof import _lp_of_tof, targeted_indices, use_nodal
+    from edt_core.physics.mean_elements import mean_elements
+    from edt_core.physics.plant import TetherPlant
+
+    base = load_scenario("landsat_plasma")
+    scenario = dataclasses.replace(base, vehicle=dataclasses.replace(base.vehicle, power_limit_w=5000.0))
+    bound = scenario_bound(scenario, BoundGrid())
+    tof = bound.variants["bound_u_only"].tof_s
+    plant = TetherPlant(scenario.initial, scenario.vehicle, environment=scenario.environment)
+    target = MovingTarget(np.asarray(scenario.target.elements, dtype=float), drift=True)
+    model = PlantModel.of(plant)
+    mean = mean_elements(plant.state, 0.0, model.params, model.env)
+    model = measured_offsets(plant.state, 0.0, model, mean)
+    nodal = use_nodal(mean, target, AwareOptions())
+    keep = targeted_indices(mean, 0.0, target, model, (), nodal)
+
+    def least(t_s: float) -> float:
+        return _lp_of_tof(mean, 0.0, target, model, keep, nodal, BoundGrid(), False, True, t_s)[0]
+
+    below, above = tof * (1.0 - 1e-3), tof * 1.01
+    assert least(below) > below
+    assert least(above) <= above

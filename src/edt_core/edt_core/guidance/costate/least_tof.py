@@ -271,37 +271,66 @@ def _unreachable(a_eq: np.ndarray, d0: np.ndarray, d1: np.ndarray, lo: np.ndarra
                                 f"targeted changes ({', '.join(names[k] for k in keep)}) together")
 
 
+def _lp_of_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
+               keep: tuple[int, ...], nodal: bool, grid: BoundGrid, follow_theta: bool,
+               power_limited: bool, tof: float) -> tuple[float, LpSolution, tuple, RateGrid]:
+    """(F(T), its LP, rows, rates): the least TOF of the LP posed at the TOF ``tof`` [s]."""
+    posed = pose_change(mean, t_s, target, model, tof, keep, nodal)
+    step = 1e-6 * tof
+    d1 = (pose_change(mean, t_s, target, model, tof + step, keep, nodal).delta - posed.delta) / step
+    d0 = posed.delta - d1 * tof
+    d0k, d1k = d0[list(keep)], d1[list(keep)]
+    size = np.array([ROUND_OFF * (float(mean[0]) if k == 0 else 1.0) for k in keep])
+    if np.all(np.abs(d0k) <= size) and np.all(np.abs(d1k) * tof <= size):
+        raise GuidanceRequestError("change", "empty request: every targeted change is zero "
+                                   "(to round-off)")
+    rates = rate_grid(posed.mid, posed.t_mid_s, model, grid, nodal, power_limited,
+                      u_band=not follow_theta)
+    rows = _lp_rows(rates, posed, keep, follow_theta)
+    sol = _lp_max_rate_scale(*rows[:1], d0k, d1k, *rows[1:])
+    if sol is None or sol.s <= 0.0:
+        raise _unreachable(rows[0], d0k, d1k, rows[1], rows[2], keep, nodal, tof)
+    new = 1.0 / sol.s
+    if not new > 0.0 or sol.current_a is None:
+        raise GuidanceRequestError("change", "the targeted change needs no time: nothing to do")
+    return new, sol, rows, rates
+
+
+def _sign_change(history: list[tuple[float, float]]) -> tuple[float, float] | None:
+    """The narrowest (T_a, T_b) among the iterates with F(T) - T > 0 at T_a and < 0 at T_b."""
+    above = [t for t, f in history if f > t]
+    below = [t for t, f in history if f < t]
+    pairs = [(a, b) for a in above for b in below]
+    return min(pairs, key=lambda pair: abs(pair[0] - pair[1])) if pairs else None
+
+
 def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantModel,
               keep: tuple[int, ...], nodal: bool, grid: BoundGrid, follow_theta: bool,
               power_limited: bool, tof_guess_s: float = 10.0 * DAY_S) -> VariantBound:
     """The least TOF of one variant: the LP at the change and mid-transfer elements of the TOF,
-    iterated to the fixed point (the change's linear part in T is in the LP itself)."""
+    iterated to the fixed point (the change's linear part in T is in the LP itself).
+
+    An iteration that neither converges nor settles (``BoundGrid.settle_tol``) bisects F(T) - T
+    between the nearest iterates of opposite sign, until an iterate settles or the bracket is
+    within ``settle_tol``: then F jumps across T = F(T) there, and the bound is F at the bracket's
+    upper end T_b (the least T at which the LP posed at T reaches the change within T lies in the
+    bracket; F(T_b) < T_b keeps the bound below it). F jumps where a cell's modelled EMF changes
+    sign under an availability that caps the drag mode only: the cell's band flips.
+    """
     tof = tof_guess_s
     history: list[tuple[float, float]] = []
     settled: tuple[float, float, LpSolution, tuple, RateGrid] | None = None
     """(relative |F(T) - T|, F(T), its LP, rows, rates) of the best iterate so far."""
+
+    def solved(new: float, sol: LpSolution, rows: tuple, rates: RateGrid, iteration: int) -> VariantBound:
+        return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration, sol,
+                        rows, rates, model)
+
     for iteration in range(1, grid.iterations + 1):
-        posed = pose_change(mean, t_s, target, model, tof, keep, nodal)
-        step = 1e-6 * tof
-        d1 = (pose_change(mean, t_s, target, model, tof + step, keep, nodal).delta - posed.delta) / step
-        d0 = posed.delta - d1 * tof
-        d0k, d1k = d0[list(keep)], d1[list(keep)]
-        size = np.array([ROUND_OFF * (float(mean[0]) if k == 0 else 1.0) for k in keep])
-        if np.all(np.abs(d0k) <= size) and np.all(np.abs(d1k) * tof <= size):
-            raise GuidanceRequestError("change", "empty request: every targeted change is zero "
-                                       "(to round-off)")
-        rates = rate_grid(posed.mid, posed.t_mid_s, model, grid, nodal, power_limited,
-                          u_band=not follow_theta)
-        rows = _lp_rows(rates, posed, keep, follow_theta)
-        sol = _lp_max_rate_scale(*rows[:1], d0k, d1k, *rows[1:])
-        if sol is None or sol.s <= 0.0:
-            raise _unreachable(rows[0], d0k, d1k, rows[1], rows[2], keep, nodal, tof)
-        new = 1.0 / sol.s
-        if not new > 0.0 or sol.current_a is None:
-            raise GuidanceRequestError("change", "the targeted change needs no time: nothing to do")
+        new, sol, rows, rates = _lp_of_tof(mean, t_s, target, model, keep, nodal, grid, follow_theta,
+                                           power_limited, tof)
         if abs(new - tof) <= grid.tol * new:
-            return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration,
-                            sol, rows, rates, model)
+            return solved(new, sol, rows, rates, iteration)
         residual = abs(new - tof) / new
         if settled is None or residual < settled[0]:
             settled = (residual, new, sol, rows, rates)
@@ -311,10 +340,23 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
             tof = new
     if settled is not None and settled[0] <= grid.settle_tol:
         _, new, sol, rows, rates = settled
-        return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), grid.iterations,
-                        sol, rows, rates, model)
+        return solved(new, sol, rows, rates, grid.iterations)
+    bracket = _sign_change(history)
+    for iteration in range(grid.iterations + 1, 2 * grid.iterations + 1):
+        if bracket is None:
+            break
+        if bracket[1] - bracket[0] <= grid.settle_tol * bracket[1]:
+            new, sol, rows, rates = _lp_of_tof(mean, t_s, target, model, keep, nodal, grid, follow_theta,
+                                               power_limited, bracket[1])
+            return solved(new, sol, rows, rates, iteration)
+        tof = 0.5 * (bracket[0] + bracket[1])
+        new, sol, rows, rates = _lp_of_tof(mean, t_s, target, model, keep, nodal, grid, follow_theta,
+                                           power_limited, tof)
+        if abs(new - tof) <= grid.settle_tol * new:
+            return solved(new, sol, rows, rates, iteration)
+        bracket = (tof, bracket[1]) if new > tof else (bracket[0], tof)
     raise GuidanceRequestError("change", f"the bound's iteration on T did not converge in "
-                               f"{grid.iterations} steps (last {tof / 3600.0:.6g} h)")
+                               f"{grid.iterations} steps nor bracket F(T) = T (last {tof / 3600.0:.6g} h)")
 
 
 def _variant(tof_s: float, posed: PosedChange, iterations: int, sol: LpSolution,
