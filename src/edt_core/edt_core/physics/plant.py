@@ -172,7 +172,8 @@ class TetherPlant:
     def supply_power_w(self, current_a: float, emf_v: float) -> float:
         """The power [W] the supply spends delivering ``current_a`` (:meth:`supply`'s) at the state
         now with the truth's V_emf ``emf_v``: P = I (I R - V_emf), or with the ionosphere I_end V_s
-        where the supply aids the EMF (``plasma_environment.supply_power_on_plasma_w``)."""
+        along the EMF, the supply aiding or loading the tether
+        (``plasma_environment.supply_power_on_plasma_w``)."""
         veh = self.vehicle
         if self.env.size <= ENV_SIZE:
             return float(supply_power_w(current_a, emf_v, veh.resistance_ohm))

@@ -8,7 +8,7 @@ A plant whose environment has ``ionosphere: iri`` or ``atmosphere: nrlmsis`` car
   density with its supply aiding the EMF within the supply's power limit
   (``oml_aided.aided_average_current``, the emitter's drop included; a current within the passive
   tether's, ``oml_collection.passive_average_current``, needs no aid: the supply loads the tether).
-  The supply then spends P = I_end V_s (:func:`supply_power_on_plasma_w`). Against the EMF
+  The supply then spends P = I_end V_s (:func:`supply_power_on_plasma_w`; < 0 where it loads). Against the EMF
   (thrust) the supply drives the current within its own current and power limits.
 - **Drag** (``atmosphere``): a = -(1/2) rho (C_D A / m) |v_rel| v_rel, v_rel relative to the
   co-rotating atmosphere, rho from the NRLMSIS grid.
