@@ -33,7 +33,7 @@ from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.aware.schedule import AwareSchedule
 from edt_core.guidance.costate.planner import CostatePlan, CostatePlanner, plan_costate_trim
 from edt_core.guidance.law.law import Law, LawForm
-from edt_core.guidance.navigation.estimation import estimate_state
+from edt_core.guidance.navigation.estimation import estimate_state, estimate_with_covariance
 from edt_core.guidance.navigation.terminal import (
     COAST_REVOLUTIONS,
     TerminalOptions,
@@ -295,7 +295,13 @@ class AwareGuidance(Guidance):
             self.remember(fix)
         sch = self.schedule
         at_boundary = sch.plan is None or t_ns >= sch.end_ns
-        plan = sch.update(t_ns, self.planning_state(t_ns, state) if at_boundary else state)
+        if not at_boundary:
+            plan = sch.update(t_ns, state)
+        elif self.estimate and isinstance(sch, TerminalSchedule):  # its judgement weighs the estimate's covariance
+            plan = sch.update(t_ns, *estimate_with_covariance(self.fixes, t_ns / NS_PER_S, state, self.model,
+                                                              sch.plan))
+        else:
+            plan = sch.update(t_ns, self.planning_state(t_ns, state))
         if plan is None:
             return None
         self.law = self.law_of(plan, t_ns)

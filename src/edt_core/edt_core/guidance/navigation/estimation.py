@@ -26,7 +26,7 @@ import numpy as np
 
 from edt_core.guidance.aware.drift import draconic_period_s, measured_offsets
 from edt_core.guidance.aware.plan import AwarePlan, law_vector
-from edt_core.guidance.navigation.orbit_fit import fitted_state
+from edt_core.guidance.navigation.orbit_fit import STEP, fitted_state_and_covariance
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian, wrap_2pi
 from edt_core.physics.mean_elements import mean_elements, mean_elements_under_law
@@ -111,10 +111,18 @@ def fits_secular_change(previous, model: PlantModel) -> bool:
 
 def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: PlantModel,
                    previous) -> np.ndarray:
-    """The state the planner is given at a segment start at ``t_s`` after ``previous`` (the plan
-    flown before: an ``AwarePlan``, a costate plan, or None). After a coast: the coast's orbit
-    fitted to all its fixes (``orbit_fit.fitted_state``). After a law (Eq. 11's or the costate
-    law's, main or trim): ``latest`` (the measured state now) carrying the mean elements fitted
+    """The state the planner is given at a segment start at ``t_s`` after ``previous``
+    (:func:`estimate_with_covariance`'s state)."""
+    return estimate_with_covariance(fixes, t_s, latest, model, previous)[0]
+
+
+def estimate_with_covariance(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: PlantModel,
+                             previous) -> tuple[np.ndarray, np.ndarray | None]:
+    """(the state the planner is given at a segment start at ``t_s`` after ``previous`` (the plan
+    flown before: an ``AwarePlan``, a costate plan, or None), its 6 x 6 covariance [km, km/s] where
+    the fit gives one, else None). After a coast: the coast's orbit fitted to all its fixes
+    (``orbit_fit.fitted_state_and_covariance``). After a law (Eq. 11's or the costate law's, main or
+    trim): ``latest`` (the measured state now) carrying the mean elements fitted
     (:func:`window_mean`) to the fixes of the last revolution, with the J2 drift removed and the
     law's secular change fitted as :func:`fits_secular_change` says; the mean under an Eq. 11 law,
     the current-off mean (which the costate law's planner steers) otherwise. Too few fixes (the
@@ -126,9 +134,9 @@ def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: 
     window_s = previous.duration_s if kind == "coast" else period_s
     window = [f for f in fixes if t_s - window_s - 1e-9 <= f.t_s <= t_s + 1e-9]
     if len(window) < 2 * HARMONICS + 2:
-        return np.array(latest, dtype=float)
+        return np.array(latest, dtype=float), None
     if kind == "coast":  # one trajectory: fit it, not each fix
-        return fitted_state(window, t_s, model.params, model.env)
+        return fitted_state_and_covariance(window, t_s, model.params, model.env)
     flown = fits_secular_change(previous, model)
     if flown and isinstance(previous, AwarePlan):
         # the fit under an Eq. 11 law is the mean under it (its short-period response included)
@@ -144,4 +152,22 @@ def estimate_state(fixes: Sequence[Fix], t_s: float, latest: np.ndarray, model: 
     measured = measured_offsets(estimated_state(latest, estimate, mu, mean_of), t_s, model)
     raan_rate, argp_rate, _ = measured.j2_rates(estimate[0], estimate[1], estimate[2])
     estimate = window_mean(window, t_s, mu, period_s, raan_rate, argp_rate, flown)
-    return estimated_state(latest, estimate, mu, mean_of)
+    return estimated_state(latest, estimate, mu, mean_of), None
+
+
+def mean_element_sigma(state: np.ndarray, t_s: float, covariance: np.ndarray, model: PlantModel) -> np.ndarray:
+    """The 1-sigma [a, e, i, Omega, omega] (km, -, rad) of the current-off mean elements of the
+    inertial ``state`` at ``t_s`` whose covariance is ``covariance`` [km, km/s]: sqrt(diag(J C
+    J^T)), J the mean elements' sensitivity to the state by forward differences (steps as the
+    coast fit's, ``orbit_fit.STEP``; the map is linear at navigation-noise scale)."""
+    state = np.asarray(state, dtype=float)
+    base = mean_elements(state, t_s, model.params, model.env)[:5]
+    steps = np.array([STEP[0]] * 3 + [STEP[1]] * 3)
+    sensitivity = np.empty((5, 6))
+    for j in range(6):
+        moved = state.copy()
+        moved[j] += steps[j]
+        change = mean_elements(moved, t_s, model.params, model.env)[:5] - base
+        change[3:] = np.remainder(change[3:] + math.pi, 2.0 * math.pi) - math.pi
+        sensitivity[:, j] = change / steps[j]
+    return np.sqrt(np.maximum(np.diag(sensitivity @ covariance @ sensitivity.T), 0.0))

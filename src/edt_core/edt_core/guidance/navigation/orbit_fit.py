@@ -66,6 +66,15 @@ def coast_trajectory(x0: np.ndarray, t0_s: float, times_s: np.ndarray, params: n
 def fitted_state(fixes: Sequence[Fix], t_s: float, params: np.ndarray, env: np.ndarray) -> np.ndarray:
     """The inertial state at ``t_s`` (at or after the last fix) of the coast orbit fitted to
     ``fixes`` (all taken with the current off, see the module docstring)."""
+    return fitted_state_and_covariance(fixes, t_s, params, env)[0]
+
+
+def fitted_state_and_covariance(fixes: Sequence[Fix], t_s: float, params: np.ndarray,
+                                env: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(:func:`fitted_state`, its 6 x 6 covariance [km, km/s]): the least-squares covariance
+    (J^T W J)^-1 of the fit's nine unknowns (the state at the first fix and the position bias)
+    with the weights of the fixes' own scatter, the state's block carried to ``t_s`` by the
+    trajectory's sensitivity Phi there: Phi C Phi^T."""
     if len(fixes) < MIN_FIXES:
         raise ValueError(f"fixes: need at least {MIN_FIXES}, got {len(fixes)}")
     times = np.array([f.t_s for f in fixes])
@@ -73,24 +82,30 @@ def fitted_state(fixes: Sequence[Fix], t_s: float, params: np.ndarray, env: np.n
     if np.any(np.diff(times) <= 0.0) or t_s < times[-1]:
         raise ValueError("fixes: their times must rise and end at or before t_s")
     t0 = float(times[0])
+    n = times.size
+    times_out = np.append(times, t_s)  # the fixes' times, then t_s
     steps = np.array([STEP[0]] * 3 + [STEP[1]] * 3)
     sigma = np.array([FIRST_SIGMA[0]] * 3 + [FIRST_SIGMA[1]] * 3)
     x0 = measured[0].copy()
     bias = np.zeros(6)  # the position bias b in the first three, the velocity rows unbiased
     for _ in range(ITERATIONS):
-        nominal = coast_trajectory(x0, t0, times, params, env)
-        residual = measured - nominal - bias
-        jacobian = np.zeros((times.size, 6, 9))
+        nominal = coast_trajectory(x0, t0, times_out, params, env)
+        residual = measured - nominal[:n] - bias
+        jacobian = np.zeros((n + 1, 6, 9))
         for j in range(6):
             moved = x0.copy()
             moved[j] += steps[j]
-            jacobian[:, :, j] = (coast_trajectory(moved, t0, times, params, env) - nominal) / steps[j]
+            jacobian[:, :, j] = (coast_trajectory(moved, t0, times_out, params, env) - nominal) / steps[j]
         for j in range(3):
-            jacobian[:, j, 6 + j] = 1.0
-        weighted = (jacobian / sigma[None, :, None]).reshape(-1, 9)
+            jacobian[:n, j, 6 + j] = 1.0
+        weighted = (jacobian[:n] / sigma[None, :, None]).reshape(-1, 9)
         delta = np.linalg.lstsq(weighted, (residual / sigma).reshape(-1), rcond=None)[0]
         x0 = x0 + delta[:6]
         bias[:3] += delta[6:]
         scatter = measured - coast_trajectory(x0, t0, times, params, env) - bias
         sigma = np.repeat([np.sqrt(np.mean(scatter[:, :3] ** 2)), np.sqrt(np.mean(scatter[:, 3:] ** 2))], 3)
-    return coast_trajectory(x0, t0, np.array([t_s]), params, env)[0]
+    # the last iteration's sensitivities with the weights of the final scatter
+    weighted = (jacobian[:n] / sigma[None, :, None]).reshape(-1, 9)
+    unknowns = np.linalg.pinv(weighted.T @ weighted)
+    phi = jacobian[n, :, :6]
+    return coast_trajectory(x0, t0, np.array([t_s]), params, env)[0], phi @ unknowns[:6, :6] @ phi.T

@@ -6,7 +6,9 @@ the scheme's trims, the guidance coasts (current off) for ``COAST_REVOLUTIONS`` 
 fits the mean elements to the fixes (``estimation``), compares the estimate with the target and,
 while the estimated error is outside the goal in any targeted element, plans one more shot trim
 from the estimated state, then coasts and judges again: the model error of one trim is corrected
-by the next. The estimate must be within ``ACCEPTANCE`` of each goal, a margin for its own error.
+by the next. The estimate must be within each goal by ``SIGMAS`` times its own 1-sigma error (the
+coast fit's covariance carried to the mean elements, ``estimation.mean_element_sigma``), so that the
+truth is within the goal too; where the fit gives no covariance, within ``ACCEPTANCE`` of each goal.
 At most ``max_trims`` such trims are flown; the count and whether the estimate reached the goal
 are kept (``terminal_trims``, ``converged``).
 """
@@ -23,6 +25,7 @@ from edt_core.guidance.aware.options import AwareOptions
 from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.aware.schedule import AwareSchedule, plan_aware
 from edt_core.guidance.element_order import FREE_ELEMENTS
+from edt_core.guidance.navigation.estimation import mean_element_sigma
 from edt_core.guidance.onboard_model import MovingTarget, PlantModel
 from edt_core.guidance.target import GOAL_NAMES, GOALS, Target, element_errors
 from edt_core.physics.elements import cartesian_to_elements
@@ -32,9 +35,23 @@ from edt_core.physics.sim_time import NS_PER_S, quantize_s
 COAST_REVOLUTIONS: int = 1
 """Revolutions coasted (current off) to estimate before each judgement: the coast's orbit is
 fitted to all its fixes (``orbit_fit``) [-]."""
+SIGMAS: float = 3.0
+"""The estimate's 1-sigma errors kept between it and each goal to end the phase [-]."""
 ACCEPTANCE: float = 0.8
-"""The fraction of each goal the estimate must be within to end the phase: the margin covers the
-estimate's own error, so that the truth is within the goal too [-]."""
+"""The fraction of each goal the estimate must be within to end the phase where its covariance is
+not known: a margin for the estimate's own error [-]."""
+
+
+def acceptance_limits(goals, state: np.ndarray, t_s: float, covariance: np.ndarray | None,
+                      model: PlantModel) -> np.ndarray:
+    """Each element's largest estimated error [a, e, i, Omega, omega] (km, -, rad) that ends the
+    terminal phase for the estimated inertial ``state`` at ``t_s``: its goal less ``SIGMAS`` times
+    the estimate's 1-sigma error (``covariance`` [km, km/s] carried to the mean elements), or
+    ``ACCEPTANCE`` of the goal without a covariance."""
+    goals = np.asarray(goals, dtype=float)
+    if covariance is None:
+        return ACCEPTANCE * goals
+    return goals - SIGMAS * mean_element_sigma(state, t_s, covariance, model)
 
 
 class LandingTrim(Protocol):
@@ -147,7 +164,9 @@ class TerminalSchedule:
         return self.plan is not None and (self.plan.kind == "coast"
                                           or self.plan.index + 1 >= self.segments + self.options.trims)
 
-    def update(self, t_ns: int, state: np.ndarray) -> AwarePlan | None:
+    def update(self, t_ns: int, state: np.ndarray, covariance: np.ndarray | None = None) -> AwarePlan | None:
+        """The plan that starts at ``t_ns`` (None: none), fed the estimated inertial ``state`` and,
+        at a judgement, its 6 x 6 ``covariance`` [km, km/s] (None: not known)."""
         if self.finished or (self.plan is not None and t_ns < self.end_ns):
             return None
         if not self._open_loop_done():
@@ -164,7 +183,7 @@ class TerminalSchedule:
                                                Target(self.target.at(t_s, model)))
         self.history.append(self.estimated_errors)
         kept = [k for k in range(5) if k not in {FREE_ELEMENTS[f] for f in self.options.free}]
-        limits = ACCEPTANCE * np.asarray(self.terminal.goals)
+        limits = acceptance_limits(self.terminal.goals, state, t_s, covariance, model)
         self.converged = bool(all(abs(self.estimated_errors[k]) <= limits[k] for k in kept))
         if self.converged or self.terminal_trims >= self.terminal.max_trims:
             self.finished = True
