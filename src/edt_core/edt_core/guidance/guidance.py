@@ -297,9 +297,10 @@ class AwareGuidance(Guidance):
         at_boundary = sch.plan is None or t_ns >= sch.end_ns
         if not at_boundary:
             plan = sch.update(t_ns, state)
-        elif self.estimate and isinstance(sch, TerminalSchedule):  # its judgement weighs the estimate's covariance
-            plan = sch.update(t_ns, *estimate_with_covariance(self.fixes, t_ns / NS_PER_S, state, self.model,
-                                                              sch.plan))
+        elif self.estimate and isinstance(sch, TerminalSchedule):  # it judges with the covariance
+            estimate, covariance = estimate_with_covariance(self.fixes, t_ns / NS_PER_S, state, self.model,
+                                                            sch.plan)
+            plan = sch.update(t_ns, estimate, covariance)
         else:
             plan = sch.update(t_ns, self.planning_state(t_ns, state))
         if plan is None:

@@ -155,7 +155,8 @@ def estimate_with_covariance(fixes: Sequence[Fix], t_s: float, latest: np.ndarra
     return estimated_state(latest, estimate, mu, mean_of), None
 
 
-def mean_element_sigma(state: np.ndarray, t_s: float, covariance: np.ndarray, model: PlantModel) -> np.ndarray:
+def mean_element_sigma(state: np.ndarray, t_s: float, covariance: np.ndarray,
+                       model: PlantModel) -> np.ndarray:
     """The 1-sigma [a, e, i, Omega, omega] (km, -, rad) of the current-off mean elements of the
     inertial ``state`` at ``t_s`` whose covariance is ``covariance`` [km, km/s]: sqrt(diag(J C
     J^T)), J the mean elements' sensitivity to the state by forward differences (steps as the
