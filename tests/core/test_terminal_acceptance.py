@@ -84,3 +84,12 @@ def test_a_truth_outside_its_goal_is_never_accepted(monte_carlo: dict) -> None:
     for side in (1.0, -1.0):
         estimated = side * 1.02 * goals + monte_carlo["errors"]
         assert not np.any(np.abs(estimated) <= monte_carlo["limits"]), side
+
+
+def test_without_a_power_limit_the_fixed_fraction_is_kept(monte_carlo: dict) -> None:
+    """Without a power limit the limits are 0.8 of each goal whatever the covariance."""
+    environment = Environment(gravity="j2", field="igrf", igrf_degree=3, plasma="corotating")
+    unlimited = PlantModel.build(environment, 1000.0, 15.0, 5.0, 280.0, math.inf)
+    state = truth(ELEMENTS, np.array([0.0, 1.0]))[0]
+    limits = acceptance_limits(GOALS, state, 0.0, np.eye(6) * 1e-12, unlimited)
+    assert np.array_equal(limits, 0.8 * np.asarray(GOALS))
