@@ -86,10 +86,11 @@ def test_a_truth_outside_its_goal_is_never_accepted(monte_carlo: dict) -> None:
         assert not np.any(np.abs(estimated) <= monte_carlo["limits"]), side
 
 
-def test_without_a_power_limit_the_fixed_fraction_is_kept(monte_carlo: dict) -> None:
-    """Without a power limit the limits are 0.8 of each goal whatever the covariance."""
+def test_without_a_covariance_or_with_a_wide_one_the_fixed_fraction_is_kept() -> None:
+    """No covariance, or one whose sigma exceeds every goal: the limits are 0.8 of each goal."""
     environment = Environment(gravity="j2", field="igrf", igrf_degree=3, plasma="corotating")
     unlimited = PlantModel.build(environment, 1000.0, 15.0, 5.0, 280.0, math.inf)
     state = truth(ELEMENTS, np.array([0.0, 1.0]))[0]
-    limits = acceptance_limits(GOALS, state, 0.0, np.eye(6) * 1e-12, unlimited)
-    assert np.array_equal(limits, 0.8 * np.asarray(GOALS))
+    for case, covariance in (("none", None), ("1 km, 1 m/s", np.diag([1.0] * 3 + [1e-6] * 3))):
+        limits = acceptance_limits(GOALS, state, 0.0, covariance, unlimited)
+        assert np.array_equal(limits, 0.8 * np.asarray(GOALS)), case

@@ -7,9 +7,9 @@ fits the mean elements to the fixes (``estimation``), compares the estimate with
 while the estimated error is outside the goal in any targeted element, plans one more shot trim
 from the estimated state, then coasts and judges again: the model error of one trim is corrected
 by the next. The estimate must be within ``ACCEPTANCE`` of each goal, a margin for its own error, or
-under a power limit within the goal by ``SIGMAS`` times its own 1-sigma error where that is the
-wider (the coast fit's covariance carried to the mean elements, ``estimation.mean_element_sigma``),
-so that the truth is within the goal too (``acceptance_limits``).
+within the goal by ``SIGMAS`` times its own 1-sigma error where that is the wider (the coast fit's
+covariance carried to the mean elements, ``estimation.mean_element_sigma``), so that the truth is
+within the goal too (``acceptance_limits``).
 At most ``max_trims`` such trims are flown; the count and whether the estimate reached the goal
 are kept (``terminal_trims``, ``converged``).
 """
@@ -37,8 +37,7 @@ COAST_REVOLUTIONS: int = 1
 """Revolutions coasted (current off) to estimate before each judgement: the coast's orbit is
 fitted to all its fixes (``orbit_fit``) [-]."""
 SIGMAS: float = 3.0
-"""The estimate's 1-sigma errors kept between it and each goal to end the phase under a power
-limit [-]."""
+"""The estimate's 1-sigma errors kept between it and each goal to end the phase [-]."""
 ACCEPTANCE: float = 0.8
 """The fraction of each goal the estimate must be within to end the phase where its covariance is
 not known: a margin for the estimate's own error [-]."""
@@ -48,13 +47,12 @@ def acceptance_limits(goals, state: np.ndarray, t_s: float, covariance: np.ndarr
                       model: PlantModel) -> np.ndarray:
     """Each element's largest estimated error [a, e, i, Omega, omega] (km, -, rad) that ends the
     terminal phase for the estimated inertial ``state`` at ``t_s``: ``ACCEPTANCE`` of its goal or,
-    under a power limit with a ``covariance`` [km, km/s], its goal less ``SIGMAS`` times the
-    estimate's 1-sigma error (carried to the mean elements) where that is more. The fixed fraction
-    stays the floor: at a small e the fit's sigma of omega exceeds its goal, which would never end
-    the phase; flights without a power limit keep the fixed fraction alone (docs/results_campaign.md
-    measures both)."""
+    with a ``covariance`` [km, km/s], its goal less ``SIGMAS`` times the estimate's 1-sigma error
+    (carried to the mean elements) where that is more. The fixed fraction stays the floor: at a
+    small e the fit's sigma of omega exceeds its goal, which would never end the phase
+    (docs/results_campaign.md)."""
     goals = np.asarray(goals, dtype=float)
-    if covariance is None or not math.isfinite(model.power_limit_w):
+    if covariance is None:
         return ACCEPTANCE * goals
     return np.maximum(ACCEPTANCE * goals, goals - SIGMAS * mean_element_sigma(state, t_s, covariance, model))
 
