@@ -26,6 +26,7 @@ import numpy as np
 
 from edt_core.guidance.aware.drift import draconic_period_s, measured_offsets
 from edt_core.guidance.aware.plan import AwarePlan, law_vector
+from edt_core.guidance.forward_difference import forward_difference_jacobian
 from edt_core.guidance.navigation.orbit_fit import STEP, fitted_state_and_covariance
 from edt_core.guidance.onboard_model import PlantModel
 from edt_core.physics.elements import cartesian_to_elements, elements_to_cartesian, wrap_2pi
@@ -163,12 +164,12 @@ def mean_element_sigma(state: np.ndarray, t_s: float, covariance: np.ndarray,
     coast fit's, ``orbit_fit.STEP``; the map is linear at navigation-noise scale)."""
     state = np.asarray(state, dtype=float)
     base = mean_elements(state, t_s, model.params, model.env)[:5]
-    steps = np.array([STEP[0]] * 3 + [STEP[1]] * 3)
-    sensitivity = np.empty((5, 6))
-    for j in range(6):
-        moved = state.copy()
-        moved[j] += steps[j]
-        change = mean_elements(moved, t_s, model.params, model.env)[:5] - base
-        change[3:] = np.remainder(change[3:] + math.pi, 2.0 * math.pi) - math.pi
-        sensitivity[:, j] = change / steps[j]
+    steps = [STEP[0]] * 3 + [STEP[1]] * 3
+
+    def change(moved: np.ndarray) -> np.ndarray:
+        out = mean_elements(moved, t_s, model.params, model.env)[:5] - base
+        out[3:] = np.remainder(out[3:] + math.pi, 2.0 * math.pi) - math.pi
+        return out
+
+    sensitivity = forward_difference_jacobian(change, state, np.zeros(5), steps, spans=steps)
     return np.sqrt(np.maximum(np.diag(sensitivity @ covariance @ sensitivity.T), 0.0))
