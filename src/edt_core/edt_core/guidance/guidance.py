@@ -14,7 +14,7 @@ Two implementations cover the four schemes:
   elements, the J2-drifting target, the field- and power-aware laws) with its main segments planned
   on Eq. 11 or on the costate law (``costate.planner.CostatePlanner``) and, with navigation, wrapped
   in the closed-loop terminal phase (``navigation.terminal.TerminalSchedule``) fed the mean elements
-  estimated from the fixes of the last revolution (``navigation.estimation.estimate_state``).
+  estimated from the fixes of the last revolution (``navigation.estimation.estimate_with_covariance``).
 
 :func:`select_guidance` decides which one a request gets; ``edt simulate``, the guidance node and
 the campaigns all call it. Units: s, ns, km, rad, A.
@@ -33,7 +33,7 @@ from edt_core.guidance.aware.plan import AwarePlan
 from edt_core.guidance.aware.schedule import AwareSchedule
 from edt_core.guidance.costate.planner import CostatePlan, CostatePlanner, plan_costate_trim
 from edt_core.guidance.law.law import Law, LawForm
-from edt_core.guidance.navigation.estimation import estimate_state, estimate_with_covariance
+from edt_core.guidance.navigation.estimation import estimate_with_covariance
 from edt_core.guidance.navigation.terminal import (
     COAST_REVOLUTIONS,
     TerminalOptions,
@@ -282,12 +282,17 @@ class AwareGuidance(Guidance):
         while self.fixes and self.fixes[0].t_s < fix.t_s - self.memory_s:
             self.fixes.popleft()
 
-    def planning_state(self, t_ns: int, state: np.ndarray) -> np.ndarray:
-        """The state the scheme plans from: the measured one, or with estimation the one carrying
-        the estimated mean elements."""
+    def planning_estimate(self, t_ns: int, state: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """(the state the scheme plans from: the measured one, or with estimation the one carrying
+        the estimated mean elements; its 6 x 6 covariance [km, km/s] where the estimate's fit gives
+        one, else None)."""
         if not self.estimate:
-            return state
-        return estimate_state(self.fixes, t_ns / NS_PER_S, state, self.model, self.schedule.plan)
+            return state, None
+        return estimate_with_covariance(self.fixes, t_ns / NS_PER_S, state, self.model, self.schedule.plan)
+
+    def planning_state(self, t_ns: int, state: np.ndarray) -> np.ndarray:
+        """The state the scheme plans from (:meth:`planning_estimate`'s)."""
+        return self.planning_estimate(t_ns, state)[0]
 
     def update(self, t_ns: int, state: np.ndarray, elements: np.ndarray,
                fix: Fix | None = None) -> Law | None:
@@ -297,12 +302,11 @@ class AwareGuidance(Guidance):
         at_boundary = sch.plan is None or t_ns >= sch.end_ns
         if not at_boundary:
             plan = sch.update(t_ns, state)
-        elif self.estimate and isinstance(sch, TerminalSchedule):  # it judges with the covariance
-            estimate, covariance = estimate_with_covariance(self.fixes, t_ns / NS_PER_S, state, self.model,
-                                                            sch.plan)
-            plan = sch.update(t_ns, estimate, covariance)
         else:
-            plan = sch.update(t_ns, self.planning_state(t_ns, state))
+            estimate, covariance = self.planning_estimate(t_ns, state)
+            # the terminal phase judges with the estimate's covariance
+            plan = (sch.update(t_ns, estimate, covariance) if isinstance(sch, TerminalSchedule)
+                    else sch.update(t_ns, estimate))
         if plan is None:
             return None
         self.law = self.law_of(plan, t_ns)

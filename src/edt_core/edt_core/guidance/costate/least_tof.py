@@ -322,13 +322,15 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
     settled: tuple[float, float, LpSolution, tuple, RateGrid] | None = None
     """(relative |F(T) - T|, F(T), its LP, rows, rates) of the best iterate so far."""
 
+    def lp_at(tof_s: float) -> tuple[float, LpSolution, tuple, RateGrid]:
+        return _lp_of_tof(mean, t_s, target, model, keep, nodal, grid, follow_theta, power_limited, tof_s)
+
     def solved(new: float, sol: LpSolution, rows: tuple, rates: RateGrid, iteration: int) -> VariantBound:
         return _variant(new, pose_change(mean, t_s, target, model, new, keep, nodal), iteration, sol,
                         rows, rates, model)
 
     for iteration in range(1, grid.iterations + 1):
-        new, sol, rows, rates = _lp_of_tof(mean, t_s, target, model, keep, nodal, grid, follow_theta,
-                                           power_limited, tof)
+        new, sol, rows, rates = lp_at(tof)
         if abs(new - tof) <= grid.tol * new:
             return solved(new, sol, rows, rates, iteration)
         residual = abs(new - tof) / new
@@ -346,12 +348,10 @@ def least_tof(mean: np.ndarray, t_s: float, target: MovingTarget, model: PlantMo
         if bracket is None:
             break
         if bracket[1] - bracket[0] <= grid.settle_tol * bracket[1]:
-            new, sol, rows, rates = _lp_of_tof(mean, t_s, target, model, keep, nodal, grid, follow_theta,
-                                               power_limited, bracket[1])
+            new, sol, rows, rates = lp_at(bracket[1])
             return solved(new, sol, rows, rates, iteration)
         tof = 0.5 * (bracket[0] + bracket[1])
-        new, sol, rows, rates = _lp_of_tof(mean, t_s, target, model, keep, nodal, grid, follow_theta,
-                                           power_limited, tof)
+        new, sol, rows, rates = lp_at(tof)
         if abs(new - tof) <= grid.settle_tol * new:
             return solved(new, sol, rows, rates, iteration)
         bracket = (tof, bracket[1]) if new > tof else (bracket[0], tof)
